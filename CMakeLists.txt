@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.16)
+# C is enabled on purpose: Debian's VTK (pulled in by pcl_io) needs MPI::MPI_C.
+project(pcl_astar VERSION 0.1.0 LANGUAGES C CXX)
+
+option(PCL_ASTAR_BUILD_TOOLS "Build the command-line tools" ON)
+option(PCL_ASTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PCL_ASTAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(PCL_ASTAR_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/models"
+    CACHE PATH "Folder with the shared test models (tests skip with a message when absent)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  message(STATUS "No build type given; using Release for this configuration")
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+include(GNUInstallDirs)
+include(GenerateExportHeader)
+
+add_subdirectory(pcl_astar)
+
+if(PCL_ASTAR_BUILD_TOOLS OR PCL_ASTAR_BUILD_TESTS)
+  # pcl_io (and with it VTK) is needed only by tools and tests, never by the library.
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+endif()
+if(PCL_ASTAR_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(PCL_ASTAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(PCL_ASTAR_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and package files ----
+include(CMakePackageConfigHelpers)
+install(TARGETS pcl_astar EXPORT pcl_astarTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY pcl_astar/include/pcl_astar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_astar/include/pcl_astar/pcl_astar_export.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_astar)
+install(EXPORT pcl_astarTargets NAMESPACE pcl_astar::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+configure_package_config_file(cmake/pcl_astarConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_astar)

@@ -1,0 +1,100 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/types.h>
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace pcl_astar {
+
+/** \brief What was found while copying a PCL cloud into the core's arrays. */
+struct CloudCheck {
+  std::size_t considered = 0;         ///< indices looked at
+  std::size_t invalid_position = 0;   ///< NaN or infinite coordinates (dropped)
+  std::size_t invalid_normal = 0;     ///< zero, NaN or infinite normal (dropped)
+  std::size_t renormalised = 0;       ///< normals whose length was not 1 (kept, normalised)
+
+  std::size_t
+  dropped() const
+  {
+    return invalid_position + invalid_normal;
+  }
+};
+
+/** \brief Positions and unit normals of the valid points of a cloud, as plain arrays of D
+ * floats per point, and the cloud index of each (the adaptor between PCL and the core).
+ *
+ * A point is valid when its D coordinates are finite and its normal is finite with a length
+ * above 1e-6; a valid normal whose length differs from 1 by more than 1e-4 is normalised. */
+struct CloudArrays {
+  int dim = 3;
+  std::vector<float> positions;
+  std::vector<float> normals;
+  pcl::Indices cloud_index;
+  CloudCheck check;
+
+  std::size_t
+  size() const
+  {
+    return cloud_index.size();
+  }
+};
+
+/** \brief Copy the points given by \a indices (all when null) of \a cloud, with normals from
+ * \a normals (same size as cloud, indexed alike), into CloudArrays of dimension \a dim
+ * (2 takes x, y and normal_x, normal_y; 3 takes all three). */
+template <typename PointT, typename NormalT>
+CloudArrays
+toCloudArrays(const pcl::PointCloud<PointT>& cloud,
+              const pcl::PointCloud<NormalT>& normals,
+              const pcl::Indices* indices,
+              int dim = 3)
+{
+  CloudArrays out;
+  out.dim = dim;
+  const std::size_t count = indices ? indices->size() : cloud.size();
+  out.positions.reserve(count * dim);
+  out.normals.reserve(count * dim);
+  out.cloud_index.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const pcl::index_t idx = indices ? (*indices)[k] : static_cast<pcl::index_t>(k);
+    ++out.check.considered;
+    const PointT& p = cloud[idx];
+    const NormalT& nrm = normals[idx];
+    const float pv[3] = {p.x, p.y, p.z};
+    const float nv[3] = {nrm.normal_x, nrm.normal_y, nrm.normal_z};
+    bool finite = true;
+    for (int j = 0; j < dim; ++j)
+      finite = finite && std::isfinite(pv[j]);
+    if (!finite) {
+      ++out.check.invalid_position;
+      continue;
+    }
+    double len2 = 0.0;
+    bool nfinite = true;
+    for (int j = 0; j < dim; ++j) {
+      nfinite = nfinite && std::isfinite(nv[j]);
+      len2 += static_cast<double>(nv[j]) * nv[j];
+    }
+    const double len = std::sqrt(len2);
+    if (!nfinite || !(len > 1e-6)) {
+      ++out.check.invalid_normal;
+      continue;
+    }
+    const bool renorm = std::abs(len - 1.0) > 1e-4;
+    out.check.renormalised += renorm;
+    for (int j = 0; j < dim; ++j) {
+      out.positions.push_back(pv[j]);
+      out.normals.push_back(renorm ? static_cast<float>(nv[j] / len) : nv[j]);
+    }
+    out.cloud_index.push_back(idx);
+  }
+  return out;
+}
+
+} // namespace pcl_astar

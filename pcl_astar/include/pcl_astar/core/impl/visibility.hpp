@@ -1,0 +1,394 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Template bodies of PointData and EpsilonVisibilityQuery. The library instantiates them for
+ * D = 2, 3 and 4; include this file to use another dimension.
+ */
+#pragma once
+
+#include <pcl_astar/core/point_data.h>
+#include <pcl_astar/core/visibility.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pcl_astar {
+namespace core {
+
+template <int D>
+PointData<D>::PointData(const float* positions,
+                        const float* normals,
+                        std::size_t n,
+                        bool build_tree,
+                        std::size_t leaf_size)
+: n_(n), leaf_size_(leaf_size)
+{
+  if (n >= std::size_t{0xffffffffu})
+    throw std::invalid_argument("PointData: at most 2^32 - 2 points are supported, got " +
+                                std::to_string(n));
+  if (leaf_size == 0)
+    throw std::invalid_argument("PointData: the box tree leaf size must be at least 1");
+  if (n > 0 && (positions == nullptr || normals == nullptr))
+    throw std::invalid_argument("PointData: null position or normal array");
+  positions_.assign(positions, positions + n * D);
+  normals_.assign(normals, normals + n * D);
+  perm_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    perm_[i] = static_cast<std::uint32_t>(i);
+  if (build_tree && n > 0)
+    buildTree();
+  inverse_perm_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    inverse_perm_[perm_[i]] = static_cast<std::uint32_t>(i);
+}
+
+template <int D>
+void
+PointData<D>::buildTree()
+{
+  constexpr std::size_t kChildren = std::size_t{1} << D;
+  std::vector<std::uint32_t> order = perm_, scratch(n_);
+  auto tight = [&](BoxNode<D>& node) {
+    node.lo.fill(std::numeric_limits<float>::infinity());
+    node.hi.fill(-std::numeric_limits<float>::infinity());
+    for (std::uint32_t k = node.begin; k < node.end; ++k) {
+      const float* p = positions_.data() + std::size_t{order[k]} * D;
+      for (int j = 0; j < D; ++j) {
+        node.lo[j] = std::min(node.lo[j], p[j]);
+        node.hi[j] = std::max(node.hi[j], p[j]);
+      }
+    }
+  };
+  nodes_.clear();
+  nodes_.reserve(2 * n_ / std::max<std::size_t>(1, leaf_size_) + 1);
+  BoxNode<D> root;
+  root.begin = 0;
+  root.end = static_cast<std::uint32_t>(n_);
+  tight(root);
+  nodes_.push_back(root);
+  std::vector<std::pair<std::uint32_t, std::size_t>> work{{0u, 0u}}; // node, depth
+  std::size_t counts[kChildren];
+  std::size_t offsets[kChildren];
+  depth_ = 0;
+  while (!work.empty()) {
+    const auto [id, depth] = work.back();
+    work.pop_back();
+    depth_ = std::max(depth_, depth);
+    const BoxNode<D> node = nodes_[id];
+    if (node.end - node.begin <= leaf_size_)
+      continue;
+    float centre[D];
+    bool splittable = false;
+    for (int j = 0; j < D; ++j) {
+      centre[j] = 0.5f * (node.lo[j] + node.hi[j]);
+      splittable = splittable || node.hi[j] > node.lo[j];
+    }
+    if (!splittable)
+      continue; // all points coincide
+    auto child_of = [&](std::uint32_t pi) {
+      const float* p = positions_.data() + std::size_t{pi} * D;
+      std::size_t c = 0;
+      for (int j = 0; j < D; ++j)
+        c |= static_cast<std::size_t>(p[j] > centre[j]) << j;
+      return c;
+    };
+    std::fill(counts, counts + kChildren, 0);
+    for (std::uint32_t k = node.begin; k < node.end; ++k)
+      ++counts[child_of(order[k])];
+    std::size_t non_empty = 0, acc = node.begin;
+    for (std::size_t c = 0; c < kChildren; ++c) {
+      offsets[c] = acc;
+      acc += counts[c];
+      non_empty += counts[c] > 0;
+    }
+    if (non_empty < 2)
+      continue; // centre split separates nothing (rounding on tiny boxes)
+    for (std::uint32_t k = node.begin; k < node.end; ++k)
+      scratch[offsets[child_of(order[k])]++] = order[k];
+    std::copy(scratch.begin() + node.begin, scratch.begin() + node.end,
+              order.begin() + node.begin);
+    const auto first = static_cast<std::uint32_t>(nodes_.size());
+    std::size_t begin = node.begin;
+    for (std::size_t c = 0; c < kChildren; ++c) {
+      if (counts[c] == 0)
+        continue;
+      BoxNode<D> child;
+      child.begin = static_cast<std::uint32_t>(begin);
+      child.end = static_cast<std::uint32_t>(begin + counts[c]);
+      begin += counts[c];
+      tight(child);
+      nodes_.push_back(child);
+    }
+    nodes_[id].first_child = first;
+    nodes_[id].num_children = static_cast<std::uint32_t>(non_empty);
+    for (std::uint32_t c = 0; c < non_empty; ++c)
+      work.emplace_back(first + c, depth + 1);
+  }
+  // Reorder the arrays into tree order.
+  std::vector<float> pos(n_ * D), nrm(n_ * D);
+  for (std::size_t k = 0; k < n_; ++k) {
+    std::copy_n(positions_.data() + std::size_t{order[k]} * D, D, pos.data() + k * D);
+    std::copy_n(normals_.data() + std::size_t{order[k]} * D, D, nrm.data() + k * D);
+  }
+  positions_.swap(pos);
+  normals_.swap(nrm);
+  perm_ = order;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/** The one place where a point's offset from the guard, squared distance and normal product
+ * are computed, so that every code path rounds identically. */
+template <int D>
+inline void
+pointTerms(const float* p, const float* n, const double* x, double* d, double& d2, double& nd)
+{
+  d2 = 0.0;
+  nd = 0.0;
+  for (int j = 0; j < D; ++j) {
+    d[j] = static_cast<double>(p[j]) - x[j];
+    d2 += d[j] * d[j];
+    nd += static_cast<double>(n[j]) * d[j];
+  }
+}
+
+template <int D>
+EpsilonVisibilityQuery<D>::EpsilonVisibilityQuery(const PointData<D>& data, double epsilon)
+: data_(data), grid_(epsilon)
+{
+  closest_back2_.assign(static_cast<std::size_t>(grid_.size()), kInf);
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::setEpsilon(double epsilon)
+{
+  grid_.setEpsilon(epsilon);
+  closest_back2_.assign(static_cast<std::size_t>(grid_.size()), kInf);
+  touched_.clear();
+  num_visible_ = 0;
+  std::fill(visible_.begin(), visible_.end(), 0);
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::resetBuckets()
+{
+  for (const std::int64_t b : touched_)
+    closest_back2_[static_cast<std::size_t>(b)] = kInf;
+  touched_.clear();
+}
+
+template <int D>
+inline void
+EpsilonVisibilityQuery<D>::evaluate(std::size_t i, double& d2, std::int64_t& b, bool& back) const
+{
+  double d[D];
+  double nd;
+  pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
+  back = nd < 0.0;
+  b = grid_.bucketOf(d);
+}
+
+template <int D>
+std::size_t
+EpsilonVisibilityQuery<D>::compute(const double* x, QueryMethod method)
+{
+  for (int j = 0; j < D; ++j)
+    if (!std::isfinite(x[j]))
+      throw std::invalid_argument("EpsilonVisibilityQuery: the guard has a non-finite coordinate");
+  if (method == QueryMethod::BoxTree && !data_.hasTree() && data_.size() > 0)
+    throw std::logic_error("EpsilonVisibilityQuery: box-tree query on data built without a tree");
+  std::copy(x, x + D, guard_);
+  resetBuckets();
+  stats_ = QueryStats{};
+  visible_.assign(data_.size(), 0);
+  num_visible_ = 0;
+  if (data_.size() == 0)
+    return 0;
+  if (method == QueryMethod::FlatScan)
+    computeFlat();
+  else
+    computeTree();
+  return num_visible_;
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::computeFlat()
+{
+  const std::size_t n = data_.size();
+  bucket_.resize(n);
+  key_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double d2;
+    std::int64_t b;
+    bool back;
+    evaluate(i, d2, b, back);
+    bucket_[i] = b;
+    key_[i] = back ? -d2 : d2;
+    if (back) {
+      updateBack(b, d2);
+      ++stats_.back_points_seen;
+    }
+  }
+  stats_.points_examined = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = key_[i];
+    if (k < 0.0)
+      continue;
+    const std::int64_t b = bucket_[i];
+    if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
+      visible_[data_.originalIndex(i)] = 1;
+      ++num_visible_;
+    }
+  }
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::computeTree()
+{
+  const auto& nodes = data_.nodes();
+  items_.clear();
+  loose_.clear();
+  loose_bucket_.clear();
+  loose_key_.clear();
+  stack_.clear();
+  stack_.push_back(0);
+  // 1. Radial partition of the tree: boxes that fit a bucket, loose points of leaves that don't.
+  while (!stack_.empty()) {
+    const std::uint32_t id = stack_.back();
+    stack_.pop_back();
+    const BoxNode<D>& node = nodes[id];
+    double lo[D], hi[D];
+    double near2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      lo[j] = static_cast<double>(node.lo[j]) - guard_[j];
+      hi[j] = static_cast<double>(node.hi[j]) - guard_[j];
+      const double g = lo[j] > 0.0 ? lo[j] : (hi[j] < 0.0 ? -hi[j] : 0.0);
+      near2 += g * g;
+    }
+    const std::int64_t b = grid_.boxBucket(lo, hi);
+    if (b >= 0) {
+      // Shrink the bound a little so that rounding can never put a point below it.
+      items_.push_back({b, near2 * (1.0 - 1e-12), id});
+      ++stats_.boxes_fitted;
+      continue;
+    }
+    ++stats_.boxes_opened;
+    if (node.isLeaf()) {
+      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+        double d2;
+        std::int64_t pb;
+        bool back;
+        evaluate(i, d2, pb, back);
+        loose_.push_back(i);
+        loose_bucket_.push_back(pb);
+        loose_key_.push_back(back ? -d2 : d2);
+        if (back) {
+          updateBack(pb, d2);
+          ++stats_.back_points_seen;
+        }
+      }
+      stats_.points_examined += node.end - node.begin;
+    }
+    else {
+      for (std::uint32_t c = 0; c < node.num_children; ++c)
+        stack_.push_back(node.first_child + c);
+    }
+  }
+  // 2. Per bucket, boxes near to far, until the next box is farther than the closest back point.
+  std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
+    return a.bucket < b.bucket || (a.bucket == b.bucket && a.near2 < b.near2);
+  });
+  std::size_t g = 0;
+  while (g < items_.size()) {
+    const std::int64_t b = items_[g].bucket;
+    std::size_t end = g;
+    while (end < items_.size() && items_[end].bucket == b)
+      ++end;
+    double best = closest_back2_[static_cast<std::size_t>(b)];
+    std::size_t k = g;
+    for (; k < end && items_[k].near2 < best; ++k) {
+      const BoxNode<D>& node = nodes[items_[k].node];
+      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+        double d[D], d2, nd;
+        pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
+        if (!(nd < 0.0))
+          continue;
+        ++stats_.back_points_seen;
+        if (d2 < best)
+          best = d2;
+      }
+      stats_.points_examined += node.end - node.begin;
+    }
+    stats_.boxes_skipped += end - k;
+    if (best < kInf)
+      updateBack(b, best);
+    // 3. Classify the points of the boxes that may hold visible points.
+    for (std::size_t q = g; q < k && items_[q].near2 < best; ++q) {
+      const BoxNode<D>& node = nodes[items_[q].node];
+      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+        double d[D], d2, nd;
+        pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
+        if (!(nd < 0.0) && d2 < best) {
+          visible_[data_.originalIndex(i)] = 1;
+          ++num_visible_;
+        }
+      }
+      stats_.points_examined += node.end - node.begin;
+    }
+    g = end;
+  }
+  // 4. Loose points, against the final per-bucket minimum.
+  for (std::size_t q = 0; q < loose_.size(); ++q) {
+    const double key = loose_key_[q];
+    if (key < 0.0)
+      continue;
+    const std::int64_t b = loose_bucket_[q];
+    if (b < 0 || key < closest_back2_[static_cast<std::size_t>(b)]) {
+      visible_[data_.originalIndex(loose_[q])] = 1;
+      ++num_visible_;
+    }
+  }
+}
+
+template <int D>
+std::vector<std::uint32_t>
+EpsilonVisibilityQuery<D>::visibleIndices() const
+{
+  std::vector<std::uint32_t> out;
+  out.reserve(num_visible_);
+  for (std::size_t k = 0; k < visible_.size(); ++k)
+    if (visible_[k])
+      out.push_back(static_cast<std::uint32_t>(k));
+  return out;
+}
+
+template <int D>
+double
+EpsilonVisibilityQuery<D>::closestBackDistance(std::int64_t b) const
+{
+  if (b < 0 || b >= grid_.size())
+    throw std::out_of_range("EpsilonVisibilityQuery: bucket index out of range");
+  return std::sqrt(closest_back2_[static_cast<std::size_t>(b)]);
+}
+
+template <int D>
+std::int64_t
+EpsilonVisibilityQuery<D>::bucketOfPoint(std::size_t k) const
+{
+  if (k >= data_.size())
+    throw std::out_of_range("EpsilonVisibilityQuery: point index out of range");
+  const float* p = data_.position(data_.storageIndex(k));
+  double d[D];
+  for (int j = 0; j < D; ++j)
+    d[j] = static_cast<double>(p[j]) - guard_[j];
+  return grid_.bucketOf(d);
+}
+
+} // namespace core
+} // namespace pcl_astar

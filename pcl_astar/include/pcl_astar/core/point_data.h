@@ -1,0 +1,134 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/pcl_astar_export.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pcl_astar {
+namespace core {
+
+/** \brief One node of a BoxTree: the tight axis-aligned box of the points
+ * [begin, end) of the tree order, and its children [first_child, first_child + num_children). */
+template <int D>
+struct BoxNode {
+  std::array<float, D> lo;
+  std::array<float, D> hi;
+  std::uint32_t begin = 0;
+  std::uint32_t end = 0;
+  std::uint32_t first_child = 0;
+  std::uint32_t num_children = 0;
+
+  bool
+  isLeaf() const
+  {
+    return num_children == 0;
+  }
+};
+
+/** \brief Oriented points in dimension D, owned in plain arrays, with an optional box tree
+ * (Lien 2007, Section 5.2).
+ *
+ * The points are stored in "storage order": the order of the box tree's leaves when a tree is
+ * built (so that every node holds a contiguous range), the input order otherwise.
+ * originalIndex(i) maps storage position i back to the input index.
+ *
+ * The caller must give finite positions and finite unit normals; the PCL adaptors check and
+ * normalise them (see cloud_arrays.h). Nothing here knows about PCL point types.
+ *
+ * The tree: the root is the tight box of all points; a node with more than leaf_size points is
+ * split at the centre of its box into up to 2^D children (empty ones are dropped), each again
+ * the tight box of its points. A node whose points cannot be separated (all coincident) stays a
+ * leaf whatever its size.
+ */
+template <int D>
+class PCL_ASTAR_EXPORTS PointData
+{
+public:
+  /** \param[in] positions n*D coordinates, point after point
+   * \param[in] normals n*D unit normal coordinates, point after point
+   * \param[in] n number of points (at most 2^32 - 1)
+   * \param[in] build_tree build the box tree (needed for EpsilonVisibilityQuery::computeTree)
+   * \param[in] leaf_size largest number of points in a leaf (at least 1)
+   * \throws std::invalid_argument on n too large or leaf_size 0 */
+  PointData(const float* positions,
+            const float* normals,
+            std::size_t n,
+            bool build_tree = true,
+            std::size_t leaf_size = 16);
+
+  std::size_t
+  size() const
+  {
+    return n_;
+  }
+  /** Position of the point at storage position i (D floats). */
+  const float*
+  position(std::size_t i) const
+  {
+    return positions_.data() + i * D;
+  }
+  const float*
+  normal(std::size_t i) const
+  {
+    return normals_.data() + i * D;
+  }
+  /** Input index of the point at storage position i. */
+  std::uint32_t
+  originalIndex(std::size_t i) const
+  {
+    return perm_[i];
+  }
+  /** Storage position of input point k. */
+  std::uint32_t
+  storageIndex(std::size_t k) const
+  {
+    return inverse_perm_[k];
+  }
+  bool
+  hasTree() const
+  {
+    return !nodes_.empty();
+  }
+  const std::vector<BoxNode<D>>&
+  nodes() const
+  {
+    return nodes_;
+  }
+  std::size_t
+  leafSize() const
+  {
+    return leaf_size_;
+  }
+  /** Depth of the deepest leaf (root = 0), 0 without a tree. */
+  std::size_t
+  treeDepth() const
+  {
+    return depth_;
+  }
+
+private:
+  void
+  buildTree();
+
+  std::size_t n_ = 0;
+  std::size_t leaf_size_ = 16;
+  std::size_t depth_ = 0;
+  std::vector<float> positions_;
+  std::vector<float> normals_;
+  std::vector<std::uint32_t> perm_;
+  std::vector<std::uint32_t> inverse_perm_;
+  std::vector<BoxNode<D>> nodes_;
+};
+
+extern template class PointData<2>;
+extern template class PointData<3>;
+extern template class PointData<4>;
+
+} // namespace core
+} // namespace pcl_astar

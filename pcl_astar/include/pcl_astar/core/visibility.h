@@ -1,0 +1,177 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/core/bucket_grid.h>
+#include <pcl_astar/core/point_data.h>
+#include <pcl_astar/pcl_astar_export.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace pcl_astar {
+namespace core {
+
+/** \brief True when p is a back point of guard x (Lien 2007, Definition 3.4): n_p . (p - x) < 0,
+ * i.e. p's outward normal faces x, so x lies outside p's tangent plane. */
+template <int D>
+inline bool
+isBackPoint(const float* p, const float* n, const double* x)
+{
+  double s = 0.0;
+  for (int j = 0; j < D; ++j)
+    s += static_cast<double>(n[j]) * (static_cast<double>(p[j]) - x[j]);
+  return s < 0.0;
+}
+
+/** How a query finds the closest back point of every bucket. */
+enum class QueryMethod {
+  FlatScan, ///< Algorithm 5.1 over all points: the reference
+  BoxTree   ///< Section 5.2: whole boxes per bucket, near to far, stopping at the first back point
+};
+
+/** Counters of the last query, to measure output sensitivity. */
+struct QueryStats {
+  std::size_t points_examined = 0; ///< point evaluations (a point may be evaluated twice)
+  std::size_t boxes_fitted = 0;    ///< tree nodes handed whole to a bucket
+  std::size_t boxes_opened = 0;    ///< tree nodes that straddled buckets
+  std::size_t boxes_skipped = 0;   ///< fitted boxes never opened (hidden behind a back point)
+  std::size_t back_points_seen = 0;
+};
+
+/** \brief epsilon-visibility from a guard (Lien 2007, Definitions 3.4 to 3.7, Algorithm 5.1).
+ *
+ * A point p is epsilon-visible from x when it is not a back point of x and it is strictly closer
+ * to x than the closest back point in p's bucket of the radial partition (BucketGrid). A point
+ * at exactly the position of x is visible (it lies in no bucket and is no back point).
+ *
+ * The flat scan and the box-tree query give exactly the same visible set and the same per-bucket
+ * closest back distances (the tests check it over many shapes, guards and epsilons).
+ *
+ * The object holds the per-query scratch and results, reused across queries without
+ * allocation once warm; it reads the PointData, which must outlive it. Use one object per
+ * thread: queries on different objects over the same PointData may run concurrently.
+ */
+template <int D>
+class PCL_ASTAR_EXPORTS EpsilonVisibilityQuery
+{
+public:
+  /** \throws std::invalid_argument for an epsilon outside (0, pi/2] */
+  EpsilonVisibilityQuery(const PointData<D>& data, double epsilon);
+
+  void
+  setEpsilon(double epsilon);
+  double
+  epsilon() const
+  {
+    return grid_.epsilon();
+  }
+  const BucketGrid<D>&
+  grid() const
+  {
+    return grid_;
+  }
+  const PointData<D>&
+  data() const
+  {
+    return data_;
+  }
+
+  /** \brief Compute the visible set of guard x (D finite coordinates).
+   * \return the number of visible points
+   * \throws std::invalid_argument for a non-finite guard, std::logic_error for BoxTree on data
+   * built without a tree */
+  std::size_t
+  compute(const double* x, QueryMethod method = QueryMethod::BoxTree);
+
+  /** Visibility of each input point (input order, as given to PointData): 1 visible, 0 not. */
+  const std::vector<std::uint8_t>&
+  visibleMask() const
+  {
+    return visible_;
+  }
+  /** Input indices of the visible points, ascending. */
+  std::vector<std::uint32_t>
+  visibleIndices() const;
+  std::size_t
+  numVisible() const
+  {
+    return num_visible_;
+  }
+  /** Distance from the guard to the closest back point of bucket b, +infinity when none. */
+  double
+  closestBackDistance(std::int64_t b) const;
+  /** Bucket of input point k as seen from the last guard (-1 if at the guard). */
+  std::int64_t
+  bucketOfPoint(std::size_t k) const;
+  const QueryStats&
+  stats() const
+  {
+    return stats_;
+  }
+  /** The guard of the last query. */
+  const double*
+  guard() const
+  {
+    return guard_;
+  }
+
+private:
+  struct Item {
+    std::int64_t bucket;
+    double near2; // lower bound on the squared distance of the box's points to the guard
+    std::uint32_t node;
+  };
+
+  void
+  resetBuckets();
+  void
+  updateBack(std::int64_t b, double d2)
+  {
+    double& m = closest_back2_[static_cast<std::size_t>(b)];
+    if (m == kInf) {
+      touched_.push_back(b);
+      m = d2;
+    }
+    else if (d2 < m)
+      m = d2;
+  }
+  /** squared distance, bucket, back flag of the point at storage position i */
+  void
+  evaluate(std::size_t i, double& d2, std::int64_t& b, bool& back) const;
+  void
+  computeFlat();
+  void
+  computeTree();
+
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  const PointData<D>& data_;
+  BucketGrid<D> grid_;
+  double guard_[D] = {};
+  std::vector<std::uint8_t> visible_;
+  std::size_t num_visible_ = 0;
+  std::vector<double> closest_back2_;
+  std::vector<std::int64_t> touched_;
+  // flat scan scratch (storage order)
+  std::vector<std::int64_t> bucket_;
+  std::vector<double> key_; // squared distance, negated for back points
+  // box-tree scratch
+  std::vector<Item> items_;
+  std::vector<std::uint32_t> stack_;
+  std::vector<std::uint32_t> loose_;          // storage positions evaluated one by one
+  std::vector<std::int64_t> loose_bucket_;
+  std::vector<double> loose_key_;
+  QueryStats stats_;
+  bool last_was_tree_ = false;
+};
+
+extern template class EpsilonVisibilityQuery<2>;
+extern template class EpsilonVisibilityQuery<3>;
+extern template class EpsilonVisibilityQuery<4>;
+
+} // namespace core
+} // namespace pcl_astar

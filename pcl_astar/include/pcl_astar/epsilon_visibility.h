@@ -1,0 +1,149 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/pcl_astar_export.h>
+
+#include <pcl/filters/filter_indices.h>
+#include <pcl/pcl_macros.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstddef>
+
+namespace pcl {
+
+/** \brief Keeps the points of a cloud that are epsilon-visible from a viewpoint.
+ *
+ * A point p with outward normal n is epsilon-visible from the viewpoint x when it is not a
+ * back point (n . (p - x) >= 0: x is on the inner side of p's tangent plane) and no back point
+ * in p's epsilon-view bucket is closer to x (Lien, "Approximate Star-Shaped Decomposition of
+ * Point Set Data", PBG 2007, Section 3 and Algorithm 5.1; the box tree of Section 5.2 makes it
+ * output-sensitive). The viewpoint is meant to be inside the shape: from outside a closed
+ * surface, nothing is visible.
+ *
+ * Normals come from the cloud itself when PointT == NormalT (e.g. pcl::PointNormal), or from
+ * setInputNormals. Points with a non-finite position or a zero or non-finite normal are never
+ * kept, in either negative mode (like pcl::PassThrough does with NaN points); they are counted
+ * (getNumInvalidPoints) and reported with PCL_WARN. Non-unit normals are normalised.
+ *
+ * \code
+ * pcl::EpsilonVisibility<pcl::PointNormal> vis;
+ * vis.setInputCloud(cloud);
+ * vis.setViewPoint(0.f, 0.f, 0.f);
+ * vis.setEpsilon(2.0 * M_PI / 180.0);
+ * pcl::Indices visible;
+ * vis.filter(visible);
+ * \endcode
+ */
+template <typename PointT, typename NormalT = PointT>
+class EpsilonVisibility : public FilterIndices<PointT> {
+public:
+  using Ptr = shared_ptr<EpsilonVisibility<PointT, NormalT>>;
+  using ConstPtr = shared_ptr<const EpsilonVisibility<PointT, NormalT>>;
+  using PointCloud = pcl::PointCloud<PointT>;
+  using Normals = pcl::PointCloud<NormalT>;
+  using NormalsConstPtr = typename Normals::ConstPtr;
+
+  /** \param[in] extract_removed_indices keep the removed indices (getRemovedIndices) */
+  explicit EpsilonVisibility(bool extract_removed_indices = false)
+  : FilterIndices<PointT>(extract_removed_indices)
+  {
+    this->filter_name_ = "EpsilonVisibility";
+  }
+
+  /** Normals for the input cloud, one per point (needed when PointT has no normal fields). */
+  void
+  setInputNormals(const NormalsConstPtr& normals)
+  {
+    normals_ = normals;
+  }
+  NormalsConstPtr
+  getInputNormals() const
+  {
+    return normals_;
+  }
+
+  /** \brief The viewpoint (the guard). \throws pcl::PCLException on a non-finite coordinate */
+  void
+  setViewPoint(float vpx, float vpy, float vpz);
+  void
+  getViewPoint(float& vpx, float& vpy, float& vpz) const
+  {
+    vpx = viewpoint_[0];
+    vpy = viewpoint_[1];
+    vpz = viewpoint_[2];
+  }
+
+  /** \brief Angular size of an epsilon-view bucket, in radians (default 2 degrees).
+   * \throws pcl::PCLException when outside (0, pi/2] */
+  void
+  setEpsilon(double epsilon);
+  double
+  getEpsilon() const
+  {
+    return epsilon_;
+  }
+
+  /** \brief Use the box tree (default) or the flat scan; both give the same result. */
+  void
+  setUseBoxTree(bool use)
+  {
+    use_box_tree_ = use;
+  }
+  bool
+  getUseBoxTree() const
+  {
+    return use_box_tree_;
+  }
+
+  /** \brief Largest number of points in a box-tree leaf (default 16, the paper's).
+   * \throws pcl::PCLException when 0 */
+  void
+  setLeafSize(std::size_t leaf_size);
+  std::size_t
+  getLeafSize() const
+  {
+    return leaf_size_;
+  }
+
+  /** Points of the last call skipped for a non-finite position or a bad normal. */
+  std::size_t
+  getNumInvalidPoints() const
+  {
+    return num_invalid_;
+  }
+  /** Non-unit normals normalised in the last call. */
+  std::size_t
+  getNumRenormalised() const
+  {
+    return num_renormalised_;
+  }
+
+protected:
+  using PCLBase<PointT>::input_;
+  using PCLBase<PointT>::indices_;
+  using Filter<PointT>::filter_name_;
+  using Filter<PointT>::removed_indices_;
+  using Filter<PointT>::extract_removed_indices_;
+  using FilterIndices<PointT>::negative_;
+
+  void
+  applyFilter(Indices& indices) override;
+
+private:
+  NormalsConstPtr normals_;
+  float viewpoint_[3] = {0.f, 0.f, 0.f};
+  double epsilon_ = 2.0 * M_PI / 180.0;
+  bool use_box_tree_ = true;
+  std::size_t leaf_size_ = 16;
+  std::size_t num_invalid_ = 0;
+  std::size_t num_renormalised_ = 0;
+};
+
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_astar/impl/epsilon_visibility.hpp>
+#endif

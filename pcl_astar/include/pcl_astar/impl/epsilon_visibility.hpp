@@ -1,0 +1,125 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/core/visibility.h>
+#include <pcl_astar/epsilon_visibility.h>
+
+#include <pcl/console/print.h>
+#include <pcl/exceptions.h>
+
+#include <cmath>
+#include <exception>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+template <typename PointT, typename NormalT>
+void
+pcl::EpsilonVisibility<PointT, NormalT>::setViewPoint(float vpx, float vpy, float vpz)
+{
+  if (!std::isfinite(vpx) || !std::isfinite(vpy) || !std::isfinite(vpz))
+    PCL_THROW_EXCEPTION(pcl::PCLException,
+                        "[pcl::EpsilonVisibility::setViewPoint] the viewpoint must be finite");
+  viewpoint_[0] = vpx;
+  viewpoint_[1] = vpy;
+  viewpoint_[2] = vpz;
+}
+
+template <typename PointT, typename NormalT>
+void
+pcl::EpsilonVisibility<PointT, NormalT>::setEpsilon(double epsilon)
+{
+  if (!std::isfinite(epsilon) || !(epsilon > 0.0) || !(epsilon <= M_PI / 2.0 + 1e-12))
+    PCL_THROW_EXCEPTION(pcl::PCLException,
+                        "[pcl::EpsilonVisibility::setEpsilon] epsilon must be in (0, pi/2] "
+                        "radians, got " << epsilon);
+  epsilon_ = epsilon;
+}
+
+template <typename PointT, typename NormalT>
+void
+pcl::EpsilonVisibility<PointT, NormalT>::setLeafSize(std::size_t leaf_size)
+{
+  if (leaf_size == 0)
+    PCL_THROW_EXCEPTION(pcl::PCLException,
+                        "[pcl::EpsilonVisibility::setLeafSize] the leaf size must be at least 1");
+  leaf_size_ = leaf_size;
+}
+
+template <typename PointT, typename NormalT>
+void
+pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
+{
+  indices.clear();
+  removed_indices_->clear();
+  num_invalid_ = 0;
+  num_renormalised_ = 0;
+
+  NormalsConstPtr normals = normals_;
+  if constexpr (std::is_same<PointT, NormalT>::value) {
+    if (!normals)
+      normals = input_;
+  }
+  if (!normals) {
+    PCL_ERROR("[pcl::%s::applyFilter] No normals: call setInputNormals, or use a point type "
+              "with normals such as pcl::PointNormal.\n",
+              filter_name_.c_str());
+    return;
+  }
+  if (normals->size() != input_->size()) {
+    PCL_ERROR("[pcl::%s::applyFilter] The normals cloud has %zu points but the input cloud has "
+              "%zu; they must match one to one.\n",
+              filter_name_.c_str(), static_cast<std::size_t>(normals->size()),
+              static_cast<std::size_t>(input_->size()));
+    return;
+  }
+
+  const pcl_astar::CloudArrays arrays =
+      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), 3);
+  num_invalid_ = arrays.check.dropped();
+  num_renormalised_ = arrays.check.renormalised;
+  if (num_invalid_ > 0)
+    PCL_WARN("[pcl::%s::applyFilter] %zu of %zu points skipped as never visible: %zu with a "
+             "non-finite position, %zu with a zero or non-finite normal.\n",
+             filter_name_.c_str(), num_invalid_, arrays.check.considered,
+             arrays.check.invalid_position, arrays.check.invalid_normal);
+
+  std::vector<std::uint8_t> visible(input_->size(), 0);
+  try {
+    pcl_astar::core::PointData<3> data(arrays.positions.data(), arrays.normals.data(),
+                                       arrays.size(), use_box_tree_, leaf_size_);
+    pcl_astar::core::EpsilonVisibilityQuery<3> query(data, epsilon_);
+    const double x[3] = {viewpoint_[0], viewpoint_[1], viewpoint_[2]};
+    query.compute(x, use_box_tree_ ? pcl_astar::core::QueryMethod::BoxTree
+                                   : pcl_astar::core::QueryMethod::FlatScan);
+    const auto& mask = query.visibleMask();
+    for (std::size_t j = 0; j < mask.size(); ++j)
+      if (mask[j])
+        visible[static_cast<std::size_t>(arrays.cloud_index[j])] = 1;
+  }
+  catch (const std::exception& e) {
+    PCL_ERROR("[pcl::%s::applyFilter] %s\n", filter_name_.c_str(), e.what());
+    return;
+  }
+
+  // Which cloud indices are valid, so invalid ones are removed in both modes.
+  std::vector<std::uint8_t> valid(input_->size(), 0);
+  for (const auto idx : arrays.cloud_index)
+    valid[static_cast<std::size_t>(idx)] = 1;
+
+  indices.reserve(indices_->size());
+  for (const auto idx : *indices_) {
+    const auto k = static_cast<std::size_t>(idx);
+    const bool keep = valid[k] && (static_cast<bool>(visible[k]) != negative_);
+    if (keep)
+      indices.push_back(idx);
+    else if (extract_removed_indices_)
+      removed_indices_->push_back(idx);
+  }
+}
+
+#define PCL_INSTANTIATE_EpsilonVisibility(T, NT)                                               \
+  template class PCL_ASTAR_EXPORTS pcl::EpsilonVisibility<T, NT>;

@@ -1,0 +1,15 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl_astar/core/impl/visibility.hpp>
+
+namespace pcl_astar {
+namespace core {
+template class PointData<2>;
+template class PointData<3>;
+template class PointData<4>;
+template class EpsilonVisibilityQuery<2>;
+template class EpsilonVisibilityQuery<3>;
+template class EpsilonVisibilityQuery<4>;
+} // namespace core
+} // namespace pcl_astar

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(pcl_astar_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pcl_astar::pcl_astar GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}"
+    PCL_ASTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+pcl_astar_add_test(test_visibility_core test_visibility_core.cpp)
+pcl_astar_add_test(test_visibility_2d test_visibility_2d.cpp)
+pcl_astar_add_test(test_epsilon_visibility_filter test_epsilon_visibility_filter.cpp)
+target_link_libraries(test_epsilon_visibility_filter PRIVATE pcl_io)
+
+if(PCL_ASTAR_BUILD_TOOLS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.cpp)
+  pcl_astar_add_test(test_tools test_tools.cpp)
+  target_link_libraries(test_tools PRIVATE pcl_io)
+  target_compile_definitions(test_tools PRIVATE
+    PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
+  add_dependencies(test_tools pcl_astar_visible)
+endif()

@@ -1,0 +1,233 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The PCL contract of pcl::EpsilonVisibility: negative mode, removed indices, indices honoured,
+ * empty cloud, bad input, separate normals, agreement with the core.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/epsilon_visibility.h>
+
+#include <pcl/exceptions.h>
+#include <pcl/point_types.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+pcl::PointCloud<pcl::PointNormal>::Ptr
+toCloud(const pcl_astar::test::Samples& s)
+{
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    pcl::PointNormal p;
+    p.x = s.pos[3 * k];
+    p.y = s.pos[3 * k + 1];
+    p.z = s.pos[3 * k + 2];
+    p.normal_x = s.nrm[3 * k];
+    p.normal_y = s.nrm[3 * k + 1];
+    p.normal_z = s.nrm[3 * k + 2];
+    cloud->push_back(p);
+  }
+  return cloud;
+}
+
+pcl::PointCloud<pcl::PointNormal>::Ptr
+lCloud(std::size_t n = 8000)
+{
+  return toCloud(pcl_astar::test::sampleBoxUnion(pcl_astar::test::lShape(), n, 77));
+}
+
+pcl::Indices
+run(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud,
+    bool negative = false,
+    bool tree = true,
+    const pcl::IndicesPtr& indices = nullptr)
+{
+  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  vis.setInputCloud(cloud);
+  if (indices)
+    vis.setIndices(indices);
+  vis.setViewPoint(1.8f, 0.5f, 0.5f);
+  vis.setEpsilon(2.0 * kDeg);
+  vis.setNegative(negative);
+  vis.setUseBoxTree(tree);
+  pcl::Indices out;
+  vis.filter(out);
+  return out;
+}
+
+} // namespace
+
+TEST(EpsilonVisibilityFilter, KeepsWhatTheCoreSees)
+{
+  const auto cloud = lCloud();
+  const pcl::Indices kept = run(cloud);
+  ASSERT_FALSE(kept.empty());
+  ASSERT_LT(kept.size(), cloud->size());
+  EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+  // Every kept point is in front of the viewpoint (not a back point).
+  for (const auto i : kept) {
+    const auto& p = (*cloud)[i];
+    const double nd = p.normal_x * (p.x - 1.8) + p.normal_y * (p.y - 0.5) + p.normal_z * (p.z - 0.5);
+    EXPECT_GE(nd, 0.0);
+  }
+  EXPECT_EQ(run(cloud, false, false), kept) << "flat scan and box tree must agree";
+}
+
+TEST(EpsilonVisibilityFilter, NegativeIsTheComplement)
+{
+  const auto cloud = lCloud();
+  const pcl::Indices kept = run(cloud), removed = run(cloud, true);
+  EXPECT_EQ(kept.size() + removed.size(), cloud->size());
+  std::vector<int> seen(cloud->size(), 0);
+  for (auto i : kept)
+    ++seen[i];
+  for (auto i : removed)
+    ++seen[i];
+  for (int v : seen)
+    EXPECT_EQ(v, 1);
+}
+
+TEST(EpsilonVisibilityFilter, RemovedIndicesAndCloudOutput)
+{
+  const auto cloud = lCloud();
+  pcl::EpsilonVisibility<pcl::PointNormal> vis(true);
+  vis.setInputCloud(cloud);
+  vis.setViewPoint(1.8f, 0.5f, 0.5f);
+  pcl::Indices kept;
+  vis.filter(kept);
+  const auto removed = vis.getRemovedIndices();
+  EXPECT_EQ(kept.size() + removed->size(), cloud->size());
+  pcl::PointCloud<pcl::PointNormal> out;
+  vis.filter(out);
+  EXPECT_EQ(out.size(), kept.size());
+  // keep organized: same size, removed points become NaN.
+  vis.setKeepOrganized(true);
+  vis.filter(out);
+  ASSERT_EQ(out.size(), cloud->size());
+  EXPECT_TRUE(std::isnan(out[(*removed)[0]].x));
+  EXPECT_EQ(out[kept[0]].x, (*cloud)[kept[0]].x);
+}
+
+TEST(EpsilonVisibilityFilter, IndicesAreHonoured)
+{
+  const auto cloud = lCloud();
+  const pcl::Indices all = run(cloud);
+  pcl::IndicesPtr even(new pcl::Indices);
+  for (std::size_t i = 0; i < cloud->size(); i += 2)
+    even->push_back(static_cast<pcl::index_t>(i));
+  const pcl::Indices sub = run(cloud, false, true, even);
+  for (auto i : sub)
+    EXPECT_EQ(i % 2, 0);
+  // A subset can only see more (fewer occluders), never fewer of its own points.
+  std::size_t even_in_all = 0;
+  for (auto i : all)
+    even_in_all += (i % 2 == 0);
+  EXPECT_GE(sub.size(), even_in_all);
+  const pcl::Indices sub_neg = run(cloud, true, true, even);
+  EXPECT_EQ(sub.size() + sub_neg.size(), even->size());
+}
+
+TEST(EpsilonVisibilityFilter, EmptyCloudGivesEmptyOutput)
+{
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+  EXPECT_TRUE(run(cloud).empty());
+  EXPECT_TRUE(run(cloud, true).empty());
+}
+
+TEST(EpsilonVisibilityFilter, InvalidPointsAreNeverKeptAndCounted)
+{
+  auto cloud = lCloud(2000);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  (*cloud)[0].x = nan;
+  (*cloud)[1].normal_x = (*cloud)[1].normal_y = (*cloud)[1].normal_z = 0.f;
+  (*cloud)[2].normal_y = std::numeric_limits<float>::infinity();
+  (*cloud)[3].z = -std::numeric_limits<float>::infinity();
+  // A non-unit normal is normalised, not dropped.
+  (*cloud)[4].normal_x *= 5.f;
+  (*cloud)[4].normal_y *= 5.f;
+  (*cloud)[4].normal_z *= 5.f;
+  for (bool negative : {false, true}) {
+    pcl::EpsilonVisibility<pcl::PointNormal> vis(true);
+    vis.setInputCloud(cloud);
+    vis.setViewPoint(0.5f, 0.5f, 0.5f); // sees every valid point of the L
+    vis.setNegative(negative);
+    pcl::Indices out;
+    vis.filter(out);
+    EXPECT_EQ(vis.getNumInvalidPoints(), 4u);
+    EXPECT_EQ(vis.getNumRenormalised(), 1u);
+    for (auto i : out)
+      EXPECT_GE(i, 4);
+    if (!negative) {
+      EXPECT_EQ(out.size(), cloud->size() - 4);
+    }
+    else {
+      EXPECT_TRUE(out.empty());
+      EXPECT_EQ(vis.getRemovedIndices()->size(), cloud->size());
+    }
+  }
+}
+
+TEST(EpsilonVisibilityFilter, SeparateNormals)
+{
+  const auto with = lCloud(3000);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  for (const auto& p : *with) {
+    xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
+  }
+  pcl::EpsilonVisibility<pcl::PointXYZ, pcl::Normal> vis;
+  vis.setInputCloud(xyz);
+  vis.setViewPoint(1.8f, 0.5f, 0.5f);
+  pcl::Indices out;
+  vis.filter(out);
+  EXPECT_TRUE(out.empty()) << "no normals set: empty output and a PCL_ERROR";
+  vis.setInputNormals(normals);
+  vis.filter(out);
+  EXPECT_EQ(out, run(with));
+  // Normals of the wrong size: empty output, no crash.
+  pcl::PointCloud<pcl::Normal>::Ptr short_normals(new pcl::PointCloud<pcl::Normal>(*normals));
+  short_normals->resize(10);
+  vis.setInputNormals(short_normals);
+  vis.filter(out);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(EpsilonVisibilityFilter, NonsenseParametersThrow)
+{
+  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  EXPECT_THROW(vis.setEpsilon(0.0), pcl::PCLException);
+  EXPECT_THROW(vis.setEpsilon(-1.0), pcl::PCLException);
+  EXPECT_THROW(vis.setEpsilon(2.0), pcl::PCLException);
+  EXPECT_THROW(vis.setEpsilon(std::nan("")), pcl::PCLException);
+  EXPECT_NO_THROW(vis.setEpsilon(M_PI / 2.0));
+  EXPECT_THROW(vis.setViewPoint(0.f, std::numeric_limits<float>::quiet_NaN(), 0.f),
+               pcl::PCLException);
+  EXPECT_THROW(vis.setViewPoint(std::numeric_limits<float>::infinity(), 0.f, 0.f),
+               pcl::PCLException);
+  EXPECT_THROW(vis.setLeafSize(0), pcl::PCLException);
+  // A rejected value leaves the previous one in place.
+  EXPECT_DOUBLE_EQ(vis.getEpsilon(), M_PI / 2.0);
+}
+
+TEST(EpsilonVisibilityFilter, OtherPointTypes)
+{
+  const auto base = lCloud(3000);
+  pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr rgb(new pcl::PointCloud<pcl::PointXYZRGBNormal>);
+  pcl::copyPointCloud(*base, *rgb);
+  pcl::EpsilonVisibility<pcl::PointXYZRGBNormal> vis;
+  vis.setInputCloud(rgb);
+  vis.setViewPoint(1.8f, 0.5f, 0.5f);
+  vis.setEpsilon(2.0 * kDeg);
+  pcl::Indices out;
+  vis.filter(out);
+  EXPECT_EQ(out, run(base));
+}
