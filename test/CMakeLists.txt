@@ -16,10 +16,15 @@ pcl_astar_add_test(test_visibility_2d test_visibility_2d.cpp)
 pcl_astar_add_test(test_epsilon_visibility_filter test_epsilon_visibility_filter.cpp)
 target_link_libraries(test_epsilon_visibility_filter PRIVATE pcl_io)
 
-if(PCL_ASTAR_BUILD_TOOLS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_tools.cpp)
+if(PCL_ASTAR_BUILD_TOOLS)
   pcl_astar_add_test(test_tools test_tools.cpp)
   target_link_libraries(test_tools PRIVATE pcl_io)
   target_compile_definitions(test_tools PRIVATE
     PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
   add_dependencies(test_tools pcl_astar_visible)
 endif()
+
+# Regenerates the bundled sample input (not run by the tests).
+add_executable(pcl_astar_generate_sample EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/data/generate_box_set.cpp)
+target_include_directories(pcl_astar_generate_sample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcl_astar_generate_sample PRIVATE pcl_common pcl_io)

@@ -47,7 +47,7 @@ lCloud(std::size_t n = 8000)
 pcl::Indices
 run(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud,
     bool negative = false,
-    bool tree = true,
+    bool tree = false,
     const pcl::IndicesPtr& indices = nullptr)
 {
   pcl::EpsilonVisibility<pcl::PointNormal> vis;
@@ -78,7 +78,7 @@ TEST(EpsilonVisibilityFilter, KeepsWhatTheCoreSees)
     const double nd = p.normal_x * (p.x - 1.8) + p.normal_y * (p.y - 0.5) + p.normal_z * (p.z - 0.5);
     EXPECT_GE(nd, 0.0);
   }
-  EXPECT_EQ(run(cloud, false, false), kept) << "flat scan and box tree must agree";
+  EXPECT_EQ(run(cloud, false, true), kept) << "flat scan and box tree must agree";
 }
 
 TEST(EpsilonVisibilityFilter, NegativeIsTheComplement)
@@ -123,7 +123,7 @@ TEST(EpsilonVisibilityFilter, IndicesAreHonoured)
   pcl::IndicesPtr even(new pcl::Indices);
   for (std::size_t i = 0; i < cloud->size(); i += 2)
     even->push_back(static_cast<pcl::index_t>(i));
-  const pcl::Indices sub = run(cloud, false, true, even);
+  const pcl::Indices sub = run(cloud, false, true, even); // box tree
   for (auto i : sub)
     EXPECT_EQ(i % 2, 0);
   // A subset can only see more (fewer occluders), never fewer of its own points.
@@ -131,7 +131,7 @@ TEST(EpsilonVisibilityFilter, IndicesAreHonoured)
   for (auto i : all)
     even_in_all += (i % 2 == 0);
   EXPECT_GE(sub.size(), even_in_all);
-  const pcl::Indices sub_neg = run(cloud, true, true, even);
+  const pcl::Indices sub_neg = run(cloud, true, false, even); // flat scan
   EXPECT_EQ(sub.size() + sub_neg.size(), even->size());
 }
 

@@ -86,7 +86,10 @@ public:
     return epsilon_;
   }
 
-  /** \brief Use the box tree (default) or the flat scan; both give the same result. */
+  /** \brief Use the box tree of Lien 2007, Section 5.2, or the flat scan (default); both give
+   * exactly the same result. The flat scan is the default because it measured faster on every
+   * shape benchmarked so far (bench/bench_visibility: 1.5 to 2.5 times at 100k and 1M points,
+   * guards seeing 25 to 45% of the cloud); see docs/visibility.md. */
   void
   setUseBoxTree(bool use)
   {
@@ -136,7 +139,7 @@ private:
   NormalsConstPtr normals_;
   float viewpoint_[3] = {0.f, 0.f, 0.f};
   double epsilon_ = 2.0 * M_PI / 180.0;
-  bool use_box_tree_ = true;
+  bool use_box_tree_ = false;
   std::size_t leaf_size_ = 16;
   std::size_t num_invalid_ = 0;
   std::size_t num_renormalised_ = 0;

@@ -123,7 +123,7 @@ private:
   struct Item {
     std::int64_t bucket;
     double near2; // lower bound on the squared distance of the box's points to the guard
-    std::uint32_t node;
+    std::uint32_t begin, end; // the box's points (storage order): no node load when opening
   };
 
   void
@@ -156,15 +156,14 @@ private:
   std::size_t num_visible_ = 0;
   std::vector<double> closest_back2_;
   std::vector<std::int64_t> touched_;
-  // flat scan scratch (storage order)
+  // per-point scratch (storage order), for both methods
   std::vector<std::int64_t> bucket_;
   std::vector<double> key_; // squared distance, negated for back points
   // box-tree scratch
-  std::vector<Item> items_;
+  std::vector<Item> items_, sorted_, opened_;
+  std::vector<std::size_t> bin_count_;
   std::vector<std::uint32_t> stack_;
-  std::vector<std::uint32_t> loose_;          // storage positions evaluated one by one
-  std::vector<std::int64_t> loose_bucket_;
-  std::vector<double> loose_key_;
+  std::vector<std::uint32_t> loose_; // leaves whose points were evaluated one by one
   QueryStats stats_;
   bool last_was_tree_ = false;
 };

@@ -252,10 +252,12 @@ void
 EpsilonVisibilityQuery<D>::computeTree()
 {
   const auto& nodes = data_.nodes();
+  const std::size_t n = data_.size();
+  // Per-point scratch in storage order, written only for the points actually evaluated.
+  bucket_.resize(n);
+  key_.resize(n);
   items_.clear();
   loose_.clear();
-  loose_bucket_.clear();
-  loose_key_.clear();
   stack_.clear();
   stack_.push_back(0);
   // 1. Radial partition of the tree: boxes that fit a bucket, loose points of leaves that don't.
@@ -274,7 +276,7 @@ EpsilonVisibilityQuery<D>::computeTree()
     const std::int64_t b = grid_.boxBucket(lo, hi);
     if (b >= 0) {
       // Shrink the bound a little so that rounding can never put a point below it.
-      items_.push_back({b, near2 * (1.0 - 1e-12), id});
+      items_.push_back({b, near2 * (1.0 - 1e-12), node.begin, node.end});
       ++stats_.boxes_fitted;
       continue;
     }
@@ -285,14 +287,14 @@ EpsilonVisibilityQuery<D>::computeTree()
         std::int64_t pb;
         bool back;
         evaluate(i, d2, pb, back);
-        loose_.push_back(i);
-        loose_bucket_.push_back(pb);
-        loose_key_.push_back(back ? -d2 : d2);
+        bucket_[i] = pb;
+        key_[i] = back ? -d2 : d2;
         if (back) {
           updateBack(pb, d2);
           ++stats_.back_points_seen;
         }
       }
+      loose_.push_back(id);
       stats_.points_examined += node.end - node.begin;
     }
     else {
@@ -300,58 +302,78 @@ EpsilonVisibilityQuery<D>::computeTree()
         stack_.push_back(node.first_child + c);
     }
   }
-  // 2. Per bucket, boxes near to far, until the next box is farther than the closest back point.
-  std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
-    return a.bucket < b.bucket || (a.bucket == b.bucket && a.near2 < b.near2);
-  });
-  std::size_t g = 0;
-  while (g < items_.size()) {
-    const std::int64_t b = items_[g].bucket;
-    std::size_t end = g;
-    while (end < items_.size() && items_[end].bucket == b)
-      ++end;
-    double best = closest_back2_[static_cast<std::size_t>(b)];
-    std::size_t k = g;
-    for (; k < end && items_[k].near2 < best; ++k) {
-      const BoxNode<D>& node = nodes[items_[k].node];
-      for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        double d[D], d2, nd;
-        pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
-        if (!(nd < 0.0))
-          continue;
-        ++stats_.back_points_seen;
-        if (d2 < best)
-          best = d2;
-      }
-      stats_.points_examined += node.end - node.begin;
+  // 2. Fitted boxes near to far: a box is opened only while it may hold a point closer than the
+  // closest back point found so far in its bucket. Any order gives the same (exact) answer,
+  // because a box skipped once stays skippable as the minimum only decreases; the order only
+  // decides how much is skipped. A counting sort on the distance (kBins bins) is near enough to
+  // near-to-far and costs O(boxes), where a comparison sort dominated the query.
+  std::size_t examined = 0, back_seen = 0, skipped = 0;
+  if (!items_.empty()) {
+    constexpr std::size_t kBins = 512;
+    double dmin = kInf, dmax = 0.0;
+    for (const Item& it : items_) {
+      dmin = std::min(dmin, it.near2);
+      dmax = std::max(dmax, it.near2);
     }
-    stats_.boxes_skipped += end - k;
-    if (best < kInf)
-      updateBack(b, best);
-    // 3. Classify the points of the boxes that may hold visible points.
-    for (std::size_t q = g; q < k && items_[q].near2 < best; ++q) {
-      const BoxNode<D>& node = nodes[items_[q].node];
-      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+    const double lo = std::sqrt(dmin), span = std::sqrt(dmax) - lo;
+    const double scale = span > 0.0 ? (kBins - 1) / span : 0.0;
+    bin_count_.assign(kBins + 1, 0);
+    for (const Item& it : items_)
+      ++bin_count_[1 + static_cast<std::size_t>((std::sqrt(it.near2) - lo) * scale)];
+    for (std::size_t k = 1; k <= kBins; ++k)
+      bin_count_[k] += bin_count_[k - 1];
+    sorted_.resize(items_.size());
+    for (const Item& it : items_)
+      sorted_[bin_count_[static_cast<std::size_t>((std::sqrt(it.near2) - lo) * scale)]++] = it;
+    opened_.clear();
+    for (const Item& it : sorted_) {
+      const auto b = static_cast<std::size_t>(it.bucket);
+      if (!(it.near2 < closest_back2_[b])) {
+        ++skipped;
+        continue;
+      }
+      for (std::uint32_t i = it.begin; i < it.end; ++i) {
         double d[D], d2, nd;
         pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
-        if (!(nd < 0.0) && d2 < best) {
+        const bool back = nd < 0.0;
+        key_[i] = back ? -d2 : d2;
+        if (back) {
+          ++back_seen;
+          updateBack(it.bucket, d2);
+        }
+      }
+      examined += it.end - it.begin;
+      opened_.push_back(it);
+    }
+    // 3. Classify the points of the opened boxes that may hold visible points.
+    for (const Item& it : opened_) {
+      const double best = closest_back2_[static_cast<std::size_t>(it.bucket)];
+      if (!(it.near2 < best))
+        continue;
+      for (std::uint32_t i = it.begin; i < it.end; ++i) {
+        const double key = key_[i];
+        if (key >= 0.0 && key < best) {
           visible_[data_.originalIndex(i)] = 1;
           ++num_visible_;
         }
       }
-      stats_.points_examined += node.end - node.begin;
     }
-    g = end;
   }
+  stats_.points_examined += examined;
+  stats_.back_points_seen += back_seen;
+  stats_.boxes_skipped += skipped;
   // 4. Loose points, against the final per-bucket minimum.
-  for (std::size_t q = 0; q < loose_.size(); ++q) {
-    const double key = loose_key_[q];
-    if (key < 0.0)
-      continue;
-    const std::int64_t b = loose_bucket_[q];
-    if (b < 0 || key < closest_back2_[static_cast<std::size_t>(b)]) {
-      visible_[data_.originalIndex(loose_[q])] = 1;
-      ++num_visible_;
+  for (const std::uint32_t id : loose_) {
+    const BoxNode<D>& node = nodes[id];
+    for (std::uint32_t i = node.begin; i < node.end; ++i) {
+      const double key = key_[i];
+      if (key < 0.0)
+        continue;
+      const std::int64_t b = bucket_[i];
+      if (b < 0 || key < closest_back2_[static_cast<std::size_t>(b)]) {
+        visible_[data_.originalIndex(i)] = 1;
+        ++num_visible_;
+      }
     }
   }
 }

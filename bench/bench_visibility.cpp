@@ -1,0 +1,182 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Query time of the flat scan against the box tree, for 10k, 100k and 1M points sampled on a
+ * torus (shape 0: guard inside the tube) and on a staircase of boxes (shape 1: guard in the
+ * first box), and on the same two shapes from 16 guards just under sampled points (shapes 2, 3),
+ * as in the decomposition loop. Counters: visible and examined are fractions of the points. Prints ns per point and, at the end, the box tree's
+ * speedup measured side by side in this run.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/core/visibility.h>
+
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+using namespace pcl_astar::core;
+
+namespace {
+
+struct Fixture {
+  pcl_astar::test::Samples samples;
+  std::unique_ptr<PointData<3>> data;
+};
+
+/** A staircase of ten overlapping boxes: from inside the first, most of the rest is hidden. */
+std::vector<pcl_astar::test::Box>
+staircase()
+{
+  std::vector<pcl_astar::test::Box> boxes;
+  for (int k = 0; k < 10; ++k)
+    boxes.push_back({{double(k), double(k), 0.0}, {k + 1.5, k + 1.5, 1.0}});
+  return boxes;
+}
+
+/** id 0: torus (R 1, r 0.3); id 1: staircase of boxes. */
+const Fixture&
+shape(int id, std::size_t n)
+{
+  static std::map<std::pair<int, std::size_t>, Fixture> cache;
+  auto it = cache.find({id, n});
+  if (it == cache.end()) {
+    Fixture f;
+    f.samples = id == 0 ? pcl_astar::test::sampleTorus(n, 1.0, 0.3, 42)
+                        : pcl_astar::test::sampleBoxUnion(staircase(), n, 42);
+    f.data = std::make_unique<PointData<3>>(f.samples.pos.data(), f.samples.nrm.data(),
+                                            f.samples.size(), true, 16);
+    it = cache.emplace(std::make_pair(id, n), std::move(f)).first;
+  }
+  return it->second;
+}
+
+void
+query(benchmark::State& state, QueryMethod method)
+{
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const double eps = static_cast<double>(state.range(1)) * M_PI / 180.0;
+  const int id = static_cast<int>(state.range(2));
+  const Fixture& f = shape(id % 2, n);
+  EpsilonVisibilityQuery<3> q(*f.data, eps);
+  // Guards: shape 0/1 use one interior point; shapes 2/3 (torus / staircase again) use 16
+  // samples of the cloud moved 1e-3 inward along their normal, as the decomposition loop does
+  // (Algorithm 6.1 starts every guard at a point of P).
+  std::vector<std::array<double, 3>> guards;
+  if (id == 0)
+    guards.push_back({1.0, 0.05, 0.1});
+  else if (id == 1)
+    guards.push_back({0.7, 0.6, 0.5});
+  else
+    for (std::size_t k = 0; k < 16; ++k) {
+      const std::size_t i = (k * 7919u) % f.samples.size();
+      std::array<double, 3> g;
+      for (int j = 0; j < 3; ++j)
+        g[j] = f.samples.pos[3 * i + j] - 1e-3 * f.samples.nrm[3 * i + j];
+      guards.push_back(g);
+    }
+  std::size_t visible = 0, examined = 0, k = 0;
+  for (const auto& g : guards) { // warm the scratch buffers and count
+    visible += q.compute(g.data(), method);
+    examined += q.stats().points_examined;
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q.compute(guards[k].data(), method));
+    k = (k + 1) % guards.size();
+  }
+  state.counters["ns_per_point"] = benchmark::Counter(
+      static_cast<double>(n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                          benchmark::Counter::kInvert);
+  const double total = static_cast<double>(f.data->size() * guards.size());
+  state.counters["visible"] = static_cast<double>(visible) / total;
+  state.counters["examined"] = static_cast<double>(examined) / total;
+}
+
+void
+BM_FlatScan(benchmark::State& state)
+{
+  query(state, QueryMethod::FlatScan);
+}
+void
+BM_BoxTree(benchmark::State& state)
+{
+  query(state, QueryMethod::BoxTree);
+}
+
+void
+BM_BuildTree(benchmark::State& state)
+{
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const auto s = pcl_astar::test::sampleTorus(n, 1.0, 0.3, 42);
+  for (auto _ : state) {
+    PointData<3> d(s.pos.data(), s.nrm.data(), s.size(), true, 16);
+    benchmark::DoNotOptimize(d.nodes().size());
+  }
+}
+
+void
+args(benchmark::internal::Benchmark* b)
+{
+  for (long id : {0L, 1L, 2L, 3L})
+    for (long n : {10000L, 100000L, 1000000L})
+      for (long eps : {1L, 2L, 4L})
+        b->Args({n, eps, id});
+  b->ArgNames({"points", "eps_deg", "shape"})->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_FlatScan)->Apply(args);
+BENCHMARK(BM_BoxTree)->Apply(args);
+BENCHMARK(BM_BuildTree)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+
+/** Console output plus a closing table of flat / tree time ratios from this same run. */
+class SpeedupReporter : public benchmark::ConsoleReporter {
+public:
+  void
+  ReportRuns(const std::vector<Run>& runs) override
+  {
+    for (const Run& r : runs) {
+      if (r.run_type != Run::RT_Iteration || r.error_occurred)
+        continue;
+      const std::string name = r.benchmark_name();
+      const auto slash = name.find('/');
+      if (slash == std::string::npos)
+        continue;
+      times_[name.substr(slash)][name.substr(0, slash)] = r.GetAdjustedRealTime();
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void
+  Finalize() override
+  {
+    ConsoleReporter::Finalize();
+    std::printf("\nBox tree speedup over the flat scan (same run, same guard):\n");
+    for (const auto& [args, t] : times_) {
+      const auto f = t.find("BM_FlatScan"), b = t.find("BM_BoxTree");
+      if (f != t.end() && b != t.end())
+        std::printf("  %-36s flat %10.1f us  tree %10.1f us  speedup %.2fx\n", args.c_str(),
+                    f->second, b->second, f->second / b->second);
+    }
+  }
+
+private:
+  std::map<std::string, std::map<std::string, double>> times_;
+};
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  SpeedupReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

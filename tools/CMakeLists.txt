@@ -1,0 +1,3 @@
+add_executable(pcl_astar_visible pcl_astar_visible.cpp)
+target_link_libraries(pcl_astar_visible PRIVATE pcl_astar::pcl_astar pcl_io)
+install(TARGETS pcl_astar_visible RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

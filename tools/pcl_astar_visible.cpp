@@ -1,0 +1,198 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_astar_visible: keep the points of a cloud that are epsilon-visible from a viewpoint
+ * (Lien 2007, Section 3 and Algorithm 5.1, with the box tree of Section 5.2).
+ */
+#include "tool_common.h"
+
+#include <pcl_astar/epsilon_visibility.h>
+
+#include <pcl/console/time.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <exception>
+#include <string>
+#include <vector>
+
+using namespace pcl::console;
+
+namespace {
+
+constexpr double kDefaultEpsilonDeg = 2.0;
+
+void
+printHelp(const char* prog)
+{
+  print_error("Syntax is: %s input.{pcd,ply} output.pcd -vp x,y,z <options>\n", prog);
+  print_info("  Keeps the points epsilon-visible from the viewpoint (which should be inside the\n"
+             "  shape). The input needs outward normals (normal_x normal_y normal_z).\n");
+  print_info("  where options are:\n");
+  print_info("                     -vp x,y,z   = the viewpoint (required)\n");
+  print_info("                     -epsilon d  = bucket size in degrees, in (0, 90] (default: ");
+  print_value("%g", kDefaultEpsilonDeg);
+  print_info(")\n");
+  print_info("                     -negative   = keep the points that are NOT visible instead\n");
+  print_info("                     -tree       = use the box tree (paper Section 5.2) instead of "
+             "the flat scan\n");
+  print_info("                     -flat       = use the flat scan (default; same result, measured "
+             "faster)\n");
+  print_info("                     -leaf n     = box-tree leaf size (default: ");
+  print_value("16");
+  print_info(")\n");
+  print_info("  The output is a binary PCD with all the input's fields, written whole or not at "
+             "all.\n");
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  print_info("Keep the epsilon-visible points of a cloud (pcl_astar). For more information, use: "
+             "%s -h\n",
+             argv[0]);
+  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
+    printHelp(argv[0]);
+    return argc < 2 ? 1 : 0;
+  }
+  std::vector<std::string> files;
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf"},
+                                        {"-negative", "-flat", "-tree"}, files))
+    return 1;
+  if (files.size() != 2) {
+    print_error("Need exactly one input and one output file, got %zu file arguments.\n",
+                files.size());
+    printHelp(argv[0]);
+    return 1;
+  }
+  const std::string input = files[0], output = files[1];
+  if (pcl_astar::tools::lowerExtension(output) != "pcd") {
+    print_error("The output %s must be a .pcd file.\n", output.c_str());
+    return 1;
+  }
+  double vx = NAN, vy = NAN, vz = NAN;
+  if (parse_3x_arguments(argc, argv, "-vp", vx, vy, vz) < 0) {
+    print_error("Missing or malformed -vp x,y,z (three numbers separated by commas).\n");
+    return 1;
+  }
+  if (!std::isfinite(vx) || !std::isfinite(vy) || !std::isfinite(vz)) {
+    print_error("The viewpoint -vp %g,%g,%g is not finite.\n", vx, vy, vz);
+    return 1;
+  }
+  double eps_deg = kDefaultEpsilonDeg;
+  if (find_argument(argc, argv, "-epsilon") >= 0 &&
+      parse_argument(argc, argv, "-epsilon", eps_deg) < 0) {
+    print_error("-epsilon needs a number of degrees.\n");
+    return 1;
+  }
+  if (!std::isfinite(eps_deg) || !(eps_deg > 0.0) || !(eps_deg <= 90.0)) {
+    print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
+    return 1;
+  }
+  int leaf = 16;
+  if (find_argument(argc, argv, "-leaf") >= 0 && parse_argument(argc, argv, "-leaf", leaf) < 0) {
+    print_error("-leaf needs a whole number.\n");
+    return 1;
+  }
+  if (leaf < 1) {
+    print_error("-leaf %d must be at least 1.\n", leaf);
+    return 1;
+  }
+  const bool negative = find_switch(argc, argv, "-negative");
+  if (find_switch(argc, argv, "-flat") && find_switch(argc, argv, "-tree")) {
+    print_error("Choose one of -flat and -tree.\n");
+    return 1;
+  }
+  const bool flat = !find_switch(argc, argv, "-tree");
+
+  pcl_astar::tools::AtomicOutput out(output);
+  if (!out.probe())
+    return 1;
+
+  TicToc tt;
+  tt.tic();
+  print_highlight("Loading ");
+  print_value("%s ", input.c_str());
+  pcl::PCLPointCloud2 blob;
+  try {
+    if (!pcl_astar::tools::loadCloud(input, blob))
+      return 1;
+  }
+  catch (const std::exception& e) {
+    print_error("\nCannot read %s: %s\n", input.c_str(), e.what());
+    return 1;
+  }
+  print_info("[done, ");
+  print_value("%g", tt.toc());
+  print_info(" ms : ");
+  print_value("%u", blob.width * blob.height);
+  print_info(" points]\n");
+  if (!pcl_astar::tools::checkFields(blob, input, true))
+    return 1;
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+  pcl::fromPCLPointCloud2(blob, *cloud);
+  if (cloud->empty())
+    print_warn("The input %s has no points; the output will be empty.\n", input.c_str());
+
+  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  pcl::Indices kept;
+  try {
+    vis.setInputCloud(cloud);
+    vis.setViewPoint(static_cast<float>(vx), static_cast<float>(vy), static_cast<float>(vz));
+    vis.setEpsilon(eps_deg * M_PI / 180.0);
+    vis.setNegative(negative);
+    vis.setUseBoxTree(!flat);
+    vis.setLeafSize(static_cast<std::size_t>(leaf));
+    tt.tic();
+    print_highlight("Computing epsilon-visibility from (%g, %g, %g), epsilon %g deg, %s ", vx, vy,
+                    vz, eps_deg, flat ? "flat scan" : "box tree");
+    vis.filter(kept);
+  }
+  catch (const std::exception& e) {
+    print_error("\n%s\n", e.what());
+    return 1;
+  }
+  print_info("[done, ");
+  print_value("%g", tt.toc());
+  print_info(" ms : ");
+  print_value("%zu", kept.size());
+  print_info(" %s points]\n", negative ? "hidden or invalid" : "visible");
+  if (vis.getNumInvalidPoints() > 0)
+    print_warn("%zu points had a non-finite position or a zero or non-finite normal and were "
+               "never visible.\n",
+               vis.getNumInvalidPoints());
+  if (vis.getNumRenormalised() > 0)
+    print_info("%zu normals were not of unit length and were normalised.\n",
+               vis.getNumRenormalised());
+
+  pcl::PCLPointCloud2 result;
+  pcl::copyPointCloud(blob, kept, result);
+  result.is_dense = false;
+  tt.tic();
+  print_highlight("Saving ");
+  print_value("%s ", output.c_str());
+  try {
+    pcl::PCDWriter writer;
+    if (writer.writeBinary(out.tempPath(), result) < 0 || !out.commit()) {
+      print_error("\nFailed to write %s.\n", output.c_str());
+      return 1;
+    }
+  }
+  catch (const std::exception& e) {
+    print_error("\nFailed to write %s: %s\n", output.c_str(), e.what());
+    return 1;
+  }
+  print_info("[done, ");
+  print_value("%g", tt.toc());
+  print_info(" ms : ");
+  print_value("%zu", kept.size());
+  print_info(" points]\n");
+  print_info("kept %zu of %zu points (%s)\n", kept.size(), cloud->size(),
+             negative ? "not visible" : "visible");
+  return 0;
+}

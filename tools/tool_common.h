@@ -1,0 +1,211 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * What the command-line tools share: loading a cloud by extension with clear errors, checking
+ * its fields, and writing outputs whole or not at all.
+ */
+#pragma once
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace pcl_astar {
+namespace tools {
+
+inline std::string
+lowerExtension(const std::string& path)
+{
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/** Load a .pcd or .ply (extension matched case-insensitively) into a PCLPointCloud2.
+ * Prints an error naming the problem and returns false on failure. */
+inline bool
+loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
+{
+  const std::string ext = lowerExtension(path);
+  if (ext != "pcd" && ext != "ply") {
+    pcl::console::print_error("Unknown input extension '%s' of %s: expected .pcd or .ply.\n",
+                              ext.c_str(), path.c_str());
+    return false;
+  }
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) {
+    pcl::console::print_error("Cannot open input file %s (missing or unreadable).\n",
+                              path.c_str());
+    return false;
+  }
+  probe.seekg(0, std::ios::end);
+  if (probe.tellg() <= 0) {
+    pcl::console::print_error("Input file %s is empty.\n", path.c_str());
+    return false;
+  }
+  probe.close();
+  int rc = -1;
+  if (ext == "pcd") {
+    pcl::PCDReader reader;
+    rc = reader.read(path, cloud);
+  }
+  else {
+    pcl::PLYReader reader;
+    rc = reader.read(path, cloud);
+  }
+  if (rc < 0) {
+    pcl::console::print_error("Cannot parse %s as a %s file (truncated or malformed).\n",
+                              path.c_str(), ext == "pcd" ? "PCD" : "PLY");
+    return false;
+  }
+  if (static_cast<std::size_t>(cloud.width) * cloud.height * cloud.point_step > cloud.data.size()) {
+    pcl::console::print_error("Input file %s declares more points than it holds.\n",
+                              path.c_str());
+    return false;
+  }
+  return true;
+}
+
+inline bool
+hasField(const pcl::PCLPointCloud2& cloud, const std::string& name)
+{
+  for (const auto& f : cloud.fields)
+    if (f.name == name)
+      return true;
+  return false;
+}
+
+/** Check that the fields x y z and (when needed) normal_x normal_y normal_z are there. */
+inline bool
+checkFields(const pcl::PCLPointCloud2& cloud, const std::string& path, bool need_normals)
+{
+  for (const char* f : {"x", "y", "z"})
+    if (!hasField(cloud, f)) {
+      pcl::console::print_error("Input %s has no '%s' field.\n", path.c_str(), f);
+      return false;
+    }
+  if (need_normals)
+    for (const char* f : {"normal_x", "normal_y", "normal_z"})
+      if (!hasField(cloud, f)) {
+        pcl::console::print_error(
+            "Input %s has no '%s' field: this tool needs outward normals "
+            "(normal_x normal_y normal_z) on every point; estimate and orient them first.\n",
+            path.c_str(), f);
+        return false;
+      }
+  return true;
+}
+
+/** An output file written whole or not at all: data goes to a temporary file next to the
+ * target, renamed over it only once complete. */
+class AtomicOutput {
+public:
+  explicit AtomicOutput(std::string target)
+  : target_(std::move(target)), temp_(target_ + ".tmp" + std::to_string(::getpid()))
+  {}
+  ~AtomicOutput()
+  {
+    if (!committed_)
+      std::remove(temp_.c_str());
+  }
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput&
+  operator=(const AtomicOutput&) = delete;
+
+  /** Check now, before any work, that the target's folder takes a file. */
+  bool
+  probe()
+  {
+    std::ofstream f(temp_, std::ios::binary);
+    const bool ok = static_cast<bool>(f);
+    f.close();
+    std::remove(temp_.c_str());
+    if (!ok)
+      pcl::console::print_error("Cannot write output %s (folder missing or not writable).\n",
+                                target_.c_str());
+    return ok;
+  }
+  const std::string&
+  tempPath() const
+  {
+    return temp_;
+  }
+  bool
+  commit()
+  {
+    if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
+      pcl::console::print_error("Cannot move the finished output into place at %s.\n",
+                                target_.c_str());
+      return false;
+    }
+    committed_ = true;
+    return true;
+  }
+
+private:
+  std::string target_, temp_;
+  bool committed_ = false;
+};
+
+/** Write a PCLPointCloud2 as binary PCD, whole or not at all. */
+inline bool
+saveBinaryPCD(const std::string& path, const pcl::PCLPointCloud2& cloud)
+{
+  AtomicOutput out(path);
+  pcl::PCDWriter writer;
+  if (writer.writeBinary(out.tempPath(), cloud) < 0) {
+    pcl::console::print_error("Failed to write %s.\n", path.c_str());
+    return false;
+  }
+  return out.commit();
+}
+
+/** Options: each known flag with whether it takes a value. Returns false (and prints) on an
+ * unknown flag; collects the positional arguments. */
+inline bool
+splitArguments(int argc,
+               char** argv,
+               const std::set<std::string>& flags_with_value,
+               const std::set<std::string>& switches,
+               std::vector<std::string>& positional)
+{
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.size() > 1 && a[0] == '-' && !std::isdigit(static_cast<unsigned char>(a[1])) &&
+        a[1] != '.') {
+      if (flags_with_value.count(a)) {
+        if (i + 1 >= argc) {
+          pcl::console::print_error("Option %s needs a value.\n", a.c_str());
+          return false;
+        }
+        ++i;
+        continue;
+      }
+      if (switches.count(a))
+        continue;
+      pcl::console::print_error("Unknown option %s (see -h).\n", a.c_str());
+      return false;
+    }
+    positional.push_back(a);
+  }
+  return true;
+}
+
+} // namespace tools
+} // namespace pcl_astar
