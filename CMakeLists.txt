@@ -19,6 +19,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Qhull REQUIRED CONFIG)
 
 include(GNUInstallDirs)
 include(GenerateExportHeader)

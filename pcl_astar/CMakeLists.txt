@@ -1,5 +1,7 @@
 add_library(pcl_astar SHARED
   src/visibility.cpp
+  src/kernel.cpp
+  src/decomposition.cpp
   src/epsilon_visibility.cpp)
 add_library(pcl_astar::pcl_astar ALIAS pcl_astar)
 
@@ -20,6 +22,13 @@ target_include_directories(pcl_astar PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(pcl_astar SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_astar PUBLIC pcl_common pcl_search pcl_kdtree pcl_filters Eigen3::Eigen)
+# Qhull (PCL's own dependency, Debian libqhull-dev) computes the kernels; private to the library.
+target_link_libraries(pcl_astar PRIVATE Qhull::qhull_r)
+# OpenMP runs the independent candidate queries of an expansion round in parallel.
+find_package(OpenMP)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(pcl_astar PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_features(pcl_astar PUBLIC cxx_std_17)
 # -ffp-contract=off: the flat scan and the box tree must round identically (no FMA fusion).
 target_compile_options(pcl_astar PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -ffp-contract=off>)

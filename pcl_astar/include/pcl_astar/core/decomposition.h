@@ -1,0 +1,159 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/core/kernel.h>
+#include <pcl_astar/core/visibility.h>
+#include <pcl_astar/pcl_astar_export.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pcl_astar {
+namespace core {
+
+/** Guard expansion (Lien 2007, Section 5.3). */
+enum class Expansion {
+  None,    ///< keep the random guard (the paper's "no expansion")
+  Limited, ///< A*-EXPAND2 (Algorithm 5.3): log2|K| random kernel vertices, stop below |P|/c gain
+  Full     ///< A*-EXPAND (Algorithm 5.2): every kernel vertex, while the visible set grows
+};
+
+const char*
+toString(Expansion e);
+
+struct DecompositionOptions {
+  double epsilon = 0.0349065850398866; ///< radians, (0, pi/2]; 2 degrees
+  Expansion expansion = Expansion::Limited;
+  double c = 1000.0;     ///< A*-EXPAND2 stops when a round gains at most |P| / c points
+  double coverage = 1.0; ///< stop when this fraction (0, 1] of the points is seen
+  std::uint64_t seed = 1;
+  int threads = 0; ///< 0: all hardware threads; results do not depend on it
+  QueryMethod method = QueryMethod::FlatScan;
+  /** Candidates are kernel vertices pulled this fraction of the way to the kernel's interior
+   * point: a vertex itself sees some point edge-on. In [0, 1). */
+  double candidate_pull = 0.05;
+  /** A new guard starts at its random point p moved inward by this fraction of the bounding
+   * box diagonal along -n_p, off the surface (a guard exactly on a sample sits on its plane). */
+  double guard_offset = 1e-4;
+  std::size_t max_rounds = 64; ///< expansion rounds per guard, at most
+  /** Random sample points tried for the lower bound (0: no lower bound). */
+  std::size_t lower_bound_samples = 500;
+  /** Called after every guard with (guards so far, coverage so far). */
+  std::function<void(std::size_t, double)> progress;
+
+  /** \throws std::invalid_argument naming the first option out of range */
+  void
+  validate() const;
+};
+
+template <int D>
+struct DecompositionResult {
+  std::vector<std::array<double, D>> guards;
+  /** Per guard, the input indices (ascending) of the points epsilon-visible from it. */
+  std::vector<std::vector<std::uint32_t>> visible;
+  /** Per input point, its component (the closest guard that sees it), -1 when none does. */
+  std::vector<std::int32_t> label;
+  std::size_t covered = 0;
+  double coverage = 0.0;
+  /** Points picked as guard seeds that their own start position did not see (never covered
+   * unless another guard sees them). */
+  std::size_t unguardable = 0;
+  /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
+   * sets (Section 7). 0 when not computed. */
+  std::size_t lower_bound = 0;
+  std::vector<std::uint32_t> lower_bound_points;
+  std::size_t queries = 0;          ///< visibility queries run
+  std::size_t kernels = 0;          ///< kernels computed
+  std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
+  std::size_t expansion_rounds = 0; ///< rounds that moved a guard
+  double seconds_guards = 0.0, seconds_assign = 0.0, seconds_lower_bound = 0.0;
+};
+
+/** \brief The A* decomposition (Lien 2007, Algorithm 6.1) on PCL-free arrays, in dimension D.
+ *
+ * Repeat: a random point p not yet seen; a guard just inside p; its epsilon-visible set; its
+ * expansion through the kernel; until the requested coverage. Then every point goes to the
+ * closest guard that sees it. Deterministic for a seed, whatever the thread count: random
+ * choices are made on one thread, candidate queries run in parallel and are reduced in
+ * candidate order.
+ */
+template <int D>
+class PCL_ASTAR_EXPORTS StarDecomposer
+{
+public:
+  /** \throws std::invalid_argument on invalid options */
+  StarDecomposer(const PointData<D>& data, const DecompositionOptions& options);
+
+  DecompositionResult<D>
+  run();
+
+  /** Expand a guard x with visible set (input indices) v; returns the final guard and set.
+   * The set's size never decreases. Exposed for tests. */
+  void
+  expand(std::array<double, D>& x, std::vector<std::uint32_t>& v, std::uint64_t& rng_state);
+
+  /** Bounding box of the points, and the kernel clipping box (10% larger on every side). */
+  const std::array<double, D>&
+  clipLo() const
+  {
+    return clip_lo_;
+  }
+  const std::array<double, D>&
+  clipHi() const
+  {
+    return clip_hi_;
+  }
+
+  std::size_t
+  queries() const
+  {
+    return queries_;
+  }
+
+private:
+  std::size_t
+  visibleSet(const double* x, std::vector<std::uint32_t>& out);
+  /** Sizes of the visible sets of the candidates, computed in parallel. */
+  void
+  evaluate(const std::vector<std::array<double, D>>& candidates, std::vector<std::size_t>& sizes);
+
+  const PointData<D>& data_;
+  DecompositionOptions opt_;
+  int threads_ = 1;
+  std::vector<EpsilonVisibilityQuery<D>> queries_pool_;
+  std::array<double, D> lo_{}, hi_{}, clip_lo_{}, clip_hi_{};
+  double diagonal_ = 0.0;
+  std::size_t queries_ = 0, kernels_ = 0, kernel_failures_ = 0, rounds_ = 0;
+  // Input-order copies for the kernel (PointData stores tree order).
+  std::vector<float> pos_, nrm_;
+};
+
+extern template class StarDecomposer<2>;
+extern template class StarDecomposer<3>;
+extern template class StarDecomposer<4>;
+
+/** splitmix64: the one random generator of the decomposition (portable, seedable). */
+inline std::uint64_t
+nextRandom(std::uint64_t& state)
+{
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+/** Uniform integer in [0, n). */
+inline std::uint64_t
+randomBelow(std::uint64_t& state, std::uint64_t n)
+{
+  return n == 0 ? 0 : nextRandom(state) % n;
+}
+
+} // namespace core
+} // namespace pcl_astar

@@ -1,0 +1,339 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The A* decomposition loop (Lien 2007, Algorithms 5.2, 5.3, 6.1, Section 7 lower bound).
+ */
+#include <pcl_astar/core/decomposition.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace pcl_astar {
+namespace core {
+
+const char*
+toString(Expansion e)
+{
+  switch (e) {
+  case Expansion::None:
+    return "none";
+  case Expansion::Limited:
+    return "limited";
+  case Expansion::Full:
+    return "full";
+  }
+  return "?";
+}
+
+void
+DecompositionOptions::validate() const
+{
+  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (!std::isfinite(epsilon) || !(epsilon > 0.0) || !(epsilon <= M_PI / 2.0 + 1e-12))
+    fail("epsilon must be in (0, pi/2] radians, got " + std::to_string(epsilon));
+  if (!std::isfinite(c) || !(c > 0.0))
+    fail("c must be a positive number, got " + std::to_string(c));
+  if (!std::isfinite(coverage) || !(coverage > 0.0) || !(coverage <= 1.0))
+    fail("coverage must be in (0, 1], got " + std::to_string(coverage));
+  if (threads < 0)
+    fail("threads must be 0 (all) or positive, got " + std::to_string(threads));
+  if (!std::isfinite(candidate_pull) || candidate_pull < 0.0 || candidate_pull >= 1.0)
+    fail("candidate_pull must be in [0, 1), got " + std::to_string(candidate_pull));
+  if (!std::isfinite(guard_offset) || guard_offset < 0.0 || guard_offset > 0.1)
+    fail("guard_offset must be in [0, 0.1], got " + std::to_string(guard_offset));
+  if (max_rounds == 0)
+    fail("max_rounds must be at least 1");
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double
+since(Clock::time_point t)
+{
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+} // namespace
+
+template <int D>
+StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionOptions& options)
+: data_(data), opt_(options)
+{
+  opt_.validate();
+  threads_ = opt_.threads > 0 ? opt_.threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (opt_.method == QueryMethod::BoxTree && !data.hasTree() && data.size() > 0)
+    throw std::invalid_argument("box-tree queries need PointData built with a tree");
+  queries_pool_.reserve(static_cast<std::size_t>(threads_));
+  for (int t = 0; t < threads_; ++t)
+    queries_pool_.emplace_back(data_, opt_.epsilon);
+  const std::size_t n = data_.size();
+  pos_.resize(n * D);
+  nrm_.resize(n * D);
+  lo_.fill(std::numeric_limits<double>::infinity());
+  hi_.fill(-std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = data_.originalIndex(i);
+    for (int j = 0; j < D; ++j) {
+      pos_[k * D + j] = data_.position(i)[j];
+      nrm_[k * D + j] = data_.normal(i)[j];
+      lo_[j] = std::min(lo_[j], static_cast<double>(data_.position(i)[j]));
+      hi_[j] = std::max(hi_[j], static_cast<double>(data_.position(i)[j]));
+    }
+  }
+  double d2 = 0.0;
+  for (int j = 0; j < D; ++j)
+    d2 += n ? (hi_[j] - lo_[j]) * (hi_[j] - lo_[j]) : 0.0;
+  diagonal_ = std::sqrt(d2);
+  const double margin = std::max(0.1 * diagonal_, 1e-6);
+  for (int j = 0; j < D; ++j) {
+    clip_lo_[j] = (n ? lo_[j] : 0.0) - margin;
+    clip_hi_[j] = (n ? hi_[j] : 0.0) + margin;
+  }
+}
+
+template <int D>
+std::size_t
+StarDecomposer<D>::visibleSet(const double* x, std::vector<std::uint32_t>& out)
+{
+  EpsilonVisibilityQuery<D>& q = queries_pool_[0];
+  q.compute(x, opt_.method);
+  ++queries_;
+  out = q.visibleIndices();
+  return out.size();
+}
+
+template <int D>
+void
+StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates,
+                            std::vector<std::size_t>& sizes)
+{
+  sizes.assign(candidates.size(), 0);
+  const auto count = static_cast<long>(candidates.size());
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (count > 1 && threads_ > 1)
+  for (long c = 0; c < count; ++c) {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+#else
+    const int t = 0;
+#endif
+    sizes[static_cast<std::size_t>(c)] =
+        queries_pool_[static_cast<std::size_t>(t)].compute(candidates[static_cast<std::size_t>(c)].data(),
+                                                           opt_.method);
+  }
+  queries_ += candidates.size();
+}
+
+template <int D>
+void
+StarDecomposer<D>::expand(std::array<double, D>& x,
+                          std::vector<std::uint32_t>& v,
+                          std::uint64_t& rng)
+{
+  if (opt_.expansion == Expansion::None || v.empty())
+    return;
+  const double min_gain = static_cast<double>(data_.size()) / opt_.c;
+  std::vector<std::array<double, D>> candidates;
+  std::vector<std::size_t> sizes;
+  for (std::size_t round = 0; round < opt_.max_rounds; ++round) {
+    const Kernel<D> k =
+        computeKernel<D>(pos_.data(), nrm_.data(), v, x.data(), clip_lo_.data(), clip_hi_.data());
+    ++kernels_;
+    if (!k.ok) {
+      ++kernel_failures_;
+      return;
+    }
+    // Candidate kernel points, pulled toward the interior point.
+    candidates.clear();
+    auto candidate = [&](const std::array<double, D>& vert) {
+      std::array<double, D> c;
+      for (int j = 0; j < D; ++j)
+        c[j] = vert[j] + opt_.candidate_pull * (k.interior[j] - vert[j]);
+      return c;
+    };
+    if (opt_.expansion == Expansion::Full) {
+      for (const auto& vert : k.vertices)
+        candidates.push_back(candidate(vert));
+    }
+    else {
+      const std::size_t nk = k.vertices.size();
+      const auto want = static_cast<std::size_t>(
+          std::max(1.0, std::floor(std::log2(static_cast<double>(nk)))));
+      // want distinct vertices, chosen by a partial Fisher-Yates on an index list.
+      std::vector<std::size_t> idx(nk);
+      for (std::size_t i = 0; i < nk; ++i)
+        idx[i] = i;
+      for (std::size_t i = 0; i < std::min(want, nk); ++i) {
+        const std::size_t j = i + randomBelow(rng, nk - i);
+        std::swap(idx[i], idx[j]);
+        candidates.push_back(candidate(k.vertices[idx[i]]));
+      }
+    }
+    evaluate(candidates, sizes);
+    std::size_t best = 0;
+    for (std::size_t c = 1; c < candidates.size(); ++c)
+      if (sizes[c] > sizes[best])
+        best = c;
+    const std::size_t current = v.size();
+    if (sizes[best] <= current)
+      return; // no candidate sees more: keep (x, v)
+    // Move to the best candidate (its set is larger, so the set never shrinks).
+    x = candidates[best];
+    visibleSet(x.data(), v);
+    ++rounds_;
+    const double gain = static_cast<double>(v.size()) - static_cast<double>(current);
+    if (opt_.expansion == Expansion::Limited && !(gain > min_gain))
+      return;
+  }
+}
+
+template <int D>
+DecompositionResult<D>
+StarDecomposer<D>::run()
+{
+  DecompositionResult<D> r;
+  const std::size_t n = data_.size();
+  r.label.assign(n, -1);
+  if (n == 0)
+    return r;
+  auto t0 = Clock::now();
+  std::uint64_t rng = opt_.seed;
+  std::vector<std::uint8_t> seen(n, 0); // covered, or given up as a seed
+  std::vector<double> best_d2(n, std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> pool(n);
+  for (std::size_t i = 0; i < n; ++i)
+    pool[i] = static_cast<std::uint32_t>(i);
+  const auto target =
+      static_cast<std::size_t>(std::ceil(opt_.coverage * static_cast<double>(n) - 1e-9));
+  const double offset = opt_.guard_offset * diagonal_;
+  std::vector<std::uint32_t> v;
+  while (r.covered < target && !pool.empty()) {
+    // A random point not yet seen (lazy removal of seen points from the pool).
+    std::uint32_t seed_point = 0;
+    bool found = false;
+    while (!pool.empty()) {
+      const std::size_t j = randomBelow(rng, pool.size());
+      seed_point = pool[j];
+      pool[j] = pool.back();
+      pool.pop_back();
+      if (!seen[seed_point]) {
+        found = true;
+        break;
+      }
+    }
+    if (!found)
+      break;
+    std::array<double, D> x;
+    for (int j = 0; j < D; ++j)
+      x[j] = pos_[seed_point * D + j] - offset * nrm_[seed_point * D + j];
+    visibleSet(x.data(), v);
+    if (!std::binary_search(v.begin(), v.end(), seed_point)) {
+      seen[seed_point] = 1; // cannot be guarded from just inside itself: give up on it as a seed
+      ++r.unguardable;
+      continue;
+    }
+    expand(x, v, rng);
+    const auto g = static_cast<std::int32_t>(r.guards.size());
+    for (const std::uint32_t i : v) {
+      if (!seen[i] || r.label[i] < 0) {
+        if (r.label[i] < 0)
+          ++r.covered;
+        seen[i] = 1;
+      }
+      double d2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double d = pos_[i * D + j] - x[j];
+        d2 += d * d;
+      }
+      if (d2 < best_d2[i]) { // closest guard that sees it; ties go to the earlier guard
+        best_d2[i] = d2;
+        r.label[i] = g;
+      }
+    }
+    r.guards.push_back(x);
+    r.visible.push_back(v);
+    if (opt_.progress)
+      opt_.progress(r.guards.size(), static_cast<double>(r.covered) / static_cast<double>(n));
+  }
+  r.coverage = static_cast<double>(r.covered) / static_cast<double>(n);
+  r.seconds_guards = since(t0);
+  // The assignment was kept up to date above; nothing more to do for it.
+  r.seconds_assign = 0.0;
+
+  // Lower bound (Section 7): sample points whose visible sets are pairwise disjoint, chosen
+  // greedily from the smallest sets up, as no guard sees two of them.
+  t0 = Clock::now();
+  if (opt_.lower_bound_samples > 0) {
+    std::uint64_t lrng = opt_.seed ^ 0x5DEECE66Dull;
+    const std::size_t m = std::min(n, opt_.lower_bound_samples);
+    std::vector<std::uint32_t> pts(n);
+    for (std::size_t i = 0; i < n; ++i)
+      pts[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < m; ++i)
+      std::swap(pts[i], pts[i + randomBelow(lrng, n - i)]);
+    pts.resize(m);
+    std::vector<std::vector<std::uint32_t>> sets(m);
+    const auto count = static_cast<long>(m);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4) if (threads_ > 1)
+    for (long c = 0; c < count; ++c) {
+#ifdef _OPENMP
+      const int t = omp_get_thread_num();
+#else
+      const int t = 0;
+#endif
+      const std::uint32_t p = pts[static_cast<std::size_t>(c)];
+      double y[D];
+      for (int j = 0; j < D; ++j)
+        y[j] = pos_[p * D + j] - offset * nrm_[p * D + j];
+      auto& q = queries_pool_[static_cast<std::size_t>(t)];
+      q.compute(y, opt_.method);
+      sets[static_cast<std::size_t>(c)] = q.visibleIndices();
+    }
+    queries_ += m;
+    std::vector<std::size_t> order(m);
+    for (std::size_t i = 0; i < m; ++i)
+      order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return sets[a].size() < sets[b].size();
+    });
+    std::vector<std::uint8_t> taken(n, 0);
+    for (const std::size_t c : order) {
+      const auto& s = sets[c];
+      if (s.empty() || !std::binary_search(s.begin(), s.end(), pts[c]))
+        continue;
+      bool disjoint = true;
+      for (const std::uint32_t i : s)
+        if (taken[i]) {
+          disjoint = false;
+          break;
+        }
+      if (!disjoint)
+        continue;
+      for (const std::uint32_t i : s)
+        taken[i] = 1;
+      r.lower_bound_points.push_back(pts[c]);
+    }
+    r.lower_bound = r.lower_bound_points.size();
+  }
+  r.seconds_lower_bound = since(t0);
+  r.queries = queries_;
+  r.kernels = kernels_;
+  r.kernel_failures = kernel_failures_;
+  r.expansion_rounds = rounds_;
+  return r;
+}
+
+template class StarDecomposer<2>;
+template class StarDecomposer<3>;
+template class StarDecomposer<4>;
+
+} // namespace core
+} // namespace pcl_astar

@@ -1,0 +1,400 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Tests of the PCL-free kernel and decomposition: geometry, not just that it ran.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/core/decomposition.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace pcl_astar::core;
+using pcl_astar::test::Box;
+using pcl_astar::test::Samples;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+template <int D>
+PointData<D>
+makeData(const Samples& s)
+{
+  return PointData<D>(s.pos.data(), s.nrm.data(), s.size(), true, 16);
+}
+
+template <int D>
+DecompositionResult<D>
+decompose(const Samples& s, DecompositionOptions opt)
+{
+  const PointData<D> data = makeData<D>(s);
+  StarDecomposer<D> dec(data, opt);
+  return dec.run();
+}
+
+/** Every covered point is epsilon-visible from its guard, and no closer guard sees it. */
+template <int D>
+void
+checkAssignment(const Samples& s, const DecompositionResult<D>& r)
+{
+  const std::size_t n = s.size();
+  ASSERT_EQ(r.label.size(), n);
+  ASSERT_EQ(r.visible.size(), r.guards.size());
+  std::vector<std::vector<std::int32_t>> seen_by(n);
+  for (std::size_t g = 0; g < r.visible.size(); ++g) {
+    EXPECT_TRUE(std::is_sorted(r.visible[g].begin(), r.visible[g].end()));
+    for (auto i : r.visible[g])
+      seen_by[i].push_back(static_cast<std::int32_t>(g));
+  }
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (r.label[i] < 0) {
+      EXPECT_TRUE(seen_by[i].empty()) << "point " << i << " is seen but has no label";
+      continue;
+    }
+    ++covered;
+    const auto& gs = seen_by[i];
+    ASSERT_NE(std::find(gs.begin(), gs.end(), r.label[i]), gs.end())
+        << "point " << i << " is labelled with a guard that does not see it";
+    auto dist2 = [&](std::int32_t g) {
+      double d2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double d = s.pos[i * D + j] - r.guards[static_cast<std::size_t>(g)][j];
+        d2 += d * d;
+      }
+      return d2;
+    };
+    for (auto g : gs)
+      ASSERT_GE(dist2(g), dist2(r.label[i])) << "a closer guard sees point " << i;
+  }
+  EXPECT_EQ(covered, r.covered);
+}
+
+template <int D>
+void
+checkVisibleSetsAreTrue(const Samples& s, const DecompositionResult<D>& r, double eps)
+{
+  const PointData<D> data = makeData<D>(s);
+  EpsilonVisibilityQuery<D> q(data, eps);
+  for (std::size_t g = 0; g < r.guards.size(); ++g) {
+    q.compute(r.guards[g].data());
+    EXPECT_EQ(q.visibleIndices(), r.visible[g]) << "guard " << g;
+  }
+}
+
+} // namespace
+
+TEST(Kernel, ConvexBoxKernelIsTheBox)
+{
+  // From the centre of a box every sample is visible; the kernel is the box itself.
+  const std::vector<Box> box = {Box{{0, 0, 0}, {2, 1, 1}}};
+  const Samples s = pcl_astar::test::sampleBoxUnion(box, 3000, 1);
+  std::vector<std::uint32_t> all(s.size());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    all[i] = static_cast<std::uint32_t>(i);
+  const double x[3] = {1.0, 0.5, 0.5}, lo[3] = {-1, -1, -1}, hi[3] = {3, 2, 2};
+  const Kernel<3> k = computeKernel<3>(s.pos.data(), s.nrm.data(), all, x, lo, hi);
+  ASSERT_TRUE(k.ok) << k.error;
+  EXPECT_EQ(k.dropped, 0u);
+  EXPECT_EQ(k.vertices.size(), 8u);
+  for (const auto& v : k.vertices) {
+    EXPECT_NEAR(std::min(std::abs(v[0]), std::abs(v[0] - 2)), 0.0, 1e-6);
+    EXPECT_NEAR(std::min(std::abs(v[1]), std::abs(v[1] - 1)), 0.0, 1e-6);
+  }
+  EXPECT_NEAR(k.interior[0], 1.0, 1e-6);
+}
+
+TEST(Kernel, VerticesAreOnTheInnerSideOfEveryVisiblePoint)
+{
+  const auto boxes = pcl_astar::test::lShape();
+  const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 8000, 2);
+  const auto data = makeData<3>(s);
+  EpsilonVisibilityQuery<3> q(data, 2.0 * kDeg);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  const double lo[3] = {-0.5, -0.5, -0.5}, hi[3] = {2.5, 2.5, 1.5};
+  for (int t = 0; t < 20; ++t) {
+    const Box& b = boxes[t % 2];
+    const double x[3] = {b.lo[0] + u(rng) * (b.hi[0] - b.lo[0]), b.lo[1] + u(rng) * (b.hi[1] - b.lo[1]),
+                         b.lo[2] + u(rng) * (b.hi[2] - b.lo[2])};
+    q.compute(x);
+    const auto v = q.visibleIndices();
+    const Kernel<3> k = computeKernel<3>(s.pos.data(), s.nrm.data(), v, x, lo, hi);
+    ASSERT_TRUE(k.ok) << k.error;
+    for (const auto& y : k.vertices)
+      for (auto i : v) {
+        double h = 0.0;
+        for (int j = 0; j < 3; ++j)
+          h += (y[j] - s.pos[3 * i + j]) * s.nrm[3 * i + j];
+        ASSERT_LE(h, 1e-6) << "a kernel vertex is outside point " << i << "'s half-space";
+      }
+    // The interior point sees (epsilon-visibility) the whole set it came from.
+    q.compute(k.interior.data());
+    std::size_t kept = 0;
+    for (auto i : v)
+      kept += q.visibleMask()[i];
+    EXPECT_GE(kept * 1000, v.size() * 995) << "interior point lost visible points";
+  }
+}
+
+TEST(Kernel, DegenerateInputsDoNotCrash)
+{
+  const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+  // One visible point, guard on its plane: the guard is moved inside, the box is cut in two.
+  const float p[3] = {0, 0, 0}, n[3] = {0, 0, 1};
+  const double x[3] = {0, 0, 0};
+  const Kernel<3> k = computeKernel<3>(p, n, {0}, x, lo, hi);
+  ASSERT_TRUE(k.ok) << k.error;
+  for (const auto& v : k.vertices)
+    EXPECT_LE(v[2], 1e-9);
+  EXPECT_GT(k.interior[2] * -1, 0.0);
+  // Empty visible set: the kernel is the clipping box.
+  const double y[3] = {0.1, 0.2, 0.3};
+  const Kernel<3> box = computeKernel<3>(p, n, {}, y, lo, hi);
+  ASSERT_TRUE(box.ok) << box.error;
+  EXPECT_EQ(box.vertices.size(), 8u);
+  // Repeated identical planes and a nearly parallel one.
+  const float ps[9] = {0, 0, 0.5f, 0, 0, 0.5f, 0.1f, 0, 0.5f};
+  const float ns[9] = {0, 0, 1, 0, 0, 1, 0, 1e-7f, 1};
+  const Kernel<3> rep = computeKernel<3>(ps, ns, {0, 1, 2}, y, lo, hi);
+  EXPECT_TRUE(rep.ok) << rep.error;
+  // Guard outside the clipping box: a clear error, no crash.
+  const double out[3] = {5, 0, 0};
+  const Kernel<3> bad = computeKernel<3>(p, n, {0}, out, lo, hi);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_FALSE(bad.error.empty());
+  // Reflex corner: planes through the guard facing opposite ways leave no interior; they are
+  // dropped and counted rather than crashing Qhull.
+  const float pr[6] = {0, 0, 0, 0, 0, 0};
+  const float nr[6] = {0, 0, 1, 0, 0, -1};
+  const Kernel<3> flat = computeKernel<3>(pr, nr, {0, 1}, x, lo, hi);
+  EXPECT_TRUE(flat.ok || !flat.error.empty());
+  EXPECT_GE(flat.dropped, 1u);
+}
+
+TEST(StarDecomposer, ConvexShapesNeedOneGuard)
+{
+  DecompositionOptions opt;
+  opt.epsilon = 2.0 * kDeg;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    opt.seed = seed;
+    const Samples sphere = pcl_astar::test::sampleSphere(3, 5000, 1.0, seed);
+    const auto r = decompose<3>(sphere, opt);
+    EXPECT_EQ(r.guards.size(), 1u) << "sphere, seed " << seed;
+    EXPECT_EQ(r.covered, sphere.size());
+    EXPECT_EQ(r.lower_bound, 1u);
+    const Samples box = pcl_astar::test::sampleBoxUnion({Box{{0, 0, 0}, {3, 1, 2}}}, 5000, seed);
+    const auto rb = decompose<3>(box, opt);
+    EXPECT_EQ(rb.guards.size(), 1u) << "box, seed " << seed;
+    EXPECT_EQ(rb.covered, box.size());
+  }
+}
+
+TEST(StarDecomposer, LShapeNeedsTwoGuards)
+{
+  const auto boxes = pcl_astar::test::lShape();
+  const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 10000, 5);
+  DecompositionOptions opt;
+  opt.epsilon = 3.0 * kDeg;
+  std::size_t total = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    opt.seed = seed;
+    const auto r = decompose<3>(s, opt);
+    // The L is star-shaped from its corner column, but a guard found from a random sample
+    // reaches that column only by expansion; one or two guards are both correct answers.
+    EXPECT_GE(r.guards.size(), 1u);
+    EXPECT_LE(r.guards.size(), 2u) << "seed " << seed;
+    EXPECT_EQ(r.covered, s.size());
+    EXPECT_LE(r.lower_bound, r.guards.size());
+    checkAssignment<3>(s, r);
+    total += r.guards.size();
+  }
+  // Without expansion the random guards are worse.
+  opt.expansion = Expansion::None;
+  std::size_t total_none = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    opt.seed = seed;
+    total_none += decompose<3>(s, opt).guards.size();
+  }
+  EXPECT_GE(total_none, total);
+  std::printf("[ info ] L shape: %zu guards over 5 seeds with limited expansion, %zu without\n",
+              total, total_none);
+}
+
+TEST(StarDecomposer, TorusNeedsAFewGuards)
+{
+  // From a point inside the tube of a torus (R 1, r 0.3) at distance rho from the axis, the
+  // line of sight stays in the solid torus over an arc of at most 2 acos(0.7 / rho) of the
+  // ring, under 116 degrees even at rho = 1.3: at least 4 guards are needed to see all of it,
+  // and a greedy method may need about twice that.
+  const Samples s = pcl_astar::test::sampleTorus(20000, 1.0, 0.3, 6);
+  DecompositionOptions opt;
+  opt.epsilon = 2.0 * kDeg;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    opt.seed = seed;
+    const auto r = decompose<3>(s, opt);
+    std::printf("[ info ] torus 20k, seed %u: %zu guards, lower bound %zu, coverage %.4f\n", seed,
+                r.guards.size(), r.lower_bound, r.coverage);
+    EXPECT_GE(r.guards.size(), 4u);
+    EXPECT_LE(r.guards.size(), 10u);
+    EXPECT_GE(r.guards.size(), r.lower_bound);
+    // From just inside a sample, a guard sees a third of the ring or more, so two such sets
+    // rarely miss each other: the greedy bound is weak here (as the paper says of pockets).
+    EXPECT_GE(r.lower_bound, 1u);
+    EXPECT_EQ(r.covered, s.size());
+    checkAssignment<3>(s, r);
+    checkVisibleSetsAreTrue<3>(s, r, opt.epsilon);
+  }
+}
+
+TEST(StarDecomposer, PartialCoverage)
+{
+  const Samples s = pcl_astar::test::sampleTorus(20000, 1.0, 0.3, 7);
+  DecompositionOptions opt;
+  opt.epsilon = 2.0 * kDeg;
+  opt.coverage = 0.9;
+  const auto r = decompose<3>(s, opt);
+  EXPECT_GE(r.covered, static_cast<std::size_t>(std::ceil(0.9 * s.size())));
+  EXPECT_GE(r.coverage, 0.9);
+  opt.coverage = 1.0;
+  const auto full = decompose<3>(s, opt);
+  EXPECT_LE(r.guards.size(), full.guards.size());
+  checkAssignment<3>(s, r);
+}
+
+TEST(StarDecomposer, ExpansionNeverShrinksTheVisibleSet)
+{
+  const auto boxes = pcl_astar::test::randomBoxUnion(3, 5, 9);
+  const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 10000, 9);
+  const auto data = makeData<3>(s);
+  for (Expansion e : {Expansion::Limited, Expansion::Full}) {
+    DecompositionOptions opt;
+    opt.epsilon = 2.0 * kDeg;
+    opt.expansion = e;
+    StarDecomposer<3> dec(data, opt);
+    EpsilonVisibilityQuery<3> q(data, opt.epsilon);
+    std::uint64_t rng = 11;
+    for (int t = 0; t < 10; ++t) {
+      const std::size_t i = (t * 997) % s.size();
+      std::array<double, 3> x;
+      for (int j = 0; j < 3; ++j)
+        x[j] = s.pos[3 * i + j] - 1e-3 * s.nrm[3 * i + j];
+      q.compute(x.data());
+      std::vector<std::uint32_t> v = q.visibleIndices();
+      const std::size_t before = v.size();
+      dec.expand(x, v, rng);
+      EXPECT_GE(v.size(), before);
+      q.compute(x.data());
+      EXPECT_EQ(q.visibleIndices(), v) << "the returned set is the guard's visible set";
+    }
+  }
+}
+
+TEST(StarDecomposer, SameSeedSameResultForAnyThreadCount)
+{
+  const Samples s = pcl_astar::test::sampleTorus(15000, 1.0, 0.3, 8);
+  DecompositionOptions opt;
+  opt.epsilon = 2.0 * kDeg;
+  opt.seed = 42;
+  for (Expansion e : {Expansion::Limited, Expansion::Full}) {
+    opt.expansion = e;
+    opt.threads = 1;
+    const auto a = decompose<3>(s, opt);
+    opt.threads = 2;
+    const auto b = decompose<3>(s, opt);
+    opt.threads = 3;
+    const auto c = decompose<3>(s, opt);
+    ASSERT_EQ(a.guards.size(), b.guards.size());
+    ASSERT_EQ(a.guards.size(), c.guards.size());
+    for (std::size_t g = 0; g < a.guards.size(); ++g) {
+      EXPECT_EQ(a.guards[g], b.guards[g]);
+      EXPECT_EQ(a.guards[g], c.guards[g]);
+    }
+    EXPECT_EQ(a.label, b.label);
+    EXPECT_EQ(a.label, c.label);
+    EXPECT_EQ(a.lower_bound, b.lower_bound);
+  }
+  // A different seed may differ, but is still a valid decomposition.
+  opt.seed = 43;
+  checkAssignment<3>(s, decompose<3>(s, opt));
+}
+
+TEST(StarDecomposer, FullExpansionIsNotWorseThanNone)
+{
+  const auto boxes = pcl_astar::test::randomBoxUnion(3, 6, 21);
+  const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 8000, 21);
+  DecompositionOptions opt;
+  opt.epsilon = 3.0 * kDeg;
+  std::size_t none = 0, limited = 0, full = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    opt.seed = seed;
+    opt.expansion = Expansion::None;
+    none += decompose<3>(s, opt).guards.size();
+    opt.expansion = Expansion::Limited;
+    limited += decompose<3>(s, opt).guards.size();
+    opt.expansion = Expansion::Full;
+    full += decompose<3>(s, opt).guards.size();
+  }
+  std::printf("[ info ] random box union: guards over 4 seeds: none %zu, limited %zu, full %zu\n",
+              none, limited, full);
+  EXPECT_LE(full, none);
+  EXPECT_LE(limited, none);
+}
+
+TEST(StarDecomposer, WorksIn2DAnd4D)
+{
+  DecompositionOptions opt;
+  opt.epsilon = 3.0 * kDeg;
+  const Samples circle = pcl_astar::test::sampleSphere(2, 2000, 1.0, 1);
+  EXPECT_EQ(decompose<2>(circle, opt).guards.size(), 1u);
+  // A 2D L.
+  const std::vector<Box> l2 = {Box{{0, 0}, {2, 1}}, Box{{0, 1}, {1, 2}}};
+  const Samples s2 = pcl_astar::test::sampleBoxUnion(l2, 3000, 2);
+  const auto r2 = decompose<2>(s2, opt);
+  EXPECT_GE(r2.guards.size(), 1u);
+  EXPECT_LE(r2.guards.size(), 2u);
+  checkAssignment<2>(s2, r2);
+  // 4D: a union of boxes sharing a centre box is star-shaped; a few guards at most.
+  opt.epsilon = 6.0 * kDeg;
+  const auto boxes4 = pcl_astar::test::randomBoxUnion(4, 3, 4);
+  const Samples s4 = pcl_astar::test::sampleBoxUnion(boxes4, 15000, 4);
+  const auto r4 = decompose<4>(s4, opt);
+  EXPECT_GE(r4.guards.size(), 1u);
+  EXPECT_LE(r4.guards.size(), 6u);
+  EXPECT_EQ(r4.covered, s4.size());
+  EXPECT_GE(r4.guards.size(), r4.lower_bound);
+  checkAssignment<4>(s4, r4);
+}
+
+TEST(StarDecomposer, RejectsNonsenseOptions)
+{
+  const Samples s = pcl_astar::test::sampleSphere(3, 100, 1.0, 1);
+  const auto data = makeData<3>(s);
+  auto bad = [&](auto change) {
+    DecompositionOptions opt;
+    change(opt);
+    EXPECT_THROW(StarDecomposer<3>(data, opt), std::invalid_argument);
+  };
+  bad([](DecompositionOptions& o) { o.coverage = 0.0; });
+  bad([](DecompositionOptions& o) { o.coverage = 1.5; });
+  bad([](DecompositionOptions& o) { o.c = 0.0; });
+  bad([](DecompositionOptions& o) { o.c = -3.0; });
+  bad([](DecompositionOptions& o) { o.epsilon = 0.0; });
+  bad([](DecompositionOptions& o) { o.epsilon = std::nan(""); });
+  bad([](DecompositionOptions& o) { o.threads = -1; });
+  bad([](DecompositionOptions& o) { o.candidate_pull = 1.0; });
+  bad([](DecompositionOptions& o) { o.max_rounds = 0; });
+}
+
+TEST(StarDecomposer, EmptyInputGivesEmptyResult)
+{
+  const PointData<3> data(nullptr, nullptr, 0);
+  StarDecomposer<3> dec(data, DecompositionOptions{});
+  const auto r = dec.run();
+  EXPECT_TRUE(r.guards.empty());
+  EXPECT_EQ(r.covered, 0u);
+}
