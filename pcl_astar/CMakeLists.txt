@@ -2,6 +2,8 @@ add_library(pcl_astar SHARED
   src/visibility.cpp
   src/kernel.cpp
   src/decomposition.cpp
+  src/epsilon_estimation.cpp
+  src/star_decomposition.cpp
   src/epsilon_visibility.cpp)
 add_library(pcl_astar::pcl_astar ALIAS pcl_astar)
 
@@ -24,7 +26,8 @@ target_include_directories(pcl_astar SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_astar PUBLIC pcl_common pcl_search pcl_kdtree pcl_filters Eigen3::Eigen)
 # Qhull (PCL's own dependency, Debian libqhull-dev) computes the kernels; private to the library.
 target_link_libraries(pcl_astar PRIVATE Qhull::qhull_r)
-# OpenMP runs the independent candidate queries of an expansion round in parallel.
+# OpenMP runs the independent candidate queries of an expansion round, and the per-point
+# epsilon estimate, in parallel.
 find_package(OpenMP)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(pcl_astar PRIVATE OpenMP::OpenMP_CXX)

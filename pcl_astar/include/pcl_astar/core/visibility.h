@@ -85,7 +85,7 @@ public:
    * \throws std::invalid_argument for a non-finite guard, std::logic_error for BoxTree on data
    * built without a tree */
   std::size_t
-  compute(const double* x, QueryMethod method = QueryMethod::BoxTree);
+  compute(const double* x, QueryMethod method = QueryMethod::FlatScan);
 
   /** Visibility of each input point (input order, as given to PointData): 1 visible, 0 not. */
   const std::vector<std::uint8_t>&

@@ -1,0 +1,484 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_astar_decomp: approximate star-shaped decomposition of a cloud (or mesh) with outward
+ * normals (Lien 2007). Writes the cloud labelled by component, the guards, a JSON summary.
+ */
+#include "mesh_loading.h"
+#include "tool_common.h"
+
+#include <pcl_astar/star_decomposition.h>
+
+#define PCL_NO_PRECOMPILE
+#include <pcl/point_types.h>
+#include <pcl/register_point_struct.h>
+#undef PCL_NO_PRECOMPILE
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+#include <pcl/conversions.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace pcl_astar_tool {
+/** The output point: what pcl_viewer colours by label, with the normals kept. */
+struct EIGEN_ALIGN16 PointNormalLabel {
+  PCL_ADD_POINT4D;
+  PCL_ADD_NORMAL4D;
+  std::uint32_t label;
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+} // namespace pcl_astar_tool
+
+POINT_CLOUD_REGISTER_POINT_STRUCT(pcl_astar_tool::PointNormalLabel,
+                                  (float, x, x)(float, y, y)(float, z, z)(float, normal_x, normal_x)(
+                                      float, normal_y, normal_y)(float, normal_z, normal_z)(
+                                      std::uint32_t, label, label))
+
+using namespace pcl::console;
+
+namespace {
+
+void
+printHelp(const char* prog)
+{
+  print_error("Syntax is: %s input.{pcd,ply,obj} [output.pcd] <options>\n", prog);
+  print_info(
+      "  Splits the points into approximately star-shaped components, each seen by one guard\n"
+      "  (Lien, Approximate Star-Shaped Decomposition of Point Set Data, PBG 2007).\n"
+      "  Input: a PCD/PLY cloud with outward normals (normal_x normal_y normal_z), or a PLY/OBJ\n"
+      "  mesh whose vertices become the points, with area-weighted face normals (outward by the\n"
+      "  counter-clockwise winding).\n"
+      "  Output (default <input stem>_astar.pcd next to the input): binary PCD with x y z\n"
+      "  normal_x normal_y normal_z label (1..K, 0 = not covered); view it with pcl_viewer.\n");
+  print_info("  options:\n");
+  print_info("    -epsilon deg       bucket size in degrees, (0, 90]      (default: estimated)\n");
+  print_info("    -epsilon-rule r    robust | paper, when estimated        (default: robust)\n");
+  print_info("    -expand mode       none | limited | full                 (default: limited)\n");
+  print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
+  print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
+  print_info("    -seed n            random seed                           (default: 1)\n");
+  print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
+  print_info("    -dim d             2 | 3 | auto (2D if z and normal_z are constant 0) (default: auto)\n");
+  print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
+  print_info("    -lb-samples n      samples tried for the lower bound, 0 = skip (default: 500)\n");
+  print_info("    -guards file.pcd   also write the guards (x y z label)\n");
+  print_info("    -json file.json    also write a summary\n");
+  print_info("    -quiet             no progress on stderr\n");
+}
+
+std::string
+jsonEscape(const std::string& s)
+{
+  std::string o;
+  for (const char c : s) {
+    switch (c) {
+    case '"': o += "\\\""; break;
+    case '\\': o += "\\\\"; break;
+    case '\n': o += "\\n"; break;
+    case '\t': o += "\\t"; break;
+    default:
+      if (static_cast<unsigned char>(c) < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+        o += buf;
+      }
+      else
+        o += c;
+    }
+  }
+  return o;
+}
+
+bool
+parseDouble(int argc, char** argv, const char* flag, double& value)
+{
+  if (find_argument(argc, argv, flag) < 0)
+    return true;
+  const int i = find_argument(argc, argv, flag);
+  if (i + 1 >= argc)
+    return false;
+  char* end = nullptr;
+  value = std::strtod(argv[i + 1], &end);
+  return end && *end == '\0' && end != argv[i + 1];
+}
+
+bool
+parseInteger(int argc, char** argv, const char* flag, long long& value)
+{
+  const int i = find_argument(argc, argv, flag);
+  if (i < 0)
+    return true;
+  if (i + 1 >= argc)
+    return false;
+  char* end = nullptr;
+  value = std::strtoll(argv[i + 1], &end, 10);
+  return end && *end == '\0' && end != argv[i + 1];
+}
+
+std::string
+stringArg(int argc, char** argv, const char* flag, const std::string& def)
+{
+  const int i = find_argument(argc, argv, flag);
+  return i >= 0 && i + 1 < argc ? std::string(argv[i + 1]) : def;
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
+    printHelp(argv[0]);
+    return argc < 2 ? 1 : 0;
+  }
+  std::vector<std::string> files;
+  if (!pcl_astar::tools::splitArguments(
+          argc, argv,
+          {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
+           "-lb-samples", "-guards", "-json", "-leaf"},
+          {"-tree", "-quiet"}, files))
+    return 1;
+  if (files.empty() || files.size() > 2) {
+    print_error("Need one input file and at most one output file, got %zu file arguments.\n",
+                files.size());
+    return 1;
+  }
+  const std::string input = files[0];
+  std::string output = files.size() > 1 ? files[1] : "";
+  if (output.empty()) {
+    const auto dot = input.find_last_of('.');
+    const auto slash = input.find_last_of('/');
+    output = (dot != std::string::npos && (slash == std::string::npos || dot > slash)
+                  ? input.substr(0, dot)
+                  : input) +
+             "_astar.pcd";
+  }
+  if (pcl_astar::tools::lowerExtension(output) != "pcd") {
+    print_error("The output %s must be a .pcd file.\n", output.c_str());
+    return 1;
+  }
+  const bool quiet = find_switch(argc, argv, "-quiet");
+
+  // ---- options, each checked with a message naming it ----
+  double eps_deg = NAN, c = 1000.0, coverage = 1.0;
+  long long seed = 1, threads = 0, lb = 500, leaf = 16;
+  if (!parseDouble(argc, argv, "-epsilon", eps_deg) && stringArg(argc, argv, "-epsilon", "") != "auto") {
+    print_error("-epsilon needs a number of degrees (or 'auto').\n");
+    return 1;
+  }
+  const bool auto_eps = std::isnan(eps_deg);
+  if (!auto_eps && (!std::isfinite(eps_deg) || !(eps_deg > 0.0) || !(eps_deg <= 90.0))) {
+    print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
+    return 1;
+  }
+  const std::string rule_s = stringArg(argc, argv, "-epsilon-rule", "robust");
+  if (rule_s != "robust" && rule_s != "paper") {
+    print_error("-epsilon-rule must be robust or paper, got '%s'.\n", rule_s.c_str());
+    return 1;
+  }
+  const std::string expand_s = stringArg(argc, argv, "-expand", "limited");
+  pcl_astar::core::Expansion expansion;
+  if (expand_s == "none")
+    expansion = pcl_astar::core::Expansion::None;
+  else if (expand_s == "limited")
+    expansion = pcl_astar::core::Expansion::Limited;
+  else if (expand_s == "full")
+    expansion = pcl_astar::core::Expansion::Full;
+  else {
+    print_error("-expand must be none, limited or full, got '%s'.\n", expand_s.c_str());
+    return 1;
+  }
+  if (!parseDouble(argc, argv, "-c", c) || !std::isfinite(c) || !(c > 0.0)) {
+    print_error("-c must be a positive number.\n");
+    return 1;
+  }
+  if (!parseDouble(argc, argv, "-coverage", coverage) || !std::isfinite(coverage) ||
+      !(coverage > 0.0) || !(coverage <= 1.0)) {
+    print_error("-coverage must be in (0, 1].\n");
+    return 1;
+  }
+  if (!parseInteger(argc, argv, "-seed", seed) || seed < 0) {
+    print_error("-seed must be a non-negative whole number.\n");
+    return 1;
+  }
+  if (!parseInteger(argc, argv, "-threads", threads) || threads < 0 || threads > 1024) {
+    print_error("-threads must be a whole number in [0, 1024] (0 = all cores).\n");
+    return 1;
+  }
+  if (!parseInteger(argc, argv, "-lb-samples", lb) || lb < 0) {
+    print_error("-lb-samples must be a non-negative whole number.\n");
+    return 1;
+  }
+  if (!parseInteger(argc, argv, "-leaf", leaf) || leaf < 1) {
+    print_error("-leaf must be a whole number of at least 1.\n");
+    return 1;
+  }
+  const std::string dim_s = stringArg(argc, argv, "-dim", "auto");
+  if (dim_s != "auto" && dim_s != "2" && dim_s != "3") {
+    print_error("-dim must be 2, 3 or auto, got '%s'.\n", dim_s.c_str());
+    return 1;
+  }
+  const std::string guards_path = stringArg(argc, argv, "-guards", "");
+  const std::string json_path = stringArg(argc, argv, "-json", "");
+  if (!guards_path.empty() && pcl_astar::tools::lowerExtension(guards_path) != "pcd") {
+    print_error("-guards %s must be a .pcd file.\n", guards_path.c_str());
+    return 1;
+  }
+
+  // ---- outputs: checked before any work, written whole or not at all ----
+  pcl_astar::tools::AtomicOutput out_cloud(output);
+  std::unique_ptr<pcl_astar::tools::AtomicOutput> out_guards, out_json;
+  if (!out_cloud.probe())
+    return 1;
+  if (!guards_path.empty()) {
+    out_guards = std::make_unique<pcl_astar::tools::AtomicOutput>(guards_path);
+    if (!out_guards->probe())
+      return 1;
+  }
+  if (!json_path.empty()) {
+    out_json = std::make_unique<pcl_astar::tools::AtomicOutput>(json_path);
+    if (!out_json->probe())
+      return 1;
+  }
+
+  // ---- load ----
+  TicToc tt;
+  tt.tic();
+  const std::string ext = pcl_astar::tools::lowerExtension(input);
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+  std::string source_kind = "cloud";
+  try {
+    if (ext != "pcd" && ext != "ply" && ext != "obj") {
+      print_error("Unknown input extension '%s' of %s: expected .pcd, .ply or .obj.\n", ext.c_str(),
+                  input.c_str());
+      return 1;
+    }
+    if (!std::ifstream(input)) {
+      print_error("Cannot open input file %s (missing or unreadable).\n", input.c_str());
+      return 1;
+    }
+    bool is_mesh = ext == "obj";
+    pcl::PCLPointCloud2 blob;
+    if (ext == "ply") {
+      // A PLY with faces is a mesh; without, a cloud that must carry normals.
+      std::ifstream in(input, std::ios::binary);
+      std::string line;
+      while (std::getline(in, line) && line.rfind("end_header", 0) != 0)
+        if (line.rfind("element face", 0) == 0) {
+          std::istringstream ss(line.substr(12));
+          long count = 0;
+          ss >> count;
+          is_mesh = count > 0;
+        }
+    }
+    if (is_mesh) {
+      pcl_astar::tools::MeshReport report;
+      std::string error;
+      if (!pcl_astar::tools::loadMeshAsPoints(input, ext, *cloud, report, error)) {
+        print_error("Cannot use %s as a mesh: %s.\n", input.c_str(), error.c_str());
+        return 1;
+      }
+      source_kind = "mesh";
+      if (report.degenerate_faces > 0)
+        print_warn("%zu degenerate faces (zero area or fewer than 3 vertices) ignored.\n",
+                   report.degenerate_faces);
+      if (report.isolated_vertices > 0)
+        print_warn("%zu vertices are in no face and have no normal; they are left out.\n",
+                   report.isolated_vertices);
+    }
+    else {
+      if (!pcl_astar::tools::loadCloud(input, blob))
+        return 1;
+      if (!pcl_astar::tools::checkFields(blob, input, true))
+        return 1;
+      pcl::fromPCLPointCloud2(blob, *cloud);
+    }
+  }
+  catch (const std::exception& e) {
+    print_error("Cannot read %s: %s\n", input.c_str(), e.what());
+    return 1;
+  }
+  const double seconds_load = tt.toc() / 1000.0;
+  print_info("Loaded %s (%s): %zu points in %.3f s\n", input.c_str(), source_kind.c_str(),
+             cloud->size(), seconds_load);
+  if (cloud->empty()) {
+    print_error("The input %s has no points.\n", input.c_str());
+    return 1;
+  }
+
+  // ---- dimension ----
+  int dim = dim_s == "2" ? 2 : 3;
+  if (dim_s == "auto") {
+    bool planar = true;
+    const float z0 = (*cloud)[0].z;
+    for (const auto& p : *cloud)
+      if (std::isfinite(p.z) && (p.z != z0 || std::abs(p.normal_z) > 1e-6f)) {
+        planar = false;
+        break;
+      }
+    if (planar) {
+      dim = 2;
+      print_info("All points have z = %g and normals in the xy plane: decomposing in 2D "
+                 "(-dim 3 to override).\n", z0);
+    }
+  }
+
+  // ---- decompose ----
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  std::vector<pcl::PointIndices> components;
+  auto last = std::chrono::steady_clock::now();
+  try {
+    astar.setInputCloud(cloud);
+    astar.setDimension(dim);
+    if (auto_eps)
+      astar.setAutomaticEpsilon(rule_s == "paper" ? pcl_astar::EpsilonRule::Paper
+                                                  : pcl_astar::EpsilonRule::Robust);
+    else
+      astar.setEpsilon(eps_deg * M_PI / 180.0);
+    astar.setExpansion(expansion);
+    astar.setExpansionConstant(c);
+    astar.setCoverage(coverage);
+    astar.setSeed(static_cast<std::uint64_t>(seed));
+    astar.setNumberOfThreads(static_cast<int>(threads));
+    astar.setUseBoxTree(find_switch(argc, argv, "-tree"));
+    astar.setLeafSize(static_cast<std::size_t>(leaf));
+    astar.setLowerBoundSamples(static_cast<std::size_t>(lb));
+    if (!quiet)
+      astar.setProgressCallback([&last](std::size_t guards, double cov) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last < std::chrono::milliseconds(250) && cov < 1.0)
+          return;
+        last = now;
+        std::fprintf(stderr, "\r[pcl_astar_decomp] guards %zu, coverage %.2f%%   ", guards,
+                     100.0 * cov);
+        std::fflush(stderr);
+      });
+    tt.tic();
+    astar.extract(components);
+    if (!quiet)
+      std::fprintf(stderr, "\n");
+  }
+  catch (const std::exception& e) {
+    print_error("%s\n", e.what());
+    return 1;
+  }
+  const double seconds_total = tt.toc() / 1000.0;
+  if (components.empty()) {
+    print_error("The decomposition produced no component (see the messages above).\n");
+    return 1;
+  }
+  const auto& stats = astar.getStatistics();
+  const double eps = astar.getEpsilon();
+  print_info("epsilon %.4f deg%s, %zu guards, lower bound %zu, coverage %.2f%% of %zu valid "
+             "points, %.3f s\n",
+             eps * 180.0 / M_PI, auto_eps ? " (estimated)" : "", components.size(),
+             astar.getLowerBound(), 100.0 * astar.getCoverageReached(), astar.getNumValidPoints(),
+             seconds_total);
+  if (astar.getNumInvalidPoints() > 0)
+    print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
+               astar.getNumInvalidPoints());
+
+  // ---- write ----
+  pcl::PointCloud<pcl_astar_tool::PointNormalLabel> labelled;
+  labelled.resize(cloud->size());
+  const auto& labels = astar.getLabels();
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    auto& o = labelled[i];
+    const auto& p = (*cloud)[i];
+    o.x = p.x;
+    o.y = p.y;
+    o.z = p.z;
+    o.normal_x = p.normal_x;
+    o.normal_y = p.normal_y;
+    o.normal_z = p.normal_z;
+    o.label = labels[i];
+  }
+  labelled.width = static_cast<std::uint32_t>(labelled.size());
+  labelled.height = 1;
+  labelled.is_dense = false;
+  try {
+    pcl::PCDWriter writer;
+    if (writer.writeBinary(out_cloud.tempPath(), labelled) < 0) {
+      print_error("Failed to write %s.\n", output.c_str());
+      return 1;
+    }
+    if (out_guards) {
+      pcl::PointCloud<pcl::PointXYZL> guards;
+      const auto g = astar.getGuards();
+      for (std::size_t i = 0; i < g->size(); ++i) {
+        pcl::PointXYZL q;
+        q.x = (*g)[i].x;
+        q.y = (*g)[i].y;
+        q.z = (*g)[i].z;
+        q.label = static_cast<std::uint32_t>(i + 1);
+        guards.push_back(q);
+      }
+      if (writer.writeBinary(out_guards->tempPath(), guards) < 0) {
+        print_error("Failed to write %s.\n", guards_path.c_str());
+        return 1;
+      }
+    }
+    if (out_json) {
+      std::ofstream js(out_json->tempPath());
+      js << std::setprecision(10);
+      const auto& est = astar.getEpsilonEstimate();
+      js << "{\n"
+         << "  \"input\": \"" << jsonEscape(input) << "\",\n"
+         << "  \"input_kind\": \"" << source_kind << "\",\n"
+         << "  \"output\": \"" << jsonEscape(output) << "\",\n"
+         << "  \"points\": " << cloud->size() << ",\n"
+         << "  \"valid_points\": " << astar.getNumValidPoints() << ",\n"
+         << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
+         << "  \"dimension\": " << dim << ",\n"
+         << "  \"epsilon_radians\": " << eps << ",\n"
+         << "  \"epsilon_degrees\": " << eps * 180.0 / M_PI << ",\n"
+         << "  \"epsilon_estimated\": " << (auto_eps ? "true" : "false") << ",\n"
+         << "  \"epsilon_rule\": \"" << (auto_eps ? rule_s : "fixed") << "\",\n"
+         << "  \"epsilon_paper_literal_degrees\": "
+         << (auto_eps ? est.literal_max * 180.0 / M_PI : 0.0) << ",\n"
+         << "  \"guards\": " << components.size() << ",\n"
+         << "  \"lower_bound\": " << astar.getLowerBound() << ",\n"
+         << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
+         << "  \"covered_points\": " << stats.covered << ",\n"
+         << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
+         << "  \"parameters\": {\"expand\": \"" << expand_s << "\", \"c\": " << c
+         << ", \"coverage\": " << coverage << ", \"seed\": " << seed << ", \"threads\": "
+         << threads << ", \"box_tree\": " << (find_switch(argc, argv, "-tree") ? "true" : "false")
+         << ", \"leaf\": " << leaf << ", \"lower_bound_samples\": " << lb << "},\n"
+         << "  \"seed\": " << seed << ",\n"
+         << "  \"queries\": " << stats.queries << ",\n"
+         << "  \"kernels\": " << stats.kernels << ",\n"
+         << "  \"kernel_failures\": " << stats.kernel_failures << ",\n"
+         << "  \"seconds\": {\"load\": " << seconds_load << ", \"epsilon\": "
+         << astar.getEpsilonSeconds() << ", \"guards\": " << stats.seconds_guards
+         << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": "
+         << seconds_total << "}\n"
+         << "}\n";
+      js.close();
+      if (!js) {
+        print_error("Failed to write %s.\n", json_path.c_str());
+        return 1;
+      }
+    }
+  }
+  catch (const std::exception& e) {
+    print_error("Failed to write the outputs: %s\n", e.what());
+    return 1;
+  }
+  if (!out_cloud.commit() || (out_guards && !out_guards->commit()) ||
+      (out_json && !out_json->commit()))
+    return 1;
+  print_info("Wrote %s%s%s\n", output.c_str(), out_guards ? (", " + guards_path).c_str() : "",
+             out_json ? (", " + json_path).c_str() : "");
+  return 0;
+}
