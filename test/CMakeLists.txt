@@ -14,6 +14,7 @@ endfunction()
 pcl_astar_add_test(test_visibility_core test_visibility_core.cpp)
 pcl_astar_add_test(test_visibility_2d test_visibility_2d.cpp)
 pcl_astar_add_test(test_decomposition_core test_decomposition_core.cpp)
+pcl_astar_add_test(test_star_decomposition test_star_decomposition.cpp)
 pcl_astar_add_test(test_epsilon_visibility_filter test_epsilon_visibility_filter.cpp)
 target_link_libraries(test_epsilon_visibility_filter PRIVATE pcl_io)
 
@@ -21,8 +22,9 @@ if(PCL_ASTAR_BUILD_TOOLS)
   pcl_astar_add_test(test_tools test_tools.cpp)
   target_link_libraries(test_tools PRIVATE pcl_io)
   target_compile_definitions(test_tools PRIVATE
-    PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
-  add_dependencies(test_tools pcl_astar_visible)
+    PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>"
+    PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>")
+  add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp)
 endif()
 
 # Regenerates the bundled sample input (not run by the tests).

@@ -192,3 +192,318 @@ TEST_F(ToolTest, VisibleCountsInvalidPointsAndAcceptsUppercaseExtensions)
   ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out), 0);
   EXPECT_EQ(out.size(), cloud.size() - 2);
 }
+
+// ---------------------------------------------------------------------------------------------
+// pcl_astar_decomp
+
+namespace {
+
+const std::string kDecomp = PCL_ASTAR_DECOMP_TOOL;
+
+/** A minimal JSON syntax check (objects, arrays, strings, numbers, true/false/null). */
+class JsonChecker {
+public:
+  explicit JsonChecker(const std::string& s) : s_(s) {}
+  bool
+  valid()
+  {
+    ws();
+    if (!value())
+      return false;
+    ws();
+    return i_ == s_.size();
+  }
+
+private:
+  void
+  ws()
+  {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_])))
+      ++i_;
+  }
+  bool
+  literal(const char* w)
+  {
+    const std::string t(w);
+    if (s_.compare(i_, t.size(), t) != 0)
+      return false;
+    i_ += t.size();
+    return true;
+  }
+  bool
+  string()
+  {
+    if (s_[i_] != '"')
+      return false;
+    for (++i_; i_ < s_.size(); ++i_) {
+      if (s_[i_] == '\\')
+        ++i_;
+      else if (s_[i_] == '"') {
+        ++i_;
+        return true;
+      }
+    }
+    return false;
+  }
+  bool
+  number()
+  {
+    const char* start = s_.c_str() + i_;
+    char* end = nullptr;
+    std::strtod(start, &end);
+    if (end == start)
+      return false;
+    i_ += static_cast<std::size_t>(end - start);
+    return true;
+  }
+  bool
+  value()
+  {
+    if (i_ >= s_.size())
+      return false;
+    const char c = s_[i_];
+    if (c == '{' || c == '[') {
+      const char close = c == '{' ? '}' : ']';
+      ++i_;
+      ws();
+      if (i_ < s_.size() && s_[i_] == close) {
+        ++i_;
+        return true;
+      }
+      while (true) {
+        ws();
+        if (c == '{') {
+          if (!string())
+            return false;
+          ws();
+          if (i_ >= s_.size() || s_[i_++] != ':')
+            return false;
+          ws();
+        }
+        if (!value())
+          return false;
+        ws();
+        if (i_ >= s_.size())
+          return false;
+        if (s_[i_] == ',') {
+          ++i_;
+          continue;
+        }
+        if (s_[i_] == close) {
+          ++i_;
+          return true;
+        }
+        return false;
+      }
+    }
+    if (c == '"')
+      return string();
+    if (c == 't')
+      return literal("true");
+    if (c == 'f')
+      return literal("false");
+    if (c == 'n')
+      return literal("null");
+    return number();
+  }
+  const std::string& s_;
+  std::size_t i_ = 0;
+};
+
+std::string
+readAll(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/** A closed, outward-wound triangle mesh of the L of two boxes, as OBJ, with one extra
+ * degenerate face (repeated vertex) and one zero-area face. */
+void
+writeLMeshObj(const std::string& path)
+{
+  // Unit cubes (corner c) glued into an L: cubes at (0,0,0), (1,0,0), (0,1,0); each cube
+  // face not shared with another cube becomes two triangles, wound counter-clockwise seen
+  // from outside.
+  const int cubes[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  auto occupied = [&](int x, int y, int z) {
+    for (const auto& c : cubes)
+      if (c[0] == x && c[1] == y && c[2] == z)
+        return true;
+    return false;
+  };
+  std::ofstream out(path);
+  int nv = 0;
+  for (const auto& c : cubes)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int s = 0; s < 2; ++s) {
+        int nb[3] = {c[0], c[1], c[2]};
+        nb[axis] += s ? 1 : -1;
+        if (occupied(nb[0], nb[1], nb[2]))
+          continue;
+        // Face corners in the plane axis = c[axis] + s.
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        double q[4][3];
+        const int order[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        for (int k = 0; k < 4; ++k) {
+          q[k][axis] = c[axis] + s;
+          q[k][u] = c[u] + order[k][0];
+          q[k][v] = c[v] + order[k][1];
+        }
+        for (const auto& p : q)
+          out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+        // (u, v, axis) is right-handed, so u-then-v is counter-clockwise seen from +axis.
+        if (s)
+          out << "f " << nv + 1 << ' ' << nv + 2 << ' ' << nv + 3 << "\nf " << nv + 1 << ' '
+              << nv + 3 << ' ' << nv + 4 << '\n';
+        else
+          out << "f " << nv + 1 << ' ' << nv + 3 << ' ' << nv + 2 << "\nf " << nv + 1 << ' '
+              << nv + 4 << ' ' << nv + 3 << '\n';
+        nv += 4;
+      }
+  out << "f 1 1 2\n";       // repeated vertex
+  out << "f 1 2 1\n";       // zero area
+}
+
+} // namespace
+
+TEST_F(ToolTest, DecompRunsOnTheBundledCloud)
+{
+  const std::string out = path("out.pcd"), guards = path("guards.pcd"), json = path("s.json");
+  const auto r = runTool(kDecomp, "'" + kSample + "' '" + out + "' -guards '" + guards +
+                                      "' -json '" + json + "' -seed 3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  pcl::PCLPointCloud2 blob;
+  ASSERT_EQ(pcl::io::loadPCDFile(out, blob), 0);
+  std::vector<std::string> names;
+  for (const auto& f : blob.fields)
+    names.push_back(f.name);
+  for (const char* f : {"x", "y", "z", "normal_x", "normal_y", "normal_z", "label"})
+    EXPECT_NE(std::find(names.begin(), names.end(), f), names.end()) << "missing field " << f;
+  pcl::PointCloud<pcl::PointXYZL> labelled;
+  ASSERT_EQ(pcl::io::loadPCDFile(out, labelled), 0);
+  pcl::PointCloud<pcl::PointXYZL> g;
+  ASSERT_EQ(pcl::io::loadPCDFile(guards, g), 0);
+  ASSERT_GE(g.size(), 1u);
+  for (const auto& p : labelled) {
+    EXPECT_GE(p.label, 1u);
+    EXPECT_LE(p.label, g.size());
+  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    EXPECT_EQ(g[i].label, i + 1);
+  const std::string js = readAll(json);
+  EXPECT_TRUE(JsonChecker(js).valid()) << js;
+  for (const char* key : {"\"input\"", "\"points\"", "\"epsilon_radians\"", "\"epsilon_degrees\"",
+                          "\"guards\"", "\"lower_bound\"", "\"coverage\"", "\"parameters\"",
+                          "\"seed\": 3", "\"seconds\""})
+    EXPECT_NE(js.find(key), std::string::npos) << key;
+  // Same seed, one or two threads: identical output bytes.
+  const auto r1 = runTool(kDecomp, "'" + kSample + "' '" + path("t1.pcd") + "' -seed 3 -threads 1 -quiet");
+  const auto r2 = runTool(kDecomp, "'" + kSample + "' '" + path("t2.pcd") + "' -seed 3 -threads 2 -quiet");
+  ASSERT_EQ(r1.code, 0) << r1.output;
+  ASSERT_EQ(r2.code, 0) << r2.output;
+  EXPECT_EQ(readAll(path("t1.pcd")), readAll(path("t2.pcd")));
+}
+
+TEST_F(ToolTest, DecompDefaultOutputNameAndMeshInput)
+{
+  const std::string mesh = path("l.obj");
+  writeLMeshObj(mesh);
+  const auto r = runTool(kDecomp, "'" + mesh + "' -json '" + path("l.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("degenerate faces"), std::string::npos) << r.output;
+  pcl::PointCloud<pcl::PointNormal> out;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("l_astar.pcd"), out), 0) << "default output name";
+  // The L's vertices with area-weighted normals: every normal points out of the solid, so a
+  // step along it leaves the three cubes and a step against it enters them.
+  auto inside = [](double x, double y, double z) {
+    auto in = [&](double cx, double cy, double cz) {
+      return x > cx && x < cx + 1 && y > cy && y < cy + 1 && z > cz && z < cz + 1;
+    };
+    return in(0, 0, 0) || in(1, 0, 0) || in(0, 1, 0);
+  };
+  ASSERT_FALSE(out.empty());
+  for (const auto& p : out) {
+    EXPECT_NEAR(std::sqrt(p.normal_x * p.normal_x + p.normal_y * p.normal_y + p.normal_z * p.normal_z), 1.0, 1e-5);
+    const double e = 0.01;
+    EXPECT_FALSE(inside(p.x + e * p.normal_x, p.y + e * p.normal_y, p.z + e * p.normal_z));
+    EXPECT_TRUE(inside(p.x - e * p.normal_x, p.y - e * p.normal_y, p.z - e * p.normal_z))
+        << p.x << " " << p.y << " " << p.z;
+  }
+  const std::string js = readAll(path("l.json"));
+  EXPECT_TRUE(JsonChecker(js).valid()) << js;
+  EXPECT_NE(js.find("\"input_kind\": \"mesh\""), std::string::npos);
+}
+
+TEST_F(ToolTest, DecompRejectsBadInput)
+{
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  for (int i = 0; i < 10; ++i)
+    xyz.push_back(pcl::PointXYZ(static_cast<float>(i), 0, 0));
+  pcl::io::savePCDFileBinary(path("xyz.pcd"), xyz);
+  std::ofstream(path("faces_only.obj")) << "f 1 2 3\n";
+  std::ofstream(path("bad_index.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n";
+  std::ofstream(path("empty.pcd")).close();
+  const std::string in = "'" + kSample + "' '" + path("out.pcd") + "'";
+  struct Case {
+    std::string args, message;
+  };
+  const Case cases[] = {
+      {"'" + path("xyz.pcd") + "'", "no 'normal_x' field"},
+      {"'" + path("faces_only.obj") + "'", "faces but no vertices"},
+      {"'" + path("bad_index.obj") + "'", "refers to vertex"},
+      {"'" + path("empty.pcd") + "'", "is empty"},
+      {"'" + path("missing.ply") + "'", "Cannot open"},
+      {"'" + path("cloud.stl") + "'", "Unknown input extension"},
+      {in + " -coverage 0", "-coverage must be in (0, 1]"},
+      {in + " -coverage 1.5", "-coverage must be in (0, 1]"},
+      {in + " -coverage abc", "-coverage must be in (0, 1]"},
+      {in + " -c 0", "-c must be a positive number"},
+      {in + " -c -5", "-c must be a positive number"},
+      {in + " -epsilon 0", "outside (0, 90]"},
+      {in + " -epsilon 100", "outside (0, 90]"},
+      {in + " -expand most", "-expand must be none, limited or full"},
+      {in + " -epsilon-rule max", "-epsilon-rule must be robust or paper"},
+      {in + " -threads -1", "-threads must be"},
+      {in + " -seed 1.5", "-seed must be"},
+      {in + " -dim 4", "-dim must be 2, 3 or auto"},
+      {in + " -leaf 0", "-leaf must be"},
+      {in + " -guards '" + path("g.txt") + "'", "must be a .pcd file"},
+      {"'" + kSample + "' '" + path("nodir/out.pcd") + "'", "Cannot write output"},
+      {in + " -json '" + path("nodir/s.json") + "'", "Cannot write output"},
+      {in + " -whatever", "Unknown option"},
+  };
+  for (const auto& c : cases) {
+    const auto r = runTool(kDecomp, c.args + " -quiet");
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.output.find(c.message), std::string::npos)
+        << "args: " << c.args << "\nexpected: " << c.message << "\ngot: " << r.output;
+  }
+  expectOnlyFiles({"xyz.pcd", "faces_only.obj", "bad_index.obj", "empty.pcd"});
+}
+
+TEST_F(ToolTest, DecompDetects2DAndCoverage)
+{
+  // A planar cloud (z = 0, normals in the plane): decomposed in 2D, and partial coverage.
+  pcl::PointCloud<pcl::PointNormal> ring;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = 2.0 * M_PI * i / 2000.0;
+    pcl::PointNormal p;
+    p.x = static_cast<float>(std::cos(a));
+    p.y = static_cast<float>(std::sin(a));
+    p.z = 0.f;
+    p.normal_x = p.x;
+    p.normal_y = p.y;
+    p.normal_z = 0.f;
+    ring.push_back(p);
+  }
+  pcl::io::savePCDFileBinary(path("ring.pcd"), ring);
+  const auto r = runTool(kDecomp, "'" + path("ring.pcd") + "' -json '" + path("r.json") + "' -coverage 0.9");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("decomposing in 2D"), std::string::npos) << r.output;
+  const std::string js = readAll(path("r.json"));
+  EXPECT_NE(js.find("\"dimension\": 2"), std::string::npos) << js;
+  EXPECT_NE(js.find("\"guards\": 1,"), std::string::npos) << "a circle is convex: one guard\n" << js;
+}

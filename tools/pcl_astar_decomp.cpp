@@ -70,7 +70,7 @@ printHelp(const char* prog)
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
   print_info("    -dim d             2 | 3 | auto (2D if z and normal_z are constant 0) (default: auto)\n");
   print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
-  print_info("    -lb-samples n      samples tried for the lower bound, 0 = skip (default: 500)\n");
+  print_info("    -lb-samples n      random samples for the lower bound, 0 = skip (default: 200)\n");
   print_info("    -guards file.pcd   also write the guards (x y z label)\n");
   print_info("    -json file.json    also write a summary\n");
   print_info("    -quiet             no progress on stderr\n");
@@ -171,7 +171,7 @@ main(int argc, char** argv)
 
   // ---- options, each checked with a message naming it ----
   double eps_deg = NAN, c = 1000.0, coverage = 1.0;
-  long long seed = 1, threads = 0, lb = 500, leaf = 16;
+  long long seed = 1, threads = 0, lb = 200, leaf = 16;
   if (!parseDouble(argc, argv, "-epsilon", eps_deg) && stringArg(argc, argv, "-epsilon", "") != "auto") {
     print_error("-epsilon needs a number of degrees (or 'auto').\n");
     return 1;

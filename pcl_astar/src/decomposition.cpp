@@ -215,6 +215,8 @@ StarDecomposer<D>::run()
       static_cast<std::size_t>(std::ceil(opt_.coverage * static_cast<double>(n) - 1e-9));
   const double offset = opt_.guard_offset * diagonal_;
   std::vector<std::uint32_t> v;
+  std::vector<std::uint32_t> seed_points;
+  std::vector<std::vector<std::uint32_t>> seed_sets;
   while (r.covered < target && !pool.empty()) {
     // A random point not yet seen (lazy removal of seen points from the pool).
     std::uint32_t seed_point = 0;
@@ -239,6 +241,10 @@ StarDecomposer<D>::run()
       seen[seed_point] = 1; // cannot be guarded from just inside itself: give up on it as a seed
       ++r.unguardable;
       continue;
+    }
+    if (opt_.lower_bound_samples > 0) {
+      seed_points.push_back(seed_point);
+      seed_sets.push_back(v); // before expansion: a lower-bound candidate for free
     }
     expand(x, v, rng);
     const auto g = static_cast<std::int32_t>(r.guards.size());
@@ -269,7 +275,10 @@ StarDecomposer<D>::run()
   r.seconds_assign = 0.0;
 
   // Lower bound (Section 7): sample points whose visible sets are pairwise disjoint, chosen
-  // greedily from the smallest sets up, as no guard sees two of them.
+  // greedily from the smallest sets up, as no guard sees two of them. Candidates: the seed
+  // point of every guard (its set before expansion is already known; later seeds lie in the
+  // pockets that earlier guards missed, where sets are small) and lower_bound_samples random
+  // points.
   t0 = Clock::now();
   if (opt_.lower_bound_samples > 0) {
     std::uint64_t lrng = opt_.seed ^ 0x5DEECE66Dull;
@@ -298,8 +307,13 @@ StarDecomposer<D>::run()
       sets[static_cast<std::size_t>(c)] = q.visibleIndices();
     }
     queries_ += m;
-    std::vector<std::size_t> order(m);
-    for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t i = 0; i < seed_points.size(); ++i) {
+      pts.push_back(seed_points[i]);
+      sets.push_back(std::move(seed_sets[i]));
+    }
+    const std::size_t total = pts.size();
+    std::vector<std::size_t> order(total);
+    for (std::size_t i = 0; i < total; ++i)
       order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return sets[a].size() < sets[b].size();

@@ -179,7 +179,8 @@ public:
   {
     return dim_;
   }
-  /** Sample points tried for the lower bound (default 500; 0 skips it). */
+  /** Random points tried for the lower bound besides the guards' seeds (default 200; 0 skips
+   * the lower bound). */
   void
   setLowerBoundSamples(std::size_t n)
   {

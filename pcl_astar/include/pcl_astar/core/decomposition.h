@@ -42,8 +42,9 @@ struct DecompositionOptions {
    * box diagonal along -n_p, off the surface (a guard exactly on a sample sits on its plane). */
   double guard_offset = 1e-4;
   std::size_t max_rounds = 64; ///< expansion rounds per guard, at most
-  /** Random sample points tried for the lower bound (0: no lower bound). */
-  std::size_t lower_bound_samples = 500;
+  /** Random sample points tried for the lower bound, besides every guard's seed point
+   * (0: no lower bound). */
+  std::size_t lower_bound_samples = 200;
   /** Called after every guard with (guards so far, coverage so far). */
   std::function<void(std::size_t, double)> progress;
 

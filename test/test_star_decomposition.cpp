@@ -1,0 +1,319 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The PCL contract of pcl::StarDecomposition: outputs, indices, separate normals, errors.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/core/visibility.h>
+#include <pcl_astar/epsilon_estimation.h>
+#include <pcl_astar/star_decomposition.h>
+
+#include <pcl/exceptions.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
+#include <set>
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+pcl::PointCloud<pcl::PointNormal>::Ptr
+toCloud(const pcl_astar::test::Samples& s)
+{
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    pcl::PointNormal p;
+    p.x = s.pos[s.dim * k];
+    p.y = s.pos[s.dim * k + 1];
+    p.z = s.dim == 3 ? s.pos[3 * k + 2] : 0.f;
+    p.normal_x = s.nrm[s.dim * k];
+    p.normal_y = s.nrm[s.dim * k + 1];
+    p.normal_z = s.dim == 3 ? s.nrm[3 * k + 2] : 0.f;
+    cloud->push_back(p);
+  }
+  return cloud;
+}
+
+pcl::PointCloud<pcl::PointNormal>::Ptr
+lCloud(std::size_t n = 6000)
+{
+  return toCloud(pcl_astar::test::sampleBoxUnion(pcl_astar::test::lShape(), n, 31));
+}
+
+} // namespace
+
+TEST(StarDecomposition, OutputsAreConsistent)
+{
+  const auto cloud = toCloud(pcl_astar::test::sampleTorus(8000, 1.0, 0.3, 4));
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  astar.setEpsilon(2.0 * kDeg);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  ASSERT_GE(comps.size(), 3u);
+  const auto guards = astar.getGuards();
+  ASSERT_EQ(guards->size(), comps.size());
+  ASSERT_EQ(astar.getGuardVisibleSets().size(), comps.size());
+  EXPECT_DOUBLE_EQ(astar.getCoverageReached(), 1.0);
+  EXPECT_GE(comps.size(), astar.getLowerBound());
+  // Components partition the cloud; each lies in its guard's visible set.
+  std::vector<int> owner(cloud->size(), -1);
+  for (std::size_t c = 0; c < comps.size(); ++c) {
+    EXPECT_FALSE(comps[c].indices.empty());
+    const auto& vis = astar.getGuardVisibleSets()[c];
+    for (auto i : comps[c].indices) {
+      EXPECT_EQ(owner[i], -1);
+      owner[i] = static_cast<int>(c);
+      EXPECT_TRUE(std::binary_search(vis.begin(), vis.end(), i));
+    }
+  }
+  for (int o : owner)
+    EXPECT_GE(o, 0);
+  // Each guard really sees its visible set (an independent query from the guard).
+  std::vector<float> pos, nrm;
+  for (const auto& p : *cloud) {
+    pos.insert(pos.end(), {p.x, p.y, p.z});
+    nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+  }
+  pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), cloud->size(), false);
+  pcl_astar::core::EpsilonVisibilityQuery<3> q(data, 2.0 * kDeg);
+  for (std::size_t c = 0; c < comps.size(); ++c) {
+    const double x[3] = {(*guards)[c].x, (*guards)[c].y, (*guards)[c].z};
+    q.compute(x);
+    std::size_t seen = 0;
+    for (auto i : comps[c].indices)
+      seen += q.visibleMask()[i];
+    // Guards are reported as floats: allow the odd point right at a bucket border.
+    EXPECT_GE(seen * 100, comps[c].indices.size() * 99);
+  }
+  // Labelled and coloured clouds.
+  const auto labelled = astar.getLabeledCloud();
+  ASSERT_EQ(labelled->size(), cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    EXPECT_EQ((*labelled)[i].label, static_cast<std::uint32_t>(owner[i] + 1));
+  const auto coloured = astar.getColoredCloud();
+  ASSERT_EQ(coloured->size(), cloud->size());
+  std::set<std::uint32_t> colours;
+  for (const auto& p : *coloured)
+    colours.insert(p.rgba & 0xffffffu);
+  EXPECT_EQ(colours.size(), comps.size()) << "one colour per component";
+  const auto again = astar.getColoredCloud();
+  for (std::size_t i = 0; i < cloud->size(); i += 97)
+    EXPECT_EQ((*again)[i].rgba, (*coloured)[i].rgba) << "colours are deterministic";
+}
+
+TEST(StarDecomposition, IndicesAreHonouredAndInvalidPointsGetLabelZero)
+{
+  auto cloud = lCloud();
+  (*cloud)[4].x = std::numeric_limits<float>::quiet_NaN();
+  (*cloud)[5].normal_x = (*cloud)[5].normal_y = (*cloud)[5].normal_z = 0.f;
+  pcl::IndicesPtr half(new pcl::Indices);
+  for (std::size_t i = 0; i < cloud->size(); i += 2)
+    half->push_back(static_cast<pcl::index_t>(i));
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  astar.setIndices(half);
+  astar.setEpsilon(3.0 * kDeg);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  ASSERT_FALSE(comps.empty());
+  EXPECT_EQ(astar.getNumInvalidPoints(), 1u); // 4 is in the subset, 5 is not
+  std::size_t total = 0;
+  for (const auto& c : comps)
+    for (auto i : c.indices) {
+      EXPECT_EQ(i % 2, 0) << "a point outside the given indices was labelled";
+      ++total;
+    }
+  EXPECT_EQ(total, astar.getNumValidPoints());
+  const auto& labels = astar.getLabels();
+  for (std::size_t i = 1; i < cloud->size(); i += 2)
+    EXPECT_EQ(labels[i], 0u);
+  EXPECT_EQ(labels[4], 0u);
+  // Without indices, the invalid points are counted and labelled 0.
+  pcl::StarDecomposition<pcl::PointNormal> all;
+  all.setInputCloud(cloud);
+  all.setEpsilon(3.0 * kDeg);
+  all.extract(comps);
+  EXPECT_EQ(all.getNumInvalidPoints(), 2u);
+  EXPECT_EQ(all.getLabels()[4], 0u);
+  EXPECT_EQ(all.getLabels()[5], 0u);
+}
+
+TEST(StarDecomposition, SeparateNormalsAndOtherTypes)
+{
+  const auto with = lCloud(4000);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  for (const auto& p : *with) {
+    xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
+  }
+  pcl::StarDecomposition<pcl::PointXYZ, pcl::Normal> sep;
+  sep.setInputCloud(xyz);
+  sep.setEpsilon(3.0 * kDeg);
+  std::vector<pcl::PointIndices> comps;
+  sep.extract(comps);
+  EXPECT_TRUE(comps.empty()) << "no normals: empty output";
+  sep.setInputNormals(normals);
+  sep.extract(comps);
+  pcl::StarDecomposition<pcl::PointNormal> same;
+  same.setInputCloud(with);
+  same.setEpsilon(3.0 * kDeg);
+  std::vector<pcl::PointIndices> comps2;
+  same.extract(comps2);
+  ASSERT_EQ(comps.size(), comps2.size());
+  for (std::size_t c = 0; c < comps.size(); ++c)
+    EXPECT_EQ(comps[c].indices, comps2[c].indices);
+  // Wrong-sized normals: empty output, no crash.
+  pcl::PointCloud<pcl::Normal>::Ptr few(new pcl::PointCloud<pcl::Normal>(*normals));
+  few->resize(10);
+  sep.setInputNormals(few);
+  sep.extract(comps);
+  EXPECT_TRUE(comps.empty());
+  EXPECT_TRUE(sep.getGuards()->empty());
+}
+
+TEST(StarDecomposition, AutomaticEpsilonAndSearchMethod)
+{
+  const auto cloud = lCloud(6000);
+  pcl::StarDecomposition<pcl::PointNormal> a, b;
+  a.setInputCloud(cloud);
+  b.setInputCloud(cloud);
+  b.setSearchMethod(pcl::search::KdTree<pcl::PointNormal>::Ptr(new pcl::search::KdTree<pcl::PointNormal>));
+  std::vector<pcl::PointIndices> ca, cb;
+  a.extract(ca);
+  b.extract(cb);
+  EXPECT_TRUE(a.getAutomaticEpsilon());
+  EXPECT_GT(a.getEpsilon(), 0.0);
+  EXPECT_LE(a.getEpsilon(), 10.0 * kDeg);
+  EXPECT_DOUBLE_EQ(a.getEpsilon(), b.getEpsilon()) << "same estimate with a user search";
+  EXPECT_EQ(ca.size(), cb.size());
+  EXPECT_GE(a.getEpsilonEstimate().literal_max, 0.0);
+}
+
+TEST(EpsilonEstimation, PaperRuleIsFragileRobustRuleIsNot)
+{
+  // On a sampled torus the literal rule (max over points) is dominated by the points whose
+  // neighbours are back points, the robust one by the gap across the hole.
+  const auto s = pcl_astar::test::sampleTorus(20000, 1.0, 0.3, 3);
+  const auto cloud = toCloud(s);
+  const auto arrays = pcl_astar::toCloudArrays(*cloud, *cloud, nullptr, 3);
+  const auto paper = pcl_astar::estimateEpsilon(arrays, pcl_astar::EpsilonRule::Paper);
+  const auto robust = pcl_astar::estimateEpsilon(arrays, pcl_astar::EpsilonRule::Robust);
+  std::printf("[ info ] torus 20k: paper epsilon %.2f deg, robust %.2f deg (delta median %.4f)\n",
+              paper.epsilon / kDeg, robust.epsilon / kDeg, robust.delta_median);
+  EXPECT_GT(paper.epsilon, 20.0 * kDeg);
+  EXPECT_GE(robust.epsilon, 0.5 * kDeg);
+  EXPECT_LE(robust.epsilon, 5.0 * kDeg);
+  EXPECT_THROW(pcl_astar::estimateEpsilon(arrays, pcl_astar::EpsilonRule::Robust, 0.0),
+               std::invalid_argument);
+  pcl_astar::CloudArrays tiny;
+  EXPECT_THROW(pcl_astar::estimateEpsilon(tiny, pcl_astar::EpsilonRule::Robust),
+               std::invalid_argument);
+}
+
+TEST(StarDecomposition, TwoDimensional)
+{
+  // A 2D L as a planar cloud: decomposed in 2D it needs one or two guards.
+  const std::vector<pcl_astar::test::Box> l2 = {{{0, 0}, {2, 1}}, {{0, 1}, {1, 2}}};
+  const auto cloud = toCloud(pcl_astar::test::sampleBoxUnion(l2, 3000, 5));
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  astar.setDimension(2);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  EXPECT_GE(comps.size(), 1u);
+  EXPECT_LE(comps.size(), 2u);
+  EXPECT_DOUBLE_EQ(astar.getCoverageReached(), 1.0);
+  const auto guards = astar.getGuards();
+  for (const auto& g : *guards)
+    EXPECT_EQ(g.z, 0.f);
+}
+
+TEST(StarDecomposition, EmptyAndDegenerateInputs)
+{
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps); // no input at all
+  EXPECT_TRUE(comps.empty());
+  pcl::PointCloud<pcl::PointNormal>::Ptr empty(new pcl::PointCloud<pcl::PointNormal>);
+  astar.setInputCloud(empty);
+  astar.extract(comps);
+  EXPECT_TRUE(comps.empty());
+  // All invalid.
+  pcl::PointCloud<pcl::PointNormal>::Ptr bad(new pcl::PointCloud<pcl::PointNormal>);
+  pcl::PointNormal p;
+  p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  p.normal_x = 1.f;
+  bad->push_back(p);
+  bad->push_back(p);
+  astar.setInputCloud(bad);
+  astar.extract(comps);
+  EXPECT_TRUE(comps.empty());
+  EXPECT_EQ(astar.getLabels().size(), 2u);
+  // A single point: one guard, itself seen.
+  pcl::PointCloud<pcl::PointNormal>::Ptr one(new pcl::PointCloud<pcl::PointNormal>);
+  p.x = p.y = p.z = 0.f;
+  p.normal_x = 0.f;
+  p.normal_z = 1.f;
+  one->push_back(p);
+  astar.setInputCloud(one);
+  astar.extract(comps);
+  ASSERT_EQ(comps.size(), 1u);
+  EXPECT_EQ(comps[0].indices.size(), 1u);
+  // Duplicate points and all points coplanar in 3D.
+  pcl::PointCloud<pcl::PointNormal>::Ptr plane(new pcl::PointCloud<pcl::PointNormal>);
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) {
+      p.x = static_cast<float>(i);
+      p.y = static_cast<float>(j);
+      plane->push_back(p);
+      if (i == j)
+        plane->push_back(p);
+    }
+  astar.setInputCloud(plane);
+  astar.extract(comps);
+  ASSERT_FALSE(comps.empty());
+  EXPECT_DOUBLE_EQ(astar.getCoverageReached(), 1.0);
+  EXPECT_LE(comps.size(), 2u) << "a plane seen from its inner side is one component";
+}
+
+TEST(StarDecomposition, NonsenseParametersThrow)
+{
+  pcl::StarDecomposition<pcl::PointNormal> a;
+  EXPECT_THROW(a.setEpsilon(0.0), pcl::PCLException);
+  EXPECT_THROW(a.setEpsilon(M_PI), pcl::PCLException);
+  EXPECT_THROW(a.setCoverage(0.0), pcl::PCLException);
+  EXPECT_THROW(a.setCoverage(1.01), pcl::PCLException);
+  EXPECT_THROW(a.setCoverage(std::nan("")), pcl::PCLException);
+  EXPECT_THROW(a.setExpansionConstant(0.0), pcl::PCLException);
+  EXPECT_THROW(a.setExpansionConstant(-1.0), pcl::PCLException);
+  EXPECT_THROW(a.setNumberOfThreads(-2), pcl::PCLException);
+  EXPECT_THROW(a.setLeafSize(0), pcl::PCLException);
+  EXPECT_THROW(a.setDimension(4), pcl::PCLException);
+  EXPECT_THROW(a.setCandidatePull(1.0), pcl::PCLException);
+  EXPECT_THROW(a.setAutomaticEpsilon(pcl_astar::EpsilonRule::Robust, 0.0), pcl::PCLException);
+  EXPECT_DOUBLE_EQ(a.getCoverage(), 1.0) << "a rejected value leaves the old one";
+}
+
+TEST(StarDecomposition, SameSeedSameLabelsForOneAndTwoThreads)
+{
+  const auto cloud = toCloud(pcl_astar::test::sampleTorus(10000, 1.0, 0.3, 12));
+  std::vector<std::uint32_t> labels[2];
+  for (int t = 1; t <= 2; ++t) {
+    pcl::StarDecomposition<pcl::PointNormal> a;
+    a.setInputCloud(cloud);
+    a.setSeed(7);
+    a.setNumberOfThreads(t);
+    std::vector<pcl::PointIndices> comps;
+    a.extract(comps);
+    labels[t - 1] = a.getLabels();
+  }
+  EXPECT_EQ(labels[0], labels[1]);
+}
