@@ -418,9 +418,12 @@ TEST_F(ToolTest, DecompDefaultOutputNameAndMeshInput)
   ASSERT_EQ(pcl::io::loadPCDFile(path("l_astar.pcd"), out), 0) << "default output name";
   // The L's vertices with area-weighted normals: every normal points out of the solid, so a
   // step along it leaves the three cubes and a step against it enters them.
-  auto inside = [](double x, double y, double z) {
+  // (The mesh repeats the corners of every face, so a corner may carry one face's normal only:
+  // the inward step may end on the boundary, hence closed cubes for it, open for the outward.)
+  auto inside = [](double x, double y, double z, double tol) {
     auto in = [&](double cx, double cy, double cz) {
-      return x > cx && x < cx + 1 && y > cy && y < cy + 1 && z > cz && z < cz + 1;
+      return x > cx - tol && x < cx + 1 + tol && y > cy - tol && y < cy + 1 + tol &&
+             z > cz - tol && z < cz + 1 + tol;
     };
     return in(0, 0, 0) || in(1, 0, 0) || in(0, 1, 0);
   };
@@ -428,8 +431,8 @@ TEST_F(ToolTest, DecompDefaultOutputNameAndMeshInput)
   for (const auto& p : out) {
     EXPECT_NEAR(std::sqrt(p.normal_x * p.normal_x + p.normal_y * p.normal_y + p.normal_z * p.normal_z), 1.0, 1e-5);
     const double e = 0.01;
-    EXPECT_FALSE(inside(p.x + e * p.normal_x, p.y + e * p.normal_y, p.z + e * p.normal_z));
-    EXPECT_TRUE(inside(p.x - e * p.normal_x, p.y - e * p.normal_y, p.z - e * p.normal_z))
+    EXPECT_FALSE(inside(p.x + e * p.normal_x, p.y + e * p.normal_y, p.z + e * p.normal_z, -1e-6));
+    EXPECT_TRUE(inside(p.x - e * p.normal_x, p.y - e * p.normal_y, p.z - e * p.normal_z, 1e-6))
         << p.x << " " << p.y << " " << p.z;
   }
   const std::string js = readAll(path("l.json"));
