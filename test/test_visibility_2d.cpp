@@ -6,6 +6,7 @@
  */
 #include "shapes.h"
 
+#include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/core/visibility.h>
 
 #include <gtest/gtest.h>
@@ -239,5 +240,77 @@ TEST(EpsilonVisibility2D, PolygonsAgainstExactVisibility)
     EXPECT_EQ(r.viewpoints, 10u);
     EXPECT_GE(r.pr.precision(), c.min_precision) << c.file;
     EXPECT_GE(r.pr.recall(), c.min_recall) << c.file;
+  }
+}
+
+TEST(StarDecomposition2D, PolygonsAreCoveredByTrulyStarShapedComponents)
+{
+  if (!haveData())
+    GTEST_SKIP() << "shared 2D polygons not found under " << PCL_ASTAR_SHARED_DATA_DIR << "/2d";
+  // Decompose the sampled polygons in 2D and measure, with exact segment tests, the fraction of
+  // each component's points that its guard truly sees (what a user placing cameras needs).
+  struct Case {
+    const char* file;
+    std::size_t samples;
+    double eps_deg;
+    double min_true_fraction;
+  };
+  // Measured with the default candidate pull of 0.2 (fraction, worst component): dude 0.999
+  // (0.98), eberly3 1.000 (1.00), hilbert 0.959 (0.63), eberly6 0.926 (0.48). With the pull at
+  // 0 (guards on the kernel's border, on some wall's line) hilbert fell to 0.07: that is why
+  // candidates are pulled inward. Before guards were kept inside the shape (candidates and
+  // starts whose nearest sample faces them are refused), eberly6 had a guard in a hole (0.86).
+  // Eberly6's guards near its small holes see walls at grazing angles where buckets hold no
+  // back sample; the bounds sit just under the measurements.
+  const Case cases[] = {{"dude.poly", 10000, 1.0, 0.99},
+                        {"eberly3.poly", 10000, 1.0, 0.99},
+                        {"hilbert.poly", 20000, 1.0, 0.94},
+                        {"eberly6.poly", 20000, 0.5, 0.91}};
+  for (const Case& c : cases) {
+    Polygon poly;
+    ASSERT_TRUE(readPoly(polyPath(c.file), poly));
+    const auto es = edges(poly);
+    const Sampled smp = sampleEdges(es, c.samples);
+    const PointData<2> data(smp.s.pos.data(), smp.s.nrm.data(), smp.s.size());
+    DecompositionOptions opt;
+    opt.epsilon = c.eps_deg * M_PI / 180.0;
+    opt.seed = 1;
+    StarDecomposer<2> dec(data, opt);
+    const auto r = dec.run();
+    EXPECT_EQ(r.covered, smp.s.size()) << c.file;
+    EXPECT_GE(r.guards.size(), r.lower_bound) << c.file;
+    std::size_t truly = 0, total = 0;
+    double worst = 1.0;
+    for (std::size_t g = 0; g < r.guards.size(); ++g) {
+      const std::array<double, 2> gp{r.guards[g][0], r.guards[g][1]};
+      double clearance = INFINITY;
+      for (const auto& e : es)
+        clearance = std::min(clearance, distanceToEdge(e, gp[0], gp[1]));
+      const double diag = std::hypot(poly.maxx - poly.minx, poly.maxy - poly.miny);
+      // Inside, or on the boundary (a seed that only sees itself from its own position).
+      EXPECT_TRUE(insidePolygon(es, gp[0], gp[1]) || clearance < 1e-9 * diag)
+          << c.file << ": guard " << g << " at " << gp[0] << ", " << gp[1] << " is outside";
+      std::size_t t = 0, n = 0;
+      for (std::size_t k = 0; k < smp.s.size(); ++k) {
+        if (r.label[k] != static_cast<std::int32_t>(g))
+          continue;
+        ++n;
+        const std::array<double, 2> p{smp.s.pos[2 * k], smp.s.pos[2 * k + 1]};
+        bool visible = true;
+        for (std::size_t e = 0; e < es.size() && visible; ++e)
+          if (e != smp.edge_of[k] && segmentsMeet(gp, p, es[e]))
+            visible = false;
+        t += visible;
+      }
+      truly += t;
+      total += n;
+      if (n > 0)
+        worst = std::min(worst, static_cast<double>(t) / static_cast<double>(n));
+    }
+    const double fraction = static_cast<double>(truly) / static_cast<double>(total);
+    std::printf("[ info ] %-13s %zu samples, eps %.1f deg: %zu guards, lower bound %zu, truly "
+                "visible from own guard %.4f (worst component %.4f)\n",
+                c.file, smp.s.size(), c.eps_deg, r.guards.size(), r.lower_bound, fraction, worst);
+    EXPECT_GE(fraction, c.min_true_fraction) << c.file;
   }
 }

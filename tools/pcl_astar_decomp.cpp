@@ -70,6 +70,8 @@ printHelp(const char* prog)
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
   print_info("    -dim d             2 | 3 | auto (2D if z and normal_z are constant 0) (default: auto)\n");
   print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
+  print_info("    -pull f            candidates this far from a kernel vertex toward its\n"
+             "                       interior point, [0, 1)                (default: 0.2)\n");
   print_info("    -lb-samples n      random samples for the lower bound, 0 = skip (default: 200)\n");
   print_info("    -guards file.pcd   also write the guards (x y z label)\n");
   print_info("    -json file.json    also write a summary\n");
@@ -145,7 +147,7 @@ main(int argc, char** argv)
   if (!pcl_astar::tools::splitArguments(
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
-           "-lb-samples", "-guards", "-json", "-leaf"},
+           "-lb-samples", "-guards", "-json", "-leaf", "-pull"},
           {"-tree", "-quiet"}, files))
     return 1;
   if (files.empty() || files.size() > 2) {
@@ -221,6 +223,11 @@ main(int argc, char** argv)
   }
   if (!parseInteger(argc, argv, "-leaf", leaf) || leaf < 1) {
     print_error("-leaf must be a whole number of at least 1.\n");
+    return 1;
+  }
+  double pull = 0.2;
+  if (!parseDouble(argc, argv, "-pull", pull) || !std::isfinite(pull) || pull < 0.0 || pull >= 1.0) {
+    print_error("-pull must be in [0, 1).\n");
     return 1;
   }
   const std::string dim_s = stringArg(argc, argv, "-dim", "auto");
@@ -353,6 +360,7 @@ main(int argc, char** argv)
     astar.setUseBoxTree(find_switch(argc, argv, "-tree"));
     astar.setLeafSize(static_cast<std::size_t>(leaf));
     astar.setLowerBoundSamples(static_cast<std::size_t>(lb));
+    astar.setCandidatePull(pull);
     if (!quiet)
       astar.setProgressCallback([&last](std::size_t guards, double cov) {
         const auto now = std::chrono::steady_clock::now();
@@ -454,7 +462,7 @@ main(int argc, char** argv)
          << "  \"parameters\": {\"expand\": \"" << expand_s << "\", \"c\": " << c
          << ", \"coverage\": " << coverage << ", \"seed\": " << seed << ", \"threads\": "
          << threads << ", \"box_tree\": " << (find_switch(argc, argv, "-tree") ? "true" : "false")
-         << ", \"leaf\": " << leaf << ", \"lower_bound_samples\": " << lb << "},\n"
+         << ", \"leaf\": " << leaf << ", \"pull\": " << pull << ", \"lower_bound_samples\": " << lb << "},\n"
          << "  \"seed\": " << seed << ",\n"
          << "  \"queries\": " << stats.queries << ",\n"
          << "  \"kernels\": " << stats.kernels << ",\n"

@@ -114,6 +114,7 @@ StarDecomposer<D>::visibleSet(const double* x, std::vector<std::uint32_t>& out)
 template <int D>
 void
 StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates,
+                            std::size_t required,
                             std::vector<std::size_t>& sizes)
 {
   sizes.assign(candidates.size(), 0);
@@ -125,9 +126,13 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
 #else
     const int t = 0;
 #endif
-    sizes[static_cast<std::size_t>(c)] =
-        queries_pool_[static_cast<std::size_t>(t)].compute(candidates[static_cast<std::size_t>(c)].data(),
-                                                           opt_.method);
+    auto& q = queries_pool_[static_cast<std::size_t>(t)];
+    const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data(), opt_.method);
+    // A candidate that lost the point the guard must keep, or that is outside the shape (its
+    // nearest sample faces it: the kernel of a partial visible set can reach through parts of
+    // the surface that are not in the set), counts as no candidate.
+    const bool keeps = required == kNone || q.visibleMask()[required];
+    sizes[static_cast<std::size_t>(c)] = keeps && !q.nearestIsBackPoint() ? size : 0;
   }
   queries_ += candidates.size();
 }
@@ -136,7 +141,8 @@ template <int D>
 void
 StarDecomposer<D>::expand(std::array<double, D>& x,
                           std::vector<std::uint32_t>& v,
-                          std::uint64_t& rng)
+                          std::uint64_t& rng,
+                          std::size_t required)
 {
   if (opt_.expansion == Expansion::None || v.empty())
     return;
@@ -177,7 +183,7 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
         candidates.push_back(candidate(k.vertices[idx[i]]));
       }
     }
-    evaluate(candidates, sizes);
+    evaluate(candidates, required, sizes);
     std::size_t best = 0;
     for (std::size_t c = 1; c < candidates.size(); ++c)
       if (sizes[c] > sizes[best])
@@ -233,20 +239,34 @@ StarDecomposer<D>::run()
     }
     if (!found)
       break;
+    // Start just inside the seed point. Should that start not see it (a sliver thinner than
+    // the offset, a reflex corner), come closer, and finally start at the point itself, which
+    // always sees itself: so every guard covers at least its seed and the loop ends. (Going
+    // deeper instead could cross a thin wall and put the guard outside the shape.)
     std::array<double, D> x;
-    for (int j = 0; j < D; ++j)
-      x[j] = pos_[seed_point * D + j] - offset * nrm_[seed_point * D + j];
-    visibleSet(x.data(), v);
-    if (!std::binary_search(v.begin(), v.end(), seed_point)) {
-      seen[seed_point] = 1; // cannot be guarded from just inside itself: give up on it as a seed
-      ++r.unguardable;
+    bool sees_seed = false;
+    for (const double depth : {1.0, 0.1, 0.01, 0.0}) {
+      for (int j = 0; j < D; ++j)
+        x[j] = pos_[seed_point * D + j] - depth * offset * nrm_[seed_point * D + j];
+      visibleSet(x.data(), v);
+      // (Outside the shape when the nearest sample faces the start: a sliver thinner than the
+      // offset was crossed.)
+      sees_seed = std::binary_search(v.begin(), v.end(), seed_point) &&
+                  !queries_pool_[0].nearestIsBackPoint();
+      if (sees_seed)
+        break;
+      if (depth == 1.0)
+        ++r.unguardable;
+    }
+    if (!sees_seed) { // cannot happen (a guard at a point sees it); be safe against loops
+      seen[seed_point] = 1;
       continue;
     }
     if (opt_.lower_bound_samples > 0) {
       seed_points.push_back(seed_point);
       seed_sets.push_back(v); // before expansion: a lower-bound candidate for free
     }
-    expand(x, v, rng);
+    expand(x, v, rng, seed_point);
     const auto g = static_cast<std::int32_t>(r.guards.size());
     for (const std::uint32_t i : v) {
       if (!seen[i] || r.label[i] < 0) {

@@ -187,7 +187,7 @@ public:
     options_.lower_bound_samples = n;
   }
   /** \brief Fraction of the way from a kernel vertex to the kernel's interior point where
-   * candidates are placed, in [0, 1) (default 0.05). \throws pcl::PCLException otherwise */
+   * candidates are placed, in [0, 1) (default 0.2). \throws pcl::PCLException otherwise */
   void
   setCandidatePull(double pull);
   void

@@ -36,8 +36,10 @@ struct DecompositionOptions {
   int threads = 0; ///< 0: all hardware threads; results do not depend on it
   QueryMethod method = QueryMethod::FlatScan;
   /** Candidates are kernel vertices pulled this fraction of the way to the kernel's interior
-   * point: a vertex itself sees some point edge-on. In [0, 1). */
-  double candidate_pull = 0.05;
+   * point: a vertex itself lies on some visible point's tangent line and sees along walls,
+   * where epsilon-visibility is least accurate. In [0, 1). 0.2 measured best on the 2D
+   * polygons against exact visibility (docs/decomposition.md). */
+  double candidate_pull = 0.2;
   /** A new guard starts at its random point p moved inward by this fraction of the bounding
    * box diagonal along -n_p, off the surface (a guard exactly on a sample sits on its plane). */
   double guard_offset = 1e-4;
@@ -62,8 +64,8 @@ struct DecompositionResult {
   std::vector<std::int32_t> label;
   std::size_t covered = 0;
   double coverage = 0.0;
-  /** Points picked as guard seeds that their own start position did not see (never covered
-   * unless another guard sees them). */
+  /** Seed points not seen from their usual start just inside them, for which a closer start
+   * or the point itself was used. */
   std::size_t unguardable = 0;
   /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
    * sets (Section 7). 0 when not computed. */
@@ -94,10 +96,18 @@ public:
   DecompositionResult<D>
   run();
 
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
   /** Expand a guard x with visible set (input indices) v; returns the final guard and set.
-   * The set's size never decreases. Exposed for tests. */
+   * The set's size never decreases, and a move is taken only if the new set still holds the
+   * point \a required (the guard's seed, so that every guard covers its seed; kNone: none).
+   * By Lemma 5.3 a kernel point sees all of v; with epsilon-visibility a back point near the
+   * new guard can still hide some of it, which is why this is checked. Exposed for tests. */
   void
-  expand(std::array<double, D>& x, std::vector<std::uint32_t>& v, std::uint64_t& rng_state);
+  expand(std::array<double, D>& x,
+         std::vector<std::uint32_t>& v,
+         std::uint64_t& rng_state,
+         std::size_t required = kNone);
 
   /** Bounding box of the points, and the kernel clipping box (10% larger on every side). */
   const std::array<double, D>&
@@ -122,7 +132,9 @@ private:
   visibleSet(const double* x, std::vector<std::uint32_t>& out);
   /** Sizes of the visible sets of the candidates, computed in parallel. */
   void
-  evaluate(const std::vector<std::array<double, D>>& candidates, std::vector<std::size_t>& sizes);
+  evaluate(const std::vector<std::array<double, D>>& candidates,
+           std::size_t required,
+           std::vector<std::size_t>& sizes);
 
   const PointData<D>& data_;
   DecompositionOptions opt_;

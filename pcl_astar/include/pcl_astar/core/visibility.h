@@ -7,6 +7,7 @@
 #include <pcl_astar/core/point_data.h>
 #include <pcl_astar/pcl_astar_export.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -112,6 +113,22 @@ public:
   {
     return stats_;
   }
+  /** \brief Whether the sample nearest to the last guard is one of its back points: the
+   * guard is then on the outer side of the surface closest to it, i.e. outside the shape (the
+   * sign test of an oriented point cloud). Both methods agree except for exact distance ties.
+   * The box tree sees only the points it examines, but a point it skips lies behind a back
+   * point at least as near, so the answer is the same. */
+  bool
+  nearestIsBackPoint() const
+  {
+    return nearest_back_;
+  }
+  /** Distance from the last guard to the nearest sample (as above). */
+  double
+  nearestDistance() const
+  {
+    return std::sqrt(nearest_d2_);
+  }
   /** The guard of the last query. */
   const double*
   guard() const
@@ -128,6 +145,14 @@ private:
 
   void
   resetBuckets();
+  void
+  updateNearest(double d2, bool back)
+  {
+    if (d2 < nearest_d2_) {
+      nearest_d2_ = d2;
+      nearest_back_ = back;
+    }
+  }
   void
   updateBack(std::int64_t b, double d2)
   {
@@ -165,7 +190,8 @@ private:
   std::vector<std::uint32_t> stack_;
   std::vector<std::uint32_t> loose_; // leaves whose points were evaluated one by one
   QueryStats stats_;
-  bool last_was_tree_ = false;
+  double nearest_d2_ = kInf;
+  bool nearest_back_ = false;
 };
 
 extern template class EpsilonVisibilityQuery<2>;

@@ -206,6 +206,8 @@ EpsilonVisibilityQuery<D>::compute(const double* x, QueryMethod method)
   stats_ = QueryStats{};
   visible_.assign(data_.size(), 0);
   num_visible_ = 0;
+  nearest_d2_ = kInf;
+  nearest_back_ = false;
   if (data_.size() == 0)
     return 0;
   if (method == QueryMethod::FlatScan)
@@ -229,6 +231,7 @@ EpsilonVisibilityQuery<D>::computeFlat()
     evaluate(i, d2, b, back);
     bucket_[i] = b;
     key_[i] = back ? -d2 : d2;
+    updateNearest(d2, back);
     if (back) {
       updateBack(b, d2);
       ++stats_.back_points_seen;
@@ -289,6 +292,7 @@ EpsilonVisibilityQuery<D>::computeTree()
         evaluate(i, d2, pb, back);
         bucket_[i] = pb;
         key_[i] = back ? -d2 : d2;
+        updateNearest(d2, back);
         if (back) {
           updateBack(pb, d2);
           ++stats_.back_points_seen;
@@ -337,6 +341,7 @@ EpsilonVisibilityQuery<D>::computeTree()
         pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
         const bool back = nd < 0.0;
         key_[i] = back ? -d2 : d2;
+        updateNearest(d2, back);
         if (back) {
           ++back_seen;
           updateBack(it.bucket, d2);
