@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -27,7 +28,10 @@ struct RunResult {
 RunResult
 runTool(const std::string& tool, const std::string& args)
 {
-  const fs::path log = fs::temp_directory_path() / ("pcl_astar_tool_" + std::to_string(::rand()) + ".log");
+  // Unique per process and call: ctest runs several test processes at once.
+  static int calls = 0;
+  const fs::path log = fs::temp_directory_path() / ("pcl_astar_tool_" + std::to_string(::getpid()) +
+                                                    "_" + std::to_string(++calls) + ".log");
   const std::string cmd = "'" + tool + "' " + args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);
