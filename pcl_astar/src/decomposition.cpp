@@ -73,8 +73,11 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
   if (opt_.method == QueryMethod::BoxTree && !data.hasTree() && data.size() > 0)
     throw std::invalid_argument("box-tree queries need PointData built with a tree");
   queries_pool_.reserve(static_cast<std::size_t>(threads_));
+  thread_best_.resize(static_cast<std::size_t>(threads_));
   for (int t = 0; t < threads_; ++t)
     queries_pool_.emplace_back(data_, opt_.epsilon);
+  // The main thread's query (the sequential ones: starts, lower-bound sets) may use them all.
+  queries_pool_[0].setThreads(threads_);
   const std::size_t n = data_.size();
   pos_.resize(n * D);
   nrm_.resize(n * D);
@@ -119,6 +122,10 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
 {
   sizes.assign(candidates.size(), 0);
   const auto count = static_cast<long>(candidates.size());
+  // Each thread keeps the visible set of its best candidate (largest, then lowest index), so
+  // the winner need not be queried again; the reduction below is in candidate order.
+  for (auto& b : thread_best_)
+    b = ThreadBest{};
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (count > 1 && threads_ > 1)
   for (long c = 0; c < count; ++c) {
 #ifdef _OPENMP
@@ -132,7 +139,14 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
     // nearest sample faces it: the kernel of a partial visible set can reach through parts of
     // the surface that are not in the set), counts as no candidate.
     const bool keeps = required == kNone || q.visibleMask()[required];
-    sizes[static_cast<std::size_t>(c)] = keeps && !q.nearestIsBackPoint() ? size : 0;
+    const std::size_t value = keeps && !q.nearestIsBackPoint() ? size : 0;
+    sizes[static_cast<std::size_t>(c)] = value;
+    ThreadBest& b = thread_best_[static_cast<std::size_t>(t)];
+    if (value > 0 && (value > b.size || (value == b.size && static_cast<std::size_t>(c) < b.candidate))) {
+      b.size = value;
+      b.candidate = static_cast<std::size_t>(c);
+      b.set = q.visibleIndices();
+    }
   }
   queries_ += candidates.size();
 }
@@ -191,9 +205,18 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
     const std::size_t current = v.size();
     if (sizes[best] <= current)
       return; // no candidate sees more: keep (x, v)
-    // Move to the best candidate (its set is larger, so the set never shrinks).
+    // Move to the best candidate (its set is larger, so the set never shrinks). Its set was
+    // kept by the thread that computed it.
     x = candidates[best];
-    visibleSet(x.data(), v);
+    bool taken = false;
+    for (auto& b : thread_best_)
+      if (b.candidate == best && b.size == sizes[best]) {
+        v.swap(b.set);
+        taken = true;
+        break;
+      }
+    if (!taken)
+      visibleSet(x.data(), v);
     ++rounds_;
     const double gain = static_cast<double>(v.size()) - static_cast<double>(current);
     if (opt_.expansion == Expansion::Limited && !(gain > min_gain))

@@ -140,6 +140,12 @@ private:
   DecompositionOptions opt_;
   int threads_ = 1;
   std::vector<EpsilonVisibilityQuery<D>> queries_pool_;
+  struct ThreadBest {
+    std::size_t size = 0;
+    std::size_t candidate = static_cast<std::size_t>(-1);
+    std::vector<std::uint32_t> set;
+  };
+  std::vector<ThreadBest> thread_best_;
   std::array<double, D> lo_{}, hi_{}, clip_lo_{}, clip_hi_{};
   double diagonal_ = 0.0;
   std::size_t queries_ = 0, kernels_ = 0, kernel_failures_ = 0, rounds_ = 0;

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace pcl_astar {
@@ -79,6 +80,15 @@ public:
   data() const
   {
     return data_;
+  }
+
+  /** \brief Threads for one flat-scan query (default 1). Used only when the library is built
+   * with OpenMP, the cloud has at least 20,000 points and the call is not already inside a
+   * parallel region; the result is the same for any count. */
+  void
+  setThreads(int threads)
+  {
+    threads_ = threads < 1 ? 1 : threads;
   }
 
   /** \brief Compute the visible set of guard x (D finite coordinates).
@@ -192,6 +202,8 @@ private:
   QueryStats stats_;
   double nearest_d2_ = kInf;
   bool nearest_back_ = false;
+  int threads_ = 1;
+  std::vector<std::vector<std::pair<std::int64_t, double>>> chunk_back_;
 };
 
 extern template class EpsilonVisibilityQuery<2>;

@@ -10,6 +10,11 @@
 #include <pcl_astar/core/visibility.h>
 
 #include <algorithm>
+#include <utility>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -224,30 +229,105 @@ EpsilonVisibilityQuery<D>::computeFlat()
   const std::size_t n = data_.size();
   bucket_.resize(n);
   key_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    double d2;
-    std::int64_t b;
-    bool back;
-    evaluate(i, d2, b, back);
-    bucket_[i] = b;
-    key_[i] = back ? -d2 : d2;
-    updateNearest(d2, back);
-    if (back) {
-      updateBack(b, d2);
-      ++stats_.back_points_seen;
-    }
-  }
   stats_.points_examined = n;
-  for (std::size_t i = 0; i < n; ++i) {
+#ifdef _OPENMP
+  const bool parallel = threads_ > 1 && n >= 20000 && !omp_in_parallel();
+#else
+  const bool parallel = false;
+#endif
+  if (!parallel) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double d2;
+      std::int64_t b;
+      bool back;
+      evaluate(i, d2, b, back);
+      bucket_[i] = b;
+      key_[i] = back ? -d2 : d2;
+      updateNearest(d2, back);
+      if (back) {
+        updateBack(b, d2);
+        ++stats_.back_points_seen;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double k = key_[i];
+      if (k < 0.0)
+        continue;
+      const std::int64_t b = bucket_[i];
+      if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
+        visible_[data_.originalIndex(i)] = 1;
+        ++num_visible_;
+      }
+    }
+    return;
+  }
+#ifdef _OPENMP
+  // Parallel flat scan: each thread scans a contiguous chunk and keeps its own per-bucket
+  // minima (a list of touched buckets) and nearest point; the merge takes minima, which do not
+  // depend on the order, and the nearest point by (distance, storage index), like the serial
+  // loop. So the result is the same for any thread count.
+  const int threads = threads_;
+  if (chunk_back_.size() < static_cast<std::size_t>(threads))
+    chunk_back_.resize(static_cast<std::size_t>(threads));
+  std::vector<double> near_d2(static_cast<std::size_t>(threads), kInf);
+  std::vector<std::size_t> near_i(static_cast<std::size_t>(threads), n);
+  std::vector<char> near_back(static_cast<std::size_t>(threads), 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t a = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    const std::size_t z = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(threads);
+    auto& backs = chunk_back_[static_cast<std::size_t>(t)];
+    backs.clear();
+    double nd2 = kInf;
+    std::size_t ni = n;
+    bool nb = false;
+    for (std::size_t i = a; i < z; ++i) {
+      double d2;
+      std::int64_t b;
+      bool back;
+      evaluate(i, d2, b, back);
+      bucket_[i] = b;
+      key_[i] = back ? -d2 : d2;
+      if (d2 < nd2) {
+        nd2 = d2;
+        ni = i;
+        nb = back;
+      }
+      if (back)
+        backs.emplace_back(b, d2);
+    }
+    near_d2[static_cast<std::size_t>(t)] = nd2;
+    near_i[static_cast<std::size_t>(t)] = ni;
+    near_back[static_cast<std::size_t>(t)] = nb;
+  }
+  std::size_t best_i = n;
+  for (int t = 0; t < threads; ++t) {
+    const auto u = static_cast<std::size_t>(t);
+    if (near_d2[u] < nearest_d2_ || (near_d2[u] == nearest_d2_ && near_i[u] < best_i)) {
+      nearest_d2_ = near_d2[u];
+      nearest_back_ = near_back[u] != 0;
+      best_i = near_i[u];
+    }
+    for (const auto& [b, d2] : chunk_back_[u])
+      updateBack(b, d2);
+    stats_.back_points_seen += chunk_back_[u].size();
+  }
+  std::size_t visible = 0;
+#pragma omp parallel for num_threads(threads) reduction(+ : visible) schedule(static)
+  for (long li = 0; li < static_cast<long>(n); ++li) {
+    const auto i = static_cast<std::size_t>(li);
     const double k = key_[i];
     if (k < 0.0)
       continue;
     const std::int64_t b = bucket_[i];
     if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
       visible_[data_.originalIndex(i)] = 1;
-      ++num_visible_;
+      ++visible;
     }
   }
+  num_visible_ = visible;
+#endif
 }
 
 template <int D>
