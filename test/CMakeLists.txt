@@ -23,8 +23,10 @@ if(PCL_ASTAR_BUILD_TOOLS)
   target_link_libraries(test_tools PRIVATE pcl_io)
   target_compile_definitions(test_tools PRIVATE
     PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>"
-    PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>")
-  add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp)
+    PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
+    PCL_ASTAR_RENDER_TOOL="$<TARGET_FILE:pcl_astar_render>")
+  target_link_libraries(test_tools PRIVATE PNG::PNG)
+  add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp pcl_astar_render)
 endif()
 
 # Regenerates the bundled sample input (not run by the tests).

@@ -6,6 +6,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <png.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <unistd.h>
 
@@ -513,4 +516,73 @@ TEST_F(ToolTest, DecompDetects2DAndCoverage)
   const std::string js = readAll(path("r.json"));
   EXPECT_NE(js.find("\"dimension\": 2"), std::string::npos) << js;
   EXPECT_NE(js.find("\"guards\": 1,"), std::string::npos) << "a circle is convex: one guard\n" << js;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pictures
+
+namespace {
+
+const std::string kRender = PCL_ASTAR_RENDER_TOOL;
+
+/** Distinct colours of a PNG (0 when it cannot be read), and the fraction of pixels that are
+ * not the white background. */
+std::size_t
+pngColours(const std::string& path, int& w, int& h, double* drawn = nullptr)
+{
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, path.c_str()))
+    return 0;
+  img.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> buf(PNG_IMAGE_SIZE(img));
+  if (!png_image_finish_read(&img, nullptr, buf.data(), 0, nullptr))
+    return 0;
+  w = static_cast<int>(img.width);
+  h = static_cast<int>(img.height);
+  std::set<std::uint32_t> colours;
+  std::size_t non_white = 0;
+  for (std::size_t i = 0; i + 2 < buf.size(); i += 3) {
+    const std::uint32_t c = std::uint32_t{buf[i]} << 16 | std::uint32_t{buf[i + 1]} << 8 | buf[i + 2];
+    colours.insert(c);
+    non_white += c != 0xffffffu;
+  }
+  if (drawn)
+    *drawn = static_cast<double>(non_white) / static_cast<double>(buf.size() / 3);
+  return colours.size();
+}
+
+} // namespace
+
+TEST_F(ToolTest, PicturesShowTheComponents)
+{
+  const std::string comb = std::string(PCL_ASTAR_SOURCE_DIR) + "/data/comb.pcd";
+  const auto r = runTool(kDecomp, "'" + comb + "' '" + path("c.pcd") + "' -guards '" +
+                                      path("g.pcd") + "' -png '" + path("c.png") + "' -quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  int w = 0, h = 0;
+  double drawn = 0.0;
+  const std::size_t colours = pngColours(path("c.png"), w, h, &drawn);
+  EXPECT_EQ(w, 960);
+  EXPECT_EQ(h, 960);
+  // Background, borders, markers, and three components in a few shades each (flat box faces).
+  EXPECT_GE(colours, 12u) << "the picture has too few colours";
+  EXPECT_GT(drawn, 0.05) << "the picture looks blank";
+  // The render tool draws the same from the files.
+  const auto rr = runTool(kRender, "'" + path("c.pcd") + "' '" + path("g.pcd") + "' '" +
+                                       path("r.png") + "' -size 200");
+  ASSERT_EQ(rr.code, 0) << rr.output;
+  EXPECT_GE(pngColours(path("r.png"), w, h, &drawn), 12u);
+  EXPECT_GT(drawn, 0.05);
+  EXPECT_EQ(w, 400);
+  // Bad arguments: clear errors, nothing written.
+  const auto bad = runTool(kRender, "'" + path("c.pcd") + "' '" + path("x.jpg") + "'");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("must be a .png"), std::string::npos) << bad.output;
+  const auto size = runTool(kRender, "'" + path("c.pcd") + "' '" + path("y.png") + "' -size 5");
+  EXPECT_NE(size.code, 0);
+  EXPECT_NE(size.output.find("-size must be"), std::string::npos) << size.output;
+  const auto missing = runTool(kRender, "'" + path("none.pcd") + "' '" + path("z.png") + "'");
+  EXPECT_NE(missing.code, 0);
+  expectOnlyFiles({"c.pcd", "g.pcd", "c.png", "r.png"});
 }

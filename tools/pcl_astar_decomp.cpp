@@ -5,8 +5,10 @@
  * normals (Lien 2007). Writes the cloud labelled by component, the guards, a JSON summary.
  */
 #include "mesh_loading.h"
+#include "render.h"
 #include "tool_common.h"
 
+#include <pcl_astar/label_colours.h>
 #include <pcl_astar/star_decomposition.h>
 
 #define PCL_NO_PRECOMPILE
@@ -75,6 +77,8 @@ printHelp(const char* prog)
   print_info("    -lb-samples n      random samples for the lower bound, 0 = skip (default: 200)\n");
   print_info("    -guards file.pcd   also write the guards (x y z label)\n");
   print_info("    -json file.json    also write a summary\n");
+  print_info("    -png file.png      also write a picture: components in colours, guards as\n"
+             "                       ringed markers, four views (software rendering, no display)\n");
   print_info("    -quiet             no progress on stderr\n");
 }
 
@@ -147,7 +151,7 @@ main(int argc, char** argv)
   if (!pcl_astar::tools::splitArguments(
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
-           "-lb-samples", "-guards", "-json", "-leaf", "-pull"},
+           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png"},
           {"-tree", "-quiet"}, files))
     return 1;
   if (files.empty() || files.size() > 2) {
@@ -237,6 +241,11 @@ main(int argc, char** argv)
   }
   const std::string guards_path = stringArg(argc, argv, "-guards", "");
   const std::string json_path = stringArg(argc, argv, "-json", "");
+  const std::string png_path = stringArg(argc, argv, "-png", "");
+  if (!png_path.empty() && pcl_astar::tools::lowerExtension(png_path) != "png") {
+    print_error("-png %s must be a .png file.\n", png_path.c_str());
+    return 1;
+  }
   if (!guards_path.empty() && pcl_astar::tools::lowerExtension(guards_path) != "pcd") {
     print_error("-guards %s must be a .pcd file.\n", guards_path.c_str());
     return 1;
@@ -244,7 +253,7 @@ main(int argc, char** argv)
 
   // ---- outputs: checked before any work, written whole or not at all ----
   pcl_astar::tools::AtomicOutput out_cloud(output);
-  std::unique_ptr<pcl_astar::tools::AtomicOutput> out_guards, out_json;
+  std::unique_ptr<pcl_astar::tools::AtomicOutput> out_guards, out_json, out_png;
   if (!out_cloud.probe())
     return 1;
   if (!guards_path.empty()) {
@@ -255,6 +264,11 @@ main(int argc, char** argv)
   if (!json_path.empty()) {
     out_json = std::make_unique<pcl_astar::tools::AtomicOutput>(json_path);
     if (!out_json->probe())
+      return 1;
+  }
+  if (!png_path.empty()) {
+    out_png = std::make_unique<pcl_astar::tools::AtomicOutput>(png_path);
+    if (!out_png->probe())
       return 1;
   }
 
@@ -483,10 +497,32 @@ main(int argc, char** argv)
     print_error("Failed to write the outputs: %s\n", e.what());
     return 1;
   }
+  if (out_png) {
+    std::vector<pcl_astar::tools::RenderPoint> pts;
+    pts.reserve(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      const auto& p = (*cloud)[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;
+      const auto c = pcl_astar::labelColour(labels[i]);
+      pts.push_back({p.x, p.y, p.z, p.normal_x, p.normal_y, p.normal_z, c[0], c[1], c[2]});
+    }
+    std::vector<pcl_astar::tools::RenderGuard> gs;
+    const auto g = astar.getGuards();
+    for (std::size_t i = 0; i < g->size(); ++i) {
+      const auto c = pcl_astar::labelColour(static_cast<std::uint32_t>(i + 1));
+      gs.push_back({(*g)[i].x, (*g)[i].y, (*g)[i].z, c[0], c[1], c[2]});
+    }
+    std::string error;
+    if (!pcl_astar::tools::renderDecomposition(pts, gs).writePng(out_png->tempPath(), error)) {
+      print_error("Failed to write %s: %s\n", png_path.c_str(), error.c_str());
+      return 1;
+    }
+  }
   if (!out_cloud.commit() || (out_guards && !out_guards->commit()) ||
-      (out_json && !out_json->commit()))
+      (out_json && !out_json->commit()) || (out_png && !out_png->commit()))
     return 1;
-  print_info("Wrote %s%s%s\n", output.c_str(), out_guards ? (", " + guards_path).c_str() : "",
-             out_json ? (", " + json_path).c_str() : "");
+  print_info("Wrote %s%s%s%s\n", output.c_str(), out_guards ? (", " + guards_path).c_str() : "",
+             out_json ? (", " + json_path).c_str() : "", out_png ? (", " + png_path).c_str() : "");
   return 0;
 }

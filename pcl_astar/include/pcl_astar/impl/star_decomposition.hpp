@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/label_colours.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/console/print.h>
@@ -313,28 +314,10 @@ pcl::StarDecomposition<PointT, NormalT>::getColoredCloud() const
     p.x = (*input_)[i].x;
     p.y = (*input_)[i].y;
     p.z = (*input_)[i].z;
-    const std::uint32_t l = labels_[i];
-    if (l == 0) {
-      p.r = p.g = p.b = 128;
-      continue;
-    }
-    // Golden-angle hues: neighbouring labels get distant colours; same label, same colour.
-    const double h = std::fmod(static_cast<double>(l) * 137.50776405, 360.0) / 60.0;
-    const double s = 0.75, v = 0.95, c = v * s;
-    const double x = c * (1.0 - std::abs(std::fmod(h, 2.0) - 1.0));
-    double r = 0, g = 0, b = 0;
-    switch (static_cast<int>(h)) {
-    case 0: r = c; g = x; break;
-    case 1: r = x; g = c; break;
-    case 2: g = c; b = x; break;
-    case 3: g = x; b = c; break;
-    case 4: r = x; b = c; break;
-    default: r = c; b = x; break;
-    }
-    const double m = v - c;
-    p.r = static_cast<std::uint8_t>(std::lround(255.0 * (r + m)));
-    p.g = static_cast<std::uint8_t>(std::lround(255.0 * (g + m)));
-    p.b = static_cast<std::uint8_t>(std::lround(255.0 * (b + m)));
+    const auto c = pcl_astar::labelColour(labels_[i]);
+    p.r = c[0];
+    p.g = c[1];
+    p.b = c[2];
   }
   return out;
 }

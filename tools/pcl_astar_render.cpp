@@ -1,0 +1,122 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_astar_render: a PNG picture of a labelled cloud (pcl_astar_decomp's output) with its
+ * guards as markers. Software rendering: no display, GPU or VTK window needed.
+ */
+#include "render.h"
+#include "tool_common.h"
+
+#include <pcl_astar/label_colours.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <exception>
+#include <string>
+#include <vector>
+
+using namespace pcl::console;
+
+int
+main(int argc, char** argv)
+{
+  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
+    print_error("Syntax is: %s labelled.pcd [guards.pcd] out.png [-size n]\n", argv[0]);
+    print_info("  Draws the points coloured by their 'label' field (0 = grey), shaded by their\n"
+               "  normals when present, and the guards (x y z [label]) as ringed markers, in four\n"
+               "  views: iso, front (along +y), side (along -x), top (along -z).\n"
+               "    -size n   pixels per view, 64..4096 (default: 480)\n");
+    return argc < 2 ? 1 : 0;
+  }
+  std::vector<std::string> files;
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-size"}, {}, files))
+    return 1;
+  if (files.size() < 2 || files.size() > 3) {
+    print_error("Need a labelled cloud, optionally the guards, and the output .png.\n");
+    return 1;
+  }
+  const std::string cloud_path = files[0], out_path = files.back();
+  const std::string guards_path = files.size() == 3 ? files[1] : "";
+  if (pcl_astar::tools::lowerExtension(out_path) != "png") {
+    print_error("The output %s must be a .png file.\n", out_path.c_str());
+    return 1;
+  }
+  int size = 480;
+  if (find_argument(argc, argv, "-size") >= 0 &&
+      (parse_argument(argc, argv, "-size", size) < 0 || size < 64 || size > 4096)) {
+    print_error("-size must be a whole number in [64, 4096].\n");
+    return 1;
+  }
+  pcl_astar::tools::AtomicOutput out(out_path);
+  if (!out.probe())
+    return 1;
+  try {
+    pcl::PCLPointCloud2 blob;
+    if (!pcl_astar::tools::loadCloud(cloud_path, blob) ||
+        !pcl_astar::tools::checkFields(blob, cloud_path, false))
+      return 1;
+    const bool labelled = pcl_astar::tools::hasField(blob, "label");
+    if (!labelled)
+      print_warn("%s has no 'label' field: all points drawn grey.\n", cloud_path.c_str());
+    const bool normals = pcl_astar::tools::hasField(blob, "normal_x");
+    pcl::PointCloud<pcl::PointXYZL> xyzl;
+    pcl::PointCloud<pcl::Normal> nrm;
+    pcl::fromPCLPointCloud2(blob, xyzl);
+    if (normals) {
+      // (pcl::Normal has a curvature field our outputs do not carry: silence that warning.)
+      const auto level = pcl::console::getVerbosityLevel();
+      pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+      pcl::fromPCLPointCloud2(blob, nrm);
+      pcl::console::setVerbosityLevel(level);
+    }
+    std::vector<pcl_astar::tools::RenderPoint> pts;
+    for (std::size_t i = 0; i < xyzl.size(); ++i) {
+      const auto& p = xyzl[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;
+      const auto c = pcl_astar::labelColour(labelled ? p.label : 0);
+      const float nx = normals ? nrm[i].normal_x : 0.f, ny = normals ? nrm[i].normal_y : 0.f,
+                  nz = normals ? nrm[i].normal_z : 0.f;
+      pts.push_back({p.x, p.y, p.z, std::isfinite(nx) ? nx : 0.f, std::isfinite(ny) ? ny : 0.f,
+                     std::isfinite(nz) ? nz : 0.f, c[0], c[1], c[2]});
+    }
+    if (pts.empty()) {
+      print_error("%s has no finite point to draw.\n", cloud_path.c_str());
+      return 1;
+    }
+    std::vector<pcl_astar::tools::RenderGuard> guards;
+    if (!guards_path.empty()) {
+      pcl::PCLPointCloud2 gblob;
+      if (!pcl_astar::tools::loadCloud(guards_path, gblob) ||
+          !pcl_astar::tools::checkFields(gblob, guards_path, false))
+        return 1;
+      const bool glabel = pcl_astar::tools::hasField(gblob, "label");
+      pcl::PointCloud<pcl::PointXYZL> g;
+      pcl::fromPCLPointCloud2(gblob, g);
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const auto c =
+            pcl_astar::labelColour(glabel ? g[i].label : static_cast<std::uint32_t>(i + 1));
+        guards.push_back({g[i].x, g[i].y, g[i].z, c[0], c[1], c[2]});
+      }
+    }
+    const auto img = pcl_astar::tools::renderDecomposition(pts, guards, size);
+    std::string error;
+    if (!img.writePng(out.tempPath(), error)) {
+      print_error("%s\n", error.c_str());
+      return 1;
+    }
+    if (!out.commit())
+      return 1;
+    print_info("Wrote %s (%dx%d, %zu points, %zu guards)\n", out_path.c_str(), img.width(),
+               img.height(), pts.size(), guards.size());
+  }
+  catch (const std::exception& e) {
+    print_error("%s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
