@@ -17,9 +17,12 @@
   <depend>eigen</depend>
   <depend>libqhull</depend>
   <depend>boost</depend>
+  <!-- the tools' pictures -->
+  <build_depend>libpng-dev</build_depend>
+  <exec_depend>libpng-dev</exec_depend>
 
   <test_depend>gtest</test_depend>
-  <test_depend>benchmark</test_depend>
+  <!-- Google Benchmark (bench/) is optional: -DPCL_ASTAR_BUILD_BENCHMARKS=OFF without it -->
 
   <export>
     <build_type>cmake</build_type>

@@ -33,3 +33,17 @@ endif()
 add_executable(pcl_astar_generate_sample EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/data/generate_box_set.cpp)
 target_include_directories(pcl_astar_generate_sample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_astar_generate_sample PRIVATE pcl_common pcl_io)
+
+# Install into a temporary prefix and build a downstream project against it.
+add_test(NAME InstallAndConsume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+set_tests_properties(InstallAndConsume PROPERTIES TIMEOUT 600)
+
+# package.xml: well-formed (xmllint) and a valid format 3 manifest (catkin_pkg), where installed.
+find_program(XMLLINT xmllint)
+if(XMLLINT)
+  add_test(NAME PackageXmlWellFormed COMMAND ${XMLLINT} --noout ${PROJECT_SOURCE_DIR}/package.xml)
+endif()
+add_test(NAME PackageXmlIsValidFormat3
+  COMMAND bash -c "if ! /usr/bin/python3 -c 'import catkin_pkg' 2>/dev/null; then echo 'python3-catkin-pkg not installed: skipped'; exit 77; fi; /usr/bin/python3 -c \"from catkin_pkg.package import parse_package; p = parse_package('${PROJECT_SOURCE_DIR}'); assert p.package_format == 3, p.package_format; p.validate(); print(p.name, p.version, 'format', p.package_format, 'licenses', p.licenses)\"")
+set_tests_properties(PackageXmlIsValidFormat3 PROPERTIES SKIP_RETURN_CODE 77)
