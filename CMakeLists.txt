@@ -5,6 +5,7 @@ project(pcl_astar VERSION 0.1.0 LANGUAGES C CXX)
 option(PCL_ASTAR_BUILD_TOOLS "Build the command-line tools" ON)
 option(PCL_ASTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_ASTAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(PCL_ASTAR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(PCL_ASTAR_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/models"
     CACHE PATH "Folder with the shared test models (tests skip with a message when absent)")
 
@@ -16,6 +17,16 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+
+if(PCL_ASTAR_SANITIZE)
+  # This project's targets only (the directory scope of this project), not a global flag edit.
+  # Eigen turns its "malloc is already aligned" assumption off under ASan, which would make our
+  # code free Eigen-aligned buffers that Debian's (uninstrumented) PCL allocated assuming it on:
+  # keep it on, as in PCL's build (glibc's and ASan's malloc align to 16 on x86-64).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters)
 find_package(Eigen3 REQUIRED NO_MODULE)

@@ -34,10 +34,13 @@ add_executable(pcl_astar_generate_sample EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/
 target_include_directories(pcl_astar_generate_sample PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcl_astar_generate_sample PRIVATE pcl_common pcl_io)
 
-# Install into a temporary prefix and build a downstream project against it.
-add_test(NAME InstallAndConsume
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
-set_tests_properties(InstallAndConsume PROPERTIES TIMEOUT 600)
+# Install into a temporary prefix and build a downstream project against it (not in sanitizer
+# builds: an uninstrumented consumer cannot load the instrumented library).
+if(NOT PCL_ASTAR_SANITIZE)
+  add_test(NAME InstallAndConsume
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+  set_tests_properties(InstallAndConsume PROPERTIES TIMEOUT 600)
+endif()
 
 # package.xml: well-formed (xmllint) and a valid format 3 manifest (catkin_pkg), where installed.
 find_program(XMLLINT xmllint)
