@@ -3,83 +3,16 @@
  *
  * The command-line tools end to end: exit codes, messages, outputs written whole or not at all.
  */
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_types.h>
+#include "tool_runner.h"
 
 #include <png.h>
 
-#include <gtest/gtest.h>
-
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <set>
-#include <string>
-#include <unistd.h>
 
+using namespace pcl_astar_test;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct RunResult {
-  int code;
-  std::string output; // stdout and stderr
-};
-
-RunResult
-runTool(const std::string& tool, const std::string& args)
-{
-  // Unique per process and call: ctest runs several test processes at once.
-  static int calls = 0;
-  const fs::path log = fs::temp_directory_path() / ("pcl_astar_tool_" + std::to_string(::getpid()) +
-                                                    "_" + std::to_string(++calls) + ".log");
-  const std::string cmd = "'" + tool + "' " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
-
-class ToolTest : public ::testing::Test {
-protected:
-  void
-  SetUp() override
-  {
-    dir_ = fs::temp_directory_path() /
-           ("pcl_astar_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void
-  TearDown() override
-  {
-    fs::remove_all(dir_);
-  }
-  std::string
-  path(const std::string& name) const
-  {
-    return (dir_ / name).string();
-  }
-  /** No file other than the inputs may be left in the folder (no partial or temporary output). */
-  void
-  expectOnlyFiles(std::initializer_list<std::string> names) const
-  {
-    std::size_t count = 0;
-    for (const auto& e : fs::directory_iterator(dir_)) {
-      ++count;
-      bool expected = false;
-      for (const auto& n : names)
-        expected = expected || e.path().filename() == n;
-      EXPECT_TRUE(expected) << "unexpected file left behind: " << e.path();
-    }
-    EXPECT_EQ(count, names.size());
-  }
-  fs::path dir_;
-};
 
 const std::string kVisible = PCL_ASTAR_VISIBLE_TOOL;
 const std::string kSample = std::string(PCL_ASTAR_SOURCE_DIR) + "/data/box_set.pcd";

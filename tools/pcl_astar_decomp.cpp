@@ -21,6 +21,7 @@
 #include <pcl/console/time.h>
 #include <pcl/conversions.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -70,6 +71,7 @@ printHelp(const char* prog)
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
   print_info("    -seed n            random seed                           (default: 1)\n");
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
+  print_info("    -normals m         keep | flip the input's normals       (default: keep)\n");
   print_info("    -dim d             2 | 3 | auto (2D if z and normal_z are constant 0) (default: auto)\n");
   print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
   print_info("    -pull f            candidates this far from a kernel vertex toward its\n"
@@ -127,8 +129,9 @@ parseInteger(int argc, char** argv, const char* flag, long long& value)
   if (i + 1 >= argc)
     return false;
   char* end = nullptr;
+  errno = 0;
   value = std::strtoll(argv[i + 1], &end, 10);
-  return end && *end == '\0' && end != argv[i + 1];
+  return errno == 0 && end && *end == '\0' && end != argv[i + 1];
 }
 
 std::string
@@ -151,7 +154,7 @@ main(int argc, char** argv)
   if (!pcl_astar::tools::splitArguments(
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
-           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png"},
+           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals"},
           {"-tree", "-quiet"}, files))
     return 1;
   if (files.empty() || files.size() > 2) {
@@ -178,11 +181,12 @@ main(int argc, char** argv)
   // ---- options, each checked with a message naming it ----
   double eps_deg = NAN, c = 1000.0, coverage = 1.0;
   long long seed = 1, threads = 0, lb = 200, leaf = 16;
-  if (!parseDouble(argc, argv, "-epsilon", eps_deg) && stringArg(argc, argv, "-epsilon", "") != "auto") {
+  const std::string eps_s = stringArg(argc, argv, "-epsilon", "auto");
+  const bool auto_eps = eps_s == "auto";
+  if (!auto_eps && !parseDouble(argc, argv, "-epsilon", eps_deg)) {
     print_error("-epsilon needs a number of degrees (or 'auto').\n");
     return 1;
   }
-  const bool auto_eps = std::isnan(eps_deg);
   if (!auto_eps && (!std::isfinite(eps_deg) || !(eps_deg > 0.0) || !(eps_deg <= 90.0))) {
     print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
     return 1;
@@ -217,8 +221,8 @@ main(int argc, char** argv)
     print_error("-seed must be a non-negative whole number.\n");
     return 1;
   }
-  if (!parseInteger(argc, argv, "-threads", threads) || threads < 0 || threads > 1024) {
-    print_error("-threads must be a whole number in [0, 1024] (0 = all cores).\n");
+  if (!parseInteger(argc, argv, "-threads", threads) || threads < 0 || threads > 256) {
+    print_error("-threads must be a whole number in [0, 256] (0 = all cores).\n");
     return 1;
   }
   if (!parseInteger(argc, argv, "-lb-samples", lb) || lb < 0) {
@@ -232,6 +236,15 @@ main(int argc, char** argv)
   double pull = 0.2;
   if (!parseDouble(argc, argv, "-pull", pull) || !std::isfinite(pull) || pull < 0.0 || pull >= 1.0) {
     print_error("-pull must be in [0, 1).\n");
+    return 1;
+  }
+  const std::string normals_s = stringArg(argc, argv, "-normals", "keep");
+  if (normals_s == "estimate") {
+    print_error("-normals estimate is not available yet: give outward normals (or a mesh).\n");
+    return 1;
+  }
+  if (normals_s != "keep" && normals_s != "flip") {
+    print_error("-normals must be keep or flip, got '%s'.\n", normals_s.c_str());
     return 1;
   }
   const std::string dim_s = stringArg(argc, argv, "-dim", "auto");
@@ -335,6 +348,15 @@ main(int argc, char** argv)
   if (cloud->empty()) {
     print_error("The input %s has no points.\n", input.c_str());
     return 1;
+  }
+
+  if (normals_s == "flip") {
+    for (auto& p : *cloud) {
+      p.normal_x = -p.normal_x;
+      p.normal_y = -p.normal_y;
+      p.normal_z = -p.normal_z;
+    }
+    print_info("Normals flipped (-normals flip).\n");
   }
 
   // ---- dimension ----
@@ -462,6 +484,8 @@ main(int argc, char** argv)
          << "  \"valid_points\": " << astar.getNumValidPoints() << ",\n"
          << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
          << "  \"dimension\": " << dim << ",\n"
+         << "  \"normals\": \"" << normals_s << "\",\n"
+         << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
          << "  \"epsilon_radians\": " << eps << ",\n"
          << "  \"epsilon_degrees\": " << eps * 180.0 / M_PI << ",\n"
          << "  \"epsilon_estimated\": " << (auto_eps ? "true" : "false") << ",\n"

@@ -91,17 +91,48 @@ hasField(const pcl::PCLPointCloud2& cloud, const std::string& name)
   return false;
 }
 
-/** Check that the fields x y z and (when needed) normal_x normal_y normal_z are there. */
+/** A field used as a coordinate must be one 4-byte float ("SIZE 4 TYPE F COUNT 1"), which is
+ * what PCL's point types hold; anything else would be converted wrongly without a word. */
+inline bool
+checkFloatField(const pcl::PCLPointCloud2& cloud, const std::string& path, const std::string& name)
+{
+  for (const auto& f : cloud.fields)
+    if (f.name == name) {
+      if (f.datatype != pcl::PCLPointField::FLOAT32 || f.count != 1) {
+        pcl::console::print_error("Input %s: field '%s' is not one 4-byte float (datatype %d, "
+                                  "count %u); expected SIZE 4 TYPE F COUNT 1%s.\n",
+                                  path.c_str(), name.c_str(), static_cast<int>(f.datatype),
+                                  f.count,
+                                  f.datatype == pcl::PCLPointField::FLOAT64
+                                      ? " (double-precision fields are not supported)"
+                                      : "");
+        return false;
+      }
+      if (f.offset + 4 > cloud.point_step) {
+        pcl::console::print_error("Input %s: field '%s' lies outside the point record.\n",
+                                  path.c_str(), name.c_str());
+        return false;
+      }
+      return true;
+    }
+  return false;
+}
+
+/** Check that the fields x y z and (when needed) normal_x normal_y normal_z are there, as
+ * 4-byte floats. */
 inline bool
 checkFields(const pcl::PCLPointCloud2& cloud, const std::string& path, bool need_normals)
 {
-  for (const char* f : {"x", "y", "z"})
+  for (const char* f : {"x", "y", "z"}) {
     if (!hasField(cloud, f)) {
       pcl::console::print_error("Input %s has no '%s' field.\n", path.c_str(), f);
       return false;
     }
+    if (!checkFloatField(cloud, path, f))
+      return false;
+  }
   if (need_normals)
-    for (const char* f : {"normal_x", "normal_y", "normal_z"})
+    for (const char* f : {"normal_x", "normal_y", "normal_z"}) {
       if (!hasField(cloud, f)) {
         pcl::console::print_error(
             "Input %s has no '%s' field: this tool needs outward normals "
@@ -109,6 +140,9 @@ checkFields(const pcl::PCLPointCloud2& cloud, const std::string& path, bool need
             path.c_str(), f);
         return false;
       }
+      if (!checkFloatField(cloud, path, f))
+        return false;
+    }
   return true;
 }
 

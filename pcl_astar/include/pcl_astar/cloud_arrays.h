@@ -97,4 +97,38 @@ toCloudArrays(const pcl::PointCloud<PointT>& cloud,
   return out;
 }
 
+/** \brief How outward the normals look: the mean over points of n . (p - c) / |p - c|, with c
+ * the centroid. Outward normals of closed shapes scored +0.32 (a comb of boxes) to +0.85 (venus)
+ * in our tests, inward ones the opposite; mixed normals (or very elongated shapes) score near
+ * 0, so only a clearly negative score says "inward". */
+inline double
+orientationScore(const CloudArrays& a)
+{
+  const std::size_t n = a.size();
+  if (n == 0)
+    return 0.0;
+  const int d = a.dim;
+  double c[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int j = 0; j < d; ++j)
+      c[j] += a.positions[i * d + j];
+  for (int j = 0; j < d; ++j)
+    c[j] /= static_cast<double>(n);
+  double sum = 0.0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double dot = 0.0, len2 = 0.0;
+    for (int j = 0; j < d; ++j) {
+      const double v = a.positions[i * d + j] - c[j];
+      dot += v * a.normals[i * d + j];
+      len2 += v * v;
+    }
+    if (len2 > 0.0) {
+      sum += dot / std::sqrt(len2);
+      ++counted;
+    }
+  }
+  return counted ? sum / static_cast<double>(counted) : 0.0;
+}
+
 } // namespace pcl_astar

@@ -244,6 +244,13 @@ public:
   {
     return num_valid_;
   }
+  /** The orientation score of the last input (pcl_astar::orientationScore): below -0.2 the
+   * normals most likely point inward, and extract() warns. */
+  double
+  getOrientationScore() const
+  {
+    return orientation_score_;
+  }
   /** Counters and timings of the last run (queries, kernels, seconds per phase). */
   const pcl_astar::core::DecompositionResult<3>&
   getStatistics() const
@@ -286,6 +293,7 @@ private:
   std::vector<std::uint32_t> labels_;
   std::size_t num_invalid_ = 0, num_valid_ = 0;
   double seconds_epsilon_ = 0.0;
+  double orientation_score_ = 0.0;
 };
 
 } // namespace pcl

@@ -149,6 +149,12 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
              "non-finite position, %zu with a zero or non-finite normal.\n",
              num_invalid_, arrays.check.considered, arrays.check.invalid_position,
              arrays.check.invalid_normal);
+  orientation_score_ = pcl_astar::orientationScore(arrays);
+  if (orientation_score_ < -0.2)
+    PCL_WARN("[pcl::StarDecomposition::extract] The normals look inward (orientation score "
+             "%.2f; outward normals of closed shapes scored +0.3 to +0.85 in our tests). The method needs "
+             "outward normals: flip them (pcl_astar_decomp -normals flip).\n",
+             orientation_score_);
   if (arrays.size() == 0) {
     PCL_ERROR("[pcl::StarDecomposition::extract] No valid point (finite position and non-zero "
               "normal) to decompose.\n");

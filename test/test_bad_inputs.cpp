@@ -1,0 +1,323 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * One test per row of docs/bad_inputs.md: what pcl_astar_decomp does with each bad input.
+ * Every case checks the exit code, the message or the documented result, and that no partial
+ * or temporary output file is left behind.
+ */
+#include "tool_runner.h"
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <string>
+
+using namespace pcl_astar_test;
+
+namespace {
+
+const std::string kDecomp = PCL_ASTAR_DECOMP_TOOL;
+const std::string kComb = std::string(PCL_ASTAR_SOURCE_DIR) + "/data/comb.pcd";
+
+pcl::PointCloud<pcl::PointNormal>
+comb()
+{
+  pcl::PointCloud<pcl::PointNormal> c;
+  pcl::io::loadPCDFile(kComb, c);
+  return c;
+}
+
+/** Guards reported in the tool's output line "..., N guards, ...", or -1. */
+int
+guardsIn(const std::string& out)
+{
+  const auto at = out.find(" guards, lower bound");
+  if (at == std::string::npos)
+    return -1;
+  auto start = out.rfind(' ', at - 1);
+  return std::stoi(out.substr(start + 1, at - start - 1));
+}
+
+class BadInput : public ToolTest {
+protected:
+  RunResult
+  decomp(const std::string& input, const std::string& extra = "")
+  {
+    return runTool(kDecomp, "'" + input + "' '" + path("out.pcd") + "' -quiet " + extra);
+  }
+  void
+  save(const std::string& name, const pcl::PointCloud<pcl::PointNormal>& c)
+  {
+    pcl::io::savePCDFileBinary(path(name), c);
+  }
+};
+
+} // namespace
+
+TEST_F(BadInput, EmptyCloud)
+{
+  pcl::PointCloud<pcl::PointNormal> empty;
+  save("empty.pcd", empty);
+  const auto r = decomp(path("empty.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("has no points"), std::string::npos) << r.output;
+  expectOnlyFiles({"empty.pcd"});
+}
+
+TEST_F(BadInput, SinglePointIsOneComponent)
+{
+  pcl::PointCloud<pcl::PointNormal> one;
+  pcl::PointNormal p;
+  p.x = 1;
+  p.y = 2;
+  p.z = 3;
+  p.normal_x = 0;
+  p.normal_y = 0;
+  p.normal_z = 1;
+  one.push_back(p);
+  save("one.pcd", one);
+  const auto r = decomp(path("one.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 1) << r.output;
+  pcl::PointCloud<pcl::PointXYZL> out;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out), 0);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].label, 1u);
+}
+
+TEST_F(BadInput, AllNaN)
+{
+  auto c = comb();
+  c.resize(50);
+  for (auto& p : c)
+    p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  c.is_dense = false;
+  save("nan.pcd", c);
+  const auto r = decomp(path("nan.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("No valid point"), std::string::npos) << r.output;
+  expectOnlyFiles({"nan.pcd"});
+}
+
+TEST_F(BadInput, SomeNaNAndZeroNormalsGetLabelZero)
+{
+  auto c = comb();
+  for (std::size_t i = 0; i < c.size(); i += 10)
+    c[i].y = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 5; i < c.size(); i += 10)
+    c[i].normal_x = c[i].normal_y = c[i].normal_z = 0.f;
+  c.is_dense = false;
+  save("some.pcd", c);
+  const auto r = decomp(path("some.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("1600 points had a non-finite position or a zero normal"),
+            std::string::npos)
+      << r.output;
+  pcl::PointCloud<pcl::PointXYZL> out;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out), 0);
+  ASSERT_EQ(out.size(), c.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (i % 10 == 0 || i % 10 == 5)
+      EXPECT_EQ(out[i].label, 0u) << i;
+    else
+      EXPECT_GE(out[i].label, 1u) << i;
+  }
+}
+
+TEST_F(BadInput, InwardNormalsAreReportedAndCanBeFlipped)
+{
+  auto c = comb();
+  for (auto& p : c) {
+    p.normal_x = -p.normal_x;
+    p.normal_y = -p.normal_y;
+    p.normal_z = -p.normal_z;
+  }
+  save("inward.pcd", c);
+  const auto r = decomp(path("inward.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("The normals look inward"), std::string::npos) << r.output;
+  const auto flipped = decomp(path("inward.pcd"), "-normals flip");
+  ASSERT_EQ(flipped.code, 0) << flipped.output;
+  EXPECT_EQ(flipped.output.find("look inward"), std::string::npos) << flipped.output;
+  EXPECT_EQ(guardsIn(flipped.output), 3) << flipped.output;
+  const auto bad = decomp(path("inward.pcd"), "-normals sideways");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("-normals must be keep or flip"), std::string::npos);
+  const auto est = decomp(path("inward.pcd"), "-normals estimate");
+  EXPECT_NE(est.code, 0);
+  EXPECT_NE(est.output.find("not available yet"), std::string::npos);
+}
+
+TEST_F(BadInput, DuplicatePointsAreCovered)
+{
+  auto c = comb();
+  const auto n = c.size();
+  for (std::size_t i = 0; i < n; ++i)
+    c.push_back(c[i]);
+  save("dup.pcd", c);
+  const auto r = decomp(path("dup.pcd"), "-json '" + path("s.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("coverage 100.00%"), std::string::npos) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 3) << r.output;
+}
+
+TEST_F(BadInput, CoplanarPointsIn3D)
+{
+  pcl::PointCloud<pcl::PointNormal> plane;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      pcl::PointNormal p;
+      p.x = static_cast<float>(i);
+      p.y = static_cast<float>(j);
+      p.z = 5.f;
+      p.normal_x = p.normal_y = 0.f;
+      p.normal_z = 1.f;
+      plane.push_back(p);
+    }
+  save("plane.pcd", plane);
+  const auto r = decomp(path("plane.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("coverage 100.00%"), std::string::npos) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 1) << "a plane seen from its inner side\n" << r.output;
+}
+
+TEST_F(BadInput, LargeCoordinateOffsetGivesTheSameDecomposition)
+{
+  // The comb scaled to kilometres and moved by 1e7: floats there are 1 unit apart, far below
+  // the sample spacing, so the decomposition must not change.
+  auto c = comb();
+  for (auto& p : c) {
+    p.x *= 1000.f;
+    p.y *= 1000.f;
+    p.z *= 1000.f;
+  }
+  save("scaled.pcd", c);
+  for (auto& p : c) {
+    p.x += 1e7f;
+    p.y += 1e7f;
+    p.z -= 1e7f;
+  }
+  save("offset.pcd", c);
+  const auto a = decomp(path("scaled.pcd"), "-seed 2");
+  const auto b = decomp(path("offset.pcd"), "-seed 2");
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_EQ(guardsIn(a.output), guardsIn(b.output)) << a.output << "\n" << b.output;
+  EXPECT_NE(b.output.find("coverage 100.00%"), std::string::npos) << b.output;
+}
+
+TEST_F(BadInput, TruncatedPcd)
+{
+  std::ifstream src(kComb, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  std::ofstream(path("cut.pcd"), std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  const auto r = decomp(path("cut.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("Cannot parse"), std::string::npos) << r.output;
+  expectOnlyFiles({"cut.pcd"});
+}
+
+TEST_F(BadInput, PcdWithWrongFieldSizes)
+{
+  const std::string head = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z normal_x normal_y normal_z\n";
+  const std::string tail = "COUNT 1 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                           "POINTS 2\nDATA ascii\n0 0 0 0 0 1\n1 0 0 0 0 1\n";
+  std::ofstream(path("short.pcd")) << head << "SIZE 4 4 4 4 4\nTYPE F F F F F F\n" << tail;
+  std::ofstream(path("three.pcd")) << head << "SIZE 4 4 4 4 4 3\nTYPE F F F F F F\n" << tail;
+  std::ofstream(path("double.pcd")) << head << "SIZE 8 8 8 8 8 8\nTYPE F F F F F F\n" << tail;
+  auto r = decomp(path("short.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("Cannot parse"), std::string::npos) << r.output;
+  r = decomp(path("three.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("is not one 4-byte float"), std::string::npos) << r.output;
+  r = decomp(path("double.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("double-precision fields are not supported"), std::string::npos)
+      << r.output;
+  expectOnlyFiles({"short.pcd", "three.pcd", "double.pcd"});
+}
+
+TEST_F(BadInput, PlyWithFacesButNoVertices)
+{
+  std::ofstream(path("novert.ply"))
+      << "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+         "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+         "3 0 1 2\n";
+  const auto r = decomp(path("novert.ply"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_TRUE(r.output.find("faces but no vertices") != std::string::npos ||
+              r.output.find("Cannot use") != std::string::npos)
+      << r.output;
+  expectOnlyFiles({"novert.ply"});
+}
+
+TEST_F(BadInput, FileProblems)
+{
+  auto r = decomp(path("missing.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("Cannot open"), std::string::npos) << r.output;
+  std::ofstream(path("cloud.xyz")) << "0 0 0\n";
+  r = decomp(path("cloud.xyz"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("Unknown input extension"), std::string::npos) << r.output;
+  r = runTool(kDecomp, "'" + kComb + "' '" + path("no/such/dir/out.pcd") + "' -quiet");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("Cannot write output"), std::string::npos) << r.output;
+  // An output folder without write permission (root ignores permissions: then skipped).
+  fs::create_directories(path("ro"));
+  fs::permissions(path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
+  if (std::ofstream(path("ro/probe")).good()) {
+    fs::remove(path("ro/probe"));
+  }
+  else {
+    r = runTool(kDecomp, "'" + kComb + "' '" + path("ro/out.pcd") + "' -quiet");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find("Cannot write output"), std::string::npos) << r.output;
+  }
+  fs::permissions(path("ro"), fs::perms::owner_all);
+  fs::remove_all(path("ro"));
+  expectOnlyFiles({"cloud.xyz"});
+}
+
+TEST_F(BadInput, NumericOptionsAtTheirLimitsAreAccepted)
+{
+  const char* ok[] = {"-epsilon 90",  "-epsilon 0.5", "-coverage 1",   "-coverage 0.01",
+                      "-c 1e-9",      "-c 1e9",       "-threads 1",    "-threads 256",
+                      "-seed 0",      "-seed 9223372036854775807",     "-leaf 1",
+                      "-lb-samples 0", "-pull 0",     "-pull 0.999",   "-expand full",
+                      "-expand none", "-dim 3",       "-epsilon-rule paper"};
+  for (const char* o : ok) {
+    const auto r = decomp(kComb, o);
+    EXPECT_EQ(r.code, 0) << o << "\n" << r.output;
+    EXPECT_NE(r.output.find("coverage"), std::string::npos) << o;
+  }
+}
+
+TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
+{
+  const std::pair<const char*, const char*> bad[] = {
+      {"-epsilon 90.001", "outside (0, 90]"},   {"-epsilon 0", "outside (0, 90]"},
+      {"-epsilon -1", "outside (0, 90]"},       {"-epsilon nan", "outside (0, 90]"},
+      {"-epsilon inf", "outside (0, 90]"},      {"-coverage 0", "-coverage must be in (0, 1]"},
+      {"-coverage 1.0001", "-coverage must"},   {"-coverage nan", "-coverage must"},
+      {"-c 0", "-c must be a positive number"}, {"-c -1", "-c must"},
+      {"-c inf", "-c must"},                    {"-threads -1", "-threads must"},
+      {"-threads 257", "-threads must"},        {"-threads 2.5", "-threads must"},
+      {"-seed -1", "-seed must"},               {"-seed 99999999999999999999", "-seed must"},
+      {"-leaf 0", "-leaf must"},                {"-lb-samples -3", "-lb-samples must"},
+      {"-pull 1", "-pull must be in [0, 1)"},   {"-pull -0.1", "-pull must"},
+      {"-epsilon", "needs a value"},
+  };
+  for (const auto& [o, msg] : bad) {
+    const auto r = decomp(kComb, o);
+    EXPECT_NE(r.code, 0) << o;
+    EXPECT_NE(r.output.find(msg), std::string::npos) << o << "\n" << r.output;
+  }
+  expectOnlyFiles({});
+}
