@@ -6,6 +6,14 @@ option(PCL_ASTAR_BUILD_TOOLS "Build the command-line tools" ON)
 option(PCL_ASTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_ASTAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PCL_ASTAR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCL_ASTAR_BUILD_FUZZERS "Build the libFuzzer targets (needs Clang; implies the sanitizers)" OFF)
+if(PCL_ASTAR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PCL_ASTAR_BUILD_FUZZERS needs Clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  set(PCL_ASTAR_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 set(PCL_ASTAR_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/models"
     CACHE PATH "Folder with the shared test models (tests skip with a message when absent)")
 
@@ -37,7 +45,7 @@ include(GenerateExportHeader)
 
 add_subdirectory(pcl_astar)
 
-if(PCL_ASTAR_BUILD_TOOLS OR PCL_ASTAR_BUILD_TESTS)
+if(PCL_ASTAR_BUILD_TOOLS OR PCL_ASTAR_BUILD_TESTS OR PCL_ASTAR_BUILD_FUZZERS)
   # pcl_io (and with it VTK) is needed only by tools and tests, never by the library.
   find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 endif()
@@ -50,6 +58,9 @@ if(PCL_ASTAR_BUILD_TESTS)
 endif()
 if(PCL_ASTAR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(PCL_ASTAR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install and package files ----

@@ -235,7 +235,8 @@ TEST_F(BadInput, PcdWithWrongFieldSizes)
   EXPECT_NE(r.output.find("Cannot parse"), std::string::npos) << r.output;
   r = decomp(path("three.pcd"));
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("is not one 4-byte float"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("SIZE of field 'normal_z' must be 1, 2, 4 or 8"), std::string::npos)
+      << r.output;
   r = decomp(path("double.pcd"));
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("double-precision fields are not supported"), std::string::npos)

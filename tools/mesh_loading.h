@@ -173,8 +173,26 @@ loadMeshAsPoints(const std::string& path,
       error = "cannot parse " + path + " as a PLY mesh";
       return false;
     }
+    // The vertex records must be whole and hold float x, y, z (a malformed header can make
+    // PCL's reader return success with less; found by fuzz/fuzz_load_decompose).
+    const auto& c = mesh.cloud;
+    if (static_cast<std::size_t>(c.width) * c.height * c.point_step > c.data.size()) {
+      error = path + " declares more vertices than it holds";
+      return false;
+    }
+    for (const char* name : {"x", "y", "z"}) {
+      bool ok = false;
+      for (const auto& f : c.fields)
+        ok = ok || (f.name == name && f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1 &&
+                    f.offset + 4 <= c.point_step);
+      if (!ok && c.width * c.height > 0) {
+        error = path + " has no float vertex field '" + name + "'";
+        return false;
+      }
+    }
     pcl::PointCloud<pcl::PointXYZ> xyz;
-    pcl::fromPCLPointCloud2(mesh.cloud, xyz);
+    if (c.width * c.height > 0)
+      pcl::fromPCLPointCloud2(mesh.cloud, xyz);
     for (const auto& p : xyz)
       v.push_back({p.x, p.y, p.z});
     for (const auto& poly : mesh.polygons) {

@@ -37,6 +37,127 @@ lowerExtension(const std::string& path)
   return ext;
 }
 
+/** Check a PCD header before PCL reads the file: PCL 1.13's reader dereferences a null pointer
+ * on some malformed headers (found by fuzz/fuzz_load_decompose), so the header is validated
+ * here first. Returns false with the reason. */
+inline bool
+validatePcdHeader(const std::string& path, std::string& error)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::vector<std::string> fields, sizes, types, counts;
+  long long width = -1, height = -1, points = -1;
+  std::string data;
+  std::size_t header_bytes = 0;
+  auto words = [](const std::string& l) {
+    std::vector<std::string> w;
+    std::string cur;
+    for (const char c : l) {
+      if (c == ' ' || c == '\t' || c == '\r') {
+        if (!cur.empty())
+          w.push_back(cur);
+        cur.clear();
+      }
+      else
+        cur += c;
+    }
+    if (!cur.empty())
+      w.push_back(cur);
+    return w;
+  };
+  auto integer = [](const std::string& w, long long& v) {
+    if (w.empty() || w.size() > 18)
+      return false;
+    for (const char c : w)
+      if (c < '0' || c > '9')
+        return false;
+    v = std::stoll(w);
+    return true;
+  };
+  while (header_bytes < (1u << 20) && std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    const auto w = words(line);
+    if (w.empty() || w[0][0] == '#')
+      continue;
+    const std::string& key = w[0];
+    const std::vector<std::string> rest(w.begin() + 1, w.end());
+    if (key == "VERSION" || key == "VIEWPOINT")
+      continue;
+    if (key == "FIELDS" || key == "COLUMNS")
+      fields = rest;
+    else if (key == "SIZE")
+      sizes = rest;
+    else if (key == "TYPE")
+      types = rest;
+    else if (key == "COUNT")
+      counts = rest;
+    else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      long long v = 0;
+      if (rest.size() != 1 || !integer(rest[0], v)) {
+        error = key + " must be one non-negative whole number";
+        return false;
+      }
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
+    }
+    else if (key == "DATA") {
+      if (rest.size() != 1 || (rest[0] != "ascii" && rest[0] != "binary" &&
+                               rest[0] != "binary_compressed")) {
+        error = "DATA must be ascii, binary or binary_compressed";
+        return false;
+      }
+      data = rest[0];
+      break;
+    }
+    else {
+      error = "unknown header line '" + key + "'";
+      return false;
+    }
+  }
+  if (data.empty()) {
+    error = "no DATA line in the header";
+    return false;
+  }
+  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
+      (!counts.empty() && counts.size() != fields.size())) {
+    error = "FIELDS, SIZE, TYPE and COUNT must be present and list as many entries";
+    return false;
+  }
+  long long step = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    long long size = 0, count = 1;
+    if (!integer(sizes[i], size) || (size != 1 && size != 2 && size != 4 && size != 8)) {
+      error = "SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8";
+      return false;
+    }
+    if (types[i] != "F" && types[i] != "I" && types[i] != "U") {
+      error = "TYPE of field '" + fields[i] + "' must be F, I or U";
+      return false;
+    }
+    if (!counts.empty() && (!integer(counts[i], count) || count < 1 || count > 1000000)) {
+      error = "COUNT of field '" + fields[i] + "' must be a positive whole number";
+      return false;
+    }
+    step += size * count;
+  }
+  if (width < 0 || height < 0 || points < 0) {
+    error = "WIDTH, HEIGHT and POINTS must all be given";
+    return false;
+  }
+  if (width * height != points) {
+    error = "WIDTH x HEIGHT differs from POINTS";
+    return false;
+  }
+  if (data == "binary") {
+    in.seekg(0, std::ios::end);
+    const long long file = static_cast<long long>(in.tellg());
+    if (points > 0 && file - static_cast<long long>(header_bytes) < points * step) {
+      error = "the binary data is shorter than POINTS x the point size (truncated)";
+      return false;
+    }
+  }
+  return true;
+}
+
 /** Load a .pcd or .ply (extension matched case-insensitively) into a PCLPointCloud2.
  * Prints an error naming the problem and returns false on failure. */
 inline bool
@@ -62,6 +183,12 @@ loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
   probe.close();
   int rc = -1;
   if (ext == "pcd") {
+    std::string why;
+    if (!validatePcdHeader(path, why)) {
+      pcl::console::print_error("Cannot parse %s as a PCD file (truncated or malformed): %s.\n",
+                                path.c_str(), why.c_str());
+      return false;
+    }
     pcl::PCDReader reader;
     rc = reader.read(path, cloud);
   }

@@ -1,0 +1,101 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * libFuzzer target: arbitrary bytes through pcl_astar_decomp's loading and decomposition path.
+ * The first byte picks the format (PCD, PLY or OBJ); the rest is the file. A loaded cloud of at
+ * most 4000 points is then decomposed (fixed epsilon, small lower-bound sample, one thread) and
+ * its outputs checked for consistency. Any crash, sanitizer report or failed check is a finding.
+ */
+#include "mesh_loading.h"
+#include "tool_common.h"
+
+#include <pcl_astar/star_decomposition.h>
+
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+void
+check(bool ok, const char* what)
+{
+  if (!ok) {
+    std::fprintf(stderr, "fuzz check failed: %s\n", what);
+    std::abort();
+  }
+}
+
+} // namespace
+
+extern "C" int
+LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+  static bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
+  if (size < 1)
+    return 0;
+  static const char* exts[] = {"pcd", "ply", "obj"};
+  const std::string ext = exts[data[0] % 3];
+  const std::string path = "/tmp/pcl_astar_fuzz_" + std::to_string(::getpid()) + "." + ext;
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
+  }
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+  bool loaded = false;
+  try {
+    if (ext == "pcd" || (ext == "ply" && (data[0] / 3) % 2 == 0)) {
+      pcl::PCLPointCloud2 blob;
+      if (pcl_astar::tools::loadCloud(path, blob) &&
+          pcl_astar::tools::checkFields(blob, path, true)) {
+        pcl::fromPCLPointCloud2(blob, *cloud);
+        loaded = true;
+      }
+    }
+    else {
+      pcl_astar::tools::MeshReport report;
+      std::string error;
+      loaded = pcl_astar::tools::loadMeshAsPoints(path, ext, *cloud, report, error);
+    }
+  }
+  catch (const std::exception&) {
+    loaded = false; // the tool reports these as "Cannot read"
+  }
+  std::remove(path.c_str());
+  if (!loaded || cloud->empty() || cloud->size() > 4000)
+    return 0;
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  astar.setEpsilon(5.0 * M_PI / 180.0);
+  astar.setNumberOfThreads(1);
+  astar.setLowerBoundSamples(20);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  const auto& labels = astar.getLabels();
+  if (!comps.empty()) {
+    check(labels.size() == cloud->size(), "one label per point");
+    std::size_t labelled = 0;
+    for (const auto l : labels) {
+      check(l <= comps.size(), "label in range");
+      labelled += l > 0;
+    }
+    std::size_t members = 0;
+    for (const auto& c : comps)
+      members += c.indices.size();
+    check(members == labelled, "components and labels agree");
+    check(astar.getGuards()->size() == comps.size(), "one guard per component");
+    check(astar.getCoverageReached() >= 0.0 && astar.getCoverageReached() <= 1.0, "coverage");
+  }
+  return 0;
+}
