@@ -6,6 +6,8 @@
  */
 #pragma once
 
+#include "tool_common.h"
+
 #include <pcl/PolygonMesh.h>
 #include <pcl/conversions.h>
 #include <pcl/io/ply_io.h>
@@ -167,6 +169,11 @@ loadMeshAsPoints(const std::string& path,
       return false;
   }
   else {
+    std::string why;
+    if (!validatePlyHeader(path, why)) {
+      error = "cannot parse " + path + " as a PLY mesh: " + why;
+      return false;
+    }
     pcl::PolygonMesh mesh;
     pcl::PLYReader reader;
     if (reader.read(path, mesh) < 0) {

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -158,6 +159,116 @@ validatePcdHeader(const std::string& path, std::string& error)
   return true;
 }
 
+/** Check a PLY header before PCL reads the file: PCL 1.13 allocates what the header declares,
+ * so a header claiming billions of vertices exhausts memory (found by fuzzing). Each element's
+ * count times its smallest possible record (binary: the property sizes; ASCII: two characters
+ * per property) must fit in the rest of the file. */
+inline bool
+validatePlyHeader(const std::string& path, std::string& error)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
+    error = "it does not start with 'ply'";
+    return false;
+  }
+  std::size_t header_bytes = line.size() + 1;
+  bool binary = false, seen_format = false, ended = false;
+  struct Element {
+    long long count = 0;
+    long long min_bytes = 0;
+  };
+  std::vector<Element> elements;
+  auto type_size = [](const std::string& t) -> int {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
+      return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
+      return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+        t == "float32")
+      return 4;
+    if (t == "double" || t == "float64")
+      return 8;
+    return 0;
+  };
+  while (header_bytes < (1u << 20) && std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key.empty() || key == "comment" || key == "obj_info")
+      continue;
+    if (key == "format") {
+      std::string f;
+      ss >> f;
+      if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") {
+        error = "unknown format '" + f + "'";
+        return false;
+      }
+      binary = f != "ascii";
+      seen_format = true;
+    }
+    else if (key == "element") {
+      std::string name, count;
+      ss >> name >> count;
+      if (count.empty() || count.size() > 12 ||
+          count.find_first_not_of("0123456789") != std::string::npos) {
+        error = "element '" + name + "' has no valid count";
+        return false;
+      }
+      elements.push_back({std::stoll(count), 0});
+    }
+    else if (key == "property") {
+      if (elements.empty()) {
+        error = "a property comes before any element";
+        return false;
+      }
+      std::string type;
+      ss >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        ss >> count_type >> item_type;
+        if (!type_size(count_type) || !type_size(item_type)) {
+          error = "unknown list property types";
+          return false;
+        }
+        elements.back().min_bytes += binary ? type_size(count_type) : 2;
+      }
+      else {
+        if (!type_size(type)) {
+          error = "unknown property type '" + type + "'";
+          return false;
+        }
+        elements.back().min_bytes += binary ? type_size(type) : 2;
+      }
+    }
+    else if (key == "end_header") {
+      ended = true;
+      break;
+    }
+    else {
+      error = "unknown header line '" + key + "'";
+      return false;
+    }
+  }
+  if (!seen_format || !ended) {
+    error = "the header has no format line or no end_header";
+    return false;
+  }
+  in.seekg(0, std::ios::end);
+  const long double body = static_cast<long double>(in.tellg()) - header_bytes;
+  long double need = 0;
+  for (const auto& e : elements)
+    need += static_cast<long double>(e.count) * e.min_bytes;
+  if (need > body + 1) {
+    error = "the header declares more data than the file holds";
+    return false;
+  }
+  return true;
+}
+
 /** Load a .pcd or .ply (extension matched case-insensitively) into a PCLPointCloud2.
  * Prints an error naming the problem and returns false on failure. */
 inline bool
@@ -193,6 +304,12 @@ loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
     rc = reader.read(path, cloud);
   }
   else {
+    std::string why;
+    if (!validatePlyHeader(path, why)) {
+      pcl::console::print_error("Cannot parse %s as a PLY file (truncated or malformed): %s.\n",
+                                path.c_str(), why.c_str());
+      return false;
+    }
     pcl::PLYReader reader;
     rc = reader.read(path, cloud);
   }
