@@ -59,7 +59,7 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
       pcl::PCLPointCloud2 blob;
       if (pcl_astar::tools::loadCloud(path, blob) &&
           pcl_astar::tools::checkFields(blob, path, true)) {
-        pcl::fromPCLPointCloud2(blob, *cloud);
+        pcl_astar::tools::fromBlob(blob, *cloud);
         loaded = true;
       }
     }

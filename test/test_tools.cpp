@@ -86,6 +86,16 @@ TEST_F(ToolTest, VisibleRejectsBadArguments)
   expectOnlyFiles({});
 }
 
+TEST_F(ToolTest, VisibleAcceptsOptionsAtTheirLimits)
+{
+  for (const char* o : {"-epsilon 90", "-epsilon 0.01", "-leaf 1", "-leaf 100000", "-flat", "-tree",
+                        "-negative"}) {
+    const auto r = runTool(kVisible, "'" + kSample + "' '" + path("out.pcd") + "' -vp 2,2,2 " + o);
+    EXPECT_EQ(r.code, 0) << o << "\n" << r.output;
+    EXPECT_NE(r.output.find("kept"), std::string::npos) << o;
+  }
+}
+
 TEST_F(ToolTest, VisibleRejectsBadFiles)
 {
   // A cloud without normals.

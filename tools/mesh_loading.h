@@ -198,8 +198,7 @@ loadMeshAsPoints(const std::string& path,
       }
     }
     pcl::PointCloud<pcl::PointXYZ> xyz;
-    if (c.width * c.height > 0)
-      pcl::fromPCLPointCloud2(mesh.cloud, xyz);
+    fromBlob(mesh.cloud, xyz);
     for (const auto& p : xyz)
       v.push_back({p.x, p.y, p.z});
     for (const auto& poly : mesh.polygons) {

@@ -335,7 +335,7 @@ main(int argc, char** argv)
         return 1;
       if (!pcl_astar::tools::checkFields(blob, input, true))
         return 1;
-      pcl::fromPCLPointCloud2(blob, *cloud);
+      pcl_astar::tools::fromBlob(blob, *cloud);
     }
   }
   catch (const std::exception& e) {

@@ -65,12 +65,12 @@ main(int argc, char** argv)
     const bool normals = pcl_astar::tools::hasField(blob, "normal_x");
     pcl::PointCloud<pcl::PointXYZL> xyzl;
     pcl::PointCloud<pcl::Normal> nrm;
-    pcl::fromPCLPointCloud2(blob, xyzl);
+    pcl_astar::tools::fromBlob(blob, xyzl);
     if (normals) {
       // (pcl::Normal has a curvature field our outputs do not carry: silence that warning.)
       const auto level = pcl::console::getVerbosityLevel();
       pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-      pcl::fromPCLPointCloud2(blob, nrm);
+      pcl_astar::tools::fromBlob(blob, nrm);
       pcl::console::setVerbosityLevel(level);
     }
     std::vector<pcl_astar::tools::RenderPoint> pts;
@@ -96,7 +96,7 @@ main(int argc, char** argv)
         return 1;
       const bool glabel = pcl_astar::tools::hasField(gblob, "label");
       pcl::PointCloud<pcl::PointXYZL> g;
-      pcl::fromPCLPointCloud2(gblob, g);
+      pcl_astar::tools::fromBlob(gblob, g);
       for (std::size_t i = 0; i < g.size(); ++i) {
         const auto c =
             pcl_astar::labelColour(glabel ? g[i].label : static_cast<std::uint32_t>(i + 1));

@@ -135,7 +135,7 @@ main(int argc, char** argv)
   if (!pcl_astar::tools::checkFields(blob, input, true))
     return 1;
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  pcl::fromPCLPointCloud2(blob, *cloud);
+  pcl_astar::tools::fromBlob(blob, *cloud);
   if (cloud->empty())
     print_warn("The input %s has no points; the output will be empty.\n", input.c_str());
 

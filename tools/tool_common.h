@@ -8,6 +8,7 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
+#include <pcl/conversions.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -388,6 +389,19 @@ checkFields(const pcl::PCLPointCloud2& cloud, const std::string& path, bool need
         return false;
     }
   return true;
+}
+
+/** pcl::fromPCLPointCloud2, except for a cloud without points: PCL 1.13's conversion then
+ * takes a reference to element 0 of an empty vector (undefined behaviour, found by fuzzing). */
+template <typename PointT>
+void
+fromBlob(const pcl::PCLPointCloud2& blob, pcl::PointCloud<PointT>& cloud)
+{
+  if (static_cast<std::size_t>(blob.width) * blob.height == 0 || blob.data.empty()) {
+    cloud.clear();
+    return;
+  }
+  pcl::fromPCLPointCloud2(blob, cloud);
 }
 
 /** An output file written whole or not at all: data goes to a temporary file next to the
