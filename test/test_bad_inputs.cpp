@@ -322,3 +322,29 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
   }
   expectOnlyFiles({});
 }
+
+TEST_F(BadInput, FuzzFindingsAreCleanErrors)
+{
+  // Inputs that crashed the loading path inside PCL's readers (fuzz/corpus/regression_*): the
+  // first byte picks the format as in the fuzz target, the rest is the file. Each must end in a
+  // clean exit (0, or 1 with a message), never a signal.
+  const char* exts[] = {"pcd", "ply", "obj"};
+  int seen = 0;
+  for (const auto& e : fs::directory_iterator(std::string(PCL_ASTAR_SOURCE_DIR) + "/fuzz/corpus")) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.empty())
+      continue;
+    const std::string name = e.path().filename().string() + "." +
+                             exts[static_cast<unsigned char>(bytes[0]) % 3];
+    std::ofstream(path(name), std::ios::binary) << bytes.substr(1);
+    const auto r = decomp(path(name));
+    EXPECT_TRUE(r.code == 0 || r.code == 1) << name << " exit " << r.code << "\n" << r.output;
+    if (r.code == 1)
+      EXPECT_NE(r.output.find("Cannot"), std::string::npos) << name << "\n" << r.output;
+    fs::remove(path(name));
+    fs::remove(path("out.pcd"));
+    ++seen;
+  }
+  EXPECT_GE(seen, 4);
+}
