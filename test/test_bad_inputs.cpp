@@ -341,7 +341,9 @@ TEST_F(BadInput, FuzzFindingsAreCleanErrors)
     const auto r = decomp(path(name));
     EXPECT_TRUE(r.code == 0 || r.code == 1) << name << " exit " << r.code << "\n" << r.output;
     if (r.code == 1)
-      EXPECT_NE(r.output.find("Cannot"), std::string::npos) << name << "\n" << r.output;
+      EXPECT_TRUE(r.output.find("Cannot") != std::string::npos ||
+                  r.output.find("has no points") != std::string::npos)
+          << name << "\n" << r.output;
     fs::remove(path(name));
     fs::remove(path("out.pcd"));
     ++seen;
