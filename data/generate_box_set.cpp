@@ -9,7 +9,7 @@
  *                     decomposition's example).
  * Build target: pcl_astar_generate_sample (tests option).
  */
-#include "shapes.h"
+#include "pcl_shapes.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -22,19 +22,10 @@ int
 write(const std::vector<pcl_astar::test::Box>& boxes, std::size_t n, unsigned seed,
       const std::string& out)
 {
-  const auto s = pcl_astar::test::sampleBoxUnion(boxes, n + n / 8, seed);
+  const auto all = pcl_astar::test::toCloud(pcl_astar::test::sampleBoxUnion(boxes, n + n / 8, seed));
   pcl::PointCloud<pcl::PointNormal> cloud;
-  for (std::size_t k = 0; k < s.size() && cloud.size() < n; ++k) {
-    pcl::PointNormal p;
-    p.x = s.pos[3 * k];
-    p.y = s.pos[3 * k + 1];
-    p.z = s.pos[3 * k + 2];
-    p.normal_x = s.nrm[3 * k];
-    p.normal_y = s.nrm[3 * k + 1];
-    p.normal_z = s.nrm[3 * k + 2];
-    p.curvature = 0.f;
-    cloud.push_back(p);
-  }
+  for (std::size_t k = 0; k < all->size() && cloud.size() < n; ++k)
+    cloud.push_back((*all)[k]);
   if (pcl::io::savePCDFileBinaryCompressed(out, cloud) < 0)
     return 1;
   std::printf("wrote %zu points to %s\n", cloud.size(), out.c_str());

@@ -4,7 +4,7 @@
  * The PCL contract of pcl::EpsilonVisibility: negative mode, removed indices, indices honoured,
  * empty cloud, bad input, separate normals, agreement with the core.
  */
-#include "shapes.h"
+#include "pcl_shapes.h"
 
 #include <pcl_astar/epsilon_visibility.h>
 
@@ -21,22 +21,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-pcl::PointCloud<pcl::PointNormal>::Ptr
-toCloud(const pcl_astar::test::Samples& s)
-{
-  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    pcl::PointNormal p;
-    p.x = s.pos[3 * k];
-    p.y = s.pos[3 * k + 1];
-    p.z = s.pos[3 * k + 2];
-    p.normal_x = s.nrm[3 * k];
-    p.normal_y = s.nrm[3 * k + 1];
-    p.normal_z = s.nrm[3 * k + 2];
-    cloud->push_back(p);
-  }
-  return cloud;
-}
+using pcl_astar::test::toCloud;
 
 pcl::PointCloud<pcl::PointNormal>::Ptr
 lCloud(std::size_t n = 8000)

@@ -3,7 +3,7 @@
  *
  * The PCL contract of pcl::StarDecomposition: outputs, indices, separate normals, errors.
  */
-#include "shapes.h"
+#include "pcl_shapes.h"
 
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/epsilon_estimation.h>
@@ -23,22 +23,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-pcl::PointCloud<pcl::PointNormal>::Ptr
-toCloud(const pcl_astar::test::Samples& s)
-{
-  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    pcl::PointNormal p;
-    p.x = s.pos[s.dim * k];
-    p.y = s.pos[s.dim * k + 1];
-    p.z = s.dim == 3 ? s.pos[3 * k + 2] : 0.f;
-    p.normal_x = s.nrm[s.dim * k];
-    p.normal_y = s.nrm[s.dim * k + 1];
-    p.normal_z = s.dim == 3 ? s.nrm[3 * k + 2] : 0.f;
-    cloud->push_back(p);
-  }
-  return cloud;
-}
+using pcl_astar::test::toCloud;
 
 pcl::PointCloud<pcl::PointNormal>::Ptr
 lCloud(std::size_t n = 6000)

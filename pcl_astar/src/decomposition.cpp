@@ -56,6 +56,17 @@ DecompositionOptions::validate() const
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+/** This thread's index in the current parallel region (0 outside one, or without OpenMP). */
+int
+threadIndex()
+{
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
 double
 since(Clock::time_point t)
 {
@@ -128,11 +139,7 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
     b = ThreadBest{};
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (count > 1 && threads_ > 1)
   for (long c = 0; c < count; ++c) {
-#ifdef _OPENMP
-    const int t = omp_get_thread_num();
-#else
-    const int t = 0;
-#endif
+    const int t = threadIndex();
     auto& q = queries_pool_[static_cast<std::size_t>(t)];
     const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data(), opt_.method);
     // A candidate that lost the point the guard must keep, or that is outside the shape (its
@@ -336,11 +343,7 @@ StarDecomposer<D>::run()
     const auto count = static_cast<long>(m);
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 4) if (threads_ > 1)
     for (long c = 0; c < count; ++c) {
-#ifdef _OPENMP
-      const int t = omp_get_thread_num();
-#else
-      const int t = 0;
-#endif
+      const int t = threadIndex();
       const std::uint32_t p = pts[static_cast<std::size_t>(c)];
       double y[D];
       for (int j = 0; j < D; ++j)

@@ -283,49 +283,54 @@ pcl::StarDecomposition<PointT, NormalT>::getGuards() const
   return out;
 }
 
+namespace pcl_astar {
+namespace detail {
+/** The input's geometry, organisation and density copied into a cloud of another type, with
+ * set(point, label) filling in the rest of each point. */
+template <typename OutT, typename InT, typename SetT>
+typename pcl::PointCloud<OutT>::Ptr
+labelledCopy(const typename pcl::PointCloud<InT>::ConstPtr& input,
+             const std::vector<std::uint32_t>& labels,
+             SetT set)
+{
+  typename pcl::PointCloud<OutT>::Ptr out(new pcl::PointCloud<OutT>);
+  if (!input || labels.size() != input->size())
+    return out;
+  out->resize(input->size());
+  out->width = input->width;
+  out->height = input->height;
+  out->is_dense = input->is_dense;
+  for (std::size_t i = 0; i < input->size(); ++i) {
+    auto& p = (*out)[i];
+    p.x = (*input)[i].x;
+    p.y = (*input)[i].y;
+    p.z = (*input)[i].z;
+    set(p, labels[i]);
+  }
+  return out;
+}
+} // namespace detail
+} // namespace pcl_astar
+
 template <typename PointT, typename NormalT>
 pcl::PointCloud<pcl::PointXYZL>::Ptr
 pcl::StarDecomposition<PointT, NormalT>::getLabeledCloud() const
 {
-  pcl::PointCloud<pcl::PointXYZL>::Ptr out(new pcl::PointCloud<pcl::PointXYZL>);
-  if (!input_ || labels_.size() != input_->size())
-    return out;
-  out->resize(input_->size());
-  out->width = input_->width;
-  out->height = input_->height;
-  out->is_dense = input_->is_dense;
-  for (std::size_t i = 0; i < input_->size(); ++i) {
-    auto& p = (*out)[i];
-    p.x = (*input_)[i].x;
-    p.y = (*input_)[i].y;
-    p.z = (*input_)[i].z;
-    p.label = labels_[i];
-  }
-  return out;
+  return pcl_astar::detail::labelledCopy<pcl::PointXYZL, PointT>(
+      input_, labels_, [](pcl::PointXYZL& p, std::uint32_t l) { p.label = l; });
 }
 
 template <typename PointT, typename NormalT>
 pcl::PointCloud<pcl::PointXYZRGB>::Ptr
 pcl::StarDecomposition<PointT, NormalT>::getColoredCloud() const
 {
-  pcl::PointCloud<pcl::PointXYZRGB>::Ptr out(new pcl::PointCloud<pcl::PointXYZRGB>);
-  if (!input_ || labels_.size() != input_->size())
-    return out;
-  out->resize(input_->size());
-  out->width = input_->width;
-  out->height = input_->height;
-  out->is_dense = input_->is_dense;
-  for (std::size_t i = 0; i < input_->size(); ++i) {
-    auto& p = (*out)[i];
-    p.x = (*input_)[i].x;
-    p.y = (*input_)[i].y;
-    p.z = (*input_)[i].z;
-    const auto c = pcl_astar::labelColour(labels_[i]);
-    p.r = c[0];
-    p.g = c[1];
-    p.b = c[2];
-  }
-  return out;
+  return pcl_astar::detail::labelledCopy<pcl::PointXYZRGB, PointT>(
+      input_, labels_, [](pcl::PointXYZRGB& p, std::uint32_t l) {
+        const auto c = pcl_astar::labelColour(l);
+        p.r = c[0];
+        p.g = c[1];
+        p.b = c[2];
+      });
 }
 
 #define PCL_INSTANTIATE_StarDecomposition(T, NT)                                                \
