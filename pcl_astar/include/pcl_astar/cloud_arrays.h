@@ -3,11 +3,14 @@
  */
 #pragma once
 
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
 
 #include <cmath>
 #include <cstddef>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 namespace pcl_astar {
@@ -44,6 +47,35 @@ struct CloudArrays {
     return cloud_index.size();
   }
 };
+
+/** \brief The normals to use for an input cloud: the ones given, else the cloud itself when
+ * its type has normals (PointT == NormalT). Logs a PCL_ERROR naming \a who and returns null
+ * when there are none or when their count differs from the cloud's. */
+template <typename PointT, typename NormalT>
+typename pcl::PointCloud<NormalT>::ConstPtr
+resolveNormals(const typename pcl::PointCloud<PointT>::ConstPtr& input,
+               typename pcl::PointCloud<NormalT>::ConstPtr normals,
+               const std::string& who)
+{
+  if constexpr (std::is_same<PointT, NormalT>::value) {
+    if (!normals)
+      normals = input;
+  }
+  if (!normals) {
+    PCL_ERROR("[%s] No normals: call setInputNormals, or use a point type with normals such as "
+              "pcl::PointNormal.\n",
+              who.c_str());
+    return nullptr;
+  }
+  if (normals->size() != input->size()) {
+    PCL_ERROR("[%s] The normals cloud has %zu points but the input cloud has %zu; they must "
+              "match one to one.\n",
+              who.c_str(), static_cast<std::size_t>(normals->size()),
+              static_cast<std::size_t>(input->size()));
+    return nullptr;
+  }
+  return normals;
+}
 
 /** \brief Copy the points given by \a indices (all when null) of \a cloud, with normals from
  * \a normals (same size as cloud, indexed alike), into CloudArrays of dimension \a dim

@@ -58,24 +58,10 @@ pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
   num_invalid_ = 0;
   num_renormalised_ = 0;
 
-  NormalsConstPtr normals = normals_;
-  if constexpr (std::is_same<PointT, NormalT>::value) {
-    if (!normals)
-      normals = input_;
-  }
-  if (!normals) {
-    PCL_ERROR("[pcl::%s::applyFilter] No normals: call setInputNormals, or use a point type "
-              "with normals such as pcl::PointNormal.\n",
-              filter_name_.c_str());
+  const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
+      input_, normals_, "pcl::" + filter_name_ + "::applyFilter");
+  if (!normals)
     return;
-  }
-  if (normals->size() != input_->size()) {
-    PCL_ERROR("[pcl::%s::applyFilter] The normals cloud has %zu points but the input cloud has "
-              "%zu; they must match one to one.\n",
-              filter_name_.c_str(), static_cast<std::size_t>(normals->size()),
-              static_cast<std::size_t>(input_->size()));
-    return;
-  }
 
   const pcl_astar::CloudArrays arrays =
       pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), 3);

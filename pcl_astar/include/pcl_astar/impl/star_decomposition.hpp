@@ -122,21 +122,9 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
     PCL_ERROR("[pcl::StarDecomposition::extract] No input cloud, or invalid indices.\n");
     return;
   }
-  NormalsConstPtr normals = normals_;
-  if constexpr (std::is_same<PointT, NormalT>::value) {
-    if (!normals)
-      normals = input_;
-  }
+  const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
+      input_, normals_, "pcl::StarDecomposition::extract");
   if (!normals) {
-    PCL_ERROR("[pcl::StarDecomposition::extract] No normals: call setInputNormals, or use a "
-              "point type with normals such as pcl::PointNormal.\n");
-    deinitCompute();
-    return;
-  }
-  if (normals->size() != input_->size()) {
-    PCL_ERROR("[pcl::StarDecomposition::extract] The normals cloud has %zu points but the input "
-              "cloud has %zu; they must match one to one.\n",
-              static_cast<std::size_t>(normals->size()), static_cast<std::size_t>(input_->size()));
     deinitCompute();
     return;
   }
