@@ -11,3 +11,18 @@ add_executable(bench_models bench_models.cpp)
 target_include_directories(bench_models PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(bench_models PRIVATE pcl_astar::pcl_astar pcl_io)
 target_compile_definitions(bench_models PRIVATE PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
+
+# Exact visibility on the meshes through VTK (PCL's own dependency, found with pcl_io).
+find_package(VTK QUIET COMPONENTS FiltersGeneral CommonDataModel)
+if(VTK_FOUND)
+  add_executable(bench_exact_visibility bench_exact_visibility.cpp)
+  target_include_directories(bench_exact_visibility PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  target_link_libraries(bench_exact_visibility PRIVATE pcl_astar::pcl_astar pcl_io
+    VTK::FiltersGeneral VTK::CommonDataModel)
+  find_package(OpenMP REQUIRED)
+  target_link_libraries(bench_exact_visibility PRIVATE OpenMP::OpenMP_CXX)
+  target_compile_definitions(bench_exact_visibility PRIVATE
+    PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
+else()
+  message(STATUS "VTK not found: bench_exact_visibility skipped")
+endif()

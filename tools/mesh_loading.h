@@ -153,17 +153,14 @@ readObj(const std::string& path,
   return true;
 }
 
-/** Load a mesh (.obj, or .ply with faces) as points with area-weighted outward normals.
- * Returns false with a message when the file is not a usable mesh. */
+/** Read a mesh (.obj, or .ply with faces): its vertices and faces (0-based indices). */
 inline bool
-loadMeshAsPoints(const std::string& path,
-                 const std::string& ext,
-                 pcl::PointCloud<pcl::PointNormal>& out,
-                 MeshReport& report,
-                 std::string& error)
+readMesh(const std::string& path,
+         const std::string& ext,
+         std::vector<std::array<double, 3>>& v,
+         std::vector<std::vector<long>>& faces,
+         std::string& error)
 {
-  std::vector<std::array<double, 3>> v;
-  std::vector<std::vector<long>> faces;
   if (ext == "obj") {
     if (!readObj(path, v, faces, error))
       return false;
@@ -206,6 +203,22 @@ loadMeshAsPoints(const std::string& path,
       faces.push_back(f);
     }
   }
+  return true;
+}
+
+/** Load a mesh (.obj, or .ply with faces) as points with area-weighted outward normals.
+ * Returns false with a message when the file is not a usable mesh. */
+inline bool
+loadMeshAsPoints(const std::string& path,
+                 const std::string& ext,
+                 pcl::PointCloud<pcl::PointNormal>& out,
+                 MeshReport& report,
+                 std::string& error)
+{
+  std::vector<std::array<double, 3>> v;
+  std::vector<std::vector<long>> faces;
+  if (!readMesh(path, ext, v, faces, error))
+    return false;
   if (v.empty()) {
     error = path + " has faces but no vertices";
     if (faces.empty())

@@ -1,0 +1,242 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * epsilon-visibility against exact visibility on the shared meshes, and the true star-ness of
+ * the decomposition. "x truly sees vertex p" when the segment from x to p (stopped 1e-6 of the
+ * diagonal short of p, which lies on its own triangles) crosses no triangle: VTK's vtkOBBTree.
+ *
+ * For each model: the estimated epsilon, a decomposition (seed 1, limited expansion), then
+ *  - precision / recall of epsilon-visibility from interior viewpoints (the first guards and
+ *    random points inside the mesh, by vtkOBBTree::InsideOrOutside), at 0.5, 1 and 2 times the
+ *    estimated epsilon;
+ *  - the fraction of points truly visible from the guard they were assigned to, overall and
+ *    for the worst component (components of at least 20 points).
+ * Prints a Markdown table.
+ *
+ *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
+ */
+#include "mesh_loading.h"
+
+#include <pcl_astar/core/visibility.h>
+#include <pcl_astar/star_decomposition.h>
+
+#include <vtkCellArray.h>
+#include <vtkNew.h>
+#include <vtkOBBTree.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct PR {
+  std::size_t tp = 0, fp = 0, fn = 0;
+  double
+  precision() const
+  {
+    return tp + fp ? static_cast<double>(tp) / static_cast<double>(tp + fp) : 1.0;
+  }
+  double
+  recall() const
+  {
+    return tp + fn ? static_cast<double>(tp) / static_cast<double>(tp + fn) : 1.0;
+  }
+};
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  std::string data = PCL_ASTAR_SHARED_DATA_DIR;
+  std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
+  int views = 10, randoms = 10;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--models")
+      models = v;
+    else if (a == "--data")
+      data = v;
+    else if (a == "--views")
+      views = std::stoi(v);
+    else if (a == "--random")
+      randoms = std::stoi(v);
+    else {
+      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      return 1;
+    }
+  }
+  std::printf("Exact visibility by vtkOBBTree; viewpoints per model: up to %d guards + %d random "
+              "interior points\n\n",
+              views, randoms);
+  std::printf("| model | points | eps (deg) | viewpoints | P / R at 0.5 eps | P / R at eps | "
+              "P / R at 2 eps | guards | truly seen from own guard | worst component | "
+              "seconds (exact tests) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::stringstream list(models);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    const std::string path = data + "/" + name;
+    const std::string ext = name.substr(name.find_last_of('.') + 1);
+    std::vector<std::array<double, 3>> v;
+    std::vector<std::vector<long>> faces;
+    std::string error;
+    if (!std::ifstream(path) || !pcl_astar::tools::readMesh(path, ext, v, faces, error)) {
+      std::printf("| %s | (not available: %s) |\n", name.c_str(), error.c_str());
+      continue;
+    }
+    pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
+    pcl_astar::tools::MeshReport report;
+    if (!pcl_astar::tools::meshToPointNormals(v, faces, *cloud, report, error)) {
+      std::printf("| %s | %s |\n", name.c_str(), error.c_str());
+      continue;
+    }
+    // The mesh for VTK.
+    vtkNew<vtkPoints> points;
+    for (const auto& p : v)
+      points->InsertNextPoint(p[0], p[1], p[2]);
+    vtkNew<vtkCellArray> cells;
+    for (const auto& f : faces) {
+      if (f.size() < 3)
+        continue;
+      cells->InsertNextCell(static_cast<vtkIdType>(f.size()));
+      for (long id : f)
+        cells->InsertCellPoint(static_cast<vtkIdType>(id));
+    }
+    vtkNew<vtkPolyData> mesh;
+    mesh->SetPoints(points);
+    mesh->SetPolys(cells);
+    // One tree per thread: VTK's locators keep scratch state, so threads do not share one.
+    const int threads = std::max(1, omp_get_max_threads());
+    std::vector<vtkSmartPointer<vtkOBBTree>> trees;
+    for (int t = 0; t < threads; ++t) {
+      trees.push_back(vtkSmartPointer<vtkOBBTree>::New());
+      trees.back()->SetDataSet(mesh);
+      trees.back()->BuildLocator();
+    }
+    vtkOBBTree* tree = trees[0];
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (const auto& p : v)
+      for (int j = 0; j < 3; ++j) {
+        lo[j] = std::min(lo[j], p[j]);
+        hi[j] = std::max(hi[j], p[j]);
+      }
+    const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                                  (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    // The decomposition (estimated epsilon).
+    pcl::StarDecomposition<pcl::PointNormal> astar;
+    astar.setInputCloud(cloud);
+    astar.setSeed(1);
+    std::vector<pcl::PointIndices> comps;
+    astar.extract(comps);
+    const double eps = astar.getEpsilon();
+    const auto guards = astar.getGuards();
+    // Exact visibility of every vertex from x.
+    const auto t0 = std::chrono::steady_clock::now();
+    std::size_t tests = 0;
+    // Exact visibility from x of the given vertices (all when \a which is null).
+    auto exact = [&](const double* x, std::vector<std::uint8_t>& seen,
+                     const pcl::Indices* which = nullptr) {
+      seen.assign(cloud->size(), 0);
+      const long count = which ? static_cast<long>(which->size()) : static_cast<long>(cloud->size());
+#pragma omp parallel num_threads(threads)
+      {
+        vtkNew<vtkPoints> hits;
+        vtkOBBTree* mine = trees[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 256)
+        for (long k = 0; k < count; ++k) {
+          const std::size_t i = which ? static_cast<std::size_t>((*which)[static_cast<std::size_t>(k)])
+                                      : static_cast<std::size_t>(k);
+          const double p[3] = {v[i][0], v[i][1], v[i][2]};
+          const double d[3] = {p[0] - x[0], p[1] - x[1], p[2] - x[2]};
+          const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+          if (len < 1e-9 * diag) {
+            seen[i] = 1;
+            continue;
+          }
+          const double stop = 1.0 - 1e-6 * diag / len;
+          const double q[3] = {x[0] + stop * d[0], x[1] + stop * d[1], x[2] + stop * d[2]};
+          seen[i] = mine->IntersectWithLine(x, q, hits, nullptr) == 0;
+        }
+      }
+      tests += static_cast<std::size_t>(count);
+    };
+    // Viewpoints: the first guards, and random interior points.
+    std::vector<std::array<double, 3>> vps;
+    for (std::size_t g = 0; g < guards->size() && static_cast<int>(vps.size()) < views; ++g)
+      vps.push_back({(*guards)[g].x, (*guards)[g].y, (*guards)[g].z});
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(lo[0], hi[0]), uy(lo[1], hi[1]), uz(lo[2], hi[2]);
+    for (int k = 0, tries = 0; k < randoms && tries < 100000; ++tries) {
+      double x[3] = {ux(rng), uy(rng), uz(rng)};
+      if (tree->InsideOrOutside(x) == -1) {
+        vps.push_back({x[0], x[1], x[2]});
+        ++k;
+      }
+    }
+    // epsilon-visibility of the same viewpoints, at three epsilons.
+    std::vector<float> pos, nrm;
+    std::vector<std::uint32_t> valid; // cloud index of each array point
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      const auto& p = (*cloud)[i];
+      if (p.normal_x == 0.f && p.normal_y == 0.f && p.normal_z == 0.f)
+        continue;
+      pos.insert(pos.end(), {p.x, p.y, p.z});
+      nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+      valid.push_back(static_cast<std::uint32_t>(i));
+    }
+    pcl_astar::core::PointData<3> pd(pos.data(), nrm.data(), valid.size(), false);
+    PR pr[3];
+    const double factors[3] = {0.5, 1.0, 2.0};
+    std::vector<std::uint8_t> truth;
+    for (const auto& x : vps) {
+      exact(x.data(), truth);
+      for (int f = 0; f < 3; ++f) {
+        pcl_astar::core::EpsilonVisibilityQuery<3> q(pd, std::min(M_PI / 2, factors[f] * eps));
+        q.compute(x.data());
+        for (std::size_t j = 0; j < valid.size(); ++j) {
+          const bool predicted = q.visibleMask()[j] != 0, real = truth[valid[j]] != 0;
+          pr[f].tp += predicted && real;
+          pr[f].fp += predicted && !real;
+          pr[f].fn += !predicted && real;
+        }
+      }
+    }
+    // True star-ness: each component against its own guard.
+    std::size_t truly = 0, total = 0;
+    double worst = 1.0;
+    for (std::size_t c = 0; c < comps.size(); ++c) {
+      const double x[3] = {(*guards)[c].x, (*guards)[c].y, (*guards)[c].z};
+      exact(x, truth, &comps[c].indices);
+      std::size_t t = 0;
+      for (const auto i : comps[c].indices)
+        t += truth[static_cast<std::size_t>(i)];
+      truly += t;
+      total += comps[c].indices.size();
+      if (comps[c].indices.size() >= 20)
+        worst = std::min(worst, static_cast<double>(t) / comps[c].indices.size());
+    }
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("| %s | %zu | %.2f | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %zu | %.3f "
+                "| %.3f | %.1f (%zu segments) |\n",
+                name.c_str(), cloud->size(), eps * 180.0 / M_PI, vps.size(), pr[0].precision(),
+                pr[0].recall(), pr[1].precision(), pr[1].recall(), pr[2].precision(),
+                pr[2].recall(), comps.size(), total ? static_cast<double>(truly) / total : 0.0,
+                worst, secs, tests);
+    std::fflush(stdout);
+  }
+  return 0;
+}
