@@ -5,7 +5,7 @@
  * deviation over seeds), lower bound, guards / lower bound, seconds. Prints a Markdown table.
  *
  *   bench_models [--seeds N] [--expand none|limited|full] [--models a.obj,b.ply,...]
- *                [--data DIR] [--threads N] [--coverage f]
+ *                [--data DIR] [--threads N] [--coverage f] [--tree 0|1]
  */
 #include "mesh_loading.h"
 
@@ -29,6 +29,7 @@ main(int argc, char** argv)
   std::string expand = "limited";
   int seeds = 10, threads = 0;
   double coverage = 1.0;
+  bool tree = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--seeds")
@@ -43,6 +44,8 @@ main(int argc, char** argv)
       threads = std::stoi(v);
     else if (a == "--coverage")
       coverage = std::stod(v);
+    else if (a == "--tree")
+      tree = v == "1";
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -52,8 +55,9 @@ main(int argc, char** argv)
                     : expand == "full" ? pcl_astar::core::Expansion::Full
                                        : pcl_astar::core::Expansion::Limited;
   std::printf("Machine: %u hardware threads; threads used: %d (0 = all); expansion %s; coverage "
-              "%.2f; %d seeds\n\n",
-              std::thread::hardware_concurrency(), threads, expand.c_str(), coverage, seeds);
+              "%.2f; queries: %s; %d seeds\n\n",
+              std::thread::hardware_concurrency(), threads, expand.c_str(), coverage,
+              tree ? "box tree" : "flat scan", seeds);
   std::printf("| model | points | epsilon (deg) | paper's literal epsilon (deg) | guards mean ± sd | "
               "lower bound (max) | guards / lower bound | seconds mean (epsilon + decomposition) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
@@ -88,6 +92,7 @@ main(int argc, char** argv)
       astar.setSeed(static_cast<std::uint64_t>(s));
       astar.setNumberOfThreads(threads);
       astar.setCoverage(coverage);
+      astar.setUseBoxTree(tree);
       std::vector<pcl::PointIndices> comps;
       const auto t0 = std::chrono::steady_clock::now();
       astar.extract(comps);
