@@ -8,7 +8,7 @@
  * For each model: the estimated epsilon, a decomposition (seed 1, limited expansion), then
  *  - precision / recall of epsilon-visibility from interior viewpoints (the first guards and
  *    random points inside the mesh, by vtkOBBTree::InsideOrOutside), at 0.5, 1 and 2 times the
- *    estimated epsilon;
+ *    estimated epsilon, over every k-th point (at most ~12,000 per viewpoint);
  *  - the fraction of points truly visible from the guard they were assigned to, overall and
  *    for the worst component (components of at least 20 points).
  * Prints a Markdown table.
@@ -118,14 +118,6 @@ main(int argc, char** argv)
     mesh->SetPoints(points);
     mesh->SetPolys(cells);
     // One tree per thread: VTK's locators keep scratch state, so threads do not share one.
-    const int threads = std::max(1, omp_get_max_threads());
-    std::vector<vtkSmartPointer<vtkOBBTree>> trees;
-    for (int t = 0; t < threads; ++t) {
-      trees.push_back(vtkSmartPointer<vtkOBBTree>::New());
-      trees.back()->SetDataSet(mesh);
-      trees.back()->BuildLocator();
-    }
-    vtkOBBTree* tree = trees[0];
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (const auto& p : v)
       for (int j = 0; j < 3; ++j) {
@@ -135,6 +127,17 @@ main(int argc, char** argv)
     const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
                                   (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                   (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    // One tree per thread: VTK's locators keep scratch state, so threads do not share one. The
+    // tolerance is relative to the model (VTK's default, 0.001, is absolute).
+    const int threads = std::max(1, omp_get_max_threads());
+    std::vector<vtkSmartPointer<vtkOBBTree>> trees;
+    for (int t = 0; t < threads; ++t) {
+      trees.push_back(vtkSmartPointer<vtkOBBTree>::New());
+      trees.back()->SetDataSet(mesh);
+      trees.back()->SetTolerance(1e-7 * diag);
+      trees.back()->BuildLocator();
+    }
+    vtkOBBTree* tree = trees[0];
     // The decomposition (estimated epsilon).
     pcl::StarDecomposition<pcl::PointNormal> astar;
     astar.setInputCloud(cloud);
@@ -201,12 +204,18 @@ main(int argc, char** argv)
     PR pr[3];
     const double factors[3] = {0.5, 1.0, 2.0};
     std::vector<std::uint8_t> truth;
+    // Precision and recall are estimated on every stride-th point (at most ~12,000 targets per
+    // viewpoint): exact segment tests cost about 0.3 ms each on these meshes.
+    const std::size_t stride = (valid.size() + 11999) / 12000;
+    pcl::Indices targets;
+    for (std::size_t j = 0; j < valid.size(); j += stride)
+      targets.push_back(static_cast<pcl::index_t>(valid[j]));
     for (const auto& x : vps) {
-      exact(x.data(), truth);
+      exact(x.data(), truth, &targets);
       for (int f = 0; f < 3; ++f) {
         pcl_astar::core::EpsilonVisibilityQuery<3> q(pd, std::min(M_PI / 2, factors[f] * eps));
         q.compute(x.data());
-        for (std::size_t j = 0; j < valid.size(); ++j) {
+        for (std::size_t j = 0; j < valid.size(); j += stride) {
           const bool predicted = q.visibleMask()[j] != 0, real = truth[valid[j]] != 0;
           pr[f].tp += predicted && real;
           pr[f].fp += predicted && !real;
