@@ -305,15 +305,14 @@ main(int argc, char** argv)
     pcl::PCLPointCloud2 blob;
     if (ext == "ply") {
       // A PLY with faces is a mesh; without, a cloud that must carry normals.
-      std::ifstream in(input, std::ios::binary);
-      std::string line;
-      while (std::getline(in, line) && line.rfind("end_header", 0) != 0)
-        if (line.rfind("element face", 0) == 0) {
-          std::istringstream ss(line.substr(12));
-          long count = 0;
-          ss >> count;
-          is_mesh = count > 0;
-        }
+      long long faces = 0;
+      std::string why;
+      if (!pcl_astar::tools::validatePlyHeader(input, why, &faces)) {
+        print_error("Cannot parse %s as a PLY file (truncated or malformed): %s.\n",
+                    input.c_str(), why.c_str());
+        return 1;
+      }
+      is_mesh = faces > 0;
     }
     if (is_mesh) {
       pcl_astar::tools::MeshReport report;

@@ -163,9 +163,10 @@ validatePcdHeader(const std::string& path, std::string& error)
 /** Check a PLY header before PCL reads the file: PCL 1.13 allocates what the header declares,
  * so a header claiming billions of vertices exhausts memory (found by fuzzing). Each element's
  * count times its smallest possible record (binary: the property sizes; ASCII: two characters
- * per property) must fit in the rest of the file. */
+ * per property) must fit in the rest of the file. \a faces, when given, receives the count of
+ * the 'face' element (0 without one). */
 inline bool
-validatePlyHeader(const std::string& path, std::string& error)
+validatePlyHeader(const std::string& path, std::string& error, long long* faces = nullptr)
 {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -180,6 +181,8 @@ validatePlyHeader(const std::string& path, std::string& error)
     long long min_bytes = 0;
   };
   std::vector<Element> elements;
+  if (faces)
+    *faces = 0;
   auto type_size = [](const std::string& t) -> int {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
       return 1;
@@ -220,6 +223,8 @@ validatePlyHeader(const std::string& path, std::string& error)
         return false;
       }
       elements.push_back({std::stoll(count), 0});
+      if (faces && name == "face")
+        *faces = elements.back().count;
     }
     else if (key == "property") {
       if (elements.empty()) {
