@@ -177,6 +177,12 @@ private:
   /** squared distance, bucket, back flag of the point at storage position i */
   void
   evaluate(std::size_t i, double& d2, std::int64_t& b, bool& back) const;
+  /** Evaluate the points at storage positions [begin, end): key, bucket, nearest, back minima. */
+  void
+  scanRange(std::size_t begin, std::size_t end);
+  /** Mark the points of [begin, end) that are in front of their bucket's closest back point. */
+  void
+  classifyRange(std::size_t begin, std::size_t end);
   void
   computeFlat();
   void

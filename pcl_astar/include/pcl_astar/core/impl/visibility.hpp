@@ -224,6 +224,41 @@ EpsilonVisibilityQuery<D>::compute(const double* x, QueryMethod method)
 
 template <int D>
 void
+EpsilonVisibilityQuery<D>::scanRange(std::size_t begin, std::size_t end)
+{
+  for (std::size_t i = begin; i < end; ++i) {
+    double d2;
+    std::int64_t b;
+    bool back;
+    evaluate(i, d2, b, back);
+    bucket_[i] = b;
+    key_[i] = back ? -d2 : d2;
+    updateNearest(d2, back);
+    if (back) {
+      updateBack(b, d2);
+      ++stats_.back_points_seen;
+    }
+  }
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::classifyRange(std::size_t begin, std::size_t end)
+{
+  for (std::size_t i = begin; i < end; ++i) {
+    const double k = key_[i];
+    if (k < 0.0)
+      continue;
+    const std::int64_t b = bucket_[i];
+    if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
+      visible_[data_.originalIndex(i)] = 1;
+      ++num_visible_;
+    }
+  }
+}
+
+template <int D>
+void
 EpsilonVisibilityQuery<D>::computeFlat()
 {
   const std::size_t n = data_.size();
@@ -236,29 +271,8 @@ EpsilonVisibilityQuery<D>::computeFlat()
   const bool parallel = false;
 #endif
   if (!parallel) {
-    for (std::size_t i = 0; i < n; ++i) {
-      double d2;
-      std::int64_t b;
-      bool back;
-      evaluate(i, d2, b, back);
-      bucket_[i] = b;
-      key_[i] = back ? -d2 : d2;
-      updateNearest(d2, back);
-      if (back) {
-        updateBack(b, d2);
-        ++stats_.back_points_seen;
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const double k = key_[i];
-      if (k < 0.0)
-        continue;
-      const std::int64_t b = bucket_[i];
-      if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
-        visible_[data_.originalIndex(i)] = 1;
-        ++num_visible_;
-      }
-    }
+    scanRange(0, n);
+    classifyRange(0, n);
     return;
   }
 #ifdef _OPENMP
@@ -365,19 +379,7 @@ EpsilonVisibilityQuery<D>::computeTree()
     }
     ++stats_.boxes_opened;
     if (node.isLeaf()) {
-      for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        double d2;
-        std::int64_t pb;
-        bool back;
-        evaluate(i, d2, pb, back);
-        bucket_[i] = pb;
-        key_[i] = back ? -d2 : d2;
-        updateNearest(d2, back);
-        if (back) {
-          updateBack(pb, d2);
-          ++stats_.back_points_seen;
-        }
-      }
+      scanRange(node.begin, node.end);
       loose_.push_back(id);
       stats_.points_examined += node.end - node.begin;
     }
@@ -448,19 +450,8 @@ EpsilonVisibilityQuery<D>::computeTree()
   stats_.back_points_seen += back_seen;
   stats_.boxes_skipped += skipped;
   // 4. Loose points, against the final per-bucket minimum.
-  for (const std::uint32_t id : loose_) {
-    const BoxNode<D>& node = nodes[id];
-    for (std::uint32_t i = node.begin; i < node.end; ++i) {
-      const double key = key_[i];
-      if (key < 0.0)
-        continue;
-      const std::int64_t b = bucket_[i];
-      if (b < 0 || key < closest_back2_[static_cast<std::size_t>(b)]) {
-        visible_[data_.originalIndex(i)] = 1;
-        ++num_visible_;
-      }
-    }
-  }
+  for (const std::uint32_t id : loose_)
+    classifyRange(nodes[id].begin, nodes[id].end);
 }
 
 template <int D>
