@@ -36,7 +36,7 @@ if(PCL_ASTAR_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters)
+find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters features)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Qhull REQUIRED CONFIG)
 

@@ -4,7 +4,9 @@ add_library(pcl_astar SHARED
   src/decomposition.cpp
   src/epsilon_estimation.cpp
   src/star_decomposition.cpp
-  src/epsilon_visibility.cpp)
+  src/epsilon_visibility.cpp
+  src/normal_orientation.cpp
+  src/outward_normal_estimation.cpp)
 add_library(pcl_astar::pcl_astar ALIAS pcl_astar)
 
 generate_export_header(pcl_astar
@@ -23,7 +25,9 @@ target_include_directories(pcl_astar PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(pcl_astar SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_link_libraries(pcl_astar PUBLIC pcl_common pcl_search pcl_kdtree pcl_filters Eigen3::Eigen)
+target_link_libraries(pcl_astar PUBLIC pcl_common pcl_search pcl_kdtree pcl_filters pcl_features Eigen3::Eigen)
+# Boost.Graph (header-only, with PCL's Boost) gives the minimum spanning tree of the normal
+# orientation; Boost's include path comes with PCL's.
 # Qhull (PCL's own dependency, Debian libqhull-dev) computes the kernels; private to the library.
 target_link_libraries(pcl_astar PRIVATE Qhull::qhull_r)
 # OpenMP runs the independent candidate queries of an expansion round, and the per-point

@@ -15,6 +15,7 @@ pcl_astar_add_test(test_visibility_core test_visibility_core.cpp)
 pcl_astar_add_test(test_visibility_2d test_visibility_2d.cpp)
 pcl_astar_add_test(test_decomposition_core test_decomposition_core.cpp)
 pcl_astar_add_test(test_star_decomposition test_star_decomposition.cpp)
+pcl_astar_add_test(test_normal_orientation test_normal_orientation.cpp)
 pcl_astar_add_test(test_epsilon_visibility_filter test_epsilon_visibility_filter.cpp)
 target_link_libraries(test_epsilon_visibility_filter PRIVATE pcl_io)
 

@@ -1,0 +1,92 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Consistent, outward orientation of unoriented normals (the PCL-free core of
+ * pcl::OutwardNormalEstimation).
+ */
+#pragma once
+
+#include <pcl_astar/pcl_astar_export.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pcl_astar {
+
+/** \brief Settings of orientNormals. */
+struct OrientationOptions {
+  /// Neighbours per point in the graph over which signs are propagated (symmetrised).
+  int neighbours = 10;
+  /// Directions (a Fibonacci sphere) whose extreme points vote on each part's outward sign.
+  int hull_directions = 64;
+  /// Threads for the neighbour search and the edge weights; 0 = OpenMP's default.
+  int threads = 0;
+};
+
+/** \brief What orientNormals found and did. */
+struct OrientationReport {
+  std::size_t points = 0;          ///< points oriented (valid position and normal)
+  std::size_t skipped = 0;         ///< points left alone: non-finite position or zero normal
+  std::size_t components = 0;      ///< connected parts of the neighbour graph
+  std::size_t small_components = 0; ///< parts of fewer than 10 points (sign barely supported)
+  std::size_t edges = 0;           ///< neighbour pairs whose propagation test is reliable
+  std::size_t disagreeing_edges = 0; ///< of those, pairs still inconsistent after orienting
+  std::size_t flipped = 0;         ///< normals whose sign was changed
+  /// Weakest outward-sign vote over parts of 10 points or more: |sum n.d| / sum |n.d| over
+  /// the extreme points (1 = unanimous, 0 = a tie). 1 when there is no such part.
+  double weakest_sign_vote = 1.0;
+  double seconds = 0.0;
+
+  /** Fraction of reliable neighbour pairs whose normals still disagree. */
+  double
+  disagreement() const
+  {
+    return edges ? static_cast<double>(disagreeing_edges) / static_cast<double>(edges) : 0.0;
+  }
+  /** 1 - disagreement, scaled down by a weak sign vote: a single figure for "trust me". */
+  double
+  confidence() const
+  {
+    const double vote = weakest_sign_vote < 0.5 ? weakest_sign_vote / 0.5 : 1.0;
+    return (1.0 - disagreement()) * vote;
+  }
+  /** Whether the orientation should be trusted: under 3% disagreement, no weak sign vote. */
+  bool
+  trustworthy() const
+  {
+    return disagreement() < 0.03 && weakest_sign_vote >= 0.5;
+  }
+  /** One line for logs. */
+  PCL_ASTAR_EXPORTS std::string
+  summary() const;
+};
+
+/** \brief Make the signs of unit normals consistent and outward (Hoppe et al. 1992, with a
+ * curvature-aware propagation test), in place.
+ *
+ * \a positions and \a normals hold \a dim (2 or 3) floats per point. Only signs change. Steps:
+ *  1. a k-nearest-neighbour graph (OrientationOptions::neighbours, symmetrised);
+ *  2. each pair i, j gets s_ij = n_i . R(n_j), with R the reflection across the plane that
+ *     bisects the segment p_i p_j. On any circular arc through both points s = +1 for
+ *     consistent normals, so sharp edges, creases and the two faces of a thin part keep
+ *     |s| near 1, where the plain n_i . n_j of Hoppe et al. is near 0 or wrong;
+ *  3. a minimum spanning forest of the weights 1 - |s_ij| (Boost.Graph's Kruskal), walked
+ *     breadth first from each part's root, flipping a child when s < 0;
+ *  4. each connected part is made outward on its own: for each of hull_directions directions
+ *     d, the part's extreme point along d lies on its convex hull, where an outward normal
+ *     has n . d >= 0; the part is flipped when the sum of n . d says so.
+ * Points with a non-finite position or a normal of length below 1e-6 are left as they are
+ * and counted in OrientationReport::skipped.
+ *
+ * \param progress optional, called with a phase name ("neighbours", "tree", "signs"). */
+PCL_ASTAR_EXPORTS OrientationReport
+orientNormals(const std::vector<float>& positions,
+              std::vector<float>& normals,
+              int dim,
+              const OrientationOptions& options = {},
+              const std::function<void(const char*)>& progress = {});
+
+} // namespace pcl_astar

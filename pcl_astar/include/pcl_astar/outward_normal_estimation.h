@@ -1,0 +1,114 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/normal_orientation.h>
+
+#include <pcl/pcl_base.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <functional>
+
+namespace pcl {
+
+/** \brief Normals that point out of the object: estimated by PCL's NormalEstimationOMP (or
+ * given), then made consistent over a minimum spanning tree of a k-nearest-neighbour graph
+ * and given the outward sign per connected part (pcl_astar::orientNormals).
+ *
+ * PCL's NormalEstimation only flips normals toward a viewpoint, which is wrong for an object
+ * scanned from all sides; this class is what pcl::StarDecomposition needs for raw scans.
+ *
+ * \code
+ * pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+ * ne.setInputCloud(cloud);
+ * ne.setKSearch(16);
+ * pcl::PointCloud<pcl::Normal> normals;
+ * ne.compute(normals);                      // one normal per input point (or index)
+ * if (!ne.getReport().trustworthy()) ...    // e.g. thin parts, see docs/normals.md
+ * \endcode
+ *
+ * The output has one point per index (per point of the input without indices). When PointOutT
+ * has coordinates (pcl::PointNormal) they are copied from the input. Points whose normal
+ * cannot be estimated (non-finite position, too few neighbours) get NaN normals. */
+template <typename PointInT, typename PointOutT = pcl::Normal>
+class OutwardNormalEstimation : public PCLBase<PointInT> {
+public:
+  using PointCloudIn = pcl::PointCloud<PointInT>;
+  using PointCloudOut = pcl::PointCloud<PointOutT>;
+  using Normals = pcl::PointCloud<pcl::Normal>;
+  using Progress = std::function<void(const char*)>;
+
+  /** Neighbours for the PCA normal estimate (default 16); clears the radius. */
+  bool
+  setKSearch(int k);
+  int
+  getKSearch() const
+  {
+    return k_;
+  }
+  /** Radius for the PCA normal estimate instead of k (> 0); 0 goes back to k. */
+  bool
+  setRadiusSearch(double radius);
+  double
+  getRadiusSearch() const
+  {
+    return radius_;
+  }
+  /** Neighbours per point of the orientation graph (default 10, 1..100). */
+  bool
+  setOrientationNeighbours(int k);
+  int
+  getOrientationNeighbours() const
+  {
+    return options_.neighbours;
+  }
+  /** Threads (0 = all, default). */
+  bool
+  setNumberOfThreads(int threads);
+  /** Orient these normals (one per input point) instead of estimating new ones. */
+  void
+  setInputNormals(const Normals::ConstPtr& normals)
+  {
+    given_ = normals;
+  }
+  void
+  setProgressCallback(Progress cb)
+  {
+    progress_ = std::move(cb);
+  }
+
+  /** Estimate (or take) and orient the normals. Returns false, with a PCL_ERROR naming the
+   * problem, on a missing or empty input, or given normals of the wrong size. */
+  bool
+  compute(PointCloudOut& output);
+
+  /** What the last compute() found; warns through PCL_WARN when not trustworthy(). */
+  const pcl_astar::OrientationReport&
+  getReport() const
+  {
+    return report_;
+  }
+
+protected:
+  using PCLBase<PointInT>::input_;
+  using PCLBase<PointInT>::indices_;
+  using PCLBase<PointInT>::initCompute;
+  using PCLBase<PointInT>::deinitCompute;
+
+private:
+  int k_ = 16;
+  double radius_ = 0.0;
+  int threads_ = 0;
+  pcl_astar::OrientationOptions options_;
+  Normals::ConstPtr given_;
+  Progress progress_;
+  pcl_astar::OrientationReport report_;
+};
+
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl_astar/impl/outward_normal_estimation.hpp>
+#endif

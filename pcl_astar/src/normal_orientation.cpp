@@ -1,0 +1,316 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl_astar/normal_orientation.h>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/kruskal_min_spanning_tree.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace pcl_astar {
+
+std::string
+OrientationReport::summary() const
+{
+  char buf[400];
+  std::snprintf(buf, sizeof(buf),
+                "%zu points oriented in %zu part(s) (%zu of under 10 points), %zu flipped; "
+                "%.2f%% of %zu neighbour pairs still disagree; weakest outward vote %.2f; "
+                "confidence %.3f",
+                points, components, small_components, flipped, 100.0 * disagreement(), edges,
+                weakest_sign_vote, confidence());
+  return buf;
+}
+
+namespace {
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+inline double
+dot(const Vec3& a, const Vec3& b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+/** s_ij = n_i . R(n_j), R the reflection across the bisector plane of p_i p_j. */
+inline double
+propagationTest(const Vec3& pi, const Vec3& ni, const Vec3& pj, const Vec3& nj)
+{
+  Vec3 e{pj.x - pi.x, pj.y - pi.y, pj.z - pi.z};
+  const double len2 = dot(e, e);
+  if (!(len2 > 0.0))
+    return dot(ni, nj); // coincident points: plain agreement
+  const double f = 2.0 * dot(nj, e) / len2;
+  const Vec3 r{nj.x - f * e.x, nj.y - f * e.y, nj.z - f * e.z};
+  return dot(ni, r);
+}
+
+struct EdgeWeight {
+  float w = 0.f;
+};
+
+} // namespace
+
+OrientationReport
+orientNormals(const std::vector<float>& positions,
+              std::vector<float>& normals,
+              int dim,
+              const OrientationOptions& options,
+              const std::function<void(const char*)>& progress)
+{
+  if (dim != 2 && dim != 3)
+    throw std::invalid_argument("orientNormals: dim must be 2 or 3");
+  if (positions.size() % dim != 0 || normals.size() != positions.size())
+    throw std::invalid_argument(
+        "orientNormals: positions and normals must hold dim floats per point, alike");
+  if (options.neighbours < 1 || options.neighbours > 100)
+    throw std::invalid_argument("orientNormals: neighbours must be in [1, 100]");
+  if (options.hull_directions < 6 || options.hull_directions > 100000)
+    throw std::invalid_argument("orientNormals: hull_directions must be in [6, 100000]");
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t total = positions.size() / dim;
+  if (total >= kNone)
+    throw std::invalid_argument("orientNormals: more than 4 billion points");
+
+  OrientationReport report;
+  // ---- valid points ----
+  std::vector<std::uint32_t> ids; // valid point -> original index
+  ids.reserve(total);
+  auto point = [&](std::size_t i) {
+    return Vec3{positions[i * dim], positions[i * dim + 1], dim == 3 ? positions[i * dim + 2] : 0.f};
+  };
+  auto normal = [&](std::size_t i) {
+    return Vec3{normals[i * dim], normals[i * dim + 1], dim == 3 ? normals[i * dim + 2] : 0.f};
+  };
+  for (std::size_t i = 0; i < total; ++i) {
+    const Vec3 p = point(i), n = normal(i);
+    const bool ok = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+                    std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z) &&
+                    dot(n, n) > 1e-12;
+    if (ok)
+      ids.push_back(static_cast<std::uint32_t>(i));
+  }
+  report.points = ids.size();
+  report.skipped = total - ids.size();
+  const std::size_t n = ids.size();
+  if (n == 0)
+    return report;
+
+  // Sign of each valid point relative to its input normal (+1 keep, -1 flip).
+  std::vector<signed char> sign(n, 1);
+
+  // ---- 1. neighbour graph ----
+  if (progress)
+    progress("neighbours");
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 p = point(ids[k]);
+    (*cloud)[k].x = static_cast<float>(p.x);
+    (*cloud)[k].y = static_cast<float>(p.y);
+    (*cloud)[k].z = static_cast<float>(p.z);
+  }
+  const int k_nn = static_cast<int>(std::min<std::size_t>(options.neighbours + 1, n));
+  std::vector<std::uint64_t> keys(n * static_cast<std::size_t>(k_nn - 1), ~std::uint64_t{0});
+  if (k_nn > 1) {
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+    tree.setInputCloud(cloud);
+#ifdef _OPENMP
+    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+#pragma omp parallel num_threads(threads)
+#endif
+    {
+      pcl::Indices nn;
+      std::vector<float> d2;
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1024)
+#endif
+      for (std::int64_t ks = 0; ks < static_cast<std::int64_t>(n); ++ks) {
+        const std::size_t k = static_cast<std::size_t>(ks);
+        tree.nearestKSearch((*cloud)[k], k_nn, nn, d2);
+        std::size_t slot = k * (k_nn - 1);
+        for (const pcl::index_t j : nn) {
+          if (static_cast<std::size_t>(j) == k || slot == (k + 1) * (k_nn - 1))
+            continue;
+          const std::uint64_t a = std::min<std::uint64_t>(k, j), b = std::max<std::uint64_t>(k, j);
+          keys[slot++] = (a << 32) | b;
+        }
+      }
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  while (!keys.empty() && keys.back() == ~std::uint64_t{0})
+    keys.pop_back();
+
+  // ---- 2. weights ----
+  const std::size_t m = keys.size();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs(m);
+  std::vector<EdgeWeight> weights(m);
+  std::vector<float> test(m);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(options.threads > 0 ? options.threads : omp_get_max_threads())
+#endif
+  for (std::int64_t es = 0; es < static_cast<std::int64_t>(m); ++es) {
+    const std::size_t e = static_cast<std::size_t>(es);
+    const std::uint32_t a = static_cast<std::uint32_t>(keys[e] >> 32);
+    const std::uint32_t b = static_cast<std::uint32_t>(keys[e] & 0xffffffffu);
+    pairs[e] = {a, b};
+    const Vec3 na = normal(ids[a]), nb = normal(ids[b]);
+    const double la = std::sqrt(dot(na, na)), lb = std::sqrt(dot(nb, nb));
+    const Vec3 ua{na.x / la, na.y / la, na.z / la}, ub{nb.x / lb, nb.y / lb, nb.z / lb};
+    const double s = propagationTest(point(ids[a]), ua, point(ids[b]), ub);
+    test[e] = static_cast<float>(s);
+    weights[e].w = static_cast<float>(1.0 - std::min(1.0, std::abs(s)));
+  }
+  std::vector<std::uint64_t>().swap(keys);
+
+  // ---- 3. minimum spanning forest and propagation ----
+  if (progress)
+    progress("tree");
+  using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property,
+                                                   EdgeWeight>;
+  std::vector<std::uint32_t> forest_edges; // edge indices into pairs
+  {
+    Graph g(boost::edges_are_sorted, pairs.begin(), pairs.end(), weights.begin(),
+            n);
+    std::vector<boost::graph_traits<Graph>::edge_descriptor> mst;
+    mst.reserve(n);
+    boost::kruskal_minimum_spanning_tree(g, std::back_inserter(mst),
+                                         boost::weight_map(boost::get(&EdgeWeight::w, g)));
+    forest_edges.reserve(mst.size());
+    for (const auto& ed : mst)
+      forest_edges.push_back(static_cast<std::uint32_t>(boost::get(boost::edge_index, g, ed)));
+  }
+  // Adjacency of the forest (CSR).
+  std::vector<std::uint32_t> start(n + 1, 0), adj(2 * forest_edges.size());
+  for (const std::uint32_t e : forest_edges) {
+    ++start[pairs[e].first + 1];
+    ++start[pairs[e].second + 1];
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    start[v + 1] += start[v];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const std::uint32_t e : forest_edges) {
+      adj[fill[pairs[e].first]++] = e;
+      adj[fill[pairs[e].second]++] = e;
+    }
+  }
+  std::vector<std::uint32_t> component(n, kNone);
+  std::vector<std::uint32_t> queue;
+  queue.reserve(n);
+  std::vector<std::uint32_t> comp_start; // members of component c: queue[comp_start[c] ..]
+  for (std::uint32_t root = 0; root < n; ++root) {
+    if (component[root] != kNone)
+      continue;
+    const std::uint32_t c = static_cast<std::uint32_t>(comp_start.size());
+    comp_start.push_back(static_cast<std::uint32_t>(queue.size()));
+    component[root] = c;
+    queue.push_back(root);
+    for (std::size_t head = comp_start.back(); head < queue.size(); ++head) {
+      const std::uint32_t v = queue[head];
+      for (std::uint32_t a = start[v]; a < start[v + 1]; ++a) {
+        const std::uint32_t e = adj[a];
+        const std::uint32_t w = pairs[e].first == v ? pairs[e].second : pairs[e].first;
+        if (component[w] != kNone)
+          continue;
+        component[w] = c;
+        // test[e] was computed on the input signs; the oriented test is sign_v*sign_w*test.
+        sign[w] = static_cast<signed char>(test[e] >= 0.f ? sign[v] : -sign[v]);
+        queue.push_back(w);
+      }
+    }
+  }
+  comp_start.push_back(static_cast<std::uint32_t>(queue.size()));
+  const std::size_t components = comp_start.size() - 1;
+  report.components = components;
+
+  // ---- 4. outward sign per part ----
+  if (progress)
+    progress("signs");
+  const int nd = options.hull_directions;
+  std::vector<Vec3> dirs(nd);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < nd; ++k) {
+    if (dim == 3) {
+      const double z = 1.0 - (2.0 * k + 1.0) / nd;
+      const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+      dirs[k] = {r * std::cos(golden * k), r * std::sin(golden * k), z};
+    } else {
+      const double a = 2.0 * M_PI * k / nd;
+      dirs[k] = {std::cos(a), std::sin(a), 0.0};
+    }
+  }
+  std::vector<double> best(nd);
+  std::vector<std::uint32_t> arg(nd);
+  for (std::size_t c = 0; c < components; ++c) {
+    const std::uint32_t b = comp_start[c], e = comp_start[c + 1];
+    std::fill(best.begin(), best.end(), -HUGE_VAL);
+    for (std::uint32_t q = b; q < e; ++q) {
+      const Vec3 p = point(ids[queue[q]]);
+      for (int k = 0; k < nd; ++k) {
+        const double h = dot(p, dirs[k]);
+        if (h > best[k]) {
+          best[k] = h;
+          arg[k] = queue[q];
+        }
+      }
+    }
+    double vote = 0.0, weight = 0.0;
+    for (int k = 0; k < nd; ++k) {
+      const Vec3 nv = normal(ids[arg[k]]);
+      const double len = std::sqrt(dot(nv, nv));
+      const double v = sign[arg[k]] * dot(nv, dirs[k]) / len;
+      vote += v;
+      weight += std::abs(v);
+    }
+    const std::size_t size = e - b;
+    if (size < 10)
+      ++report.small_components;
+    else if (weight > 0.0)
+      report.weakest_sign_vote = std::min(report.weakest_sign_vote, std::abs(vote) / weight);
+    else
+      report.weakest_sign_vote = 0.0;
+    if (vote < 0.0)
+      for (std::uint32_t q = b; q < e; ++q)
+        sign[queue[q]] = static_cast<signed char>(-sign[queue[q]]);
+  }
+
+  // ---- report and write back ----
+  for (std::size_t e = 0; e < m; ++e) {
+    const float s = test[e] * sign[pairs[e].first] * sign[pairs[e].second];
+    if (std::abs(s) >= 0.5f) {
+      ++report.edges;
+      report.disagreeing_edges += s < 0.f;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (sign[k] < 0) {
+      ++report.flipped;
+      for (int j = 0; j < dim; ++j)
+        normals[static_cast<std::size_t>(ids[k]) * dim + j] *= -1.f;
+    }
+  }
+  report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+} // namespace pcl_astar
