@@ -4,11 +4,13 @@
  * pcl_astar_decomp: approximate star-shaped decomposition of a cloud (or mesh) with outward
  * normals (Lien 2007). Writes the cloud labelled by component, the guards, a JSON summary.
  */
+#include "large_clouds.h"
 #include "mesh_loading.h"
 #include "render.h"
 #include "tool_common.h"
 
 #include <pcl_astar/label_colours.h>
+#include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
 
 #define PCL_NO_PRECOMPILE
@@ -20,6 +22,7 @@
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 #include <pcl/conversions.h>
+#include <pcl/kdtree/kdtree_flann.h>
 
 #include <cerrno>
 #include <chrono>
@@ -30,6 +33,7 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace pcl_astar_tool {
@@ -58,9 +62,10 @@ printHelp(const char* prog)
   print_info(
       "  Splits the points into approximately star-shaped components, each seen by one guard\n"
       "  (Lien, Approximate Star-Shaped Decomposition of Point Set Data, PBG 2007).\n"
-      "  Input: a PCD/PLY cloud with outward normals (normal_x normal_y normal_z), or a PLY/OBJ\n"
-      "  mesh whose vertices become the points, with area-weighted face normals (outward by the\n"
-      "  counter-clockwise winding).\n"
+      "  Input: a PCD/PLY cloud, with outward normals (normal_x normal_y normal_z) or without\n"
+      "  (then they are estimated and oriented outward), or a PLY/OBJ mesh whose vertices\n"
+      "  become the points, with area-weighted face normals (outward by the counter-clockwise\n"
+      "  winding).\n"
       "  Output (default <input stem>_astar.pcd next to the input): binary PCD with x y z\n"
       "  normal_x normal_y normal_z label (1..K, 0 = not covered); view it with pcl_viewer.\n");
   print_info("  options:\n");
@@ -71,7 +76,15 @@ printHelp(const char* prog)
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
   print_info("    -seed n            random seed                           (default: 1)\n");
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
-  print_info("    -normals m         keep | flip the input's normals       (default: keep)\n");
+  print_info("    -normals m         keep | flip | orient | estimate       (default: keep when the\n"
+             "                       input has normals, else estimate). orient: make the given\n"
+             "                       normals' signs consistent and outward; estimate: new\n"
+             "                       normals (PCA over -normal-k neighbours), oriented outward\n");
+  print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
+  print_info("    -voxel size        decompose one point per voxel of this size, then label\n"
+             "                       every input point (closest guard that sees it, else the\n"
+             "                       nearest labelled point)                (default: off)\n");
+  print_info("    -max-points n      as -voxel, with a seeded random subset of n points\n");
   print_info("    -dim d             2 | 3 | auto (2D if z and normal_z are constant 0) (default: auto)\n");
   print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
   print_info("    -pull f            candidates this far from a kernel vertex toward its\n"
@@ -154,7 +167,8 @@ main(int argc, char** argv)
   if (!pcl_astar::tools::splitArguments(
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
-           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals"},
+           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
+           "-voxel", "-max-points"},
           {"-tree", "-quiet"}, files))
     return 1;
   if (files.empty() || files.size() > 2) {
@@ -238,13 +252,31 @@ main(int argc, char** argv)
     print_error("-pull must be in [0, 1).\n");
     return 1;
   }
-  const std::string normals_s = stringArg(argc, argv, "-normals", "keep");
-  if (normals_s == "estimate") {
-    print_error("-normals estimate is not available yet: give outward normals (or a mesh).\n");
+  std::string normals_s = stringArg(argc, argv, "-normals", "auto");
+  if (normals_s != "auto" && normals_s != "keep" && normals_s != "flip" &&
+      normals_s != "orient" && normals_s != "estimate") {
+    print_error("-normals must be keep, flip, orient or estimate, got '%s'.\n",
+                normals_s.c_str());
     return 1;
   }
-  if (normals_s != "keep" && normals_s != "flip") {
-    print_error("-normals must be keep or flip, got '%s'.\n", normals_s.c_str());
+  long long normal_k = 16;
+  if (!parseInteger(argc, argv, "-normal-k", normal_k) || normal_k < 3 || normal_k > 1000) {
+    print_error("-normal-k must be a whole number in [3, 1000].\n");
+    return 1;
+  }
+  double voxel = 0.0;
+  if (!parseDouble(argc, argv, "-voxel", voxel) || !std::isfinite(voxel) || !(voxel >= 0.0)) {
+    print_error("-voxel must be a finite size >= 0 (0 = off).\n");
+    return 1;
+  }
+  long long max_points = 0;
+  if (!parseInteger(argc, argv, "-max-points", max_points) || max_points < 0 ||
+      (max_points > 0 && max_points < 100)) {
+    print_error("-max-points must be 0 (off) or a whole number of at least 100.\n");
+    return 1;
+  }
+  if (voxel > 0.0 && max_points > 0) {
+    print_error("-voxel and -max-points both choose the subsample: give one of them.\n");
     return 1;
   }
   const std::string dim_s = stringArg(argc, argv, "-dim", "auto");
@@ -291,6 +323,7 @@ main(int argc, char** argv)
   const std::string ext = pcl_astar::tools::lowerExtension(input);
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   std::string source_kind = "cloud";
+  bool has_normals = true;
   try {
     if (ext != "pcd" && ext != "ply" && ext != "obj") {
       print_error("Unknown input extension '%s' of %s: expected .pcd, .ply or .obj.\n", ext.c_str(),
@@ -332,7 +365,23 @@ main(int argc, char** argv)
     else {
       if (!pcl_astar::tools::loadCloud(input, blob))
         return 1;
-      if (!pcl_astar::tools::checkFields(blob, input, true))
+      const int normal_fields = pcl_astar::tools::hasField(blob, "normal_x") +
+                                pcl_astar::tools::hasField(blob, "normal_y") +
+                                pcl_astar::tools::hasField(blob, "normal_z");
+      if (normal_fields != 0 && normal_fields != 3) {
+        print_error("Input %s has only %d of the fields normal_x normal_y normal_z: give all "
+                    "three, or none to have them estimated.\n",
+                    input.c_str(), normal_fields);
+        return 1;
+      }
+      has_normals = normal_fields == 3;
+      if (!has_normals && normals_s != "auto" && normals_s != "estimate") {
+        print_error("Input %s has no normals (normal_x normal_y normal_z), so -normals %s cannot "
+                    "apply: use -normals estimate (the default without normals).\n",
+                    input.c_str(), normals_s.c_str());
+        return 1;
+      }
+      if (!pcl_astar::tools::checkFields(blob, input, has_normals))
         return 1;
       pcl_astar::tools::fromBlob(blob, *cloud);
     }
@@ -349,6 +398,13 @@ main(int argc, char** argv)
     return 1;
   }
 
+  if (normals_s == "auto") {
+    normals_s = has_normals ? "keep" : "estimate";
+    if (!has_normals)
+      print_info("%s has no normals: estimating them (PCA over %lld neighbours) and orienting "
+                 "them outward.\n",
+                 input.c_str(), normal_k);
+  }
   if (normals_s == "flip") {
     for (auto& p : *cloud) {
       p.normal_x = -p.normal_x;
@@ -357,6 +413,7 @@ main(int argc, char** argv)
     }
     print_info("Normals flipped (-normals flip).\n");
   }
+  const bool estimating = normals_s == "estimate";
 
   // ---- dimension ----
   int dim = dim_s == "2" ? 2 : 3;
@@ -364,14 +421,110 @@ main(int argc, char** argv)
     bool planar = true;
     const float z0 = (*cloud)[0].z;
     for (const auto& p : *cloud)
-      if (std::isfinite(p.z) && (p.z != z0 || std::abs(p.normal_z) > 1e-6f)) {
+      if (std::isfinite(p.z) && (p.z != z0 || (!estimating && std::abs(p.normal_z) > 1e-6f))) {
         planar = false;
         break;
       }
     if (planar) {
       dim = 2;
-      print_info("All points have z = %g and normals in the xy plane: decomposing in 2D "
-                 "(-dim 3 to override).\n", z0);
+      print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n", z0,
+                 estimating ? "" : " and normals in the xy plane");
+    }
+  }
+  if (estimating && dim == 2) {
+    print_error("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward normals "
+                "(normal_x normal_y), or use -dim 3 for a curved 3D surface.\n");
+    return 1;
+  }
+
+  // ---- subsample (-voxel / -max-points) ----
+  pcl::PointCloud<pcl::PointNormal>::Ptr work = cloud;
+  if (voxel > 0.0 || (max_points > 0 && cloud->size() > static_cast<std::size_t>(max_points))) {
+    tt.tic();
+    pcl::Indices keep;
+    std::string why;
+    if (!pcl_astar::tools::subsample(*cloud, voxel, static_cast<std::size_t>(max_points),
+                                     static_cast<std::uint64_t>(seed), keep, why)) {
+      print_error("%s\n", why.c_str());
+      return 1;
+    }
+    work.reset(new pcl::PointCloud<pcl::PointNormal>);
+    work->reserve(keep.size());
+    for (const auto i : keep)
+      work->push_back((*cloud)[static_cast<std::size_t>(i)]);
+    print_info("Decomposing a subsample of %zu of the %zu points (%s), in %.3f s; every "
+               "point is labelled afterwards.\n",
+               work->size(), cloud->size(),
+               voxel > 0.0 ? ("one per voxel of " + std::to_string(voxel)).c_str()
+                           : "-max-points",
+               tt.toc() / 1000.0);
+    if (work->size() < 10) {
+      print_error("The subsample has only %zu points: use a smaller -voxel or a larger "
+                  "-max-points.\n",
+                  work->size());
+      return 1;
+    }
+  }
+  const bool subsampled = work != cloud;
+
+  // ---- normals: estimate or orient ----
+  pcl_astar::OrientationReport orientation;
+  const bool orienting = estimating || normals_s == "orient";
+  if (orienting) {
+    tt.tic();
+    auto phase = [quiet](const char* name) {
+      if (!quiet)
+        std::fprintf(stderr, "[pcl_astar_decomp] normals: %s\n", name);
+    };
+    if (dim == 3) {
+      pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
+      ne.setInputCloud(work);
+      ne.setKSearch(static_cast<int>(normal_k));
+      ne.setNumberOfThreads(static_cast<int>(threads));
+      ne.setProgressCallback(phase);
+      if (!estimating) {
+        pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
+        given->resize(work->size());
+        for (std::size_t i = 0; i < work->size(); ++i)
+          (*given)[i] = pcl::Normal((*work)[i].normal_x, (*work)[i].normal_y, (*work)[i].normal_z);
+        ne.setInputNormals(given);
+      }
+      pcl::PointCloud<pcl::PointNormal> oriented;
+      if (!ne.compute(oriented))
+        return 1;
+      if (!subsampled) {
+        work.reset(new pcl::PointCloud<pcl::PointNormal>(oriented));
+        cloud = work;
+      }
+      else
+        work.reset(new pcl::PointCloud<pcl::PointNormal>(oriented));
+      orientation = ne.getReport();
+    }
+    else {
+      std::vector<float> pos(2 * work->size()), nrm(2 * work->size());
+      for (std::size_t i = 0; i < work->size(); ++i) {
+        pos[2 * i] = (*work)[i].x;
+        pos[2 * i + 1] = (*work)[i].y;
+        nrm[2 * i] = (*work)[i].normal_x;
+        nrm[2 * i + 1] = (*work)[i].normal_y;
+      }
+      orientation = pcl_astar::orientNormals(pos, nrm, 2, {}, phase);
+      for (std::size_t i = 0; i < work->size(); ++i) {
+        (*work)[i].normal_x = nrm[2 * i];
+        (*work)[i].normal_y = nrm[2 * i + 1];
+      }
+    }
+    print_info("Normals %s in %.3f s: %s\n", estimating ? "estimated and oriented" : "oriented",
+               tt.toc() / 1000.0, orientation.summary().c_str());
+    if (!orientation.trustworthy())
+      print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
+                 "sparse sampling); check the result, or try a larger -normal-k.\n");
+    if (subsampled) {
+      tt.tic();
+      pcl_astar::tools::transferNormals(*work, *cloud, estimating);
+      print_info("Normals carried to all %zu points from their nearest subsample point in "
+                 "%.3f s.\n",
+                 cloud->size(), tt.toc() / 1000.0);
     }
   }
 
@@ -380,7 +533,7 @@ main(int argc, char** argv)
   std::vector<pcl::PointIndices> components;
   auto last = std::chrono::steady_clock::now();
   try {
-    astar.setInputCloud(cloud);
+    astar.setInputCloud(work);
     astar.setDimension(dim);
     if (auto_eps)
       astar.setAutomaticEpsilon(rule_s == "paper" ? pcl_astar::EpsilonRule::Paper
@@ -431,10 +584,36 @@ main(int argc, char** argv)
     print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
                astar.getNumInvalidPoints());
 
+  // ---- label every input point (subsample mode) ----
+  std::vector<std::uint32_t> labels;
+  pcl::StarDecomposition<pcl::PointNormal>::LabelReport label_report;
+  if (subsampled) {
+    auto last_label = std::chrono::steady_clock::now();
+    const bool ok = astar.labelCloud(
+        cloud, nullptr, labels, &label_report, [&](std::size_t done, std::size_t all) {
+          const auto now = std::chrono::steady_clock::now();
+          if (quiet || (now - last_label < std::chrono::milliseconds(250) && done < all))
+            return;
+          last_label = now;
+          std::fprintf(stderr, "\r[pcl_astar_decomp] labelling all points: guard %zu of %zu   ",
+                       done, all);
+          if (done == all)
+            std::fprintf(stderr, "\n");
+          std::fflush(stderr);
+        });
+    if (!ok)
+      return 1;
+    print_info("Labelled all %zu points in %.3f s: %zu by the closest guard that sees them, %zu "
+               "by their nearest labelled neighbour, %zu invalid (label 0).\n",
+               cloud->size(), label_report.seconds, label_report.by_guard,
+               label_report.fallback, label_report.invalid);
+  }
+  else
+    labels = astar.getLabels();
+
   // ---- write ----
   pcl::PointCloud<pcl_astar_tool::PointNormalLabel> labelled;
   labelled.resize(cloud->size());
-  const auto& labels = astar.getLabels();
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     auto& o = labelled[i];
     const auto& p = (*cloud)[i];
@@ -484,6 +663,27 @@ main(int argc, char** argv)
          << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
          << "  \"dimension\": " << dim << ",\n"
          << "  \"normals\": \"" << normals_s << "\",\n"
+         << "  \"normal_orientation\": "
+         << (orienting ? "{\"points\": " + std::to_string(orientation.points) +
+                             ", \"parts\": " + std::to_string(orientation.components) +
+                             ", \"flipped\": " + std::to_string(orientation.flipped) +
+                             ", \"disagreement\": " + std::to_string(orientation.disagreement()) +
+                             ", \"weakest_sign_vote\": " +
+                             std::to_string(orientation.weakest_sign_vote) +
+                             ", \"confidence\": " + std::to_string(orientation.confidence()) +
+                             ", \"trustworthy\": " +
+                             (orientation.trustworthy() ? "true" : "false") + "}"
+                       : std::string("null"))
+         << ",\n"
+         << "  \"decomposed_points\": " << work->size() << ",\n"
+         << "  \"subsample\": "
+         << (subsampled ? "{\"voxel\": " + std::to_string(voxel) + ", \"max_points\": " +
+                              std::to_string(max_points) + ", \"labelled_by_guard\": " +
+                              std::to_string(label_report.by_guard) +
+                              ", \"labelled_by_neighbour\": " +
+                              std::to_string(label_report.fallback) + "}"
+                        : std::string("null"))
+         << ",\n"
          << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
          << "  \"epsilon_radians\": " << eps << ",\n"
          << "  \"epsilon_degrees\": " << eps * 180.0 / M_PI << ",\n"

@@ -395,5 +395,59 @@ template class StarDecomposer<2>;
 template class StarDecomposer<3>;
 template class StarDecomposer<4>;
 
+template <int D>
+std::vector<std::int32_t>
+assignToGuards(const PointData<D>& data,
+               double epsilon,
+               const std::vector<std::array<double, D>>& guards,
+               int threads,
+               const std::function<void(std::size_t, std::size_t)>& progress)
+{
+  const std::size_t n = data.size();
+  std::vector<std::int32_t> label(n, -1);
+  if (n == 0)
+    return label;
+  std::vector<double> best(n, std::numeric_limits<double>::infinity());
+  EpsilonVisibilityQuery<D> query(data, epsilon);
+  threads = std::max(1, threads);
+  query.setThreads(threads);
+  for (std::size_t g = 0; g < guards.size(); ++g) {
+    query.compute(guards[g].data(), QueryMethod::FlatScan);
+    const auto& mask = query.visibleMask();
+    const std::array<double, D>& x = guards[g];
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+    for (std::int64_t ks = 0; ks < static_cast<std::int64_t>(n); ++ks) {
+      const std::size_t k = static_cast<std::size_t>(ks);
+      if (!mask[k])
+        continue;
+      const float* p = data.position(data.storageIndex(k));
+      double d2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double d = p[j] - x[j];
+        d2 += d * d;
+      }
+      if (d2 < best[k]) { // ties go to the earlier guard, as in the decomposition
+        best[k] = d2;
+        label[k] = static_cast<std::int32_t>(g);
+      }
+    }
+    if (progress)
+      progress(g + 1, guards.size());
+  }
+  return label;
+}
+
+template std::vector<std::int32_t>
+assignToGuards<2>(const PointData<2>&, double, const std::vector<std::array<double, 2>>&, int,
+                  const std::function<void(std::size_t, std::size_t)>&);
+template std::vector<std::int32_t>
+assignToGuards<3>(const PointData<3>&, double, const std::vector<std::array<double, 3>>&, int,
+                  const std::function<void(std::size_t, std::size_t)>&);
+template std::vector<std::int32_t>
+assignToGuards<4>(const PointData<4>&, double, const std::vector<std::array<double, 4>>&, int,
+                  const std::function<void(std::size_t, std::size_t)>&);
+
 } // namespace core
 } // namespace pcl_astar

@@ -223,6 +223,28 @@ public:
   pcl::PointCloud<pcl::PointXYZRGB>::Ptr
   getColoredCloud() const;
 
+  /** What labelCloud did. */
+  struct LabelReport {
+    std::size_t by_guard = 0; ///< points labelled by the closest guard that epsilon-sees them
+    std::size_t fallback = 0; ///< points no guard sees: label of the nearest labelled input point
+    std::size_t invalid = 0;  ///< non-finite position or zero normal: label 0
+    double seconds = 0.0;
+  };
+  /** \brief Label every point of another cloud of the same object (typically the dense
+   * original of a subsampled input) as the last extract() would have: the closest guard that
+   * epsilon-sees the point (at the epsilon of the last extract()), else the label of the
+   * nearest labelled input point. Labels are component + 1; 0 for invalid points.
+   * \param normals the cloud's normals; may be null when PointT == NormalT
+   * \param progress optional, called after each guard with (guards done, guards)
+   * \return false, with a PCL_ERROR, when extract() has not succeeded or the normals are
+   * missing or of another size */
+  bool
+  labelCloud(const typename PointCloud::ConstPtr& cloud,
+             const NormalsConstPtr& normals,
+             std::vector<std::uint32_t>& labels,
+             LabelReport* report = nullptr,
+             const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
+
   /** Fraction of the valid points covered by the last extract(). */
   double
   getCoverageReached() const

@@ -157,6 +157,20 @@ extern template class StarDecomposer<2>;
 extern template class StarDecomposer<3>;
 extern template class StarDecomposer<4>;
 
+/** \brief Label the points of \a data (input order) by the closest of \a guards that
+ * epsilon-sees each, the assignment rule of the decomposition; -1 when no guard sees a point.
+ * Used to label a dense cloud from a decomposition of a subsample of it.
+ * \param threads threads of each flat-scan query (at least 1)
+ * \param progress optional, called after each guard with (guards done, guards)
+ * \throws std::invalid_argument for an epsilon outside (0, pi/2] or a non-finite guard */
+template <int D>
+PCL_ASTAR_EXPORTS std::vector<std::int32_t>
+assignToGuards(const PointData<D>& data,
+               double epsilon,
+               const std::vector<std::array<double, D>>& guards,
+               int threads = 1,
+               const std::function<void(std::size_t, std::size_t)>& progress = {});
+
 /** splitmix64: the one random generator of the decomposition (portable, seedable). */
 inline std::uint64_t
 nextRandom(std::uint64_t& state)

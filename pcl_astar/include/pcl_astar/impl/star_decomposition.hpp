@@ -9,11 +9,13 @@
 
 #include <pcl/console/print.h>
 #include <pcl/exceptions.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/search/kdtree.h>
 
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <thread>
 #include <type_traits>
 
 template <typename PointT, typename NormalT>
@@ -258,6 +260,92 @@ pcl::StarDecomposition<PointT, NormalT>::run(const pcl_astar::CloudArrays& array
   result_.seconds_guards = r.seconds_guards;
   result_.seconds_assign = r.seconds_assign;
   result_.seconds_lower_bound = r.seconds_lower_bound;
+}
+
+template <typename PointT, typename NormalT>
+bool
+pcl::StarDecomposition<PointT, NormalT>::labelCloud(
+    const typename PointCloud::ConstPtr& cloud,
+    const NormalsConstPtr& cloud_normals,
+    std::vector<std::uint32_t>& labels,
+    LabelReport* report,
+    const std::function<void(std::size_t, std::size_t)>& progress) const
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  labels.clear();
+  if (result_.guards.empty() || !input_ || labels_.size() != input_->size()) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] Call extract() successfully first.\n");
+    return false;
+  }
+  if (!cloud) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] No cloud to label.\n");
+    return false;
+  }
+  const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
+      cloud, cloud_normals, "pcl::StarDecomposition::labelCloud");
+  if (!normals)
+    return false;
+  const int threads = options_.threads > 0
+                          ? options_.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  LabelReport rep;
+  const pcl_astar::CloudArrays arrays = pcl_astar::toCloudArrays(*cloud, *normals, nullptr, dim_);
+  rep.invalid = arrays.check.dropped();
+  labels.assign(cloud->size(), 0);
+  std::vector<std::int32_t> g;
+  try {
+    if (dim_ == 2) {
+      pcl_astar::core::PointData<2> data(arrays.positions.data(), arrays.normals.data(),
+                                         arrays.size(), false);
+      std::vector<std::array<double, 2>> guards;
+      for (const auto& x : result_.guards)
+        guards.push_back({x[0], x[1]});
+      g = pcl_astar::core::assignToGuards<2>(data, epsilon_, guards, threads, progress);
+    }
+    else {
+      pcl_astar::core::PointData<3> data(arrays.positions.data(), arrays.normals.data(),
+                                         arrays.size(), false);
+      g = pcl_astar::core::assignToGuards<3>(data, epsilon_, result_.guards, threads,
+                                             progress);
+    }
+  }
+  catch (const std::exception& e) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] %s\n", e.what());
+    labels.clear();
+    return false;
+  }
+  // Fallback: the nearest labelled input point.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<std::uint32_t> labelled_label;
+  for (std::size_t i = 0; i < input_->size(); ++i)
+    if (labels_[i] > 0) {
+      const PointT& p = (*input_)[i];
+      labelled->push_back(pcl::PointXYZ(p.x, p.y, dim_ == 2 ? 0.f : p.z));
+      labelled_label.push_back(labels_[i]);
+    }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+  if (!labelled->empty())
+    tree.setInputCloud(labelled);
+  for (std::size_t j = 0; j < arrays.size(); ++j) {
+    const auto idx = static_cast<std::size_t>(arrays.cloud_index[j]);
+    if (g[j] >= 0) {
+      labels[idx] = static_cast<std::uint32_t>(g[j]) + 1;
+      ++rep.by_guard;
+    }
+    else if (!labelled->empty()) {
+      const PointT& p = (*cloud)[idx];
+      pcl::Indices nn(1);
+      std::vector<float> d2(1);
+      if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, dim_ == 2 ? 0.f : p.z), 1, nn, d2) > 0) {
+        labels[idx] = labelled_label[static_cast<std::size_t>(nn[0])];
+        ++rep.fallback;
+      }
+    }
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report)
+    *report = rep;
+  return true;
 }
 
 template <typename PointT, typename NormalT>
