@@ -147,10 +147,90 @@ TEST_F(BadInput, InwardNormalsAreReportedAndCanBeFlipped)
   EXPECT_EQ(guardsIn(flipped.output), 3) << flipped.output;
   const auto bad = decomp(path("inward.pcd"), "-normals sideways");
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.output.find("-normals must be keep or flip"), std::string::npos);
-  const auto est = decomp(path("inward.pcd"), "-normals estimate");
-  EXPECT_NE(est.code, 0);
-  EXPECT_NE(est.output.find("not available yet"), std::string::npos);
+  EXPECT_NE(bad.output.find("-normals must be keep, flip, orient or estimate"), std::string::npos);
+  // orient detects that every normal points inward and flips them all.
+  const auto oriented = decomp(path("inward.pcd"), "-normals orient");
+  ASSERT_EQ(oriented.code, 0) << oriented.output;
+  EXPECT_NE(oriented.output.find(std::to_string(c.size()) + " flipped"), std::string::npos)
+      << oriented.output;
+  EXPECT_EQ(oriented.output.find("look inward"), std::string::npos) << oriented.output;
+  EXPECT_EQ(guardsIn(oriented.output), 3) << oriented.output;
+}
+
+TEST_F(BadInput, MixedNormalsAreOriented)
+{
+  auto c = comb();
+  for (std::size_t i = 0; i < c.size(); i += 3) {
+    c[i].normal_x = -c[i].normal_x;
+    c[i].normal_y = -c[i].normal_y;
+    c[i].normal_z = -c[i].normal_z;
+  }
+  save("mixed.pcd", c);
+  const auto r = decomp(path("mixed.pcd"), "-normals orient");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(std::to_string((c.size() + 2) / 3) + " flipped"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(guardsIn(r.output), 3) << r.output;
+}
+
+TEST_F(BadInput, MissingOrPartialNormals)
+{
+  const auto full = comb();
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  for (const auto& p : full)
+    xyz.push_back(pcl::PointXYZ(p.x, p.y, p.z));
+  pcl::io::savePCDFileBinary(path("xyz.pcd"), xyz);
+  // Without normals they are estimated (the default) ...
+  const auto est = decomp(path("xyz.pcd"));
+  ASSERT_EQ(est.code, 0) << est.output;
+  EXPECT_NE(est.output.find("has no normals: estimating them"), std::string::npos) << est.output;
+  EXPECT_GE(guardsIn(est.output), 3) << est.output;
+  EXPECT_LE(guardsIn(est.output), 8) << est.output;
+  // ... unless the user asked to keep or flip normals that are not there.
+  for (const char* m : {"keep", "flip", "orient"}) {
+    const auto r = decomp(path("xyz.pcd"), std::string("-normals ") + m);
+    EXPECT_NE(r.code, 0) << m;
+    EXPECT_NE(r.output.find("has no normals"), std::string::npos) << r.output;
+  }
+  // Two of the three normal fields.
+  const std::string head =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z normal_x normal_y\nSIZE 4 4 4 4 4\nTYPE F F F F F\n"
+      "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+      "0 0 0 1 0\n1 0 0 1 0\n";
+  std::ofstream(path("partial.pcd")) << head;
+  const auto r = decomp(path("partial.pcd"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("has only 2 of the fields normal_x normal_y normal_z"), std::string::npos)
+      << r.output;
+  // A planar cloud without normals cannot be estimated in 2D.
+  pcl::PointCloud<pcl::PointXYZ> flat;
+  for (int i = 0; i < 200; ++i)
+    flat.push_back(pcl::PointXYZ(std::cos(i * 0.0314f), std::sin(i * 0.0314f), 0.f));
+  pcl::io::savePCDFileBinary(path("flat.pcd"), flat);
+  const auto f = decomp(path("flat.pcd"));
+  EXPECT_NE(f.code, 0);
+  EXPECT_NE(f.output.find("cannot be estimated for a 2D"), std::string::npos) << f.output;
+  expectOnlyFiles({"xyz.pcd", "partial.pcd", "flat.pcd", "out.pcd"});
+}
+
+TEST_F(BadInput, SubsampleOptionsAreChecked)
+{
+  const std::pair<const char*, const char*> bad[] = {
+      {"-voxel -1", "-voxel must be a finite size"},
+      {"-voxel nan", "-voxel must be a finite size"},
+      {"-voxel 1e-12", "-voxel 1e-12 is too small"},
+      {"-max-points 50", "-max-points must be 0 (off) or a whole number of at least 100"},
+      {"-max-points -1", "-max-points must"},
+      {"-voxel 0.1 -max-points 1000", "give one of them"},
+      {"-voxel 100", "The subsample has only"},
+      {"-normal-k 2", "-normal-k must be"},
+  };
+  for (const auto& [o, msg] : bad) {
+    const auto r = decomp(kComb, o);
+    EXPECT_NE(r.code, 0) << o;
+    EXPECT_NE(r.output.find(msg), std::string::npos) << o << "\n" << r.output;
+  }
+  expectOnlyFiles({});
 }
 
 TEST_F(BadInput, DuplicatePointsAreCovered)

@@ -357,6 +357,49 @@ TEST_F(ToolTest, DecompRunsOnTheBundledCloud)
   EXPECT_EQ(readAll(path("t1.pcd")), readAll(path("t2.pcd")));
 }
 
+TEST_F(ToolTest, DecompEstimatesNormalsAndLabelsEveryPointOfASubsample)
+{
+  const std::string comb = std::string(PCL_ASTAR_SOURCE_DIR) + "/data/comb.pcd";
+  pcl::PointCloud<pcl::PointNormal> truth;
+  ASSERT_EQ(pcl::io::loadPCDFile(comb, truth), 0);
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  for (const auto& p : truth)
+    xyz.push_back(pcl::PointXYZ(p.x, p.y, p.z));
+  pcl::io::savePCDFileBinary(path("xyz.pcd"), xyz);
+  const std::string json = path("s.json");
+  for (const std::string mode : {"-max-points 2000", "-voxel 0.05"}) {
+    const auto r = runTool(kDecomp, "'" + path("xyz.pcd") + "' '" + path("out.pcd") + "' " +
+                                        mode + " -json '" + json + "'");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("Decomposing a subsample of"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("labelling all points"), std::string::npos) << r.output; // progress
+    pcl::PointCloud<pcl::PointNormal> out;
+    pcl::PointCloud<pcl::PointXYZL> labelled;
+    ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out), 0);
+    ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), labelled), 0);
+    ASSERT_EQ(out.size(), truth.size());
+    std::size_t outward = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      EXPECT_EQ(out[i].x, truth[i].x); // every input point, in input order
+      EXPECT_GE(labelled[i].label, 1u) << mode << ": point " << i << " unlabelled";
+      outward += out[i].normal_x * truth[i].normal_x + out[i].normal_y * truth[i].normal_y +
+                     out[i].normal_z * truth[i].normal_z > 0.f;
+    }
+    EXPECT_GE(static_cast<double>(outward) / out.size(), 0.99) << mode;
+    const std::string js = readAll(json);
+    EXPECT_TRUE(JsonChecker(js).valid()) << js;
+    EXPECT_NE(js.find("\"labelled_by_guard\""), std::string::npos) << js;
+    EXPECT_NE(js.find("\"trustworthy\": true"), std::string::npos) << js;
+  }
+  // Same seed, one or two threads: identical bytes, with estimation and a subsample.
+  const std::string base = "'" + path("xyz.pcd") + "' '";
+  const auto r1 = runTool(kDecomp, base + path("t1.pcd") + "' -max-points 3000 -threads 1 -quiet");
+  const auto r2 = runTool(kDecomp, base + path("t2.pcd") + "' -max-points 3000 -threads 2 -quiet");
+  ASSERT_EQ(r1.code, 0) << r1.output;
+  ASSERT_EQ(r2.code, 0) << r2.output;
+  EXPECT_EQ(readAll(path("t1.pcd")), readAll(path("t2.pcd")));
+}
+
 TEST_F(ToolTest, DecompDefaultOutputNameAndMeshInput)
 {
   const std::string mesh = path("l.obj");
@@ -404,7 +447,7 @@ TEST_F(ToolTest, DecompRejectsBadInput)
     std::string args, message;
   };
   const Case cases[] = {
-      {"'" + path("xyz.pcd") + "'", "no 'normal_x' field"},
+      {"'" + path("xyz.pcd") + "' -normals keep", "has no normals"},
       {"'" + path("faces_only.obj") + "'", "faces but no vertices"},
       {"'" + path("bad_index.obj") + "'", "refers to vertex"},
       {"'" + path("empty.pcd") + "'", "is empty"},
