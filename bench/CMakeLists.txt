@@ -26,3 +26,13 @@ if(VTK_FOUND)
 else()
   message(STATUS "VTK not found: bench_exact_visibility skipped")
 endif()
+
+# Uniform samples on a mesh (scaling runs, normal-orientation comparison).
+add_executable(pcl_astar_sample_mesh sample_mesh.cpp)
+target_include_directories(pcl_astar_sample_mesh PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(pcl_astar_sample_mesh PRIVATE pcl_astar::pcl_astar pcl_io)
+
+add_executable(bench_normals bench_normals.cpp)
+target_include_directories(bench_normals PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(bench_normals PRIVATE pcl_astar::pcl_astar pcl_io)
+target_compile_definitions(bench_normals PRIVATE PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")

@@ -472,9 +472,13 @@ main(int argc, char** argv)
   const bool orienting = estimating || normals_s == "orient";
   if (orienting) {
     tt.tic();
-    auto phase = [quiet](const char* name) {
+    const auto normals_start = std::chrono::steady_clock::now();
+    auto phase = [quiet, normals_start](const char* name) {
       if (!quiet)
-        std::fprintf(stderr, "[pcl_astar_decomp] normals: %s\n", name);
+        std::fprintf(stderr, "[pcl_astar_decomp] normals: %s (at %.1f s)\n", name,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                   normals_start)
+                         .count());
     };
     if (dim == 3) {
       pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;

@@ -6,8 +6,6 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
-#include <boost/graph/compressed_sparse_row_graph.hpp>
-#include <boost/graph/kruskal_min_spanning_tree.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -61,11 +59,52 @@ propagationTest(const Vec3& pi, const Vec3& ni, const Vec3& pj, const Vec3& nj)
   return dot(ni, r);
 }
 
-struct EdgeWeight {
-  float w = 0.f;
-};
 
 } // namespace
+
+std::vector<std::uint32_t>
+mortonOrder(const float* positions, std::size_t n, int dim)
+{
+  if (n >= kNone)
+    throw std::invalid_argument("mortonOrder: more than 4 billion points");
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  const int d = std::min(dim, 3);
+  auto finite = [&](std::size_t i) {
+    for (int j = 0; j < d; ++j)
+      if (!std::isfinite(positions[i * dim + j]))
+        return false;
+    return true;
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    if (finite(i))
+      for (int j = 0; j < d; ++j) {
+        lo[j] = std::min<double>(lo[j], positions[i * dim + j]);
+        hi[j] = std::max<double>(hi[j], positions[i * dim + j]);
+      }
+  double scale = 0.0;
+  for (int j = 0; j < d; ++j)
+    scale = std::max(scale, hi[j] - lo[j]);
+  scale = scale > 0.0 ? 2097151.0 / scale : 0.0;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t key = ~std::uint64_t{0};
+    if (finite(i)) {
+      key = 0;
+      std::uint64_t c[3] = {0, 0, 0};
+      for (int j = 0; j < d; ++j)
+        c[j] = static_cast<std::uint64_t>((positions[i * dim + j] - lo[j]) * scale);
+      for (int b = 20; b >= 0; --b)
+        for (int j = 0; j < 3; ++j)
+          key = (key << 1) | ((c[j] >> b) & 1u);
+    }
+    keyed[i] = {key, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i)
+    order[i] = keyed[i].second;
+  return order;
+}
 
 OrientationReport
 orientNormals(const std::vector<float>& positions,
@@ -108,6 +147,21 @@ orientNormals(const std::vector<float>& positions,
   }
   report.points = ids.size();
   report.skipped = total - ids.size();
+  {
+    // Work in Morton order: the neighbour search and the tree walk then stay in cache.
+    std::vector<float> valid_pos(ids.size() * 3);
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const Vec3 p = point(ids[k]);
+      valid_pos[3 * k] = static_cast<float>(p.x);
+      valid_pos[3 * k + 1] = static_cast<float>(p.y);
+      valid_pos[3 * k + 2] = static_cast<float>(p.z);
+    }
+    const std::vector<std::uint32_t> order = mortonOrder(valid_pos.data(), ids.size(), 3);
+    std::vector<std::uint32_t> sorted(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      sorted[k] = ids[order[k]];
+    ids.swap(sorted);
+  }
   const std::size_t n = ids.size();
   if (n == 0)
     return report;
@@ -162,7 +216,7 @@ orientNormals(const std::vector<float>& positions,
   // ---- 2. weights ----
   const std::size_t m = keys.size();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs(m);
-  std::vector<EdgeWeight> weights(m);
+  std::vector<float> weights(m);
   std::vector<float> test(m);
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(options.threads > 0 ? options.threads : omp_get_max_threads())
@@ -177,26 +231,46 @@ orientNormals(const std::vector<float>& positions,
     const Vec3 ua{na.x / la, na.y / la, na.z / la}, ub{nb.x / lb, nb.y / lb, nb.z / lb};
     const double s = propagationTest(point(ids[a]), ua, point(ids[b]), ub);
     test[e] = static_cast<float>(s);
-    weights[e].w = static_cast<float>(1.0 - std::min(1.0, std::abs(s)));
+    weights[e] = static_cast<float>(1.0 - std::min(1.0, std::abs(s)));
   }
   std::vector<std::uint64_t>().swap(keys);
 
   // ---- 3. minimum spanning forest and propagation ----
   if (progress)
     progress("tree");
-  using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property,
-                                                   EdgeWeight>;
+  // Kruskal: edges by increasing weight (ties by index, so the forest is deterministic), a
+  // union-find with path halving and union by size.
   std::vector<std::uint32_t> forest_edges; // edge indices into pairs
   {
-    Graph g(boost::edges_are_sorted, pairs.begin(), pairs.end(), weights.begin(),
-            n);
-    std::vector<boost::graph_traits<Graph>::edge_descriptor> mst;
-    mst.reserve(n);
-    boost::kruskal_minimum_spanning_tree(g, std::back_inserter(mst),
-                                         boost::weight_map(boost::get(&EdgeWeight::w, g)));
-    forest_edges.reserve(mst.size());
-    for (const auto& ed : mst)
-      forest_edges.push_back(static_cast<std::uint32_t>(boost::get(boost::edge_index, g, ed)));
+    std::vector<std::uint32_t> by_weight(m);
+    for (std::size_t e = 0; e < m; ++e)
+      by_weight[e] = static_cast<std::uint32_t>(e);
+    std::sort(by_weight.begin(), by_weight.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return weights[a] < weights[b] || (weights[a] == weights[b] && a < b);
+    });
+    std::vector<std::uint32_t> parent(n), size(n, 1);
+    for (std::size_t v = 0; v < n; ++v)
+      parent[v] = static_cast<std::uint32_t>(v);
+    auto find = [&parent](std::uint32_t v) {
+      while (parent[v] != v) {
+        parent[v] = parent[parent[v]];
+        v = parent[v];
+      }
+      return v;
+    };
+    forest_edges.reserve(n);
+    for (const std::uint32_t e : by_weight) {
+      std::uint32_t a = find(pairs[e].first), b = find(pairs[e].second);
+      if (a == b)
+        continue;
+      if (size[a] < size[b])
+        std::swap(a, b);
+      parent[b] = a;
+      size[a] += size[b];
+      forest_edges.push_back(e);
+      if (forest_edges.size() + 1 == n)
+        break;
+    }
   }
   // Adjacency of the forest (CSR).
   std::vector<std::uint32_t> start(n + 1, 0), adj(2 * forest_edges.size());

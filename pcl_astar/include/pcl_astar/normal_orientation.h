@@ -64,6 +64,13 @@ struct OrientationReport {
   summary() const;
 };
 
+/** \brief A permutation of the \a n points (\a dim floats each; non-finite ones last) that
+ * sorts them along a Morton (Z-order) curve of their bounding box, so that points near in
+ * space are near in memory: neighbour searches then run several times faster on large
+ * clouds stored in scan or random order. */
+PCL_ASTAR_EXPORTS std::vector<std::uint32_t>
+mortonOrder(const float* positions, std::size_t n, int dim);
+
 /** \brief Make the signs of unit normals consistent and outward (Hoppe et al. 1992, with a
  * curvature-aware propagation test), in place.
  *

@@ -106,15 +106,33 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   } else {
     if (progress_)
       progress_("estimating");
+    // PCA over a copy in Morton order: neighbours near in memory make the search several
+    // times faster on clouds stored in random or scan order.
+    std::vector<float> xyz(idx.size() * 3);
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const PointInT& p = (*input_)[idx[k]];
+      xyz[3 * k] = p.x;
+      xyz[3 * k + 1] = p.y;
+      xyz[3 * k + 2] = p.z;
+    }
+    const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), idx.size(), 3);
+    typename PointCloudIn::Ptr sorted(new PointCloudIn);
+    sorted->resize(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      (*sorted)[k] = (*input_)[idx[order[k]]];
+    sorted->is_dense = false;
     pcl::NormalEstimationOMP<PointInT, pcl::Normal> ne(threads_);
-    ne.setInputCloud(input_);
-    ne.setIndices(indices_);
+    ne.setInputCloud(sorted);
     ne.setSearchMethod(typename pcl::search::KdTree<PointInT>::Ptr(new pcl::search::KdTree<PointInT>(false)));
     if (radius_ > 0.0)
       ne.setRadiusSearch(radius_);
     else
       ne.setKSearch(k_);
-    ne.compute(normals);
+    Normals sorted_normals;
+    ne.compute(sorted_normals);
+    normals.resize(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      normals[order[k]] = sorted_normals[k];
   }
 
   std::vector<float> pos(idx.size() * 3), nrm(idx.size() * 3);
