@@ -14,11 +14,19 @@
  * Prints a Markdown table.
  *
  *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
+ *                          [--dump DIR]
+ * --dump writes, per model, DIR/<model>.pcd (the points, x y z) and DIR/<model>_eval.txt (the
+ * viewpoints, the targets, exact visibility and our prediction at the estimated epsilon, and
+ * our time per query), for bench/hpr_compare.py to run Open3D's hidden point removal on the
+ * same queries. Also reports how many guards lie outside the mesh (vtkOBBTree::InsideOrOutside)
+ * and the true star-ness of the components whose guard is inside.
  */
 #include "mesh_loading.h"
 
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/star_decomposition.h>
+
+#include <pcl/io/pcd_io.h>
 
 #include <vtkCellArray.h>
 #include <vtkNew.h>
@@ -63,6 +71,7 @@ main(int argc, char** argv)
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   int views = 10, randoms = 10;
+  std::string dump;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--models")
@@ -73,6 +82,8 @@ main(int argc, char** argv)
       views = std::stoi(v);
     else if (a == "--random")
       randoms = std::stoi(v);
+    else if (a == "--dump")
+      dump = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -82,8 +93,9 @@ main(int argc, char** argv)
               "interior points\n\n",
               views, randoms);
   std::printf("| model | points | eps (deg) | viewpoints | P / R at 0.5 eps | P / R at eps | "
-              "P / R at 2 eps | guards | truly seen from own guard | worst component | "
-              "seconds (exact tests) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "P / R at 2 eps | guards | truly seen from own guard | worst component | guards outside "
+              "the mesh | truly seen, guards inside only | seconds (exact tests) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::stringstream list(models);
   std::string name;
   while (std::getline(list, name, ',')) {
@@ -210,8 +222,39 @@ main(int argc, char** argv)
     pcl::Indices targets;
     for (std::size_t j = 0; j < valid.size(); j += stride)
       targets.push_back(static_cast<pcl::index_t>(valid[j]));
+    std::ofstream eval;
+    double ours_seconds = 0.0;
+    std::size_t ours_queries = 0;
+    std::string stem = name.substr(0, name.find('.'));
+    if (!dump.empty()) {
+      pcl::PointCloud<pcl::PointXYZ> xyz;
+      for (const auto i : valid)
+        xyz.push_back(pcl::PointXYZ((*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z));
+      pcl::io::savePCDFileBinary(dump + "/" + stem + ".pcd", xyz);
+      eval.open(dump + "/" + stem + "_eval.txt");
+      eval << "points " << valid.size() << " stride " << stride << " targets " << targets.size()
+           << " epsilon_degrees " << eps * 180.0 / M_PI << "\n";
+    }
     for (const auto& x : vps) {
       exact(x.data(), truth, &targets);
+      if (eval.is_open()) {
+        // Our query alone, one thread, timed (the same query as f = 1 below).
+        pcl_astar::core::EpsilonVisibilityQuery<3> q(pd, eps);
+        q.compute(x.data()); // warm
+        const int reps = 5;
+        const auto q0 = std::chrono::steady_clock::now();
+        for (int r = 0; r < reps; ++r)
+          q.compute(x.data());
+        ours_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count() / reps;
+        ++ours_queries;
+        eval << "view " << x[0] << " " << x[1] << " " << x[2] << " ";
+        for (std::size_t j = 0; j < valid.size(); j += stride)
+          eval << static_cast<int>(truth[valid[j]] != 0);
+        eval << " ";
+        for (std::size_t j = 0; j < valid.size(); j += stride)
+          eval << static_cast<int>(q.visibleMask()[j] != 0);
+        eval << "\n";
+      }
       for (int f = 0; f < 3; ++f) {
         pcl_astar::core::EpsilonVisibilityQuery<3> q(pd, std::min(M_PI / 2, factors[f] * eps));
         q.compute(x.data());
@@ -223,28 +266,44 @@ main(int argc, char** argv)
         }
       }
     }
+    if (eval.is_open())
+      eval << "ours_seconds_per_query " << ours_seconds / std::max<std::size_t>(1, ours_queries)
+           << "\n";
     // True star-ness: each component against its own guard.
-    std::size_t truly = 0, total = 0;
+    std::size_t truly = 0, total = 0, outside = 0, truly_in = 0, total_in = 0;
     double worst = 1.0;
     for (std::size_t c = 0; c < comps.size(); ++c) {
-      const double x[3] = {(*guards)[c].x, (*guards)[c].y, (*guards)[c].z};
+      double x[3] = {(*guards)[c].x, (*guards)[c].y, (*guards)[c].z};
+      const bool inside = tree->InsideOrOutside(x) == -1;
+      outside += !inside;
       exact(x, truth, &comps[c].indices);
       std::size_t t = 0;
       for (const auto i : comps[c].indices)
         t += truth[static_cast<std::size_t>(i)];
       truly += t;
       total += comps[c].indices.size();
-      if (comps[c].indices.size() >= 20)
-        worst = std::min(worst, static_cast<double>(t) / comps[c].indices.size());
+      if (inside) {
+        truly_in += t;
+        total_in += comps[c].indices.size();
+      }
+      if (comps[c].indices.size() >= 20) {
+        const double frac = static_cast<double>(t) / comps[c].indices.size();
+        if (frac < 0.5)
+          std::fprintf(stderr, "[%s] component %zu: %zu points, %.3f truly seen, guard %s\n",
+                       name.c_str(), c, comps[c].indices.size(), frac,
+                       inside ? "inside" : "OUTSIDE the mesh");
+        worst = std::min(worst, frac);
+      }
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("| %s | %zu | %.2f | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %zu | %.3f "
-                "| %.3f | %.1f (%zu segments) |\n",
+                "| %.3f | %zu | %.3f | %.1f (%zu segments) |\n",
                 name.c_str(), cloud->size(), eps * 180.0 / M_PI, vps.size(), pr[0].precision(),
                 pr[0].recall(), pr[1].precision(), pr[1].recall(), pr[2].precision(),
                 pr[2].recall(), comps.size(), total ? static_cast<double>(truly) / total : 0.0,
-                worst, secs, tests);
+                worst, outside, total_in ? static_cast<double>(truly_in) / total_in : 0.0, secs,
+                tests);
     std::fflush(stdout);
   }
   return 0;

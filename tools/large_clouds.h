@@ -7,6 +7,7 @@
 #pragma once
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/normal_orientation.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -99,16 +100,36 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
                 pcl::PointCloud<pcl::PointNormal>& full,
                 bool copy)
 {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  std::vector<std::size_t> of;
+  // Both the tree's points and the queries go in Morton order, so that the searches stay in
+  // cache (10M random-order queries took 32 s without it).
+  std::vector<float> sub_pos;
+  std::vector<std::size_t> finite_sub;
   for (std::size_t i = 0; i < sub.size(); ++i)
     if (std::isfinite(sub[i].x) && std::isfinite(sub[i].y) && std::isfinite(sub[i].z) &&
         std::isfinite(sub[i].normal_x)) {
-      xyz->push_back(pcl::PointXYZ(sub[i].x, sub[i].y, sub[i].z));
-      of.push_back(i);
+      sub_pos.insert(sub_pos.end(), {sub[i].x, sub[i].y, sub[i].z});
+      finite_sub.push_back(i);
     }
-  if (xyz->empty())
+  if (finite_sub.empty())
     return;
+  const std::vector<std::uint32_t> sub_order =
+      pcl_astar::mortonOrder(sub_pos.data(), finite_sub.size(), 3);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<std::size_t> of(finite_sub.size());
+  xyz->resize(finite_sub.size());
+  for (std::size_t k = 0; k < finite_sub.size(); ++k) {
+    of[k] = finite_sub[sub_order[k]];
+    const auto& q = sub[of[k]];
+    (*xyz)[k] = pcl::PointXYZ(q.x, q.y, q.z);
+  }
+  std::vector<float> full_pos(3 * full.size());
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    full_pos[3 * i] = full[i].x;
+    full_pos[3 * i + 1] = full[i].y;
+    full_pos[3 * i + 2] = full[i].z;
+  }
+  const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(full_pos.data(), full.size(), 3);
+  std::vector<float>().swap(full_pos);
   pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
   tree.setInputCloud(xyz);
 #pragma omp parallel
@@ -117,7 +138,7 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
     std::vector<float> d2(1);
 #pragma omp for schedule(dynamic, 4096)
     for (std::int64_t is = 0; is < static_cast<std::int64_t>(full.size()); ++is) {
-      auto& p = full[static_cast<std::size_t>(is)];
+      auto& p = full[order[static_cast<std::size_t>(is)]];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         continue;
       if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, p.z), 1, nn, d2) < 1)

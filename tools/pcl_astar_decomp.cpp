@@ -383,7 +383,24 @@ main(int argc, char** argv)
       }
       if (!pcl_astar::tools::checkFields(blob, input, has_normals))
         return 1;
-      pcl_astar::tools::fromBlob(blob, *cloud);
+      if (has_normals)
+        pcl_astar::tools::fromBlob(blob, *cloud);
+      else {
+        // Through x y z only: PCL would warn about every missing normal field.
+        pcl::PointCloud<pcl::PointXYZ> xyz;
+        pcl_astar::tools::fromBlob(blob, xyz);
+        cloud->resize(xyz.size());
+        for (std::size_t i = 0; i < xyz.size(); ++i) {
+          auto& p = (*cloud)[i];
+          p.x = xyz[i].x;
+          p.y = xyz[i].y;
+          p.z = xyz[i].z;
+          p.normal_x = p.normal_y = p.normal_z = p.curvature = 0.f;
+        }
+        cloud->width = xyz.width;
+        cloud->height = xyz.height;
+        cloud->is_dense = xyz.is_dense;
+      }
     }
   }
   catch (const std::exception& e) {
