@@ -108,6 +108,34 @@ BM_BoxTree(benchmark::State& state)
   query(state, QueryMethod::BoxTree);
 }
 
+/** The memory-bound limit: one plain pass over the same position and normal arrays, with the
+ * back-point test and squared distance per point reduced to two numbers (no buckets, no
+ * output). Same arguments as the queries, so the ratio is read off one run. */
+void
+BM_StreamingPass(benchmark::State& state)
+{
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Fixture& f = shape(static_cast<int>(state.range(2)) % 2, n);
+  const float* pos = f.data->position(0);
+  const float* nrm = f.data->normal(0);
+  const double x[3] = {0.7, 0.6, 0.5};
+  for (auto _ : state) {
+    double sum = 0.0;
+    std::size_t backs = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d0 = pos[3 * i] - x[0], d1 = pos[3 * i + 1] - x[1], d2 = pos[3 * i + 2] - x[2];
+      const double dot = nrm[3 * i] * d0 + nrm[3 * i + 1] * d1 + nrm[3 * i + 2] * d2;
+      backs += dot < 0.0;
+      sum += d0 * d0 + d1 * d1 + d2 * d2;
+    }
+    benchmark::DoNotOptimize(sum);
+    benchmark::DoNotOptimize(backs);
+  }
+  state.counters["ns_per_point"] = benchmark::Counter(
+      static_cast<double>(n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                          benchmark::Counter::kInvert);
+}
+
 void
 BM_BuildTree(benchmark::State& state)
 {
@@ -131,6 +159,7 @@ args(benchmark::internal::Benchmark* b)
 
 BENCHMARK(BM_FlatScan)->Apply(args);
 BENCHMARK(BM_BoxTree)->Apply(args);
+BENCHMARK(BM_StreamingPass)->Apply(args);
 BENCHMARK(BM_BuildTree)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 /** Console output plus a closing table of flat / tree time ratios from this same run. */
@@ -160,6 +189,18 @@ public:
       if (f != t.end() && b != t.end())
         std::printf("  %-36s flat %10.1f us  tree %10.1f us  speedup %.2fx\n", args.c_str(),
                     f->second, b->second, f->second / b->second);
+    }
+    std::printf("\nThroughput, one thread (points per second per core), against a plain "
+                "streaming pass over the same arrays:\n");
+    for (const auto& [args, t] : times_) {
+      const auto f = t.find("BM_FlatScan"), st = t.find("BM_StreamingPass");
+      const auto at = args.find("points:");
+      if (f == t.end() || st == t.end() || at == std::string::npos)
+        continue;
+      const double n = std::stod(args.substr(at + 7));
+      std::printf("  %-36s flat scan %7.1f M/s  streaming %7.1f M/s  flat / streaming time "
+                  "%.1fx\n",
+                  args.c_str(), n / f->second, n / st->second, f->second / st->second);
     }
   }
 
