@@ -14,7 +14,7 @@
  * Prints a Markdown table.
  *
  *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
- *                          [--dump DIR]
+ *                          [--dump DIR] [--expand none|limited|full]
  * --dump writes, per model, DIR/<model>.pcd (the points, x y z) and DIR/<model>_eval.txt (the
  * viewpoints, the targets, exact visibility and our prediction at the estimated epsilon, and
  * our time per query), for bench/hpr_compare.py to run Open3D's hidden point removal on the
@@ -71,7 +71,7 @@ main(int argc, char** argv)
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   int views = 10, randoms = 10;
-  std::string dump;
+  std::string dump, expand = "limited";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--models")
@@ -84,6 +84,8 @@ main(int argc, char** argv)
       randoms = std::stoi(v);
     else if (a == "--dump")
       dump = v;
+    else if (a == "--expand")
+      expand = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -154,6 +156,9 @@ main(int argc, char** argv)
     pcl::StarDecomposition<pcl::PointNormal> astar;
     astar.setInputCloud(cloud);
     astar.setSeed(1);
+    astar.setExpansion(expand == "none"   ? pcl_astar::core::Expansion::None
+                       : expand == "full" ? pcl_astar::core::Expansion::Full
+                                          : pcl_astar::core::Expansion::Limited);
     std::vector<pcl::PointIndices> comps;
     astar.extract(comps);
     const double eps = astar.getEpsilon();

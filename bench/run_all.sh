@@ -147,6 +147,7 @@ s3=$(( seeds < 3 ? seeds : 3 ))
     echo "![$stem](img/${stem}.png)"
     echo
   done
+  cat bench/discussion.md
 } > "$tmp"
 cp "$tmp" "$out"
 echo "wrote $out" >&2

@@ -302,3 +302,68 @@ TEST(StarDecomposition, SameSeedSameLabelsForOneAndTwoThreads)
   }
   EXPECT_EQ(labels[0], labels[1]);
 }
+
+TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
+{
+  // Decompose every 8th point of a torus, then label all of it.
+  const auto full = toCloud(pcl_astar::test::sampleTorus(24000, 1.0, 0.3, 9));
+  pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t i = 0; i < full->size(); i += 8)
+    sub->push_back((*full)[i]);
+  (*full)[5].x = std::numeric_limits<float>::quiet_NaN(); // one invalid point
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  std::vector<std::uint32_t> labels;
+  EXPECT_FALSE(astar.labelCloud(full, nullptr, labels)); // before extract()
+  astar.setInputCloud(sub);
+  astar.setEpsilon(3.0 * kDeg);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  ASSERT_GE(comps.size(), 3u);
+  pcl::StarDecomposition<pcl::PointNormal>::LabelReport report;
+  ASSERT_TRUE(astar.labelCloud(full, nullptr, labels, &report));
+  ASSERT_EQ(labels.size(), full->size());
+  EXPECT_EQ(report.invalid, 1u);
+  EXPECT_EQ(labels[5], 0u);
+  EXPECT_EQ(report.by_guard + report.fallback + report.invalid, full->size());
+  // The rule, checked independently: per guard, an epsilon-visibility query on the full cloud.
+  std::vector<float> pos, nrm;
+  std::vector<std::size_t> of;
+  for (std::size_t i = 0; i < full->size(); ++i) {
+    if (i == 5)
+      continue;
+    const auto& p = (*full)[i];
+    pos.insert(pos.end(), {p.x, p.y, p.z});
+    nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+    of.push_back(i);
+  }
+  pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), of.size(), false);
+  pcl_astar::core::EpsilonVisibilityQuery<3> q(data, 3.0 * kDeg);
+  const auto& guards = astar.getStatistics().guards; // double precision, as labelCloud uses
+  std::vector<double> best(of.size(), std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> expect(of.size(), 0);
+  for (std::size_t g = 0; g < guards.size(); ++g) {
+    const double* x = guards[g].data();
+    q.compute(x);
+    for (std::size_t k = 0; k < of.size(); ++k) {
+      if (!q.visibleMask()[k])
+        continue;
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j)
+        d2 += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
+      if (d2 < best[k]) {
+        best[k] = d2;
+        expect[k] = static_cast<std::uint32_t>(g + 1);
+      }
+    }
+  }
+  std::size_t by_guard = 0;
+  for (std::size_t k = 0; k < of.size(); ++k) {
+    EXPECT_GE(labels[of[k]], 1u) << "point " << of[k] << " unlabelled";
+    if (expect[k] > 0) {
+      EXPECT_EQ(labels[of[k]], expect[k]) << "point " << of[k];
+      ++by_guard;
+    }
+  }
+  EXPECT_EQ(by_guard, report.by_guard);
+  EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
+}
