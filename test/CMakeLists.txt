@@ -27,6 +27,7 @@ if(PCL_ASTAR_BUILD_TOOLS)
     PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
     PCL_ASTAR_RENDER_TOOL="$<TARGET_FILE:pcl_astar_render>")
   target_link_libraries(test_tools PRIVATE PNG::PNG)
+  target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp pcl_astar_render)
   pcl_astar_add_test(test_bad_inputs test_bad_inputs.cpp)
   target_link_libraries(test_bad_inputs PRIVATE pcl_io)

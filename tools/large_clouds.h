@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -93,6 +94,96 @@ subsample(const pcl::PointCloud<PointT>& cloud,
   return true;
 }
 
+/** Exact nearest neighbour among fixed points by a uniform hash grid, for many queries near the
+ * points: the 27 cells around a query are searched, and the answer is exact when the best
+ * distance found is within one cell (anything outside the block is farther); otherwise, or for
+ * a query off the grid, it returns -1 and the caller asks a kd-tree. */
+class GridNearest {
+public:
+  GridNearest(const pcl::PointCloud<pcl::PointXYZ>& pts, double cell) : pts_(pts), cell_(cell)
+  {
+    if (pts.empty() || !(cell > 0.0))
+      return;
+    lo_[0] = lo_[1] = lo_[2] = HUGE_VAL;
+    for (const auto& p : pts) {
+      lo_[0] = std::min<double>(lo_[0], p.x);
+      lo_[1] = std::min<double>(lo_[1], p.y);
+      lo_[2] = std::min<double>(lo_[2], p.z);
+    }
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      std::uint64_t k;
+      if (!key(pts[i].x, pts[i].y, pts[i].z, 0, 0, 0, k))
+        return; // extent too large for the grid: every query falls back
+      keyed[i] = {k, static_cast<std::uint32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    order_.resize(keyed.size());
+    cells_.reserve(keyed.size() / 2 + 1);
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      order_[i] = keyed[i].second;
+      if (i == 0 || keyed[i].first != keyed[i - 1].first)
+        cells_[keyed[i].first] = {static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i)};
+      cells_[keyed[i].first].second = static_cast<std::uint32_t>(i + 1);
+    }
+    usable_ = true;
+  }
+
+  /** Index of the nearest point, or -1 when the grid cannot tell for sure. */
+  long
+  nearest(float x, float y, float z) const
+  {
+    if (!usable_)
+      return -1;
+    double best = HUGE_VAL;
+    long arg = -1;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          std::uint64_t k;
+          if (!key(x, y, z, dx, dy, dz, k))
+            return -1;
+          const auto it = cells_.find(k);
+          if (it == cells_.end())
+            continue;
+          for (std::uint32_t j = it->second.first; j < it->second.second; ++j) {
+            const auto& p = pts_[order_[j]];
+            const double d2 = (p.x - static_cast<double>(x)) * (p.x - static_cast<double>(x)) +
+                              (p.y - static_cast<double>(y)) * (p.y - static_cast<double>(y)) +
+                              (p.z - static_cast<double>(z)) * (p.z - static_cast<double>(z));
+            if (d2 < best || (d2 == best && order_[j] < static_cast<std::uint32_t>(arg))) {
+              best = d2;
+              arg = order_[j];
+            }
+          }
+        }
+    return best <= cell_ * cell_ ? arg : -1;
+  }
+
+private:
+  bool
+  key(double x, double y, double z, int dx, int dy, int dz, std::uint64_t& k) const
+  {
+    constexpr double kHalf = 1048576.0; // 2^20 cells each way
+    const double c[3] = {std::floor((x - lo_[0]) / cell_) + dx, std::floor((y - lo_[1]) / cell_) + dy,
+                         std::floor((z - lo_[2]) / cell_) + dz};
+    k = 0;
+    for (const double v : c) {
+      if (!(v >= -kHalf && v < kHalf))
+        return false;
+      k = (k << 21) | static_cast<std::uint64_t>(v + kHalf);
+    }
+    return true;
+  }
+
+  const pcl::PointCloud<pcl::PointXYZ>& pts_;
+  double cell_ = 0.0;
+  double lo_[3] = {0, 0, 0};
+  std::vector<std::uint32_t> order_;
+  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;
+  bool usable_ = false;
+};
+
 /** Give every finite point of \a full the normal of its nearest point of \a sub (\a copy), or
  * only that normal's sign (flip when they disagree). */
 inline void
@@ -100,8 +191,8 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
                 pcl::PointCloud<pcl::PointNormal>& full,
                 bool copy)
 {
-  // Both the tree's points and the queries go in Morton order, so that the searches stay in
-  // cache (10M random-order queries took 32 s without it).
+  // The subsample's points and the queries go in Morton order, so that consecutive queries
+  // touch the same cells.
   std::vector<float> sub_pos;
   std::vector<std::size_t> finite_sub;
   for (std::size_t i = 0; i < sub.size(); ++i)
@@ -132,6 +223,23 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
   std::vector<float>().swap(full_pos);
   pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
   tree.setInputCloud(xyz);
+  // A hash grid answers most queries (PCL's kd-tree took about 5.7 us per query per thread,
+  // 29 s for 10M points); its cell is twice the median spacing of the subsample.
+  double cell = 0.0;
+  {
+    std::vector<float> spacing;
+    pcl::Indices nn(2);
+    std::vector<float> d2(2);
+    const std::size_t step = std::max<std::size_t>(1, xyz->size() / 2000);
+    for (std::size_t k = 0; k < xyz->size(); k += step)
+      if (tree.nearestKSearch((*xyz)[k], 2, nn, d2) == 2)
+        spacing.push_back(std::sqrt(d2[1]));
+    if (!spacing.empty()) {
+      std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+      cell = 2.0 * spacing[spacing.size() / 2];
+    }
+  }
+  const GridNearest grid(*xyz, cell);
 #pragma omp parallel
   {
     pcl::Indices nn(1);
@@ -141,9 +249,13 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
       auto& p = full[order[static_cast<std::size_t>(is)]];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         continue;
-      if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, p.z), 1, nn, d2) < 1)
-        continue;
-      const auto& q = sub[of[static_cast<std::size_t>(nn[0])]];
+      long near = grid.nearest(p.x, p.y, p.z);
+      if (near < 0) {
+        if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, p.z), 1, nn, d2) < 1)
+          continue;
+        near = nn[0];
+      }
+      const auto& q = sub[of[static_cast<std::size_t>(near)]];
       if (copy) {
         p.normal_x = q.normal_x;
         p.normal_y = q.normal_y;
