@@ -291,6 +291,25 @@ main(int argc, char** argv)
         truly_in += t;
         total_in += comps[c].indices.size();
       }
+      if (!inside) {
+        // Where the guard is: its nearest vertex, the distance, and which side of that
+        // vertex's tangent plane it is on (negative: behind the normal, i.e. inside locally).
+        std::size_t best = 0;
+        double bd = HUGE_VAL;
+        for (std::size_t i = 0; i < cloud->size(); ++i) {
+          const auto& p = (*cloud)[i];
+          const double d = (p.x - x[0]) * (p.x - x[0]) + (p.y - x[1]) * (p.y - x[1]) + (p.z - x[2]) * (p.z - x[2]);
+          if (d < bd) {
+            bd = d;
+            best = i;
+          }
+        }
+        const auto& p = (*cloud)[best];
+        const double side = (p.normal_x * (x[0] - p.x) + p.normal_y * (x[1] - p.y) + p.normal_z * (x[2] - p.z)) / std::sqrt(bd);
+        std::fprintf(stderr, "[%s] guard %zu outside: nearest vertex %zu at %.2e diag, side %.2f, "
+                     "in its component: %s\n", name.c_str(), c, best, std::sqrt(bd) / diag, side,
+                     std::binary_search(comps[c].indices.begin(), comps[c].indices.end(), static_cast<pcl::index_t>(best)) ? "yes" : "no");
+      }
       if (comps[c].indices.size() >= 20) {
         const double frac = static_cast<double>(t) / comps[c].indices.size();
         if (frac < 0.5)
