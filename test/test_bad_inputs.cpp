@@ -210,7 +210,15 @@ TEST_F(BadInput, MissingOrPartialNormals)
   const auto f = decomp(path("flat.pcd"));
   EXPECT_NE(f.code, 0);
   EXPECT_NE(f.output.find("cannot be estimated for a 2D"), std::string::npos) << f.output;
-  expectOnlyFiles({"xyz.pcd", "partial.pcd", "flat.pcd", "out.pcd"});
+  // Points with no neighbourhood to estimate from: duplicates of one point, in 3D.
+  pcl::PointCloud<pcl::PointXYZ> dup;
+  for (int i = 0; i < 50; ++i)
+    dup.push_back(pcl::PointXYZ(1.f, 2.f, 3.f));
+  pcl::io::savePCDFileBinary(path("dup.pcd"), dup);
+  const auto d = decomp(path("dup.pcd"), "-dim 3");
+  EXPECT_NE(d.code, 0);
+  EXPECT_NE(d.output.find("No normal could be estimated"), std::string::npos) << d.output;
+  expectOnlyFiles({"xyz.pcd", "partial.pcd", "flat.pcd", "out.pcd", "dup.pcd"});
 }
 
 TEST_F(BadInput, SubsampleOptionsAreChecked)

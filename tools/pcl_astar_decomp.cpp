@@ -535,8 +535,21 @@ main(int argc, char** argv)
         (*work)[i].normal_y = nrm[2 * i + 1];
       }
     }
+    if (orientation.points == 0) {
+      print_error("No normal could be %s for the %zu points of %s: a normal needs finite "
+                  "points with at least 3 distinct, non-collinear neighbours (a single point, "
+                  "duplicates of one point or points on a line have none).\n",
+                  estimating ? "estimated" : "oriented", work->size(), input.c_str());
+      return 1;
+    }
     print_info("Normals %s in %.3f s: %s\n", estimating ? "estimated and oriented" : "oriented",
                tt.toc() / 1000.0, orientation.summary().c_str());
+    std::size_t non_finite = 0;
+    for (const auto& p : *work)
+      non_finite += !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z);
+    if (orientation.skipped > non_finite) // non-finite points are reported by the decomposition
+      print_warn("%zu points got no normal (too few distinct neighbours): they get label 0.\n",
+                 orientation.skipped - non_finite);
     if (!orientation.trustworthy())
       print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
                  "sparse sampling); check the result, or try a larger -normal-k.\n");
