@@ -4,11 +4,15 @@
  * libFuzzer target: arbitrary bytes through pcl_astar_decomp's loading and decomposition path.
  * The first byte picks the format (PCD, PLY or OBJ); the rest is the file. A loaded cloud of at
  * most 4000 points is then decomposed (fixed epsilon, small lower-bound sample, one thread) and
- * its outputs checked for consistency. Any crash, sanitizer report or failed check is a finding.
+ * its outputs checked for consistency. A cloud without normal fields first gets them from
+ * pcl::OutwardNormalEstimation (as the tool's -normals estimate); a cloud with normals has
+ * them re-oriented on every other input (-normals orient). Any crash, sanitizer report or
+ * failed check is a finding.
  */
 #include "mesh_loading.h"
 #include "tool_common.h"
 
+#include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/console/print.h>
@@ -53,14 +57,33 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  bool loaded = false;
+  bool loaded = false, estimate = false, orient = false;
   try {
     if (ext == "pcd" || (ext == "ply" && (data[0] / 3) % 2 == 0)) {
       pcl::PCLPointCloud2 blob;
-      if (pcl_astar::tools::loadCloud(path, blob) &&
-          pcl_astar::tools::checkFields(blob, path, true)) {
-        pcl_astar::tools::fromBlob(blob, *cloud);
-        loaded = true;
+      if (pcl_astar::tools::loadCloud(path, blob)) {
+        const bool normals = pcl_astar::tools::hasField(blob, "normal_x") &&
+                             pcl_astar::tools::hasField(blob, "normal_y") &&
+                             pcl_astar::tools::hasField(blob, "normal_z");
+        if (pcl_astar::tools::checkFields(blob, path, normals)) {
+          if (normals)
+            pcl_astar::tools::fromBlob(blob, *cloud);
+          else {
+            pcl::PointCloud<pcl::PointXYZ> xyz;
+            pcl_astar::tools::fromBlob(blob, xyz);
+            for (const auto& p : xyz) {
+              pcl::PointNormal q;
+              q.x = p.x;
+              q.y = p.y;
+              q.z = p.z;
+              q.normal_x = q.normal_y = q.normal_z = 0.f;
+              cloud->push_back(q);
+            }
+          }
+          loaded = true;
+          estimate = !normals;
+          orient = normals && (data[0] / 6) % 2 == 1;
+        }
       }
     }
     else {
@@ -75,6 +98,25 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   std::remove(path.c_str());
   if (!loaded || cloud->empty() || cloud->size() > 4000)
     return 0;
+  if (estimate || orient) {
+    pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
+    ne.setInputCloud(cloud);
+    ne.setNumberOfThreads(1);
+    if (orient) {
+      pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
+      for (const auto& p : *cloud)
+        given->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
+      ne.setInputNormals(given);
+    }
+    pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
+    check(ne.compute(*out), "normal estimation accepts a loaded cloud");
+    const auto& r = ne.getReport();
+    check(out->size() == cloud->size(), "one normal per point");
+    check(r.points + r.skipped == cloud->size(), "every point oriented or skipped");
+    check(r.flipped <= r.points && r.disagreeing_edges <= r.edges, "report counts");
+    check(r.confidence() >= 0.0 && r.confidence() <= 1.0, "confidence in [0, 1]");
+    cloud = out;
+  }
   pcl::StarDecomposition<pcl::PointNormal> astar;
   astar.setInputCloud(cloud);
   astar.setEpsilon(5.0 * M_PI / 180.0);
