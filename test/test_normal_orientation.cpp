@@ -259,3 +259,53 @@ TEST(OutwardNormalEstimation, OrientsGivenNormalsAndCopiesCoordinates)
               0.99f);
   }
 }
+
+TEST(OutwardNormalEstimation, IndicesAndRadiusSearch)
+{
+  const Samples s = sampleSphere(3, 6000, 1.0, 16);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    cloud->push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
+  // Every other point, by indices: one output normal per index, in index order.
+  pcl::IndicesPtr half(new pcl::Indices);
+  for (std::size_t i = 0; i < s.size(); i += 2)
+    half->push_back(static_cast<pcl::index_t>(i));
+  pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(cloud);
+  ne.setIndices(half);
+  ASSERT_TRUE(ne.setRadiusSearch(0.15));
+  EXPECT_EQ(ne.getRadiusSearch(), 0.15);
+  pcl::PointCloud<pcl::Normal> out;
+  ASSERT_TRUE(ne.compute(out));
+  ASSERT_EQ(out.size(), half->size());
+  for (std::size_t k = 0; k < half->size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>((*half)[k]);
+    EXPECT_GT(out[k].normal_x * s.nrm[3 * i] + out[k].normal_y * s.nrm[3 * i + 1] +
+                  out[k].normal_z * s.nrm[3 * i + 2],
+              0.9f)
+        << "index " << i;
+  }
+  EXPECT_TRUE(ne.getReport().trustworthy()) << ne.getReport().summary();
+  // setKSearch goes back to k.
+  ASSERT_TRUE(ne.setKSearch(12));
+  EXPECT_EQ(ne.getRadiusSearch(), 0.0);
+}
+
+TEST(NormalOrientation, SameResultForAnyThreadCount)
+{
+  const Samples s = sampleBoxUnion(randomBoxUnion(3, 4, 21), 20000, 22);
+  std::vector<float> a = s.nrm, b = s.nrm;
+  for (std::size_t k = 0; k < s.size(); k += 2)
+    for (int j = 0; j < 3; ++j) {
+      a[3 * k + j] = -a[3 * k + j];
+      b[3 * k + j] = -b[3 * k + j];
+    }
+  OrientationOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const OrientationReport ra = orientNormals(s.pos, a, 3, one);
+  const OrientationReport rb = orientNormals(s.pos, b, 3, two);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ra.flipped, rb.flipped);
+  EXPECT_EQ(ra.disagreeing_edges, rb.disagreeing_edges);
+}
