@@ -115,7 +115,7 @@ s3=$(( seeds < 3 ? seeds : 3 ))
   echo
   echo "![scaling](img/scaling.png)"
   echo
-  echo "Figures 8 and 10 as plots:"
+  echo "Figures 8 to 10 as plots:"
   echo
   echo "![Figure 8](img/fig8.png)"
   echo
