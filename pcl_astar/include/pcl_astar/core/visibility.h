@@ -210,6 +210,10 @@ private:
   bool nearest_back_ = false;
   int threads_ = 1;
   std::vector<std::vector<std::pair<std::int64_t, double>>> chunk_back_;
+  // Per-thread dense per-bucket minima and their touched buckets (when the grid is small
+  // enough): a thread then updates a minimum in place instead of listing every back point.
+  std::vector<std::vector<double>> chunk_min_;
+  std::vector<std::vector<std::int64_t>> chunk_touched_;
 };
 
 extern template class EpsilonVisibilityQuery<2>;

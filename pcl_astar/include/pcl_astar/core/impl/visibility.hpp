@@ -283,6 +283,20 @@ EpsilonVisibilityQuery<D>::computeFlat()
   const int threads = threads_;
   if (chunk_back_.size() < static_cast<std::size_t>(threads))
     chunk_back_.resize(static_cast<std::size_t>(threads));
+  // Dense per-thread minima while they stay small (4M buckets, 32 MB a thread); otherwise a
+  // list of (bucket, distance) per back point, merged below.
+  const std::size_t num_buckets = closest_back2_.size();
+  const bool dense = num_buckets <= (std::size_t{1} << 22);
+  if (dense) {
+    if (chunk_min_.size() < static_cast<std::size_t>(threads)) {
+      chunk_min_.resize(static_cast<std::size_t>(threads));
+      chunk_touched_.resize(static_cast<std::size_t>(threads));
+    }
+    for (int t = 0; t < threads; ++t)
+      if (chunk_min_[static_cast<std::size_t>(t)].size() != num_buckets)
+        chunk_min_[static_cast<std::size_t>(t)].assign(num_buckets, kInf);
+  }
+  std::vector<std::size_t> back_count(static_cast<std::size_t>(threads), 0);
   std::vector<double> near_d2(static_cast<std::size_t>(threads), kInf);
   std::vector<std::size_t> near_i(static_cast<std::size_t>(threads), n);
   std::vector<char> near_back(static_cast<std::size_t>(threads), 0);
@@ -293,6 +307,11 @@ EpsilonVisibilityQuery<D>::computeFlat()
     const std::size_t z = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(threads);
     auto& backs = chunk_back_[static_cast<std::size_t>(t)];
     backs.clear();
+    double* mins = dense ? chunk_min_[static_cast<std::size_t>(t)].data() : nullptr;
+    std::vector<std::int64_t>* touched = dense ? &chunk_touched_[static_cast<std::size_t>(t)] : nullptr;
+    if (touched)
+      touched->clear();
+    std::size_t nbacks = 0;
     double nd2 = kInf;
     std::size_t ni = n;
     bool nb = false;
@@ -308,9 +327,22 @@ EpsilonVisibilityQuery<D>::computeFlat()
         ni = i;
         nb = back;
       }
-      if (back)
-        backs.emplace_back(b, d2);
+      if (back) {
+        ++nbacks;
+        if (mins) {
+          double& m = mins[static_cast<std::size_t>(b)];
+          if (m == kInf) {
+            touched->push_back(b);
+            m = d2;
+          }
+          else if (d2 < m)
+            m = d2;
+        }
+        else
+          backs.emplace_back(b, d2);
+      }
     }
+    back_count[static_cast<std::size_t>(t)] = nbacks;
     near_d2[static_cast<std::size_t>(t)] = nd2;
     near_i[static_cast<std::size_t>(t)] = ni;
     near_back[static_cast<std::size_t>(t)] = nb;
@@ -323,9 +355,17 @@ EpsilonVisibilityQuery<D>::computeFlat()
       nearest_back_ = near_back[u] != 0;
       best_i = near_i[u];
     }
-    for (const auto& [b, d2] : chunk_back_[u])
-      updateBack(b, d2);
-    stats_.back_points_seen += chunk_back_[u].size();
+    if (dense) {
+      double* mins = chunk_min_[u].data();
+      for (const std::int64_t b : chunk_touched_[u]) {
+        updateBack(b, mins[static_cast<std::size_t>(b)]);
+        mins[static_cast<std::size_t>(b)] = kInf; // ready for the next query
+      }
+    }
+    else
+      for (const auto& [b, d2] : chunk_back_[u])
+        updateBack(b, d2);
+    stats_.back_points_seen += back_count[u];
   }
   std::size_t visible = 0;
 #pragma omp parallel for num_threads(threads) reduction(+ : visible) schedule(static)
