@@ -163,16 +163,23 @@ private:
       nearest_back_ = back;
     }
   }
-  void
-  updateBack(std::int64_t b, double d2)
+  /** Lower bucket b's minimum in \a mins to d2, listing b in \a touched on its first update
+   * (mins start at +infinity), so that a reset visits only the buckets used. */
+  static void
+  lowerMinimum(double* mins, std::vector<std::int64_t>& touched, std::int64_t b, double d2)
   {
-    double& m = closest_back2_[static_cast<std::size_t>(b)];
+    double& m = mins[static_cast<std::size_t>(b)];
     if (m == kInf) {
-      touched_.push_back(b);
+      touched.push_back(b);
       m = d2;
     }
     else if (d2 < m)
       m = d2;
+  }
+  void
+  updateBack(std::int64_t b, double d2)
+  {
+    lowerMinimum(closest_back2_.data(), touched_, b, d2);
   }
   /** squared distance, bucket, back flag of the point at storage position i */
   void

@@ -329,15 +329,8 @@ EpsilonVisibilityQuery<D>::computeFlat()
       }
       if (back) {
         ++nbacks;
-        if (mins) {
-          double& m = mins[static_cast<std::size_t>(b)];
-          if (m == kInf) {
-            touched->push_back(b);
-            m = d2;
-          }
-          else if (d2 < m)
-            m = d2;
-        }
+        if (mins)
+          lowerMinimum(mins, *touched, b, d2);
         else
           backs.emplace_back(b, d2);
       }
