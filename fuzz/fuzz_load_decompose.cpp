@@ -62,24 +62,12 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
     if (ext == "pcd" || (ext == "ply" && (data[0] / 3) % 2 == 0)) {
       pcl::PCLPointCloud2 blob;
       if (pcl_astar::tools::loadCloud(path, blob)) {
-        const bool normals = pcl_astar::tools::hasField(blob, "normal_x") &&
-                             pcl_astar::tools::hasField(blob, "normal_y") &&
-                             pcl_astar::tools::hasField(blob, "normal_z");
+        const bool normals = pcl_astar::tools::normalFieldCount(blob) == 3;
         if (pcl_astar::tools::checkFields(blob, path, normals)) {
           if (normals)
             pcl_astar::tools::fromBlob(blob, *cloud);
-          else {
-            pcl::PointCloud<pcl::PointXYZ> xyz;
-            pcl_astar::tools::fromBlob(blob, xyz);
-            for (const auto& p : xyz) {
-              pcl::PointNormal q;
-              q.x = p.x;
-              q.y = p.y;
-              q.z = p.z;
-              q.normal_x = q.normal_y = q.normal_z = 0.f;
-              cloud->push_back(q);
-            }
-          }
+          else
+            pcl_astar::tools::fromBlobPositionsOnly(blob, *cloud);
           loaded = true;
           estimate = !normals;
           orient = normals && (data[0] / 6) % 2 == 1;

@@ -365,9 +365,7 @@ main(int argc, char** argv)
     else {
       if (!pcl_astar::tools::loadCloud(input, blob))
         return 1;
-      const int normal_fields = pcl_astar::tools::hasField(blob, "normal_x") +
-                                pcl_astar::tools::hasField(blob, "normal_y") +
-                                pcl_astar::tools::hasField(blob, "normal_z");
+      const int normal_fields = pcl_astar::tools::normalFieldCount(blob);
       if (normal_fields != 0 && normal_fields != 3) {
         print_error("Input %s has only %d of the fields normal_x normal_y normal_z: give all "
                     "three, or none to have them estimated.\n",
@@ -385,22 +383,8 @@ main(int argc, char** argv)
         return 1;
       if (has_normals)
         pcl_astar::tools::fromBlob(blob, *cloud);
-      else {
-        // Through x y z only: PCL would warn about every missing normal field.
-        pcl::PointCloud<pcl::PointXYZ> xyz;
-        pcl_astar::tools::fromBlob(blob, xyz);
-        cloud->resize(xyz.size());
-        for (std::size_t i = 0; i < xyz.size(); ++i) {
-          auto& p = (*cloud)[i];
-          p.x = xyz[i].x;
-          p.y = xyz[i].y;
-          p.z = xyz[i].z;
-          p.normal_x = p.normal_y = p.normal_z = p.curvature = 0.f;
-        }
-        cloud->width = xyz.width;
-        cloud->height = xyz.height;
-        cloud->is_dense = xyz.is_dense;
-      }
+      else
+        pcl_astar::tools::fromBlobPositionsOnly(blob, *cloud);
     }
   }
   catch (const std::exception& e) {

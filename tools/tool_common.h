@@ -12,6 +12,7 @@
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
 
 #include <algorithm>
 #include <cctype>
@@ -407,6 +408,34 @@ fromBlob(const pcl::PCLPointCloud2& blob, pcl::PointCloud<PointT>& cloud)
     return;
   }
   pcl::fromPCLPointCloud2(blob, cloud);
+}
+
+/** How many of normal_x, normal_y, normal_z the cloud has (0 to 3). */
+inline int
+normalFieldCount(const pcl::PCLPointCloud2& cloud)
+{
+  return hasField(cloud, "normal_x") + hasField(cloud, "normal_y") + hasField(cloud, "normal_z");
+}
+
+/** The x y z of a cloud without normal fields, as PointNormal with zero normals (to be
+ * estimated). Goes through PointXYZ: converting straight to PointNormal would make PCL warn
+ * about every missing normal field. */
+inline void
+fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointNormal>& cloud)
+{
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  fromBlob(blob, xyz);
+  cloud.resize(xyz.size());
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    auto& p = cloud[i];
+    p.x = xyz[i].x;
+    p.y = xyz[i].y;
+    p.z = xyz[i].z;
+    p.normal_x = p.normal_y = p.normal_z = p.curvature = 0.f;
+  }
+  cloud.width = xyz.width;
+  cloud.height = xyz.height;
+  cloud.is_dense = xyz.is_dense;
 }
 
 /** An output file written whole or not at all: data goes to a temporary file next to the
