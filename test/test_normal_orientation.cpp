@@ -212,7 +212,10 @@ TEST(NormalOrientation, BadArgumentsThrow)
   o.neighbours = 0;
   EXPECT_THROW(orientNormals(p, n9, 3, o), std::invalid_argument);
   std::vector<float> empty;
-  EXPECT_EQ(orientNormals(empty, empty, 3).points, 0u);
+  const OrientationReport none = orientNormals(empty, empty, 3);
+  EXPECT_EQ(none.points, 0u);
+  EXPECT_FALSE(none.trustworthy()); // nothing oriented is nothing to trust
+  EXPECT_EQ(none.confidence(), 0.0);
 }
 
 TEST(OutwardNormalEstimation, RejectsBadSettingsAndInputs)

@@ -46,18 +46,22 @@ struct OrientationReport {
   {
     return edges ? static_cast<double>(disagreeing_edges) / static_cast<double>(edges) : 0.0;
   }
-  /** 1 - disagreement, scaled down by a weak sign vote: a single figure for "trust me". */
+  /** 1 - disagreement, scaled down by a weak sign vote: a single figure for "trust me"; 0 when
+   * no point could be oriented. */
   double
   confidence() const
   {
+    if (points == 0)
+      return 0.0;
     const double vote = weakest_sign_vote < 0.5 ? weakest_sign_vote / 0.5 : 1.0;
     return (1.0 - disagreement()) * vote;
   }
-  /** Whether the orientation should be trusted: under 3% disagreement, no weak sign vote. */
+  /** Whether the orientation should be trusted: some point oriented, under 3% disagreement,
+   * no weak sign vote. */
   bool
   trustworthy() const
   {
-    return disagreement() < 0.03 && weakest_sign_vote >= 0.5;
+    return points > 0 && disagreement() < 0.03 && weakest_sign_vote >= 0.5;
   }
   /** One line for logs. */
   PCL_ASTAR_EXPORTS std::string
