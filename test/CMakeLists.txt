@@ -32,8 +32,9 @@ if(PCL_ASTAR_BUILD_TOOLS)
   pcl_astar_add_test(test_bad_inputs test_bad_inputs.cpp)
   target_link_libraries(test_bad_inputs PRIVATE pcl_io)
   target_compile_definitions(test_bad_inputs PRIVATE
-    PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>")
-  add_dependencies(test_bad_inputs pcl_astar_decomp)
+    PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
+    PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
+  add_dependencies(test_bad_inputs pcl_astar_decomp pcl_astar_visible)
 endif()
 
 # Regenerates the bundled sample input (not run by the tests).

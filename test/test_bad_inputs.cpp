@@ -5,7 +5,12 @@
  * Every case checks the exit code, the message or the documented result, and that no partial
  * or temporary output file is left behind.
  */
+#include "shapes.h"
 #include "tool_runner.h"
+
+#include <pcl_astar/core/bucket_grid.h>
+#include <pcl_astar/epsilon_visibility.h>
+#include <pcl_astar/star_decomposition.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -13,7 +18,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
+#include <fcntl.h>
 #include <fstream>
+#include <iostream>
+#include <sys/wait.h>
 #include <limits>
 #include <string>
 
@@ -437,4 +446,229 @@ TEST_F(BadInput, FuzzFindingsAreCleanErrors)
     ++seen;
   }
   EXPECT_GE(seen, 4);
+}
+
+// ---- Never harm the input (issue: "Never harm the input, and take real PCL scans") ----
+
+namespace {
+
+std::string
+slurpFile(const std::string& p)
+{
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+} // namespace
+
+TEST_F(BadInput, OutputEqualToAnInputIsRefusedBeforeAnyWork)
+{
+  save("c.pcd", comb());
+  const std::string before = slurpFile(path("c.pcd"));
+  fs::create_symlink(path("c.pcd"), path("link.pcd"));
+  fs::create_hard_link(path("c.pcd"), path("hard.pcd"));
+  fs::create_symlink(path("c.pcd"), path("link.png"));
+  const std::string c = "'" + path("c.pcd") + "' ";
+  const std::string dot = "'" + (dir_ / "." / "c.pcd").string() + "'";
+  const std::string cases[] = {
+      c + c,                                  // the output is the input
+      c + dot,                                // the same through "./"
+      c + "'" + path("link.pcd") + "'",       // through a symlink
+      c + "'" + path("hard.pcd") + "'",       // a hard link to the input
+      c + "'" + path("o.pcd") + "' -guards " + c,
+      c + "'" + path("o.pcd") + "' -json " + c,
+      c + "'" + path("o.pcd") + "' -png " + "'" + path("link.png") + "'",
+  };
+  for (const auto& args : cases) {
+    const auto r = runTool(kDecomp, args + " -quiet");
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("Refusing to write"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("Loaded"), std::string::npos) << "work was done: " << args;
+    EXPECT_EQ(slurpFile(path("c.pcd")), before) << "the input changed: " << args;
+  }
+  // pcl_astar_visible and pcl_astar_render follow the same rule.
+  auto r = runTool(PCL_ASTAR_VISIBLE_TOOL, c + c + " -vp 0,0,0");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("Refusing to write"), std::string::npos) << r.output;
+  EXPECT_EQ(slurpFile(path("c.pcd")), before);
+  expectOnlyFiles({"c.pcd", "link.pcd", "hard.pcd", "link.png"});
+}
+
+TEST_F(BadInput, TwoOutputsWithOnePathAreRefused)
+{
+  const std::string c = "'" + kComb + "' ";
+  const std::string cases[] = {
+      c + "'" + path("o.pcd") + "' -guards '" + path("o.pcd") + "'",
+      c + "'" + path("o.pcd") + "' -json '" + path("x.png") + "' -png '" + path("x.png") + "'",
+      c + "'" + path("o.pcd") + "' -guards '" + (dir_ / "." / "o.pcd").string() + "'",
+  };
+  for (const auto& args : cases) {
+    const auto r = runTool(kDecomp, args + " -quiet");
+    EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("both name"), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("Loaded"), std::string::npos) << args;
+  }
+  expectOnlyFiles({});
+}
+
+TEST_F(BadInput, OutputThatIsADirectoryIsCaughtUpFrontAndNothingIsWritten)
+{
+  fs::create_directories(path("adir.pcd"));
+  fs::create_directories(path("dir.png"));
+  auto r = runTool(kDecomp, "'" + kComb + "' '" + path("adir.pcd") + "' -quiet");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Loaded"), std::string::npos) << r.output;
+  r = runTool(kDecomp, "'" + kComb + "' '" + path("o.pcd") + "' -guards '" + path("g.pcd") +
+                           "' -json '" + path("s.json") + "' -png '" + path("dir.png") +
+                           "' -quiet");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  // Nothing of the other outputs may have been written.
+  expectOnlyFiles({"adir.pcd", "dir.png"});
+  EXPECT_TRUE(fs::is_empty(path("adir.pcd")));
+  EXPECT_TRUE(fs::is_empty(path("dir.png")));
+}
+
+TEST_F(BadInput, ASignalLeavesNoTemporaryFile)
+{
+  // A cloud without normals, large enough that estimating them takes a while; the outputs'
+  // temporary files exist from the start of the run, so the signal is sent once one is seen.
+  pcl::PointCloud<pcl::PointXYZ> big;
+  const auto s = pcl_astar::test::sampleSphere(3, 400000, 1.0, 7);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    big.push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
+  pcl::io::savePCDFileBinary(path("big.pcd"), big);
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const std::string out = path("out.pcd"), guards = path("g.pcd");
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, 1);
+      ::dup2(devnull, 2);
+      ::execl(kDecomp.c_str(), kDecomp.c_str(), path("big.pcd").c_str(), out.c_str(), "-guards",
+              guards.c_str(), "-threads", "1", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    auto temps = [&] {
+      int count = 0;
+      for (const auto& e : fs::directory_iterator(dir_))
+        count += e.path().filename().string().find(".tmp") != std::string::npos;
+      return count;
+    };
+    bool seen = false;
+    for (int i = 0; i < 20000 && !seen; ++i) {
+      seen = temps() == 2;
+      if (!seen)
+        ::usleep(500);
+    }
+    ASSERT_TRUE(seen) << "the run never created its temporary outputs";
+    ::kill(pid, sig);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before the signal (exit "
+                                     << WEXITSTATUS(status) << "): make the cloud larger";
+    EXPECT_EQ(WTERMSIG(status), sig);
+    EXPECT_EQ(temps(), 0) << "a temporary file was left behind after signal " << sig;
+  }
+  expectOnlyFiles({"big.pcd"});
+}
+
+TEST_F(BadInput, TinyEpsilonIsRefusedWhileParsing)
+{
+  // Before the input is even opened (it does not exist here): the option alone is wrong.
+  auto r = decomp(path("missing.pcd"), "-epsilon 1e-300");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("-epsilon 1e-300 degrees is too small"), std::string::npos) << r.output;
+  // 0.02 degrees in 3D would need 0.97 GB of bucket minima per query: refused with the figure.
+  r = decomp(kComb, "-epsilon 0.02");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("927 MiB"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("use at least 0.038"), std::string::npos) << r.output;
+  // The smallest accepted epsilon runs (fewer concurrent queries when threads x grid would
+  // exceed the budget; the result is the same as with one thread).
+  r = decomp(kComb, "-epsilon 0.04 -threads 8");
+  EXPECT_EQ(r.code, 0) << r.output;
+  const int g8 = guardsIn(r.output);
+  r = decomp(kComb, "-epsilon 0.04 -threads 1");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(guardsIn(r.output), g8);
+  EXPECT_THROW(pcl_astar::core::BucketGrid<3>(0.9 * pcl_astar::core::BucketGrid<3>::minimumEpsilon()),
+               std::invalid_argument);
+  EXPECT_NO_THROW(pcl_astar::core::BucketGrid<3>(pcl_astar::core::BucketGrid<3>::minimumEpsilon()));
+  EXPECT_NO_THROW(pcl_astar::core::BucketGrid<2>(pcl_astar::core::BucketGrid<2>::minimumEpsilon()));
+}
+
+TEST_F(BadInput, PcdWithAHeaderLineAfterDataIsRefused)
+{
+  // What PCL 1.13's reader does with it: it goes on reading header lines after DATA, and
+  // "COLUMNS.9" (a prefix match for COLUMNS) empties the field list; its ASCII reader then
+  // crashed (found by fuzzing: shared/data/bad/columns_line_segfault.pcd).
+  std::ofstream(path("cols.pcd")) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                     "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+                                     "COLUMNS.975\n0 0 0\n1 1 1\n";
+  auto r = decomp(path("cols.pcd"));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("a header line 'COLUMNS.975' follows the DATA line"), std::string::npos)
+      << r.output;
+  const std::string shared = std::string(PCL_ASTAR_SHARED_DATA_DIR) + "/../bad/columns_line_segfault.pcd";
+  if (fs::exists(shared)) {
+    r = decomp(shared);
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("follows the DATA line"), std::string::npos) << r.output;
+  }
+  else
+    std::cout << "[ SKIPPED  ] " << shared << " absent\n";
+  expectOnlyFiles({"cols.pcd"});
+}
+
+TEST(BadLibraryInput, IndicesOutsideTheCloudAreRefused)
+{
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>(comb()));
+  ASSERT_GT(cloud->size(), 100u);
+  pcl::IndicesPtr bad(new pcl::Indices{0, 1, 2, 99999});
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  astar.setIndices(bad);
+  std::vector<pcl::PointIndices> components;
+  astar.extract(components);
+  EXPECT_TRUE(components.empty());
+  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  vis.setInputCloud(cloud);
+  vis.setIndices(bad);
+  vis.setViewPoint(0.f, 0.f, 0.f);
+  pcl::Indices kept;
+  vis.filter(kept);
+  EXPECT_TRUE(kept.empty());
+  pcl::IndicesPtr negative(new pcl::Indices{0, -1});
+  vis.setIndices(negative);
+  vis.filter(kept);
+  EXPECT_TRUE(kept.empty());
+}
+
+TEST(BadLibraryInput, LowerBoundNeverExceedsTheGuards)
+{
+  // Points on a line whose normals turn around it: every point's own visible set is tiny and
+  // they are pairwise disjoint, yet one guard sees many points. The bound once came out at 8
+  // or 9 against 7 guards.
+  pcl::PointCloud<pcl::PointNormal>::Ptr line(new pcl::PointCloud<pcl::PointNormal>);
+  for (int i = 0; i < 50; ++i) {
+    pcl::PointNormal p;
+    p.x = 0.1f * i;
+    p.y = p.z = 0.f;
+    p.normal_x = 0.f;
+    p.normal_y = std::cos(0.7f * i);
+    p.normal_z = std::sin(0.7f * i);
+    line->push_back(p);
+  }
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    pcl::StarDecomposition<pcl::PointNormal> astar;
+    astar.setInputCloud(line);
+    astar.setSeed(seed);
+    std::vector<pcl::PointIndices> components;
+    astar.extract(components);
+    ASSERT_FALSE(components.empty());
+    EXPECT_LE(astar.getLowerBound(), components.size()) << "seed " << seed;
+  }
 }

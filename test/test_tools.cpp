@@ -69,6 +69,7 @@ TEST_F(ToolTest, VisibleRejectsBadArguments)
       {in + out + " -vp 2,2,2 -epsilon 91", "outside (0, 90]"},
       {in + out + " -vp 2,2,2 -epsilon -3", "outside (0, 90]"},
       {in + out + " -vp 2,2,2 -epsilon abc", "-epsilon"},
+      {in + out + " -vp 2,2,2 -epsilon 0.01", "too small"},
       {in + out + " -vp 2,2,2 -leaf 0", "at least 1"},
       {in + out + " -vp 2,2,2 -bogus", "Unknown option"},
       {in + out + " -vp 2,2,2 -flat -tree", "one of -flat and -tree"},
@@ -90,7 +91,7 @@ TEST_F(ToolTest, VisibleRejectsBadArguments)
 
 TEST_F(ToolTest, VisibleAcceptsOptionsAtTheirLimits)
 {
-  for (const char* o : {"-epsilon 90", "-epsilon 0.01", "-leaf 1", "-leaf 100000", "-flat", "-tree",
+  for (const char* o : {"-epsilon 90", "-epsilon 0.04", "-leaf 1", "-leaf 100000", "-flat", "-tree",
                         "-negative"}) {
     const auto r = runTool(kVisible, "'" + kSample + "' '" + path("out.pcd") + "' -vp 2,2,2 " + o);
     EXPECT_EQ(r.code, 0) << o << "\n" << r.output;

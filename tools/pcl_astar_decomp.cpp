@@ -7,8 +7,10 @@
 #include "large_clouds.h"
 #include "mesh_loading.h"
 #include "render.h"
+#include "safe_output.h"
 #include "tool_common.h"
 
+#include <pcl_astar/core/bucket_grid.h>
 #include <pcl_astar/label_colours.h>
 #include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
@@ -205,6 +207,13 @@ main(int argc, char** argv)
     print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
     return 1;
   }
+  if (!auto_eps && eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<2>::minimumEpsilon()) {
+    print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
+                "(at least %g degrees in 2D, %g in 3D).\n",
+                eps_deg, pcl_astar::core::BucketGrid<2>::minimumEpsilon() * 180.0 / M_PI,
+                pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
+    return 1;
+  }
   const std::string rule_s = stringArg(argc, argv, "-epsilon-rule", "robust");
   if (rule_s != "robust" && rule_s != "paper") {
     print_error("-epsilon-rule must be robust or paper, got '%s'.\n", rule_s.c_str());
@@ -297,25 +306,14 @@ main(int argc, char** argv)
   }
 
   // ---- outputs: checked before any work, written whole or not at all ----
-  pcl_astar::tools::AtomicOutput out_cloud(output);
-  std::unique_ptr<pcl_astar::tools::AtomicOutput> out_guards, out_json, out_png;
-  if (!out_cloud.probe())
+  pcl_astar::tools::OutputSet outputs;
+  const std::size_t out_cloud = outputs.add("the output", output);
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  const std::size_t out_guards = guards_path.empty() ? kNone : outputs.add("-guards", guards_path);
+  const std::size_t out_json = json_path.empty() ? kNone : outputs.add("-json", json_path);
+  const std::size_t out_png = png_path.empty() ? kNone : outputs.add("-png", png_path);
+  if (!outputs.prepare({input}))
     return 1;
-  if (!guards_path.empty()) {
-    out_guards = std::make_unique<pcl_astar::tools::AtomicOutput>(guards_path);
-    if (!out_guards->probe())
-      return 1;
-  }
-  if (!json_path.empty()) {
-    out_json = std::make_unique<pcl_astar::tools::AtomicOutput>(json_path);
-    if (!out_json->probe())
-      return 1;
-  }
-  if (!png_path.empty()) {
-    out_png = std::make_unique<pcl_astar::tools::AtomicOutput>(png_path);
-    if (!out_png->probe())
-      return 1;
-  }
 
   // ---- load ----
   TicToc tt;
@@ -431,6 +429,16 @@ main(int argc, char** argv)
       print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n", z0,
                  estimating ? "" : " and normals in the xy plane");
     }
+  }
+  if (!auto_eps && dim == 3 &&
+      eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
+    const pcl_astar::core::BucketGrid<2> probe(eps_deg * M_PI / 180.0);
+    print_error("-epsilon %g degrees is too small for a 3D cloud: %.0f MiB of bucket minima per "
+                "query, more than the limit of 256 MiB; use at least %g degrees.\n",
+                eps_deg,
+                std::pow(static_cast<double>(probe.cellsPerAxis()), 2) * 6 * 8 / 1048576.0,
+                pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
+    return 1;
   }
   if (estimating && dim == 2) {
     print_error("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward normals "
@@ -648,11 +656,11 @@ main(int argc, char** argv)
   labelled.is_dense = false;
   try {
     pcl::PCDWriter writer;
-    if (writer.writeBinary(out_cloud.tempPath(), labelled) < 0) {
+    if (writer.writeBinary(outputs.tempPath(out_cloud), labelled) < 0) {
       print_error("Failed to write %s.\n", output.c_str());
       return 1;
     }
-    if (out_guards) {
+    if (out_guards != kNone) {
       pcl::PointCloud<pcl::PointXYZL> guards;
       const auto g = astar.getGuards();
       for (std::size_t i = 0; i < g->size(); ++i) {
@@ -663,13 +671,13 @@ main(int argc, char** argv)
         q.label = static_cast<std::uint32_t>(i + 1);
         guards.push_back(q);
       }
-      if (writer.writeBinary(out_guards->tempPath(), guards) < 0) {
+      if (writer.writeBinary(outputs.tempPath(out_guards), guards) < 0) {
         print_error("Failed to write %s.\n", guards_path.c_str());
         return 1;
       }
     }
-    if (out_json) {
-      std::ofstream js(out_json->tempPath());
+    if (out_json != kNone) {
+      std::ofstream js(outputs.tempPath(out_json));
       js << std::setprecision(10);
       const auto& est = astar.getEpsilonEstimate();
       js << "{\n"
@@ -738,7 +746,7 @@ main(int argc, char** argv)
     print_error("Failed to write the outputs: %s\n", e.what());
     return 1;
   }
-  if (out_png) {
+  if (out_png != kNone) {
     std::vector<pcl_astar::tools::RenderPoint> pts;
     pts.reserve(cloud->size());
     for (std::size_t i = 0; i < cloud->size(); ++i) {
@@ -755,15 +763,15 @@ main(int argc, char** argv)
       gs.push_back({(*g)[i].x, (*g)[i].y, (*g)[i].z, c[0], c[1], c[2]});
     }
     std::string error;
-    if (!pcl_astar::tools::renderDecomposition(pts, gs).writePng(out_png->tempPath(), error)) {
+    if (!pcl_astar::tools::renderDecomposition(pts, gs).writePng(outputs.tempPath(out_png), error)) {
       print_error("Failed to write %s: %s\n", png_path.c_str(), error.c_str());
       return 1;
     }
   }
-  if (!out_cloud.commit() || (out_guards && !out_guards->commit()) ||
-      (out_json && !out_json->commit()) || (out_png && !out_png->commit()))
+  if (!outputs.commitAll())
     return 1;
-  print_info("Wrote %s%s%s%s\n", output.c_str(), out_guards ? (", " + guards_path).c_str() : "",
-             out_json ? (", " + json_path).c_str() : "", out_png ? (", " + png_path).c_str() : "");
+  print_info("Wrote %s%s%s%s\n", output.c_str(), out_guards != kNone ? (", " + guards_path).c_str() : "",
+             out_json != kNone ? (", " + json_path).c_str() : "",
+             out_png != kNone ? (", " + png_path).c_str() : "");
   return 0;
 }

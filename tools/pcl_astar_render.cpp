@@ -5,6 +5,7 @@
  * guards as markers. Software rendering: no display, GPU or VTK window needed.
  */
 #include "render.h"
+#include "safe_output.h"
 #include "tool_common.h"
 
 #include <pcl_astar/label_colours.h>
@@ -51,8 +52,10 @@ main(int argc, char** argv)
     print_error("-size must be a whole number in [64, 4096].\n");
     return 1;
   }
-  pcl_astar::tools::AtomicOutput out(out_path);
-  if (!out.probe())
+  pcl_astar::tools::OutputSet outputs;
+  const std::size_t out = outputs.add("the output", out_path);
+  if (!outputs.prepare(guards_path.empty() ? std::vector<std::string>{cloud_path}
+                                           : std::vector<std::string>{cloud_path, guards_path}))
     return 1;
   try {
     pcl::PCLPointCloud2 blob;
@@ -105,11 +108,11 @@ main(int argc, char** argv)
     }
     const auto img = pcl_astar::tools::renderDecomposition(pts, guards, size);
     std::string error;
-    if (!img.writePng(out.tempPath(), error)) {
+    if (!img.writePng(outputs.tempPath(out), error)) {
       print_error("%s\n", error.c_str());
       return 1;
     }
-    if (!out.commit())
+    if (!outputs.commitAll())
       return 1;
     print_info("Wrote %s (%dx%d, %zu points, %zu guards)\n", out_path.c_str(), img.width(),
                img.height(), pts.size(), guards.size());

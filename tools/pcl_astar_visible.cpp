@@ -4,8 +4,10 @@
  * pcl_astar_visible: keep the points of a cloud that are epsilon-visible from a viewpoint
  * (Lien 2007, Section 3 and Algorithm 5.1, with the box tree of Section 5.2).
  */
+#include "safe_output.h"
 #include "tool_common.h"
 
+#include <pcl_astar/core/bucket_grid.h>
 #include <pcl_astar/epsilon_visibility.h>
 
 #include <pcl/console/time.h>
@@ -94,6 +96,12 @@ main(int argc, char** argv)
     print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
     return 1;
   }
+  if (eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
+    print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
+                "(256 MiB of bucket minima at most); use at least %g degrees.\n",
+                eps_deg, pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
+    return 1;
+  }
   int leaf = 16;
   if (find_argument(argc, argv, "-leaf") >= 0 && parse_argument(argc, argv, "-leaf", leaf) < 0) {
     print_error("-leaf needs a whole number.\n");
@@ -110,8 +118,9 @@ main(int argc, char** argv)
   }
   const bool flat = !find_switch(argc, argv, "-tree");
 
-  pcl_astar::tools::AtomicOutput out(output);
-  if (!out.probe())
+  pcl_astar::tools::OutputSet outputs;
+  const std::size_t out = outputs.add("the output", output);
+  if (!outputs.prepare({input}))
     return 1;
 
   TicToc tt;
@@ -178,7 +187,7 @@ main(int argc, char** argv)
   print_value("%s ", output.c_str());
   try {
     pcl::PCDWriter writer;
-    if (writer.writeBinary(out.tempPath(), result) < 0 || !out.commit()) {
+    if (writer.writeBinary(outputs.tempPath(out), result) < 0 || !outputs.commitAll()) {
       print_error("\nFailed to write %s.\n", output.c_str());
       return 1;
     }

@@ -120,6 +120,24 @@ validatePcdHeader(const std::string& path, std::string& error)
     error = "no DATA line in the header";
     return false;
   }
+  // PCL 1.13's reader does not stop at DATA: it goes on taking lines as header lines while their
+  // first word begins with a header keyword (matched as a prefix: "COLUMNS.975" is a FIELDS
+  // line). Such a line after DATA redefines the fields behind the validated header (an empty
+  // field list made PCL's ASCII reader crash: shared/data/bad/columns_line_segfault.pcd), so
+  // it is refused here. Empty lines, comments and VERSION lines PCL skips, and so does this.
+  for (int guard = 0; guard < 4096 && std::getline(in, line); ++guard) {
+    const auto w = words(line);
+    if (w.empty() || w[0][0] == '#' || w[0].rfind("VERSION", 0) == 0)
+      continue;
+    for (const char* keyword : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+                                "VIEWPOINT", "POINTS", "DATA"})
+      if (w[0].rfind(keyword, 0) == 0) {
+        error = "a header line '" + w[0].substr(0, 40) + "' follows the DATA line (PCL would "
+                "read it as part of the header)";
+        return false;
+      }
+    break;
+  }
   if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
       (!counts.empty() && counts.size() != fields.size())) {
     error = "FIELDS, SIZE, TYPE and COUNT must be present and list as many entries";
@@ -151,6 +169,7 @@ validatePcdHeader(const std::string& path, std::string& error)
     return false;
   }
   if (data == "binary") {
+    in.clear();
     in.seekg(0, std::ios::end);
     const long long file = static_cast<long long>(in.tellg());
     if (points > 0 && file - static_cast<long long>(header_bytes) < points * step) {
@@ -436,70 +455,6 @@ fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
   cloud.width = xyz.width;
   cloud.height = xyz.height;
   cloud.is_dense = xyz.is_dense;
-}
-
-/** An output file written whole or not at all: data goes to a temporary file next to the
- * target, renamed over it only once complete. */
-class AtomicOutput {
-public:
-  explicit AtomicOutput(std::string target)
-  : target_(std::move(target)), temp_(target_ + ".tmp" + std::to_string(::getpid()))
-  {}
-  ~AtomicOutput()
-  {
-    if (!committed_)
-      std::remove(temp_.c_str());
-  }
-  AtomicOutput(const AtomicOutput&) = delete;
-  AtomicOutput&
-  operator=(const AtomicOutput&) = delete;
-
-  /** Check now, before any work, that the target's folder takes a file. */
-  bool
-  probe()
-  {
-    std::ofstream f(temp_, std::ios::binary);
-    const bool ok = static_cast<bool>(f);
-    f.close();
-    std::remove(temp_.c_str());
-    if (!ok)
-      pcl::console::print_error("Cannot write output %s (folder missing or not writable).\n",
-                                target_.c_str());
-    return ok;
-  }
-  const std::string&
-  tempPath() const
-  {
-    return temp_;
-  }
-  bool
-  commit()
-  {
-    if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
-      pcl::console::print_error("Cannot move the finished output into place at %s.\n",
-                                target_.c_str());
-      return false;
-    }
-    committed_ = true;
-    return true;
-  }
-
-private:
-  std::string target_, temp_;
-  bool committed_ = false;
-};
-
-/** Write a PCLPointCloud2 as binary PCD, whole or not at all. */
-inline bool
-saveBinaryPCD(const std::string& path, const pcl::PCLPointCloud2& cloud)
-{
-  AtomicOutput out(path);
-  pcl::PCDWriter writer;
-  if (writer.writeBinary(out.tempPath(), cloud) < 0) {
-    pcl::console::print_error("Failed to write %s.\n", path.c_str());
-    return false;
-  }
-  return out.commit();
 }
 
 /** Options: each known flag with whether it takes a value. Returns false (and prints) on an

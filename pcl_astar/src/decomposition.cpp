@@ -83,6 +83,12 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (opt_.method == QueryMethod::BoxTree && !data.hasTree() && data.size() > 0)
     throw std::invalid_argument("box-tree queries need PointData built with a tree");
+  // Each concurrent query holds the per-bucket minima of the whole grid: with a tiny epsilon,
+  // fewer queries run at once so that their sum stays within the budget (the result does not
+  // depend on the thread count).
+  const std::int64_t per_query = BucketGrid<D>(opt_.epsilon).bytesPerQuery();
+  threads_ = static_cast<int>(std::max<std::int64_t>(
+      1, std::min<std::int64_t>(threads_, BucketGrid<D>::kBucketMemoryBudget / per_query)));
   queries_pool_.reserve(static_cast<std::size_t>(threads_));
   thread_best_.resize(static_cast<std::size_t>(threads_));
   for (int t = 0; t < threads_; ++t)
@@ -364,7 +370,14 @@ StarDecomposer<D>::run()
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return sets[a].size() < sets[b].size();
     });
+    // Disjoint sample sets alone do not prove that no location sees two witnesses (on a line
+    // of points whose normals turn, every set is a single point, yet one guard sees many): the
+    // guards placed above are such locations, so a witness is also refused when a guard that
+    // sees it already sees a taken witness. At full coverage every witness is seen by some
+    // guard and each guard by at most one witness, so the bound never exceeds the guards.
     std::vector<std::uint8_t> taken(n, 0);
+    std::vector<std::uint8_t> guard_used(r.guards.size(), 0);
+    std::vector<std::size_t> seers;
     for (const std::size_t c : order) {
       const auto& s = sets[c];
       if (s.empty() || !std::binary_search(s.begin(), s.end(), pts[c]))
@@ -377,6 +390,16 @@ StarDecomposer<D>::run()
         }
       if (!disjoint)
         continue;
+      seers.clear();
+      for (std::size_t g = 0; g < r.visible.size() && disjoint; ++g)
+        if (std::binary_search(r.visible[g].begin(), r.visible[g].end(), pts[c])) {
+          disjoint = !guard_used[g];
+          seers.push_back(g);
+        }
+      if (!disjoint)
+        continue;
+      for (const std::size_t g : seers)
+        guard_used[g] = 1;
       for (const std::uint32_t i : s)
         taken[i] = 1;
       r.lower_bound_points.push_back(pts[c]);

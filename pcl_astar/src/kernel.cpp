@@ -150,13 +150,21 @@ computeKernel(const float* positions,
 
   qhT qh_struct;
   qhT* qh = &qh_struct;
+  // Qhull writes its messages to this stream and must never get a null one (it would print
+  // through it on an error): a temporary file to read the message back, else /dev/null (when
+  // no temporary file can be made: descriptors or /tmp exhausted), else stderr.
   FILE* err = std::tmpfile();
+  const bool err_is_tmp = err != nullptr;
+  if (!err)
+    err = std::fopen("/dev/null", "w");
+  FILE* const err_stream = err ? err : stderr;
   QHULL_LIB_CHECK
-  qh_zero(qh, err);
+  qh_zero(qh, err_stream);
   const int exitcode = qh_new_qhull(qh, D + 1, static_cast<int>(k.halfspaces), kept.data(),
-                                    False, &command[0], nullptr, err);
+                                    False, &command[0], nullptr, err_stream);
   if (exitcode != 0) {
-    k.error = "Qhull half-space intersection failed: " + slurp(err);
+    k.error = "Qhull half-space intersection failed: " +
+              (err_is_tmp ? slurp(err) : std::string("(no temporary file for its message)"));
   }
   else {
     facetT* facet;

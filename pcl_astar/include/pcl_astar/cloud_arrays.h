@@ -77,6 +77,25 @@ resolveNormals(const typename pcl::PointCloud<PointT>::ConstPtr& input,
   return normals;
 }
 
+/** \brief Check that every index lies in [0, \a size). Prints a PCL_ERROR naming the first bad
+ * index (and its position in the list) and returns false otherwise; null \a indices are fine. */
+inline bool
+checkIndices(const pcl::Indices* indices, std::size_t size, const std::string& who)
+{
+  if (!indices)
+    return true;
+  for (std::size_t k = 0; k < indices->size(); ++k) {
+    const auto idx = (*indices)[k];
+    if (idx < 0 || static_cast<std::size_t>(idx) >= size) {
+      PCL_ERROR("[%s] Index %lld (entry %zu of the indices) is outside the input cloud of %zu "
+                "points: nothing computed.\n",
+                who.c_str(), static_cast<long long>(idx), k, size);
+      return false;
+    }
+  }
+  return true;
+}
+
 /** \brief Copy the points given by \a indices (all when null) of \a cloud, with normals from
  * \a normals (same size as cloud, indexed alike), into CloudArrays of dimension \a dim
  * (2 takes x, y and normal_x, normal_y; 3 takes all three). */

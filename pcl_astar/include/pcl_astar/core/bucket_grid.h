@@ -43,8 +43,36 @@ public:
    * accepted for a cell is put in that same cell by bucketOf despite rounding. */
   static constexpr double kFitMargin = 1e-7;
 
-  /** Largest number of buckets accepted (memory guard: one double per bucket per query). */
-  static constexpr std::int64_t kMaxBuckets = std::int64_t{1} << 28;
+  /** Largest number of buckets accepted. A query keeps one double per bucket, so this bounds
+   * a query's bucket memory to 256 MiB (an epsilon of about 0.04 degrees in 3D); a decomposition
+   * runs fewer queries at once when threads x that memory would exceed kBucketMemoryBudget. */
+  static constexpr std::int64_t kMaxBuckets = std::int64_t{1} << 25;
+  /** Bucket memory (bytes) that all the concurrent queries of one decomposition may hold. */
+  static constexpr std::int64_t kBucketMemoryBudget = kMaxBuckets * 8;
+
+  /** The smallest epsilon (radians) whose grid stays within kMaxBuckets in dimension D. */
+  static double
+  minimumEpsilon()
+  {
+    double m = std::floor(std::pow(static_cast<double>(kMaxBuckets) / (2.0 * D), 1.0 / (D - 1)));
+    while (m > 1.0) {
+      double total = 2.0 * D;
+      for (int j = 1; j < D; ++j)
+        total *= m;
+      if (total <= static_cast<double>(kMaxBuckets))
+        break;
+      m -= 1.0;
+    }
+    // ceil((pi/2)/eps - 1e-9) <= m holds for eps = (pi/2)/m, up to rounding: nudge up a little.
+    return (M_PI / 2.0) / m * (1.0 + 1e-12);
+  }
+
+  /** Bytes of one query's per-bucket minima. */
+  std::int64_t
+  bytesPerQuery() const
+  {
+    return size_ * static_cast<std::int64_t>(sizeof(double));
+  }
 
   BucketGrid() : BucketGrid(2.0 * M_PI / 180.0) {}
 
@@ -67,7 +95,8 @@ public:
       throw std::invalid_argument(
           "epsilon " + std::to_string(epsilon) + " rad needs " + std::to_string(total) +
           " buckets in dimension " + std::to_string(D) + ", more than the limit of " +
-          std::to_string(kMaxBuckets) + "; use a larger epsilon");
+          std::to_string(kMaxBuckets) + " (256 MiB of bucket minima per query); use an epsilon of "
+          "at least " + std::to_string(minimumEpsilon() * 180.0 / M_PI) + " degrees");
     epsilon_ = epsilon;
     m_ = static_cast<int>(m);
     half_m_ = 0.5 * m;

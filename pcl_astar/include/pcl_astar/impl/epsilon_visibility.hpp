@@ -60,7 +60,8 @@ pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
 
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
       input_, normals_, "pcl::" + filter_name_ + "::applyFilter");
-  if (!normals)
+  if (!normals || !pcl_astar::checkIndices(indices_.get(), input_->size(),
+                                           "pcl::" + filter_name_ + "::applyFilter"))
     return;
 
   const pcl_astar::CloudArrays arrays =

@@ -126,7 +126,8 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
   }
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
       input_, normals_, "pcl::StarDecomposition::extract");
-  if (!normals) {
+  if (!normals || !pcl_astar::checkIndices(indices_.get(), input_->size(),
+                                           "pcl::StarDecomposition::extract")) {
     deinitCompute();
     return;
   }

@@ -1,0 +1,243 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The tools' outputs, all checked before any work and committed together: no output may be an
+ * input or another output (by path, through symlinks, "./", or a hard link), none may be a
+ * directory or a special file, each is written to a uniquely named temporary file next to its
+ * target, and the temporary files are removed on failure and on SIGINT, SIGTERM or SIGHUP.
+ */
+#pragma once
+
+#include <pcl/console/print.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <utility>
+#include <vector>
+
+namespace pcl_astar {
+namespace tools {
+
+namespace detail {
+
+/** Temporary files the signal handler removes: fixed storage, no allocation in the handler. */
+struct TempRegistry {
+  static constexpr int kMax = 16;
+  static constexpr int kPathMax = 4096;
+  char paths[kMax][kPathMax];
+  volatile std::sig_atomic_t used[kMax];
+};
+
+inline TempRegistry&
+tempRegistry()
+{
+  static TempRegistry r{};
+  return r;
+}
+
+extern "C" inline void
+removeTempsAndReraise(int sig)
+{
+  auto& r = tempRegistry();
+  for (int i = 0; i < TempRegistry::kMax; ++i)
+    if (r.used[i])
+      ::unlink(r.paths[i]);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+inline void
+installSignalCleanup()
+{
+  static bool installed = false;
+  if (installed)
+    return;
+  installed = true;
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction sa;
+    std::memset(&sa, 0, sizeof sa);
+    sa.sa_handler = removeTempsAndReraise;
+    sigemptyset(&sa.sa_mask);
+    sigaction(sig, &sa, nullptr);
+  }
+}
+
+inline int
+registerTemp(const std::string& path)
+{
+  auto& r = tempRegistry();
+  if (path.size() + 1 > static_cast<std::size_t>(TempRegistry::kPathMax))
+    return -1;
+  for (int i = 0; i < TempRegistry::kMax; ++i)
+    if (!r.used[i]) {
+      std::memcpy(r.paths[i], path.c_str(), path.size() + 1);
+      r.used[i] = 1;
+      return i;
+    }
+  return -1;
+}
+
+inline void
+unregisterTemp(int slot)
+{
+  if (slot >= 0)
+    tempRegistry().used[slot] = 0;
+}
+
+} // namespace detail
+
+/** True when \a a and \a b name the same file: the same inode when both exist (hard links,
+ * symlinks), else the same path once "." , ".." and symlinked folders are resolved. */
+inline bool
+samePath(const std::string& a, const std::string& b)
+{
+  struct stat sa, sb;
+  if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(std::filesystem::absolute(a), ea);
+  const auto cb = std::filesystem::weakly_canonical(std::filesystem::absolute(b), eb);
+  if (ea || eb)
+    return std::filesystem::absolute(a).lexically_normal() ==
+           std::filesystem::absolute(b).lexically_normal();
+  return ca == cb;
+}
+
+/** The set of files a tool writes. Add every output (with the option that names it), check
+ * them against the inputs, then write each to tempPath() and commit all at the end. Whatever
+ * was not committed is removed when the set is destroyed or the process gets a signal. */
+class OutputSet {
+public:
+  OutputSet() { detail::installSignalCleanup(); }
+  ~OutputSet()
+  {
+    for (auto& o : outputs_)
+      if (!o.committed && !o.temp.empty()) {
+        std::remove(o.temp.c_str());
+        detail::unregisterTemp(o.slot);
+      }
+  }
+  OutputSet(const OutputSet&) = delete;
+  OutputSet&
+  operator=(const OutputSet&) = delete;
+
+  /** Register an output; returns its index. \a role names it in messages ("the output",
+   * "-guards"). Nothing is created yet. */
+  std::size_t
+  add(const std::string& role, const std::string& target)
+  {
+    outputs_.push_back({role, target, "", -1, false});
+    return outputs_.size() - 1;
+  }
+
+  /** Refuses (with a message) an output equal to an input or to another output, a directory
+   * or special file as target, or a folder that takes no file; then creates each temporary
+   * file. Call before any work. */
+  bool
+  prepare(const std::vector<std::string>& inputs)
+  {
+    for (std::size_t i = 0; i < outputs_.size(); ++i) {
+      const auto& o = outputs_[i];
+      for (const auto& in : inputs)
+        if (samePath(o.target, in)) {
+          pcl::console::print_error("Refusing to write %s %s: it is the input file %s, which "
+                                    "would be overwritten. Choose another output path.\n",
+                                    o.role.c_str(), o.target.c_str(), in.c_str());
+          return false;
+        }
+      for (std::size_t j = 0; j < i; ++j)
+        if (samePath(o.target, outputs_[j].target)) {
+          pcl::console::print_error("%s and %s both name %s: give each output its own path.\n",
+                                    outputs_[j].role.c_str(), o.role.c_str(),
+                                    o.target.c_str());
+          return false;
+        }
+      if (!checkTarget(o))
+        return false;
+    }
+    for (auto& o : outputs_) {
+      std::string pattern = o.target + ".tmpXXXXXX";
+      std::vector<char> buf(pattern.begin(), pattern.end());
+      buf.push_back('\0');
+      const int fd = ::mkstemp(buf.data());
+      if (fd < 0) {
+        pcl::console::print_error("Cannot write output %s (%s): folder missing or not "
+                                  "writable (%s).\n",
+                                  o.target.c_str(), o.role.c_str(), std::strerror(errno));
+        return false;
+      }
+      ::close(fd);
+      o.temp = buf.data();
+      o.slot = detail::registerTemp(o.temp);
+    }
+    return true;
+  }
+
+  const std::string&
+  tempPath(std::size_t i) const
+  {
+    return outputs_[i].temp;
+  }
+  const std::string&
+  target(std::size_t i) const
+  {
+    return outputs_[i].target;
+  }
+
+  /** Moves every finished file into place. The targets are checked again first, so that a
+   * target that became a directory meanwhile fails the whole set rather than half of it. */
+  bool
+  commitAll()
+  {
+    for (const auto& o : outputs_)
+      if (!checkTarget(o))
+        return false;
+    for (auto& o : outputs_) {
+      if (std::rename(o.temp.c_str(), o.target.c_str()) != 0) {
+        pcl::console::print_error("Cannot move the finished %s into place at %s: %s.\n",
+                                  o.role.c_str(), o.target.c_str(), std::strerror(errno));
+        return false;
+      }
+      o.committed = true;
+      detail::unregisterTemp(o.slot);
+    }
+    return true;
+  }
+
+private:
+  struct Output {
+    std::string role, target, temp;
+    int slot;
+    bool committed;
+  };
+
+  static bool
+  checkTarget(const Output& o)
+  {
+    struct stat st;
+    if (::stat(o.target.c_str(), &st) == 0) {
+      if (S_ISDIR(st.st_mode)) {
+        pcl::console::print_error("Cannot write %s %s: it is a directory.\n", o.role.c_str(),
+                                  o.target.c_str());
+        return false;
+      }
+      if (!S_ISREG(st.st_mode)) {
+        pcl::console::print_error("Cannot write %s %s: it exists and is not a regular file.\n",
+                                  o.role.c_str(), o.target.c_str());
+        return false;
+      }
+    }
+    return true;
+  }
+
+  std::vector<Output> outputs_;
+};
+
+} // namespace tools
+} // namespace pcl_astar
