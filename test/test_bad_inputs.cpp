@@ -147,16 +147,26 @@ TEST_F(BadInput, InwardNormalsAreReportedAndCanBeFlipped)
     p.normal_z = -p.normal_z;
   }
   save("inward.pcd", c);
+  // By default they are flipped, said so, and the comb gets its 3 guards.
   const auto r = decomp(path("inward.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("The normals look inward"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("The given normals look inward (orientation score"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("all flipped"), std::string::npos) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 3) << r.output;
+  // Asked to keep them, the tool stops rather than decompose with inward normals.
+  const auto kept = decomp(path("inward.pcd"), "-normals keep");
+  EXPECT_EQ(kept.code, 1) << kept.output;
+  EXPECT_NE(kept.output.find("look inward"), std::string::npos) << kept.output;
+  EXPECT_EQ(kept.output.find("guards"), std::string::npos) << kept.output;
   const auto flipped = decomp(path("inward.pcd"), "-normals flip");
   ASSERT_EQ(flipped.code, 0) << flipped.output;
   EXPECT_EQ(flipped.output.find("look inward"), std::string::npos) << flipped.output;
   EXPECT_EQ(guardsIn(flipped.output), 3) << flipped.output;
   const auto bad = decomp(path("inward.pcd"), "-normals sideways");
   EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.output.find("-normals must be keep, flip, orient or estimate"), std::string::npos);
+  EXPECT_NE(bad.output.find("-normals must be keep, flip, orient, estimate or viewpoint"),
+            std::string::npos);
   // orient detects that every normal points inward and flips them all.
   const auto oriented = decomp(path("inward.pcd"), "-normals orient");
   ASSERT_EQ(oriented.code, 0) << oriented.output;

@@ -12,7 +12,9 @@
 
 #include <pcl_astar/core/bucket_grid.h>
 #include <pcl_astar/label_colours.h>
+#include <pcl_astar/cloud_arrays.h>
 #include <pcl_astar/outward_normal_estimation.h>
+#include <pcl_astar/single_view.h>
 #include <pcl_astar/star_decomposition.h>
 
 #define PCL_NO_PRECOMPILE
@@ -24,6 +26,7 @@
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 #include <pcl/conversions.h>
+#include <pcl/features/normal_3d_omp.h>
 #include <pcl/kdtree/kdtree_flann.h>
 
 #include <cerrno>
@@ -78,17 +81,29 @@ printHelp(const char* prog)
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
   print_info("    -seed n            random seed                           (default: 1)\n");
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
-  print_info("    -normals m         keep | flip | orient | estimate       (default: keep when the\n"
-             "                       input has normals, else estimate). orient: make the given\n"
-             "                       normals' signs consistent and outward; estimate: new\n"
-             "                       normals (PCA over -normal-k neighbours), oriented outward\n");
+  print_info("    -normals m         keep | flip | orient | estimate | viewpoint\n"
+             "                       keep: as given (refused when they look inward); flip: all\n"
+             "                       reversed; orient: the given normals' signs made consistent\n"
+             "                       and outward; estimate: new normals (PCA over -normal-k\n"
+             "                       neighbours) oriented outward; viewpoint: normals (given, or\n"
+             "                       estimated) turned toward the sensor, for single-view scans.\n"
+             "                       Default: keep when the input has normals (flipped, with a\n"
+             "                       note, when they clearly look inward); without normals,\n"
+             "                       viewpoint for organized clouds and clouds with a VIEWPOINT,\n"
+             "                       else estimate (then viewpoint when the cloud turns out to be\n"
+             "                       one view from the origin). The rule used is printed.\n");
+  print_info("    -viewpoint x,y,z   the sensor position for -normals viewpoint (default: the\n"
+             "                       PCD VIEWPOINT origin, else 0,0,0)\n");
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
   print_info("    -voxel size        decompose one point per voxel of this size, then label\n"
              "                       every input point (closest guard that sees it, else the\n"
              "                       nearest labelled point)                (default: off)\n");
   print_info("    -max-points n      as -voxel, with a seeded random subset of n points\n");
-  print_info("    -dim d             2 | 3 | auto (2D if z and normal_z are constant 0) (default: auto)\n");
+  print_info("    -dim d             2 | 3 | auto: 2D when all points share one z and the normals\n"
+             "                       have normal_z = 0; the guards are written in that plane\n"
+             "                                                             (default: auto)\n");
   print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
+  print_info("    -leaf n            box-tree leaf size, with -tree       (default: 16)\n");
   print_info("    -pull f            candidates this far from a kernel vertex toward its\n"
              "                       interior point, [0, 1)                (default: 0.2)\n");
   print_info("    -lb-samples n      random samples for the lower bound, 0 = skip (default: 200)\n");
@@ -97,6 +112,14 @@ printHelp(const char* prog)
   print_info("    -png file.png      also write a picture: components in colours, guards as\n"
              "                       ringed markers, four views (software rendering, no display)\n");
   print_info("    -quiet             no progress on stderr\n");
+}
+
+std::string
+pointText(const Eigen::Vector3f& v)
+{
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v[0], v[1], v[2]);
+  return buf;
 }
 
 std::string
@@ -170,7 +193,7 @@ main(int argc, char** argv)
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
-           "-voxel", "-max-points"},
+           "-voxel", "-max-points", "-viewpoint"},
           {"-tree", "-quiet"}, files))
     return 1;
   if (files.empty() || files.size() > 2) {
@@ -263,10 +286,27 @@ main(int argc, char** argv)
   }
   std::string normals_s = stringArg(argc, argv, "-normals", "auto");
   if (normals_s != "auto" && normals_s != "keep" && normals_s != "flip" &&
-      normals_s != "orient" && normals_s != "estimate") {
-    print_error("-normals must be keep, flip, orient or estimate, got '%s'.\n",
+      normals_s != "orient" && normals_s != "estimate" && normals_s != "viewpoint") {
+    print_error("-normals must be keep, flip, orient, estimate or viewpoint, got '%s'.\n",
                 normals_s.c_str());
     return 1;
+  }
+  const bool given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+  if (given_viewpoint) {
+    double vx = NAN, vy = NAN, vz = NAN;
+    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !std::isfinite(vx) ||
+        !std::isfinite(vy) || !std::isfinite(vz)) {
+      print_error("-viewpoint needs three finite numbers separated by commas (x,y,z).\n");
+      return 1;
+    }
+    viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),
+                                static_cast<float>(vz));
+    if (normals_s != "viewpoint" && normals_s != "auto") {
+      print_error("-viewpoint applies to -normals viewpoint only, not to -normals %s.\n",
+                  normals_s.c_str());
+      return 1;
+    }
   }
   long long normal_k = 16;
   if (!parseInteger(argc, argv, "-normal-k", normal_k) || normal_k < 3 || normal_k > 1000) {
@@ -322,6 +362,10 @@ main(int argc, char** argv)
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   std::string source_kind = "cloud";
   bool has_normals = true;
+  bool organized = false;
+  pcl::PCLPointCloud2 blob; // a cloud input as read: its layout and fields go to the output
+  Eigen::Vector4f sensor_origin = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf sensor_orientation = Eigen::Quaternionf::Identity();
   try {
     if (ext != "pcd" && ext != "ply" && ext != "obj") {
       print_error("Unknown input extension '%s' of %s: expected .pcd, .ply or .obj.\n", ext.c_str(),
@@ -333,7 +377,6 @@ main(int argc, char** argv)
       return 1;
     }
     bool is_mesh = ext == "obj";
-    pcl::PCLPointCloud2 blob;
     if (ext == "ply") {
       // A PLY with faces is a mesh; without, a cloud that must carry normals.
       long long faces = 0;
@@ -361,8 +404,9 @@ main(int argc, char** argv)
                    report.isolated_vertices);
     }
     else {
-      if (!pcl_astar::tools::loadCloud(input, blob))
+      if (!pcl_astar::tools::loadCloud(input, blob, &sensor_origin, &sensor_orientation))
         return 1;
+      organized = blob.height > 1;
       const int normal_fields = pcl_astar::tools::normalFieldCount(blob);
       if (normal_fields != 0 && normal_fields != 3) {
         print_error("Input %s has only %d of the fields normal_x normal_y normal_z: give all "
@@ -397,12 +441,31 @@ main(int argc, char** argv)
     return 1;
   }
 
-  if (normals_s == "auto") {
-    normals_s = has_normals ? "keep" : "estimate";
+  const bool auto_normals = normals_s == "auto";
+  const bool pose_given = !pcl_astar::isDefaultSensorPose(sensor_origin, sensor_orientation);
+  if (!given_viewpoint)
+    viewpoint = sensor_origin.head<3>();
+  std::string normal_reason = auto_normals ? "default" : "-normals " + normals_s;
+  if (auto_normals) {
+    if (given_viewpoint)
+      normals_s = "viewpoint", normal_reason = "-viewpoint given";
+    else if (has_normals)
+      normals_s = "keep";
+    else if (organized || pose_given) {
+      normals_s = "viewpoint";
+      normal_reason = organized ? "an organized cloud: one view from its sensor"
+                                : "the cloud's VIEWPOINT is set: one view from there";
+    }
+    else
+      normals_s = "estimate";
     if (!has_normals)
-      print_info("%s has no normals: estimating them (PCA over %lld neighbours) and orienting "
-                 "them outward.\n",
-                 input.c_str(), normal_k);
+      print_info("%s has no normals: estimating them (PCA over %lld neighbours) and %s.\n",
+                 input.c_str(), normal_k,
+                 normals_s == "viewpoint"
+                     ? ("turning them toward the sensor at " + pointText(viewpoint) + " (" +
+                        normal_reason + ")")
+                           .c_str()
+                     : "orienting them outward");
   }
   if (normals_s == "flip") {
     for (auto& p : *cloud) {
@@ -412,13 +475,18 @@ main(int argc, char** argv)
     }
     print_info("Normals flipped (-normals flip).\n");
   }
-  const bool estimating = normals_s == "estimate";
+  const bool estimating = normals_s == "estimate" || (normals_s == "viewpoint" && !has_normals);
 
   // ---- dimension ----
   int dim = dim_s == "2" ? 2 : 3;
   if (dim_s == "auto") {
     bool planar = true;
-    const float z0 = (*cloud)[0].z;
+    float z0 = 0.f;
+    for (const auto& p : *cloud)
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
+        z0 = p.z;
+        break;
+      }
     for (const auto& p : *cloud)
       if (std::isfinite(p.z) && (p.z != z0 || (!estimating && std::abs(p.normal_z) > 1e-6f))) {
         planar = false;
@@ -444,6 +512,34 @@ main(int argc, char** argv)
     print_error("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward normals "
                 "(normal_x normal_y), or use -dim 3 for a curved 3D surface.\n");
     return 1;
+  }
+
+  // ---- given normals that look inward: never decomposed as they are ----
+  if (normals_s == "keep") {
+    const pcl_astar::CloudArrays arrays = pcl_astar::toCloudArrays(*cloud, *cloud, nullptr, dim);
+    const double score = pcl_astar::orientationScore(arrays);
+    if (score < pcl_astar::kInwardScore) {
+      if (!auto_normals) {
+        print_error("The normals of %s look inward (orientation score %.2f; outward normals of "
+                    "closed shapes score +0.3 to +0.85): the method needs outward normals. Use "
+                    "-normals flip (all reversed), orient (made consistent and outward) or "
+                    "viewpoint (toward the sensor, for a single view).\n",
+                    input.c_str(), score);
+        return 1;
+      }
+      for (auto& p : *cloud) {
+        p.normal_x = -p.normal_x;
+        p.normal_y = -p.normal_y;
+        p.normal_z = -p.normal_z;
+      }
+      normals_s = "flip";
+      normal_reason = "the given normals looked inward (orientation score " +
+                      std::to_string(score).substr(0, 5) + ")";
+      print_info("The given normals look inward (orientation score %.2f): all flipped. Give "
+                 "-normals keep to refuse such normals, or -normals orient to have their signs "
+                 "recomputed.\n",
+                 score);
+    }
   }
 
   // ---- subsample (-voxel / -max-points) ----
@@ -479,6 +575,7 @@ main(int argc, char** argv)
   // ---- normals: estimate or orient ----
   pcl_astar::OrientationReport orientation;
   const bool orienting = estimating || normals_s == "orient";
+  bool mst_ran = false; // the spanning-tree orientation ran (its report goes to the JSON)
   if (orienting) {
     tt.tic();
     const auto normals_start = std::chrono::steady_clock::now();
@@ -489,7 +586,30 @@ main(int argc, char** argv)
                                                    normals_start)
                          .count());
     };
-    if (dim == 3) {
+    mst_ran = !(dim == 3 && normals_s == "viewpoint");
+    if (!mst_ran) {
+      // PCL's own rule: PCA normals turned toward the sensor (no spanning-tree orientation).
+      phase("estimating (PCA, toward the sensor)");
+      pcl::NormalEstimationOMP<pcl::PointNormal, pcl::Normal> ne;
+      ne.setInputCloud(work);
+      ne.setKSearch(static_cast<int>(normal_k));
+      ne.setNumberOfThreads(static_cast<unsigned>(threads));
+      ne.setViewPoint(viewpoint[0], viewpoint[1], viewpoint[2]);
+      pcl::PointCloud<pcl::Normal> normals;
+      ne.compute(normals);
+      orientation = pcl_astar::OrientationReport{};
+      for (std::size_t i = 0; i < work->size(); ++i) {
+        auto& p = (*work)[i];
+        p.normal_x = normals[i].normal_x;
+        p.normal_y = normals[i].normal_y;
+        p.normal_z = normals[i].normal_z;
+        if (std::isfinite(p.normal_x) && std::isfinite(p.normal_y) && std::isfinite(p.normal_z))
+          ++orientation.points;
+        else
+          ++orientation.skipped;
+      }
+    }
+    else if (dim == 3) {
       pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
       ne.setInputCloud(work);
       ne.setKSearch(static_cast<int>(normal_k));
@@ -534,15 +654,21 @@ main(int argc, char** argv)
                   estimating ? "estimated" : "oriented", work->size(), input.c_str());
       return 1;
     }
-    print_info("Normals %s in %.3f s: %s\n", estimating ? "estimated and oriented" : "oriented",
-               tt.toc() / 1000.0, orientation.summary().c_str());
+    if (normals_s == "viewpoint")
+      print_info("Normals estimated in %.3f s (PCA over %lld neighbours) for %zu points.\n",
+                 tt.toc() / 1000.0, normal_k, orientation.points);
+    else
+      print_info("Normals %s in %.3f s: %s\n", estimating ? "estimated and oriented" : "oriented",
+                 tt.toc() / 1000.0, orientation.summary().c_str());
     std::size_t non_finite = 0;
     for (const auto& p : *work)
       non_finite += !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z);
     if (orientation.skipped > non_finite) // non-finite points are reported by the decomposition
       print_warn("%zu points got no normal (too few distinct neighbours): they get label 0.\n",
                  orientation.skipped - non_finite);
-    if (!orientation.trustworthy())
+    // (With the default rule on a 3D cloud, the warning waits for the single-view check below.)
+    const bool view_check_follows = auto_normals && normals_s == "estimate" && dim == 3;
+    if (!orientation.trustworthy() && normals_s != "viewpoint" && !view_check_follows)
       print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
                  "sparse sampling); check the result, or try a larger -normal-k.\n");
     if (subsampled) {
@@ -552,6 +678,36 @@ main(int argc, char** argv)
                  "%.3f s.\n",
                  cloud->size(), tt.toc() / 1000.0);
     }
+  }
+
+  // ---- single views: normals toward the sensor ----
+  pcl_astar::SingleViewEvidence view_evidence;
+  bool view_checked = false;
+  if (auto_normals && normals_s == "estimate" && dim == 3) {
+    // Consistent normals that nearly all face the origin, one surface per direction: a single
+    // view from there (PCL's scans without a VIEWPOINT). Its outward side faces the sensor, and
+    // the few normals the orientation got wrong (noise, edges) would occlude the rest.
+    view_evidence = pcl_astar::singleViewEvidence(*cloud, viewpoint);
+    view_checked = true;
+    if (view_evidence.singleView()) {
+      normals_s = "viewpoint";
+      normal_reason = "a single view from " + pointText(viewpoint) + ": " +
+                      view_evidence.summary();
+    }
+    else if (!orientation.trustworthy())
+      print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
+                 "sparse sampling); check the result, or try a larger -normal-k.\n");
+  }
+  if (normals_s == "viewpoint") {
+    const std::size_t flipped = pcl_astar::orientTowardViewpoint(*cloud, viewpoint);
+    if (work != cloud)
+      pcl_astar::orientTowardViewpoint(*work, viewpoint);
+    print_info("Normals turned toward the sensor at (%g, %g, %g), %zu flipped (%s).\n",
+               viewpoint[0], viewpoint[1], viewpoint[2], flipped, normal_reason.c_str());
+    print_info("A single view is an open surface seen from one place: its components are the "
+               "parts that one guard on the sensor's side sees whole, not parts of a closed "
+               "shape. For a shape, register views from all sides first; for a large scene, "
+               "-voxel makes it faster.\n");
   }
 
   // ---- decompose ----
@@ -638,25 +794,58 @@ main(int argc, char** argv)
     labels = astar.getLabels();
 
   // ---- write ----
-  pcl::PointCloud<pcl_astar_tool::PointNormalLabel> labelled;
-  labelled.resize(cloud->size());
-  for (std::size_t i = 0; i < cloud->size(); ++i) {
-    auto& o = labelled[i];
-    const auto& p = (*cloud)[i];
-    o.x = p.x;
-    o.y = p.y;
-    o.z = p.z;
-    o.normal_x = p.normal_x;
-    o.normal_y = p.normal_y;
-    o.normal_z = p.normal_z;
-    o.label = labels[i];
-  }
-  labelled.width = static_cast<std::uint32_t>(labelled.size());
-  labelled.height = 1;
-  labelled.is_dense = false;
   try {
     pcl::PCDWriter writer;
-    if (writer.writeBinary(outputs.tempPath(out_cloud), labelled) < 0) {
+    int written = -1;
+    if (source_kind == "cloud") {
+      // The input's layout, sensor pose and fields, with the normals used and the label.
+      pcl::PCLPointCloud2 extra, merged;
+      extra.width = blob.width;
+      extra.height = blob.height;
+      extra.is_dense = false;
+      const char* names[] = {"normal_x", "normal_y", "normal_z", "label"};
+      for (std::uint32_t k = 0; k < 4; ++k) {
+        pcl::PCLPointField f;
+        f.name = names[k];
+        f.offset = 4 * k;
+        f.datatype = k < 3 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32;
+        f.count = 1;
+        extra.fields.push_back(f);
+      }
+      extra.point_step = 16;
+      extra.row_step = 16 * extra.width;
+      extra.data.resize(16 * cloud->size());
+      for (std::size_t i = 0; i < cloud->size(); ++i) {
+        const auto& p = (*cloud)[i];
+        const float n[3] = {p.normal_x, p.normal_y, p.normal_z};
+        std::memcpy(&extra.data[16 * i], n, 12);
+        std::memcpy(&extra.data[16 * i + 12], &labels[i], 4);
+      }
+      pcl_astar::tools::mergeFields(blob, extra, merged);
+      merged.is_dense = false;
+      written = writer.writeBinary(outputs.tempPath(out_cloud), merged, sensor_origin,
+                                   sensor_orientation);
+    }
+    else {
+      pcl::PointCloud<pcl_astar_tool::PointNormalLabel> labelled;
+      labelled.resize(cloud->size());
+      for (std::size_t i = 0; i < cloud->size(); ++i) {
+        auto& o = labelled[i];
+        const auto& p = (*cloud)[i];
+        o.x = p.x;
+        o.y = p.y;
+        o.z = p.z;
+        o.normal_x = p.normal_x;
+        o.normal_y = p.normal_y;
+        o.normal_z = p.normal_z;
+        o.label = labels[i];
+      }
+      labelled.width = static_cast<std::uint32_t>(labelled.size());
+      labelled.height = 1;
+      labelled.is_dense = false;
+      written = writer.writeBinary(outputs.tempPath(out_cloud), labelled);
+    }
+    if (written < 0) {
       print_error("Failed to write %s.\n", output.c_str());
       return 1;
     }
@@ -689,8 +878,24 @@ main(int argc, char** argv)
          << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
          << "  \"dimension\": " << dim << ",\n"
          << "  \"normals\": \"" << normals_s << "\",\n"
+         << "  \"normal_rule_reason\": \"" << jsonEscape(normal_reason) << "\",\n"
+         << "  \"viewpoint\": "
+         << (normals_s == "viewpoint" || view_checked
+                 ? "[" + std::to_string(viewpoint[0]) + ", " + std::to_string(viewpoint[1]) +
+                       ", " + std::to_string(viewpoint[2]) + "]"
+                 : std::string("null"))
+         << ",\n"
+         << "  \"single_view_check\": "
+         << (view_checked ? "{\"facing\": " + std::to_string(view_evidence.facing) +
+                                ", \"behind\": " + std::to_string(view_evidence.behind) +
+                                ", \"concentration\": " +
+                                std::to_string(view_evidence.concentration) +
+                                ", \"single_view\": " +
+                                (view_evidence.singleView() ? "true" : "false") + "}"
+                          : std::string("null"))
+         << ",\n"
          << "  \"normal_orientation\": "
-         << (orienting ? "{\"points\": " + std::to_string(orientation.points) +
+         << (mst_ran ? "{\"points\": " + std::to_string(orientation.points) +
                              ", \"parts\": " + std::to_string(orientation.components) +
                              ", \"flipped\": " + std::to_string(orientation.flipped) +
                              ", \"disagreement\": " + std::to_string(orientation.disagreement()) +

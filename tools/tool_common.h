@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -298,8 +299,14 @@ validatePlyHeader(const std::string& path, std::string& error, long long* faces 
 /** Load a .pcd or .ply (extension matched case-insensitively) into a PCLPointCloud2.
  * Prints an error naming the problem and returns false on failure. */
 inline bool
-loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
+loadCloud(const std::string& path,
+          pcl::PCLPointCloud2& cloud,
+          Eigen::Vector4f* origin = nullptr,
+          Eigen::Quaternionf* orientation = nullptr)
 {
+  Eigen::Vector4f origin_read = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation_read = Eigen::Quaternionf::Identity();
+  int version = 0;
   const std::string ext = lowerExtension(path);
   if (ext != "pcd" && ext != "ply") {
     pcl::console::print_error("Unknown input extension '%s' of %s: expected .pcd or .ply.\n",
@@ -327,7 +334,7 @@ loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
       return false;
     }
     pcl::PCDReader reader;
-    rc = reader.read(path, cloud);
+    rc = reader.read(path, cloud, origin_read, orientation_read, version);
   }
   else {
     std::string why;
@@ -337,7 +344,7 @@ loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
       return false;
     }
     pcl::PLYReader reader;
-    rc = reader.read(path, cloud);
+    rc = reader.read(path, cloud, origin_read, orientation_read, version);
   }
   if (rc < 0) {
     pcl::console::print_error("Cannot parse %s as a %s file (truncated or malformed).\n",
@@ -349,6 +356,10 @@ loadCloud(const std::string& path, pcl::PCLPointCloud2& cloud)
                               path.c_str());
     return false;
   }
+  if (origin)
+    *origin = origin_read;
+  if (orientation)
+    *orientation = orientation_read;
   return true;
 }
 
@@ -455,6 +466,57 @@ fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
   cloud.width = xyz.width;
   cloud.height = xyz.height;
   cloud.is_dense = xyz.is_dense;
+}
+
+/** \a base with the fields of \a extra added, or replacing base's fields of the same name;
+ * the layout (width, height), density flag and every other field of \a base are kept, so an
+ * organized scan stays organized and keeps its colours. Both must hold the same number of
+ * points. */
+inline void
+mergeFields(const pcl::PCLPointCloud2& base, const pcl::PCLPointCloud2& extra,
+            pcl::PCLPointCloud2& out)
+{
+  struct Source {
+    const pcl::PCLPointCloud2* cloud;
+    pcl::PCLPointField field;
+    std::size_t bytes;
+  };
+  std::vector<Source> sources;
+  auto bytesOf = [](const pcl::PCLPointField& f) {
+    return static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(1, f.count);
+  };
+  for (const auto& f : base.fields) {
+    bool replaced = false;
+    for (const auto& e : extra.fields)
+      replaced = replaced || e.name == f.name;
+    if (!replaced)
+      sources.push_back({&base, f, bytesOf(f)});
+  }
+  for (const auto& e : extra.fields)
+    sources.push_back({&extra, e, bytesOf(e)});
+  out = pcl::PCLPointCloud2();
+  out.header = base.header;
+  out.width = base.width;
+  out.height = base.height;
+  out.is_bigendian = base.is_bigendian;
+  out.is_dense = base.is_dense && extra.is_dense;
+  std::uint32_t offset = 0;
+  for (const auto& src : sources) {
+    pcl::PCLPointField f = src.field;
+    f.offset = offset;
+    offset += static_cast<std::uint32_t>(src.bytes);
+    out.fields.push_back(f);
+  }
+  out.point_step = offset;
+  out.row_step = out.point_step * out.width;
+  const std::size_t n = static_cast<std::size_t>(base.width) * base.height;
+  out.data.resize(n * out.point_step);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < sources.size(); ++k) {
+      const auto& src = sources[k];
+      std::memcpy(&out.data[i * out.point_step + out.fields[k].offset],
+                  &src.cloud->data[i * src.cloud->point_step + src.field.offset], src.bytes);
+    }
 }
 
 /** Options: each known flag with whether it takes a value. Returns false (and prints) on an

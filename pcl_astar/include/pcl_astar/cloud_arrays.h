@@ -152,6 +152,9 @@ toCloudArrays(const pcl::PointCloud<PointT>& cloud,
  * the centroid. Outward normals of closed shapes scored +0.32 (a comb of boxes) to +0.85 (venus)
  * in our tests, inward ones the opposite; mixed normals (or very elongated shapes) score near
  * 0, so only a clearly negative score says "inward". */
+/** Below this orientationScore, normals are taken to point inward. */
+constexpr double kInwardScore = -0.2;
+
 inline double
 orientationScore(const CloudArrays& a)
 {

@@ -141,10 +141,12 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
              num_invalid_, arrays.check.considered, arrays.check.invalid_position,
              arrays.check.invalid_normal);
   orientation_score_ = pcl_astar::orientationScore(arrays);
-  if (orientation_score_ < -0.2)
+  if (orientation_score_ < pcl_astar::kInwardScore)
     PCL_WARN("[pcl::StarDecomposition::extract] The normals look inward (orientation score "
-             "%.2f; outward normals of closed shapes scored +0.3 to +0.85 in our tests). The method needs "
-             "outward normals: flip them (pcl_astar_decomp -normals flip).\n",
+             "%.2f; outward normals of closed shapes scored +0.3 to +0.85 in our tests). The "
+             "method needs outward normals: negate them, or make them consistent and outward "
+             "with pcl::OutwardNormalEstimation (setInputNormals), or turn them toward the "
+             "sensor for a single view (pcl_astar::orientTowardViewpoint).\n",
              orientation_score_);
   if (arrays.size() == 0) {
     PCL_ERROR("[pcl::StarDecomposition::extract] No valid point (finite position and non-zero "
@@ -241,8 +243,22 @@ pcl::StarDecomposition<PointT, NormalT>::run(const pcl_astar::CloudArrays& array
   pcl_astar::core::StarDecomposer<D> dec(data, opt);
   pcl_astar::core::DecompositionResult<D> r = dec.run();
   result_ = pcl_astar::core::DecompositionResult<3>{};
+  // In 2D the guards lie in the cloud's plane: the mean z of the points (their common z for a
+  // planar cloud), not z = 0.
+  double plane_z = 0.0;
+  if (D == 2) {
+    std::size_t counted = 0;
+    for (const auto idx : arrays.cloud_index) {
+      const float z = (*input_)[static_cast<std::size_t>(idx)].z;
+      if (std::isfinite(z)) {
+        plane_z += z;
+        ++counted;
+      }
+    }
+    plane_z = counted ? plane_z / static_cast<double>(counted) : 0.0;
+  }
   for (const auto& g : r.guards) {
-    std::array<double, 3> g3{0.0, 0.0, 0.0};
+    std::array<double, 3> g3{0.0, 0.0, plane_z};
     for (int j = 0; j < D; ++j)
       g3[j] = g[j];
     result_.guards.push_back(g3);
