@@ -42,6 +42,10 @@ find_package(Qhull REQUIRED CONFIG)
 
 include(GNUInstallDirs)
 include(GenerateExportHeader)
+# Installed tools find the installed library without LD_LIBRARY_PATH: an RPATH relative to the
+# executable (bin/../lib), so that the installed tree can move.
+file(RELATIVE_PATH PCL_ASTAR_BIN_TO_LIB "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/${PCL_ASTAR_BIN_TO_LIB}")
 
 add_subdirectory(pcl_astar)
 

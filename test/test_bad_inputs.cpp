@@ -682,3 +682,154 @@ TEST(BadLibraryInput, LowerBoundNeverExceedsTheGuards)
     EXPECT_LE(astar.getLowerBound(), components.size()) << "seed " << seed;
   }
 }
+
+// ---- Real scans: PCL's own test clouds with default options ----
+
+namespace {
+const std::string kScans = std::string(PCL_ASTAR_SHARED_DATA_DIR) + "/../scans/";
+
+bool
+haveScan(const std::string& name)
+{
+  if (fs::exists(kScans + name))
+    return true;
+  std::cout << "[ SKIPPED  ] " << kScans + name << " absent (the shared scans)\n";
+  return false;
+}
+} // namespace
+
+TEST_F(BadInput, MilkCartonScanIsOneViewAndNeedsFewGuards)
+{
+  if (!haveScan("milk.pcd"))
+    return;
+  const auto r = decomp(kScans + "milk.pcd");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("a single view from (0, 0, 0)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("A single view is an open surface"), std::string::npos) << r.output;
+  EXPECT_GE(guardsIn(r.output), 1) << r.output;
+  EXPECT_LE(guardsIn(r.output), 3) << r.output;
+  // The rule can be overridden: the spanning-tree orientation alone leaves a few normals
+  // pointing away from the sensor, and they cost guards.
+  const auto mst = decomp(kScans + "milk.pcd", "-normals estimate");
+  ASSERT_EQ(mst.code, 0) << mst.output;
+  EXPECT_EQ(mst.output.find("single view"), std::string::npos) << mst.output;
+}
+
+TEST_F(BadInput, InwardBunnyScanIsFlipped)
+{
+  if (!haveScan("bun0.pcd"))
+    return;
+  const auto r = decomp(kScans + "bun0.pcd");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("look inward"), std::string::npos) << r.output;
+  EXPECT_GE(guardsIn(r.output), 1) << r.output;
+  EXPECT_LE(guardsIn(r.output), 2) << r.output;
+  const auto keep = decomp(kScans + "bun0.pcd", "-normals keep");
+  EXPECT_EQ(keep.code, 1) << keep.output;
+}
+
+TEST_F(BadInput, OrganizedTableSceneSaysWhatItIsAndKeepsItsLayout)
+{
+  if (!haveScan("table_scene_mug_stereo_textured.pcd"))
+    return;
+  const auto r = decomp(kScans + "table_scene_mug_stereo_textured.pcd");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("an organized cloud: one view from its sensor"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("A single view is an open surface"), std::string::npos) << r.output;
+  pcl::PCLPointCloud2 out;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out, origin, orientation), 0);
+  EXPECT_EQ(out.width, 640u);
+  EXPECT_EQ(out.height, 480u);
+  // The sensor pose of the input (VIEWPOINT 0 0 0 0 1 0 0) and its colour field are kept.
+  EXPECT_FLOAT_EQ(orientation.x(), 1.f);
+  EXPECT_FLOAT_EQ(orientation.w(), 0.f);
+  std::set<std::string> names;
+  for (const auto& f : out.fields)
+    names.insert(f.name);
+  for (const char* f : {"x", "y", "z", "rgba", "normal_x", "normal_y", "normal_z", "label"})
+    EXPECT_TRUE(names.count(f)) << "missing field " << f;
+  expectOnlyFiles({"out.pcd"});
+}
+
+TEST_F(BadInput, OrganizedCloudsKeepLayoutPoseAndFields)
+{
+  // A small organized cloud with colour and a sensor pose, holes as NaN (self-made).
+  pcl::PointCloud<pcl::PointXYZRGBNormal> c;
+  c.width = 40;
+  c.height = 30;
+  c.resize(40 * 30);
+  c.sensor_origin_ = Eigen::Vector4f(0.f, 0.f, 0.f, 0.f);
+  c.sensor_orientation_ = Eigen::Quaternionf(0.f, 1.f, 0.f, 0.f);
+  for (int v = 0; v < 30; ++v)
+    for (int u = 0; u < 40; ++u) {
+      auto& p = c.at(u, v);
+      p.x = 0.01f * (u - 20);
+      p.y = 0.01f * (v - 15);
+      p.z = 1.f + 0.2f * std::abs(p.x); // a shallow V seen from the origin
+      p.normal_x = p.x > 0 ? 0.196f : -0.196f;
+      p.normal_y = 0.f;
+      p.normal_z = -0.98f;
+      p.r = static_cast<std::uint8_t>(u);
+      p.g = static_cast<std::uint8_t>(v);
+      p.b = 7;
+      if (u == 3 && v == 4)
+        p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+    }
+  pcl::io::savePCDFileBinary(path("org.pcd"), c);
+  const auto r = decomp(path("org.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  pcl::PointCloud<pcl::PointXYZRGBL> out;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  pcl::PCLPointCloud2 blob;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), blob, origin, orientation), 0);
+  pcl::fromPCLPointCloud2(blob, out);
+  EXPECT_EQ(out.width, 40u);
+  EXPECT_EQ(out.height, 30u);
+  EXPECT_FLOAT_EQ(orientation.x(), 1.f);
+  EXPECT_EQ(out.at(5, 6).r, 5);
+  EXPECT_EQ(out.at(5, 6).g, 6);
+  EXPECT_EQ(out.at(5, 6).b, 7);
+  EXPECT_FALSE(std::isfinite(out.at(3, 4).x));
+  EXPECT_EQ(out.at(3, 4).label, 0u);
+  EXPECT_GE(out.at(10, 10).label, 1u);
+  // The library keeps the layout too.
+  pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr in(new pcl::PointCloud<pcl::PointXYZRGBNormal>(c));
+  pcl::StarDecomposition<pcl::PointXYZRGBNormal> astar;
+  astar.setInputCloud(in);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  ASSERT_FALSE(comps.empty());
+  const auto coloured = astar.getColoredCloud();
+  ASSERT_TRUE(coloured);
+  EXPECT_EQ(coloured->width, 40u);
+  EXPECT_EQ(coloured->height, 30u);
+}
+
+TEST_F(BadInput, PlanarCloudOffTheOriginKeepsItsGuardsInItsPlane)
+{
+  // The comb's outline in the plane z = 5 with in-plane normals: a 2D decomposition.
+  pcl::PointCloud<pcl::PointNormal> c;
+  for (int i = 0; i < 400; ++i) {
+    const float a = 2.f * static_cast<float>(M_PI) * i / 400.f;
+    pcl::PointNormal p;
+    p.x = std::cos(a);
+    p.y = std::sin(a);
+    p.z = 5.f;
+    p.normal_x = std::cos(a);
+    p.normal_y = std::sin(a);
+    p.normal_z = 0.f;
+    c.push_back(p);
+  }
+  save("disc.pcd", c);
+  const auto r = decomp(path("disc.pcd"), "-guards '" + path("g.pcd") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("decomposing in 2D"), std::string::npos) << r.output;
+  pcl::PointCloud<pcl::PointXYZL> guards;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("g.pcd"), guards), 0);
+  ASSERT_EQ(guards.size(), 1u); // a circle is convex
+  EXPECT_FLOAT_EQ(guards[0].z, 5.f);
+}

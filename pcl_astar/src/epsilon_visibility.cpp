@@ -12,5 +12,6 @@ PCL_INSTANTIATE_EpsilonVisibility(pcl::PointXYZRGBNormal, pcl::PointXYZRGBNormal
 PCL_INSTANTIATE_EpsilonVisibility(pcl::PointXYZINormal, pcl::PointXYZINormal)
 PCL_INSTANTIATE_EpsilonVisibility(pcl::PointXYZ, pcl::Normal)
 PCL_INSTANTIATE_EpsilonVisibility(pcl::PointXYZRGB, pcl::Normal)
+PCL_INSTANTIATE_EpsilonVisibility(pcl::PointXYZRGBA, pcl::Normal)
 PCL_INSTANTIATE_EpsilonVisibility(pcl::PointXYZI, pcl::Normal)
 #endif

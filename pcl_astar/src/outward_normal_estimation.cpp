@@ -8,6 +8,7 @@
 PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZ, pcl::Normal)
 PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZ, pcl::PointNormal)
 PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZRGB, pcl::Normal)
+PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZRGBA, pcl::Normal)
 PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZRGB, pcl::PointXYZRGBNormal)
 PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZI, pcl::Normal)
 PCL_INSTANTIATE_OutwardNormalEstimation(pcl::PointXYZI, pcl::PointXYZINormal)

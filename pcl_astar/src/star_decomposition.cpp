@@ -10,5 +10,6 @@ PCL_INSTANTIATE_StarDecomposition(pcl::PointXYZRGBNormal, pcl::PointXYZRGBNormal
 PCL_INSTANTIATE_StarDecomposition(pcl::PointXYZINormal, pcl::PointXYZINormal)
 PCL_INSTANTIATE_StarDecomposition(pcl::PointXYZ, pcl::Normal)
 PCL_INSTANTIATE_StarDecomposition(pcl::PointXYZRGB, pcl::Normal)
+PCL_INSTANTIATE_StarDecomposition(pcl::PointXYZRGBA, pcl::Normal)
 PCL_INSTANTIATE_StarDecomposition(pcl::PointXYZI, pcl::Normal)
 #endif

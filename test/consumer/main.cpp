@@ -2,6 +2,7 @@
 // Uses the installed library: a sampled cube must be one component covering every point, and
 // every point must be visible from its centre.
 #include <pcl_astar/epsilon_visibility.h>
+#include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <cmath>
@@ -41,6 +42,28 @@ main()
   vis.setViewPoint(0.5f, 0.5f, 0.5f);
   pcl::Indices visible;
   vis.filter(visible);
+  // The usual RGB-D point type links too (an instantiation of the installed library).
+  pcl::PointCloud<pcl::PointXYZRGBA>::Ptr rgba(new pcl::PointCloud<pcl::PointXYZRGBA>);
+  for (const auto& p : *cloud) {
+    pcl::PointXYZRGBA q;
+    q.x = p.x;
+    q.y = p.y;
+    q.z = p.z;
+    rgba->push_back(q);
+  }
+  pcl::OutwardNormalEstimation<pcl::PointXYZRGBA, pcl::Normal> ne;
+  ne.setInputCloud(rgba);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  const bool estimated = ne.compute(*normals);
+  pcl::StarDecomposition<pcl::PointXYZRGBA, pcl::Normal> rgba_astar;
+  rgba_astar.setInputCloud(rgba);
+  rgba_astar.setInputNormals(normals);
+  std::vector<pcl::PointIndices> rgba_components;
+  rgba_astar.extract(rgba_components);
+  std::printf("consumer: PointXYZRGBA with estimated normals: %zu component(s)\n",
+              rgba_components.size());
+  if (!estimated || rgba_components.size() != 1)
+    return 1;
   std::printf("consumer: %zu component(s), coverage %.3f, %zu of %zu visible from the centre\n",
               components.size(), astar.getCoverageReached(), visible.size(), cloud->size());
   return components.size() == 1 && astar.getCoverageReached() == 1.0 &&
