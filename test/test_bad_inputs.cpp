@@ -344,11 +344,16 @@ TEST_F(BadInput, PcdWithWrongFieldSizes)
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("SIZE of field 'normal_z' must be 1, 2, 4 or 8"), std::string::npos)
       << r.output;
+  // Doubles (as Open3D writes them) are converted to float; these values are exact floats.
   r = decomp(path("double.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("double-precision fields are not supported"), std::string::npos)
-      << r.output;
-  expectOnlyFiles({"short.pcd", "three.pcd", "double.pcd"});
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("converted to float without loss"), std::string::npos) << r.output;
+  // A coordinate that is neither float nor double is still refused.
+  std::ofstream(path("int16.pcd")) << head << "SIZE 2 4 4 4 4 4\nTYPE I F F F F F\n" << tail;
+  r = decomp(path("int16.pcd"));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("field 'x' is not one 4-byte float"), std::string::npos) << r.output;
+  expectOnlyFiles({"short.pcd", "three.pcd", "double.pcd", "int16.pcd", "out.pcd"});
 }
 
 TEST_F(BadInput, PlyWithFacesButNoVertices)
@@ -832,4 +837,129 @@ TEST_F(BadInput, PlanarCloudOffTheOriginKeepsItsGuardsInItsPlane)
   ASSERT_EQ(pcl::io::loadPCDFile(path("g.pcd"), guards), 0);
   ASSERT_EQ(guards.size(), 1u); // a circle is convex
   EXPECT_FLOAT_EQ(guards[0].z, 5.f);
+}
+
+// ---- Files as other programs write them ----
+
+namespace {
+/** The comb as a binary little-endian PLY with double x y z (and nx ny nz), as Open3D's
+ * write_point_cloud writes it; \a offset moves it so that doubles carry more than floats. */
+void
+writeDoublePly(const std::string& file, const pcl::PointCloud<pcl::PointNormal>& c, double offset,
+               bool normals)
+{
+  std::ofstream out(file, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\ncomment Created by Open3D\nelement vertex "
+      << c.size() << "\nproperty double x\nproperty double y\nproperty double z\n";
+  if (normals)
+    out << "property double nx\nproperty double ny\nproperty double nz\n";
+  out << "end_header\n";
+  for (const auto& p : c) {
+    const double v[6] = {p.x + offset + 1e-9, p.y + 0.0, p.z + 0.0, p.normal_x, p.normal_y,
+                         p.normal_z};
+    out.write(reinterpret_cast<const char*>(v), (normals ? 6 : 3) * sizeof(double));
+  }
+}
+} // namespace
+
+TEST_F(BadInput, Open3DDoublePrecisionFilesAreConverted)
+{
+  const auto c = comb();
+  writeDoublePly(path("o3d.ply"), c, 0.0, true);
+  auto r = decomp(path("o3d.ply"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("stores coordinates or normals as doubles: converted to float"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("were rounded"), std::string::npos) << r.output; // the 1e-9
+  EXPECT_EQ(guardsIn(r.output), 3) << r.output;
+  // A mesh whose vertices are doubles (PCL's reader once made this "no float vertex field").
+  std::ofstream mesh(path("tetra.ply"), std::ios::binary);
+  mesh << "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n"
+          "property double z\nelement face 4\nproperty list uchar int vertex_indices\n"
+          "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  mesh.close();
+  r = decomp(path("tetra.ply"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 1) << r.output;
+}
+
+TEST_F(BadInput, NormalsStoredInMeshFilesAreUsed)
+{
+  // A tetrahedron wound clockwise (inward face normals) but with outward normals in the file:
+  // the file's normals are used, and said so.
+  const std::string verts = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  std::ofstream(path("t.ply"))
+      << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+         "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0 -1 -1 -1\n1 0 0 1 -0.3 -0.3\n0 1 0 -0.3 1 -0.3\n0 0 1 -0.3 -0.3 1\n"
+         "3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+  auto r = decomp(path("t.ply"), "-json '" + path("t.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("Using the vertex normals stored in"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("look inward"), std::string::npos) << r.output;
+  EXPECT_NE(slurpFile(path("t.json")).find("\"normal_source\": \"the file's vertex normals\""),
+            std::string::npos);
+  // OBJ: normals named by the faces (v//n), and an OBJ of v and vn lines only (a cloud).
+  std::ofstream(path("t.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                  "vn -1 -1 -1\nvn 1 -0.3 -0.3\nvn -0.3 1 -0.3\nvn -0.3 -0.3 1\n"
+                                  "f 1//1 2//2 3//3\nf 1//1 4//4 2//2\nf 1//1 3//3 4//4\n"
+                                  "f 2//2 4//4 3//3\n";
+  r = decomp(path("t.obj"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("Using the vertex normals stored in"), std::string::npos) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 1) << r.output;
+  std::ofstream cloud_obj(path("cloud.obj"));
+  for (const auto& p : comb())
+    cloud_obj << "v " << p.x << " " << p.y << " " << p.z << "\nvn " << p.normal_x << " "
+              << p.normal_y << " " << p.normal_z << "\n";
+  cloud_obj.close();
+  r = decomp(path("cloud.obj"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 3) << r.output;
+  // Without faces and without normals: a cloud whose normals are estimated.
+  std::ofstream bare(path("bare.obj"));
+  for (const auto& p : comb())
+    bare << "v " << p.x << " " << p.y << " " << p.z << "\n";
+  bare.close();
+  r = decomp(path("bare.obj"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("has no faces and no normals"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("estimating them"), std::string::npos) << r.output;
+}
+
+TEST_F(BadInput, DuplicatedPointsDoNotSpoilTheNormals)
+{
+  pcl::PointCloud<pcl::PointXYZ> once, thrice;
+  for (const auto& p : comb()) {
+    once.push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    for (int k = 0; k < 3; ++k)
+      thrice.push_back(pcl::PointXYZ(p.x, p.y, p.z));
+  }
+  pcl::io::savePCDFileBinary(path("once.pcd"), once);
+  pcl::io::savePCDFileBinary(path("thrice.pcd"), thrice);
+  const auto a = decomp(path("once.pcd"), "-json '" + path("a.json") + "'");
+  const auto b = decomp(path("thrice.pcd"), "-json '" + path("b.json") + "'");
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(b.code, 0) << b.output;
+  // The same orientation (confidence and parts) and the same guards as the cloud given once.
+  auto field = [](const std::string& json, const std::string& key) {
+    const auto at = json.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::string() : json.substr(at, json.find_first_of(",}", at) - at);
+  };
+  const std::string ja = slurpFile(path("a.json")), jb = slurpFile(path("b.json"));
+  EXPECT_EQ(field(ja, "confidence"), field(jb, "confidence")) << jb;
+  EXPECT_EQ(field(ja, "parts"), field(jb, "parts")) << jb;
+  // Epsilon sees each position once; the guards differ only by the random seeds drawn from
+  // three times as many points.
+  EXPECT_EQ(field(ja, "epsilon_degrees"), field(jb, "epsilon_degrees")) << jb;
+  EXPECT_NEAR(guardsIn(a.output), guardsIn(b.output), 2) << b.output;
+  // Far from the origin float32 merges most points: said plainly.
+  pcl::PointCloud<pcl::PointXYZ> far;
+  for (const auto& p : once)
+    far.push_back(pcl::PointXYZ(p.x + 4e6f, p.y + 4e6f, p.z));
+  pcl::io::savePCDFileBinary(path("far.pcd"), far);
+  const auto f = decomp(path("far.pcd"));
+  EXPECT_NE(f.output.find("distinct positions among 8000 points"), std::string::npos) << f.output;
 }

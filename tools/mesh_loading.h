@@ -29,6 +29,9 @@ struct MeshReport {
   std::size_t vertices = 0, faces = 0;
   std::size_t degenerate_faces = 0; ///< zero area or repeated vertex: contribute nothing
   std::size_t isolated_vertices = 0; ///< in no face: get a zero normal (invalid points)
+  /// Where the normals come from: the faces (area-weighted, by the winding), the file's own
+  /// vertex normals (PLY nx ny nz, OBJ vn), or nowhere (a file without faces or normals).
+  enum class Normals { Faces, File, None } normals = Normals::Faces;
 };
 
 /** Area-weighted vertex normals of a triangle/polygon mesh (polygons are fanned). */
@@ -109,8 +112,11 @@ inline bool
 readObj(const std::string& path,
         std::vector<std::array<double, 3>>& v,
         std::vector<std::vector<long>>& faces,
+        std::vector<std::array<double, 3>>& vertex_normals,
         std::string& error)
 {
+  std::vector<std::array<double, 3>> vn;
+  std::vector<std::pair<long, long>> refs; // (vertex, normal) pairs that faces name (v//n)
   std::ifstream in(path);
   if (!in) {
     error = "cannot open " + path;
@@ -131,6 +137,16 @@ readObj(const std::string& path,
       }
       v.push_back(p);
     }
+    else if (line.size() > 2 && line[0] == 'v' && line[1] == 'n' &&
+             (line[2] == ' ' || line[2] == '\t')) {
+      std::istringstream ss(line.substr(3));
+      std::array<double, 3> n;
+      if (!(ss >> n[0] >> n[1] >> n[2])) {
+        error = path + ":" + std::to_string(lineno) + ": malformed normal line";
+        return false;
+      }
+      vn.push_back(n);
+    }
     else if (line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
       std::istringstream ss(line.substr(2));
       std::string tok;
@@ -146,10 +162,40 @@ readObj(const std::string& path,
           return false;
         }
         f.push_back(idx > 0 ? idx - 1 : static_cast<long>(v.size()) + idx);
+        // v/t/n or v//n: the vertex's normal in the file.
+        const auto second = slash == std::string::npos ? slash : tok.find('/', slash + 1);
+        if (second != std::string::npos && second + 1 < tok.size()) {
+          try {
+            const long ni = std::stol(tok.substr(second + 1));
+            refs.push_back({f.back(), ni > 0 ? ni - 1 : static_cast<long>(vn.size()) + ni});
+          }
+          catch (...) {
+            error = path + ":" + std::to_string(lineno) + ": malformed normal index '" + tok + "'";
+            return false;
+          }
+        }
       }
       faces.push_back(f);
     }
   }
+  // Per-vertex normals from the file: the normals the faces name for each vertex (summed), or,
+  // without such references, vn i for v i when there are as many of both (a point-cloud OBJ).
+  vertex_normals.clear();
+  if (!refs.empty()) {
+    vertex_normals.assign(v.size(), {0.0, 0.0, 0.0});
+    for (const auto& [vi, ni] : refs) {
+      if (vi < 0 || static_cast<std::size_t>(vi) >= v.size() || ni < 0 ||
+          static_cast<std::size_t>(ni) >= vn.size()) {
+        error = path + ": a face names normal " + std::to_string(ni + 1) + " but the file has " +
+                std::to_string(vn.size());
+        return false;
+      }
+      for (int j = 0; j < 3; ++j)
+        vertex_normals[static_cast<std::size_t>(vi)][j] += vn[static_cast<std::size_t>(ni)][j];
+    }
+  }
+  else if (!vn.empty() && vn.size() == v.size())
+    vertex_normals = vn;
   return true;
 }
 
@@ -159,10 +205,12 @@ readMesh(const std::string& path,
          const std::string& ext,
          std::vector<std::array<double, 3>>& v,
          std::vector<std::vector<long>>& faces,
+         std::vector<std::array<double, 3>>& vertex_normals,
          std::string& error)
 {
+  vertex_normals.clear();
   if (ext == "obj") {
-    if (!readObj(path, v, faces, error))
+    if (!readObj(path, v, faces, vertex_normals, error))
       return false;
   }
   else {
@@ -179,18 +227,19 @@ readMesh(const std::string& path,
     }
     // The vertex records must be whole and hold float x, y, z (a malformed header can make
     // PCL's reader return success with less; found by fuzz/fuzz_load_decompose).
-    const auto& c = mesh.cloud;
+    auto& c = mesh.cloud;
     if (static_cast<std::size_t>(c.width) * c.height * c.point_step > c.data.size()) {
       error = path + " declares more vertices than it holds";
       return false;
     }
+    convertDoubleFields(c, path);
     for (const char* name : {"x", "y", "z"}) {
       bool ok = false;
       for (const auto& f : c.fields)
         ok = ok || (f.name == name && f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1 &&
                     f.offset + 4 <= c.point_step);
       if (!ok && c.width * c.height > 0) {
-        error = path + " has no float vertex field '" + name + "'";
+        error = path + " has no vertex field '" + name + "' stored as one float or double";
         return false;
       }
     }
@@ -198,12 +247,30 @@ readMesh(const std::string& path,
     fromBlob(mesh.cloud, xyz);
     for (const auto& p : xyz)
       v.push_back({p.x, p.y, p.z});
+    // PCL's PLY reader names nx ny nz normal_x normal_y normal_z.
+    if (normalFieldCount(mesh.cloud) == 3 && checkFields(mesh.cloud, path, true)) {
+      pcl::PointCloud<pcl::PointNormal> pn;
+      fromBlob(mesh.cloud, pn);
+      for (const auto& p : pn)
+        vertex_normals.push_back({p.normal_x, p.normal_y, p.normal_z});
+    }
     for (const auto& poly : mesh.polygons) {
       std::vector<long> f(poly.vertices.begin(), poly.vertices.end());
       faces.push_back(f);
     }
   }
   return true;
+}
+
+inline bool
+readMesh(const std::string& path,
+         const std::string& ext,
+         std::vector<std::array<double, 3>>& v,
+         std::vector<std::vector<long>>& faces,
+         std::string& error)
+{
+  std::vector<std::array<double, 3>> ignored;
+  return readMesh(path, ext, v, faces, ignored, error);
 }
 
 /** Load a mesh (.obj, or .ply with faces) as points with area-weighted outward normals.
@@ -215,9 +282,9 @@ loadMeshAsPoints(const std::string& path,
                  MeshReport& report,
                  std::string& error)
 {
-  std::vector<std::array<double, 3>> v;
+  std::vector<std::array<double, 3>> v, vertex_normals;
   std::vector<std::vector<long>> faces;
-  if (!readMesh(path, ext, v, faces, error))
+  if (!readMesh(path, ext, v, faces, vertex_normals, error))
     return false;
   if (v.empty()) {
     error = path + " has faces but no vertices";
@@ -225,11 +292,34 @@ loadMeshAsPoints(const std::string& path,
       error = path + " has no vertices";
     return false;
   }
-  if (faces.empty()) {
-    error = path + " has no faces: a mesh is needed to compute normals";
+  report.normals = MeshReport::Normals::Faces;
+  if (!faces.empty() && !meshToPointNormals(v, faces, out, report, error))
     return false;
+  if (faces.empty()) { // a cloud stored as a mesh file: its points, normals as below
+    out.clear();
+    for (const auto& q : v) {
+      pcl::PointNormal p;
+      p.x = static_cast<float>(q[0]);
+      p.y = static_cast<float>(q[1]);
+      p.z = static_cast<float>(q[2]);
+      p.normal_x = p.normal_y = p.normal_z = p.curvature = 0.f;
+      out.push_back(p);
+    }
+    report.vertices = v.size();
+    report.normals = MeshReport::Normals::None;
   }
-  return meshToPointNormals(v, faces, out, report, error);
+  if (vertex_normals.size() == v.size()) { // the file's own normals win over face normals
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto& n = vertex_normals[i];
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      out[i].normal_x = len > 0.0 ? static_cast<float>(n[0] / len) : 0.f;
+      out[i].normal_y = len > 0.0 ? static_cast<float>(n[1] / len) : 0.f;
+      out[i].normal_z = len > 0.0 ? static_cast<float>(n[2] / len) : 0.f;
+    }
+    report.normals = MeshReport::Normals::File;
+    report.isolated_vertices = 0;
+  }
+  return true;
 }
 
 } // namespace tools

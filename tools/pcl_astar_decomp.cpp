@@ -361,6 +361,7 @@ main(int argc, char** argv)
   const std::string ext = pcl_astar::tools::lowerExtension(input);
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   std::string source_kind = "cloud";
+  std::string normal_source; // where the normals of the input came from
   bool has_normals = true;
   bool organized = false;
   pcl::PCLPointCloud2 blob; // a cloud input as read: its layout and fields go to the output
@@ -396,6 +397,16 @@ main(int argc, char** argv)
         return 1;
       }
       source_kind = "mesh";
+      has_normals = report.normals != pcl_astar::tools::MeshReport::Normals::None;
+      normal_source = report.normals == pcl_astar::tools::MeshReport::Normals::Faces
+                          ? "faces (area-weighted, by the winding)"
+                          : has_normals ? "the file's vertex normals" : "none";
+      if (report.normals == pcl_astar::tools::MeshReport::Normals::File)
+        print_info("Using the vertex normals stored in %s (not normals from the faces).\n",
+                   input.c_str());
+      else if (!has_normals)
+        print_info("%s has no faces and no normals: its vertices are taken as a cloud.\n",
+                   input.c_str());
       if (report.degenerate_faces > 0)
         print_warn("%zu degenerate faces (zero area or fewer than 3 vertices) ignored.\n",
                    report.degenerate_faces);
@@ -415,12 +426,7 @@ main(int argc, char** argv)
         return 1;
       }
       has_normals = normal_fields == 3;
-      if (!has_normals && normals_s != "auto" && normals_s != "estimate") {
-        print_error("Input %s has no normals (normal_x normal_y normal_z), so -normals %s cannot "
-                    "apply: use -normals estimate (the default without normals).\n",
-                    input.c_str(), normals_s.c_str());
-        return 1;
-      }
+      normal_source = has_normals ? "the file's normal fields" : "none";
       if (!pcl_astar::tools::checkFields(blob, input, has_normals))
         return 1;
       if (has_normals)
@@ -441,6 +447,12 @@ main(int argc, char** argv)
     return 1;
   }
 
+  if (!has_normals && normals_s != "auto" && normals_s != "estimate" && normals_s != "viewpoint") {
+    print_error("Input %s has no normals (normal_x normal_y normal_z), so -normals %s cannot "
+                "apply: use -normals estimate (the default without normals) or viewpoint.\n",
+                input.c_str(), normals_s.c_str());
+    return 1;
+  }
   const bool auto_normals = normals_s == "auto";
   const bool pose_given = !pcl_astar::isDefaultSensorPose(sensor_origin, sensor_orientation);
   if (!given_viewpoint)
@@ -879,6 +891,8 @@ main(int argc, char** argv)
          << "  \"dimension\": " << dim << ",\n"
          << "  \"normals\": \"" << normals_s << "\",\n"
          << "  \"normal_rule_reason\": \"" << jsonEscape(normal_reason) << "\",\n"
+         << "  \"normal_source\": \"" << jsonEscape(estimating ? "estimated" : normal_source)
+         << "\",\n"
          << "  \"viewpoint\": "
          << (normals_s == "viewpoint" || view_checked
                  ? "[" + std::to_string(viewpoint[0]) + ", " + std::to_string(viewpoint[1]) +

@@ -296,6 +296,76 @@ validatePlyHeader(const std::string& path, std::string& error, long long* faces 
   return true;
 }
 
+/** Coordinates and normals stored as doubles (Open3D writes x y z as double in PLY and PCD)
+ * become floats, PCL's point types' precision: the fields are rewritten in place, with a
+ * warning when some value is not exactly a float (and an info line when none lost anything).
+ * Other fields are untouched. Returns the number of fields converted. */
+inline int
+convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
+{
+  static const char* names[] = {"x", "y", "z", "normal_x", "normal_y", "normal_z"};
+  std::vector<bool> convert(cloud.fields.size(), false);
+  int converted = 0;
+  for (std::size_t k = 0; k < cloud.fields.size(); ++k)
+    for (const char* n : names)
+      if (cloud.fields[k].name == n && cloud.fields[k].datatype == pcl::PCLPointField::FLOAT64 &&
+          cloud.fields[k].count == 1 && cloud.fields[k].offset + 8 <= cloud.point_step) {
+        convert[k] = true;
+        ++converted;
+      }
+  if (!converted)
+    return 0;
+  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
+  if (n * cloud.point_step > cloud.data.size())
+    return 0; // a short cloud: the caller's size check reports it
+  pcl::PCLPointCloud2 out = cloud;
+  out.data.clear();
+  std::uint32_t offset = 0;
+  std::vector<std::size_t> bytes(cloud.fields.size());
+  for (std::size_t k = 0; k < cloud.fields.size(); ++k) {
+    auto& f = out.fields[k];
+    bytes[k] = convert[k] ? 8
+                          : static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) *
+                                std::max<std::uint32_t>(1, f.count);
+    f.offset = offset;
+    if (convert[k])
+      f.datatype = pcl::PCLPointField::FLOAT32;
+    offset += static_cast<std::uint32_t>(convert[k] ? 4 : bytes[k]);
+  }
+  out.point_step = offset;
+  out.row_step = out.point_step * out.width;
+  out.data.resize(n * out.point_step);
+  std::size_t inexact = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < cloud.fields.size(); ++k) {
+      const std::uint8_t* src = &cloud.data[i * cloud.point_step + cloud.fields[k].offset];
+      std::uint8_t* dst = &out.data[i * out.point_step + out.fields[k].offset];
+      if (!convert[k]) {
+        std::memcpy(dst, src, bytes[k]);
+        continue;
+      }
+      double d;
+      std::memcpy(&d, src, 8);
+      const float f = static_cast<float>(d);
+      if (std::isfinite(d) && static_cast<double>(f) != d) {
+        ++inexact;
+        worst = std::max(worst, std::abs(static_cast<double>(f) - d));
+      }
+      std::memcpy(dst, &f, 4);
+    }
+  cloud = std::move(out);
+  if (inexact > 0)
+    pcl::console::print_warn("%s stores coordinates or normals as doubles: converted to float "
+                             "(PCL's precision); %zu values were rounded, by up to %g.\n",
+                             path.c_str(), inexact, worst);
+  else
+    pcl::console::print_info("%s stores coordinates or normals as doubles: converted to float "
+                             "without loss.\n",
+                             path.c_str());
+  return converted;
+}
+
 /** Load a .pcd or .ply (extension matched case-insensitively) into a PCLPointCloud2.
  * Prints an error naming the problem and returns false on failure. */
 inline bool
@@ -356,6 +426,7 @@ loadCloud(const std::string& path,
                               path.c_str());
     return false;
   }
+  convertDoubleFields(cloud, path);
   if (origin)
     *origin = origin_read;
   if (orientation)
@@ -381,12 +452,10 @@ checkFloatField(const pcl::PCLPointCloud2& cloud, const std::string& path, const
     if (f.name == name) {
       if (f.datatype != pcl::PCLPointField::FLOAT32 || f.count != 1) {
         pcl::console::print_error("Input %s: field '%s' is not one 4-byte float (datatype %d, "
-                                  "count %u); expected SIZE 4 TYPE F COUNT 1%s.\n",
+                                  "count %u); expected a float or double (SIZE 4 or 8, TYPE "
+                                  "F, COUNT 1).\n",
                                   path.c_str(), name.c_str(), static_cast<int>(f.datatype),
-                                  f.count,
-                                  f.datatype == pcl::PCLPointField::FLOAT64
-                                      ? " (double-precision fields are not supported)"
-                                      : "");
+                                  f.count);
         return false;
       }
       if (f.offset + 4 > cloud.point_step) {

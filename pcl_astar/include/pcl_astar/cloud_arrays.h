@@ -7,6 +7,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -152,6 +153,48 @@ toCloudArrays(const pcl::PointCloud<PointT>& cloud,
  * the centroid. Outward normals of closed shapes scored +0.32 (a comb of boxes) to +0.85 (venus)
  * in our tests, inward ones the opposite; mixed normals (or very elongated shapes) score near
  * 0, so only a clearly negative score says "inward". */
+/** \brief The points of \a a with the repeats of an exact position left out (the first point
+ * at each position stays, with its normal and cloud index). Density estimates (the sample
+ * spacing behind epsilon) would otherwise see a spacing of zero between copies. */
+inline CloudArrays
+uniquePositions(const CloudArrays& a)
+{
+  const std::size_t n = a.size();
+  const int d = a.dim;
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i)
+    order[i] = i;
+  auto less = [&](std::size_t i, std::size_t j) {
+    for (int k = 0; k < d; ++k)
+      if (a.positions[i * d + k] != a.positions[j * d + k])
+        return a.positions[i * d + k] < a.positions[j * d + k];
+    return i < j;
+  };
+  auto same = [&](std::size_t i, std::size_t j) {
+    for (int k = 0; k < d; ++k)
+      if (a.positions[i * d + k] != a.positions[j * d + k])
+        return false;
+    return true;
+  };
+  std::sort(order.begin(), order.end(), less); // positions are finite in CloudArrays
+  std::vector<char> keep(n, 1);
+  for (std::size_t t = 1; t < n; ++t)
+    if (same(order[t - 1], order[t]))
+      keep[order[t]] = 0;
+  CloudArrays out;
+  out.dim = d;
+  out.check = a.check;
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) {
+      out.positions.insert(out.positions.end(), a.positions.begin() + i * d,
+                           a.positions.begin() + (i + 1) * d);
+      out.normals.insert(out.normals.end(), a.normals.begin() + i * d,
+                         a.normals.begin() + (i + 1) * d);
+      out.cloud_index.push_back(a.cloud_index[i]);
+    }
+  return out;
+}
+
 /** Below this orientationScore, normals are taken to point inward. */
 constexpr double kInwardScore = -0.2;
 

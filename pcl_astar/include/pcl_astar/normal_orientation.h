@@ -35,6 +35,9 @@ struct OrientationReport {
   std::size_t edges = 0;           ///< neighbour pairs whose propagation test is reliable
   std::size_t disagreeing_edges = 0; ///< of those, pairs still inconsistent after orienting
   std::size_t flipped = 0;         ///< normals whose sign was changed
+  /// Points at exactly the position of an earlier point (pcl::OutwardNormalEstimation
+  /// estimates and orients once per distinct position and copies the result to the others).
+  std::size_t duplicates = 0;
   /// Weakest outward-sign vote over parts of 10 points or more: |sum n.d| / sum |n.d| over
   /// the extreme points (1 = unanimous, 0 = a tie). 1 when there is no such part.
   double weakest_sign_vote = 1.0;

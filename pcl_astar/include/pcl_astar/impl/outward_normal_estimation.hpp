@@ -10,8 +10,10 @@
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <type_traits>
 
 namespace pcl {
@@ -83,12 +85,54 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   }
   if (!initCompute())
     return false;
-  const pcl::Indices& idx = *indices_;
-  if (idx.empty()) {
+  const pcl::Indices& all = *indices_;
+  if (all.empty()) {
     PCL_ERROR("[pcl::OutwardNormalEstimation::compute] The indices are empty.\n");
     deinitCompute();
     return false;
   }
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (all[k] < 0 || static_cast<std::size_t>(all[k]) >= input_->size()) {
+      PCL_ERROR("[pcl::OutwardNormalEstimation::compute] Index %lld (entry %zu of the indices) "
+                "is outside the input cloud of %zu points.\n",
+                static_cast<long long>(all[k]), k, static_cast<std::size_t>(input_->size()));
+      deinitCompute();
+      return false;
+    }
+  // Exact duplicates would fill each other's neighbourhoods (a degenerate plane fit and a
+  // neighbour graph in pieces): normals are computed once per distinct position (the first
+  // point there, and its given normal) and copied to the others.
+  std::vector<std::size_t> first_of(all.size());
+  pcl::Indices idx;
+  {
+    // Finite points only are sorted (NaN has no order); each other point stands alone.
+    std::vector<std::size_t> order;
+    order.reserve(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const PointInT& p = (*input_)[all[k]];
+      first_of[k] = k;
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+        order.push_back(k);
+    }
+    auto key = [&](std::size_t k) {
+      const PointInT& p = (*input_)[all[k]];
+      return std::make_tuple(p.x, p.y, p.z);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    for (std::size_t t = 1; t < order.size(); ++t)
+      if (key(order[t - 1]) == key(order[t]))
+        first_of[order[t]] = first_of[order[t - 1]];
+    std::vector<std::size_t> slot(all.size(), 0);
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (first_of[k] == k) {
+        slot[k] = idx.size();
+        idx.push_back(all[k]);
+      }
+    for (std::size_t k = 0; k < all.size(); ++k)
+      first_of[k] = slot[first_of[k]];
+  }
+  const std::size_t duplicates = all.size() - idx.size();
   if (given_ && given_->size() != input_->size()) {
     PCL_ERROR("[pcl::OutwardNormalEstimation::compute] %zu given normals for %zu points; they "
               "must match one to one.\n",
@@ -146,17 +190,29 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
     nrm[3 * k + 2] = normals[k].normal_z;
   }
   report_ = pcl_astar::orientNormals(pos, nrm, 3, options_, progress_);
+  report_.duplicates = duplicates;
+  if (10 * duplicates >= all.size())
+    PCL_WARN("[pcl::OutwardNormalEstimation::compute] Only %zu distinct positions among %zu "
+             "points: many points coincide (repeated points, or coordinates so far from the "
+             "origin that float32 rounds them together; subtract an offset before storing them "
+             "as floats). Normals were computed once per distinct position.\n",
+             idx.size(), all.size());
 
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  output.resize(idx.size());
+  output.resize(all.size());
   output.header = input_->header;
-  output.width = static_cast<std::uint32_t>(idx.size());
-  output.height = 1;
+  // As PCL's features: the input's layout when every point is computed, else one row.
+  const bool whole = all.size() == input_->size();
+  output.width = whole ? input_->width : static_cast<std::uint32_t>(all.size());
+  output.height = whole ? input_->height : 1;
+  output.sensor_origin_ = input_->sensor_origin_;
+  output.sensor_orientation_ = input_->sensor_orientation_;
   output.is_dense = true;
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    PointOutT& o = output[k];
+  for (std::size_t kk = 0; kk < all.size(); ++kk) {
+    PointOutT& o = output[kk];
     if constexpr (!std::is_same<PointOutT, pcl::Normal>::value)
-      pcl::copyPoint((*input_)[idx[k]], o);
+      pcl::copyPoint((*input_)[all[kk]], o);
+    const std::size_t k = first_of[kk];
     const bool ok = std::isfinite(nrm[3 * k]) && std::isfinite(nrm[3 * k + 1]) &&
                     std::isfinite(nrm[3 * k + 2]) &&
                     (nrm[3 * k] != 0.f || nrm[3 * k + 1] != 0.f || nrm[3 * k + 2] != 0.f) &&

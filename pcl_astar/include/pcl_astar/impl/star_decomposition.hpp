@@ -188,7 +188,11 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
         epsilon_ = 2.0 * M_PI / 180.0;
       }
       else {
-        estimate_ = pcl_astar::estimateEpsilon(arrays, rule_, quantile_, knn);
+        // Exact repeats of a point would make the sample spacing zero: the estimate sees each
+        // position once (with a search method of the caller's, its indices are kept as given).
+        estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, rule_, quantile_, knn)
+                        : pcl_astar::estimateEpsilon(pcl_astar::uniquePositions(arrays), rule_,
+                                                     quantile_, knn);
         epsilon_ = estimate_.epsilon;
       }
       seconds_epsilon_ =
