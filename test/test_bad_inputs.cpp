@@ -45,7 +45,9 @@ comb()
 int
 guardsIn(const std::string& out)
 {
-  const auto at = out.find(" guards, lower bound");
+  auto at = out.find(" guards, lower bound");
+  if (at == std::string::npos)
+    at = out.find(" guard, lower bound");
   if (at == std::string::npos)
     return -1;
   auto start = out.rfind(' ', at - 1);
@@ -234,9 +236,22 @@ TEST_F(BadInput, MissingOrPartialNormals)
   for (int i = 0; i < 50; ++i)
     dup.push_back(pcl::PointXYZ(1.f, 2.f, 3.f));
   pcl::io::savePCDFileBinary(path("dup.pcd"), dup);
-  const auto d = decomp(path("dup.pcd"), "-dim 3");
+  auto d = decomp(path("dup.pcd"), "-dim 3");
   EXPECT_NE(d.code, 0);
-  EXPECT_NE(d.output.find("No normal could be estimated"), std::string::npos) << d.output;
+  EXPECT_NE(d.output.find("All 50 finite points"), std::string::npos) << d.output;
+  // The same without -dim: said the same way, not "decomposing in 2D" first (and one point).
+  d = decomp(path("dup.pcd"));
+  EXPECT_EQ(d.code, 1);
+  EXPECT_NE(d.output.find("are at one position: no normal can be estimated"), std::string::npos)
+      << d.output;
+  EXPECT_EQ(d.output.find("2D"), std::string::npos) << d.output;
+  pcl::PointCloud<pcl::PointXYZ> one;
+  one.push_back(pcl::PointXYZ(1.f, 2.f, 3.f));
+  pcl::io::savePCDFileBinary(path("one.pcd"), one);
+  d = decomp(path("one.pcd"));
+  EXPECT_EQ(d.code, 1);
+  EXPECT_NE(d.output.find("All 1 finite points"), std::string::npos) << d.output;
+  fs::remove(path("one.pcd"));
   expectOnlyFiles({"xyz.pcd", "partial.pcd", "flat.pcd", "out.pcd", "dup.pcd"});
 }
 
@@ -962,4 +977,110 @@ TEST_F(BadInput, DuplicatedPointsDoNotSpoilTheNormals)
   pcl::io::savePCDFileBinary(path("far.pcd"), far);
   const auto f = decomp(path("far.pcd"));
   EXPECT_NE(f.output.find("distinct positions among 8000 points"), std::string::npos) << f.output;
+}
+
+TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
+{
+  // -h lists every option the tool takes.
+  auto r = runTool(kDecomp, "-h");
+  EXPECT_NE(r.output.find("-leaf n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-viewpoint x,y,z"), std::string::npos) << r.output;
+  // A fixed epsilon with an estimation rule: refused, not silently ignored.
+  r = decomp(kComb, "-epsilon 3 -epsilon-rule paper");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("would be ignored"), std::string::npos) << r.output;
+  // The paper's literal epsilon is null unless the paper rule ran; the bound is labelled.
+  r = decomp(kComb, "-coverage 0.9 -json '" + path("s.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(for full coverage)"), std::string::npos) << r.output;
+  const std::string js = slurpFile(path("s.json"));
+  EXPECT_NE(js.find("\"epsilon_paper_literal_degrees\": null"), std::string::npos) << js;
+  EXPECT_NE(js.find("\"lower_bound_is_for\": \"full coverage\""), std::string::npos) << js;
+  r = decomp(kComb, "-epsilon-rule paper -json '" + path("p.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(slurpFile(path("p.json")).find("\"epsilon_paper_literal_degrees\": null"),
+            std::string::npos);
+  // Messages in order when stdout and stderr go to one file, and no '\r' progress there.
+  r = runTool(kDecomp, "'" + kComb + "' '" + path("out.pcd") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[pcl_astar_decomp] guards"), std::string::npos) << r.output;
+  auto c = comb();
+  for (auto& p : c) {
+    p.normal_x = -p.normal_x;
+    p.normal_y = -p.normal_y;
+    p.normal_z = -p.normal_z;
+  }
+  save("inward.pcd", c);
+  r = decomp(path("inward.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_LT(r.output.find("Loaded"), r.output.find("look inward")) << r.output;
+  // No PCL noise about fields the tool does not use: a cloud with normals but no curvature.
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  pcl::PointCloud<pcl::Normal> nrm;
+  for (const auto& p : comb()) {
+    xyz.push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    nrm.push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
+  }
+  pcl::PCLPointCloud2 a, b, ab;
+  pcl::toPCLPointCloud2(xyz, a);
+  pcl::toPCLPointCloud2(nrm, b);
+  b.fields.pop_back(); // drop curvature: x y z normal_x normal_y normal_z only
+  pcl::concatenateFields(a, b, ab);
+  pcl::io::savePCDFile(path("nocurv.pcd"), ab, Eigen::Vector4f::Zero(),
+                       Eigen::Quaternionf::Identity(), true);
+  r = decomp(path("nocurv.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("Failed to find match"), std::string::npos) << r.output;
+  // One guard is "1 guard"; too few points for an estimate say so.
+  pcl::PointCloud<pcl::PointNormal> three;
+  for (int i = 0; i < 3; ++i) {
+    pcl::PointNormal p;
+    p.x = static_cast<float>(i);
+    p.y = static_cast<float>(i * i);
+    p.z = 1.f;
+    p.normal_x = p.normal_y = 0.f;
+    p.normal_z = 1.f;
+    three.push_back(p);
+  }
+  save("three.pcd", three);
+  r = decomp(path("three.pcd"), "-dim 3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(", 1 guard, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(fallback: too few points to estimate it)"), std::string::npos)
+      << r.output;
+  // A directory as input; all-NaN normals point to -normals estimate.
+  fs::create_directories(path("indir.pcd"));
+  r = decomp(path("indir.pcd"));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  auto nan_normals = comb();
+  for (auto& p : nan_normals)
+    p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
+  save("nan_normals.pcd", nan_normals);
+  r = decomp(path("nan_normals.pcd"));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("-normals estimate computes new ones"), std::string::npos) << r.output;
+}
+
+TEST_F(BadInput, VisibleToolSaysWhenNothingIsVisible)
+{
+  // From far outside the comb, every point facing the viewpoint is a back point.
+  auto c = comb();
+  c[0].x = std::numeric_limits<float>::quiet_NaN();
+  save("c.pcd", c);
+  auto r = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("c.pcd") + "' '" + path("v.pcd") +
+                                                "' -vp 1000,1000,1000");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("No point is visible"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 of 7999 valid points visible, 7999 hidden"), std::string::npos)
+      << r.output;
+  // The library stays silent about the NaN point (PCL's filters do), the tool counts it.
+  EXPECT_EQ(r.output.find("[pcl::EpsilonVisibility"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 point had a non-finite position"), std::string::npos) << r.output;
+  r = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("c.pcd") + "' '" + path("v.pcd") +
+                                           "' -vp 1000,1000,1000 -negative");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 of 7999 valid points visible, 7999 hidden"), std::string::npos)
+      << r.output;
 }

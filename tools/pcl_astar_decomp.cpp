@@ -30,6 +30,7 @@
 #include <pcl/kdtree/kdtree_flann.h>
 
 #include <cerrno>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,6 +60,9 @@ POINT_CLOUD_REGISTER_POINT_STRUCT(pcl_astar_tool::PointNormalLabel,
 using namespace pcl::console;
 
 namespace {
+
+/** Whether stderr is a terminal: progress is then redrawn on one line with '\r'. */
+bool kProgressToTerminal = false;
 
 void
 printHelp(const char* prog)
@@ -184,6 +188,9 @@ stringArg(int argc, char** argv, const char* flag, const std::string& def)
 int
 main(int argc, char** argv)
 {
+  // Messages in the order they happen, also when stdout is a file or a pipe.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  kProgressToTerminal = ::isatty(2) == 1;
   if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
     printHelp(argv[0]);
     return argc < 2 ? 1 : 0;
@@ -240,6 +247,12 @@ main(int argc, char** argv)
   const std::string rule_s = stringArg(argc, argv, "-epsilon-rule", "robust");
   if (rule_s != "robust" && rule_s != "paper") {
     print_error("-epsilon-rule must be robust or paper, got '%s'.\n", rule_s.c_str());
+    return 1;
+  }
+  if (!auto_eps && find_argument(argc, argv, "-epsilon-rule") >= 0) {
+    print_error("-epsilon-rule chooses how epsilon is estimated; with a fixed -epsilon %s it "
+                "would be ignored: give one of them.\n",
+                eps_s.c_str());
     return 1;
   }
   const std::string expand_s = stringArg(argc, argv, "-expand", "limited");
@@ -373,10 +386,8 @@ main(int argc, char** argv)
                   input.c_str());
       return 1;
     }
-    if (!std::ifstream(input)) {
-      print_error("Cannot open input file %s (missing or unreadable).\n", input.c_str());
+    if (!pcl_astar::tools::checkInputFile(input))
       return 1;
-    }
     bool is_mesh = ext == "obj";
     if (ext == "ply") {
       // A PLY with faces is a mesh; without, a cloud that must carry normals.
@@ -488,6 +499,28 @@ main(int argc, char** argv)
     print_info("Normals flipped (-normals flip).\n");
   }
   const bool estimating = normals_s == "estimate" || (normals_s == "viewpoint" && !has_normals);
+
+  // ---- estimation needs distinct points ----
+  if (estimating) {
+    const pcl::PointNormal* first = nullptr;
+    bool distinct = false;
+    std::size_t finite = 0;
+    for (const auto& p : *cloud) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;
+      ++finite;
+      if (!first)
+        first = &p;
+      else if (p.x != first->x || p.y != first->y || p.z != first->z)
+        distinct = true;
+    }
+    if (!distinct && finite > 0) {
+      print_error("All %zu finite points of %s are at one position: no normal can be estimated "
+                  "(a normal needs at least 3 distinct, non-collinear neighbours).\n",
+                  finite, input.c_str());
+      return 1;
+    }
+  }
 
   // ---- dimension ----
   int dim = dim_s == "2" ? 2 : 3;
@@ -746,16 +779,19 @@ main(int argc, char** argv)
     if (!quiet)
       astar.setProgressCallback([&last](std::size_t guards, double cov) {
         const auto now = std::chrono::steady_clock::now();
-        if (now - last < std::chrono::milliseconds(250) && cov < 1.0)
+        // On a terminal one line redrawn 4 times a second; in a file a line every 2 s.
+        if (now - last < std::chrono::milliseconds(kProgressToTerminal ? 250 : 2000) &&
+            cov < 1.0)
           return;
         last = now;
-        std::fprintf(stderr, "\r[pcl_astar_decomp] guards %zu, coverage %.2f%%   ", guards,
-                     100.0 * cov);
+        std::fprintf(stderr, "%s[pcl_astar_decomp] guards %zu, coverage %.2f%%%s",
+                     kProgressToTerminal ? "\r" : "", guards, 100.0 * cov,
+                     kProgressToTerminal ? "   " : "\n");
         std::fflush(stderr);
       });
     tt.tic();
     astar.extract(components);
-    if (!quiet)
+    if (!quiet && kProgressToTerminal)
       std::fprintf(stderr, "\n");
   }
   catch (const std::exception& e) {
@@ -764,15 +800,26 @@ main(int argc, char** argv)
   }
   const double seconds_total = tt.toc() / 1000.0;
   if (components.empty()) {
-    print_error("The decomposition produced no component (see the messages above).\n");
+    print_error("The decomposition produced no component (see the messages above).%s\n",
+                astar.getNumValidPoints() == 0 && has_normals && !estimating
+                    ? " Every given normal is zero or not finite: -normals estimate computes "
+                      "new ones from the positions."
+                    : "");
     return 1;
   }
   const auto& stats = astar.getStatistics();
   const double eps = astar.getEpsilon();
-  print_info("epsilon %.4f deg%s, %zu guards, lower bound %zu, coverage %.2f%% of %zu valid "
-             "points, %.3f s\n",
-             eps * 180.0 / M_PI, auto_eps ? " (estimated)" : "", components.size(),
-             astar.getLowerBound(), 100.0 * astar.getCoverageReached(), astar.getNumValidPoints(),
+  // (The library falls back to 2 degrees when there are too few points to estimate from.)
+  const bool eps_fallback = auto_eps && astar.getNumValidPoints() < 5;
+  print_info("epsilon %.4f deg%s, %zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid "
+             "point%s, %.3f s\n",
+             eps * 180.0 / M_PI,
+             eps_fallback ? " (fallback: too few points to estimate it)"
+             : auto_eps   ? " (estimated)"
+                          : "",
+             components.size(), components.size() == 1 ? "" : "s", astar.getLowerBound(),
+             coverage < 1.0 ? " (for full coverage)" : "", 100.0 * astar.getCoverageReached(),
+             astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s",
              seconds_total);
   if (astar.getNumInvalidPoints() > 0)
     print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
@@ -786,12 +833,15 @@ main(int argc, char** argv)
     const bool ok = astar.labelCloud(
         cloud, nullptr, labels, &label_report, [&](std::size_t done, std::size_t all) {
           const auto now = std::chrono::steady_clock::now();
-          if (quiet || (now - last_label < std::chrono::milliseconds(250) && done < all))
+          if (quiet || (now - last_label < std::chrono::milliseconds(
+                                               kProgressToTerminal ? 250 : 2000) &&
+                        done < all))
             return;
           last_label = now;
-          std::fprintf(stderr, "\r[pcl_astar_decomp] labelling all points: guard %zu of %zu   ",
-                       done, all);
-          if (done == all)
+          std::fprintf(stderr, "%s[pcl_astar_decomp] labelling all points: guard %zu of %zu%s",
+                       kProgressToTerminal ? "\r" : "", done, all,
+                       kProgressToTerminal ? "   " : "\n");
+          if (done == all && kProgressToTerminal)
             std::fprintf(stderr, "\n");
           std::fflush(stderr);
         });
@@ -935,7 +985,11 @@ main(int argc, char** argv)
          << "  \"epsilon_estimated\": " << (auto_eps ? "true" : "false") << ",\n"
          << "  \"epsilon_rule\": \"" << (auto_eps ? rule_s : "fixed") << "\",\n"
          << "  \"epsilon_paper_literal_degrees\": "
-         << (auto_eps ? est.literal_max * 180.0 / M_PI : 0.0) << ",\n"
+         << (auto_eps && rule_s == "paper" && !eps_fallback
+                 ? std::to_string(est.literal_max * 180.0 / M_PI)
+                 : std::string("null"))
+         << ",\n"
+         << "  \"lower_bound_is_for\": \"full coverage\",\n"
          << "  \"guards\": " << components.size() << ",\n"
          << "  \"lower_bound\": " << astar.getLowerBound() << ",\n"
          << "  \"coverage\": " << astar.getCoverageReached() << ",\n"

@@ -55,6 +55,7 @@ printHelp(const char* prog)
 int
 main(int argc, char** argv)
 {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0); // messages in order, also into a file
   print_info("Keep the epsilon-visible points of a cloud (pcl_astar). For more information, use: "
              "%s -h\n",
              argv[0]);
@@ -170,11 +171,21 @@ main(int argc, char** argv)
   print_value("%g", tt.toc());
   print_info(" ms : ");
   print_value("%zu", kept.size());
-  print_info(" %s points]\n", negative ? "hidden or invalid" : "visible");
-  if (vis.getNumInvalidPoints() > 0)
-    print_warn("%zu points had a non-finite position or a zero or non-finite normal and were "
-               "never visible.\n",
-               vis.getNumInvalidPoints());
+  print_info(" %s point%s]\n", negative ? "hidden" : "visible",
+             kept.size() == 1 ? "" : "s");
+  const std::size_t invalid = vis.getNumInvalidPoints();
+  if (invalid > 0)
+    print_warn("%zu point%s had a non-finite position or a zero or non-finite normal: neither "
+               "visible nor hidden, never kept.\n",
+               invalid, invalid == 1 ? "" : "s");
+  const std::size_t valid = cloud->size() - invalid;
+  const std::size_t visible = negative ? valid - kept.size() : kept.size();
+  print_info("%zu of %zu valid points visible, %zu hidden.\n", visible, valid, valid - visible);
+  if (valid > 0 && visible == 0)
+    print_warn("No point is visible from (%g, %g, %g). Epsilon-visibility looks from inside a "
+               "shape with outward normals: from outside, every point facing the viewpoint is a "
+               "back point. Is the viewpoint outside the shape, or are the normals inward?\n",
+               vx, vy, vz);
   if (vis.getNumRenormalised() > 0)
     print_info("%zu normals were not of unit length and were normalised.\n",
                vis.getNumRenormalised());

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <sys/stat.h>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -39,6 +40,29 @@ lowerExtension(const std::string& path)
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
+}
+
+/** The input must be a readable file: says which of missing, a directory or unreadable it is. */
+inline bool
+checkInputFile(const std::string& path)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    pcl::console::print_error("Cannot open input file %s (missing or unreadable).\n",
+                              path.c_str());
+    return false;
+  }
+  if (S_ISDIR(st.st_mode)) {
+    pcl::console::print_error("Input %s is a directory, not a point cloud or mesh file.\n",
+                              path.c_str());
+    return false;
+  }
+  if (!std::ifstream(path)) {
+    pcl::console::print_error("Cannot open input file %s (missing or unreadable).\n",
+                              path.c_str());
+    return false;
+  }
+  return true;
 }
 
 /** Check a PCD header before PCL reads the file: PCL 1.13's reader dereferences a null pointer
@@ -383,12 +407,9 @@ loadCloud(const std::string& path,
                               ext.c_str(), path.c_str());
     return false;
   }
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe) {
-    pcl::console::print_error("Cannot open input file %s (missing or unreadable).\n",
-                              path.c_str());
+  if (!checkInputFile(path))
     return false;
-  }
+  std::ifstream probe(path, std::ios::binary);
   probe.seekg(0, std::ios::end);
   if (probe.tellg() <= 0) {
     pcl::console::print_error("Input file %s is empty.\n", path.c_str());
@@ -506,7 +527,13 @@ fromBlob(const pcl::PCLPointCloud2& blob, pcl::PointCloud<PointT>& cloud)
     cloud.clear();
     return;
   }
+  // The fields this project needs are checked before; PCL's notes about the point type's other
+  // fields ("Failed to find match for field 'curvature'") are noise on ordinary files.
+  const auto level = pcl::console::getVerbosityLevel();
+  if (level < pcl::console::L_DEBUG)
+    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   pcl::fromPCLPointCloud2(blob, cloud);
+  pcl::console::setVerbosityLevel(level);
 }
 
 /** How many of normal_x, normal_y, normal_z the cloud has (0 to 3). */

@@ -26,7 +26,13 @@ namespace pcl {
  * Normals come from the cloud itself when PointT == NormalT (e.g. pcl::PointNormal), or from
  * setInputNormals. Points with a non-finite position or a zero or non-finite normal are never
  * kept, in either negative mode (like pcl::PassThrough does with NaN points); they are counted
- * (getNumInvalidPoints) and reported with PCL_WARN. Non-unit normals are normalised.
+ * (getNumInvalidPoints) and, like PCL's filters, not warned about (PCL_DEBUG only). Non-unit
+ * normals are normalised.
+ *
+ * With setIndices, only the indexed points are considered: they alone are returned, and they
+ * alone occlude (a back point outside the indices hides nothing). To test a subset against the
+ * whole cloud's occluders, filter the whole cloud and intersect. Indices outside the cloud are
+ * refused with a PCL_ERROR and an empty result.
  *
  * \code
  * pcl::EpsilonVisibility<pcl::PointNormal> vis;

@@ -68,8 +68,9 @@ pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
       pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), 3);
   num_invalid_ = arrays.check.dropped();
   num_renormalised_ = arrays.check.renormalised;
+  // Like PCL's filters, silent about NaN points (getNumInvalidPoints() counts them).
   if (num_invalid_ > 0)
-    PCL_WARN("[pcl::%s::applyFilter] %zu of %zu points skipped as never visible: %zu with a "
+    PCL_DEBUG("[pcl::%s::applyFilter] %zu of %zu points skipped as never visible: %zu with a "
              "non-finite position, %zu with a zero or non-finite normal.\n",
              filter_name_.c_str(), num_invalid_, arrays.check.considered,
              arrays.check.invalid_position, arrays.check.invalid_normal);
