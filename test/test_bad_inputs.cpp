@@ -1032,6 +1032,16 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
   r = decomp(path("nocurv.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("Failed to find match"), std::string::npos) << r.output;
+  // A point-cloud PLY with an empty face element (as some writers emit): no PCL notes about it.
+  std::ofstream(path("faces0.ply"))
+      << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+         "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+         "element face 0\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0 0 0 1\n";
+  r = decomp(path("faces0.ply"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("is not handled"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("no fitting callbacks"), std::string::npos) << r.output;
   // One guard is "1 guard"; too few points for an estimate say so.
   pcl::PointCloud<pcl::PointNormal> three;
   for (int i = 0; i < 3; ++i) {

@@ -434,8 +434,14 @@ loadCloud(const std::string& path,
                                 path.c_str(), why.c_str());
       return false;
     }
+    // Read as a cloud (no faces, or an empty face element, as Open3D's point-cloud PLYs
+    // have): PCL's warnings about the face element's list property are noise here.
     pcl::PLYReader reader;
+    const auto level = pcl::console::getVerbosityLevel();
+    if (level < pcl::console::L_DEBUG)
+      pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
     rc = reader.read(path, cloud, origin_read, orientation_read, version);
+    pcl::console::setVerbosityLevel(level);
   }
   if (rc < 0) {
     pcl::console::print_error("Cannot parse %s as a %s file (truncated or malformed).\n",
