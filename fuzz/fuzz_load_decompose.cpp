@@ -100,7 +100,8 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
     check(ne.compute(*out), "normal estimation accepts a loaded cloud");
     const auto& r = ne.getReport();
     check(out->size() == cloud->size(), "one normal per point");
-    check(r.points + r.skipped == cloud->size(), "every point oriented or skipped");
+    check(r.points + r.skipped + r.duplicates == cloud->size(),
+          "every point oriented, skipped or a duplicate of one");
     check(r.flipped <= r.points && r.disagreeing_edges <= r.edges, "report counts");
     check(r.confidence() >= 0.0 && r.confidence() <= 1.0, "confidence in [0, 1]");
     cloud = out;
