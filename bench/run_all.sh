@@ -123,6 +123,14 @@ s3=$(( seeds < 3 ? seeds : 3 ))
   echo
   echo "![Figure 10](img/fig10.png)"
   echo
+  echo "## PCL's own test scans, default options"
+  echo
+  if [ "$smoke" = 1 ]; then
+    bash bench/scans.sh milk.pcd bun0.pcd
+  else
+    bash bench/scans.sh
+  fi
+  echo
   echo "## One query: flat scan and box tree (Google Benchmark)"
   echo
   echo '```'

@@ -29,7 +29,10 @@ OrientationReport::summary() const
                 "confidence %.3f",
                 points, components, small_components, flipped, 100.0 * disagreement(), edges,
                 weakest_sign_vote, confidence());
-  return buf;
+  std::string out = buf;
+  if (duplicates > 0)
+    out += "; " + std::to_string(duplicates) + " exact duplicates given their point's normal";
+  return out;
 }
 
 namespace {
