@@ -588,7 +588,7 @@ TEST_F(BadInput, ASignalLeavesNoTemporaryFile)
       return count;
     };
     bool seen = false;
-    for (int i = 0; i < 20000 && !seen; ++i) {
+    for (int i = 0; i < 120000 && !seen; ++i) { // up to a minute on a loaded machine
       seen = temps() == 2;
       if (!seen)
         ::usleep(500);

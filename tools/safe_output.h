@@ -165,16 +165,23 @@ public:
       std::string pattern = o.target + ".tmpXXXXXX";
       std::vector<char> buf(pattern.begin(), pattern.end());
       buf.push_back('\0');
+      // A signal between creating the file and registering it would leave it behind: the
+      // cleanup signals wait until it is registered (found by ASignalLeavesNoTemporaryFile).
+      const SignalBlock hold;
       const int fd = ::mkstemp(buf.data());
+      const int mkstemp_errno = errno;
+      if (fd >= 0) {
+        ::close(fd);
+        o.temp = buf.data();
+        o.slot = detail::registerTemp(o.temp);
+      }
       if (fd < 0) {
         pcl::console::print_error("Cannot write output %s (%s): folder missing or not "
                                   "writable (%s).\n",
-                                  o.target.c_str(), o.role.c_str(), std::strerror(errno));
+                                  o.target.c_str(), o.role.c_str(),
+                                  std::strerror(mkstemp_errno));
         return false;
       }
-      ::close(fd);
-      o.temp = buf.data();
-      o.slot = detail::registerTemp(o.temp);
     }
     return true;
   }
@@ -198,6 +205,9 @@ public:
     for (const auto& o : outputs_)
       if (!checkTarget(o))
         return false;
+    // A signal now waits until every output is in place: all of them, or (on a failed rename)
+    // the ones before it, never a signal-torn set.
+    const SignalBlock hold;
     for (auto& o : outputs_) {
       if (std::rename(o.temp.c_str(), o.target.c_str()) != 0) {
         pcl::console::print_error("Cannot move the finished %s into place at %s: %s.\n",
@@ -211,6 +221,23 @@ public:
   }
 
 private:
+  /** SIGINT, SIGTERM and SIGHUP held back while alive (delivered when it ends). */
+  struct SignalBlock {
+    SignalBlock()
+    {
+      sigset_t block;
+      sigemptyset(&block);
+      for (const int sig : {SIGINT, SIGTERM, SIGHUP})
+        sigaddset(&block, sig);
+      sigprocmask(SIG_BLOCK, &block, &previous);
+    }
+    ~SignalBlock() { sigprocmask(SIG_SETMASK, &previous, nullptr); }
+    SignalBlock(const SignalBlock&) = delete;
+    SignalBlock&
+    operator=(const SignalBlock&) = delete;
+    sigset_t previous;
+  };
+
   struct Output {
     std::string role, target, temp;
     int slot;
