@@ -16,7 +16,6 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>libqhull</depend>
-  <depend>boost</depend>
   <!-- the tools' pictures -->
   <build_depend>libpng-dev</build_depend>
   <exec_depend>libpng-dev</exec_depend>

@@ -26,8 +26,6 @@ target_include_directories(pcl_astar PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(pcl_astar SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_astar PUBLIC pcl_common pcl_search pcl_kdtree pcl_filters pcl_features Eigen3::Eigen)
-# Boost.Graph (header-only, with PCL's Boost) gives the minimum spanning tree of the normal
-# orientation; Boost's include path comes with PCL's.
 # Qhull (PCL's own dependency, Debian libqhull-dev) computes the kernels; private to the library.
 target_link_libraries(pcl_astar PRIVATE Qhull::qhull_r)
 # OpenMP runs the independent candidate queries of an expansion round, and the per-point

@@ -87,8 +87,8 @@ mortonOrder(const float* positions, std::size_t n, int dim);
  *     bisects the segment p_i p_j. On any circular arc through both points s = +1 for
  *     consistent normals, so sharp edges, creases and the two faces of a thin part keep
  *     |s| near 1, where the plain n_i . n_j of Hoppe et al. is near 0 or wrong;
- *  3. a minimum spanning forest of the weights 1 - |s_ij| (Boost.Graph's Kruskal), walked
- *     breadth first from each part's root, flipping a child when s < 0;
+ *  3. a minimum spanning forest of the weights 1 - |s_ij| (Kruskal: sorted edges and a
+ *     union-find), walked breadth first from each part's root, flipping a child when s < 0;
  *  4. each connected part is made outward on its own: for each of hull_directions directions
  *     d, the part's extreme point along d lies on its convex hull, where an outward normal
  *     has n . d >= 0; the part is flipped when the sum of n . d says so.
