@@ -1094,3 +1094,25 @@ TEST_F(BadInput, VisibleToolSaysWhenNothingIsVisible)
   EXPECT_NE(r.output.find("0 of 7999 valid points visible, 7999 hidden"), std::string::npos)
       << r.output;
 }
+
+TEST_F(BadInput, OutputFieldsKeepTheirPlaceAndARerunReplacesTheLabel)
+{
+  // The comb's fields in its order, with label appended; normals replaced where they were.
+  auto r = decomp(kComb);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto names = [](const std::string& file) {
+    pcl::PCLPointCloud2 blob;
+    pcl::io::loadPCDFile(file, blob);
+    std::string all;
+    for (const auto& f : blob.fields)
+      all += (all.empty() ? "" : " ") + f.name;
+    return all;
+  };
+  EXPECT_EQ(names(path("out.pcd")), "x y z normal_x normal_y normal_z curvature label");
+  // Decomposing the labelled output again: one label field, replaced.
+  fs::rename(path("out.pcd"), path("first.pcd"));
+  r = decomp(path("first.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(names(path("out.pcd")), "x y z normal_x normal_y normal_z curvature label");
+  EXPECT_EQ(guardsIn(r.output), 3) << r.output;
+}

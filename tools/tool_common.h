@@ -570,7 +570,8 @@ fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
   cloud.is_dense = xyz.is_dense;
 }
 
-/** \a base with the fields of \a extra added, or replacing base's fields of the same name;
+/** \a base with the fields of \a extra added, or replacing base's fields of the same name in
+ * place;
  * the layout (width, height), density flag and every other field of \a base are kept, so an
  * organized scan stays organized and keeps its colours. Both must hold the same number of
  * points. */
@@ -587,15 +588,22 @@ mergeFields(const pcl::PCLPointCloud2& base, const pcl::PCLPointCloud2& extra,
   auto bytesOf = [](const pcl::PCLPointField& f) {
     return static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(1, f.count);
   };
+  // A field of base that extra also has keeps its place and takes extra's values; extra's other
+  // fields follow base's.
+  std::vector<bool> placed(extra.fields.size(), false);
   for (const auto& f : base.fields) {
     bool replaced = false;
-    for (const auto& e : extra.fields)
-      replaced = replaced || e.name == f.name;
+    for (std::size_t k = 0; k < extra.fields.size() && !replaced; ++k)
+      if (extra.fields[k].name == f.name) {
+        sources.push_back({&extra, extra.fields[k], bytesOf(extra.fields[k])});
+        placed[k] = replaced = true;
+      }
     if (!replaced)
       sources.push_back({&base, f, bytesOf(f)});
   }
-  for (const auto& e : extra.fields)
-    sources.push_back({&extra, e, bytesOf(e)});
+  for (std::size_t k = 0; k < extra.fields.size(); ++k)
+    if (!placed[k])
+      sources.push_back({&extra, extra.fields[k], bytesOf(extra.fields[k])});
   out = pcl::PCLPointCloud2();
   out.header = base.header;
   out.width = base.width;
