@@ -470,8 +470,10 @@ main(int argc, char** argv)
     viewpoint = sensor_origin.head<3>();
   std::string normal_reason = auto_normals ? "default" : "-normals " + normals_s;
   if (auto_normals) {
-    if (given_viewpoint)
-      normals_s = "viewpoint", normal_reason = "-viewpoint given";
+    if (given_viewpoint) {
+      normals_s = "viewpoint";
+      normal_reason = "-viewpoint given";
+    }
     else if (has_normals)
       normals_s = "keep";
     else if (organized || pose_given) {
