@@ -3,6 +3,7 @@
  */
 #pragma once
 
+#include <pcl_astar/cloud_arrays.h>
 #include <pcl_astar/outward_normal_estimation.h>
 
 #include <pcl/common/copy_point.h>
@@ -15,6 +16,49 @@
 #include <limits>
 #include <tuple>
 #include <type_traits>
+
+namespace pcl_astar {
+namespace detail {
+/** The entries of \a all at distinct positions: \a distinct gets the cloud index of the first
+ * point at each position (in the order of \a all), \a slot_of[k] the place in \a distinct of
+ * entry k's position. Points with a non-finite coordinate stand alone (NaN has no order). */
+template <typename PointT>
+void
+distinctPositions(const pcl::PointCloud<PointT>& cloud,
+                  const pcl::Indices& all,
+                  pcl::Indices& distinct,
+                  std::vector<std::size_t>& slot_of)
+{
+  std::vector<std::size_t> first_of(all.size());
+  std::vector<std::size_t> order;
+  order.reserve(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const PointT& p = cloud[all[k]];
+    first_of[k] = k;
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      order.push_back(k);
+  }
+  auto key = [&](std::size_t k) {
+    const PointT& p = cloud[all[k]];
+    return std::make_tuple(p.x, p.y, p.z);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  for (std::size_t t = 1; t < order.size(); ++t)
+    if (key(order[t - 1]) == key(order[t]))
+      first_of[order[t]] = first_of[order[t - 1]];
+  distinct.clear();
+  slot_of.assign(all.size(), 0);
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (first_of[k] == k) {
+      slot_of[k] = distinct.size();
+      distinct.push_back(all[k]);
+    }
+  for (std::size_t k = 0; k < all.size(); ++k)
+    slot_of[k] = slot_of[first_of[k]];
+}
+} // namespace detail
+} // namespace pcl_astar
 
 namespace pcl {
 
@@ -91,47 +135,16 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
     deinitCompute();
     return false;
   }
-  for (std::size_t k = 0; k < all.size(); ++k)
-    if (all[k] < 0 || static_cast<std::size_t>(all[k]) >= input_->size()) {
-      PCL_ERROR("[pcl::OutwardNormalEstimation::compute] Index %lld (entry %zu of the indices) "
-                "is outside the input cloud of %zu points.\n",
-                static_cast<long long>(all[k]), k, static_cast<std::size_t>(input_->size()));
-      deinitCompute();
-      return false;
-    }
+  if (!pcl_astar::checkIndices(&all, input_->size(), "pcl::OutwardNormalEstimation::compute")) {
+    deinitCompute();
+    return false;
+  }
   // Exact duplicates would fill each other's neighbourhoods (a degenerate plane fit and a
   // neighbour graph in pieces): normals are computed once per distinct position (the first
   // point there, and its given normal) and copied to the others.
-  std::vector<std::size_t> first_of(all.size());
+  std::vector<std::size_t> first_of;
   pcl::Indices idx;
-  {
-    // Finite points only are sorted (NaN has no order); each other point stands alone.
-    std::vector<std::size_t> order;
-    order.reserve(all.size());
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      const PointInT& p = (*input_)[all[k]];
-      first_of[k] = k;
-      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
-        order.push_back(k);
-    }
-    auto key = [&](std::size_t k) {
-      const PointInT& p = (*input_)[all[k]];
-      return std::make_tuple(p.x, p.y, p.z);
-    };
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
-    for (std::size_t t = 1; t < order.size(); ++t)
-      if (key(order[t - 1]) == key(order[t]))
-        first_of[order[t]] = first_of[order[t - 1]];
-    std::vector<std::size_t> slot(all.size(), 0);
-    for (std::size_t k = 0; k < all.size(); ++k)
-      if (first_of[k] == k) {
-        slot[k] = idx.size();
-        idx.push_back(all[k]);
-      }
-    for (std::size_t k = 0; k < all.size(); ++k)
-      first_of[k] = slot[first_of[k]];
-  }
+  pcl_astar::detail::distinctPositions(*input_, all, idx, first_of);
   const std::size_t duplicates = all.size() - idx.size();
   if (given_ && given_->size() != input_->size()) {
     PCL_ERROR("[pcl::OutwardNormalEstimation::compute] %zu given normals for %zu points; they "
