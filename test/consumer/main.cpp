@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Uses the installed library: a sampled cube must be one component covering every point, and
 // every point must be visible from its centre.
+#include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/epsilon_estimation.h>
 #include <pcl_astar/epsilon_visibility.h>
 #include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
@@ -64,6 +66,12 @@ main()
               rgba_components.size());
   if (!estimated || rgba_components.size() != 1)
     return 1;
+  // Functions the installed headers declare must be exported (they once were hidden).
+  pcl_astar::core::DecompositionOptions options;
+  options.validate();
+  std::printf("consumer: %s expansion, %s epsilon rule\n",
+              pcl_astar::core::toString(pcl_astar::core::Expansion::Limited),
+              pcl_astar::toString(pcl_astar::EpsilonRule::Robust));
   std::printf("consumer: %zu component(s), coverage %.3f, %zu of %zu visible from the centre\n",
               components.size(), astar.getCoverageReached(), visible.size(), cloud->size());
   return components.size() == 1 && astar.getCoverageReached() == 1.0 &&

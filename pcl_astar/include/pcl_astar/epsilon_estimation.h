@@ -33,7 +33,7 @@ enum class EpsilonRule {
   Robust
 };
 
-const char*
+PCL_ASTAR_EXPORTS const char*
 toString(EpsilonRule rule);
 
 struct EpsilonEstimate {

@@ -24,7 +24,7 @@ enum class Expansion {
   Full     ///< A*-EXPAND (Algorithm 5.2): every kernel vertex, while the visible set grows
 };
 
-const char*
+PCL_ASTAR_EXPORTS const char*
 toString(Expansion e);
 
 struct DecompositionOptions {
@@ -51,7 +51,7 @@ struct DecompositionOptions {
   std::function<void(std::size_t, double)> progress;
 
   /** \throws std::invalid_argument naming the first option out of range */
-  void
+  PCL_ASTAR_EXPORTS void
   validate() const;
 };
 
