@@ -7,6 +7,10 @@ option(PCL_ASTAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_ASTAR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PCL_ASTAR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PCL_ASTAR_BUILD_FUZZERS "Build the libFuzzer targets (needs Clang; implies the sanitizers)" OFF)
+option(PCL_ASTAR_BUILD_IO "Build pcl_astar_io, the validated PCD/PLY/OBJ loaders (needs pcl_io)" ON)
+option(PCL_ASTAR_BUILD_EXAMPLES "Build the programs of examples/ (the tests run them)" ON)
+option(PCL_ASTAR_CORE_ONLY "Build only pcl_astar_core (Eigen and Qhull, no PCL) and its tests" OFF)
+option(PCL_ASTAR_BUILD_DOCS "Add a 'doxygen' target for the API documentation (when Doxygen is found)" ON)
 if(PCL_ASTAR_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "PCL_ASTAR_BUILD_FUZZERS needs Clang (libFuzzer): configure with CXX=clang++ CC=clang")
@@ -36,9 +40,26 @@ if(PCL_ASTAR_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters features)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Qhull REQUIRED CONFIG)
+if(PCL_ASTAR_CORE_ONLY)
+  # The core and its tests, without PCL (as small_gicp builds its core alone).
+  set(PCL_ASTAR_BUILD_TOOLS OFF)
+  set(PCL_ASTAR_BUILD_BENCHMARKS OFF)
+  set(PCL_ASTAR_BUILD_FUZZERS OFF)
+  set(PCL_ASTAR_BUILD_IO OFF)
+  set(PCL_ASTAR_BUILD_EXAMPLES OFF)
+else()
+  find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree filters features)
+endif()
+if(PCL_ASTAR_BUILD_TOOLS OR PCL_ASTAR_BUILD_FUZZERS OR PCL_ASTAR_BUILD_BENCHMARKS OR
+   PCL_ASTAR_BUILD_EXAMPLES)
+  set(PCL_ASTAR_BUILD_IO ON) # they all load files through it
+endif()
+if(PCL_ASTAR_BUILD_IO)
+  # pcl_io (and with it VTK) is needed only by pcl_astar_io, the tools and the tests.
+  find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+endif()
 
 include(GNUInstallDirs)
 include(GenerateExportHeader)
@@ -49,16 +70,25 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/${PCL_ASTAR_BIN_TO_LIB}")
 
 add_subdirectory(pcl_astar)
 
-if(PCL_ASTAR_BUILD_TOOLS OR PCL_ASTAR_BUILD_TESTS OR PCL_ASTAR_BUILD_FUZZERS)
-  # pcl_io (and with it VTK) is needed only by tools and tests, never by the library.
-  find_package(PCL 1.13 REQUIRED COMPONENTS common io)
-endif()
 if(PCL_ASTAR_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
 if(PCL_ASTAR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+if(PCL_ASTAR_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(PCL_ASTAR_BUILD_DOCS)
+  find_package(Doxygen QUIET)
+  if(DOXYGEN_FOUND)
+    configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+    add_custom_target(doxygen
+      COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+      COMMENT "API documentation in ${CMAKE_CURRENT_BINARY_DIR}/doxygen/html (warnings fail)")
+  endif()
 endif()
 if(PCL_ASTAR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
@@ -69,22 +99,44 @@ endif()
 
 # ---- install and package files ----
 include(CMakePackageConfigHelpers)
-install(TARGETS pcl_astar EXPORT pcl_astarTargets
+set(PCL_ASTAR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+install(DIRECTORY pcl_astar/include/pcl_astar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(pcl_astar_installed pcl_astar_core)
+if(NOT PCL_ASTAR_CORE_ONLY)
+  list(APPEND pcl_astar_installed pcl_astar)
+endif()
+foreach(lib ${pcl_astar_installed})
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_astar/include/pcl_astar/${lib}_export.h
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_astar)
+endforeach()
+install(TARGETS ${pcl_astar_installed} EXPORT pcl_astarTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY pcl_astar/include/pcl_astar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_astar/include/pcl_astar/pcl_astar_export.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_astar)
-install(EXPORT pcl_astarTargets NAMESPACE pcl_astar::
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+install(EXPORT pcl_astarTargets NAMESPACE pcl_astar:: DESTINATION ${PCL_ASTAR_CMAKE_DIR})
+if(PCL_ASTAR_BUILD_IO)
+  # A component of its own: find_package(pcl_astar COMPONENTS io) pulls in pcl_io (and VTK).
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_astar/include/pcl_astar/pcl_astar_io_export.h
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl_astar)
+  install(TARGETS pcl_astar_io EXPORT pcl_astar_ioTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT pcl_astar_ioTargets NAMESPACE pcl_astar:: DESTINATION ${PCL_ASTAR_CMAKE_DIR})
+endif()
+if(PCL_ASTAR_CORE_ONLY)
+  set(PCL_ASTAR_WITH_PCL FALSE)
+else()
+  set(PCL_ASTAR_WITH_PCL TRUE)
+endif()
 configure_package_config_file(cmake/pcl_astarConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+  INSTALL_DESTINATION ${PCL_ASTAR_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_astarConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_astar)
+  DESTINATION ${PCL_ASTAR_CMAKE_DIR})
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_astar)

@@ -8,16 +8,16 @@ else()
 endif()
 
 add_executable(bench_models bench_models.cpp)
-target_include_directories(bench_models PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(bench_models PRIVATE pcl_astar::pcl_astar pcl_io)
+
+target_link_libraries(bench_models PRIVATE pcl_astar::pcl_astar_io)
 target_compile_definitions(bench_models PRIVATE PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
 
 # Exact visibility on the meshes through VTK (PCL's own dependency, found with pcl_io).
 find_package(VTK QUIET COMPONENTS FiltersGeneral CommonDataModel)
 if(VTK_FOUND)
   add_executable(bench_exact_visibility bench_exact_visibility.cpp)
-  target_include_directories(bench_exact_visibility PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-  target_link_libraries(bench_exact_visibility PRIVATE pcl_astar::pcl_astar pcl_io
+  
+  target_link_libraries(bench_exact_visibility PRIVATE pcl_astar::pcl_astar_io
     VTK::FiltersGeneral VTK::CommonDataModel)
   find_package(OpenMP REQUIRED)
   target_link_libraries(bench_exact_visibility PRIVATE OpenMP::OpenMP_CXX)
@@ -29,10 +29,10 @@ endif()
 
 # Uniform samples on a mesh (scaling runs, normal-orientation comparison).
 add_executable(pcl_astar_sample_mesh sample_mesh.cpp)
-target_include_directories(pcl_astar_sample_mesh PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(pcl_astar_sample_mesh PRIVATE pcl_astar::pcl_astar pcl_io)
+
+target_link_libraries(pcl_astar_sample_mesh PRIVATE pcl_astar::pcl_astar_io)
 
 add_executable(bench_normals bench_normals.cpp)
-target_include_directories(bench_normals PRIVATE ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/test)
-target_link_libraries(bench_normals PRIVATE pcl_astar::pcl_astar pcl_io)
+target_include_directories(bench_normals PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_link_libraries(bench_normals PRIVATE pcl_astar::pcl_astar_io)
 target_compile_definitions(bench_normals PRIVATE PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")

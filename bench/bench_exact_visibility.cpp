@@ -21,7 +21,8 @@
  * same queries. Also reports how many guards lie outside the mesh (vtkOBBTree::InsideOrOutside)
  * and the true star-ness of the components whose guard is inside.
  */
-#include "mesh_loading.h"
+#include <pcl_astar/io/cloud_io.h>
+#include <pcl_astar/io/mesh_io.h>
 
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/star_decomposition.h>
@@ -106,13 +107,13 @@ main(int argc, char** argv)
     std::vector<std::array<double, 3>> v;
     std::vector<std::vector<long>> faces;
     std::string error;
-    if (!std::ifstream(path) || !pcl_astar::tools::readMesh(path, ext, v, faces, error)) {
+    if (!std::ifstream(path) || !pcl_astar::io::readMesh(path, ext, v, faces, error)) {
       std::printf("| %s | (not available: %s) |\n", name.c_str(), error.c_str());
       continue;
     }
     pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-    pcl_astar::tools::MeshReport report;
-    if (!pcl_astar::tools::meshToPointNormals(v, faces, *cloud, report, error)) {
+    pcl_astar::MeshReport report;
+    if (!pcl_astar::meshToPointNormals(v, faces, *cloud, report, error)) {
       std::printf("| %s | %s |\n", name.c_str(), error.c_str());
       continue;
     }

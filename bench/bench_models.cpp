@@ -7,7 +7,8 @@
  *   bench_models [--seeds N] [--expand none|limited|full] [--models a.obj,b.ply,...]
  *                [--data DIR] [--threads N] [--coverage f] [--tree 0|1]
  */
-#include "mesh_loading.h"
+#include <pcl_astar/io/cloud_io.h>
+#include <pcl_astar/io/mesh_io.h>
 
 #include <pcl_astar/star_decomposition.h>
 
@@ -72,10 +73,10 @@ main(int argc, char** argv)
       continue;
     }
     pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-    pcl_astar::tools::MeshReport report;
+    pcl_astar::MeshReport report;
     std::string error;
     const std::string ext = name.substr(name.find_last_of('.') + 1);
-    if (!pcl_astar::tools::loadMeshAsPoints(path, ext, *cloud, report, error)) {
+    if (!pcl_astar::io::loadMeshAsPoints(path, ext, *cloud, report, error)) {
       std::printf("| %s | %s |\n", name.c_str(), error.c_str());
       continue;
     }

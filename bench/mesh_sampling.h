@@ -6,7 +6,8 @@
  */
 #pragma once
 
-#include "mesh_loading.h"
+#include <pcl_astar/io/cloud_io.h>
+#include <pcl_astar/io/mesh_io.h>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -103,8 +104,8 @@ sampleMeshFile(const std::string& path,
 {
   std::vector<std::array<double, 3>> v;
   std::vector<std::vector<long>> faces;
-  const std::string ext = pcl_astar::tools::lowerExtension(path);
-  if (!pcl_astar::tools::readMesh(path, ext, v, faces, error))
+  const std::string ext = pcl_astar::io::lowerExtension(path);
+  if (!pcl_astar::io::readMesh(path, ext, v, faces, error))
     return false;
   return sampleMesh(v, faces, n, seed, out, error);
 }

@@ -1,6 +1,5 @@
 # libFuzzer targets: configure with Clang and -DPCL_ASTAR_BUILD_FUZZERS=ON (see .ci/fuzz).
 add_executable(fuzz_load_decompose fuzz_load_decompose.cpp)
-target_include_directories(fuzz_load_decompose PRIVATE ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(fuzz_load_decompose PRIVATE pcl_astar::pcl_astar pcl_io)
+target_link_libraries(fuzz_load_decompose PRIVATE pcl_astar::pcl_astar_io)
 target_compile_options(fuzz_load_decompose PRIVATE -fsanitize=fuzzer)
 target_link_options(fuzz_load_decompose PRIVATE -fsanitize=fuzzer)

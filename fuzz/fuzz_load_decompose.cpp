@@ -9,8 +9,8 @@
  * them re-oriented on every other input (-normals orient). Any crash, sanitizer report or
  * failed check is a finding.
  */
-#include "mesh_loading.h"
-#include "tool_common.h"
+#include <pcl_astar/io/mesh_io.h>
+#include <pcl_astar/io/cloud_io.h>
 
 #include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
@@ -61,13 +61,13 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   try {
     if (ext == "pcd" || (ext == "ply" && (data[0] / 3) % 2 == 0)) {
       pcl::PCLPointCloud2 blob;
-      if (pcl_astar::tools::loadCloud(path, blob)) {
-        const bool normals = pcl_astar::tools::normalFieldCount(blob) == 3;
-        if (pcl_astar::tools::checkFields(blob, path, normals)) {
+      if (pcl_astar::io::loadCloud(path, blob)) {
+        const bool normals = pcl_astar::io::normalFieldCount(blob) == 3;
+        if (pcl_astar::io::checkFields(blob, path, normals)) {
           if (normals)
-            pcl_astar::tools::fromBlob(blob, *cloud);
+            pcl_astar::io::fromBlob(blob, *cloud);
           else
-            pcl_astar::tools::fromBlobPositionsOnly(blob, *cloud);
+            pcl_astar::io::fromBlobPositionsOnly(blob, *cloud);
           loaded = true;
           estimate = !normals;
           orient = normals && (data[0] / 6) % 2 == 1;
@@ -75,9 +75,9 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
       }
     }
     else {
-      pcl_astar::tools::MeshReport report;
+      pcl_astar::MeshReport report;
       std::string error;
-      loaded = pcl_astar::tools::loadMeshAsPoints(path, ext, *cloud, report, error);
+      loaded = pcl_astar::io::loadMeshAsPoints(path, ext, *cloud, report, error);
     }
   }
   catch (const std::exception&) {

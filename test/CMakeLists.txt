@@ -1,9 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(pcl_astar_add_test name)
+# pcl_astar_add_test(name library sources...)
+function(pcl_astar_add_test name library)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pcl_astar::pcl_astar GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}"
@@ -11,30 +12,48 @@ function(pcl_astar_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-pcl_astar_add_test(test_visibility_core test_visibility_core.cpp)
-pcl_astar_add_test(test_visibility_2d test_visibility_2d.cpp)
-pcl_astar_add_test(test_decomposition_core test_decomposition_core.cpp)
-pcl_astar_add_test(test_star_decomposition test_star_decomposition.cpp)
-pcl_astar_add_test(test_normal_orientation test_normal_orientation.cpp)
-pcl_astar_add_test(test_epsilon_visibility_filter test_epsilon_visibility_filter.cpp)
-target_link_libraries(test_epsilon_visibility_filter PRIVATE pcl_io)
+# The core's tests need only pcl_astar_core (they build with -DPCL_ASTAR_CORE_ONLY=ON).
+pcl_astar_add_test(test_visibility_core pcl_astar::pcl_astar_core test_visibility_core.cpp)
+pcl_astar_add_test(test_visibility_2d pcl_astar::pcl_astar_core test_visibility_2d.cpp)
+pcl_astar_add_test(test_decomposition_core pcl_astar::pcl_astar_core test_decomposition_core.cpp)
+if(PCL_ASTAR_CORE_ONLY)
+  return()
+endif()
+
+pcl_astar_add_test(test_star_decomposition pcl_astar::pcl_astar test_star_decomposition.cpp)
+pcl_astar_add_test(test_normal_orientation pcl_astar::pcl_astar test_normal_orientation.cpp)
+pcl_astar_add_test(test_pipeline pcl_astar::pcl_astar test_pipeline.cpp)
+pcl_astar_add_test(test_epsilon_visibility_filter pcl_astar::pcl_astar_io
+  test_epsilon_visibility_filter.cpp)
+pcl_astar_add_test(test_io pcl_astar::pcl_astar_io test_io.cpp)
 
 if(PCL_ASTAR_BUILD_TOOLS)
-  pcl_astar_add_test(test_tools test_tools.cpp)
-  target_link_libraries(test_tools PRIVATE pcl_io)
+  pcl_astar_add_test(test_tools pcl_astar::pcl_astar_io test_tools.cpp)
   target_compile_definitions(test_tools PRIVATE
     PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>"
     PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
     PCL_ASTAR_RENDER_TOOL="$<TARGET_FILE:pcl_astar_render>")
   target_link_libraries(test_tools PRIVATE PNG::PNG)
-  target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp pcl_astar_render)
-  pcl_astar_add_test(test_bad_inputs test_bad_inputs.cpp)
-  target_link_libraries(test_bad_inputs PRIVATE pcl_io)
+  pcl_astar_add_test(test_bad_inputs pcl_astar::pcl_astar_io test_bad_inputs.cpp)
   target_compile_definitions(test_bad_inputs PRIVATE
     PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
     PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
   add_dependencies(test_bad_inputs pcl_astar_decomp pcl_astar_visible)
+endif()
+
+# The examples, run on the bundled sample (box_set.pcd: three boxes with outward normals).
+if(PCL_ASTAR_BUILD_EXAMPLES)
+  set(sample ${PROJECT_SOURCE_DIR}/data/box_set.pcd)
+  add_test(NAME Example.decompose_pcd COMMAND decompose_pcd ${sample})
+  set_tests_properties(Example.decompose_pcd PROPERTIES PASS_REGULAR_EXPRESSION "component 1: ")
+  add_test(NAME Example.large_cloud_pipeline COMMAND large_cloud_pipeline ${sample} 2000)
+  # Every one of the 5940 points gets a component.
+  set_tests_properties(Example.large_cloud_pipeline PROPERTIES
+    PASS_REGULAR_EXPRESSION "5940 points, subsample 2000, [0-9]+ components, 5940 points labelled")
+  add_test(NAME Example.visibility_filter COMMAND visibility_filter ${sample} 0 0 0)
+  set_tests_properties(Example.visibility_filter PROPERTIES
+    PASS_REGULAR_EXPRESSION "[1-9][0-9]* of 5940 points are epsilon-visible")
 endif()
 
 # Regenerates the bundled sample input (not run by the tests).

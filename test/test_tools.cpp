@@ -3,7 +3,6 @@
  *
  * The command-line tools end to end: exit codes, messages, outputs written whole or not at all.
  */
-#include "large_clouds.h"
 #include "tool_runner.h"
 
 #include <png.h>
@@ -403,42 +402,6 @@ TEST_F(ToolTest, DecompEstimatesNormalsAndLabelsEveryPointOfASubsample)
   EXPECT_EQ(readAll(path("t1.pcd")), readAll(path("t2.pcd")));
 }
 
-TEST(LargeClouds, GridNearestIsExactOrDefers)
-{
-  std::mt19937 rng(5);
-  std::normal_distribution<float> g(0.f, 1.f);
-  pcl::PointCloud<pcl::PointXYZ> pts;
-  for (int i = 0; i < 3000; ++i) {
-    float v[3] = {g(rng), g(rng), g(rng)};
-    const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    pts.push_back(pcl::PointXYZ(v[0] / len, v[1] / len, v[2] / len));
-  }
-  const pcl_astar::tools::GridNearest grid(pts, 0.08);
-  std::size_t answered = 0;
-  for (int q = 0; q < 2000; ++q) {
-    // Near the sphere mostly, some far off (those must defer or still be exact).
-    const float r = q % 10 == 0 ? 3.f : 1.f + 0.02f * g(rng);
-    float v[3] = {g(rng), g(rng), g(rng)};
-    const float len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    const float x = r * v[0] / len, y = r * v[1] / len, z = r * v[2] / len;
-    double best = HUGE_VAL;
-    long arg = -1;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const double d = (pts[i].x - x) * (pts[i].x - x) + (pts[i].y - y) * (pts[i].y - y) +
-                       (pts[i].z - z) * (pts[i].z - z);
-      if (d < best) {
-        best = d;
-        arg = static_cast<long>(i);
-      }
-    }
-    const long got = grid.nearest(x, y, z);
-    if (got >= 0) {
-      ++answered;
-      EXPECT_EQ(got, arg) << "query " << q;
-    }
-  }
-  EXPECT_GT(answered, 1500u); // the grid answers the near queries itself
-}
 
 TEST_F(ToolTest, DecompDefaultOutputNameAndMeshInput)
 {

@@ -4,8 +4,9 @@
  * pcl_astar_decomp: approximate star-shaped decomposition of a cloud (or mesh) with outward
  * normals (Lien 2007). Writes the cloud labelled by component, the guards, a JSON summary.
  */
-#include "large_clouds.h"
-#include "mesh_loading.h"
+#include <pcl_astar/normal_transfer.h>
+#include <pcl_astar/subsample.h>
+#include <pcl_astar/io/mesh_io.h>
 #include "render.h"
 #include "safe_output.h"
 #include "tool_common.h"
@@ -218,7 +219,7 @@ main(int argc, char** argv)
                   : input) +
              "_astar.pcd";
   }
-  if (pcl_astar::tools::lowerExtension(output) != "pcd") {
+  if (pcl_astar::io::lowerExtension(output) != "pcd") {
     print_error("The output %s must be a .pcd file.\n", output.c_str());
     return 1;
   }
@@ -349,11 +350,11 @@ main(int argc, char** argv)
   const std::string guards_path = stringArg(argc, argv, "-guards", "");
   const std::string json_path = stringArg(argc, argv, "-json", "");
   const std::string png_path = stringArg(argc, argv, "-png", "");
-  if (!png_path.empty() && pcl_astar::tools::lowerExtension(png_path) != "png") {
+  if (!png_path.empty() && pcl_astar::io::lowerExtension(png_path) != "png") {
     print_error("-png %s must be a .png file.\n", png_path.c_str());
     return 1;
   }
-  if (!guards_path.empty() && pcl_astar::tools::lowerExtension(guards_path) != "pcd") {
+  if (!guards_path.empty() && pcl_astar::io::lowerExtension(guards_path) != "pcd") {
     print_error("-guards %s must be a .pcd file.\n", guards_path.c_str());
     return 1;
   }
@@ -371,7 +372,7 @@ main(int argc, char** argv)
   // ---- load ----
   TicToc tt;
   tt.tic();
-  const std::string ext = pcl_astar::tools::lowerExtension(input);
+  const std::string ext = pcl_astar::io::lowerExtension(input);
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   std::string source_kind = "cloud";
   std::string normal_source; // where the normals of the input came from
@@ -386,14 +387,14 @@ main(int argc, char** argv)
                   input.c_str());
       return 1;
     }
-    if (!pcl_astar::tools::checkInputFile(input))
+    if (!pcl_astar::io::checkInputFile(input))
       return 1;
     bool is_mesh = ext == "obj";
     if (ext == "ply") {
       // A PLY with faces is a mesh; without, a cloud that must carry normals.
       long long faces = 0;
       std::string why;
-      if (!pcl_astar::tools::validatePlyHeader(input, why, &faces)) {
+      if (!pcl_astar::io::validatePlyHeader(input, why, &faces)) {
         print_error("Cannot parse %s as a PLY file (truncated or malformed): %s.\n",
                     input.c_str(), why.c_str());
         return 1;
@@ -401,18 +402,18 @@ main(int argc, char** argv)
       is_mesh = faces > 0;
     }
     if (is_mesh) {
-      pcl_astar::tools::MeshReport report;
+      pcl_astar::MeshReport report;
       std::string error;
-      if (!pcl_astar::tools::loadMeshAsPoints(input, ext, *cloud, report, error)) {
+      if (!pcl_astar::io::loadMeshAsPoints(input, ext, *cloud, report, error)) {
         print_error("Cannot use %s as a mesh: %s.\n", input.c_str(), error.c_str());
         return 1;
       }
       source_kind = "mesh";
-      has_normals = report.normals != pcl_astar::tools::MeshReport::Normals::None;
-      normal_source = report.normals == pcl_astar::tools::MeshReport::Normals::Faces
+      has_normals = report.normals != pcl_astar::MeshReport::Normals::None;
+      normal_source = report.normals == pcl_astar::MeshReport::Normals::Faces
                           ? "faces (area-weighted, by the winding)"
                           : has_normals ? "the file's vertex normals" : "none";
-      if (report.normals == pcl_astar::tools::MeshReport::Normals::File)
+      if (report.normals == pcl_astar::MeshReport::Normals::File)
         print_info("Using the vertex normals stored in %s (not normals from the faces).\n",
                    input.c_str());
       else if (!has_normals)
@@ -426,10 +427,10 @@ main(int argc, char** argv)
                    report.isolated_vertices);
     }
     else {
-      if (!pcl_astar::tools::loadCloud(input, blob, &sensor_origin, &sensor_orientation))
+      if (!pcl_astar::io::loadCloud(input, blob, &sensor_origin, &sensor_orientation))
         return 1;
       organized = blob.height > 1;
-      const int normal_fields = pcl_astar::tools::normalFieldCount(blob);
+      const int normal_fields = pcl_astar::io::normalFieldCount(blob);
       if (normal_fields != 0 && normal_fields != 3) {
         print_error("Input %s has only %d of the fields normal_x normal_y normal_z: give all "
                     "three, or none to have them estimated.\n",
@@ -438,12 +439,12 @@ main(int argc, char** argv)
       }
       has_normals = normal_fields == 3;
       normal_source = has_normals ? "the file's normal fields" : "none";
-      if (!pcl_astar::tools::checkFields(blob, input, has_normals))
+      if (!pcl_astar::io::checkFields(blob, input, has_normals))
         return 1;
       if (has_normals)
-        pcl_astar::tools::fromBlob(blob, *cloud);
+        pcl_astar::io::fromBlob(blob, *cloud);
       else
-        pcl_astar::tools::fromBlobPositionsOnly(blob, *cloud);
+        pcl_astar::io::fromBlobPositionsOnly(blob, *cloud);
     }
   }
   catch (const std::exception& e) {
@@ -593,11 +594,15 @@ main(int argc, char** argv)
   pcl::PointCloud<pcl::PointNormal>::Ptr work = cloud;
   if (voxel > 0.0 || (max_points > 0 && cloud->size() > static_cast<std::size_t>(max_points))) {
     tt.tic();
+    pcl::StarSubsample<pcl::PointNormal> sub;
+    sub.setInputCloud(cloud);
+    sub.setVoxelSize(voxel);
+    sub.setMaxPoints(static_cast<std::size_t>(max_points));
+    sub.setSeed(static_cast<std::uint64_t>(seed));
     pcl::Indices keep;
-    std::string why;
-    if (!pcl_astar::tools::subsample(*cloud, voxel, static_cast<std::size_t>(max_points),
-                                     static_cast<std::uint64_t>(seed), keep, why)) {
-      print_error("%s\n", why.c_str());
+    sub.filter(keep);
+    if (!sub.getError().empty()) {
+      print_error("-%s\n", sub.getError().c_str());
       return 1;
     }
     work.reset(new pcl::PointCloud<pcl::PointNormal>);
@@ -720,7 +725,10 @@ main(int argc, char** argv)
                  "sparse sampling); check the result, or try a larger -normal-k.\n");
     if (subsampled) {
       tt.tic();
-      pcl_astar::tools::transferNormals(*work, *cloud, estimating);
+      pcl_astar::transferNormals(*work, *cloud,
+                                 estimating ? pcl_astar::NormalTransfer::Copy
+                                            : pcl_astar::NormalTransfer::SignOnly,
+                                 static_cast<int>(threads));
       print_info("Normals carried to all %zu points from their nearest subsample point in "
                  "%.3f s.\n",
                  cloud->size(), tt.toc() / 1000.0);
@@ -885,7 +893,7 @@ main(int argc, char** argv)
         std::memcpy(&extra.data[16 * i], n, 12);
         std::memcpy(&extra.data[16 * i + 12], &labels[i], 4);
       }
-      pcl_astar::tools::mergeFields(blob, extra, merged);
+      pcl_astar::io::mergeFields(blob, extra, merged);
       merged.is_dense = false;
       written = writer.writeBinary(outputs.tempPath(out_cloud), merged, sensor_origin,
                                    sensor_orientation);

@@ -42,7 +42,7 @@ main(int argc, char** argv)
   }
   const std::string cloud_path = files[0], out_path = files.back();
   const std::string guards_path = files.size() == 3 ? files[1] : "";
-  if (pcl_astar::tools::lowerExtension(out_path) != "png") {
+  if (pcl_astar::io::lowerExtension(out_path) != "png") {
     print_error("The output %s must be a .png file.\n", out_path.c_str());
     return 1;
   }
@@ -59,21 +59,21 @@ main(int argc, char** argv)
     return 1;
   try {
     pcl::PCLPointCloud2 blob;
-    if (!pcl_astar::tools::loadCloud(cloud_path, blob) ||
-        !pcl_astar::tools::checkFields(blob, cloud_path, false))
+    if (!pcl_astar::io::loadCloud(cloud_path, blob) ||
+        !pcl_astar::io::checkFields(blob, cloud_path, false))
       return 1;
-    const bool labelled = pcl_astar::tools::hasField(blob, "label");
+    const bool labelled = pcl_astar::io::hasField(blob, "label");
     if (!labelled)
       print_warn("%s has no 'label' field: all points drawn grey.\n", cloud_path.c_str());
-    const bool normals = pcl_astar::tools::hasField(blob, "normal_x");
+    const bool normals = pcl_astar::io::hasField(blob, "normal_x");
     pcl::PointCloud<pcl::PointXYZL> xyzl;
     pcl::PointCloud<pcl::Normal> nrm;
-    pcl_astar::tools::fromBlob(blob, xyzl);
+    pcl_astar::io::fromBlob(blob, xyzl);
     if (normals) {
       // (pcl::Normal has a curvature field our outputs do not carry: silence that warning.)
       const auto level = pcl::console::getVerbosityLevel();
       pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-      pcl_astar::tools::fromBlob(blob, nrm);
+      pcl_astar::io::fromBlob(blob, nrm);
       pcl::console::setVerbosityLevel(level);
     }
     std::vector<pcl_astar::tools::RenderPoint> pts;
@@ -94,12 +94,12 @@ main(int argc, char** argv)
     std::vector<pcl_astar::tools::RenderGuard> guards;
     if (!guards_path.empty()) {
       pcl::PCLPointCloud2 gblob;
-      if (!pcl_astar::tools::loadCloud(guards_path, gblob) ||
-          !pcl_astar::tools::checkFields(gblob, guards_path, false))
+      if (!pcl_astar::io::loadCloud(guards_path, gblob) ||
+          !pcl_astar::io::checkFields(gblob, guards_path, false))
         return 1;
-      const bool glabel = pcl_astar::tools::hasField(gblob, "label");
+      const bool glabel = pcl_astar::io::hasField(gblob, "label");
       pcl::PointCloud<pcl::PointXYZL> g;
-      pcl_astar::tools::fromBlob(gblob, g);
+      pcl_astar::io::fromBlob(gblob, g);
       for (std::size_t i = 0; i < g.size(); ++i) {
         const auto c =
             pcl_astar::labelColour(glabel ? g[i].label : static_cast<std::uint32_t>(i + 1));

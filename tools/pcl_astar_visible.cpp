@@ -74,7 +74,7 @@ main(int argc, char** argv)
     return 1;
   }
   const std::string input = files[0], output = files[1];
-  if (pcl_astar::tools::lowerExtension(output) != "pcd") {
+  if (pcl_astar::io::lowerExtension(output) != "pcd") {
     print_error("The output %s must be a .pcd file.\n", output.c_str());
     return 1;
   }
@@ -130,7 +130,7 @@ main(int argc, char** argv)
   print_value("%s ", input.c_str());
   pcl::PCLPointCloud2 blob;
   try {
-    if (!pcl_astar::tools::loadCloud(input, blob))
+    if (!pcl_astar::io::loadCloud(input, blob))
       return 1;
   }
   catch (const std::exception& e) {
@@ -142,10 +142,10 @@ main(int argc, char** argv)
   print_info(" ms : ");
   print_value("%u", blob.width * blob.height);
   print_info(" points]\n");
-  if (!pcl_astar::tools::checkFields(blob, input, true))
+  if (!pcl_astar::io::checkFields(blob, input, true))
     return 1;
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  pcl_astar::tools::fromBlob(blob, *cloud);
+  pcl_astar::io::fromBlob(blob, *cloud);
   if (cloud->empty())
     print_warn("The input %s has no points; the output will be empty.\n", input.c_str());
 

@@ -201,13 +201,13 @@ computeKernel(const float* positions,
   return k;
 }
 
-template PCL_ASTAR_EXPORTS Kernel<2>
+template PCL_ASTAR_CORE_EXPORTS Kernel<2>
 computeKernel<2>(const float*, const float*, const std::vector<std::uint32_t>&, const double*,
                  const double*, const double*);
-template PCL_ASTAR_EXPORTS Kernel<3>
+template PCL_ASTAR_CORE_EXPORTS Kernel<3>
 computeKernel<3>(const float*, const float*, const std::vector<std::uint32_t>&, const double*,
                  const double*, const double*);
-template PCL_ASTAR_EXPORTS Kernel<4>
+template PCL_ASTAR_CORE_EXPORTS Kernel<4>
 computeKernel<4>(const float*, const float*, const std::vector<std::uint32_t>&, const double*,
                  const double*, const double*);
 

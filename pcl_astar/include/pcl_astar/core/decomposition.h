@@ -5,7 +5,7 @@
 
 #include <pcl_astar/core/kernel.h>
 #include <pcl_astar/core/visibility.h>
-#include <pcl_astar/pcl_astar_export.h>
+#include <pcl_astar/pcl_astar_core_export.h>
 
 #include <array>
 #include <cstddef>
@@ -24,7 +24,7 @@ enum class Expansion {
   Full     ///< A*-EXPAND (Algorithm 5.2): every kernel vertex, while the visible set grows
 };
 
-PCL_ASTAR_EXPORTS const char*
+PCL_ASTAR_CORE_EXPORTS const char*
 toString(Expansion e);
 
 struct DecompositionOptions {
@@ -51,7 +51,7 @@ struct DecompositionOptions {
   std::function<void(std::size_t, double)> progress;
 
   /** \throws std::invalid_argument naming the first option out of range */
-  PCL_ASTAR_EXPORTS void
+  PCL_ASTAR_CORE_EXPORTS void
   validate() const;
 };
 
@@ -87,7 +87,7 @@ struct DecompositionResult {
  * candidate order.
  */
 template <int D>
-class PCL_ASTAR_EXPORTS StarDecomposer
+class PCL_ASTAR_CORE_EXPORTS StarDecomposer
 {
 public:
   /** \throws std::invalid_argument on invalid options */
@@ -164,7 +164,7 @@ extern template class StarDecomposer<4>;
  * \param progress optional, called after each guard with (guards done, guards)
  * \throws std::invalid_argument for an epsilon outside (0, pi/2] or a non-finite guard */
 template <int D>
-PCL_ASTAR_EXPORTS std::vector<std::int32_t>
+PCL_ASTAR_CORE_EXPORTS std::vector<std::int32_t>
 assignToGuards(const PointData<D>& data,
                double epsilon,
                const std::vector<std::array<double, D>>& guards,

@@ -3,7 +3,7 @@
  */
 #pragma once
 
-#include <pcl_astar/pcl_astar_export.h>
+#include <pcl_astar/pcl_astar_core_export.h>
 
 #include <array>
 #include <cstddef>
@@ -50,7 +50,7 @@ struct Kernel {
  * repeated planes are fine for Qhull. A visible set of one point gives the box cut by one plane.
  */
 template <int D>
-PCL_ASTAR_EXPORTS Kernel<D>
+PCL_ASTAR_CORE_EXPORTS Kernel<D>
 computeKernel(const float* positions,
               const float* normals,
               const std::vector<std::uint32_t>& visible,

@@ -3,7 +3,7 @@
  */
 #pragma once
 
-#include <pcl_astar/pcl_astar_export.h>
+#include <pcl_astar/pcl_astar_core_export.h>
 
 #include <array>
 #include <cstddef>
@@ -47,7 +47,7 @@ struct BoxNode {
  * leaf whatever its size.
  */
 template <int D>
-class PCL_ASTAR_EXPORTS PointData
+class PCL_ASTAR_CORE_EXPORTS PointData
 {
 public:
   /** \param[in] positions n*D coordinates, point after point

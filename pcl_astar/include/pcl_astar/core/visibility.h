@@ -5,7 +5,7 @@
 
 #include <pcl_astar/core/bucket_grid.h>
 #include <pcl_astar/core/point_data.h>
-#include <pcl_astar/pcl_astar_export.h>
+#include <pcl_astar/pcl_astar_core_export.h>
 
 #include <cmath>
 #include <cstddef>
@@ -58,7 +58,7 @@ struct QueryStats {
  * thread: queries on different objects over the same PointData may run concurrently.
  */
 template <int D>
-class PCL_ASTAR_EXPORTS EpsilonVisibilityQuery
+class PCL_ASTAR_CORE_EXPORTS EpsilonVisibilityQuery
 {
 public:
   /** \throws std::invalid_argument for an epsilon outside (0, pi/2] */

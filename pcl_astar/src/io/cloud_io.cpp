@@ -1,0 +1,578 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl_astar/io/cloud_io.h>
+
+#include <pcl/common/io.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <vector>
+
+namespace pcl_astar {
+namespace io {
+
+std::string
+lowerExtension(const std::string& path)
+{
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+bool
+checkInputFile(const std::string& path)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    pcl::console::print_error("Cannot open input file %s (missing or unreadable).\n",
+                              path.c_str());
+    return false;
+  }
+  if (S_ISDIR(st.st_mode)) {
+    pcl::console::print_error("Input %s is a directory, not a point cloud or mesh file.\n",
+                              path.c_str());
+    return false;
+  }
+  if (!std::ifstream(path)) {
+    pcl::console::print_error("Cannot open input file %s (missing or unreadable).\n",
+                              path.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool
+validatePcdHeader(const std::string& path, std::string& error)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::vector<std::string> fields, sizes, types, counts;
+  long long width = -1, height = -1, points = -1;
+  std::string data;
+  std::size_t header_bytes = 0;
+  auto words = [](const std::string& l) {
+    std::vector<std::string> w;
+    std::string cur;
+    for (const char c : l) {
+      if (c == ' ' || c == '\t' || c == '\r') {
+        if (!cur.empty())
+          w.push_back(cur);
+        cur.clear();
+      }
+      else
+        cur += c;
+    }
+    if (!cur.empty())
+      w.push_back(cur);
+    return w;
+  };
+  auto integer = [](const std::string& w, long long& v) {
+    if (w.empty() || w.size() > 18)
+      return false;
+    for (const char c : w)
+      if (c < '0' || c > '9')
+        return false;
+    v = std::stoll(w);
+    return true;
+  };
+  while (header_bytes < (1u << 20) && std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    const auto w = words(line);
+    if (w.empty() || w[0][0] == '#')
+      continue;
+    const std::string& key = w[0];
+    const std::vector<std::string> rest(w.begin() + 1, w.end());
+    if (key == "VERSION" || key == "VIEWPOINT")
+      continue;
+    if (key == "FIELDS" || key == "COLUMNS")
+      fields = rest;
+    else if (key == "SIZE")
+      sizes = rest;
+    else if (key == "TYPE")
+      types = rest;
+    else if (key == "COUNT")
+      counts = rest;
+    else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      long long v = 0;
+      if (rest.size() != 1 || !integer(rest[0], v)) {
+        error = key + " must be one non-negative whole number";
+        return false;
+      }
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
+    }
+    else if (key == "DATA") {
+      if (rest.size() != 1 || (rest[0] != "ascii" && rest[0] != "binary" &&
+                               rest[0] != "binary_compressed")) {
+        error = "DATA must be ascii, binary or binary_compressed";
+        return false;
+      }
+      data = rest[0];
+      break;
+    }
+    else {
+      error = "unknown header line '" + key + "'";
+      return false;
+    }
+  }
+  if (data.empty()) {
+    error = "no DATA line in the header";
+    return false;
+  }
+  // PCL 1.13's reader does not stop at DATA: it goes on taking lines as header lines while their
+  // first word begins with a header keyword (matched as a prefix: "COLUMNS.975" is a FIELDS
+  // line). Such a line after DATA redefines the fields behind the validated header (an empty
+  // field list made PCL's ASCII reader crash: shared/data/bad/columns_line_segfault.pcd), so
+  // it is refused here. Empty lines, comments and VERSION lines PCL skips, and so does this.
+  for (int guard = 0; guard < 4096 && std::getline(in, line); ++guard) {
+    const auto w = words(line);
+    if (w.empty() || w[0][0] == '#' || w[0].rfind("VERSION", 0) == 0)
+      continue;
+    for (const char* keyword : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+                                "VIEWPOINT", "POINTS", "DATA"})
+      if (w[0].rfind(keyword, 0) == 0) {
+        error = "a header line '" + w[0].substr(0, 40) + "' follows the DATA line (PCL would "
+                "read it as part of the header)";
+        return false;
+      }
+    break;
+  }
+  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
+      (!counts.empty() && counts.size() != fields.size())) {
+    error = "FIELDS, SIZE, TYPE and COUNT must be present and list as many entries";
+    return false;
+  }
+  long long step = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    long long size = 0, count = 1;
+    if (!integer(sizes[i], size) || (size != 1 && size != 2 && size != 4 && size != 8)) {
+      error = "SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8";
+      return false;
+    }
+    if (types[i] != "F" && types[i] != "I" && types[i] != "U") {
+      error = "TYPE of field '" + fields[i] + "' must be F, I or U";
+      return false;
+    }
+    if (!counts.empty() && (!integer(counts[i], count) || count < 1 || count > 1000000)) {
+      error = "COUNT of field '" + fields[i] + "' must be a positive whole number";
+      return false;
+    }
+    step += size * count;
+  }
+  if (width < 0 || height < 0 || points < 0) {
+    error = "WIDTH, HEIGHT and POINTS must all be given";
+    return false;
+  }
+  if (width * height != points) {
+    error = "WIDTH x HEIGHT differs from POINTS";
+    return false;
+  }
+  if (data == "binary") {
+    in.clear();
+    in.seekg(0, std::ios::end);
+    const long long file = static_cast<long long>(in.tellg());
+    if (points > 0 && file - static_cast<long long>(header_bytes) < points * step) {
+      error = "the binary data is shorter than POINTS x the point size (truncated)";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool
+validatePlyHeader(const std::string& path, std::string& error, long long* faces)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
+    error = "it does not start with 'ply'";
+    return false;
+  }
+  std::size_t header_bytes = line.size() + 1;
+  bool binary = false, seen_format = false, ended = false;
+  struct Element {
+    long long count = 0;
+    long long min_bytes = 0;
+  };
+  std::vector<Element> elements;
+  if (faces)
+    *faces = 0;
+  auto type_size = [](const std::string& t) -> int {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
+      return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
+      return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+        t == "float32")
+      return 4;
+    if (t == "double" || t == "float64")
+      return 8;
+    return 0;
+  };
+  while (header_bytes < (1u << 20) && std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key.empty() || key == "comment" || key == "obj_info")
+      continue;
+    if (key == "format") {
+      std::string f;
+      ss >> f;
+      if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") {
+        error = "unknown format '" + f + "'";
+        return false;
+      }
+      binary = f != "ascii";
+      seen_format = true;
+    }
+    else if (key == "element") {
+      std::string name, count;
+      ss >> name >> count;
+      if (count.empty() || count.size() > 12 ||
+          count.find_first_not_of("0123456789") != std::string::npos) {
+        error = "element '" + name + "' has no valid count";
+        return false;
+      }
+      elements.push_back({std::stoll(count), 0});
+      if (faces && name == "face")
+        *faces = elements.back().count;
+    }
+    else if (key == "property") {
+      if (elements.empty()) {
+        error = "a property comes before any element";
+        return false;
+      }
+      std::string type;
+      ss >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        ss >> count_type >> item_type;
+        if (!type_size(count_type) || !type_size(item_type)) {
+          error = "unknown list property types";
+          return false;
+        }
+        elements.back().min_bytes += binary ? type_size(count_type) : 2;
+      }
+      else {
+        if (!type_size(type)) {
+          error = "unknown property type '" + type + "'";
+          return false;
+        }
+        elements.back().min_bytes += binary ? type_size(type) : 2;
+      }
+    }
+    else if (key == "end_header") {
+      ended = true;
+      break;
+    }
+    else {
+      error = "unknown header line '" + key + "'";
+      return false;
+    }
+  }
+  if (!seen_format || !ended) {
+    error = "the header has no format line or no end_header";
+    return false;
+  }
+  in.seekg(0, std::ios::end);
+  const long double body = static_cast<long double>(in.tellg()) - header_bytes;
+  long double need = 0;
+  for (const auto& e : elements)
+    need += static_cast<long double>(e.count) * e.min_bytes;
+  if (need > body + 1) {
+    error = "the header declares more data than the file holds";
+    return false;
+  }
+  return true;
+}
+
+int
+convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
+{
+  static const char* names[] = {"x", "y", "z", "normal_x", "normal_y", "normal_z"};
+  std::vector<bool> convert(cloud.fields.size(), false);
+  int converted = 0;
+  for (std::size_t k = 0; k < cloud.fields.size(); ++k)
+    for (const char* n : names)
+      if (cloud.fields[k].name == n && cloud.fields[k].datatype == pcl::PCLPointField::FLOAT64 &&
+          cloud.fields[k].count == 1 && cloud.fields[k].offset + 8 <= cloud.point_step) {
+        convert[k] = true;
+        ++converted;
+      }
+  if (!converted)
+    return 0;
+  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
+  if (n * cloud.point_step > cloud.data.size())
+    return 0; // a short cloud: the caller's size check reports it
+  pcl::PCLPointCloud2 out = cloud;
+  out.data.clear();
+  std::uint32_t offset = 0;
+  std::vector<std::size_t> bytes(cloud.fields.size());
+  for (std::size_t k = 0; k < cloud.fields.size(); ++k) {
+    auto& f = out.fields[k];
+    bytes[k] = convert[k] ? 8
+                          : static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) *
+                                std::max<std::uint32_t>(1, f.count);
+    f.offset = offset;
+    if (convert[k])
+      f.datatype = pcl::PCLPointField::FLOAT32;
+    offset += static_cast<std::uint32_t>(convert[k] ? 4 : bytes[k]);
+  }
+  out.point_step = offset;
+  out.row_step = out.point_step * out.width;
+  out.data.resize(n * out.point_step);
+  std::size_t inexact = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < cloud.fields.size(); ++k) {
+      const std::uint8_t* src = &cloud.data[i * cloud.point_step + cloud.fields[k].offset];
+      std::uint8_t* dst = &out.data[i * out.point_step + out.fields[k].offset];
+      if (!convert[k]) {
+        std::memcpy(dst, src, bytes[k]);
+        continue;
+      }
+      double d;
+      std::memcpy(&d, src, 8);
+      const float f = static_cast<float>(d);
+      if (std::isfinite(d) && static_cast<double>(f) != d) {
+        ++inexact;
+        worst = std::max(worst, std::abs(static_cast<double>(f) - d));
+      }
+      std::memcpy(dst, &f, 4);
+    }
+  cloud = std::move(out);
+  if (inexact > 0)
+    pcl::console::print_warn("%s stores coordinates or normals as doubles: converted to float "
+                             "(PCL's precision); %zu values were rounded, by up to %g.\n",
+                             path.c_str(), inexact, worst);
+  else
+    pcl::console::print_info("%s stores coordinates or normals as doubles: converted to float "
+                             "without loss.\n",
+                             path.c_str());
+  return converted;
+}
+
+bool
+loadCloud(const std::string& path,
+          pcl::PCLPointCloud2& cloud,
+          Eigen::Vector4f* origin,
+          Eigen::Quaternionf* orientation)
+{
+  Eigen::Vector4f origin_read = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation_read = Eigen::Quaternionf::Identity();
+  int version = 0;
+  const std::string ext = lowerExtension(path);
+  if (ext != "pcd" && ext != "ply") {
+    pcl::console::print_error("Unknown input extension '%s' of %s: expected .pcd or .ply.\n",
+                              ext.c_str(), path.c_str());
+    return false;
+  }
+  if (!checkInputFile(path))
+    return false;
+  std::ifstream probe(path, std::ios::binary);
+  probe.seekg(0, std::ios::end);
+  if (probe.tellg() <= 0) {
+    pcl::console::print_error("Input file %s is empty.\n", path.c_str());
+    return false;
+  }
+  probe.close();
+  int rc = -1;
+  if (ext == "pcd") {
+    std::string why;
+    if (!validatePcdHeader(path, why)) {
+      pcl::console::print_error("Cannot parse %s as a PCD file (truncated or malformed): %s.\n",
+                                path.c_str(), why.c_str());
+      return false;
+    }
+    pcl::PCDReader reader;
+    rc = reader.read(path, cloud, origin_read, orientation_read, version);
+  }
+  else {
+    std::string why;
+    if (!validatePlyHeader(path, why)) {
+      pcl::console::print_error("Cannot parse %s as a PLY file (truncated or malformed): %s.\n",
+                                path.c_str(), why.c_str());
+      return false;
+    }
+    // Read as a cloud (no faces, or an empty face element, as Open3D's point-cloud PLYs
+    // have): PCL's warnings about the face element's list property are noise here.
+    pcl::PLYReader reader;
+    const auto level = pcl::console::getVerbosityLevel();
+    if (level < pcl::console::L_DEBUG)
+      pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+    rc = reader.read(path, cloud, origin_read, orientation_read, version);
+    pcl::console::setVerbosityLevel(level);
+  }
+  if (rc < 0) {
+    pcl::console::print_error("Cannot parse %s as a %s file (truncated or malformed).\n",
+                              path.c_str(), ext == "pcd" ? "PCD" : "PLY");
+    return false;
+  }
+  if (static_cast<std::size_t>(cloud.width) * cloud.height * cloud.point_step > cloud.data.size()) {
+    pcl::console::print_error("Input file %s declares more points than it holds.\n",
+                              path.c_str());
+    return false;
+  }
+  convertDoubleFields(cloud, path);
+  if (origin)
+    *origin = origin_read;
+  if (orientation)
+    *orientation = orientation_read;
+  return true;
+}
+
+bool
+hasField(const pcl::PCLPointCloud2& cloud, const std::string& name)
+{
+  for (const auto& f : cloud.fields)
+    if (f.name == name)
+      return true;
+  return false;
+}
+
+bool
+checkFloatField(const pcl::PCLPointCloud2& cloud, const std::string& path, const std::string& name)
+{
+  for (const auto& f : cloud.fields)
+    if (f.name == name) {
+      if (f.datatype != pcl::PCLPointField::FLOAT32 || f.count != 1) {
+        pcl::console::print_error("Input %s: field '%s' is not one 4-byte float (datatype %d, "
+                                  "count %u); expected a float or double (SIZE 4 or 8, TYPE "
+                                  "F, COUNT 1).\n",
+                                  path.c_str(), name.c_str(), static_cast<int>(f.datatype),
+                                  f.count);
+        return false;
+      }
+      if (f.offset + 4 > cloud.point_step) {
+        pcl::console::print_error("Input %s: field '%s' lies outside the point record.\n",
+                                  path.c_str(), name.c_str());
+        return false;
+      }
+      return true;
+    }
+  return false;
+}
+
+bool
+checkFields(const pcl::PCLPointCloud2& cloud, const std::string& path, bool need_normals)
+{
+  for (const char* f : {"x", "y", "z"}) {
+    if (!hasField(cloud, f)) {
+      pcl::console::print_error("Input %s has no '%s' field.\n", path.c_str(), f);
+      return false;
+    }
+    if (!checkFloatField(cloud, path, f))
+      return false;
+  }
+  if (need_normals)
+    for (const char* f : {"normal_x", "normal_y", "normal_z"}) {
+      if (!hasField(cloud, f)) {
+        pcl::console::print_error(
+            "Input %s has no '%s' field: this tool needs outward normals "
+            "(normal_x normal_y normal_z) on every point; estimate and orient them first.\n",
+            path.c_str(), f);
+        return false;
+      }
+      if (!checkFloatField(cloud, path, f))
+        return false;
+    }
+  return true;
+}
+
+int
+normalFieldCount(const pcl::PCLPointCloud2& cloud)
+{
+  return hasField(cloud, "normal_x") + hasField(cloud, "normal_y") + hasField(cloud, "normal_z");
+}
+
+void
+fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointNormal>& cloud)
+{
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  fromBlob(blob, xyz);
+  cloud.resize(xyz.size());
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    auto& p = cloud[i];
+    p.x = xyz[i].x;
+    p.y = xyz[i].y;
+    p.z = xyz[i].z;
+    p.normal_x = p.normal_y = p.normal_z = p.curvature = 0.f;
+  }
+  cloud.width = xyz.width;
+  cloud.height = xyz.height;
+  cloud.is_dense = xyz.is_dense;
+}
+
+void
+mergeFields(const pcl::PCLPointCloud2& base, const pcl::PCLPointCloud2& extra,
+            pcl::PCLPointCloud2& out)
+{
+  struct Source {
+    const pcl::PCLPointCloud2* cloud;
+    pcl::PCLPointField field;
+    std::size_t bytes;
+  };
+  std::vector<Source> sources;
+  auto bytesOf = [](const pcl::PCLPointField& f) {
+    return static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(1, f.count);
+  };
+  // A field of base that extra also has keeps its place and takes extra's values; extra's other
+  // fields follow base's.
+  std::vector<bool> placed(extra.fields.size(), false);
+  for (const auto& f : base.fields) {
+    bool replaced = false;
+    for (std::size_t k = 0; k < extra.fields.size() && !replaced; ++k)
+      if (extra.fields[k].name == f.name) {
+        sources.push_back({&extra, extra.fields[k], bytesOf(extra.fields[k])});
+        placed[k] = replaced = true;
+      }
+    if (!replaced)
+      sources.push_back({&base, f, bytesOf(f)});
+  }
+  for (std::size_t k = 0; k < extra.fields.size(); ++k)
+    if (!placed[k])
+      sources.push_back({&extra, extra.fields[k], bytesOf(extra.fields[k])});
+  out = pcl::PCLPointCloud2();
+  out.header = base.header;
+  out.width = base.width;
+  out.height = base.height;
+  out.is_bigendian = base.is_bigendian;
+  out.is_dense = base.is_dense && extra.is_dense;
+  std::uint32_t offset = 0;
+  for (const auto& src : sources) {
+    pcl::PCLPointField f = src.field;
+    f.offset = offset;
+    offset += static_cast<std::uint32_t>(src.bytes);
+    out.fields.push_back(f);
+  }
+  out.point_step = offset;
+  out.row_step = out.point_step * out.width;
+  const std::size_t n = static_cast<std::size_t>(base.width) * base.height;
+  out.data.resize(n * out.point_step);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < sources.size(); ++k) {
+      const auto& src = sources[k];
+      std::memcpy(&out.data[i * out.point_step + out.fields[k].offset],
+                  &src.cloud->data[i * src.cloud->point_step + src.field.offset], src.bytes);
+    }
+}
+
+} // namespace io
+} // namespace pcl_astar

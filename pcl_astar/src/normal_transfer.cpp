@@ -1,0 +1,199 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl_astar/core/threads.h>
+#include <pcl_astar/normal_orientation.h>
+#include <pcl_astar/normal_transfer.h>
+
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pcl_astar {
+
+GridNearest::GridNearest(const pcl::PointCloud<pcl::PointXYZ>& pts, double cell)
+: pts_(pts), cell_(cell)
+{
+  if (pts.empty() || !(cell > 0.0) || !std::isfinite(cell))
+    return;
+  lo_[0] = lo_[1] = lo_[2] = HUGE_VAL;
+  for (const auto& p : pts) {
+    lo_[0] = std::min<double>(lo_[0], p.x);
+    lo_[1] = std::min<double>(lo_[1], p.y);
+    lo_[2] = std::min<double>(lo_[2], p.z);
+  }
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    std::uint64_t k;
+    if (!key(pts[i].x, pts[i].y, pts[i].z, 0, 0, 0, k))
+      return; // extent too large for the grid: every query falls back
+    keyed[i] = {k, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  order_.resize(keyed.size());
+  cells_.reserve(keyed.size() / 2 + 1);
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    order_[i] = keyed[i].second;
+    if (i == 0 || keyed[i].first != keyed[i - 1].first)
+      cells_[keyed[i].first] = {static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i)};
+    cells_[keyed[i].first].second = static_cast<std::uint32_t>(i + 1);
+  }
+  usable_ = true;
+}
+
+long
+GridNearest::nearest(float x, float y, float z) const
+{
+  if (!usable_)
+    return -1;
+  double best = HUGE_VAL;
+  long arg = -1;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        std::uint64_t k;
+        if (!key(x, y, z, dx, dy, dz, k))
+          return -1;
+        const auto it = cells_.find(k);
+        if (it == cells_.end())
+          continue;
+        for (std::uint32_t j = it->second.first; j < it->second.second; ++j) {
+          const auto& p = pts_[order_[j]];
+          const double ex = p.x - static_cast<double>(x), ey = p.y - static_cast<double>(y),
+                       ez = p.z - static_cast<double>(z);
+          const double d2 = ex * ex + ey * ey + ez * ez;
+          if (d2 < best || (d2 == best && order_[j] < static_cast<std::uint32_t>(arg))) {
+            best = d2;
+            arg = order_[j];
+          }
+        }
+      }
+  return best <= cell_ * cell_ ? arg : -1;
+}
+
+bool
+GridNearest::key(double x, double y, double z, int dx, int dy, int dz, std::uint64_t& k) const
+{
+  constexpr double kHalf = 1048576.0; // 2^20 cells each way
+  const double c[3] = {std::floor((x - lo_[0]) / cell_) + dx, std::floor((y - lo_[1]) / cell_) + dy,
+                       std::floor((z - lo_[2]) / cell_) + dz};
+  k = 0;
+  for (const double v : c) {
+    if (!(v >= -kHalf && v < kHalf))
+      return false;
+    k = (k << 21) | static_cast<std::uint64_t>(v + kHalf);
+  }
+  return true;
+}
+
+namespace {
+
+/** Twice the median nearest-neighbour spacing of (at most about 2000 of) the points: the cell
+ * of the hash grid. 0 when no spacing is known. */
+double
+gridCell(const pcl::KdTreeFLANN<pcl::PointXYZ>& tree, const pcl::PointCloud<pcl::PointXYZ>& xyz)
+{
+  std::vector<float> spacing;
+  pcl::Indices nn(2);
+  std::vector<float> d2(2);
+  const std::size_t step = std::max<std::size_t>(1, xyz.size() / 2000);
+  for (std::size_t k = 0; k < xyz.size(); k += step)
+    if (tree.nearestKSearch(xyz[k], 2, nn, d2) == 2)
+      spacing.push_back(std::sqrt(d2[1]));
+  if (spacing.empty())
+    return 0.0;
+  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+  return 2.0 * spacing[spacing.size() / 2];
+}
+
+/** The finite points (with finite normals) of \a sub in Morton order, and for each its index
+ * in \a sub. */
+void
+mortonSortedSubsample(const pcl::PointCloud<pcl::PointNormal>& sub,
+                      pcl::PointCloud<pcl::PointXYZ>& xyz,
+                      std::vector<std::size_t>& of)
+{
+  std::vector<float> pos;
+  std::vector<std::size_t> finite;
+  for (std::size_t i = 0; i < sub.size(); ++i)
+    if (std::isfinite(sub[i].x) && std::isfinite(sub[i].y) && std::isfinite(sub[i].z) &&
+        std::isfinite(sub[i].normal_x)) {
+      pos.insert(pos.end(), {sub[i].x, sub[i].y, sub[i].z});
+      finite.push_back(i);
+    }
+  const std::vector<std::uint32_t> order = mortonOrder(pos.data(), finite.size(), 3);
+  of.resize(finite.size());
+  xyz.resize(finite.size());
+  for (std::size_t k = 0; k < finite.size(); ++k) {
+    of[k] = finite[order[k]];
+    const auto& q = sub[of[k]];
+    xyz[k] = pcl::PointXYZ(q.x, q.y, q.z);
+  }
+}
+
+} // namespace
+
+std::size_t
+transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
+                pcl::PointCloud<pcl::PointNormal>& full,
+                NormalTransfer mode,
+                int threads)
+{
+  // The subsample's points and the queries go in Morton order, so that consecutive queries
+  // touch the same cells.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<std::size_t> of;
+  mortonSortedSubsample(sub, *xyz, of);
+  if (xyz->empty())
+    return 0;
+  std::vector<std::uint32_t> order;
+  {
+    std::vector<float> full_pos(3 * full.size());
+    for (std::size_t i = 0; i < full.size(); ++i) {
+      full_pos[3 * i] = full[i].x;
+      full_pos[3 * i + 1] = full[i].y;
+      full_pos[3 * i + 2] = full[i].z;
+    }
+    order = mortonOrder(full_pos.data(), full.size(), 3);
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+  tree.setInputCloud(xyz);
+  // A hash grid answers most queries (PCL's kd-tree took about 5.7 us per query per thread,
+  // 29 s for 10M points).
+  const GridNearest grid(*xyz, gridCell(tree, *xyz));
+  std::size_t done = 0;
+#pragma omp parallel num_threads(core::resolveThreads(threads)) reduction(+ : done)
+  {
+    pcl::Indices nn(1);
+    std::vector<float> d2(1);
+#pragma omp for schedule(dynamic, 4096)
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(full.size()); ++is) {
+      auto& p = full[order[static_cast<std::size_t>(is)]];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        continue;
+      long near = grid.nearest(p.x, p.y, p.z);
+      if (near < 0) {
+        if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, p.z), 1, nn, d2) < 1)
+          continue;
+        near = nn[0];
+      }
+      const auto& q = sub[of[static_cast<std::size_t>(near)]];
+      ++done;
+      if (mode == NormalTransfer::Copy) {
+        p.normal_x = q.normal_x;
+        p.normal_y = q.normal_y;
+        p.normal_z = q.normal_z;
+        p.curvature = q.curvature;
+      }
+      else if (p.normal_x * q.normal_x + p.normal_y * q.normal_y + p.normal_z * q.normal_z < 0.f) {
+        p.normal_x = -p.normal_x;
+        p.normal_y = -p.normal_y;
+        p.normal_z = -p.normal_z;
+      }
+    }
+  }
+  return done;
+}
+
+} // namespace pcl_astar

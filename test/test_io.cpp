@@ -1,0 +1,117 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_astar_io on its own: the validated loaders and the field merge of the labelled output.
+ */
+#include <pcl_astar/io/cloud_io.h>
+#include <pcl_astar/io/mesh_io.h>
+
+#include <pcl/io/pcd_io.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+namespace {
+
+std::string
+writeFile(const std::string& name, const std::string& text)
+{
+  const std::string path = testing::TempDir() + "pcl_astar_test_io_" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+const char* kPcdHeader = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                         "COUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 1 2 3 1 0 0 0\nPOINTS 3\n";
+
+} // namespace
+
+TEST(CloudIo, LoadsAPcdWithItsViewpoint)
+{
+  const auto path = writeFile("ok.pcd", std::string(kPcdHeader) + "DATA ascii\n0 0 0\n1 0 0\n0 1 0\n");
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  ASSERT_TRUE(pcl_astar::io::loadCloud(path, blob, &origin, &orientation));
+  EXPECT_EQ(blob.width * blob.height, 3u);
+  EXPECT_EQ(origin.head<3>(), Eigen::Vector3f(1, 2, 3));
+  EXPECT_TRUE(pcl_astar::io::checkFields(blob, path, false));
+  EXPECT_FALSE(pcl_astar::io::checkFields(blob, path, true)); // no normals
+  EXPECT_EQ(pcl_astar::io::normalFieldCount(blob), 0);
+  pcl::PointCloud<pcl::PointNormal> cloud;
+  pcl_astar::io::fromBlobPositionsOnly(blob, cloud);
+  ASSERT_EQ(cloud.size(), 3u);
+  EXPECT_EQ(cloud[1].x, 1.f);
+  EXPECT_EQ(cloud[1].normal_x, 0.f);
+}
+
+TEST(CloudIo, RefusesWhatWouldCrashPclsReaders)
+{
+  std::string why;
+  // A keyword line after DATA (PCL 1.13 would take it as a header line and crash).
+  const auto after_data = writeFile("after.pcd", std::string(kPcdHeader) + "DATA ascii\nCOLUMNS.9\n");
+  EXPECT_FALSE(pcl_astar::io::validatePcdHeader(after_data, why));
+  EXPECT_FALSE(why.empty());
+  pcl::PCLPointCloud2 blob;
+  EXPECT_FALSE(pcl_astar::io::loadCloud(after_data, blob));
+  // A PLY claiming far more vertices than the file holds.
+  const auto huge = writeFile("huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex "
+                                          "4000000000\nproperty float x\nproperty float y\n"
+                                          "property float z\nend_header\n");
+  EXPECT_FALSE(pcl_astar::io::validatePlyHeader(huge, why));
+  EXPECT_FALSE(pcl_astar::io::loadCloud(writeFile("empty.pcd", ""), blob));
+  EXPECT_FALSE(pcl_astar::io::loadCloud(testing::TempDir(), blob)); // a directory
+  EXPECT_FALSE(pcl_astar::io::loadCloud(writeFile("x.xyz", "0 0 0\n"), blob));
+}
+
+TEST(CloudIo, MergeFieldsKeepsLayoutAndReplacesInPlace)
+{
+  pcl::PointCloud<pcl::PointXYZRGB> base(2, 2); // organized 2 x 2
+  for (std::size_t i = 0; i < 4; ++i) {
+    base[i].x = static_cast<float>(i);
+    base[i].r = static_cast<std::uint8_t>(10 * i);
+  }
+  pcl::PointCloud<pcl::PointXYZL> extra(2, 2);
+  for (std::size_t i = 0; i < 4; ++i) {
+    extra[i].x = 100.f + static_cast<float>(i); // replaces base's x, in its place
+    extra[i].label = static_cast<std::uint32_t>(i + 1);
+  }
+  pcl::PCLPointCloud2 b, e, out;
+  pcl::toPCLPointCloud2(base, b);
+  pcl::toPCLPointCloud2(extra, e);
+  pcl_astar::io::mergeFields(b, e, out);
+  EXPECT_EQ(out.width, 2u);
+  EXPECT_EQ(out.height, 2u);
+  ASSERT_GE(out.fields.size(), 5u);
+  EXPECT_EQ(out.fields[0].name, "x");
+  EXPECT_TRUE(pcl_astar::io::hasField(out, "rgb"));
+  EXPECT_EQ(out.fields.back().name, "label");
+  pcl::PointCloud<pcl::PointXYZRGBL> merged;
+  pcl::fromPCLPointCloud2(out, merged);
+  EXPECT_EQ(merged[3].x, 103.f);
+  EXPECT_EQ(merged[3].r, 30);
+  EXPECT_EQ(merged[3].label, 4u);
+}
+
+TEST(MeshIo, ObjWithFacesBecomesOutwardPoints)
+{
+  // A tetrahedron wound counter-clockwise from outside.
+  const auto path = writeFile("tetra.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                           "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  pcl::PointCloud<pcl::PointNormal> out;
+  pcl_astar::MeshReport report;
+  std::string error;
+  ASSERT_TRUE(pcl_astar::io::loadMeshAsPoints(path, "obj", out, report, error)) << error;
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(report.normals, pcl_astar::MeshReport::Normals::Faces);
+  const Eigen::Vector3f centre(0.25f, 0.25f, 0.25f);
+  for (const auto& p : out)
+    EXPECT_GT(p.getNormalVector3fMap().dot(p.getVector3fMap() - centre), 0.f);
+  const auto bad = writeFile("bad.obj", "v 0 0 0\nf 1 2 3\n");
+  EXPECT_FALSE(pcl_astar::io::loadMeshAsPoints(bad, "obj", out, report, error));
+  EXPECT_NE(error.find("vertex"), std::string::npos) << error;
+}
