@@ -65,7 +65,8 @@ target_link_libraries(pcl_astar_generate_sample PRIVATE pcl_common pcl_io)
 # builds: an uninstrumented consumer cannot load the instrumented library).
 if(NOT PCL_ASTAR_SANITIZE)
   add_test(NAME InstallAndConsume
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    ${PROJECT_SOURCE_DIR})
   set_tests_properties(InstallAndConsume PROPERTIES TIMEOUT 600)
 endif()
 
