@@ -9,8 +9,7 @@
  * them re-oriented on every other input (-normals orient). Any crash, sanitizer report or
  * failed check is a finding.
  */
-#include <pcl_astar/io/mesh_io.h>
-#include <pcl_astar/io/cloud_io.h>
+#include <pcl_astar/io/input.h>
 
 #include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
@@ -56,33 +55,12 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
     std::ofstream out(path, std::ios::binary);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
-  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  bool loaded = false, estimate = false, orient = false;
-  try {
-    if (ext == "pcd" || (ext == "ply" && (data[0] / 3) % 2 == 0)) {
-      pcl::PCLPointCloud2 blob;
-      if (pcl_astar::io::loadCloud(path, blob)) {
-        const bool normals = pcl_astar::io::normalFieldCount(blob) == 3;
-        if (pcl_astar::io::checkFields(blob, path, normals)) {
-          if (normals)
-            pcl_astar::io::fromBlob(blob, *cloud);
-          else
-            pcl_astar::io::fromBlobPositionsOnly(blob, *cloud);
-          loaded = true;
-          estimate = !normals;
-          orient = normals && (data[0] / 6) % 2 == 1;
-        }
-      }
-    }
-    else {
-      pcl_astar::MeshReport report;
-      std::string error;
-      loaded = pcl_astar::io::loadMeshAsPoints(path, ext, *cloud, report, error);
-    }
-  }
-  catch (const std::exception&) {
-    loaded = false; // the tool reports these as "Cannot read"
-  }
+  // The tool's own loading path (pcl_astar_io's loadInput): a .ply is a mesh when it has faces.
+  pcl_astar::io::LoadedInput input;
+  const bool loaded = pcl_astar::io::loadInput(path, input);
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud = input.points;
+  const bool estimate = loaded && !input.has_normals;
+  const bool orient = loaded && input.has_normals && !input.is_mesh && (data[0] / 3) % 2 == 1;
   std::remove(path.c_str());
   if (!loaded || cloud->empty() || cloud->size() > 4000)
     return 0;

@@ -3,60 +3,45 @@
  *
  * pcl_astar_decomp: approximate star-shaped decomposition of a cloud (or mesh) with outward
  * normals (Lien 2007). Writes the cloud labelled by component, the guards, a JSON summary.
+ *
+ * A thin front end over the libraries, in the steps of main: parseOptions, prepareOutputs,
+ * loadInput (pcl_astar_io), prepareNormals, decompose, labelAll, writeOutputs.
  */
-#include <pcl_astar/normal_transfer.h>
-#include <pcl_astar/subsample.h>
-#include <pcl_astar/io/mesh_io.h>
 #include "render.h"
 #include "safe_output.h"
 #include "tool_common.h"
 
-#include <pcl_astar/core/bucket_grid.h>
-#include <pcl_astar/label_colours.h>
 #include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/core/bucket_grid.h>
+#include <pcl_astar/core/threads.h>
+#include <pcl_astar/io/input.h>
+#include <pcl_astar/label_colours.h>
+#include <pcl_astar/normal_transfer.h>
 #include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/single_view.h>
 #include <pcl_astar/star_decomposition.h>
+#include <pcl_astar/subsample.h>
 
-#define PCL_NO_PRECOMPILE
-#include <pcl/point_types.h>
-#include <pcl/register_point_struct.h>
-#undef PCL_NO_PRECOMPILE
-
+#include <pcl/common/io.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
-#include <pcl/conversions.h>
 #include <pcl/features/normal_3d_omp.h>
-#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/io/pcd_io.h>
 
 #include <cerrno>
-#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <string>
-#include <unordered_map>
+#include <unistd.h>
 #include <vector>
-
-namespace pcl_astar_tool {
-/** The output point: what pcl_viewer colours by label, with the normals kept. */
-struct EIGEN_ALIGN16 PointNormalLabel {
-  PCL_ADD_POINT4D;
-  PCL_ADD_NORMAL4D;
-  std::uint32_t label;
-  PCL_MAKE_ALIGNED_OPERATOR_NEW
-};
-} // namespace pcl_astar_tool
-
-POINT_CLOUD_REGISTER_POINT_STRUCT(pcl_astar_tool::PointNormalLabel,
-                                  (float, x, x)(float, y, y)(float, z, z)(float, normal_x, normal_x)(
-                                      float, normal_y, normal_y)(float, normal_z, normal_z)(
-                                      std::uint32_t, label, label))
 
 using namespace pcl::console;
 
@@ -76,8 +61,9 @@ printHelp(const char* prog)
       "  (then they are estimated and oriented outward), or a PLY/OBJ mesh whose vertices\n"
       "  become the points, with area-weighted face normals (outward by the counter-clockwise\n"
       "  winding).\n"
-      "  Output (default <input stem>_astar.pcd next to the input): binary PCD with x y z\n"
-      "  normal_x normal_y normal_z label (1..K, 0 = not covered); view it with pcl_viewer.\n");
+      "  Output (default <input stem>_astar.pcd next to the input): binary PCD with label\n"
+      "  (1..K, 0 = not covered) and the normals used: a cloud keeps its layout, VIEWPOINT and\n"
+      "  other fields; a mesh's points are pcl::PointXYZLNormal. View it with pcl_viewer.\n");
   print_info("  options:\n");
   print_info("    -epsilon deg       bucket size in degrees, (0, 90]      (default: estimated)\n");
   print_info("    -epsilon-rule r    robust | paper, when estimated        (default: robust)\n");
@@ -184,6 +170,996 @@ stringArg(int argc, char** argv, const char* flag, const std::string& def)
   return i >= 0 && i + 1 < argc ? std::string(argv[i + 1]) : def;
 }
 
+
+/** Everything the command line says, checked. */
+struct Options {
+  std::string input, output, guards, json, png;
+  bool auto_eps = true;
+  double eps_deg = NAN;
+  std::string rule = "robust", expand = "limited", normals = "auto", dim = "auto";
+  pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
+  double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;
+  long long seed = 1, threads = 0, lb = 200, leaf = 16, normal_k = 16, max_points = 0;
+  bool given_viewpoint = false;
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+  bool tree = false, quiet = false;
+};
+
+/** The input and output files; the output defaults to <input stem>_astar.pcd. */
+bool
+parseFiles(int argc, char** argv, Options& o)
+{
+  std::vector<std::string> files;
+  if (!pcl_astar::tools::splitArguments(
+          argc, argv,
+          {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
+           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
+           "-voxel", "-max-points", "-viewpoint"},
+          {"-tree", "-quiet"}, files))
+    return false;
+  if (files.empty() || files.size() > 2) {
+    print_error("Need one input file and at most one output file, got %zu file arguments.\n",
+                files.size());
+    return false;
+  }
+  o.input = files[0];
+  o.output = files.size() > 1 ? files[1] : "";
+  if (o.output.empty()) {
+    const auto dot = o.input.find_last_of('.');
+    const auto slash = o.input.find_last_of('/');
+    o.output = (dot != std::string::npos && (slash == std::string::npos || dot > slash)
+                    ? o.input.substr(0, dot)
+                    : o.input) +
+               "_astar.pcd";
+  }
+  if (pcl_astar::io::lowerExtension(o.output) != "pcd") {
+    print_error("The output %s must be a .pcd file.\n", o.output.c_str());
+    return false;
+  }
+  o.quiet = find_switch(argc, argv, "-quiet");
+  o.tree = find_switch(argc, argv, "-tree");
+  return true;
+}
+
+/** -epsilon and -epsilon-rule. */
+bool
+parseEpsilon(int argc, char** argv, Options& o)
+{
+  const std::string eps_s = stringArg(argc, argv, "-epsilon", "auto");
+  o.auto_eps = eps_s == "auto";
+  if (!o.auto_eps && !parseDouble(argc, argv, "-epsilon", o.eps_deg)) {
+    print_error("-epsilon needs a number of degrees (or 'auto').\n");
+    return false;
+  }
+  if (!o.auto_eps && (!std::isfinite(o.eps_deg) || !(o.eps_deg > 0.0) || !(o.eps_deg <= 90.0))) {
+    print_error("-epsilon %g is outside (0, 90] degrees.\n", o.eps_deg);
+    return false;
+  }
+  if (!o.auto_eps && o.eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<2>::minimumEpsilon()) {
+    print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
+                "(at least %g degrees in 2D, %g in 3D).\n",
+                o.eps_deg, pcl_astar::core::BucketGrid<2>::minimumEpsilon() * 180.0 / M_PI,
+                pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
+    return false;
+  }
+  o.rule = stringArg(argc, argv, "-epsilon-rule", "robust");
+  if (o.rule != "robust" && o.rule != "paper") {
+    print_error("-epsilon-rule must be robust or paper, got '%s'.\n", o.rule.c_str());
+    return false;
+  }
+  if (!o.auto_eps && find_argument(argc, argv, "-epsilon-rule") >= 0) {
+    print_error("-epsilon-rule chooses how epsilon is estimated; with a fixed -epsilon %s it "
+                "would be ignored: give one of them.\n",
+                eps_s.c_str());
+    return false;
+  }
+  return true;
+}
+
+/** -expand, -c, -coverage, -seed, -threads, -lb-samples, -leaf, -pull. */
+bool
+parseDecomposition(int argc, char** argv, Options& o)
+{
+  o.expand = stringArg(argc, argv, "-expand", "limited");
+  if (o.expand == "none")
+    o.expansion = pcl_astar::core::Expansion::None;
+  else if (o.expand == "limited")
+    o.expansion = pcl_astar::core::Expansion::Limited;
+  else if (o.expand == "full")
+    o.expansion = pcl_astar::core::Expansion::Full;
+  else {
+    print_error("-expand must be none, limited or full, got '%s'.\n", o.expand.c_str());
+    return false;
+  }
+  const char* problem = nullptr;
+  if (!parseDouble(argc, argv, "-c", o.c) || !std::isfinite(o.c) || !(o.c > 0.0))
+    problem = "-c must be a positive number.";
+  else if (!parseDouble(argc, argv, "-coverage", o.coverage) || !std::isfinite(o.coverage) ||
+           !(o.coverage > 0.0) || !(o.coverage <= 1.0))
+    problem = "-coverage must be in (0, 1].";
+  else if (!parseInteger(argc, argv, "-seed", o.seed) || o.seed < 0)
+    problem = "-seed must be a non-negative whole number.";
+  else if (!parseInteger(argc, argv, "-threads", o.threads) || o.threads < 0 || o.threads > 256)
+    problem = "-threads must be a whole number in [0, 256] (0 = all cores).";
+  else if (!parseInteger(argc, argv, "-lb-samples", o.lb) || o.lb < 0)
+    problem = "-lb-samples must be a non-negative whole number.";
+  else if (!parseInteger(argc, argv, "-leaf", o.leaf) || o.leaf < 1)
+    problem = "-leaf must be a whole number of at least 1.";
+  else if (!parseDouble(argc, argv, "-pull", o.pull) || !std::isfinite(o.pull) || o.pull < 0.0 ||
+           o.pull >= 1.0)
+    problem = "-pull must be in [0, 1).";
+  if (problem)
+    print_error("%s\n", problem);
+  return problem == nullptr;
+}
+
+/** -normals, -viewpoint, -normal-k. */
+bool
+parseNormals(int argc, char** argv, Options& o)
+{
+  o.normals = stringArg(argc, argv, "-normals", "auto");
+  if (o.normals != "auto" && o.normals != "keep" && o.normals != "flip" &&
+      o.normals != "orient" && o.normals != "estimate" && o.normals != "viewpoint") {
+    print_error("-normals must be keep, flip, orient, estimate or viewpoint, got '%s'.\n",
+                o.normals.c_str());
+    return false;
+  }
+  o.given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
+  if (o.given_viewpoint) {
+    double vx = NAN, vy = NAN, vz = NAN;
+    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !std::isfinite(vx) ||
+        !std::isfinite(vy) || !std::isfinite(vz)) {
+      print_error("-viewpoint needs three finite numbers separated by commas (x,y,z).\n");
+      return false;
+    }
+    o.viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),
+                                  static_cast<float>(vz));
+    if (o.normals != "viewpoint" && o.normals != "auto") {
+      print_error("-viewpoint applies to -normals viewpoint only, not to -normals %s.\n",
+                  o.normals.c_str());
+      return false;
+    }
+  }
+  if (!parseInteger(argc, argv, "-normal-k", o.normal_k) || o.normal_k < 3 || o.normal_k > 1000) {
+    print_error("-normal-k must be a whole number in [3, 1000].\n");
+    return false;
+  }
+  return true;
+}
+
+/** -voxel, -max-points, -dim, -guards, -json, -png. */
+bool
+parseSubsampleAndOutputs(int argc, char** argv, Options& o)
+{
+  const char* problem = nullptr;
+  if (!parseDouble(argc, argv, "-voxel", o.voxel) || !std::isfinite(o.voxel) || !(o.voxel >= 0.0))
+    problem = "-voxel must be a finite size >= 0 (0 = off).";
+  else if (!parseInteger(argc, argv, "-max-points", o.max_points) || o.max_points < 0 ||
+           (o.max_points > 0 && o.max_points < 100))
+    problem = "-max-points must be 0 (off) or a whole number of at least 100.";
+  else if (o.voxel > 0.0 && o.max_points > 0)
+    problem = "-voxel and -max-points both choose the subsample: give one of them.";
+  if (problem) {
+    print_error("%s\n", problem);
+    return false;
+  }
+  o.dim = stringArg(argc, argv, "-dim", "auto");
+  if (o.dim != "auto" && o.dim != "2" && o.dim != "3") {
+    print_error("-dim must be 2, 3 or auto, got '%s'.\n", o.dim.c_str());
+    return false;
+  }
+  o.guards = stringArg(argc, argv, "-guards", "");
+  o.json = stringArg(argc, argv, "-json", "");
+  o.png = stringArg(argc, argv, "-png", "");
+  if (!o.png.empty() && pcl_astar::io::lowerExtension(o.png) != "png") {
+    print_error("-png %s must be a .png file.\n", o.png.c_str());
+    return false;
+  }
+  if (!o.guards.empty() && pcl_astar::io::lowerExtension(o.guards) != "pcd") {
+    print_error("-guards %s must be a .pcd file.\n", o.guards.c_str());
+    return false;
+  }
+  return true;
+}
+
+/** Every option, each checked with a message naming it, before any file is opened. */
+bool
+parseOptions(int argc, char** argv, Options& o)
+{
+  return parseFiles(argc, argv, o) && parseEpsilon(argc, argv, o) &&
+         parseDecomposition(argc, argv, o) && parseNormals(argc, argv, o) &&
+         parseSubsampleAndOutputs(argc, argv, o);
+}
+
+/** The output files, checked against the input and each other before any work. */
+struct Outputs {
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  pcl_astar::tools::OutputSet set;
+  std::size_t cloud = kNone, guards = kNone, json = kNone, png = kNone;
+};
+
+bool
+prepareOutputs(const Options& o, Outputs& out)
+{
+  out.cloud = out.set.add("the output", o.output);
+  if (!o.guards.empty())
+    out.guards = out.set.add("-guards", o.guards);
+  if (!o.json.empty())
+    out.json = out.set.add("-json", o.json);
+  if (!o.png.empty())
+    out.png = out.set.add("-png", o.png);
+  return out.set.prepare({o.input});
+}
+
+/** The input as loaded, and how long it took. */
+struct Input {
+  pcl_astar::io::LoadedInput file;
+  double seconds = 0.0;
+};
+
+bool
+loadInput(const Options& o, Input& in)
+{
+  TicToc tt;
+  tt.tic();
+  if (!pcl_astar::io::loadInput(o.input, in.file))
+    return false;
+  in.seconds = tt.toc() / 1000.0;
+  print_info("Loaded %s (%s): %zu points in %.3f s\n", o.input.c_str(),
+             in.file.is_mesh ? "mesh" : "cloud", in.file.points->size(), in.seconds);
+  if (in.file.points->empty()) {
+    print_error("The input %s has no points.\n", o.input.c_str());
+    return false;
+  }
+  return true;
+}
+
+/** The points and normals as they go into the decomposition, and how they came to be. */
+struct Prepared {
+  std::string normals;   ///< the rule in effect: keep, flip, orient, estimate or viewpoint
+  std::string reason;    ///< why that rule (for the log and the JSON)
+  bool has_normals = false; ///< the input came with normals
+  bool auto_normals = false, estimating = false;
+  int dim = 3;
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+  pcl::PointCloud<pcl::PointNormal>::Ptr cloud; ///< every input point
+  pcl::PointCloud<pcl::PointNormal>::Ptr work;  ///< the decomposed points (cloud, or a subsample)
+  pcl_astar::OrientationReport orientation;
+  bool mst_ran = false; ///< the spanning-tree orientation ran (its report goes to the JSON)
+  pcl_astar::SingleViewEvidence view;
+  bool view_checked = false;
+  bool
+  subsampled() const
+  {
+    return work != cloud;
+  }
+};
+
+void
+flipAll(pcl::PointCloud<pcl::PointNormal>& cloud)
+{
+  for (auto& p : cloud) {
+    p.normal_x = -p.normal_x;
+    p.normal_y = -p.normal_y;
+    p.normal_z = -p.normal_z;
+  }
+}
+
+/** -normals auto becomes a rule: keep given normals; without normals, viewpoint for organized
+ * clouds and clouds with a VIEWPOINT, else estimate. */
+bool
+chooseNormalRule(const Options& o, const Input& in, Prepared& p)
+{
+  const auto& f = in.file;
+  p.normals = o.normals;
+  if (!f.has_normals && p.normals != "auto" && p.normals != "estimate" && p.normals != "viewpoint") {
+    print_error("Input %s has no normals (normal_x normal_y normal_z), so -normals %s cannot "
+                "apply: use -normals estimate (the default without normals) or viewpoint.\n",
+                o.input.c_str(), p.normals.c_str());
+    return false;
+  }
+  p.auto_normals = p.normals == "auto";
+  const bool pose_given = !pcl_astar::isDefaultSensorPose(f.origin, f.orientation);
+  p.viewpoint = o.given_viewpoint ? o.viewpoint : Eigen::Vector3f(f.origin.head<3>());
+  p.reason = p.auto_normals ? "default" : "-normals " + p.normals;
+  if (p.auto_normals) {
+    if (o.given_viewpoint) {
+      p.normals = "viewpoint";
+      p.reason = "-viewpoint given";
+    }
+    else if (f.has_normals)
+      p.normals = "keep";
+    else if (f.organized || pose_given) {
+      p.normals = "viewpoint";
+      p.reason = f.organized ? "an organized cloud: one view from its sensor"
+                             : "the cloud's VIEWPOINT is set: one view from there";
+    }
+    else
+      p.normals = "estimate";
+    if (!f.has_normals)
+      print_info("%s has no normals: estimating them (PCA over %lld neighbours) and %s.\n",
+                 o.input.c_str(), o.normal_k,
+                 p.normals == "viewpoint"
+                     ? ("turning them toward the sensor at " + pointText(p.viewpoint) + " (" +
+                        p.reason + ")")
+                           .c_str()
+                     : "orienting them outward");
+  }
+  if (p.normals == "flip") {
+    flipAll(*p.cloud);
+    print_info("Normals flipped (-normals flip).\n");
+  }
+  p.estimating = p.normals == "estimate" || (p.normals == "viewpoint" && !f.has_normals);
+  return true;
+}
+
+/** Estimation needs distinct points. */
+bool
+checkEstimable(const Options& o, const Prepared& p)
+{
+  if (!p.estimating)
+    return true;
+  const pcl::PointNormal* first = nullptr;
+  bool distinct = false;
+  std::size_t finite = 0;
+  for (const auto& q : *p.cloud) {
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+      continue;
+    ++finite;
+    if (!first)
+      first = &q;
+    else if (q.x != first->x || q.y != first->y || q.z != first->z)
+      distinct = true;
+  }
+  if (!distinct && finite > 0) {
+    print_error("All %zu finite points of %s are at one position: no normal can be estimated "
+                "(a normal needs at least 3 distinct, non-collinear neighbours).\n",
+                finite, o.input.c_str());
+    return false;
+  }
+  return true;
+}
+
+/** -dim auto: 2D when every point has one z (and the given normals lie in the xy plane). */
+bool
+chooseDimension(const Options& o, Prepared& p)
+{
+  p.dim = o.dim == "2" ? 2 : 3;
+  if (o.dim == "auto") {
+    bool planar = true;
+    float z0 = 0.f;
+    for (const auto& q : *p.cloud)
+      if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) {
+        z0 = q.z;
+        break;
+      }
+    for (const auto& q : *p.cloud)
+      if (std::isfinite(q.z) && (q.z != z0 || (!p.estimating && std::abs(q.normal_z) > 1e-6f))) {
+        planar = false;
+        break;
+      }
+    if (planar) {
+      p.dim = 2;
+      print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n", z0,
+                 p.estimating ? "" : " and normals in the xy plane");
+    }
+  }
+  if (!o.auto_eps && p.dim == 3 &&
+      o.eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
+    const pcl_astar::core::BucketGrid<2> probe(o.eps_deg * M_PI / 180.0);
+    print_error("-epsilon %g degrees is too small for a 3D cloud: %.0f MiB of bucket minima per "
+                "query, more than the limit of 256 MiB; use at least %g degrees.\n",
+                o.eps_deg,
+                std::pow(static_cast<double>(probe.cellsPerAxis()), 2) * 6 * 8 / 1048576.0,
+                pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
+    return false;
+  }
+  if (p.estimating && p.dim == 2) {
+    print_error("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward normals "
+                "(normal_x normal_y), or use -dim 3 for a curved 3D surface.\n");
+    return false;
+  }
+  return true;
+}
+
+/** Given normals that look inward are never decomposed as they are: refused with -normals
+ * keep, flipped (with a note) by default. */
+bool
+checkInward(const Options& o, Prepared& p)
+{
+  if (p.normals != "keep")
+    return true;
+  const pcl_astar::CloudArrays arrays = pcl_astar::toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim);
+  const double score = pcl_astar::orientationScore(arrays);
+  if (score >= pcl_astar::kInwardScore)
+    return true;
+  if (!p.auto_normals) {
+    print_error("The normals of %s look inward (orientation score %.2f; outward normals of "
+                "closed shapes score +0.3 to +0.85): the method needs outward normals. Use "
+                "-normals flip (all reversed), orient (made consistent and outward) or "
+                "viewpoint (toward the sensor, for a single view).\n",
+                o.input.c_str(), score);
+    return false;
+  }
+  flipAll(*p.cloud);
+  p.normals = "flip";
+  p.reason = "the given normals looked inward (orientation score " +
+             std::to_string(score).substr(0, 5) + ")";
+  print_info("The given normals look inward (orientation score %.2f): all flipped. Give "
+             "-normals keep to refuse such normals, or -normals orient to have their signs "
+             "recomputed.\n",
+             score);
+  return true;
+}
+
+/** -voxel / -max-points: the points to decompose (every point is labelled afterwards). */
+bool
+subsampleInput(const Options& o, Prepared& p)
+{
+  p.work = p.cloud;
+  if (!(o.voxel > 0.0 || (o.max_points > 0 && p.cloud->size() > static_cast<std::size_t>(o.max_points))))
+    return true;
+  TicToc tt;
+  tt.tic();
+  pcl::StarSubsample<pcl::PointNormal> sub;
+  sub.setInputCloud(p.cloud);
+  sub.setVoxelSize(o.voxel);
+  sub.setMaxPoints(static_cast<std::size_t>(o.max_points));
+  sub.setSeed(static_cast<std::uint64_t>(o.seed));
+  p.work.reset(new pcl::PointCloud<pcl::PointNormal>);
+  const auto level = getVerbosityLevel(); // the reason is printed below, naming the flag
+  setVerbosityLevel(L_ALWAYS);
+  sub.filter(*p.work);
+  setVerbosityLevel(level);
+  if (!sub.getError().empty()) {
+    print_error("-%s\n", sub.getError().c_str());
+    return false;
+  }
+  print_info("Decomposing a subsample of %zu of the %zu points (%s), in %.3f s; every "
+             "point is labelled afterwards.\n",
+             p.work->size(), p.cloud->size(),
+             o.voxel > 0.0 ? ("one per voxel of " + std::to_string(o.voxel)).c_str()
+                           : "-max-points",
+             tt.toc() / 1000.0);
+  if (p.work->size() < 10) {
+    print_error("The subsample has only %zu points: use a smaller -voxel or a larger "
+                "-max-points.\n",
+                p.work->size());
+    return false;
+  }
+  return true;
+}
+
+/** A progress line on stderr per phase of the normal estimation (unless -quiet). */
+std::function<void(const char*)>
+normalsProgress(const Options& o)
+{
+  const auto start = std::chrono::steady_clock::now();
+  return [quiet = o.quiet, start](const char* name) {
+    if (!quiet)
+      std::fprintf(stderr, "[pcl_astar_decomp] normals: %s (at %.1f s)\n", name,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
+}
+
+/** PCL's own rule for single views: PCA normals turned toward the sensor, no orientation. */
+void
+estimateTowardSensor(const Options& o, Prepared& p)
+{
+  normalsProgress(o)("estimating (PCA, toward the sensor)");
+  pcl::NormalEstimationOMP<pcl::PointNormal, pcl::Normal> ne;
+  ne.setInputCloud(p.work);
+  ne.setKSearch(static_cast<int>(o.normal_k));
+  ne.setNumberOfThreads(static_cast<unsigned>(pcl_astar::core::resolveThreads(static_cast<int>(o.threads))));
+  ne.setViewPoint(p.viewpoint[0], p.viewpoint[1], p.viewpoint[2]);
+  pcl::PointCloud<pcl::Normal> normals;
+  ne.compute(normals);
+  p.orientation = pcl_astar::OrientationReport{};
+  for (std::size_t i = 0; i < p.work->size(); ++i) {
+    auto& q = (*p.work)[i];
+    q.normal_x = normals[i].normal_x;
+    q.normal_y = normals[i].normal_y;
+    q.normal_z = normals[i].normal_z;
+    if (std::isfinite(q.normal_x) && std::isfinite(q.normal_y) && std::isfinite(q.normal_z))
+      ++p.orientation.points;
+    else
+      ++p.orientation.skipped;
+  }
+}
+
+/** 3D: estimated (or the given) normals made consistent and outward. */
+bool
+orientOutward3D(const Options& o, Prepared& p)
+{
+  pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
+  ne.setInputCloud(p.work);
+  ne.setKSearch(static_cast<int>(o.normal_k));
+  ne.setNumberOfThreads(static_cast<int>(o.threads));
+  ne.setProgressCallback(normalsProgress(o));
+  if (!p.estimating) {
+    pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
+    given->resize(p.work->size());
+    for (std::size_t i = 0; i < p.work->size(); ++i)
+      (*given)[i] = pcl::Normal((*p.work)[i].normal_x, (*p.work)[i].normal_y, (*p.work)[i].normal_z);
+    ne.setInputNormals(given);
+  }
+  pcl::PointCloud<pcl::PointNormal>::Ptr oriented(new pcl::PointCloud<pcl::PointNormal>);
+  if (!ne.compute(*oriented))
+    return false;
+  if (!p.subsampled())
+    p.cloud = oriented;
+  p.work = oriented;
+  p.orientation = ne.getReport();
+  return true;
+}
+
+/** 2D: the given normals' signs made consistent and outward. */
+void
+orientOutward2D(const Options& o, Prepared& p)
+{
+  std::vector<float> pos(2 * p.work->size()), nrm(2 * p.work->size());
+  for (std::size_t i = 0; i < p.work->size(); ++i) {
+    pos[2 * i] = (*p.work)[i].x;
+    pos[2 * i + 1] = (*p.work)[i].y;
+    nrm[2 * i] = (*p.work)[i].normal_x;
+    nrm[2 * i + 1] = (*p.work)[i].normal_y;
+  }
+  pcl_astar::OrientationOptions options;
+  options.threads = static_cast<int>(o.threads);
+  p.orientation = pcl_astar::orientNormals(pos, nrm, 2, options, normalsProgress(o));
+  for (std::size_t i = 0; i < p.work->size(); ++i) {
+    (*p.work)[i].normal_x = nrm[2 * i];
+    (*p.work)[i].normal_y = nrm[2 * i + 1];
+  }
+}
+
+/** What the estimation or orientation gave, on stdout; false when no normal came out. */
+bool
+reportNormals(const Options& o, const Prepared& p, double seconds)
+{
+  if (p.orientation.points == 0) {
+    print_error("No normal could be %s for the %zu points of %s: a normal needs finite "
+                "points with at least 3 distinct, non-collinear neighbours (a single point, "
+                "duplicates of one point or points on a line have none).\n",
+                p.estimating ? "estimated" : "oriented", p.work->size(), o.input.c_str());
+    return false;
+  }
+  if (p.normals == "viewpoint")
+    print_info("Normals estimated in %.3f s (PCA over %lld neighbours) for %zu points.\n",
+               seconds, o.normal_k, p.orientation.points);
+  else
+    print_info("Normals %s in %.3f s: %s\n", p.estimating ? "estimated and oriented" : "oriented",
+               seconds, p.orientation.summary().c_str());
+  std::size_t non_finite = 0;
+  for (const auto& q : *p.work)
+    non_finite += !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z);
+  if (p.orientation.skipped > non_finite) // non-finite points are reported by the decomposition
+    print_warn("%zu points got no normal (too few distinct neighbours): they get label 0.\n",
+               p.orientation.skipped - non_finite);
+  // (With the default rule on a 3D cloud, the warning waits for the single-view check.)
+  const bool view_check_follows = p.auto_normals && p.normals == "estimate" && p.dim == 3;
+  if (!p.orientation.trustworthy() && p.normals != "viewpoint" && !view_check_follows)
+    print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
+               "sparse sampling); check the result, or try a larger -normal-k.\n");
+  return true;
+}
+
+/** Estimate or orient the normals of the decomposed points (-normals estimate, orient,
+ * viewpoint without normals), then carry them to every point of a subsampled cloud. */
+bool
+estimateNormals(const Options& o, Prepared& p)
+{
+  if (!p.estimating && p.normals != "orient")
+    return true;
+  TicToc tt;
+  tt.tic();
+  p.mst_ran = !(p.dim == 3 && p.normals == "viewpoint");
+  if (!p.mst_ran)
+    estimateTowardSensor(o, p);
+  else if (p.dim == 3) {
+    if (!orientOutward3D(o, p))
+      return false;
+  }
+  else
+    orientOutward2D(o, p);
+  if (!reportNormals(o, p, tt.toc() / 1000.0))
+    return false;
+  if (p.subsampled()) {
+    tt.tic();
+    pcl_astar::transferNormals(*p.work, *p.cloud,
+                               p.estimating ? pcl_astar::NormalTransfer::Copy
+                                            : pcl_astar::NormalTransfer::SignOnly,
+                               static_cast<int>(o.threads));
+    print_info("Normals carried to all %zu points from their nearest subsample point in "
+               "%.3f s.\n",
+               p.cloud->size(), tt.toc() / 1000.0);
+  }
+  return true;
+}
+
+/** Single views: consistent normals that nearly all face the sensor, one surface per
+ * direction (PCL's scans without a VIEWPOINT) are turned toward it; the few normals the
+ * orientation got wrong (noise, edges) would otherwise occlude the rest. */
+void
+orientSingleView(Prepared& p)
+{
+  if (p.auto_normals && p.normals == "estimate" && p.dim == 3) {
+    p.view = pcl_astar::singleViewEvidence(*p.cloud, p.viewpoint);
+    p.view_checked = true;
+    if (p.view.singleView()) {
+      p.normals = "viewpoint";
+      p.reason = "a single view from " + pointText(p.viewpoint) + ": " + p.view.summary();
+    }
+    else if (!p.orientation.trustworthy())
+      print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
+                 "sparse sampling); check the result, or try a larger -normal-k.\n");
+  }
+  if (p.normals != "viewpoint")
+    return;
+  const std::size_t flipped = pcl_astar::orientTowardViewpoint(*p.cloud, p.viewpoint);
+  if (p.subsampled())
+    pcl_astar::orientTowardViewpoint(*p.work, p.viewpoint);
+  print_info("Normals turned toward the sensor at (%g, %g, %g), %zu flipped (%s).\n",
+             p.viewpoint[0], p.viewpoint[1], p.viewpoint[2], flipped, p.reason.c_str());
+  print_info("A single view is an open surface seen from one place: its components are the "
+             "parts that one guard on the sensor's side sees whole, not parts of a closed "
+             "shape. For a shape, register views from all sides first; for a large scene, "
+             "-voxel makes it faster.\n");
+}
+
+/** From the loaded points to the points and normals the decomposition takes. */
+bool
+prepareNormals(const Options& o, const Input& in, Prepared& p)
+{
+  p.cloud = in.file.points;
+  p.has_normals = in.file.has_normals;
+  if (!chooseNormalRule(o, in, p) || !checkEstimable(o, p) || !chooseDimension(o, p) ||
+      !checkInward(o, p) || !subsampleInput(o, p) || !estimateNormals(o, p))
+    return false;
+  orientSingleView(p);
+  return true;
+}
+
+/** A progress line: on a terminal one line redrawn 4 times a second, in a file a line every
+ * 2 s (and always the last one). */
+class ProgressLine {
+public:
+  explicit ProgressLine(bool quiet) : quiet_(quiet) {}
+  template <typename... Args>
+  void
+  print(bool last, const char* format, Args... args)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    if (quiet_ || (now - last_ < std::chrono::milliseconds(kProgressToTerminal ? 250 : 2000) && !last))
+      return;
+    last_ = now;
+    std::fprintf(stderr, "%s[pcl_astar_decomp] ", kProgressToTerminal ? "\r" : "");
+    std::fprintf(stderr, format, args...);
+    std::fprintf(stderr, "%s", kProgressToTerminal ? "   " : "\n");
+    std::fflush(stderr);
+  }
+
+private:
+  bool quiet_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+/** The decomposition and what it gave. */
+struct Result {
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  std::vector<pcl::PointIndices> components;
+  std::vector<std::uint32_t> labels; ///< one per input point
+  pcl::StarDecomposition<pcl::PointNormal>::LabelReport label_report;
+  double seconds = 0.0;
+  bool eps_fallback = false; ///< too few points to estimate epsilon: the library's 2 degrees
+};
+
+void
+configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::PointNormal>& astar)
+{
+  astar.setInputCloud(p.work);
+  astar.setDimension(p.dim);
+  if (o.auto_eps)
+    astar.setAutomaticEpsilon(o.rule == "paper" ? pcl_astar::EpsilonRule::Paper
+                                                : pcl_astar::EpsilonRule::Robust);
+  else
+    astar.setEpsilon(o.eps_deg * M_PI / 180.0);
+  astar.setExpansion(o.expansion);
+  astar.setExpansionConstant(o.c);
+  astar.setCoverage(o.coverage);
+  astar.setSeed(static_cast<std::uint64_t>(o.seed));
+  astar.setNumberOfThreads(static_cast<int>(o.threads));
+  astar.setUseBoxTree(o.tree);
+  astar.setLeafSize(static_cast<std::size_t>(o.leaf));
+  astar.setLowerBoundSamples(static_cast<std::size_t>(o.lb));
+  astar.setCandidatePull(o.pull);
+}
+
+bool
+decompose(const Options& o, const Prepared& p, Result& r)
+{
+  auto& astar = r.astar;
+  TicToc tt;
+  try {
+    configure(o, p, astar);
+    ProgressLine line(o.quiet);
+    if (!o.quiet)
+      astar.setProgressCallback([&line](std::size_t guards, double cov) {
+        line.print(cov >= 1.0, "guards %zu, coverage %.2f%%", guards, 100.0 * cov);
+      });
+    tt.tic();
+    astar.extract(r.components);
+    if (!o.quiet && kProgressToTerminal)
+      std::fprintf(stderr, "\n");
+  }
+  catch (const std::exception& e) {
+    print_error("%s\n", e.what());
+    return false;
+  }
+  r.seconds = tt.toc() / 1000.0;
+  if (r.components.empty()) {
+    print_error("The decomposition produced no component (see the messages above).%s\n",
+                astar.getNumValidPoints() == 0 && p.has_normals && !p.estimating
+                    ? " Every given normal is zero or not finite: -normals estimate computes "
+                      "new ones from the positions."
+                    : "");
+    return false;
+  }
+  r.eps_fallback = o.auto_eps && astar.getNumValidPoints() < 5;
+  print_info("epsilon %.4f deg%s, %zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid "
+             "point%s, %.3f s\n",
+             astar.getEpsilon() * 180.0 / M_PI,
+             r.eps_fallback ? " (fallback: too few points to estimate it)"
+             : o.auto_eps   ? " (estimated)"
+                            : "",
+             r.components.size(), r.components.size() == 1 ? "" : "s", astar.getLowerBound(),
+             o.coverage < 1.0 ? " (for full coverage)" : "", 100.0 * astar.getCoverageReached(),
+             astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s", r.seconds);
+  if (astar.getNumInvalidPoints() > 0)
+    print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
+               astar.getNumInvalidPoints());
+  return true;
+}
+
+/** A label for every input point: the decomposition's own, or (subsample mode) the closest
+ * guard that sees the point, else its nearest labelled neighbour. */
+bool
+labelAll(const Options& o, const Prepared& p, Result& r)
+{
+  if (!p.subsampled()) {
+    r.labels = r.astar.getLabels();
+    return true;
+  }
+  ProgressLine line(o.quiet);
+  const bool ok = r.astar.labelCloud(
+      p.cloud, nullptr, r.labels, &r.label_report, [&](std::size_t done, std::size_t all) {
+        line.print(done == all, "labelling all points: guard %zu of %zu", done, all);
+        if (done == all && kProgressToTerminal && !o.quiet)
+          std::fprintf(stderr, "\n");
+      });
+  if (!ok)
+    return false;
+  print_info("Labelled all %zu points in %.3f s: %zu by the closest guard that sees them, %zu "
+             "by their nearest labelled neighbour, %zu invalid (label 0).\n",
+             p.cloud->size(), r.label_report.seconds, r.label_report.by_guard,
+             r.label_report.fallback, r.label_report.invalid);
+  return true;
+}
+
+/** The labelled cloud. A cloud input keeps its layout, sensor pose and fields, with the
+ * normals used and the label replacing or following them; a mesh's points are written as
+ * pcl::PointXYZLNormal. */
+bool
+writeCloud(const Input& in, const Prepared& p, const Result& r, const std::string& path)
+{
+  pcl::PCDWriter writer;
+  if (in.file.is_mesh) {
+    pcl::PointCloud<pcl::PointXYZLNormal> labelled;
+    pcl::copyPointCloud(*p.cloud, labelled);
+    for (std::size_t i = 0; i < labelled.size(); ++i)
+      labelled[i].label = r.labels[i];
+    labelled.is_dense = false;
+    return writer.writeBinary(path, labelled) >= 0;
+  }
+  const auto& blob = in.file.blob;
+  pcl::PCLPointCloud2 extra, merged;
+  extra.width = blob.width;
+  extra.height = blob.height;
+  extra.is_dense = false;
+  const char* names[] = {"normal_x", "normal_y", "normal_z", "label"};
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    pcl::PCLPointField f;
+    f.name = names[k];
+    f.offset = 4 * k;
+    f.datatype = k < 3 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32;
+    f.count = 1;
+    extra.fields.push_back(f);
+  }
+  extra.point_step = 16;
+  extra.row_step = 16 * extra.width;
+  extra.data.resize(16 * p.cloud->size());
+  for (std::size_t i = 0; i < p.cloud->size(); ++i) {
+    const auto& q = (*p.cloud)[i];
+    const float n[3] = {q.normal_x, q.normal_y, q.normal_z};
+    std::memcpy(&extra.data[16 * i], n, 12);
+    std::memcpy(&extra.data[16 * i + 12], &r.labels[i], 4);
+  }
+  pcl_astar::io::mergeFields(blob, extra, merged);
+  merged.is_dense = false;
+  return writer.writeBinary(path, merged, in.file.origin, in.file.orientation) >= 0;
+}
+
+/** The guards, x y z label (label = component). */
+bool
+writeGuards(const Result& r, const std::string& path)
+{
+  pcl::PointCloud<pcl::PointXYZL> guards;
+  const auto g = r.astar.getGuards();
+  for (std::size_t i = 0; i < g->size(); ++i) {
+    pcl::PointXYZL q;
+    q.x = (*g)[i].x;
+    q.y = (*g)[i].y;
+    q.z = (*g)[i].z;
+    q.label = static_cast<std::uint32_t>(i + 1);
+    guards.push_back(q);
+  }
+  return pcl::PCDWriter().writeBinary(path, guards) >= 0;
+}
+
+std::string
+jsonNormalRecords(const Prepared& p)
+{
+  const auto& v = p.view;
+  const auto& n = p.orientation;
+  std::ostringstream js;
+  js << "  \"viewpoint\": "
+     << (p.normals == "viewpoint" || p.view_checked
+             ? "[" + std::to_string(p.viewpoint[0]) + ", " + std::to_string(p.viewpoint[1]) +
+                   ", " + std::to_string(p.viewpoint[2]) + "]"
+             : std::string("null"))
+     << ",\n"
+     << "  \"single_view_check\": "
+     << (p.view_checked ? "{\"facing\": " + std::to_string(v.facing) +
+                              ", \"behind\": " + std::to_string(v.behind) +
+                              ", \"concentration\": " + std::to_string(v.concentration) +
+                              ", \"single_view\": " + (v.singleView() ? "true" : "false") + "}"
+                        : std::string("null"))
+     << ",\n"
+     << "  \"normal_orientation\": "
+     << (p.mst_ran ? "{\"points\": " + std::to_string(n.points) +
+                         ", \"parts\": " + std::to_string(n.components) +
+                         ", \"flipped\": " + std::to_string(n.flipped) +
+                         ", \"disagreement\": " + std::to_string(n.disagreement()) +
+                         ", \"weakest_sign_vote\": " + std::to_string(n.weakest_sign_vote) +
+                         ", \"confidence\": " + std::to_string(n.confidence()) +
+                         ", \"trustworthy\": " + (n.trustworthy() ? "true" : "false") + "}"
+                   : std::string("null"))
+     << ",\n";
+  return js.str();
+}
+
+/** The summary: inputs, the normal rule and its evidence, epsilon, guards, bound, timings. */
+bool
+writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
+          const std::string& path)
+{
+  const auto& astar = r.astar;
+  const auto& stats = astar.getStatistics();
+  const double eps = astar.getEpsilon();
+  std::ofstream js(path);
+  js << std::setprecision(10);
+  js << "{\n"
+     << "  \"input\": \"" << jsonEscape(o.input) << "\",\n"
+     << "  \"input_kind\": \"" << (in.file.is_mesh ? "mesh" : "cloud") << "\",\n"
+     << "  \"output\": \"" << jsonEscape(o.output) << "\",\n"
+     << "  \"points\": " << p.cloud->size() << ",\n"
+     << "  \"valid_points\": " << astar.getNumValidPoints() << ",\n"
+     << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
+     << "  \"dimension\": " << p.dim << ",\n"
+     << "  \"normals\": \"" << p.normals << "\",\n"
+     << "  \"normal_rule_reason\": \"" << jsonEscape(p.reason) << "\",\n"
+     << "  \"normal_source\": \"" << jsonEscape(p.estimating ? "estimated" : in.file.normal_source)
+     << "\",\n"
+     << jsonNormalRecords(p)
+     << "  \"decomposed_points\": " << p.work->size() << ",\n"
+     << "  \"subsample\": "
+     << (p.subsampled() ? "{\"voxel\": " + std::to_string(o.voxel) + ", \"max_points\": " +
+                              std::to_string(o.max_points) + ", \"labelled_by_guard\": " +
+                              std::to_string(r.label_report.by_guard) +
+                              ", \"labelled_by_neighbour\": " +
+                              std::to_string(r.label_report.fallback) + "}"
+                        : std::string("null"))
+     << ",\n"
+     << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
+     << "  \"epsilon_radians\": " << eps << ",\n"
+     << "  \"epsilon_degrees\": " << eps * 180.0 / M_PI << ",\n"
+     << "  \"epsilon_estimated\": " << (o.auto_eps ? "true" : "false") << ",\n"
+     << "  \"epsilon_rule\": \"" << (o.auto_eps ? o.rule : "fixed") << "\",\n"
+     << "  \"epsilon_paper_literal_degrees\": "
+     << (o.auto_eps && o.rule == "paper" && !r.eps_fallback
+             ? std::to_string(astar.getEpsilonEstimate().literal_max * 180.0 / M_PI)
+             : std::string("null"))
+     << ",\n"
+     << "  \"lower_bound_is_for\": \"full coverage\",\n"
+     << "  \"guards\": " << r.components.size() << ",\n"
+     << "  \"lower_bound\": " << astar.getLowerBound() << ",\n"
+     << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
+     << "  \"covered_points\": " << stats.covered << ",\n"
+     << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
+     << "  \"parameters\": {\"expand\": \"" << o.expand << "\", \"c\": " << o.c
+     << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed << ", \"threads\": "
+     << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false") << ", \"leaf\": " << o.leaf
+     << ", \"pull\": " << o.pull << ", \"lower_bound_samples\": " << o.lb << "},\n"
+     << "  \"seed\": " << o.seed << ",\n"
+     << "  \"queries\": " << stats.queries << ",\n"
+     << "  \"kernels\": " << stats.kernels << ",\n"
+     << "  \"kernel_failures\": " << stats.kernel_failures << ",\n"
+     << "  \"seconds\": {\"load\": " << in.seconds << ", \"epsilon\": "
+     << astar.getEpsilonSeconds() << ", \"guards\": " << stats.seconds_guards
+     << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": " << r.seconds
+     << "}\n"
+     << "}\n";
+  js.close();
+  return static_cast<bool>(js);
+}
+
+/** Components in colours, guards as ringed markers, four views. */
+bool
+writePng(const Prepared& p, const Result& r, const std::string& path, std::string& error)
+{
+  std::vector<pcl_astar::tools::RenderPoint> pts;
+  pts.reserve(p.cloud->size());
+  for (std::size_t i = 0; i < p.cloud->size(); ++i) {
+    const auto& q = (*p.cloud)[i];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+      continue;
+    const auto c = pcl_astar::labelColour(r.labels[i]);
+    pts.push_back({q.x, q.y, q.z, q.normal_x, q.normal_y, q.normal_z, c[0], c[1], c[2]});
+  }
+  std::vector<pcl_astar::tools::RenderGuard> gs;
+  const auto g = r.astar.getGuards();
+  for (std::size_t i = 0; i < g->size(); ++i) {
+    const auto c = pcl_astar::labelColour(static_cast<std::uint32_t>(i + 1));
+    gs.push_back({(*g)[i].x, (*g)[i].y, (*g)[i].z, c[0], c[1], c[2]});
+  }
+  return pcl_astar::tools::renderDecomposition(pts, gs).writePng(path, error);
+}
+
+/** Every output into its temporary file, then all renamed into place at once. */
+bool
+writeOutputs(const Options& o, const Input& in, const Prepared& p, const Result& r, Outputs& out)
+{
+  try {
+    if (!writeCloud(in, p, r, out.set.tempPath(out.cloud))) {
+      print_error("Failed to write %s.\n", o.output.c_str());
+      return false;
+    }
+    if (out.guards != Outputs::kNone && !writeGuards(r, out.set.tempPath(out.guards))) {
+      print_error("Failed to write %s.\n", o.guards.c_str());
+      return false;
+    }
+    if (out.json != Outputs::kNone && !writeJson(o, in, p, r, out.set.tempPath(out.json))) {
+      print_error("Failed to write %s.\n", o.json.c_str());
+      return false;
+    }
+  }
+  catch (const std::exception& e) {
+    print_error("Failed to write the outputs: %s\n", e.what());
+    return false;
+  }
+  std::string error;
+  if (out.png != Outputs::kNone && !writePng(p, r, out.set.tempPath(out.png), error)) {
+    print_error("Failed to write %s: %s\n", o.png.c_str(), error.c_str());
+    return false;
+  }
+  if (!out.set.commitAll())
+    return false;
+  print_info("Wrote %s%s%s%s\n", o.output.c_str(), o.guards.empty() ? "" : (", " + o.guards).c_str(),
+             o.json.empty() ? "" : (", " + o.json).c_str(),
+             o.png.empty() ? "" : (", " + o.png).c_str());
+  return true;
+}
+
 } // namespace
 
 int
@@ -196,865 +1172,14 @@ main(int argc, char** argv)
     printHelp(argv[0]);
     return argc < 2 ? 1 : 0;
   }
-  std::vector<std::string> files;
-  if (!pcl_astar::tools::splitArguments(
-          argc, argv,
-          {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
-           "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
-           "-voxel", "-max-points", "-viewpoint"},
-          {"-tree", "-quiet"}, files))
-    return 1;
-  if (files.empty() || files.size() > 2) {
-    print_error("Need one input file and at most one output file, got %zu file arguments.\n",
-                files.size());
-    return 1;
-  }
-  const std::string input = files[0];
-  std::string output = files.size() > 1 ? files[1] : "";
-  if (output.empty()) {
-    const auto dot = input.find_last_of('.');
-    const auto slash = input.find_last_of('/');
-    output = (dot != std::string::npos && (slash == std::string::npos || dot > slash)
-                  ? input.substr(0, dot)
-                  : input) +
-             "_astar.pcd";
-  }
-  if (pcl_astar::io::lowerExtension(output) != "pcd") {
-    print_error("The output %s must be a .pcd file.\n", output.c_str());
-    return 1;
-  }
-  const bool quiet = find_switch(argc, argv, "-quiet");
-
-  // ---- options, each checked with a message naming it ----
-  double eps_deg = NAN, c = 1000.0, coverage = 1.0;
-  long long seed = 1, threads = 0, lb = 200, leaf = 16;
-  const std::string eps_s = stringArg(argc, argv, "-epsilon", "auto");
-  const bool auto_eps = eps_s == "auto";
-  if (!auto_eps && !parseDouble(argc, argv, "-epsilon", eps_deg)) {
-    print_error("-epsilon needs a number of degrees (or 'auto').\n");
-    return 1;
-  }
-  if (!auto_eps && (!std::isfinite(eps_deg) || !(eps_deg > 0.0) || !(eps_deg <= 90.0))) {
-    print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
-    return 1;
-  }
-  if (!auto_eps && eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<2>::minimumEpsilon()) {
-    print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
-                "(at least %g degrees in 2D, %g in 3D).\n",
-                eps_deg, pcl_astar::core::BucketGrid<2>::minimumEpsilon() * 180.0 / M_PI,
-                pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
-    return 1;
-  }
-  const std::string rule_s = stringArg(argc, argv, "-epsilon-rule", "robust");
-  if (rule_s != "robust" && rule_s != "paper") {
-    print_error("-epsilon-rule must be robust or paper, got '%s'.\n", rule_s.c_str());
-    return 1;
-  }
-  if (!auto_eps && find_argument(argc, argv, "-epsilon-rule") >= 0) {
-    print_error("-epsilon-rule chooses how epsilon is estimated; with a fixed -epsilon %s it "
-                "would be ignored: give one of them.\n",
-                eps_s.c_str());
-    return 1;
-  }
-  const std::string expand_s = stringArg(argc, argv, "-expand", "limited");
-  pcl_astar::core::Expansion expansion;
-  if (expand_s == "none")
-    expansion = pcl_astar::core::Expansion::None;
-  else if (expand_s == "limited")
-    expansion = pcl_astar::core::Expansion::Limited;
-  else if (expand_s == "full")
-    expansion = pcl_astar::core::Expansion::Full;
-  else {
-    print_error("-expand must be none, limited or full, got '%s'.\n", expand_s.c_str());
-    return 1;
-  }
-  if (!parseDouble(argc, argv, "-c", c) || !std::isfinite(c) || !(c > 0.0)) {
-    print_error("-c must be a positive number.\n");
-    return 1;
-  }
-  if (!parseDouble(argc, argv, "-coverage", coverage) || !std::isfinite(coverage) ||
-      !(coverage > 0.0) || !(coverage <= 1.0)) {
-    print_error("-coverage must be in (0, 1].\n");
-    return 1;
-  }
-  if (!parseInteger(argc, argv, "-seed", seed) || seed < 0) {
-    print_error("-seed must be a non-negative whole number.\n");
-    return 1;
-  }
-  if (!parseInteger(argc, argv, "-threads", threads) || threads < 0 || threads > 256) {
-    print_error("-threads must be a whole number in [0, 256] (0 = all cores).\n");
-    return 1;
-  }
-  if (!parseInteger(argc, argv, "-lb-samples", lb) || lb < 0) {
-    print_error("-lb-samples must be a non-negative whole number.\n");
-    return 1;
-  }
-  if (!parseInteger(argc, argv, "-leaf", leaf) || leaf < 1) {
-    print_error("-leaf must be a whole number of at least 1.\n");
-    return 1;
-  }
-  double pull = 0.2;
-  if (!parseDouble(argc, argv, "-pull", pull) || !std::isfinite(pull) || pull < 0.0 || pull >= 1.0) {
-    print_error("-pull must be in [0, 1).\n");
-    return 1;
-  }
-  std::string normals_s = stringArg(argc, argv, "-normals", "auto");
-  if (normals_s != "auto" && normals_s != "keep" && normals_s != "flip" &&
-      normals_s != "orient" && normals_s != "estimate" && normals_s != "viewpoint") {
-    print_error("-normals must be keep, flip, orient, estimate or viewpoint, got '%s'.\n",
-                normals_s.c_str());
-    return 1;
-  }
-  const bool given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
-  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
-  if (given_viewpoint) {
-    double vx = NAN, vy = NAN, vz = NAN;
-    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !std::isfinite(vx) ||
-        !std::isfinite(vy) || !std::isfinite(vz)) {
-      print_error("-viewpoint needs three finite numbers separated by commas (x,y,z).\n");
-      return 1;
-    }
-    viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),
-                                static_cast<float>(vz));
-    if (normals_s != "viewpoint" && normals_s != "auto") {
-      print_error("-viewpoint applies to -normals viewpoint only, not to -normals %s.\n",
-                  normals_s.c_str());
-      return 1;
-    }
-  }
-  long long normal_k = 16;
-  if (!parseInteger(argc, argv, "-normal-k", normal_k) || normal_k < 3 || normal_k > 1000) {
-    print_error("-normal-k must be a whole number in [3, 1000].\n");
-    return 1;
-  }
-  double voxel = 0.0;
-  if (!parseDouble(argc, argv, "-voxel", voxel) || !std::isfinite(voxel) || !(voxel >= 0.0)) {
-    print_error("-voxel must be a finite size >= 0 (0 = off).\n");
-    return 1;
-  }
-  long long max_points = 0;
-  if (!parseInteger(argc, argv, "-max-points", max_points) || max_points < 0 ||
-      (max_points > 0 && max_points < 100)) {
-    print_error("-max-points must be 0 (off) or a whole number of at least 100.\n");
-    return 1;
-  }
-  if (voxel > 0.0 && max_points > 0) {
-    print_error("-voxel and -max-points both choose the subsample: give one of them.\n");
-    return 1;
-  }
-  const std::string dim_s = stringArg(argc, argv, "-dim", "auto");
-  if (dim_s != "auto" && dim_s != "2" && dim_s != "3") {
-    print_error("-dim must be 2, 3 or auto, got '%s'.\n", dim_s.c_str());
-    return 1;
-  }
-  const std::string guards_path = stringArg(argc, argv, "-guards", "");
-  const std::string json_path = stringArg(argc, argv, "-json", "");
-  const std::string png_path = stringArg(argc, argv, "-png", "");
-  if (!png_path.empty() && pcl_astar::io::lowerExtension(png_path) != "png") {
-    print_error("-png %s must be a .png file.\n", png_path.c_str());
-    return 1;
-  }
-  if (!guards_path.empty() && pcl_astar::io::lowerExtension(guards_path) != "pcd") {
-    print_error("-guards %s must be a .pcd file.\n", guards_path.c_str());
-    return 1;
-  }
-
-  // ---- outputs: checked before any work, written whole or not at all ----
-  pcl_astar::tools::OutputSet outputs;
-  const std::size_t out_cloud = outputs.add("the output", output);
-  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-  const std::size_t out_guards = guards_path.empty() ? kNone : outputs.add("-guards", guards_path);
-  const std::size_t out_json = json_path.empty() ? kNone : outputs.add("-json", json_path);
-  const std::size_t out_png = png_path.empty() ? kNone : outputs.add("-png", png_path);
-  if (!outputs.prepare({input}))
-    return 1;
-
-  // ---- load ----
-  TicToc tt;
-  tt.tic();
-  const std::string ext = pcl_astar::io::lowerExtension(input);
-  pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  std::string source_kind = "cloud";
-  std::string normal_source; // where the normals of the input came from
-  bool has_normals = true;
-  bool organized = false;
-  pcl::PCLPointCloud2 blob; // a cloud input as read: its layout and fields go to the output
-  Eigen::Vector4f sensor_origin = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf sensor_orientation = Eigen::Quaternionf::Identity();
-  try {
-    if (ext != "pcd" && ext != "ply" && ext != "obj") {
-      print_error("Unknown input extension '%s' of %s: expected .pcd, .ply or .obj.\n", ext.c_str(),
-                  input.c_str());
-      return 1;
-    }
-    if (!pcl_astar::io::checkInputFile(input))
-      return 1;
-    bool is_mesh = ext == "obj";
-    if (ext == "ply") {
-      // A PLY with faces is a mesh; without, a cloud that must carry normals.
-      long long faces = 0;
-      std::string why;
-      if (!pcl_astar::io::validatePlyHeader(input, why, &faces)) {
-        print_error("Cannot parse %s as a PLY file (truncated or malformed): %s.\n",
-                    input.c_str(), why.c_str());
-        return 1;
-      }
-      is_mesh = faces > 0;
-    }
-    if (is_mesh) {
-      pcl_astar::MeshReport report;
-      std::string error;
-      if (!pcl_astar::io::loadMeshAsPoints(input, ext, *cloud, report, error)) {
-        print_error("Cannot use %s as a mesh: %s.\n", input.c_str(), error.c_str());
-        return 1;
-      }
-      source_kind = "mesh";
-      has_normals = report.normals != pcl_astar::MeshReport::Normals::None;
-      normal_source = report.normals == pcl_astar::MeshReport::Normals::Faces
-                          ? "faces (area-weighted, by the winding)"
-                          : has_normals ? "the file's vertex normals" : "none";
-      if (report.normals == pcl_astar::MeshReport::Normals::File)
-        print_info("Using the vertex normals stored in %s (not normals from the faces).\n",
-                   input.c_str());
-      else if (!has_normals)
-        print_info("%s has no faces and no normals: its vertices are taken as a cloud.\n",
-                   input.c_str());
-      if (report.degenerate_faces > 0)
-        print_warn("%zu degenerate faces (zero area or fewer than 3 vertices) ignored.\n",
-                   report.degenerate_faces);
-      if (report.isolated_vertices > 0)
-        print_warn("%zu vertices are in no face and have no normal; they are left out.\n",
-                   report.isolated_vertices);
-    }
-    else {
-      if (!pcl_astar::io::loadCloud(input, blob, &sensor_origin, &sensor_orientation))
-        return 1;
-      organized = blob.height > 1;
-      const int normal_fields = pcl_astar::io::normalFieldCount(blob);
-      if (normal_fields != 0 && normal_fields != 3) {
-        print_error("Input %s has only %d of the fields normal_x normal_y normal_z: give all "
-                    "three, or none to have them estimated.\n",
-                    input.c_str(), normal_fields);
-        return 1;
-      }
-      has_normals = normal_fields == 3;
-      normal_source = has_normals ? "the file's normal fields" : "none";
-      if (!pcl_astar::io::checkFields(blob, input, has_normals))
-        return 1;
-      if (has_normals)
-        pcl_astar::io::fromBlob(blob, *cloud);
-      else
-        pcl_astar::io::fromBlobPositionsOnly(blob, *cloud);
-    }
-  }
-  catch (const std::exception& e) {
-    print_error("Cannot read %s: %s\n", input.c_str(), e.what());
-    return 1;
-  }
-  const double seconds_load = tt.toc() / 1000.0;
-  print_info("Loaded %s (%s): %zu points in %.3f s\n", input.c_str(), source_kind.c_str(),
-             cloud->size(), seconds_load);
-  if (cloud->empty()) {
-    print_error("The input %s has no points.\n", input.c_str());
-    return 1;
-  }
-
-  if (!has_normals && normals_s != "auto" && normals_s != "estimate" && normals_s != "viewpoint") {
-    print_error("Input %s has no normals (normal_x normal_y normal_z), so -normals %s cannot "
-                "apply: use -normals estimate (the default without normals) or viewpoint.\n",
-                input.c_str(), normals_s.c_str());
-    return 1;
-  }
-  const bool auto_normals = normals_s == "auto";
-  const bool pose_given = !pcl_astar::isDefaultSensorPose(sensor_origin, sensor_orientation);
-  if (!given_viewpoint)
-    viewpoint = sensor_origin.head<3>();
-  std::string normal_reason = auto_normals ? "default" : "-normals " + normals_s;
-  if (auto_normals) {
-    if (given_viewpoint) {
-      normals_s = "viewpoint";
-      normal_reason = "-viewpoint given";
-    }
-    else if (has_normals)
-      normals_s = "keep";
-    else if (organized || pose_given) {
-      normals_s = "viewpoint";
-      normal_reason = organized ? "an organized cloud: one view from its sensor"
-                                : "the cloud's VIEWPOINT is set: one view from there";
-    }
-    else
-      normals_s = "estimate";
-    if (!has_normals)
-      print_info("%s has no normals: estimating them (PCA over %lld neighbours) and %s.\n",
-                 input.c_str(), normal_k,
-                 normals_s == "viewpoint"
-                     ? ("turning them toward the sensor at " + pointText(viewpoint) + " (" +
-                        normal_reason + ")")
-                           .c_str()
-                     : "orienting them outward");
-  }
-  if (normals_s == "flip") {
-    for (auto& p : *cloud) {
-      p.normal_x = -p.normal_x;
-      p.normal_y = -p.normal_y;
-      p.normal_z = -p.normal_z;
-    }
-    print_info("Normals flipped (-normals flip).\n");
-  }
-  const bool estimating = normals_s == "estimate" || (normals_s == "viewpoint" && !has_normals);
-
-  // ---- estimation needs distinct points ----
-  if (estimating) {
-    const pcl::PointNormal* first = nullptr;
-    bool distinct = false;
-    std::size_t finite = 0;
-    for (const auto& p : *cloud) {
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        continue;
-      ++finite;
-      if (!first)
-        first = &p;
-      else if (p.x != first->x || p.y != first->y || p.z != first->z)
-        distinct = true;
-    }
-    if (!distinct && finite > 0) {
-      print_error("All %zu finite points of %s are at one position: no normal can be estimated "
-                  "(a normal needs at least 3 distinct, non-collinear neighbours).\n",
-                  finite, input.c_str());
-      return 1;
-    }
-  }
-
-  // ---- dimension ----
-  int dim = dim_s == "2" ? 2 : 3;
-  if (dim_s == "auto") {
-    bool planar = true;
-    float z0 = 0.f;
-    for (const auto& p : *cloud)
-      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) {
-        z0 = p.z;
-        break;
-      }
-    for (const auto& p : *cloud)
-      if (std::isfinite(p.z) && (p.z != z0 || (!estimating && std::abs(p.normal_z) > 1e-6f))) {
-        planar = false;
-        break;
-      }
-    if (planar) {
-      dim = 2;
-      print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n", z0,
-                 estimating ? "" : " and normals in the xy plane");
-    }
-  }
-  if (!auto_eps && dim == 3 &&
-      eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
-    const pcl_astar::core::BucketGrid<2> probe(eps_deg * M_PI / 180.0);
-    print_error("-epsilon %g degrees is too small for a 3D cloud: %.0f MiB of bucket minima per "
-                "query, more than the limit of 256 MiB; use at least %g degrees.\n",
-                eps_deg,
-                std::pow(static_cast<double>(probe.cellsPerAxis()), 2) * 6 * 8 / 1048576.0,
-                pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
-    return 1;
-  }
-  if (estimating && dim == 2) {
-    print_error("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward normals "
-                "(normal_x normal_y), or use -dim 3 for a curved 3D surface.\n");
-    return 1;
-  }
-
-  // ---- given normals that look inward: never decomposed as they are ----
-  if (normals_s == "keep") {
-    const pcl_astar::CloudArrays arrays = pcl_astar::toCloudArrays(*cloud, *cloud, nullptr, dim);
-    const double score = pcl_astar::orientationScore(arrays);
-    if (score < pcl_astar::kInwardScore) {
-      if (!auto_normals) {
-        print_error("The normals of %s look inward (orientation score %.2f; outward normals of "
-                    "closed shapes score +0.3 to +0.85): the method needs outward normals. Use "
-                    "-normals flip (all reversed), orient (made consistent and outward) or "
-                    "viewpoint (toward the sensor, for a single view).\n",
-                    input.c_str(), score);
-        return 1;
-      }
-      for (auto& p : *cloud) {
-        p.normal_x = -p.normal_x;
-        p.normal_y = -p.normal_y;
-        p.normal_z = -p.normal_z;
-      }
-      normals_s = "flip";
-      normal_reason = "the given normals looked inward (orientation score " +
-                      std::to_string(score).substr(0, 5) + ")";
-      print_info("The given normals look inward (orientation score %.2f): all flipped. Give "
-                 "-normals keep to refuse such normals, or -normals orient to have their signs "
-                 "recomputed.\n",
-                 score);
-    }
-  }
-
-  // ---- subsample (-voxel / -max-points) ----
-  pcl::PointCloud<pcl::PointNormal>::Ptr work = cloud;
-  if (voxel > 0.0 || (max_points > 0 && cloud->size() > static_cast<std::size_t>(max_points))) {
-    tt.tic();
-    pcl::StarSubsample<pcl::PointNormal> sub;
-    sub.setInputCloud(cloud);
-    sub.setVoxelSize(voxel);
-    sub.setMaxPoints(static_cast<std::size_t>(max_points));
-    sub.setSeed(static_cast<std::uint64_t>(seed));
-    pcl::Indices keep;
-    sub.filter(keep);
-    if (!sub.getError().empty()) {
-      print_error("-%s\n", sub.getError().c_str());
-      return 1;
-    }
-    work.reset(new pcl::PointCloud<pcl::PointNormal>);
-    work->reserve(keep.size());
-    for (const auto i : keep)
-      work->push_back((*cloud)[static_cast<std::size_t>(i)]);
-    print_info("Decomposing a subsample of %zu of the %zu points (%s), in %.3f s; every "
-               "point is labelled afterwards.\n",
-               work->size(), cloud->size(),
-               voxel > 0.0 ? ("one per voxel of " + std::to_string(voxel)).c_str()
-                           : "-max-points",
-               tt.toc() / 1000.0);
-    if (work->size() < 10) {
-      print_error("The subsample has only %zu points: use a smaller -voxel or a larger "
-                  "-max-points.\n",
-                  work->size());
-      return 1;
-    }
-  }
-  const bool subsampled = work != cloud;
-
-  // ---- normals: estimate or orient ----
-  pcl_astar::OrientationReport orientation;
-  const bool orienting = estimating || normals_s == "orient";
-  bool mst_ran = false; // the spanning-tree orientation ran (its report goes to the JSON)
-  if (orienting) {
-    tt.tic();
-    const auto normals_start = std::chrono::steady_clock::now();
-    auto phase = [quiet, normals_start](const char* name) {
-      if (!quiet)
-        std::fprintf(stderr, "[pcl_astar_decomp] normals: %s (at %.1f s)\n", name,
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                   normals_start)
-                         .count());
-    };
-    mst_ran = !(dim == 3 && normals_s == "viewpoint");
-    if (!mst_ran) {
-      // PCL's own rule: PCA normals turned toward the sensor (no spanning-tree orientation).
-      phase("estimating (PCA, toward the sensor)");
-      pcl::NormalEstimationOMP<pcl::PointNormal, pcl::Normal> ne;
-      ne.setInputCloud(work);
-      ne.setKSearch(static_cast<int>(normal_k));
-      ne.setNumberOfThreads(static_cast<unsigned>(threads));
-      ne.setViewPoint(viewpoint[0], viewpoint[1], viewpoint[2]);
-      pcl::PointCloud<pcl::Normal> normals;
-      ne.compute(normals);
-      orientation = pcl_astar::OrientationReport{};
-      for (std::size_t i = 0; i < work->size(); ++i) {
-        auto& p = (*work)[i];
-        p.normal_x = normals[i].normal_x;
-        p.normal_y = normals[i].normal_y;
-        p.normal_z = normals[i].normal_z;
-        if (std::isfinite(p.normal_x) && std::isfinite(p.normal_y) && std::isfinite(p.normal_z))
-          ++orientation.points;
-        else
-          ++orientation.skipped;
-      }
-    }
-    else if (dim == 3) {
-      pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
-      ne.setInputCloud(work);
-      ne.setKSearch(static_cast<int>(normal_k));
-      ne.setNumberOfThreads(static_cast<int>(threads));
-      ne.setProgressCallback(phase);
-      if (!estimating) {
-        pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
-        given->resize(work->size());
-        for (std::size_t i = 0; i < work->size(); ++i)
-          (*given)[i] = pcl::Normal((*work)[i].normal_x, (*work)[i].normal_y, (*work)[i].normal_z);
-        ne.setInputNormals(given);
-      }
-      pcl::PointCloud<pcl::PointNormal> oriented;
-      if (!ne.compute(oriented))
-        return 1;
-      if (!subsampled) {
-        work.reset(new pcl::PointCloud<pcl::PointNormal>(oriented));
-        cloud = work;
-      }
-      else
-        work.reset(new pcl::PointCloud<pcl::PointNormal>(oriented));
-      orientation = ne.getReport();
-    }
-    else {
-      std::vector<float> pos(2 * work->size()), nrm(2 * work->size());
-      for (std::size_t i = 0; i < work->size(); ++i) {
-        pos[2 * i] = (*work)[i].x;
-        pos[2 * i + 1] = (*work)[i].y;
-        nrm[2 * i] = (*work)[i].normal_x;
-        nrm[2 * i + 1] = (*work)[i].normal_y;
-      }
-      orientation = pcl_astar::orientNormals(pos, nrm, 2, {}, phase);
-      for (std::size_t i = 0; i < work->size(); ++i) {
-        (*work)[i].normal_x = nrm[2 * i];
-        (*work)[i].normal_y = nrm[2 * i + 1];
-      }
-    }
-    if (orientation.points == 0) {
-      print_error("No normal could be %s for the %zu points of %s: a normal needs finite "
-                  "points with at least 3 distinct, non-collinear neighbours (a single point, "
-                  "duplicates of one point or points on a line have none).\n",
-                  estimating ? "estimated" : "oriented", work->size(), input.c_str());
-      return 1;
-    }
-    if (normals_s == "viewpoint")
-      print_info("Normals estimated in %.3f s (PCA over %lld neighbours) for %zu points.\n",
-                 tt.toc() / 1000.0, normal_k, orientation.points);
-    else
-      print_info("Normals %s in %.3f s: %s\n", estimating ? "estimated and oriented" : "oriented",
-                 tt.toc() / 1000.0, orientation.summary().c_str());
-    std::size_t non_finite = 0;
-    for (const auto& p : *work)
-      non_finite += !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z);
-    if (orientation.skipped > non_finite) // non-finite points are reported by the decomposition
-      print_warn("%zu points got no normal (too few distinct neighbours): they get label 0.\n",
-                 orientation.skipped - non_finite);
-    // (With the default rule on a 3D cloud, the warning waits for the single-view check below.)
-    const bool view_check_follows = auto_normals && normals_s == "estimate" && dim == 3;
-    if (!orientation.trustworthy() && normals_s != "viewpoint" && !view_check_follows)
-      print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
-                 "sparse sampling); check the result, or try a larger -normal-k.\n");
-    if (subsampled) {
-      tt.tic();
-      pcl_astar::transferNormals(*work, *cloud,
-                                 estimating ? pcl_astar::NormalTransfer::Copy
-                                            : pcl_astar::NormalTransfer::SignOnly,
-                                 static_cast<int>(threads));
-      print_info("Normals carried to all %zu points from their nearest subsample point in "
-                 "%.3f s.\n",
-                 cloud->size(), tt.toc() / 1000.0);
-    }
-  }
-
-  // ---- single views: normals toward the sensor ----
-  pcl_astar::SingleViewEvidence view_evidence;
-  bool view_checked = false;
-  if (auto_normals && normals_s == "estimate" && dim == 3) {
-    // Consistent normals that nearly all face the origin, one surface per direction: a single
-    // view from there (PCL's scans without a VIEWPOINT). Its outward side faces the sensor, and
-    // the few normals the orientation got wrong (noise, edges) would occlude the rest.
-    view_evidence = pcl_astar::singleViewEvidence(*cloud, viewpoint);
-    view_checked = true;
-    if (view_evidence.singleView()) {
-      normals_s = "viewpoint";
-      normal_reason = "a single view from " + pointText(viewpoint) + ": " +
-                      view_evidence.summary();
-    }
-    else if (!orientation.trustworthy())
-      print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
-                 "sparse sampling); check the result, or try a larger -normal-k.\n");
-  }
-  if (normals_s == "viewpoint") {
-    const std::size_t flipped = pcl_astar::orientTowardViewpoint(*cloud, viewpoint);
-    if (work != cloud)
-      pcl_astar::orientTowardViewpoint(*work, viewpoint);
-    print_info("Normals turned toward the sensor at (%g, %g, %g), %zu flipped (%s).\n",
-               viewpoint[0], viewpoint[1], viewpoint[2], flipped, normal_reason.c_str());
-    print_info("A single view is an open surface seen from one place: its components are the "
-               "parts that one guard on the sensor's side sees whole, not parts of a closed "
-               "shape. For a shape, register views from all sides first; for a large scene, "
-               "-voxel makes it faster.\n");
-  }
-
-  // ---- decompose ----
-  pcl::StarDecomposition<pcl::PointNormal> astar;
-  std::vector<pcl::PointIndices> components;
-  auto last = std::chrono::steady_clock::now();
-  try {
-    astar.setInputCloud(work);
-    astar.setDimension(dim);
-    if (auto_eps)
-      astar.setAutomaticEpsilon(rule_s == "paper" ? pcl_astar::EpsilonRule::Paper
-                                                  : pcl_astar::EpsilonRule::Robust);
-    else
-      astar.setEpsilon(eps_deg * M_PI / 180.0);
-    astar.setExpansion(expansion);
-    astar.setExpansionConstant(c);
-    astar.setCoverage(coverage);
-    astar.setSeed(static_cast<std::uint64_t>(seed));
-    astar.setNumberOfThreads(static_cast<int>(threads));
-    astar.setUseBoxTree(find_switch(argc, argv, "-tree"));
-    astar.setLeafSize(static_cast<std::size_t>(leaf));
-    astar.setLowerBoundSamples(static_cast<std::size_t>(lb));
-    astar.setCandidatePull(pull);
-    if (!quiet)
-      astar.setProgressCallback([&last](std::size_t guards, double cov) {
-        const auto now = std::chrono::steady_clock::now();
-        // On a terminal one line redrawn 4 times a second; in a file a line every 2 s.
-        if (now - last < std::chrono::milliseconds(kProgressToTerminal ? 250 : 2000) &&
-            cov < 1.0)
-          return;
-        last = now;
-        std::fprintf(stderr, "%s[pcl_astar_decomp] guards %zu, coverage %.2f%%%s",
-                     kProgressToTerminal ? "\r" : "", guards, 100.0 * cov,
-                     kProgressToTerminal ? "   " : "\n");
-        std::fflush(stderr);
-      });
-    tt.tic();
-    astar.extract(components);
-    if (!quiet && kProgressToTerminal)
-      std::fprintf(stderr, "\n");
-  }
-  catch (const std::exception& e) {
-    print_error("%s\n", e.what());
-    return 1;
-  }
-  const double seconds_total = tt.toc() / 1000.0;
-  if (components.empty()) {
-    print_error("The decomposition produced no component (see the messages above).%s\n",
-                astar.getNumValidPoints() == 0 && has_normals && !estimating
-                    ? " Every given normal is zero or not finite: -normals estimate computes "
-                      "new ones from the positions."
-                    : "");
-    return 1;
-  }
-  const auto& stats = astar.getStatistics();
-  const double eps = astar.getEpsilon();
-  // (The library falls back to 2 degrees when there are too few points to estimate from.)
-  const bool eps_fallback = auto_eps && astar.getNumValidPoints() < 5;
-  print_info("epsilon %.4f deg%s, %zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid "
-             "point%s, %.3f s\n",
-             eps * 180.0 / M_PI,
-             eps_fallback ? " (fallback: too few points to estimate it)"
-             : auto_eps   ? " (estimated)"
-                          : "",
-             components.size(), components.size() == 1 ? "" : "s", astar.getLowerBound(),
-             coverage < 1.0 ? " (for full coverage)" : "", 100.0 * astar.getCoverageReached(),
-             astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s",
-             seconds_total);
-  if (astar.getNumInvalidPoints() > 0)
-    print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
-               astar.getNumInvalidPoints());
-
-  // ---- label every input point (subsample mode) ----
-  std::vector<std::uint32_t> labels;
-  pcl::StarDecomposition<pcl::PointNormal>::LabelReport label_report;
-  if (subsampled) {
-    auto last_label = std::chrono::steady_clock::now();
-    const bool ok = astar.labelCloud(
-        cloud, nullptr, labels, &label_report, [&](std::size_t done, std::size_t all) {
-          const auto now = std::chrono::steady_clock::now();
-          if (quiet || (now - last_label < std::chrono::milliseconds(
-                                               kProgressToTerminal ? 250 : 2000) &&
-                        done < all))
-            return;
-          last_label = now;
-          std::fprintf(stderr, "%s[pcl_astar_decomp] labelling all points: guard %zu of %zu%s",
-                       kProgressToTerminal ? "\r" : "", done, all,
-                       kProgressToTerminal ? "   " : "\n");
-          if (done == all && kProgressToTerminal)
-            std::fprintf(stderr, "\n");
-          std::fflush(stderr);
-        });
-    if (!ok)
-      return 1;
-    print_info("Labelled all %zu points in %.3f s: %zu by the closest guard that sees them, %zu "
-               "by their nearest labelled neighbour, %zu invalid (label 0).\n",
-               cloud->size(), label_report.seconds, label_report.by_guard,
-               label_report.fallback, label_report.invalid);
-  }
-  else
-    labels = astar.getLabels();
-
-  // ---- write ----
-  try {
-    pcl::PCDWriter writer;
-    int written = -1;
-    if (source_kind == "cloud") {
-      // The input's layout, sensor pose and fields, with the normals used and the label.
-      pcl::PCLPointCloud2 extra, merged;
-      extra.width = blob.width;
-      extra.height = blob.height;
-      extra.is_dense = false;
-      const char* names[] = {"normal_x", "normal_y", "normal_z", "label"};
-      for (std::uint32_t k = 0; k < 4; ++k) {
-        pcl::PCLPointField f;
-        f.name = names[k];
-        f.offset = 4 * k;
-        f.datatype = k < 3 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32;
-        f.count = 1;
-        extra.fields.push_back(f);
-      }
-      extra.point_step = 16;
-      extra.row_step = 16 * extra.width;
-      extra.data.resize(16 * cloud->size());
-      for (std::size_t i = 0; i < cloud->size(); ++i) {
-        const auto& p = (*cloud)[i];
-        const float n[3] = {p.normal_x, p.normal_y, p.normal_z};
-        std::memcpy(&extra.data[16 * i], n, 12);
-        std::memcpy(&extra.data[16 * i + 12], &labels[i], 4);
-      }
-      pcl_astar::io::mergeFields(blob, extra, merged);
-      merged.is_dense = false;
-      written = writer.writeBinary(outputs.tempPath(out_cloud), merged, sensor_origin,
-                                   sensor_orientation);
-    }
-    else {
-      pcl::PointCloud<pcl_astar_tool::PointNormalLabel> labelled;
-      labelled.resize(cloud->size());
-      for (std::size_t i = 0; i < cloud->size(); ++i) {
-        auto& o = labelled[i];
-        const auto& p = (*cloud)[i];
-        o.x = p.x;
-        o.y = p.y;
-        o.z = p.z;
-        o.normal_x = p.normal_x;
-        o.normal_y = p.normal_y;
-        o.normal_z = p.normal_z;
-        o.label = labels[i];
-      }
-      labelled.width = static_cast<std::uint32_t>(labelled.size());
-      labelled.height = 1;
-      labelled.is_dense = false;
-      written = writer.writeBinary(outputs.tempPath(out_cloud), labelled);
-    }
-    if (written < 0) {
-      print_error("Failed to write %s.\n", output.c_str());
-      return 1;
-    }
-    if (out_guards != kNone) {
-      pcl::PointCloud<pcl::PointXYZL> guards;
-      const auto g = astar.getGuards();
-      for (std::size_t i = 0; i < g->size(); ++i) {
-        pcl::PointXYZL q;
-        q.x = (*g)[i].x;
-        q.y = (*g)[i].y;
-        q.z = (*g)[i].z;
-        q.label = static_cast<std::uint32_t>(i + 1);
-        guards.push_back(q);
-      }
-      if (writer.writeBinary(outputs.tempPath(out_guards), guards) < 0) {
-        print_error("Failed to write %s.\n", guards_path.c_str());
-        return 1;
-      }
-    }
-    if (out_json != kNone) {
-      std::ofstream js(outputs.tempPath(out_json));
-      js << std::setprecision(10);
-      const auto& est = astar.getEpsilonEstimate();
-      js << "{\n"
-         << "  \"input\": \"" << jsonEscape(input) << "\",\n"
-         << "  \"input_kind\": \"" << source_kind << "\",\n"
-         << "  \"output\": \"" << jsonEscape(output) << "\",\n"
-         << "  \"points\": " << cloud->size() << ",\n"
-         << "  \"valid_points\": " << astar.getNumValidPoints() << ",\n"
-         << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
-         << "  \"dimension\": " << dim << ",\n"
-         << "  \"normals\": \"" << normals_s << "\",\n"
-         << "  \"normal_rule_reason\": \"" << jsonEscape(normal_reason) << "\",\n"
-         << "  \"normal_source\": \"" << jsonEscape(estimating ? "estimated" : normal_source)
-         << "\",\n"
-         << "  \"viewpoint\": "
-         << (normals_s == "viewpoint" || view_checked
-                 ? "[" + std::to_string(viewpoint[0]) + ", " + std::to_string(viewpoint[1]) +
-                       ", " + std::to_string(viewpoint[2]) + "]"
-                 : std::string("null"))
-         << ",\n"
-         << "  \"single_view_check\": "
-         << (view_checked ? "{\"facing\": " + std::to_string(view_evidence.facing) +
-                                ", \"behind\": " + std::to_string(view_evidence.behind) +
-                                ", \"concentration\": " +
-                                std::to_string(view_evidence.concentration) +
-                                ", \"single_view\": " +
-                                (view_evidence.singleView() ? "true" : "false") + "}"
-                          : std::string("null"))
-         << ",\n"
-         << "  \"normal_orientation\": "
-         << (mst_ran ? "{\"points\": " + std::to_string(orientation.points) +
-                             ", \"parts\": " + std::to_string(orientation.components) +
-                             ", \"flipped\": " + std::to_string(orientation.flipped) +
-                             ", \"disagreement\": " + std::to_string(orientation.disagreement()) +
-                             ", \"weakest_sign_vote\": " +
-                             std::to_string(orientation.weakest_sign_vote) +
-                             ", \"confidence\": " + std::to_string(orientation.confidence()) +
-                             ", \"trustworthy\": " +
-                             (orientation.trustworthy() ? "true" : "false") + "}"
-                       : std::string("null"))
-         << ",\n"
-         << "  \"decomposed_points\": " << work->size() << ",\n"
-         << "  \"subsample\": "
-         << (subsampled ? "{\"voxel\": " + std::to_string(voxel) + ", \"max_points\": " +
-                              std::to_string(max_points) + ", \"labelled_by_guard\": " +
-                              std::to_string(label_report.by_guard) +
-                              ", \"labelled_by_neighbour\": " +
-                              std::to_string(label_report.fallback) + "}"
-                        : std::string("null"))
-         << ",\n"
-         << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
-         << "  \"epsilon_radians\": " << eps << ",\n"
-         << "  \"epsilon_degrees\": " << eps * 180.0 / M_PI << ",\n"
-         << "  \"epsilon_estimated\": " << (auto_eps ? "true" : "false") << ",\n"
-         << "  \"epsilon_rule\": \"" << (auto_eps ? rule_s : "fixed") << "\",\n"
-         << "  \"epsilon_paper_literal_degrees\": "
-         << (auto_eps && rule_s == "paper" && !eps_fallback
-                 ? std::to_string(est.literal_max * 180.0 / M_PI)
-                 : std::string("null"))
-         << ",\n"
-         << "  \"lower_bound_is_for\": \"full coverage\",\n"
-         << "  \"guards\": " << components.size() << ",\n"
-         << "  \"lower_bound\": " << astar.getLowerBound() << ",\n"
-         << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
-         << "  \"covered_points\": " << stats.covered << ",\n"
-         << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
-         << "  \"parameters\": {\"expand\": \"" << expand_s << "\", \"c\": " << c
-         << ", \"coverage\": " << coverage << ", \"seed\": " << seed << ", \"threads\": "
-         << threads << ", \"box_tree\": " << (find_switch(argc, argv, "-tree") ? "true" : "false")
-         << ", \"leaf\": " << leaf << ", \"pull\": " << pull << ", \"lower_bound_samples\": " << lb << "},\n"
-         << "  \"seed\": " << seed << ",\n"
-         << "  \"queries\": " << stats.queries << ",\n"
-         << "  \"kernels\": " << stats.kernels << ",\n"
-         << "  \"kernel_failures\": " << stats.kernel_failures << ",\n"
-         << "  \"seconds\": {\"load\": " << seconds_load << ", \"epsilon\": "
-         << astar.getEpsilonSeconds() << ", \"guards\": " << stats.seconds_guards
-         << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": "
-         << seconds_total << "}\n"
-         << "}\n";
-      js.close();
-      if (!js) {
-        print_error("Failed to write %s.\n", json_path.c_str());
-        return 1;
-      }
-    }
-  }
-  catch (const std::exception& e) {
-    print_error("Failed to write the outputs: %s\n", e.what());
-    return 1;
-  }
-  if (out_png != kNone) {
-    std::vector<pcl_astar::tools::RenderPoint> pts;
-    pts.reserve(cloud->size());
-    for (std::size_t i = 0; i < cloud->size(); ++i) {
-      const auto& p = (*cloud)[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        continue;
-      const auto c = pcl_astar::labelColour(labels[i]);
-      pts.push_back({p.x, p.y, p.z, p.normal_x, p.normal_y, p.normal_z, c[0], c[1], c[2]});
-    }
-    std::vector<pcl_astar::tools::RenderGuard> gs;
-    const auto g = astar.getGuards();
-    for (std::size_t i = 0; i < g->size(); ++i) {
-      const auto c = pcl_astar::labelColour(static_cast<std::uint32_t>(i + 1));
-      gs.push_back({(*g)[i].x, (*g)[i].y, (*g)[i].z, c[0], c[1], c[2]});
-    }
-    std::string error;
-    if (!pcl_astar::tools::renderDecomposition(pts, gs).writePng(outputs.tempPath(out_png), error)) {
-      print_error("Failed to write %s: %s\n", png_path.c_str(), error.c_str());
-      return 1;
-    }
-  }
-  if (!outputs.commitAll())
-    return 1;
-  print_info("Wrote %s%s%s%s\n", output.c_str(), out_guards != kNone ? (", " + guards_path).c_str() : "",
-             out_json != kNone ? (", " + json_path).c_str() : "",
-             out_png != kNone ? (", " + png_path).c_str() : "");
-  return 0;
+  Options options;
+  Outputs outputs;
+  Input input;
+  Prepared prepared;
+  Result result;
+  const bool ok = parseOptions(argc, argv, options) && prepareOutputs(options, outputs) &&
+                  loadInput(options, input) && prepareNormals(options, input, prepared) &&
+                  decompose(options, prepared, result) && labelAll(options, prepared, result) &&
+                  writeOutputs(options, input, prepared, result, outputs);
+  return ok ? 0 : 1;
 }
