@@ -22,91 +22,122 @@
 
 using namespace pcl::console;
 
+namespace {
+
+void
+printHelp(const char* prog)
+{
+  print_error("Syntax is: %s labelled.pcd [guards.pcd] out.png [-size n]\n", prog);
+  print_info("  Draws the points coloured by their 'label' field (0 = grey), shaded by their\n"
+             "  normals when present, and the guards (x y z [label]) as ringed markers, in four\n"
+             "  views: iso, front (along +y), side (along -x), top (along -z).\n"
+             "    -size n   pixels per view, 64..4096 (default: 480)\n");
+}
+
+/** The command line, checked. */
+struct Options {
+  std::string cloud, guards, output;
+  int size = 480;
+};
+
+bool
+parseOptions(int argc, char** argv, Options& o)
+{
+  std::vector<std::string> files;
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-size"}, {}, files))
+    return false;
+  if (files.size() < 2 || files.size() > 3) {
+    print_error("Need a labelled cloud, optionally the guards, and the output .png.\n");
+    return false;
+  }
+  o.cloud = files[0];
+  o.output = files.back();
+  o.guards = files.size() == 3 ? files[1] : "";
+  if (pcl_astar::io::lowerExtension(o.output) != "png") {
+    print_error("The output %s must be a .png file.\n", o.output.c_str());
+    return false;
+  }
+  if (find_argument(argc, argv, "-size") >= 0 &&
+      (parse_argument(argc, argv, "-size", o.size) < 0 || o.size < 64 || o.size > 4096)) {
+    print_error("-size must be a whole number in [64, 4096].\n");
+    return false;
+  }
+  return true;
+}
+
+/** The finite points of the labelled cloud, coloured by label and shaded by normal. */
+bool
+loadPoints(const std::string& path, std::vector<pcl_astar::tools::RenderPoint>& pts)
+{
+  pcl::PCLPointCloud2 blob;
+  if (!pcl_astar::io::loadCloud(path, blob) || !pcl_astar::io::checkFields(blob, path, false))
+    return false;
+  const bool labelled = pcl_astar::io::hasField(blob, "label");
+  if (!labelled)
+    print_warn("%s has no 'label' field: all points drawn grey.\n", path.c_str());
+  const bool normals = pcl_astar::io::hasField(blob, "normal_x");
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  pcl::PointCloud<pcl::Normal> nrm;
+  pcl_astar::io::fromBlob(blob, xyzl);
+  if (normals)
+    pcl_astar::io::fromBlob(blob, nrm); // (its missing curvature field is not reported)
+  for (std::size_t i = 0; i < xyzl.size(); ++i) {
+    const auto& p = xyzl[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      continue;
+    const auto c = pcl_astar::labelColour(labelled ? p.label : 0);
+    const float nx = normals ? nrm[i].normal_x : 0.f, ny = normals ? nrm[i].normal_y : 0.f,
+                nz = normals ? nrm[i].normal_z : 0.f;
+    pts.push_back({p.x, p.y, p.z, std::isfinite(nx) ? nx : 0.f, std::isfinite(ny) ? ny : 0.f,
+                   std::isfinite(nz) ? nz : 0.f, c[0], c[1], c[2]});
+  }
+  if (pts.empty()) {
+    print_error("%s has no finite point to draw.\n", path.c_str());
+    return false;
+  }
+  return true;
+}
+
+/** The guards (x y z [label]) as markers in their component's colour. */
+bool
+loadGuards(const std::string& path, std::vector<pcl_astar::tools::RenderGuard>& guards)
+{
+  pcl::PCLPointCloud2 gblob;
+  if (!pcl_astar::io::loadCloud(path, gblob) || !pcl_astar::io::checkFields(gblob, path, false))
+    return false;
+  const bool glabel = pcl_astar::io::hasField(gblob, "label");
+  pcl::PointCloud<pcl::PointXYZL> g;
+  pcl_astar::io::fromBlob(gblob, g);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto c = pcl_astar::labelColour(glabel ? g[i].label : static_cast<std::uint32_t>(i + 1));
+    guards.push_back({g[i].x, g[i].y, g[i].z, c[0], c[1], c[2]});
+  }
+  return true;
+}
+
+} // namespace
+
 int
 main(int argc, char** argv)
 {
   if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    print_error("Syntax is: %s labelled.pcd [guards.pcd] out.png [-size n]\n", argv[0]);
-    print_info("  Draws the points coloured by their 'label' field (0 = grey), shaded by their\n"
-               "  normals when present, and the guards (x y z [label]) as ringed markers, in four\n"
-               "  views: iso, front (along +y), side (along -x), top (along -z).\n"
-               "    -size n   pixels per view, 64..4096 (default: 480)\n");
+    printHelp(argv[0]);
     return argc < 2 ? 1 : 0;
   }
-  std::vector<std::string> files;
-  if (!pcl_astar::tools::splitArguments(argc, argv, {"-size"}, {}, files))
+  Options o;
+  if (!parseOptions(argc, argv, o))
     return 1;
-  if (files.size() < 2 || files.size() > 3) {
-    print_error("Need a labelled cloud, optionally the guards, and the output .png.\n");
-    return 1;
-  }
-  const std::string cloud_path = files[0], out_path = files.back();
-  const std::string guards_path = files.size() == 3 ? files[1] : "";
-  if (pcl_astar::io::lowerExtension(out_path) != "png") {
-    print_error("The output %s must be a .png file.\n", out_path.c_str());
-    return 1;
-  }
-  int size = 480;
-  if (find_argument(argc, argv, "-size") >= 0 &&
-      (parse_argument(argc, argv, "-size", size) < 0 || size < 64 || size > 4096)) {
-    print_error("-size must be a whole number in [64, 4096].\n");
-    return 1;
-  }
   pcl_astar::tools::OutputSet outputs;
-  const std::size_t out = outputs.add("the output", out_path);
-  if (!outputs.prepare(guards_path.empty() ? std::vector<std::string>{cloud_path}
-                                           : std::vector<std::string>{cloud_path, guards_path}))
+  const std::size_t out = outputs.add("the output", o.output);
+  if (!outputs.prepare(o.guards.empty() ? std::vector<std::string>{o.cloud}
+                                        : std::vector<std::string>{o.cloud, o.guards}))
     return 1;
   try {
-    pcl::PCLPointCloud2 blob;
-    if (!pcl_astar::io::loadCloud(cloud_path, blob) ||
-        !pcl_astar::io::checkFields(blob, cloud_path, false))
-      return 1;
-    const bool labelled = pcl_astar::io::hasField(blob, "label");
-    if (!labelled)
-      print_warn("%s has no 'label' field: all points drawn grey.\n", cloud_path.c_str());
-    const bool normals = pcl_astar::io::hasField(blob, "normal_x");
-    pcl::PointCloud<pcl::PointXYZL> xyzl;
-    pcl::PointCloud<pcl::Normal> nrm;
-    pcl_astar::io::fromBlob(blob, xyzl);
-    if (normals) {
-      // (pcl::Normal has a curvature field our outputs do not carry: silence that warning.)
-      const auto level = pcl::console::getVerbosityLevel();
-      pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-      pcl_astar::io::fromBlob(blob, nrm);
-      pcl::console::setVerbosityLevel(level);
-    }
     std::vector<pcl_astar::tools::RenderPoint> pts;
-    for (std::size_t i = 0; i < xyzl.size(); ++i) {
-      const auto& p = xyzl[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        continue;
-      const auto c = pcl_astar::labelColour(labelled ? p.label : 0);
-      const float nx = normals ? nrm[i].normal_x : 0.f, ny = normals ? nrm[i].normal_y : 0.f,
-                  nz = normals ? nrm[i].normal_z : 0.f;
-      pts.push_back({p.x, p.y, p.z, std::isfinite(nx) ? nx : 0.f, std::isfinite(ny) ? ny : 0.f,
-                     std::isfinite(nz) ? nz : 0.f, c[0], c[1], c[2]});
-    }
-    if (pts.empty()) {
-      print_error("%s has no finite point to draw.\n", cloud_path.c_str());
-      return 1;
-    }
     std::vector<pcl_astar::tools::RenderGuard> guards;
-    if (!guards_path.empty()) {
-      pcl::PCLPointCloud2 gblob;
-      if (!pcl_astar::io::loadCloud(guards_path, gblob) ||
-          !pcl_astar::io::checkFields(gblob, guards_path, false))
-        return 1;
-      const bool glabel = pcl_astar::io::hasField(gblob, "label");
-      pcl::PointCloud<pcl::PointXYZL> g;
-      pcl_astar::io::fromBlob(gblob, g);
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        const auto c =
-            pcl_astar::labelColour(glabel ? g[i].label : static_cast<std::uint32_t>(i + 1));
-        guards.push_back({g[i].x, g[i].y, g[i].z, c[0], c[1], c[2]});
-      }
-    }
-    const auto img = pcl_astar::tools::renderDecomposition(pts, guards, size);
+    if (!loadPoints(o.cloud, pts) || (!o.guards.empty() && !loadGuards(o.guards, guards)))
+      return 1;
+    const auto img = pcl_astar::tools::renderDecomposition(pts, guards, o.size);
     std::string error;
     if (!img.writePng(outputs.tempPath(out), error)) {
       print_error("%s\n", error.c_str());
@@ -114,7 +145,7 @@ main(int argc, char** argv)
     }
     if (!outputs.commitAll())
       return 1;
-    print_info("Wrote %s (%dx%d, %zu points, %zu guards)\n", out_path.c_str(), img.width(),
+    print_info("Wrote %s (%dx%d, %zu points, %zu guards)\n", o.output.c_str(), img.width(),
                img.height(), pts.size(), guards.size());
   }
   catch (const std::exception& e) {

@@ -50,6 +50,196 @@ printHelp(const char* prog)
              "all.\n");
 }
 
+/** The command line, checked. */
+struct Options {
+  std::string input, output;
+  double vx = NAN, vy = NAN, vz = NAN;
+  double eps_deg = kDefaultEpsilonDeg;
+  int leaf = 16;
+  bool negative = false, flat = true;
+};
+
+/** -epsilon, -leaf, -negative, -flat / -tree. */
+bool
+parseNumbers(int argc, char** argv, Options& o)
+{
+  if (find_argument(argc, argv, "-epsilon") >= 0 &&
+      parse_argument(argc, argv, "-epsilon", o.eps_deg) < 0) {
+    print_error("-epsilon needs a number of degrees.\n");
+    return false;
+  }
+  if (!std::isfinite(o.eps_deg) || !(o.eps_deg > 0.0) || !(o.eps_deg <= 90.0)) {
+    print_error("-epsilon %g is outside (0, 90] degrees.\n", o.eps_deg);
+    return false;
+  }
+  if (o.eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
+    print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
+                "(256 MiB of bucket minima at most); use at least %g degrees.\n",
+                o.eps_deg, pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
+    return false;
+  }
+  if (find_argument(argc, argv, "-leaf") >= 0 && parse_argument(argc, argv, "-leaf", o.leaf) < 0) {
+    print_error("-leaf needs a whole number.\n");
+    return false;
+  }
+  if (o.leaf < 1) {
+    print_error("-leaf %d must be at least 1.\n", o.leaf);
+    return false;
+  }
+  o.negative = find_switch(argc, argv, "-negative");
+  if (find_switch(argc, argv, "-flat") && find_switch(argc, argv, "-tree")) {
+    print_error("Choose one of -flat and -tree.\n");
+    return false;
+  }
+  o.flat = !find_switch(argc, argv, "-tree");
+  return true;
+}
+
+bool
+parseOptions(int argc, char** argv, Options& o)
+{
+  std::vector<std::string> files;
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf"},
+                                        {"-negative", "-flat", "-tree"}, files))
+    return false;
+  if (files.size() != 2) {
+    print_error("Need exactly one input and one output file, got %zu file arguments.\n",
+                files.size());
+    printHelp(argv[0]);
+    return false;
+  }
+  o.input = files[0];
+  o.output = files[1];
+  if (pcl_astar::io::lowerExtension(o.output) != "pcd") {
+    print_error("The output %s must be a .pcd file.\n", o.output.c_str());
+    return false;
+  }
+  if (parse_3x_arguments(argc, argv, "-vp", o.vx, o.vy, o.vz) < 0) {
+    print_error("Missing or malformed -vp x,y,z (three numbers separated by commas).\n");
+    return false;
+  }
+  if (!std::isfinite(o.vx) || !std::isfinite(o.vy) || !std::isfinite(o.vz)) {
+    print_error("The viewpoint -vp %g,%g,%g is not finite.\n", o.vx, o.vy, o.vz);
+    return false;
+  }
+  return parseNumbers(argc, argv, o);
+}
+
+/** Invalid points, the visible count, and a hint when nothing is visible. */
+void
+reportVisibility(const Options& o, const pcl::EpsilonVisibility<pcl::PointNormal>& vis,
+                 std::size_t points, std::size_t kept)
+{
+  const std::size_t invalid = vis.getNumInvalidPoints();
+  if (invalid > 0)
+    print_warn("%zu point%s had a non-finite position or a zero or non-finite normal: neither "
+               "visible nor hidden, never kept.\n",
+               invalid, invalid == 1 ? "" : "s");
+  const std::size_t valid = points - invalid;
+  const std::size_t visible = o.negative ? valid - kept : kept;
+  print_info("%zu of %zu valid points visible, %zu hidden.\n", visible, valid, valid - visible);
+  if (valid > 0 && visible == 0)
+    print_warn("No point is visible from (%g, %g, %g). Epsilon-visibility looks from inside a "
+               "shape with outward normals: from outside, every point facing the viewpoint is a "
+               "back point. Is the viewpoint outside the shape, or are the normals inward?\n",
+               o.vx, o.vy, o.vz);
+  if (vis.getNumRenormalised() > 0)
+    print_info("%zu normals were not of unit length and were normalised.\n",
+               vis.getNumRenormalised());
+}
+
+/** The input cloud (with all its fields, for the output) and its points with normals. */
+bool
+loadInput(const Options& o, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointNormal>& cloud)
+{
+  TicToc tt;
+  tt.tic();
+  print_highlight("Loading ");
+  print_value("%s ", o.input.c_str());
+  try {
+    if (!pcl_astar::io::loadCloud(o.input, blob))
+      return false;
+  }
+  catch (const std::exception& e) {
+    print_error("\nCannot read %s: %s\n", o.input.c_str(), e.what());
+    return false;
+  }
+  print_info("[done, ");
+  print_value("%g", tt.toc());
+  print_info(" ms : ");
+  print_value("%u", blob.width * blob.height);
+  print_info(" points]\n");
+  if (!pcl_astar::io::checkFields(blob, o.input, true))
+    return false;
+  pcl_astar::io::fromBlob(blob, cloud);
+  if (cloud.empty())
+    print_warn("The input %s has no points; the output will be empty.\n", o.input.c_str());
+  return true;
+}
+
+/** The kept indices: the visible points (or, with -negative, the others). */
+bool
+filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cloud,
+              pcl::Indices& kept)
+{
+  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  TicToc tt;
+  try {
+    vis.setInputCloud(cloud);
+    vis.setViewPoint(static_cast<float>(o.vx), static_cast<float>(o.vy), static_cast<float>(o.vz));
+    vis.setEpsilon(o.eps_deg * M_PI / 180.0);
+    vis.setNegative(o.negative);
+    vis.setUseBoxTree(!o.flat);
+    vis.setLeafSize(static_cast<std::size_t>(o.leaf));
+    tt.tic();
+    print_highlight("Computing epsilon-visibility from (%g, %g, %g), epsilon %g deg, %s ", o.vx,
+                    o.vy, o.vz, o.eps_deg, o.flat ? "flat scan" : "box tree");
+    vis.filter(kept);
+  }
+  catch (const std::exception& e) {
+    print_error("\n%s\n", e.what());
+    return false;
+  }
+  print_info("[done, ");
+  print_value("%g", tt.toc());
+  print_info(" ms : ");
+  print_value("%zu", kept.size());
+  print_info(" %s point%s]\n", o.negative ? "hidden" : "visible", kept.size() == 1 ? "" : "s");
+  reportVisibility(o, vis, cloud->size(), kept.size());
+  return true;
+}
+
+/** The kept points with every field of the input, written whole or not at all. */
+bool
+writeOutput(const Options& o, const pcl::PCLPointCloud2& blob, const pcl::Indices& kept,
+            pcl_astar::tools::OutputSet& outputs, std::size_t out)
+{
+  pcl::PCLPointCloud2 result;
+  pcl::copyPointCloud(blob, kept, result);
+  result.is_dense = false;
+  TicToc tt;
+  tt.tic();
+  print_highlight("Saving ");
+  print_value("%s ", o.output.c_str());
+  try {
+    pcl::PCDWriter writer;
+    if (writer.writeBinary(outputs.tempPath(out), result) < 0 || !outputs.commitAll()) {
+      print_error("\nFailed to write %s.\n", o.output.c_str());
+      return false;
+    }
+  }
+  catch (const std::exception& e) {
+    print_error("\nFailed to write %s: %s\n", o.output.c_str(), e.what());
+    return false;
+  }
+  print_info("[done, ");
+  print_value("%g", tt.toc());
+  print_info(" ms : ");
+  print_value("%zu", kept.size());
+  print_info(" points]\n");
+  return true;
+}
+
 } // namespace
 
 int
@@ -63,156 +253,20 @@ main(int argc, char** argv)
     printHelp(argv[0]);
     return argc < 2 ? 1 : 0;
   }
-  std::vector<std::string> files;
-  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf"},
-                                        {"-negative", "-flat", "-tree"}, files))
+  Options o;
+  if (!parseOptions(argc, argv, o))
     return 1;
-  if (files.size() != 2) {
-    print_error("Need exactly one input and one output file, got %zu file arguments.\n",
-                files.size());
-    printHelp(argv[0]);
-    return 1;
-  }
-  const std::string input = files[0], output = files[1];
-  if (pcl_astar::io::lowerExtension(output) != "pcd") {
-    print_error("The output %s must be a .pcd file.\n", output.c_str());
-    return 1;
-  }
-  double vx = NAN, vy = NAN, vz = NAN;
-  if (parse_3x_arguments(argc, argv, "-vp", vx, vy, vz) < 0) {
-    print_error("Missing or malformed -vp x,y,z (three numbers separated by commas).\n");
-    return 1;
-  }
-  if (!std::isfinite(vx) || !std::isfinite(vy) || !std::isfinite(vz)) {
-    print_error("The viewpoint -vp %g,%g,%g is not finite.\n", vx, vy, vz);
-    return 1;
-  }
-  double eps_deg = kDefaultEpsilonDeg;
-  if (find_argument(argc, argv, "-epsilon") >= 0 &&
-      parse_argument(argc, argv, "-epsilon", eps_deg) < 0) {
-    print_error("-epsilon needs a number of degrees.\n");
-    return 1;
-  }
-  if (!std::isfinite(eps_deg) || !(eps_deg > 0.0) || !(eps_deg <= 90.0)) {
-    print_error("-epsilon %g is outside (0, 90] degrees.\n", eps_deg);
-    return 1;
-  }
-  if (eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
-    print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
-                "(256 MiB of bucket minima at most); use at least %g degrees.\n",
-                eps_deg, pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
-    return 1;
-  }
-  int leaf = 16;
-  if (find_argument(argc, argv, "-leaf") >= 0 && parse_argument(argc, argv, "-leaf", leaf) < 0) {
-    print_error("-leaf needs a whole number.\n");
-    return 1;
-  }
-  if (leaf < 1) {
-    print_error("-leaf %d must be at least 1.\n", leaf);
-    return 1;
-  }
-  const bool negative = find_switch(argc, argv, "-negative");
-  if (find_switch(argc, argv, "-flat") && find_switch(argc, argv, "-tree")) {
-    print_error("Choose one of -flat and -tree.\n");
-    return 1;
-  }
-  const bool flat = !find_switch(argc, argv, "-tree");
-
   pcl_astar::tools::OutputSet outputs;
-  const std::size_t out = outputs.add("the output", output);
-  if (!outputs.prepare({input}))
+  const std::size_t out = outputs.add("the output", o.output);
+  if (!outputs.prepare({o.input}))
     return 1;
-
-  TicToc tt;
-  tt.tic();
-  print_highlight("Loading ");
-  print_value("%s ", input.c_str());
   pcl::PCLPointCloud2 blob;
-  try {
-    if (!pcl_astar::io::loadCloud(input, blob))
-      return 1;
-  }
-  catch (const std::exception& e) {
-    print_error("\nCannot read %s: %s\n", input.c_str(), e.what());
-    return 1;
-  }
-  print_info("[done, ");
-  print_value("%g", tt.toc());
-  print_info(" ms : ");
-  print_value("%u", blob.width * blob.height);
-  print_info(" points]\n");
-  if (!pcl_astar::io::checkFields(blob, input, true))
-    return 1;
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-  pcl_astar::io::fromBlob(blob, *cloud);
-  if (cloud->empty())
-    print_warn("The input %s has no points; the output will be empty.\n", input.c_str());
-
-  pcl::EpsilonVisibility<pcl::PointNormal> vis;
   pcl::Indices kept;
-  try {
-    vis.setInputCloud(cloud);
-    vis.setViewPoint(static_cast<float>(vx), static_cast<float>(vy), static_cast<float>(vz));
-    vis.setEpsilon(eps_deg * M_PI / 180.0);
-    vis.setNegative(negative);
-    vis.setUseBoxTree(!flat);
-    vis.setLeafSize(static_cast<std::size_t>(leaf));
-    tt.tic();
-    print_highlight("Computing epsilon-visibility from (%g, %g, %g), epsilon %g deg, %s ", vx, vy,
-                    vz, eps_deg, flat ? "flat scan" : "box tree");
-    vis.filter(kept);
-  }
-  catch (const std::exception& e) {
-    print_error("\n%s\n", e.what());
+  if (!loadInput(o, blob, *cloud) || !filterVisible(o, cloud, kept) ||
+      !writeOutput(o, blob, kept, outputs, out))
     return 1;
-  }
-  print_info("[done, ");
-  print_value("%g", tt.toc());
-  print_info(" ms : ");
-  print_value("%zu", kept.size());
-  print_info(" %s point%s]\n", negative ? "hidden" : "visible",
-             kept.size() == 1 ? "" : "s");
-  const std::size_t invalid = vis.getNumInvalidPoints();
-  if (invalid > 0)
-    print_warn("%zu point%s had a non-finite position or a zero or non-finite normal: neither "
-               "visible nor hidden, never kept.\n",
-               invalid, invalid == 1 ? "" : "s");
-  const std::size_t valid = cloud->size() - invalid;
-  const std::size_t visible = negative ? valid - kept.size() : kept.size();
-  print_info("%zu of %zu valid points visible, %zu hidden.\n", visible, valid, valid - visible);
-  if (valid > 0 && visible == 0)
-    print_warn("No point is visible from (%g, %g, %g). Epsilon-visibility looks from inside a "
-               "shape with outward normals: from outside, every point facing the viewpoint is a "
-               "back point. Is the viewpoint outside the shape, or are the normals inward?\n",
-               vx, vy, vz);
-  if (vis.getNumRenormalised() > 0)
-    print_info("%zu normals were not of unit length and were normalised.\n",
-               vis.getNumRenormalised());
-
-  pcl::PCLPointCloud2 result;
-  pcl::copyPointCloud(blob, kept, result);
-  result.is_dense = false;
-  tt.tic();
-  print_highlight("Saving ");
-  print_value("%s ", output.c_str());
-  try {
-    pcl::PCDWriter writer;
-    if (writer.writeBinary(outputs.tempPath(out), result) < 0 || !outputs.commitAll()) {
-      print_error("\nFailed to write %s.\n", output.c_str());
-      return 1;
-    }
-  }
-  catch (const std::exception& e) {
-    print_error("\nFailed to write %s: %s\n", output.c_str(), e.what());
-    return 1;
-  }
-  print_info("[done, ");
-  print_value("%g", tt.toc());
-  print_info(" ms : ");
-  print_value("%zu", kept.size());
-  print_info(" points]\n");
   print_info("kept %zu of %zu points (%s)\n", kept.size(), cloud->size(),
-             negative ? "not visible" : "visible");
+             o.negative ? "not visible" : "visible");
   return 0;
 }
