@@ -166,6 +166,39 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
 
 template <int D>
 void
+StarDecomposer<D>::kernelCandidates(const Kernel<D>& k,
+                                    std::uint64_t& rng,
+                                    std::vector<std::array<double, D>>& candidates) const
+{
+  // Full: every kernel vertex; Limited: log2|K| distinct random ones (a partial Fisher-Yates
+  // on an index list). Each is pulled toward the interior point.
+  candidates.clear();
+  auto candidate = [&](const std::array<double, D>& vert) {
+    std::array<double, D> c;
+    for (int j = 0; j < D; ++j)
+      c[j] = vert[j] + opt_.candidate_pull * (k.interior[j] - vert[j]);
+    return c;
+  };
+  if (opt_.expansion == Expansion::Full) {
+    for (const auto& vert : k.vertices)
+      candidates.push_back(candidate(vert));
+    return;
+  }
+  const std::size_t nk = k.vertices.size();
+  const auto want =
+      static_cast<std::size_t>(std::max(1.0, std::floor(std::log2(static_cast<double>(nk)))));
+  std::vector<std::size_t> idx(nk);
+  for (std::size_t i = 0; i < nk; ++i)
+    idx[i] = i;
+  for (std::size_t i = 0; i < std::min(want, nk); ++i) {
+    const std::size_t j = i + randomBelow(rng, nk - i);
+    std::swap(idx[i], idx[j]);
+    candidates.push_back(candidate(k.vertices[idx[i]]));
+  }
+}
+
+template <int D>
+void
 StarDecomposer<D>::expand(std::array<double, D>& x,
                           std::vector<std::uint32_t>& v,
                           std::uint64_t& rng,
@@ -184,32 +217,7 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
       ++kernel_failures_;
       return;
     }
-    // Candidate kernel points, pulled toward the interior point.
-    candidates.clear();
-    auto candidate = [&](const std::array<double, D>& vert) {
-      std::array<double, D> c;
-      for (int j = 0; j < D; ++j)
-        c[j] = vert[j] + opt_.candidate_pull * (k.interior[j] - vert[j]);
-      return c;
-    };
-    if (opt_.expansion == Expansion::Full) {
-      for (const auto& vert : k.vertices)
-        candidates.push_back(candidate(vert));
-    }
-    else {
-      const std::size_t nk = k.vertices.size();
-      const auto want = static_cast<std::size_t>(
-          std::max(1.0, std::floor(std::log2(static_cast<double>(nk)))));
-      // want distinct vertices, chosen by a partial Fisher-Yates on an index list.
-      std::vector<std::size_t> idx(nk);
-      for (std::size_t i = 0; i < nk; ++i)
-        idx[i] = i;
-      for (std::size_t i = 0; i < std::min(want, nk); ++i) {
-        const std::size_t j = i + randomBelow(rng, nk - i);
-        std::swap(idx[i], idx[j]);
-        candidates.push_back(candidate(k.vertices[idx[i]]));
-      }
-    }
+    kernelCandidates(k, rng, candidates);
     evaluate(candidates, required, sizes);
     std::size_t best = 0;
     for (std::size_t c = 1; c < candidates.size(); ++c)
@@ -241,177 +249,207 @@ template <int D>
 DecompositionResult<D>
 StarDecomposer<D>::run()
 {
+  // Algorithm 6.1: seed, start, expand, accept, until the requested coverage; then the bound.
   DecompositionResult<D> r;
   const std::size_t n = data_.size();
   r.label.assign(n, -1);
   if (n == 0)
     return r;
   auto t0 = Clock::now();
-  std::uint64_t rng = opt_.seed;
-  std::vector<std::uint8_t> seen(n, 0); // covered, or given up as a seed
-  std::vector<double> best_d2(n, std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> pool(n);
+  RunState state;
+  state.rng = opt_.seed;
+  state.seen.assign(n, 0);
+  state.best_d2.assign(n, std::numeric_limits<double>::infinity());
+  state.pool.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    pool[i] = static_cast<std::uint32_t>(i);
+    state.pool[i] = static_cast<std::uint32_t>(i);
   const auto target =
       static_cast<std::size_t>(std::ceil(opt_.coverage * static_cast<double>(n) - 1e-9));
-  const double offset = opt_.guard_offset * diagonal_;
   std::vector<std::uint32_t> v;
-  std::vector<std::uint32_t> seed_points;
-  std::vector<std::vector<std::uint32_t>> seed_sets;
-  while (r.covered < target && !pool.empty()) {
-    // A random point not yet seen (lazy removal of seen points from the pool).
-    std::uint32_t seed_point = 0;
-    bool found = false;
-    while (!pool.empty()) {
-      const std::size_t j = randomBelow(rng, pool.size());
-      seed_point = pool[j];
-      pool[j] = pool.back();
-      pool.pop_back();
-      if (!seen[seed_point]) {
-        found = true;
-        break;
-      }
-    }
-    if (!found)
-      break;
-    // Start just inside the seed point. Should that start not see it (a sliver thinner than
-    // the offset, a reflex corner), come closer, and finally start at the point itself, which
-    // always sees itself: so every guard covers at least its seed and the loop ends. (Going
-    // deeper instead could cross a thin wall and put the guard outside the shape.)
+  std::uint32_t seed_point = 0;
+  while (r.covered < target && pickSeed(state, seed_point)) {
     std::array<double, D> x;
-    bool sees_seed = false;
-    for (const double depth : {1.0, 0.1, 0.01, 0.0}) {
-      for (int j = 0; j < D; ++j)
-        x[j] = pos_[seed_point * D + j] - depth * offset * nrm_[seed_point * D + j];
-      visibleSet(x.data(), v);
-      // (Outside the shape when the nearest sample faces the start: a sliver thinner than the
-      // offset was crossed.)
-      sees_seed = std::binary_search(v.begin(), v.end(), seed_point) &&
-                  !queries_pool_[0].nearestIsBackPoint();
-      if (sees_seed)
-        break;
-      if (depth == 1.0)
-        ++r.unguardable;
-    }
-    if (!sees_seed) { // cannot happen (a guard at a point sees it); be safe against loops
-      seen[seed_point] = 1;
+    if (!startGuard(seed_point, x, v, r.unguardable)) {
+      state.seen[seed_point] = 1; // cannot happen (a guard at a point sees it); no loop
       continue;
     }
     if (opt_.lower_bound_samples > 0) {
-      seed_points.push_back(seed_point);
-      seed_sets.push_back(v); // before expansion: a lower-bound candidate for free
+      state.seed_points.push_back(seed_point);
+      state.seed_sets.push_back(v); // before expansion: a lower-bound candidate for free
     }
-    expand(x, v, rng, seed_point);
-    const auto g = static_cast<std::int32_t>(r.guards.size());
-    for (const std::uint32_t i : v) {
-      if (!seen[i] || r.label[i] < 0) {
-        if (r.label[i] < 0)
-          ++r.covered;
-        seen[i] = 1;
-      }
-      double d2 = 0.0;
-      for (int j = 0; j < D; ++j) {
-        const double d = pos_[i * D + j] - x[j];
-        d2 += d * d;
-      }
-      if (d2 < best_d2[i]) { // closest guard that sees it; ties go to the earlier guard
-        best_d2[i] = d2;
-        r.label[i] = g;
-      }
-    }
-    r.guards.push_back(x);
-    r.visible.push_back(v);
+    expand(x, v, state.rng, seed_point);
+    accept(x, std::move(v), state, r);
+    v.clear();
     if (opt_.progress)
       opt_.progress(r.guards.size(), static_cast<double>(r.covered) / static_cast<double>(n));
   }
   r.coverage = static_cast<double>(r.covered) / static_cast<double>(n);
   r.seconds_guards = since(t0);
-  // The assignment was kept up to date above; nothing more to do for it.
-  r.seconds_assign = 0.0;
-
-  // Lower bound (Section 7): sample points whose visible sets are pairwise disjoint, chosen
-  // greedily from the smallest sets up, as no guard sees two of them. Candidates: the seed
-  // point of every guard (its set before expansion is already known; later seeds lie in the
-  // pockets that earlier guards missed, where sets are small) and lower_bound_samples random
-  // points.
+  r.seconds_assign = 0.0; // the assignment is kept up to date by accept()
   t0 = Clock::now();
-  if (opt_.lower_bound_samples > 0) {
-    std::uint64_t lrng = opt_.seed ^ 0x5DEECE66Dull;
-    const std::size_t m = std::min(n, opt_.lower_bound_samples);
-    std::vector<std::uint32_t> pts(n);
-    for (std::size_t i = 0; i < n; ++i)
-      pts[i] = static_cast<std::uint32_t>(i);
-    for (std::size_t i = 0; i < m; ++i)
-      std::swap(pts[i], pts[i + randomBelow(lrng, n - i)]);
-    pts.resize(m);
-    std::vector<std::vector<std::uint32_t>> sets(m);
-    const auto count = static_cast<long>(m);
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4) if (threads_ > 1)
-    for (long c = 0; c < count; ++c) {
-      const int t = threadIndex();
-      const std::uint32_t p = pts[static_cast<std::size_t>(c)];
-      double y[D];
-      for (int j = 0; j < D; ++j)
-        y[j] = pos_[p * D + j] - offset * nrm_[p * D + j];
-      auto& q = queries_pool_[static_cast<std::size_t>(t)];
-      q.compute(y, opt_.method);
-      sets[static_cast<std::size_t>(c)] = q.visibleIndices();
-    }
-    queries_ += m;
-    for (std::size_t i = 0; i < seed_points.size(); ++i) {
-      pts.push_back(seed_points[i]);
-      sets.push_back(std::move(seed_sets[i]));
-    }
-    const std::size_t total = pts.size();
-    std::vector<std::size_t> order(total);
-    for (std::size_t i = 0; i < total; ++i)
-      order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return sets[a].size() < sets[b].size();
-    });
-    // Disjoint sample sets alone do not prove that no location sees two witnesses (on a line
-    // of points whose normals turn, every set is a single point, yet one guard sees many): the
-    // guards placed above are such locations, so a witness is also refused when a guard that
-    // sees it already sees a taken witness. At full coverage every witness is seen by some
-    // guard and each guard by at most one witness, so the bound never exceeds the guards.
-    std::vector<std::uint8_t> taken(n, 0);
-    std::vector<std::uint8_t> guard_used(r.guards.size(), 0);
-    std::vector<std::size_t> seers;
-    for (const std::size_t c : order) {
-      const auto& s = sets[c];
-      if (s.empty() || !std::binary_search(s.begin(), s.end(), pts[c]))
-        continue;
-      bool disjoint = true;
-      for (const std::uint32_t i : s)
-        if (taken[i]) {
-          disjoint = false;
-          break;
-        }
-      if (!disjoint)
-        continue;
-      seers.clear();
-      for (std::size_t g = 0; g < r.visible.size() && disjoint; ++g)
-        if (std::binary_search(r.visible[g].begin(), r.visible[g].end(), pts[c])) {
-          disjoint = !guard_used[g];
-          seers.push_back(g);
-        }
-      if (!disjoint)
-        continue;
-      for (const std::size_t g : seers)
-        guard_used[g] = 1;
-      for (const std::uint32_t i : s)
-        taken[i] = 1;
-      r.lower_bound_points.push_back(pts[c]);
-    }
-    r.lower_bound = r.lower_bound_points.size();
-  }
+  if (opt_.lower_bound_samples > 0)
+    lowerBound(state, r);
   r.seconds_lower_bound = since(t0);
   r.queries = queries_;
   r.kernels = kernels_;
   r.kernel_failures = kernel_failures_;
   r.expansion_rounds = rounds_;
   return r;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::pickSeed(RunState& state, std::uint32_t& seed_point) const
+{
+  // A random point not yet seen (lazy removal of seen points from the pool).
+  while (!state.pool.empty()) {
+    const std::size_t j = randomBelow(state.rng, state.pool.size());
+    seed_point = state.pool[j];
+    state.pool[j] = state.pool.back();
+    state.pool.pop_back();
+    if (!state.seen[seed_point])
+      return true;
+  }
+  return false;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::startGuard(std::uint32_t seed_point,
+                              std::array<double, D>& x,
+                              std::vector<std::uint32_t>& v,
+                              std::size_t& unguardable)
+{
+  // Start just inside the seed point. Should that start not see it (a sliver thinner than the
+  // offset, a reflex corner), come closer, and finally start at the point itself, which always
+  // sees itself: so every guard covers at least its seed and the loop ends. (Going deeper
+  // instead could cross a thin wall and put the guard outside the shape.)
+  const double offset = opt_.guard_offset * diagonal_;
+  for (const double depth : {1.0, 0.1, 0.01, 0.0}) {
+    for (int j = 0; j < D; ++j)
+      x[j] = pos_[seed_point * D + j] - depth * offset * nrm_[seed_point * D + j];
+    visibleSet(x.data(), v);
+    // (Outside the shape when the nearest sample faces the start: a sliver thinner than the
+    // offset was crossed.)
+    if (std::binary_search(v.begin(), v.end(), seed_point) &&
+        !queries_pool_[0].nearestIsBackPoint())
+      return true;
+    if (depth == 1.0)
+      ++unguardable;
+  }
+  return false;
+}
+
+template <int D>
+void
+StarDecomposer<D>::accept(const std::array<double, D>& x,
+                          std::vector<std::uint32_t>&& v,
+                          RunState& state,
+                          DecompositionResult<D>& r) const
+{
+  // Every point the guard sees is covered, and goes to the closest guard that sees it (ties
+  // go to the earlier guard).
+  const auto g = static_cast<std::int32_t>(r.guards.size());
+  for (const std::uint32_t i : v) {
+    if (r.label[i] < 0)
+      ++r.covered;
+    state.seen[i] = 1;
+    double d2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      const double d = pos_[i * D + j] - x[j];
+      d2 += d * d;
+    }
+    if (d2 < state.best_d2[i]) {
+      state.best_d2[i] = d2;
+      r.label[i] = g;
+    }
+  }
+  r.guards.push_back(x);
+  r.visible.push_back(std::move(v));
+}
+
+template <int D>
+void
+StarDecomposer<D>::lowerBoundSamples(std::vector<std::uint32_t>& pts,
+                                     std::vector<std::vector<std::uint32_t>>& sets)
+{
+  // lower_bound_samples random points, each looking from just inside itself.
+  const std::size_t n = data_.size();
+  const double offset = opt_.guard_offset * diagonal_;
+  std::uint64_t lrng = opt_.seed ^ 0x5DEECE66Dull;
+  const std::size_t m = std::min(n, opt_.lower_bound_samples);
+  pts.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    pts[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < m; ++i)
+    std::swap(pts[i], pts[i + randomBelow(lrng, n - i)]);
+  pts.resize(m);
+  sets.assign(m, {});
+  const auto count = static_cast<long>(m);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4) if (threads_ > 1)
+  for (long c = 0; c < count; ++c) {
+    const int t = threadIndex();
+    const std::uint32_t p = pts[static_cast<std::size_t>(c)];
+    double y[D];
+    for (int j = 0; j < D; ++j)
+      y[j] = pos_[p * D + j] - offset * nrm_[p * D + j];
+    auto& q = queries_pool_[static_cast<std::size_t>(t)];
+    q.compute(y, opt_.method);
+    sets[static_cast<std::size_t>(c)] = q.visibleIndices();
+  }
+  queries_ += m;
+}
+
+template <int D>
+void
+StarDecomposer<D>::lowerBound(RunState& state, DecompositionResult<D>& r)
+{
+  // Section 7: sample points whose visible sets are pairwise disjoint, chosen greedily from the
+  // smallest sets up, as no guard sees two of them. Candidates: lower_bound_samples random
+  // points and the seed point of every guard (its set before expansion is already known; later
+  // seeds lie in the pockets that earlier guards missed, where sets are small).
+  std::vector<std::uint32_t> pts;
+  std::vector<std::vector<std::uint32_t>> sets;
+  lowerBoundSamples(pts, sets);
+  for (std::size_t i = 0; i < state.seed_points.size(); ++i) {
+    pts.push_back(state.seed_points[i]);
+    sets.push_back(std::move(state.seed_sets[i]));
+  }
+  std::vector<std::size_t> order(pts.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return sets[a].size() < sets[b].size(); });
+  // Disjoint sample sets alone do not prove that no location sees two witnesses (on a line of
+  // points whose normals turn, every set is a single point, yet one guard sees many): the
+  // guards placed are such locations, so a witness is also refused when a guard that sees it
+  // already sees a taken witness. At full coverage every witness is seen by some guard and each
+  // guard by at most one witness, so the bound never exceeds the guards.
+  std::vector<std::uint8_t> taken(data_.size(), 0);
+  std::vector<std::uint8_t> guard_used(r.guards.size(), 0);
+  std::vector<std::size_t> seers;
+  for (const std::size_t c : order) {
+    const auto& s = sets[c];
+    if (s.empty() || !std::binary_search(s.begin(), s.end(), pts[c]))
+      continue;
+    if (std::any_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; }))
+      continue;
+    bool free = true;
+    seers.clear();
+    for (std::size_t g = 0; g < r.visible.size() && free; ++g)
+      if (std::binary_search(r.visible[g].begin(), r.visible[g].end(), pts[c])) {
+        free = !guard_used[g];
+        seers.push_back(g);
+      }
+    if (!free)
+      continue;
+    for (const std::size_t g : seers)
+      guard_used[g] = 1;
+    for (const std::uint32_t i : s)
+      taken[i] = 1;
+    r.lower_bound_points.push_back(pts[c]);
+  }
+  r.lower_bound = r.lower_bound_points.size();
 }
 
 template class StarDecomposer<2>;

@@ -128,6 +128,42 @@ public:
   }
 
 private:
+  /** What one run() carries from step to step. */
+  struct RunState {
+    std::uint64_t rng = 1;
+    std::vector<std::uint8_t> seen;     ///< covered, or given up as a seed
+    std::vector<double> best_d2;        ///< squared distance to the closest guard that sees it
+    std::vector<std::uint32_t> pool;    ///< seed candidates (seen ones removed lazily)
+    std::vector<std::uint32_t> seed_points;           ///< lower-bound candidates: the seeds
+    std::vector<std::vector<std::uint32_t>> seed_sets; ///< and their sets before expansion
+  };
+  /** Step 1: a random point not yet seen; false when none is left. */
+  bool
+  pickSeed(RunState& state, std::uint32_t& seed_point) const;
+  /** Step 2: a start just inside the seed that sees it, and its visible set. */
+  bool
+  startGuard(std::uint32_t seed_point,
+             std::array<double, D>& x,
+             std::vector<std::uint32_t>& v,
+             std::size_t& unguardable);
+  /** Step 4: the guard and its set join the result; its points are covered and assigned. */
+  void
+  accept(const std::array<double, D>& x,
+         std::vector<std::uint32_t>&& v,
+         RunState& state,
+         DecompositionResult<D>& r) const;
+  /** Step 5: the greedy lower bound (Section 7). */
+  void
+  lowerBound(RunState& state, DecompositionResult<D>& r);
+  /** The random sample points of the lower bound and their visible sets. */
+  void
+  lowerBoundSamples(std::vector<std::uint32_t>& pts, std::vector<std::vector<std::uint32_t>>& sets);
+  /** Candidate guards of one expansion round: kernel vertices pulled toward its interior. */
+  void
+  kernelCandidates(const Kernel<D>& k,
+                   std::uint64_t& rng,
+                   std::vector<std::array<double, D>>& candidates) const;
+  /** The visible set of \a x from the main thread's query. */
   std::size_t
   visibleSet(const double* x, std::vector<std::uint32_t>& out);
   /** Sizes of the visible sets of the candidates, computed in parallel. */
