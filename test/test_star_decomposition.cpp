@@ -338,7 +338,7 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   }
   pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), of.size(), false);
   pcl_astar::core::EpsilonVisibilityQuery<3> q(data, 3.0 * kDeg);
-  const auto& guards = astar.getStatistics().guards; // double precision, as labelCloud uses
+  const auto& guards = astar.getGuardPositions(); // double precision, as labelCloud uses
   std::vector<double> best(of.size(), std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> expect(of.size(), 0);
   for (std::size_t g = 0; g < guards.size(); ++g) {
@@ -366,4 +366,58 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   }
   EXPECT_EQ(by_guard, report.by_guard);
   EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
+}
+
+TEST(StarDecomposition, ResultSurfaceIsInCloudIndicesAndResetByEachRun)
+{
+  const auto cloud = toCloud(pcl_astar::test::sampleTorus(8000, 1.0, 0.3, 4));
+  // Only every other point: witnesses and sets must still be cloud indices.
+  pcl::IndicesPtr half(new pcl::Indices);
+  for (pcl::index_t i = 1; i < static_cast<pcl::index_t>(cloud->size()); i += 2)
+    half->push_back(i);
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  astar.setIndices(half);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  ASSERT_GE(comps.size(), 2u);
+  const auto& stats = astar.getStatistics();
+  EXPECT_EQ(stats.valid_points, half->size());
+  EXPECT_EQ(stats.covered, half->size());
+  EXPECT_GT(stats.queries, 0u);
+  EXPECT_GT(stats.seconds_epsilon, 0.0); // automatic epsilon
+  EXPECT_GT(astar.getEpsilonEstimate().epsilon, 0.0);
+  EXPECT_DOUBLE_EQ(astar.getEpsilon(), astar.getEpsilonEstimate().epsilon);
+  // Witnesses: as many as the bound, odd cloud indices, no two seen by one guard.
+  const auto& w = astar.getLowerBoundWitnesses();
+  ASSERT_EQ(w.size(), astar.getLowerBound());
+  ASSERT_GE(w.size(), 1u);
+  for (const auto i : w)
+    EXPECT_EQ(i % 2, 1) << i;
+  for (const auto& vis : astar.getGuardVisibleSets()) {
+    std::size_t seen = 0;
+    for (const auto i : w)
+      seen += std::binary_search(vis.begin(), vis.end(), i);
+    EXPECT_LE(seen, 1u);
+  }
+  // Guards in double precision; getGuards() is their float rounding.
+  const auto& exact = astar.getGuardPositions();
+  const auto rounded = astar.getGuards();
+  ASSERT_EQ(exact.size(), comps.size());
+  for (std::size_t g = 0; g < exact.size(); ++g)
+    EXPECT_EQ((*rounded)[g].x, static_cast<float>(exact[g].x()));
+  // A failing run leaves nothing of the last one behind.
+  pcl::PointCloud<pcl::PointNormal>::Ptr empty_normals(new pcl::PointCloud<pcl::PointNormal>(*cloud));
+  for (auto& p : *empty_normals)
+    p.normal_x = p.normal_y = p.normal_z = 0.f;
+  astar.setInputCloud(empty_normals);
+  astar.extract(comps);
+  EXPECT_TRUE(comps.empty());
+  EXPECT_TRUE(astar.getGuardPositions().empty());
+  EXPECT_TRUE(astar.getGuardVisibleSets().empty());
+  EXPECT_TRUE(astar.getLowerBoundWitnesses().empty());
+  EXPECT_EQ(astar.getStatistics().covered, 0u);
+  EXPECT_EQ(astar.getEpsilonEstimate().epsilon, pcl_astar::EpsilonEstimate{}.epsilon);
+  std::vector<std::uint32_t> labels;
+  EXPECT_FALSE(astar.labelCloud(cloud, nullptr, labels)); // no successful extract() now
 }

@@ -13,10 +13,34 @@
 #include <pcl/point_types.h>
 #include <pcl/search/search.h>
 
+#include <Eigen/Core>
+
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
+
+namespace pcl_astar {
+
+/** \brief Counters and timings of one pcl::StarDecomposition::extract(). */
+struct StarDecompositionStatistics {
+  std::size_t valid_points = 0;     ///< points decomposed (finite position, non-zero normal)
+  std::size_t invalid_points = 0;   ///< points left out (label 0)
+  std::size_t covered = 0;          ///< valid points seen by some guard
+  double coverage = 0.0;            ///< covered / valid_points
+  std::size_t unguardable = 0;      ///< seeds not seen from their usual start just inside them
+  std::size_t lower_bound = 0;      ///< greedy lower bound on the guards (0: not computed)
+  std::size_t queries = 0;          ///< visibility queries run
+  std::size_t kernels = 0;          ///< kernels computed
+  std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
+  std::size_t expansion_rounds = 0; ///< rounds that moved a guard
+  double orientation_score = 0.0;   ///< pcl_astar::orientationScore of the input
+  double seconds_epsilon = 0.0;     ///< estimating epsilon (0 when fixed)
+  double seconds_guards = 0.0;      ///< placing and expanding the guards
+  double seconds_lower_bound = 0.0; ///< the lower bound
+};
+
+} // namespace pcl_astar
 
 namespace pcl {
 
@@ -87,18 +111,20 @@ public:
   void
   setAutomaticEpsilon(pcl_astar::EpsilonRule rule = pcl_astar::EpsilonRule::Robust,
                       double quantile = 0.5);
-  /** The epsilon set, or after extract() the one used (radians). */
+  /** \brief The epsilon of the last successful extract() (radians), else the one set (2
+   * degrees before any, with automatic epsilon). */
   double
   getEpsilon() const
   {
-    return epsilon_;
+    return used_epsilon_ > 0.0 ? used_epsilon_ : params_.epsilon;
   }
   bool
   getAutomaticEpsilon() const
   {
-    return auto_epsilon_;
+    return params_.auto_epsilon;
   }
-  /** The estimate of the last extract(), when epsilon was automatic. */
+  /** \brief The estimate of the last extract() when epsilon was automatic (reset by every
+   * extract()). */
   const pcl_astar::EpsilonEstimate&
   getEpsilonEstimate() const
   {
@@ -108,12 +134,12 @@ public:
   void
   setExpansion(Expansion e)
   {
-    options_.expansion = e;
+    params_.expansion = e;
   }
   Expansion
   getExpansion() const
   {
-    return options_.expansion;
+    return params_.expansion;
   }
   /** \brief A*-EXPAND2 stops when a round gains at most |P|/c points (default 1000).
    * \throws pcl::PCLException when c <= 0 or not finite */
@@ -122,7 +148,7 @@ public:
   double
   getExpansionConstant() const
   {
-    return options_.c;
+    return params_.c;
   }
   /** \brief Fraction of the points to cover, in (0, 1] (default 1).
    * \throws pcl::PCLException outside (0, 1] */
@@ -131,17 +157,17 @@ public:
   double
   getCoverage() const
   {
-    return options_.coverage;
+    return params_.coverage;
   }
   void
   setSeed(std::uint64_t seed)
   {
-    options_.seed = seed;
+    params_.seed = seed;
   }
   std::uint64_t
   getSeed() const
   {
-    return options_.seed;
+    return params_.seed;
   }
   /** \brief Threads (0: all hardware threads). Results do not depend on it.
    * \throws pcl::PCLException when negative */
@@ -150,18 +176,18 @@ public:
   int
   getNumberOfThreads() const
   {
-    return options_.threads;
+    return params_.threads;
   }
   /** Box-tree queries (paper Section 5.2) instead of the flat scan; same results. */
   void
   setUseBoxTree(bool use)
   {
-    use_box_tree_ = use;
+    params_.box_tree = use;
   }
   bool
   getUseBoxTree() const
   {
-    return use_box_tree_;
+    return params_.box_tree;
   }
   /** \throws pcl::PCLException when 0 */
   void
@@ -169,7 +195,7 @@ public:
   std::size_t
   getLeafSize() const
   {
-    return leaf_size_;
+    return params_.leaf_size;
   }
   /** \brief Decompose in 2 or 3 dimensions (default 3). \throws pcl::PCLException otherwise */
   void
@@ -177,14 +203,14 @@ public:
   int
   getDimension() const
   {
-    return dim_;
+    return params_.dim;
   }
   /** Random points tried for the lower bound besides the guards' seeds (default 200; 0 skips
    * the lower bound). */
   void
   setLowerBoundSamples(std::size_t n)
   {
-    options_.lower_bound_samples = n;
+    params_.lower_bound_samples = n;
   }
   /** \brief Fraction of the way from a kernel vertex to the kernel's interior point where
    * candidates are placed, in [0, 1) (default 0.2). \throws pcl::PCLException otherwise */
@@ -193,7 +219,7 @@ public:
   void
   setProgressCallback(ProgressCallback cb)
   {
-    options_.progress = std::move(cb);
+    params_.progress = std::move(cb);
   }
 
   /** \brief Decompose. On failure (no normals, too few points, ...) logs a PCL_ERROR naming the
@@ -201,34 +227,50 @@ public:
   void
   extract(std::vector<pcl::PointIndices>& components);
 
-  /** Guard i sees component i; z = 0 in 2D mode. */
+  /** \brief The guards as points: guard i sees component i. In 2D mode z is the plane of the
+   * cloud (the mean z of its valid points). */
   pcl::PointCloud<pcl::PointXYZ>::Ptr
   getGuards() const;
-  /** Per guard, the cloud indices epsilon-visible from it (a superset of its component). */
+  /** \brief The guards in double precision, the positions the decomposition and labelCloud()
+   * use (getGuards() rounds them to float). */
+  const std::vector<Eigen::Vector3d>&
+  getGuardPositions() const
+  {
+    return guards_;
+  }
+  /** \brief Per guard, the cloud indices (ascending) epsilon-visible from it: a superset of
+   * its component. */
   const std::vector<pcl::Indices>&
   getGuardVisibleSets() const
   {
     return visible_sets_;
   }
-  /** Per cloud point: component + 1, 0 when not covered or invalid. */
+  /** \brief Per cloud point: component + 1, 0 when not covered or invalid. */
   const std::vector<std::uint32_t>&
   getLabels() const
   {
     return labels_;
   }
-  /** The input with labels 1..K (0: not covered or invalid), as pcl_viewer colours it. */
+  /** \brief The witnesses of the lower bound: cloud indices of points no two of which one
+   * guard sees (Section 7), so at least this many guards are needed. */
+  const pcl::Indices&
+  getLowerBoundWitnesses() const
+  {
+    return witnesses_;
+  }
+  /** \brief The input with labels 1..K (0: not covered or invalid), as pcl_viewer colours it. */
   pcl::PointCloud<pcl::PointXYZL>::Ptr
   getLabeledCloud() const;
-  /** The input coloured by component (deterministic colours; grey: not covered). */
+  /** \brief The input coloured by component (deterministic colours; grey: not covered). */
   pcl::PointCloud<pcl::PointXYZRGB>::Ptr
   getColoredCloud() const;
 
-  /** What labelCloud did. */
+  /** \brief What labelCloud did. */
   struct LabelReport {
     std::size_t by_guard = 0; ///< points labelled by the closest guard that epsilon-sees them
     std::size_t fallback = 0; ///< points no guard sees: label of the nearest labelled input point
     std::size_t invalid = 0;  ///< non-finite position or zero normal: label 0
-    double seconds = 0.0;
+    double seconds = 0.0;     ///< time taken
   };
   /** \brief Label every point of another cloud of the same object (typically the dense
    * original of a subsampled input) as the last extract() would have: the closest guard that
@@ -245,44 +287,48 @@ public:
              LabelReport* report = nullptr,
              const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
 
-  /** Fraction of the valid points covered by the last extract(). */
+  /** \brief Counters and timings of the last extract() (all zero before, or after a failure). */
+  const pcl_astar::StarDecompositionStatistics&
+  getStatistics() const
+  {
+    return stats_;
+  }
+  /** \brief Fraction of the valid points covered by the last extract(). */
   double
   getCoverageReached() const
   {
-    return result_.coverage;
+    return stats_.coverage;
   }
+  /** \brief The lower bound on the number of guards of the last extract() (0: not computed). */
   std::size_t
   getLowerBound() const
   {
-    return result_.lower_bound;
+    return stats_.lower_bound;
   }
+  /** \brief Points left out by the last extract(): non-finite position, zero normal. */
   std::size_t
   getNumInvalidPoints() const
   {
-    return num_invalid_;
+    return stats_.invalid_points;
   }
+  /** \brief Points decomposed by the last extract(). */
   std::size_t
   getNumValidPoints() const
   {
-    return num_valid_;
+    return stats_.valid_points;
   }
-  /** The orientation score of the last input (pcl_astar::orientationScore): below -0.2 the
-   * normals most likely point inward, and extract() warns. */
+  /** \brief The orientation score of the last input (pcl_astar::orientationScore): below -0.2
+   * the normals most likely point inward, and extract() warns. */
   double
   getOrientationScore() const
   {
-    return orientation_score_;
+    return stats_.orientation_score;
   }
-  /** Counters and timings of the last run (queries, kernels, seconds per phase). */
-  const pcl_astar::core::DecompositionResult<3>&
-  getStatistics() const
-  {
-    return result_;
-  }
+  /** \brief Seconds the last extract() spent estimating epsilon. */
   double
   getEpsilonSeconds() const
   {
-    return seconds_epsilon_;
+    return stats_.seconds_epsilon;
   }
 
 protected:
@@ -292,30 +338,62 @@ protected:
   using PCLBase<PointT>::deinitCompute;
 
 private:
+  /** Every parameter, in one place; extract() turns them into core options. */
+  struct Parameters {
+    Expansion expansion = Expansion::Limited;
+    double c = 1000.0;
+    double coverage = 1.0;
+    std::uint64_t seed = 1;
+    int threads = 0;
+    std::size_t lower_bound_samples = 200;
+    double candidate_pull = 0.2;
+    ProgressCallback progress;
+    double epsilon = 2.0 * M_PI / 180.0;
+    bool auto_epsilon = true;
+    pcl_astar::EpsilonRule rule = pcl_astar::EpsilonRule::Robust;
+    double quantile = 0.5;
+    bool box_tree = false;
+    std::size_t leaf_size = 16;
+    int dim = 3;
+  };
+  /** The core's options for one run at \a epsilon. */
+  pcl_astar::core::DecompositionOptions
+  coreOptions(double epsilon) const;
+  /** Epsilon for \a arrays: the fixed one, or the estimate (also kept in estimate_). */
+  double
+  chooseEpsilon(const pcl_astar::CloudArrays& arrays);
+  /** The k-NN callback of the epsilon estimate through the caller's search method. */
+  pcl_astar::KnnSearch
+  searchCallback(const pcl_astar::CloudArrays& arrays) const;
+  /** Run the core in dimension D and keep its results as cloud indices. */
   template <int D>
   void
-  run(const pcl_astar::CloudArrays& arrays);
+  run(const pcl_astar::CloudArrays& arrays, double epsilon);
+  /** labelCloud's fallback: points of \a cloud no guard sees take the label of their nearest
+   * labelled input point. Returns how many did. */
+  std::size_t
+  labelByNearest(const PointCloud& cloud,
+                 const pcl_astar::CloudArrays& arrays,
+                 const std::vector<std::int32_t>& guard,
+                 std::vector<std::uint32_t>& labels) const;
+  /** The components (cloud indices per guard, ascending) from labels_. */
+  void
+  makeComponents(std::vector<pcl::PointIndices>& components) const;
   void
   clearOutputs();
 
   NormalsConstPtr normals_;
   SearchPtr search_;
-  pcl_astar::core::DecompositionOptions options_;
-  double epsilon_ = 2.0 * M_PI / 180.0;
-  bool auto_epsilon_ = true;
-  pcl_astar::EpsilonRule rule_ = pcl_astar::EpsilonRule::Robust;
-  double quantile_ = 0.5;
-  bool use_box_tree_ = false;
-  std::size_t leaf_size_ = 16;
-  int dim_ = 3;
+  Parameters params_;
 
+  // Outputs of the last extract(), all reset by the next one.
   pcl_astar::EpsilonEstimate estimate_;
-  pcl_astar::core::DecompositionResult<3> result_; ///< guards padded to 3D in 2D mode
+  pcl_astar::StarDecompositionStatistics stats_;
+  double used_epsilon_ = 0.0;
+  std::vector<Eigen::Vector3d> guards_;
   std::vector<pcl::Indices> visible_sets_;
   std::vector<std::uint32_t> labels_;
-  std::size_t num_invalid_ = 0, num_valid_ = 0;
-  double seconds_epsilon_ = 0.0;
-  double orientation_score_ = 0.0;
+  pcl::Indices witnesses_;
 };
 
 } // namespace pcl

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/core/threads.h>
 #include <pcl_astar/label_colours.h>
 #include <pcl_astar/star_decomposition.h>
 
@@ -25,8 +26,8 @@ pcl::StarDecomposition<PointT, NormalT>::setEpsilon(double epsilon)
   if (!std::isfinite(epsilon) || !(epsilon > 0.0) || !(epsilon <= M_PI / 2.0 + 1e-12))
     PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setEpsilon] epsilon must be "
                                            "in (0, pi/2] radians, got " << epsilon);
-  epsilon_ = epsilon;
-  auto_epsilon_ = false;
+  params_.epsilon = epsilon;
+  params_.auto_epsilon = false;
 }
 
 template <typename PointT, typename NormalT>
@@ -37,9 +38,9 @@ pcl::StarDecomposition<PointT, NormalT>::setAutomaticEpsilon(pcl_astar::EpsilonR
   if (!std::isfinite(quantile) || !(quantile > 0.0) || !(quantile <= 1.0))
     PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setAutomaticEpsilon] the "
                                            "quantile must be in (0, 1], got " << quantile);
-  rule_ = rule;
-  quantile_ = quantile;
-  auto_epsilon_ = true;
+  params_.rule = rule;
+  params_.quantile = quantile;
+  params_.auto_epsilon = true;
 }
 
 template <typename PointT, typename NormalT>
@@ -49,7 +50,7 @@ pcl::StarDecomposition<PointT, NormalT>::setExpansionConstant(double c)
   if (!std::isfinite(c) || !(c > 0.0))
     PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setExpansionConstant] c "
                                            "must be a positive number, got " << c);
-  options_.c = c;
+  params_.c = c;
 }
 
 template <typename PointT, typename NormalT>
@@ -59,7 +60,7 @@ pcl::StarDecomposition<PointT, NormalT>::setCoverage(double coverage)
   if (!std::isfinite(coverage) || !(coverage > 0.0) || !(coverage <= 1.0))
     PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setCoverage] coverage must "
                                            "be in (0, 1], got " << coverage);
-  options_.coverage = coverage;
+  params_.coverage = coverage;
 }
 
 template <typename PointT, typename NormalT>
@@ -69,7 +70,7 @@ pcl::StarDecomposition<PointT, NormalT>::setNumberOfThreads(int threads)
   if (threads < 0)
     PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setNumberOfThreads] threads "
                                            "must be 0 (all) or positive, got " << threads);
-  options_.threads = threads;
+  params_.threads = threads;
 }
 
 template <typename PointT, typename NormalT>
@@ -79,7 +80,7 @@ pcl::StarDecomposition<PointT, NormalT>::setLeafSize(std::size_t leaf_size)
   if (leaf_size == 0)
     PCL_THROW_EXCEPTION(pcl::PCLException,
                         "[pcl::StarDecomposition::setLeafSize] the leaf size must be at least 1");
-  leaf_size_ = leaf_size;
+  params_.leaf_size = leaf_size;
 }
 
 template <typename PointT, typename NormalT>
@@ -90,7 +91,7 @@ pcl::StarDecomposition<PointT, NormalT>::setDimension(int dim)
     PCL_THROW_EXCEPTION(pcl::PCLException,
                         "[pcl::StarDecomposition::setDimension] the dimension must be 2 or 3, got "
                             << dim);
-  dim_ = dim;
+  params_.dim = dim;
 }
 
 template <typename PointT, typename NormalT>
@@ -100,24 +101,46 @@ pcl::StarDecomposition<PointT, NormalT>::setCandidatePull(double pull)
   if (!std::isfinite(pull) || pull < 0.0 || pull >= 1.0)
     PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setCandidatePull] the pull "
                                            "must be in [0, 1), got " << pull);
-  options_.candidate_pull = pull;
+  params_.candidate_pull = pull;
 }
 
 template <typename PointT, typename NormalT>
 void
 pcl::StarDecomposition<PointT, NormalT>::clearOutputs()
 {
-  result_ = pcl_astar::core::DecompositionResult<3>{};
+  estimate_ = pcl_astar::EpsilonEstimate{};
+  stats_ = pcl_astar::StarDecompositionStatistics{};
+  used_epsilon_ = 0.0;
+  guards_.clear();
   visible_sets_.clear();
   labels_.clear();
-  num_invalid_ = num_valid_ = 0;
-  seconds_epsilon_ = 0.0;
+  witnesses_.clear();
+}
+
+template <typename PointT, typename NormalT>
+pcl_astar::core::DecompositionOptions
+pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
+{
+  pcl_astar::core::DecompositionOptions opt;
+  opt.epsilon = epsilon;
+  opt.expansion = params_.expansion;
+  opt.c = params_.c;
+  opt.coverage = params_.coverage;
+  opt.seed = params_.seed;
+  opt.threads = params_.threads;
+  opt.method = params_.box_tree ? pcl_astar::core::QueryMethod::BoxTree
+                                : pcl_astar::core::QueryMethod::FlatScan;
+  opt.candidate_pull = params_.candidate_pull;
+  opt.lower_bound_samples = params_.lower_bound_samples;
+  opt.progress = params_.progress;
+  return opt;
 }
 
 template <typename PointT, typename NormalT>
 void
 pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>& components)
 {
+  // Check the input, copy it into arrays, choose epsilon, run the core, collect the results.
   components.clear();
   clearOutputs();
   if (!initCompute()) {
@@ -132,22 +155,22 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
     return;
   }
   const pcl_astar::CloudArrays arrays =
-      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), dim_);
-  num_invalid_ = arrays.check.dropped();
-  num_valid_ = arrays.size();
-  if (num_invalid_ > 0)
+      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), params_.dim);
+  stats_.invalid_points = arrays.check.dropped();
+  stats_.valid_points = arrays.size();
+  if (stats_.invalid_points > 0)
     PCL_WARN("[pcl::StarDecomposition::extract] %zu of %zu points left out (label 0): %zu with a "
              "non-finite position, %zu with a zero or non-finite normal.\n",
-             num_invalid_, arrays.check.considered, arrays.check.invalid_position,
+             stats_.invalid_points, arrays.check.considered, arrays.check.invalid_position,
              arrays.check.invalid_normal);
-  orientation_score_ = pcl_astar::orientationScore(arrays);
-  if (orientation_score_ < pcl_astar::kInwardScore)
+  stats_.orientation_score = pcl_astar::orientationScore(arrays);
+  if (stats_.orientation_score < pcl_astar::kInwardScore)
     PCL_WARN("[pcl::StarDecomposition::extract] The normals look inward (orientation score "
              "%.2f; outward normals of closed shapes scored +0.3 to +0.85 in our tests). The "
              "method needs outward normals: negate them, or make them consistent and outward "
              "with pcl::OutwardNormalEstimation (setInputNormals), or turn them toward the "
              "sensor for a single view (pcl_astar::orientTowardViewpoint).\n",
-             orientation_score_);
+             stats_.orientation_score);
   if (arrays.size() == 0) {
     PCL_ERROR("[pcl::StarDecomposition::extract] No valid point (finite position and non-zero "
               "normal) to decompose.\n");
@@ -156,97 +179,90 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
     return;
   }
   try {
-    if (auto_epsilon_) {
-      const auto t0 = std::chrono::steady_clock::now();
-      pcl_astar::KnnSearch knn;
-      pcl::IndicesPtr valid(new pcl::Indices(arrays.cloud_index));
-      if (search_) {
-        search_->setInputCloud(input_, valid);
-        std::vector<std::size_t> array_of(input_->size(), 0);
-        for (std::size_t j = 0; j < arrays.size(); ++j)
-          array_of[static_cast<std::size_t>(arrays.cloud_index[j])] = j;
-        knn = [this, array_of](const std::array<float, 3>& q, int k, std::vector<std::size_t>& idx,
-                               std::vector<float>& d2) {
-          PointT p;
-          p.x = q[0];
-          p.y = q[1];
-          p.z = dim_ == 2 ? 0.f : q[2];
-          pcl::Indices nn;
-          const int found = search_->nearestKSearch(p, k, nn, d2);
-          idx.resize(static_cast<std::size_t>(std::max(0, found)));
-          for (std::size_t t = 0; t < idx.size(); ++t)
-            idx[t] = array_of[static_cast<std::size_t>(nn[t])];
-          return found;
-        };
-        if (dim_ == 2)
-          PCL_WARN("[pcl::StarDecomposition::extract] In 2D mode the search method sees the "
-                   "points' z too; set z = 0 for a planar estimate.\n");
-      }
-      if (arrays.size() < 5) {
-        PCL_WARN("[pcl::StarDecomposition::extract] Only %zu valid points: epsilon cannot be "
-                 "estimated, using 2 degrees.\n", arrays.size());
-        epsilon_ = 2.0 * M_PI / 180.0;
-      }
-      else {
-        // Exact repeats of a point would make the sample spacing zero: the estimate sees each
-        // position once (with a search method of the caller's, its indices are kept as given).
-        estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, rule_, quantile_, knn)
-                        : pcl_astar::estimateEpsilon(pcl_astar::uniquePositions(arrays), rule_,
-                                                     quantile_, knn);
-        epsilon_ = estimate_.epsilon;
-      }
-      seconds_epsilon_ =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-    if (dim_ == 2)
-      run<2>(arrays);
+    const double epsilon = chooseEpsilon(arrays);
+    if (params_.dim == 2)
+      run<2>(arrays, epsilon);
     else
-      run<3>(arrays);
+      run<3>(arrays, epsilon);
+    used_epsilon_ = epsilon;
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::StarDecomposition::extract] %s\n", e.what());
+    const auto kept = stats_;
     clearOutputs();
+    stats_.valid_points = kept.valid_points; // what the input was stays known
+    stats_.invalid_points = kept.invalid_points;
+    stats_.orientation_score = kept.orientation_score;
     deinitCompute();
     return;
   }
-  // Components: cloud indices per guard, ascending.
-  components.resize(result_.guards.size());
-  labels_.assign(input_->size(), 0);
-  for (std::size_t j = 0; j < arrays.size(); ++j) {
-    const std::int32_t g = result_.label[j];
-    if (g < 0)
-      continue;
-    const auto idx = arrays.cloud_index[j];
-    components[static_cast<std::size_t>(g)].indices.push_back(idx);
-    labels_[static_cast<std::size_t>(idx)] = static_cast<std::uint32_t>(g) + 1;
-  }
-  for (auto& c : components)
-    std::sort(c.indices.begin(), c.indices.end());
-  visible_sets_.resize(result_.visible.size());
-  for (std::size_t g = 0; g < result_.visible.size(); ++g) {
-    auto& out = visible_sets_[g];
-    out.reserve(result_.visible[g].size());
-    for (const auto j : result_.visible[g])
-      out.push_back(arrays.cloud_index[j]);
-    std::sort(out.begin(), out.end());
-  }
+  makeComponents(components);
   deinitCompute();
+}
+
+template <typename PointT, typename NormalT>
+pcl_astar::KnnSearch
+pcl::StarDecomposition<PointT, NormalT>::searchCallback(const pcl_astar::CloudArrays& arrays) const
+{
+  pcl::IndicesPtr valid(new pcl::Indices(arrays.cloud_index));
+  search_->setInputCloud(input_, valid);
+  std::vector<std::size_t> array_of(input_->size(), 0);
+  for (std::size_t j = 0; j < arrays.size(); ++j)
+    array_of[static_cast<std::size_t>(arrays.cloud_index[j])] = j;
+  if (params_.dim == 2)
+    PCL_WARN("[pcl::StarDecomposition::extract] In 2D mode the search method sees the "
+             "points' z too; set z = 0 for a planar estimate.\n");
+  const SearchPtr search = search_;
+  const bool planar = params_.dim == 2;
+  return [search, planar, array_of](const std::array<float, 3>& q, int k,
+                                     std::vector<std::size_t>& idx, std::vector<float>& d2) {
+    PointT p;
+    p.x = q[0];
+    p.y = q[1];
+    p.z = planar ? 0.f : q[2];
+    pcl::Indices nn;
+    const int found = search->nearestKSearch(p, k, nn, d2);
+    idx.resize(static_cast<std::size_t>(std::max(0, found)));
+    for (std::size_t t = 0; t < idx.size(); ++t)
+      idx[t] = array_of[static_cast<std::size_t>(nn[t])];
+    return found;
+  };
+}
+
+template <typename PointT, typename NormalT>
+double
+pcl::StarDecomposition<PointT, NormalT>::chooseEpsilon(const pcl_astar::CloudArrays& arrays)
+{
+  if (!params_.auto_epsilon)
+    return params_.epsilon;
+  const auto t0 = std::chrono::steady_clock::now();
+  const pcl_astar::KnnSearch knn = search_ ? searchCallback(arrays) : pcl_astar::KnnSearch{};
+  double epsilon = 2.0 * M_PI / 180.0;
+  if (arrays.size() < 5)
+    PCL_WARN("[pcl::StarDecomposition::extract] Only %zu valid points: epsilon cannot be "
+             "estimated, using 2 degrees.\n", arrays.size());
+  else {
+    // Exact repeats of a point would make the sample spacing zero: the estimate sees each
+    // position once (with a search method of the caller's, its indices are kept as given).
+    estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, params_.rule, params_.quantile, knn)
+                    : pcl_astar::estimateEpsilon(pcl_astar::uniquePositions(arrays),
+                                                 params_.rule, params_.quantile, knn);
+    epsilon = estimate_.epsilon;
+  }
+  stats_.seconds_epsilon =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return epsilon;
 }
 
 template <typename PointT, typename NormalT>
 template <int D>
 void
-pcl::StarDecomposition<PointT, NormalT>::run(const pcl_astar::CloudArrays& arrays)
+pcl::StarDecomposition<PointT, NormalT>::run(const pcl_astar::CloudArrays& arrays, double epsilon)
 {
   pcl_astar::core::PointData<D> data(arrays.positions.data(), arrays.normals.data(),
-                                     arrays.size(), use_box_tree_, leaf_size_);
-  pcl_astar::core::DecompositionOptions opt = options_;
-  opt.epsilon = epsilon_;
-  opt.method = use_box_tree_ ? pcl_astar::core::QueryMethod::BoxTree
-                             : pcl_astar::core::QueryMethod::FlatScan;
-  pcl_astar::core::StarDecomposer<D> dec(data, opt);
-  pcl_astar::core::DecompositionResult<D> r = dec.run();
-  result_ = pcl_astar::core::DecompositionResult<3>{};
+                                     arrays.size(), params_.box_tree, params_.leaf_size);
+  pcl_astar::core::StarDecomposer<D> dec(data, coreOptions(epsilon));
+  const pcl_astar::core::DecompositionResult<D> r = dec.run();
   // In 2D the guards lie in the cloud's plane: the mean z of the points (their common z for a
   // planar cloud), not z = 0.
   double plane_z = 0.0;
@@ -261,27 +277,78 @@ pcl::StarDecomposition<PointT, NormalT>::run(const pcl_astar::CloudArrays& array
     }
     plane_z = counted ? plane_z / static_cast<double>(counted) : 0.0;
   }
-  for (const auto& g : r.guards) {
-    std::array<double, 3> g3{0.0, 0.0, plane_z};
-    for (int j = 0; j < D; ++j)
-      g3[j] = g[j];
-    result_.guards.push_back(g3);
+  for (const auto& g : r.guards)
+    guards_.emplace_back(g[0], g[1], D == 2 ? plane_z : g[D - 1]);
+  // Everything as cloud indices, each set once.
+  labels_.assign(input_->size(), 0);
+  for (std::size_t j = 0; j < arrays.size(); ++j)
+    if (r.label[j] >= 0)
+      labels_[static_cast<std::size_t>(arrays.cloud_index[j])] =
+          static_cast<std::uint32_t>(r.label[j]) + 1;
+  visible_sets_.resize(r.visible.size());
+  for (std::size_t g = 0; g < r.visible.size(); ++g) {
+    auto& out = visible_sets_[g];
+    out.reserve(r.visible[g].size());
+    for (const auto j : r.visible[g])
+      out.push_back(arrays.cloud_index[j]);
+    std::sort(out.begin(), out.end());
   }
-  result_.visible = std::move(r.visible);
-  result_.label = std::move(r.label);
-  result_.covered = r.covered;
-  result_.coverage = r.coverage;
-  result_.unguardable = r.unguardable;
-  result_.lower_bound = r.lower_bound;
-  result_.lower_bound_points = std::move(r.lower_bound_points);
-  result_.queries = r.queries;
-  result_.kernels = r.kernels;
-  result_.kernel_failures = r.kernel_failures;
-  result_.expansion_rounds = r.expansion_rounds;
-  result_.seconds_guards = r.seconds_guards;
-  result_.seconds_assign = r.seconds_assign;
-  result_.seconds_lower_bound = r.seconds_lower_bound;
+  for (const auto j : r.lower_bound_points)
+    witnesses_.push_back(arrays.cloud_index[j]);
+  stats_.covered = r.covered;
+  stats_.coverage = r.coverage;
+  stats_.unguardable = r.unguardable;
+  stats_.lower_bound = r.lower_bound;
+  stats_.queries = r.queries;
+  stats_.kernels = r.kernels;
+  stats_.kernel_failures = r.kernel_failures;
+  stats_.expansion_rounds = r.expansion_rounds;
+  stats_.seconds_guards = r.seconds_guards;
+  stats_.seconds_lower_bound = r.seconds_lower_bound;
 }
+
+template <typename PointT, typename NormalT>
+void
+pcl::StarDecomposition<PointT, NormalT>::makeComponents(
+    std::vector<pcl::PointIndices>& components) const
+{
+  // Ascending cloud indices per guard, as the labels are walked in index order.
+  components.assign(guards_.size(), pcl::PointIndices{});
+  for (std::size_t i = 0; i < labels_.size(); ++i)
+    if (labels_[i] > 0)
+      components[labels_[i] - 1].indices.push_back(static_cast<pcl::index_t>(i));
+  for (auto& c : components)
+    c.header = input_->header;
+}
+
+namespace pcl_astar {
+namespace detail {
+
+/** Per valid point of \a arrays, the closest of \a guards that epsilon-sees it (-1: none). */
+inline std::vector<std::int32_t>
+closestSeeingGuard(const CloudArrays& arrays,
+                   int dim,
+                   double epsilon,
+                   const std::vector<Eigen::Vector3d>& guards,
+                   int threads,
+                   const std::function<void(std::size_t, std::size_t)>& progress)
+{
+  if (dim == 2) {
+    core::PointData<2> data(arrays.positions.data(), arrays.normals.data(), arrays.size(), false);
+    std::vector<std::array<double, 2>> g2;
+    for (const auto& x : guards)
+      g2.push_back({x[0], x[1]});
+    return core::assignToGuards<2>(data, epsilon, g2, threads, progress);
+  }
+  core::PointData<3> data(arrays.positions.data(), arrays.normals.data(), arrays.size(), false);
+  std::vector<std::array<double, 3>> g3;
+  for (const auto& x : guards)
+    g3.push_back({x[0], x[1], x[2]});
+  return core::assignToGuards<3>(data, epsilon, g3, threads, progress);
+}
+
+} // namespace detail
+} // namespace pcl_astar
 
 template <typename PointT, typename NormalT>
 bool
@@ -292,9 +359,11 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
     LabelReport* report,
     const std::function<void(std::size_t, std::size_t)>& progress) const
 {
+  // The closest guard that sees a point labels it; the others take their nearest labelled
+  // input point's label.
   const auto t0 = std::chrono::steady_clock::now();
   labels.clear();
-  if (result_.guards.empty() || !input_ || labels_.size() != input_->size()) {
+  if (guards_.empty() || !input_ || labels_.size() != input_->size()) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] Call extract() successfully first.\n");
     return false;
   }
@@ -306,63 +375,28 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
       cloud, cloud_normals, "pcl::StarDecomposition::labelCloud");
   if (!normals)
     return false;
-  const int threads = options_.threads > 0
-                          ? options_.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   LabelReport rep;
-  const pcl_astar::CloudArrays arrays = pcl_astar::toCloudArrays(*cloud, *normals, nullptr, dim_);
+  const pcl_astar::CloudArrays arrays =
+      pcl_astar::toCloudArrays(*cloud, *normals, nullptr, params_.dim);
   rep.invalid = arrays.check.dropped();
   labels.assign(cloud->size(), 0);
   std::vector<std::int32_t> g;
   try {
-    if (dim_ == 2) {
-      pcl_astar::core::PointData<2> data(arrays.positions.data(), arrays.normals.data(),
-                                         arrays.size(), false);
-      std::vector<std::array<double, 2>> guards;
-      for (const auto& x : result_.guards)
-        guards.push_back({x[0], x[1]});
-      g = pcl_astar::core::assignToGuards<2>(data, epsilon_, guards, threads, progress);
-    }
-    else {
-      pcl_astar::core::PointData<3> data(arrays.positions.data(), arrays.normals.data(),
-                                         arrays.size(), false);
-      g = pcl_astar::core::assignToGuards<3>(data, epsilon_, result_.guards, threads,
-                                             progress);
-    }
+    g = pcl_astar::detail::closestSeeingGuard(arrays, params_.dim, used_epsilon_, guards_,
+                                              pcl_astar::core::resolveThreads(params_.threads),
+                                              progress);
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] %s\n", e.what());
     labels.clear();
     return false;
   }
-  // Fallback: the nearest labelled input point.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZ>);
-  std::vector<std::uint32_t> labelled_label;
-  for (std::size_t i = 0; i < input_->size(); ++i)
-    if (labels_[i] > 0) {
-      const PointT& p = (*input_)[i];
-      labelled->push_back(pcl::PointXYZ(p.x, p.y, dim_ == 2 ? 0.f : p.z));
-      labelled_label.push_back(labels_[i]);
-    }
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
-  if (!labelled->empty())
-    tree.setInputCloud(labelled);
-  for (std::size_t j = 0; j < arrays.size(); ++j) {
-    const auto idx = static_cast<std::size_t>(arrays.cloud_index[j]);
+  for (std::size_t j = 0; j < arrays.size(); ++j)
     if (g[j] >= 0) {
-      labels[idx] = static_cast<std::uint32_t>(g[j]) + 1;
+      labels[static_cast<std::size_t>(arrays.cloud_index[j])] = static_cast<std::uint32_t>(g[j]) + 1;
       ++rep.by_guard;
     }
-    else if (!labelled->empty()) {
-      const PointT& p = (*cloud)[idx];
-      pcl::Indices nn(1);
-      std::vector<float> d2(1);
-      if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, dim_ == 2 ? 0.f : p.z), 1, nn, d2) > 0) {
-        labels[idx] = labelled_label[static_cast<std::size_t>(nn[0])];
-        ++rep.fallback;
-      }
-    }
-  }
+  rep.fallback = labelByNearest(*cloud, arrays, g, labels);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report)
     *report = rep;
@@ -370,11 +404,47 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
 }
 
 template <typename PointT, typename NormalT>
+std::size_t
+pcl::StarDecomposition<PointT, NormalT>::labelByNearest(const PointCloud& cloud,
+                                                        const pcl_astar::CloudArrays& arrays,
+                                                        const std::vector<std::int32_t>& guard,
+                                                        std::vector<std::uint32_t>& labels) const
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<std::uint32_t> labelled_label;
+  const bool planar = params_.dim == 2;
+  for (std::size_t i = 0; i < input_->size(); ++i)
+    if (labels_[i] > 0) {
+      const PointT& p = (*input_)[i];
+      labelled->push_back(pcl::PointXYZ(p.x, p.y, planar ? 0.f : p.z));
+      labelled_label.push_back(labels_[i]);
+    }
+  if (labelled->empty())
+    return 0;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+  tree.setInputCloud(labelled);
+  std::size_t fallback = 0;
+  pcl::Indices nn(1);
+  std::vector<float> d2(1);
+  for (std::size_t j = 0; j < arrays.size(); ++j) {
+    if (guard[j] >= 0)
+      continue;
+    const auto idx = static_cast<std::size_t>(arrays.cloud_index[j]);
+    const PointT& p = cloud[idx];
+    if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, planar ? 0.f : p.z), 1, nn, d2) > 0) {
+      labels[idx] = labelled_label[static_cast<std::size_t>(nn[0])];
+      ++fallback;
+    }
+  }
+  return fallback;
+}
+
+template <typename PointT, typename NormalT>
 pcl::PointCloud<pcl::PointXYZ>::Ptr
 pcl::StarDecomposition<PointT, NormalT>::getGuards() const
 {
   pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& g : result_.guards)
+  for (const auto& g : guards_)
     out->push_back(pcl::PointXYZ(static_cast<float>(g[0]), static_cast<float>(g[1]),
                                  static_cast<float>(g[2])));
   return out;
