@@ -6,6 +6,8 @@
 #include "pcl_shapes.h"
 #include "shapes.h"
 
+#include <pcl/exceptions.h>
+
 #include <pcl_astar/normal_orientation.h>
 #include <pcl_astar/outward_normal_estimation.h>
 
@@ -84,7 +86,7 @@ estimateAndOrient(const Samples& s, OrientationReport* report = nullptr, int k =
     cloud->push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
   pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
   ne.setInputCloud(cloud);
-  EXPECT_TRUE(ne.setKSearch(k));
+  ne.setKSearch(k);
   pcl::PointCloud<pcl::Normal> out;
   EXPECT_TRUE(ne.compute(out));
   EXPECT_EQ(out.size(), s.size());
@@ -221,11 +223,13 @@ TEST(NormalOrientation, BadArgumentsThrow)
 TEST(OutwardNormalEstimation, RejectsBadSettingsAndInputs)
 {
   pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-  EXPECT_FALSE(ne.setKSearch(2));
-  EXPECT_FALSE(ne.setRadiusSearch(-1.0));
-  EXPECT_FALSE(ne.setRadiusSearch(std::nan("")));
-  EXPECT_FALSE(ne.setOrientationNeighbours(0));
-  EXPECT_FALSE(ne.setNumberOfThreads(-1));
+  // Setters throw on nonsense (as every pcl_astar class); compute() logs and returns false.
+  EXPECT_THROW(ne.setKSearch(2), pcl::PCLException);
+  EXPECT_THROW(ne.setRadiusSearch(-1.0), pcl::PCLException);
+  EXPECT_THROW(ne.setRadiusSearch(std::nan("")), pcl::PCLException);
+  EXPECT_THROW(ne.setOrientationNeighbours(0), pcl::PCLException);
+  EXPECT_THROW(ne.setNumberOfThreads(-1), pcl::PCLException);
+  EXPECT_EQ(ne.getKSearch(), 16); // unchanged
   pcl::PointCloud<pcl::Normal> out;
   EXPECT_FALSE(ne.compute(out)); // no input
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
@@ -276,7 +280,7 @@ TEST(OutwardNormalEstimation, IndicesAndRadiusSearch)
   pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
   ne.setInputCloud(cloud);
   ne.setIndices(half);
-  ASSERT_TRUE(ne.setRadiusSearch(0.15));
+  ne.setRadiusSearch(0.15);
   EXPECT_EQ(ne.getRadiusSearch(), 0.15);
   pcl::PointCloud<pcl::Normal> out;
   ASSERT_TRUE(ne.compute(out));
@@ -290,7 +294,7 @@ TEST(OutwardNormalEstimation, IndicesAndRadiusSearch)
   }
   EXPECT_TRUE(ne.getReport().trustworthy()) << ne.getReport().summary();
   // setKSearch goes back to k.
-  ASSERT_TRUE(ne.setKSearch(12));
+  ne.setKSearch(12);
   EXPECT_EQ(ne.getRadiusSearch(), 0.0);
 }
 

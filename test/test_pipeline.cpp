@@ -4,6 +4,7 @@
  * The pipeline pieces of the library on their own: StarSubsample, GridNearest,
  * transferNormals, meshToPointNormals.
  */
+#include <pcl_astar/core/threads.h>
 #include <pcl_astar/mesh_points.h>
 #include <pcl_astar/normal_transfer.h>
 #include <pcl_astar/subsample.h>
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <thread>
 
 namespace {
 
@@ -289,4 +291,13 @@ TEST(MeshToPointNormals, RefusesBadFacesAndMissingFields)
   pcl::PointCloud<pcl::Normal> normals_only(4, 1);
   pcl::toPCLPointCloud2(normals_only, no_xyz.cloud);
   EXPECT_FALSE(pcl_astar::meshToPointNormals(no_xyz, out));
+}
+
+TEST(Threads, OneRuleEverywhere)
+{
+  EXPECT_EQ(pcl_astar::core::resolveThreads(1), 1);
+  EXPECT_EQ(pcl_astar::core::resolveThreads(7), 7);
+  EXPECT_GE(pcl_astar::core::resolveThreads(0), 1);
+  EXPECT_EQ(pcl_astar::core::resolveThreads(0),
+            static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }

@@ -4,6 +4,7 @@
  * The A* decomposition loop (Lien 2007, Algorithms 5.2, 5.3, 6.1, Section 7 lower bound).
  */
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/threads.h>
 
 #include <algorithm>
 #include <chrono>
@@ -79,8 +80,7 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
 : data_(data), opt_(options)
 {
   opt_.validate();
-  threads_ = opt_.threads > 0 ? opt_.threads
-                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads_ = resolveThreads(opt_.threads);
   if (opt_.method == QueryMethod::BoxTree && !data.hasTree() && data.size() > 0)
     throw std::invalid_argument("box-tree queries need PointData built with a tree");
   // Each concurrent query holds the per-bucket minima of the whole grid: with a tiny epsilon,

@@ -1,6 +1,7 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  */
+#include <pcl_astar/core/threads.h>
 #include <pcl_astar/epsilon_estimation.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -36,7 +37,11 @@ quantileOf(std::vector<double> v, double q)
 } // namespace
 
 EpsilonEstimate
-estimateEpsilon(const CloudArrays& a, EpsilonRule rule, double quantile, const KnnSearch& user_knn)
+estimateEpsilon(const CloudArrays& a,
+                EpsilonRule rule,
+                double quantile,
+                const KnnSearch& user_knn,
+                int threads)
 {
   if (!(quantile > 0.0) || !(quantile <= 1.0))
     throw std::invalid_argument("the epsilon quantile must be in (0, 1]");
@@ -94,7 +99,7 @@ estimateEpsilon(const CloudArrays& a, EpsilonRule rule, double quantile, const K
   const std::size_t stride = paper ? 1 : (n + kMaxSamples - 1) / kMaxSamples;
   std::vector<double> gamma_paper(n, std::numeric_limits<double>::infinity());
   const auto count = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(core::resolveThreads(threads))
   for (long li = 0; li < count; li += static_cast<long>(stride)) {
     const auto i = static_cast<std::size_t>(li);
     std::vector<std::size_t> nn;
@@ -151,7 +156,7 @@ estimateEpsilon(const CloudArrays& a, EpsilonRule rule, double quantile, const K
   constexpr double kExclusion = 4.0;
   const auto samples = static_cast<long>((n + stride - 1) / stride);
   std::vector<double> ball(static_cast<std::size_t>(samples), -1.0);
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(core::resolveThreads(threads))
   for (long ls = 0; ls < samples; ++ls) {
     const std::size_t i = static_cast<std::size_t>(ls) * stride;
     std::vector<std::size_t> nn;

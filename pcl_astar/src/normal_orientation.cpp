@@ -1,6 +1,7 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  */
+#include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_orientation.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -189,7 +190,7 @@ orientNormals(const std::vector<float>& positions,
     pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
     tree.setInputCloud(cloud);
 #ifdef _OPENMP
-    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+    const int threads = core::resolveThreads(options.threads);
 #pragma omp parallel num_threads(threads)
 #endif
     {
@@ -222,7 +223,7 @@ orientNormals(const std::vector<float>& positions,
   std::vector<float> weights(m);
   std::vector<float> test(m);
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(options.threads > 0 ? options.threads : omp_get_max_threads())
+#pragma omp parallel for schedule(static) num_threads(core::resolveThreads(options.threads))
 #endif
   for (std::int64_t es = 0; es < static_cast<std::int64_t>(m); ++es) {
     const std::size_t e = static_cast<std::size_t>(es);

@@ -58,11 +58,14 @@ using KnnSearch = std::function<int(const std::array<float, 3>& query,
 
 /** \brief Estimate epsilon from oriented points (2D or 3D CloudArrays).
  * \param[in] knn the neighbour search to use; a pcl::KdTreeFLANN over the arrays when empty
+ * \param[in] threads 0: all hardware threads (pcl_astar::core::resolveThreads); the estimate
+ * does not depend on it
  * \throws std::invalid_argument with fewer than 5 points or a quantile outside (0, 1]. */
 PCL_ASTAR_EXPORTS EpsilonEstimate
 estimateEpsilon(const CloudArrays& arrays,
                 EpsilonRule rule,
                 double quantile = 0.5,
-                const KnnSearch& knn = KnnSearch());
+                const KnnSearch& knn = KnnSearch(),
+                int threads = 0);
 
 } // namespace pcl_astar

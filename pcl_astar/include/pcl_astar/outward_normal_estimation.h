@@ -40,32 +40,36 @@ public:
   using Normals = pcl::PointCloud<pcl::Normal>;
   using Progress = std::function<void(const char*)>;
 
-  /** Neighbours for the PCA normal estimate (default 16); clears the radius. */
-  bool
+  /** \brief Neighbours for the PCA normal estimate, 3..1000 (default 16); clears the radius.
+   * \throws pcl::PCLException otherwise */
+  void
   setKSearch(int k);
   int
   getKSearch() const
   {
     return k_;
   }
-  /** Radius for the PCA normal estimate instead of k (> 0); 0 goes back to k. */
-  bool
+  /** \brief Radius for the PCA normal estimate instead of k (> 0); 0 goes back to k.
+   * \throws pcl::PCLException on a negative or non-finite radius */
+  void
   setRadiusSearch(double radius);
   double
   getRadiusSearch() const
   {
     return radius_;
   }
-  /** Neighbours per point of the orientation graph (default 10, 1..100). */
-  bool
+  /** \brief Neighbours per point of the orientation graph, 1..100 (default 10).
+   * \throws pcl::PCLException otherwise */
+  void
   setOrientationNeighbours(int k);
   int
   getOrientationNeighbours() const
   {
     return options_.neighbours;
   }
-  /** Threads (0 = all, default). */
-  bool
+  /** \brief Threads (0 = all hardware threads, the default); results do not depend on it.
+   * \throws pcl::PCLException outside 0..1024 */
+  void
   setNumberOfThreads(int threads);
   /** Orient these normals (one per input point) instead of estimating new ones. */
   void

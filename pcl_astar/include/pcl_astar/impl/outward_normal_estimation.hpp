@@ -4,10 +4,12 @@
 #pragma once
 
 #include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/core/threads.h>
 #include <pcl_astar/outward_normal_estimation.h>
 
 #include <pcl/common/copy_point.h>
 #include <pcl/console/print.h>
+#include <pcl/exceptions.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
 
@@ -63,59 +65,47 @@ distinctPositions(const pcl::PointCloud<PointT>& cloud,
 namespace pcl {
 
 template <typename PointInT, typename PointOutT>
-bool
+void
 OutwardNormalEstimation<PointInT, PointOutT>::setKSearch(int k)
 {
-  if (k < 3 || k > 1000) {
-    PCL_ERROR("[pcl::OutwardNormalEstimation::setKSearch] k = %d: a plane needs 3 to 1000 "
-              "neighbours.\n",
-              k);
-    return false;
-  }
+  if (k < 3 || k > 1000)
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::OutwardNormalEstimation::setKSearch] k = "
+                                               << k << ": a plane needs 3 to 1000 neighbours");
   k_ = k;
   radius_ = 0.0;
-  return true;
 }
 
 template <typename PointInT, typename PointOutT>
-bool
+void
 OutwardNormalEstimation<PointInT, PointOutT>::setRadiusSearch(double radius)
 {
-  if (!(radius >= 0.0) || !std::isfinite(radius)) {
-    PCL_ERROR("[pcl::OutwardNormalEstimation::setRadiusSearch] radius %g must be finite and "
-              ">= 0 (0 = use k).\n",
-              radius);
-    return false;
-  }
+  if (!(radius >= 0.0) || !std::isfinite(radius))
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::OutwardNormalEstimation::setRadiusSearch] "
+                                           "radius "
+                                               << radius << " must be finite and >= 0 (0 = use k)");
   radius_ = radius;
-  return true;
 }
 
 template <typename PointInT, typename PointOutT>
-bool
+void
 OutwardNormalEstimation<PointInT, PointOutT>::setOrientationNeighbours(int k)
 {
-  if (k < 1 || k > 100) {
-    PCL_ERROR("[pcl::OutwardNormalEstimation::setOrientationNeighbours] %d is outside 1..100.\n",
-              k);
-    return false;
-  }
+  if (k < 1 || k > 100)
+    PCL_THROW_EXCEPTION(pcl::PCLException,
+                        "[pcl::OutwardNormalEstimation::setOrientationNeighbours] "
+                            << k << " is outside 1..100");
   options_.neighbours = k;
-  return true;
 }
 
 template <typename PointInT, typename PointOutT>
-bool
+void
 OutwardNormalEstimation<PointInT, PointOutT>::setNumberOfThreads(int threads)
 {
-  if (threads < 0 || threads > 1024) {
-    PCL_ERROR("[pcl::OutwardNormalEstimation::setNumberOfThreads] %d is outside 0..1024.\n",
-              threads);
-    return false;
-  }
+  if (threads < 0 || threads > 1024)
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::OutwardNormalEstimation::setNumberOfThreads] "
+                                               << threads << " is outside 0..1024 (0 = all)");
   threads_ = threads;
   options_.threads = threads;
-  return true;
 }
 
 template <typename PointInT, typename PointOutT>
@@ -178,7 +168,8 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
     for (std::size_t k = 0; k < idx.size(); ++k)
       (*sorted)[k] = (*input_)[idx[order[k]]];
     sorted->is_dense = false;
-    pcl::NormalEstimationOMP<PointInT, pcl::Normal> ne(threads_);
+    pcl::NormalEstimationOMP<PointInT, pcl::Normal> ne(
+        static_cast<unsigned>(pcl_astar::core::resolveThreads(threads_)));
     ne.setInputCloud(sorted);
     ne.setSearchMethod(typename pcl::search::KdTree<PointInT>::Ptr(new pcl::search::KdTree<PointInT>(false)));
     if (radius_ > 0.0)

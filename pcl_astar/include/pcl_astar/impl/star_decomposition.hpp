@@ -244,9 +244,11 @@ pcl::StarDecomposition<PointT, NormalT>::chooseEpsilon(const pcl_astar::CloudArr
   else {
     // Exact repeats of a point would make the sample spacing zero: the estimate sees each
     // position once (with a search method of the caller's, its indices are kept as given).
-    estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, params_.rule, params_.quantile, knn)
+    estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, params_.rule, params_.quantile, knn,
+                                                 params_.threads)
                     : pcl_astar::estimateEpsilon(pcl_astar::uniquePositions(arrays),
-                                                 params_.rule, params_.quantile, knn);
+                                                 params_.rule, params_.quantile, knn,
+                                                 params_.threads);
     epsilon = estimate_.epsilon;
   }
   stats_.seconds_epsilon =
