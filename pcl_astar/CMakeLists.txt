@@ -40,6 +40,7 @@ function(pcl_astar_library name export_macro)
 endfunction()
 
 pcl_astar_library(pcl_astar_core PCL_ASTAR_CORE
+  src/point_data.cpp
   src/visibility.cpp
   src/kernel.cpp
   src/decomposition.cpp)

@@ -11,7 +11,7 @@
 #include "safe_output.h"
 #include "tool_common.h"
 
-#include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/core/bucket_grid.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/io/input.h>

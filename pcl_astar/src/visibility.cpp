@@ -5,9 +5,6 @@
 
 namespace pcl_astar {
 namespace core {
-template class PointData<2>;
-template class PointData<3>;
-template class PointData<4>;
 template class EpsilonVisibilityQuery<2>;
 template class EpsilonVisibilityQuery<3>;
 template class EpsilonVisibilityQuery<4>;

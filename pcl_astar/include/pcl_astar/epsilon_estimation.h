@@ -3,7 +3,11 @@
  */
 #pragma once
 
-#include <pcl_astar/cloud_arrays.h>
+/** \file
+ * \brief Epsilon from the sampling density (Lien 2007, Section 6.1). An adaptor on
+ * pcl_astar::CloudArrays: neighbours come from a k-NN callback, PCL's kd-tree by default. */
+
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <array>

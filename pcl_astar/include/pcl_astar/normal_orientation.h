@@ -1,8 +1,9 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Consistent, outward orientation of unoriented normals (the PCL-free core of
- * pcl::OutwardNormalEstimation).
+ * Consistent, outward orientation of unoriented normals on plain arrays: the engine of
+ * pcl::OutwardNormalEstimation. An adaptor, not part of pcl_astar_core: its neighbour graph
+ * comes from PCL's kd-tree (pcl_kdtree, FLANN).
  */
 #pragma once
 
@@ -22,7 +23,7 @@ struct OrientationOptions {
   int neighbours = 10;
   /// Directions (a Fibonacci sphere) whose extreme points vote on each part's outward sign.
   int hull_directions = 64;
-  /// Threads for the neighbour search and the edge weights; 0 = OpenMP's default.
+  /// Threads for the neighbour search and the edge weights; 0 = all hardware threads.
   int threads = 0;
 };
 

@@ -39,7 +39,7 @@ struct BoxNode {
  * originalIndex(i) maps storage position i back to the input index.
  *
  * The caller must give finite positions and finite unit normals; the PCL adaptors check and
- * normalise them (see cloud_arrays.h). Nothing here knows about PCL point types.
+ * normalise them (see pcl_adaptor.h). Nothing here knows about PCL point types.
  *
  * The tree: the root is the tight box of all points; a node with more than leaf_size points is
  * split at the centre of its box into up to 2^D children (empty ones are dropped), each again
@@ -113,8 +113,19 @@ public:
   }
 
 private:
+  /** The box tree (Section 5.2) over the points, and the arrays put in its order. */
   void
   buildTree();
+  /** Split node \a id at its box centre into its non-empty children; returns how many (0: a
+   * leaf). \a order is the permutation being built, \a scratch space of the same size. */
+  std::uint32_t
+  splitNode(std::uint32_t id, std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& scratch);
+  /** The tight box of the points order[node.begin, node.end). */
+  void
+  tightBox(BoxNode<D>& node, const std::vector<std::uint32_t>& order) const;
+  /** Positions and normals rearranged into \a order, which becomes perm_. */
+  void
+  reorder(const std::vector<std::uint32_t>& order);
 
   std::size_t n_ = 0;
   std::size_t leaf_size_ = 16;

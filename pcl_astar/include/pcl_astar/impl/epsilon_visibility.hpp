@@ -3,7 +3,7 @@
  */
 #pragma once
 
-#include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/epsilon_visibility.h>
 

@@ -3,7 +3,7 @@
  */
 #pragma once
 
-#include <pcl_astar/cloud_arrays.h>
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/label_colours.h>
 #include <pcl_astar/star_decomposition.h>

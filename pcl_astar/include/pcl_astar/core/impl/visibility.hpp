@@ -1,12 +1,12 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Template bodies of PointData and EpsilonVisibilityQuery. The library instantiates them for
+ * Template bodies of EpsilonVisibilityQuery (the box tree is in point_data.hpp). The library instantiates them for
  * D = 2, 3 and 4; include this file to use another dimension.
  */
 #pragma once
 
-#include <pcl_astar/core/point_data.h>
+#include <pcl_astar/core/impl/point_data.hpp>
 #include <pcl_astar/core/visibility.h>
 
 #include <algorithm>
@@ -21,126 +21,6 @@
 
 namespace pcl_astar {
 namespace core {
-
-template <int D>
-PointData<D>::PointData(const float* positions,
-                        const float* normals,
-                        std::size_t n,
-                        bool build_tree,
-                        std::size_t leaf_size)
-: n_(n), leaf_size_(leaf_size)
-{
-  if (n >= std::size_t{0xffffffffu})
-    throw std::invalid_argument("PointData: at most 2^32 - 2 points are supported, got " +
-                                std::to_string(n));
-  if (leaf_size == 0)
-    throw std::invalid_argument("PointData: the box tree leaf size must be at least 1");
-  if (n > 0 && (positions == nullptr || normals == nullptr))
-    throw std::invalid_argument("PointData: null position or normal array");
-  positions_.assign(positions, positions + n * D);
-  normals_.assign(normals, normals + n * D);
-  perm_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    perm_[i] = static_cast<std::uint32_t>(i);
-  if (build_tree && n > 0)
-    buildTree();
-  inverse_perm_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    inverse_perm_[perm_[i]] = static_cast<std::uint32_t>(i);
-}
-
-template <int D>
-void
-PointData<D>::buildTree()
-{
-  constexpr std::size_t kChildren = std::size_t{1} << D;
-  std::vector<std::uint32_t> order = perm_, scratch(n_);
-  auto tight = [&](BoxNode<D>& node) {
-    node.lo.fill(std::numeric_limits<float>::infinity());
-    node.hi.fill(-std::numeric_limits<float>::infinity());
-    for (std::uint32_t k = node.begin; k < node.end; ++k) {
-      const float* p = positions_.data() + std::size_t{order[k]} * D;
-      for (int j = 0; j < D; ++j) {
-        node.lo[j] = std::min(node.lo[j], p[j]);
-        node.hi[j] = std::max(node.hi[j], p[j]);
-      }
-    }
-  };
-  nodes_.clear();
-  nodes_.reserve(2 * n_ / std::max<std::size_t>(1, leaf_size_) + 1);
-  BoxNode<D> root;
-  root.begin = 0;
-  root.end = static_cast<std::uint32_t>(n_);
-  tight(root);
-  nodes_.push_back(root);
-  std::vector<std::pair<std::uint32_t, std::size_t>> work{{0u, 0u}}; // node, depth
-  std::size_t counts[kChildren];
-  std::size_t offsets[kChildren];
-  depth_ = 0;
-  while (!work.empty()) {
-    const auto [id, depth] = work.back();
-    work.pop_back();
-    depth_ = std::max(depth_, depth);
-    const BoxNode<D> node = nodes_[id];
-    if (node.end - node.begin <= leaf_size_)
-      continue;
-    float centre[D];
-    bool splittable = false;
-    for (int j = 0; j < D; ++j) {
-      centre[j] = 0.5f * (node.lo[j] + node.hi[j]);
-      splittable = splittable || node.hi[j] > node.lo[j];
-    }
-    if (!splittable)
-      continue; // all points coincide
-    auto child_of = [&](std::uint32_t pi) {
-      const float* p = positions_.data() + std::size_t{pi} * D;
-      std::size_t c = 0;
-      for (int j = 0; j < D; ++j)
-        c |= static_cast<std::size_t>(p[j] > centre[j]) << j;
-      return c;
-    };
-    std::fill(counts, counts + kChildren, 0);
-    for (std::uint32_t k = node.begin; k < node.end; ++k)
-      ++counts[child_of(order[k])];
-    std::size_t non_empty = 0, acc = node.begin;
-    for (std::size_t c = 0; c < kChildren; ++c) {
-      offsets[c] = acc;
-      acc += counts[c];
-      non_empty += counts[c] > 0;
-    }
-    if (non_empty < 2)
-      continue; // centre split separates nothing (rounding on tiny boxes)
-    for (std::uint32_t k = node.begin; k < node.end; ++k)
-      scratch[offsets[child_of(order[k])]++] = order[k];
-    std::copy(scratch.begin() + node.begin, scratch.begin() + node.end,
-              order.begin() + node.begin);
-    const auto first = static_cast<std::uint32_t>(nodes_.size());
-    std::size_t begin = node.begin;
-    for (std::size_t c = 0; c < kChildren; ++c) {
-      if (counts[c] == 0)
-        continue;
-      BoxNode<D> child;
-      child.begin = static_cast<std::uint32_t>(begin);
-      child.end = static_cast<std::uint32_t>(begin + counts[c]);
-      begin += counts[c];
-      tight(child);
-      nodes_.push_back(child);
-    }
-    nodes_[id].first_child = first;
-    nodes_[id].num_children = static_cast<std::uint32_t>(non_empty);
-    for (std::uint32_t c = 0; c < non_empty; ++c)
-      work.emplace_back(first + c, depth + 1);
-  }
-  // Reorder the arrays into tree order.
-  std::vector<float> pos(n_ * D), nrm(n_ * D);
-  for (std::size_t k = 0; k < n_; ++k) {
-    std::copy_n(positions_.data() + std::size_t{order[k]} * D, D, pos.data() + k * D);
-    std::copy_n(normals_.data() + std::size_t{order[k]} * D, D, nrm.data() + k * D);
-  }
-  positions_.swap(pos);
-  normals_.swap(nrm);
-  perm_ = order;
-}
 
 // ---------------------------------------------------------------------------------------------
 

@@ -3,6 +3,10 @@
  */
 #pragma once
 
+/** \file
+ * \brief The PCL adaptor: a pcl::PointCloud (with its normals and indices) copied once into
+ * the plain arrays that pcl_astar_core works on, with every invalid point counted. */
+
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
