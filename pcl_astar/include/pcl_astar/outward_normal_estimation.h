@@ -102,6 +102,21 @@ protected:
   using PCLBase<PointInT>::deinitCompute;
 
 private:
+  /** Indices, and given normals, fit the input; else PCL_ERROR and false. */
+  bool
+  checkInput() const;
+  /** PCA normals (PCL's NormalEstimationOMP) of the points \a idx, in that order. */
+  void
+  estimate(const pcl::Indices& idx, Normals& normals) const;
+  /** One output point per index: its coordinates (when PointOutT has them) and the oriented
+   * normal of its distinct position (NaN where none could be computed). */
+  void
+  writeOutput(const std::vector<std::size_t>& first_of,
+              const std::vector<float>& pos,
+              const std::vector<float>& nrm,
+              const Normals& normals,
+              PointCloudOut& output) const;
+
   int k_ = 16;
   double radius_ = 0.0;
   int threads_ = 0;

@@ -110,8 +110,63 @@ OutwardNormalEstimation<PointInT, PointOutT>::setNumberOfThreads(int threads)
 
 template <typename PointInT, typename PointOutT>
 bool
+OutwardNormalEstimation<PointInT, PointOutT>::checkInput() const
+{
+  if (indices_->empty()) {
+    PCL_ERROR("[pcl::OutwardNormalEstimation::compute] The indices are empty.\n");
+    return false;
+  }
+  if (!pcl_astar::checkIndices(indices_.get(), input_->size(),
+                               "pcl::OutwardNormalEstimation::compute"))
+    return false;
+  if (given_ && given_->size() != input_->size()) {
+    PCL_ERROR("[pcl::OutwardNormalEstimation::compute] %zu given normals for %zu points; they "
+              "must match one to one.\n",
+              static_cast<std::size_t>(given_->size()), static_cast<std::size_t>(input_->size()));
+    return false;
+  }
+  return true;
+}
+
+template <typename PointInT, typename PointOutT>
+void
+OutwardNormalEstimation<PointInT, PointOutT>::estimate(const pcl::Indices& idx, Normals& normals) const
+{
+  // PCA over a copy in Morton order: neighbours near in memory make the search several times
+  // faster on clouds stored in random or scan order.
+  std::vector<float> xyz(idx.size() * 3);
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const PointInT& p = (*input_)[idx[k]];
+    xyz[3 * k] = p.x;
+    xyz[3 * k + 1] = p.y;
+    xyz[3 * k + 2] = p.z;
+  }
+  const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), idx.size(), 3);
+  typename PointCloudIn::Ptr sorted(new PointCloudIn);
+  sorted->resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    (*sorted)[k] = (*input_)[idx[order[k]]];
+  sorted->is_dense = false;
+  pcl::NormalEstimationOMP<PointInT, pcl::Normal> ne(
+      static_cast<unsigned>(pcl_astar::core::resolveThreads(threads_)));
+  ne.setInputCloud(sorted);
+  ne.setSearchMethod(typename pcl::search::KdTree<PointInT>::Ptr(new pcl::search::KdTree<PointInT>(false)));
+  if (radius_ > 0.0)
+    ne.setRadiusSearch(radius_);
+  else
+    ne.setKSearch(k_);
+  Normals sorted_normals;
+  ne.compute(sorted_normals);
+  normals.resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    normals[order[k]] = sorted_normals[k];
+}
+
+template <typename PointInT, typename PointOutT>
+bool
 OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
 {
+  // Check, group duplicates, estimate (or take) normals, orient them, write one per index.
   report_ = {};
   if (!input_ || input_->empty()) {
     PCL_ERROR("[pcl::OutwardNormalEstimation::compute] The input cloud is missing or empty.\n");
@@ -119,70 +174,28 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   }
   if (!initCompute())
     return false;
+  if (!checkInput()) {
+    deinitCompute();
+    return false;
+  }
   const pcl::Indices& all = *indices_;
-  if (all.empty()) {
-    PCL_ERROR("[pcl::OutwardNormalEstimation::compute] The indices are empty.\n");
-    deinitCompute();
-    return false;
-  }
-  if (!pcl_astar::checkIndices(&all, input_->size(), "pcl::OutwardNormalEstimation::compute")) {
-    deinitCompute();
-    return false;
-  }
   // Exact duplicates would fill each other's neighbourhoods (a degenerate plane fit and a
   // neighbour graph in pieces): normals are computed once per distinct position (the first
   // point there, and its given normal) and copied to the others.
   std::vector<std::size_t> first_of;
   pcl::Indices idx;
   pcl_astar::detail::distinctPositions(*input_, all, idx, first_of);
-  const std::size_t duplicates = all.size() - idx.size();
-  if (given_ && given_->size() != input_->size()) {
-    PCL_ERROR("[pcl::OutwardNormalEstimation::compute] %zu given normals for %zu points; they "
-              "must match one to one.\n",
-              static_cast<std::size_t>(given_->size()), static_cast<std::size_t>(input_->size()));
-    deinitCompute();
-    return false;
-  }
-
-  // Normals, one per index.
   Normals normals;
   if (given_) {
     normals.resize(idx.size());
     for (std::size_t k = 0; k < idx.size(); ++k)
       normals[k] = (*given_)[idx[k]];
-  } else {
+  }
+  else {
     if (progress_)
       progress_("estimating");
-    // PCA over a copy in Morton order: neighbours near in memory make the search several
-    // times faster on clouds stored in random or scan order.
-    std::vector<float> xyz(idx.size() * 3);
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      const PointInT& p = (*input_)[idx[k]];
-      xyz[3 * k] = p.x;
-      xyz[3 * k + 1] = p.y;
-      xyz[3 * k + 2] = p.z;
-    }
-    const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), idx.size(), 3);
-    typename PointCloudIn::Ptr sorted(new PointCloudIn);
-    sorted->resize(idx.size());
-    for (std::size_t k = 0; k < idx.size(); ++k)
-      (*sorted)[k] = (*input_)[idx[order[k]]];
-    sorted->is_dense = false;
-    pcl::NormalEstimationOMP<PointInT, pcl::Normal> ne(
-        static_cast<unsigned>(pcl_astar::core::resolveThreads(threads_)));
-    ne.setInputCloud(sorted);
-    ne.setSearchMethod(typename pcl::search::KdTree<PointInT>::Ptr(new pcl::search::KdTree<PointInT>(false)));
-    if (radius_ > 0.0)
-      ne.setRadiusSearch(radius_);
-    else
-      ne.setKSearch(k_);
-    Normals sorted_normals;
-    ne.compute(sorted_normals);
-    normals.resize(idx.size());
-    for (std::size_t k = 0; k < idx.size(); ++k)
-      normals[order[k]] = sorted_normals[k];
+    estimate(idx, normals);
   }
-
   std::vector<float> pos(idx.size() * 3), nrm(idx.size() * 3);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const PointInT& p = (*input_)[idx[k]];
@@ -194,14 +207,32 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
     nrm[3 * k + 2] = normals[k].normal_z;
   }
   report_ = pcl_astar::orientNormals(pos, nrm, 3, options_, progress_);
-  report_.duplicates = duplicates;
-  if (10 * duplicates >= all.size())
+  report_.duplicates = all.size() - idx.size();
+  if (10 * report_.duplicates >= all.size())
     PCL_WARN("[pcl::OutwardNormalEstimation::compute] Only %zu distinct positions among %zu "
              "points: many points coincide (repeated points, or coordinates so far from the "
              "origin that float32 rounds them together; subtract an offset before storing them "
              "as floats). Normals were computed once per distinct position.\n",
              idx.size(), all.size());
+  writeOutput(first_of, pos, nrm, normals, output);
+  if (!report_.trustworthy())
+    PCL_WARN("[pcl::OutwardNormalEstimation] The orientation is doubtful: %s. Thin parts or "
+             "sparse sampling are the usual causes; try more neighbours (setKSearch) or check "
+             "the result.\n",
+             report_.summary().c_str());
+  deinitCompute();
+  return true;
+}
 
+template <typename PointInT, typename PointOutT>
+void
+OutwardNormalEstimation<PointInT, PointOutT>::writeOutput(const std::vector<std::size_t>& first_of,
+                                                          const std::vector<float>& pos,
+                                                          const std::vector<float>& nrm,
+                                                          const Normals& normals,
+                                                          PointCloudOut& output) const
+{
+  const pcl::Indices& all = *indices_;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   output.resize(all.size());
   output.header = input_->header;
@@ -228,13 +259,6 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
     o.curvature = ok ? normals[k].curvature : nan;
     output.is_dense = output.is_dense && ok;
   }
-  if (!report_.trustworthy())
-    PCL_WARN("[pcl::OutwardNormalEstimation] The orientation is doubtful: %s. Thin parts or "
-             "sparse sampling are the usual causes; try more neighbours (setKSearch) or check "
-             "the result.\n",
-             report_.summary().c_str());
-  deinitCompute();
-  return true;
 }
 
 } // namespace pcl
