@@ -69,6 +69,16 @@ file(RELATIVE_PATH PCL_ASTAR_BIN_TO_LIB "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_
 set(CMAKE_INSTALL_RPATH "$ORIGIN/${PCL_ASTAR_BIN_TO_LIB}")
 
 add_subdirectory(pcl_astar)
+if(PCL_ASTAR_BUILD_DOCS)
+  find_package(Doxygen QUIET)
+  if(DOXYGEN_FOUND)
+    configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+    add_custom_target(doxygen
+      COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+      COMMENT "API documentation in ${CMAKE_CURRENT_BINARY_DIR}/doxygen/html (warnings fail)")
+  endif()
+endif()
 
 if(PCL_ASTAR_BUILD_TOOLS)
   add_subdirectory(tools)
@@ -79,16 +89,6 @@ if(PCL_ASTAR_BUILD_TESTS)
 endif()
 if(PCL_ASTAR_BUILD_EXAMPLES)
   add_subdirectory(examples)
-endif()
-if(PCL_ASTAR_BUILD_DOCS)
-  find_package(Doxygen QUIET)
-  if(DOXYGEN_FOUND)
-    configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
-    add_custom_target(doxygen
-      COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
-      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-      COMMENT "API documentation in ${CMAKE_CURRENT_BINARY_DIR}/doxygen/html (warnings fail)")
-  endif()
 endif()
 if(PCL_ASTAR_BUILD_BENCHMARKS)
   add_subdirectory(bench)

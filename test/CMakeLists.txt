@@ -19,6 +19,12 @@ pcl_astar_add_test(test_decomposition_core pcl_astar::pcl_astar_core test_decomp
 if(PCL_ASTAR_CORE_ONLY)
   return()
 endif()
+# The same core and tests build without PCL at all (not in sanitizer builds: time).
+if(NOT PCL_ASTAR_SANITIZE)
+  add_test(NAME CoreBuildsWithoutPcl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_only/run.sh
+    ${PROJECT_SOURCE_DIR})
+  set_tests_properties(CoreBuildsWithoutPcl PROPERTIES TIMEOUT 900)
+endif()
 
 pcl_astar_add_test(test_star_decomposition pcl_astar::pcl_astar test_star_decomposition.cpp)
 pcl_astar_add_test(test_normal_orientation pcl_astar::pcl_astar test_normal_orientation.cpp)
@@ -54,6 +60,12 @@ if(PCL_ASTAR_BUILD_EXAMPLES)
   add_test(NAME Example.visibility_filter COMMAND visibility_filter ${sample} 0 0 0)
   set_tests_properties(Example.visibility_filter PROPERTIES
     PASS_REGULAR_EXPRESSION "[1-9][0-9]* of 5940 points are epsilon-visible")
+endif()
+
+# The API documentation builds without a warning (WARN_AS_ERROR), when Doxygen is installed.
+if(TARGET doxygen)
+  add_test(NAME ApiDocsBuildWithoutWarnings
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target doxygen)
 endif()
 
 # Regenerates the bundled sample input (not run by the tests).

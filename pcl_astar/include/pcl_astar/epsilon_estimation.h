@@ -37,18 +37,23 @@ enum class EpsilonRule {
   Robust
 };
 
+/** The rule's name: "paper" or "robust". */
 PCL_ASTAR_EXPORTS const char*
 toString(EpsilonRule rule);
 
+/** \brief What estimateEpsilon found, and the epsilon it chose. */
 struct EpsilonEstimate {
   double epsilon = 0.0;          ///< radians
+  /** The rule used. */
   EpsilonRule rule = EpsilonRule::Robust;
+  /** The quantile of the robust rule. */
   double quantile = 0.5;
   double delta_max = 0.0;        ///< largest 4th-neighbour distance
   double delta_median = 0.0;     ///< median 4th-neighbour distance
   double literal_max = 0.0;      ///< the paper's max (radians), always reported
   double per_point_median = 0.0; ///< median of the per-point epsilon of the chosen rule
   std::size_t finite_points = 0; ///< points with a finite gamma
+  /** Points the estimate looked at. */
   std::size_t points = 0;
 };
 

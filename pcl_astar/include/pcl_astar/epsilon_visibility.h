@@ -46,10 +46,15 @@ namespace pcl {
 template <typename PointT, typename NormalT = PointT>
 class EpsilonVisibility : public FilterIndices<PointT> {
 public:
+  /** Shared pointer. */
   using Ptr = shared_ptr<EpsilonVisibility<PointT, NormalT>>;
+  /** Shared pointer to const. */
   using ConstPtr = shared_ptr<const EpsilonVisibility<PointT, NormalT>>;
+  /** The input cloud type. */
   using PointCloud = pcl::PointCloud<PointT>;
+  /** The normals' cloud type. */
   using Normals = pcl::PointCloud<NormalT>;
+  /** Shared pointer to const normals. */
   using NormalsConstPtr = typename Normals::ConstPtr;
 
   /** \param[in] extract_removed_indices keep the removed indices (getRemovedIndices) */
@@ -65,6 +70,7 @@ public:
   {
     normals_ = normals;
   }
+  /** The normals set with setInputNormals (null: the cloud's own). */
   NormalsConstPtr
   getInputNormals() const
   {
@@ -74,6 +80,7 @@ public:
   /** \brief The viewpoint (the guard). \throws pcl::PCLException on a non-finite coordinate */
   void
   setViewPoint(float vpx, float vpy, float vpz);
+  /** The viewpoint. */
   void
   getViewPoint(float& vpx, float& vpy, float& vpz) const
   {
@@ -86,6 +93,7 @@ public:
    * \throws pcl::PCLException when outside (0, pi/2] */
   void
   setEpsilon(double epsilon);
+  /** Epsilon in radians. */
   double
   getEpsilon() const
   {
@@ -101,6 +109,7 @@ public:
   {
     use_box_tree_ = use;
   }
+  /** Whether box-tree queries are used. */
   bool
   getUseBoxTree() const
   {
@@ -111,6 +120,7 @@ public:
    * \throws pcl::PCLException when 0 */
   void
   setLeafSize(std::size_t leaf_size);
+  /** The box-tree leaf size. */
   std::size_t
   getLeafSize() const
   {
@@ -138,6 +148,7 @@ protected:
   using Filter<PointT>::extract_removed_indices_;
   using FilterIndices<PointT>::negative_;
 
+  /** \brief The indices of the epsilon-visible points (or, with setNegative(true), the others). */
   void
   applyFilter(Indices& indices) override;
 

@@ -23,7 +23,8 @@ struct MeshReport {
   std::size_t isolated_vertices = 0; ///< in no face: get a zero normal (invalid points)
   /// Where the normals come from: the faces (area-weighted, by the winding), the file's own
   /// vertex normals (PLY nx ny nz, OBJ vn), or nowhere (a file without faces or normals).
-  enum class Normals { Faces, File, None } normals = Normals::Faces;
+  enum class Normals { Faces, File, None };
+  Normals normals = Normals::Faces; ///< where the normals come from
 };
 
 /** \brief The vertices of a polygon mesh as points with outward unit normals: each vertex

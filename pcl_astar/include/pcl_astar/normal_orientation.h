@@ -42,6 +42,7 @@ struct OrientationReport {
   /// Weakest outward-sign vote over parts of 10 points or more: |sum n.d| / sum |n.d| over
   /// the extreme points (1 = unanimous, 0 = a tie). 1 when there is no such part.
   double weakest_sign_vote = 1.0;
+  /** Time taken. */
   double seconds = 0.0;
 
   /** Fraction of reliable neighbour pairs whose normals still disagree. */

@@ -35,15 +35,20 @@ namespace pcl {
 template <typename PointInT, typename PointOutT = pcl::Normal>
 class OutwardNormalEstimation : public PCLBase<PointInT> {
 public:
+  /** The input cloud type. */
   using PointCloudIn = pcl::PointCloud<PointInT>;
+  /** The output cloud type. */
   using PointCloudOut = pcl::PointCloud<PointOutT>;
+  /** Normals, as given or estimated. */
   using Normals = pcl::PointCloud<pcl::Normal>;
+  /** Progress callback, called with a phase name. */
   using Progress = std::function<void(const char*)>;
 
   /** \brief Neighbours for the PCA normal estimate, 3..1000 (default 16); clears the radius.
    * \throws pcl::PCLException otherwise */
   void
   setKSearch(int k);
+  /** Neighbours of the PCA estimate (0 when a radius is used). */
   int
   getKSearch() const
   {
@@ -53,6 +58,7 @@ public:
    * \throws pcl::PCLException on a negative or non-finite radius */
   void
   setRadiusSearch(double radius);
+  /** Radius of the PCA estimate (0: k is used). */
   double
   getRadiusSearch() const
   {
@@ -62,6 +68,7 @@ public:
    * \throws pcl::PCLException otherwise */
   void
   setOrientationNeighbours(int k);
+  /** Neighbours per point of the orientation graph. */
   int
   getOrientationNeighbours() const
   {
@@ -77,6 +84,7 @@ public:
   {
     given_ = normals;
   }
+  /** Called at the start of each phase ("estimating", "neighbours", "tree", "signs"). */
   void
   setProgressCallback(Progress cb)
   {

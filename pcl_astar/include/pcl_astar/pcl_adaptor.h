@@ -27,6 +27,7 @@ struct CloudCheck {
   std::size_t invalid_normal = 0;     ///< zero, NaN or infinite normal (dropped)
   std::size_t renormalised = 0;       ///< normals whose length was not 1 (kept, normalised)
 
+  /** Points dropped: invalid position or normal. */
   std::size_t
   dropped() const
   {
@@ -40,12 +41,18 @@ struct CloudCheck {
  * A point is valid when its D coordinates are finite and its normal is finite with a length
  * above 1e-6; a valid normal whose length differs from 1 by more than 1e-4 is normalised. */
 struct CloudArrays {
+  /** 2 or 3. */
   int dim = 3;
+  /** dim floats per valid point. */
   std::vector<float> positions;
+  /** dim floats per valid point, unit length. */
   std::vector<float> normals;
+  /** The cloud index of each valid point. */
   pcl::Indices cloud_index;
+  /** What the copy found. */
   CloudCheck check;
 
+  /** Number of valid points. */
   std::size_t
   size() const
   {
@@ -202,6 +209,7 @@ uniquePositions(const CloudArrays& a)
 /** Below this orientationScore, normals are taken to point inward. */
 constexpr double kInwardScore = -0.2;
 
+/** \brief How outward the normals look, in [-1, 1]: the mean of n . (p - c) / |p - c| over the points, c their centroid (about +0.3 to +0.85 for outward normals of closed shapes; below -0.2 they most likely point inward). */
 inline double
 orientationScore(const CloudArrays& a)
 {

@@ -74,6 +74,7 @@ struct SingleViewEvidence {
   {
     return points >= 10 && facing >= 0.95 && behind < 0.05 && concentration > 0.5;
   }
+  /** One line for logs. */
   std::string
   summary() const
   {

@@ -68,23 +68,34 @@ namespace pcl {
 template <typename PointT, typename NormalT = PointT>
 class StarDecomposition : public PCLBase<PointT> {
 public:
+  /** Shared pointer. */
   using Ptr = shared_ptr<StarDecomposition<PointT, NormalT>>;
+  /** Shared pointer to const. */
   using ConstPtr = shared_ptr<const StarDecomposition<PointT, NormalT>>;
+  /** The input cloud type. */
   using PointCloud = pcl::PointCloud<PointT>;
+  /** The normals' cloud type. */
   using Normals = pcl::PointCloud<NormalT>;
+  /** Shared pointer to const normals. */
   using NormalsConstPtr = typename Normals::ConstPtr;
+  /** Neighbour search type. */
   using Search = pcl::search::Search<PointT>;
+  /** Shared pointer to a search. */
   using SearchPtr = typename Search::Ptr;
+  /** Guard expansion (none, limited, full). */
   using Expansion = pcl_astar::core::Expansion;
+  /** Progress callback: (guards so far, coverage so far). */
   using ProgressCallback = std::function<void(std::size_t guards, double coverage)>;
 
   StarDecomposition() = default;
 
+  /** \brief Normals of the input, one per point, when PointT has none (NormalT differs). */
   void
   setInputNormals(const NormalsConstPtr& normals)
   {
     normals_ = normals;
   }
+  /** The normals set with setInputNormals (null: the cloud's own). */
   NormalsConstPtr
   getInputNormals() const
   {
@@ -97,6 +108,7 @@ public:
   {
     search_ = search;
   }
+  /** The search method (null: a kd-tree is made). */
   SearchPtr
   getSearchMethod() const
   {
@@ -118,6 +130,7 @@ public:
   {
     return used_epsilon_ > 0.0 ? used_epsilon_ : params_.epsilon;
   }
+  /** Whether epsilon is estimated from the data. */
   bool
   getAutomaticEpsilon() const
   {
@@ -131,11 +144,13 @@ public:
     return estimate_;
   }
 
+  /** \brief Guard expansion (default Limited, A*-EXPAND2). */
   void
   setExpansion(Expansion e)
   {
     params_.expansion = e;
   }
+  /** The guard expansion. */
   Expansion
   getExpansion() const
   {
@@ -145,6 +160,7 @@ public:
    * \throws pcl::PCLException when c <= 0 or not finite */
   void
   setExpansionConstant(double c);
+  /** The A*-EXPAND2 constant c. */
   double
   getExpansionConstant() const
   {
@@ -154,16 +170,19 @@ public:
    * \throws pcl::PCLException outside (0, 1] */
   void
   setCoverage(double coverage);
+  /** The fraction of the points to cover. */
   double
   getCoverage() const
   {
     return params_.coverage;
   }
+  /** \brief Seed of the random choices; the same seed gives the same result on any thread count. */
   void
   setSeed(std::uint64_t seed)
   {
     params_.seed = seed;
   }
+  /** The seed. */
   std::uint64_t
   getSeed() const
   {
@@ -173,6 +192,7 @@ public:
    * \throws pcl::PCLException when negative */
   void
   setNumberOfThreads(int threads);
+  /** The thread count (0: all hardware threads). */
   int
   getNumberOfThreads() const
   {
@@ -184,6 +204,7 @@ public:
   {
     params_.box_tree = use;
   }
+  /** Whether box-tree queries are used. */
   bool
   getUseBoxTree() const
   {
@@ -192,6 +213,7 @@ public:
   /** \throws pcl::PCLException when 0 */
   void
   setLeafSize(std::size_t leaf_size);
+  /** The box-tree leaf size. */
   std::size_t
   getLeafSize() const
   {
@@ -200,6 +222,7 @@ public:
   /** \brief Decompose in 2 or 3 dimensions (default 3). \throws pcl::PCLException otherwise */
   void
   setDimension(int dim);
+  /** The dimension, 2 or 3. */
   int
   getDimension() const
   {
@@ -216,6 +239,7 @@ public:
    * candidates are placed, in [0, 1) (default 0.2). \throws pcl::PCLException otherwise */
   void
   setCandidatePull(double pull);
+  /** \brief Called after every guard with (guards so far, coverage so far). */
   void
   setProgressCallback(ProgressCallback cb)
   {

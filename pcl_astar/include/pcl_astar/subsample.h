@@ -39,7 +39,9 @@ namespace pcl {
 template <typename PointT>
 class StarSubsample : public FilterIndices<PointT> {
 public:
+  /** Shared pointer. */
   using Ptr = shared_ptr<StarSubsample<PointT>>;
+  /** Shared pointer to const. */
   using ConstPtr = shared_ptr<const StarSubsample<PointT>>;
 
   /** \param extract_removed_indices keep the indices that were not kept (getRemovedIndices) */

@@ -81,6 +81,7 @@ public:
    * than kMaxBuckets buckets. */
   explicit BucketGrid(double epsilon) { setEpsilon(epsilon); }
 
+  /** Change epsilon (radians), rebuilding the grid. */
   void
   setEpsilon(double epsilon)
   {
@@ -104,6 +105,7 @@ public:
     face_stride_ = size_ / (2 * D);
   }
 
+  /** The bucket size epsilon (radians). */
   double
   epsilon() const
   {

@@ -27,13 +27,17 @@ enum class Expansion {
 PCL_ASTAR_CORE_EXPORTS const char*
 toString(Expansion e);
 
+/** \brief The parameters of one StarDecomposer run (checked by validate()). */
 struct DecompositionOptions {
   double epsilon = 0.0349065850398866; ///< radians, (0, pi/2]; 2 degrees
+  /** Guard expansion: none, A*-EXPAND2 (limited) or A*-EXPAND (full). */
   Expansion expansion = Expansion::Limited;
   double c = 1000.0;     ///< A*-EXPAND2 stops when a round gains at most |P| / c points
   double coverage = 1.0; ///< stop when this fraction (0, 1] of the points is seen
+  /** Seed of the one random generator (splitmix64). */
   std::uint64_t seed = 1;
   int threads = 0; ///< 0: all hardware threads; results do not depend on it
+  /** Flat scan or box tree for the visibility queries (same results). */
   QueryMethod method = QueryMethod::FlatScan;
   /** Candidates are kernel vertices pulled this fraction of the way to the kernel's interior
    * point: a vertex itself lies on some visible point's tangent line and sees along walls,
@@ -55,14 +59,18 @@ struct DecompositionOptions {
   validate() const;
 };
 
+/** \brief What StarDecomposer::run() found, in the indices of its PointData input. */
 template <int D>
 struct DecompositionResult {
+  /** The guards, one per component. */
   std::vector<std::array<double, D>> guards;
   /** Per guard, the input indices (ascending) of the points epsilon-visible from it. */
   std::vector<std::vector<std::uint32_t>> visible;
   /** Per input point, its component (the closest guard that sees it), -1 when none does. */
   std::vector<std::int32_t> label;
+  /** Points seen by some guard. */
   std::size_t covered = 0;
+  /** covered / points. */
   double coverage = 0.0;
   /** Seed points not seen from their usual start just inside them, for which a closer start
    * or the point itself was used. */
@@ -70,12 +78,15 @@ struct DecompositionResult {
   /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
    * sets (Section 7). 0 when not computed. */
   std::size_t lower_bound = 0;
+  /** The lower bound's witnesses: points no two of which one guard sees. */
   std::vector<std::uint32_t> lower_bound_points;
   std::size_t queries = 0;          ///< visibility queries run
   std::size_t kernels = 0;          ///< kernels computed
   std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
   std::size_t expansion_rounds = 0; ///< rounds that moved a guard
-  double seconds_guards = 0.0, seconds_assign = 0.0, seconds_lower_bound = 0.0;
+  double seconds_guards = 0.0;      ///< placing and expanding the guards
+  double seconds_assign = 0.0;      ///< the assignment (kept up to date while placing: 0)
+  double seconds_lower_bound = 0.0; ///< the lower bound
 };
 
 /** \brief The A* decomposition (Lien 2007, Algorithm 6.1) on PCL-free arrays, in dimension D.
@@ -93,9 +104,11 @@ public:
   /** \throws std::invalid_argument on invalid options */
   StarDecomposer(const PointData<D>& data, const DecompositionOptions& options);
 
+  /** \brief Run the decomposition (Algorithm 6.1, then the lower bound). */
   DecompositionResult<D>
   run();
 
+  /** No point. */
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
   /** Expand a guard x with visible set (input indices) v; returns the final guard and set.
@@ -115,12 +128,14 @@ public:
   {
     return clip_lo_;
   }
+  /** Upper corner of the kernel clipping box. */
   const std::array<double, D>&
   clipHi() const
   {
     return clip_hi_;
   }
 
+  /** Visibility queries run so far. */
   std::size_t
   queries() const
   {

@@ -26,6 +26,7 @@ template <int D>
 struct Kernel {
   bool ok = false;        ///< false when no kernel could be computed (see error)
   std::string error;      ///< why, when !ok
+  /** The kernel's vertices (a convex polytope). */
   std::vector<std::array<double, D>> vertices;
   std::array<double, D> interior{}; ///< a point strictly inside (the vertices' centroid)
   std::array<double, D> feasible{}; ///< the interior point handed to Qhull

@@ -17,13 +17,20 @@ namespace core {
  * [begin, end) of the tree order, and its children [first_child, first_child + num_children). */
 template <int D>
 struct BoxNode {
+  /** Lower corner of the box. */
   std::array<float, D> lo;
+  /** Upper corner of the box. */
   std::array<float, D> hi;
+  /** First point (storage order) of the node. */
   std::uint32_t begin = 0;
+  /** One past its last point. */
   std::uint32_t end = 0;
+  /** Index of its first child in PointData::nodes(). */
   std::uint32_t first_child = 0;
+  /** Number of children (0: a leaf). */
   std::uint32_t num_children = 0;
 
+  /** Whether the node is a leaf. */
   bool
   isLeaf() const
   {
@@ -62,6 +69,7 @@ public:
             bool build_tree = true,
             std::size_t leaf_size = 16);
 
+  /** Number of points. */
   std::size_t
   size() const
   {
@@ -73,6 +81,7 @@ public:
   {
     return positions_.data() + i * D;
   }
+  /** Unit normal of the point at storage position i (D floats). */
   const float*
   normal(std::size_t i) const
   {
@@ -90,16 +99,19 @@ public:
   {
     return inverse_perm_[k];
   }
+  /** Whether the box tree was built. */
   bool
   hasTree() const
   {
     return !nodes_.empty();
   }
+  /** The box tree's nodes, the root first. */
   const std::vector<BoxNode<D>>&
   nodes() const
   {
     return nodes_;
   }
+  /** Largest number of points in a leaf. */
   std::size_t
   leafSize() const
   {

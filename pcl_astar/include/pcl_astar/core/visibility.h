@@ -41,6 +41,7 @@ struct QueryStats {
   std::size_t boxes_fitted = 0;    ///< tree nodes handed whole to a bucket
   std::size_t boxes_opened = 0;    ///< tree nodes that straddled buckets
   std::size_t boxes_skipped = 0;   ///< fitted boxes never opened (hidden behind a back point)
+  /** Back points met by the query. */
   std::size_t back_points_seen = 0;
 };
 
@@ -64,18 +65,22 @@ public:
   /** \throws std::invalid_argument for an epsilon outside (0, pi/2] */
   EpsilonVisibilityQuery(const PointData<D>& data, double epsilon);
 
+  /** Change epsilon (radians). */
   void
   setEpsilon(double epsilon);
+  /** The bucket size epsilon (radians). */
   double
   epsilon() const
   {
     return grid_.epsilon();
   }
+  /** The epsilon-view bucket grid. */
   const BucketGrid<D>&
   grid() const
   {
     return grid_;
   }
+  /** The points queried. */
   const PointData<D>&
   data() const
   {
@@ -107,6 +112,7 @@ public:
   /** Input indices of the visible points, ascending. */
   std::vector<std::uint32_t>
   visibleIndices() const;
+  /** Number of points visible in the last query. */
   std::size_t
   numVisible() const
   {
@@ -118,6 +124,7 @@ public:
   /** Bucket of input point k as seen from the last guard (-1 if at the guard). */
   std::int64_t
   bucketOfPoint(std::size_t k) const;
+  /** Counters of the last query. */
   const QueryStats&
   stats() const
   {

@@ -137,6 +137,11 @@ EpsilonVisibilityQuery<D>::classifyRange(std::size_t begin, std::size_t end)
   }
 }
 
+// computeFlat and computeTree are kept whole on purpose: they are the two hot loops of the
+// library (every query of the decomposition runs one), their parallel sections share per-thread
+// scratch declared at their top, and both must round every term exactly alike (the tests
+// compare their results bit for bit). Their phases are marked in place: classify (bucket and
+// back-point minimum per point), reduce the per-thread minima, then the visibility test.
 template <int D>
 void
 EpsilonVisibilityQuery<D>::computeFlat()
@@ -261,6 +266,8 @@ template <int D>
 void
 EpsilonVisibilityQuery<D>::computeTree()
 {
+  // (Kept whole: see computeFlat.) Box-tree traversal of Section 5.2: prune nodes whose box
+  // cannot hold a back point closer than the bucket minima found so far.
   const auto& nodes = data_.nodes();
   const std::size_t n = data_.size();
   // Per-point scratch in storage order, written only for the points actually evaluated.
