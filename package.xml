@@ -21,6 +21,7 @@
   <exec_depend>libpng-dev</exec_depend>
 
   <test_depend>gtest</test_depend>
+  <doc_depend>doxygen</doc_depend>
   <!-- Google Benchmark (bench/) is optional: -DPCL_ASTAR_BUILD_BENCHMARKS=OFF without it -->
 
   <export>

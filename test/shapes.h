@@ -6,6 +6,8 @@
  */
 #pragma once
 
+#include <pcl_astar/core/point_data.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -257,6 +259,14 @@ struct PrecisionRecall {
       ++tn;
   }
 };
+
+/** The samples as the core's PointData (with its box tree unless \a tree is false). */
+template <int D>
+core::PointData<D>
+makeData(const Samples& s, bool tree = true, std::size_t leaf = 16)
+{
+  return core::PointData<D>(s.pos.data(), s.nrm.data(), s.size(), tree, leaf);
+}
 
 } // namespace test
 } // namespace pcl_astar

@@ -66,6 +66,19 @@ protected:
   {
     pcl::io::savePCDFileBinary(path(name), c);
   }
+  /** Each (options, message) pair makes the tool fail on \a input with that message, and no
+   * file is left behind. */
+  template <std::size_t N>
+  void
+  expectRefused(const std::string& input, const std::pair<const char*, const char*> (&bad)[N])
+  {
+    for (const auto& [o, msg] : bad) {
+      const auto r = decomp(input, o);
+      EXPECT_NE(r.code, 0) << o;
+      EXPECT_NE(r.output.find(msg), std::string::npos) << o << "\n" << r.output;
+    }
+    expectOnlyFiles({});
+  }
 };
 
 } // namespace
@@ -267,12 +280,7 @@ TEST_F(BadInput, SubsampleOptionsAreChecked)
       {"-voxel 100", "The subsample has only"},
       {"-normal-k 2", "-normal-k must be"},
   };
-  for (const auto& [o, msg] : bad) {
-    const auto r = decomp(kComb, o);
-    EXPECT_NE(r.code, 0) << o;
-    EXPECT_NE(r.output.find(msg), std::string::npos) << o << "\n" << r.output;
-  }
-  expectOnlyFiles({});
+  expectRefused(kComb, bad);
 }
 
 TEST_F(BadInput, DuplicatePointsAreCovered)
@@ -442,12 +450,7 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-pull 1", "-pull must be in [0, 1)"},   {"-pull -0.1", "-pull must"},
       {"-epsilon", "needs a value"},
   };
-  for (const auto& [o, msg] : bad) {
-    const auto r = decomp(kComb, o);
-    EXPECT_NE(r.code, 0) << o;
-    EXPECT_NE(r.output.find(msg), std::string::npos) << o << "\n" << r.output;
-  }
-  expectOnlyFiles({});
+  expectRefused(kComb, bad);
 }
 
 TEST_F(BadInput, FuzzFindingsAreCleanErrors)

@@ -15,17 +15,11 @@
 using namespace pcl_astar::core;
 using pcl_astar::test::Box;
 using pcl_astar::test::Samples;
+using pcl_astar::test::makeData;
 
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-template <int D>
-PointData<D>
-makeData(const Samples& s, bool tree = true, std::size_t leaf = 16)
-{
-  return PointData<D>(s.pos.data(), s.nrm.data(), s.size(), tree, leaf);
-}
 
 /** A random point inside one of the boxes, away from its faces. */
 std::vector<double>

@@ -1168,10 +1168,8 @@ main(int argc, char** argv)
   // Messages in the order they happen, also when stdout is a file or a pipe.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   kProgressToTerminal = ::isatty(2) == 1;
-  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv[0]);
-    return argc < 2 ? 1 : 0;
-  }
+  if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
+    return code;
   Options options;
   Outputs outputs;
   Input input;

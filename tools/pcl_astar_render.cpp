@@ -120,10 +120,8 @@ loadGuards(const std::string& path, std::vector<pcl_astar::tools::RenderGuard>& 
 int
 main(int argc, char** argv)
 {
-  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv[0]);
-    return argc < 2 ? 1 : 0;
-  }
+  if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
+    return code;
   Options o;
   if (!parseOptions(argc, argv, o))
     return 1;

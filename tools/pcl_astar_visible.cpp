@@ -249,10 +249,8 @@ main(int argc, char** argv)
   print_info("Keep the epsilon-visible points of a cloud (pcl_astar). For more information, use: "
              "%s -h\n",
              argv[0]);
-  if (argc < 2 || find_switch(argc, argv, "-h") || find_switch(argc, argv, "--help")) {
-    printHelp(argv[0]);
-    return argc < 2 ? 1 : 0;
-  }
+  if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
+    return code;
   Options o;
   if (!parseOptions(argc, argv, o))
     return 1;

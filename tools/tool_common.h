@@ -11,6 +11,7 @@
 
 #include <pcl/io/pcd_io.h>
 
+#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <cctype>
@@ -20,6 +21,18 @@
 
 namespace pcl_astar {
 namespace tools {
+
+/** The start of every tool's main: with no argument, -h or --help, print the help and return
+ * the exit code (1 without arguments, 0 when asked for); else -1, and the tool goes on. */
+inline int
+helpExitCode(int argc, char** argv, void (*print_help)(const char*))
+{
+  if (argc >= 2 && !pcl::console::find_switch(argc, argv, "-h") &&
+      !pcl::console::find_switch(argc, argv, "--help"))
+    return -1;
+  print_help(argv[0]);
+  return argc < 2 ? 1 : 0;
+}
 
 /** Options: each known flag with whether it takes a value. Returns false (and prints) on an
  * unknown flag; collects the positional arguments. */

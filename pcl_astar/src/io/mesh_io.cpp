@@ -110,9 +110,11 @@ readMesh(const std::string& path,
          const std::string& ext,
          std::vector<std::array<double, 3>>& v,
          std::vector<std::vector<long>>& faces,
-         std::vector<std::array<double, 3>>& vertex_normals,
-         std::string& error)
+         std::string& error,
+         std::vector<std::array<double, 3>>* file_normals)
 {
+  std::vector<std::array<double, 3>> ignored;
+  std::vector<std::array<double, 3>>& vertex_normals = file_normals ? *file_normals : ignored;
   vertex_normals.clear();
   if (ext == "obj") {
     if (!readObj(path, v, faces, vertex_normals, error))
@@ -167,16 +169,6 @@ readMesh(const std::string& path,
   return true;
 }
 
-bool
-readMesh(const std::string& path,
-         const std::string& ext,
-         std::vector<std::array<double, 3>>& v,
-         std::vector<std::vector<long>>& faces,
-         std::string& error)
-{
-  std::vector<std::array<double, 3>> ignored;
-  return readMesh(path, ext, v, faces, ignored, error);
-}
 
 bool
 loadMeshAsPoints(const std::string& path,
@@ -187,7 +179,7 @@ loadMeshAsPoints(const std::string& path,
 {
   std::vector<std::array<double, 3>> v, vertex_normals;
   std::vector<std::vector<long>> faces;
-  if (!readMesh(path, ext, v, faces, vertex_normals, error))
+  if (!readMesh(path, ext, v, faces, error, &vertex_normals))
     return false;
   if (v.empty()) {
     error = path + " has faces but no vertices";

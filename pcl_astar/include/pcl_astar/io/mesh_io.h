@@ -30,22 +30,15 @@ readObj(const std::string& path,
         std::vector<std::array<double, 3>>& vertex_normals,
         std::string& error);
 
-/** Read a mesh (.obj, or .ply with faces): its vertices and faces (0-based indices). */
+/** Read a mesh (.obj, or .ply with faces): its vertices and faces (0-based indices), and when
+ * \a vertex_normals is given the file's own vertex normals (empty when it has none). */
 PCL_ASTAR_IO_EXPORTS bool
 readMesh(const std::string& path,
          const std::string& ext,
          std::vector<std::array<double, 3>>& v,
          std::vector<std::vector<long>>& faces,
-         std::vector<std::array<double, 3>>& vertex_normals,
-         std::string& error);
-
-/** \brief readMesh without the file's vertex normals. */
-PCL_ASTAR_IO_EXPORTS bool
-readMesh(const std::string& path,
-         const std::string& ext,
-         std::vector<std::array<double, 3>>& v,
-         std::vector<std::vector<long>>& faces,
-         std::string& error);
+         std::string& error,
+         std::vector<std::array<double, 3>>* vertex_normals = nullptr);
 
 /** Load a mesh (.obj, or .ply with faces) as points with area-weighted outward normals.
  * Returns false with a message when the file is not a usable mesh. */
