@@ -10,6 +10,29 @@
 
 namespace pcl_astar {
 
+namespace {
+
+/** Twice the area times the unit normal of a polygon, fanned from its first vertex (the sum of
+ * its triangles' cross products; outward for a counter-clockwise winding). */
+std::array<double, 3>
+fanNormal(const std::vector<std::array<double, 3>>& v, const std::vector<long>& f)
+{
+  std::array<double, 3> nsum{0.0, 0.0, 0.0};
+  const auto& a = v[static_cast<std::size_t>(f[0])];
+  for (std::size_t k = 1; k + 1 < f.size(); ++k) {
+    const auto& b = v[static_cast<std::size_t>(f[k])];
+    const auto& c = v[static_cast<std::size_t>(f[k + 1])];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    nsum[0] += u[1] * w[2] - u[2] * w[1];
+    nsum[1] += u[2] * w[0] - u[0] * w[2];
+    nsum[2] += u[0] * w[1] - u[1] * w[0];
+  }
+  return nsum;
+}
+
+} // namespace
+
 bool
 meshToPointNormals(const std::vector<std::array<double, 3>>& v,
                    const std::vector<std::vector<long>>& faces,
@@ -32,17 +55,7 @@ meshToPointNormals(const std::vector<std::array<double, 3>>& v,
                 std::to_string(v.size()) + " vertices";
         return false;
       }
-    double nsum[3] = {0, 0, 0};
-    const auto& a = v[static_cast<std::size_t>(f[0])];
-    for (std::size_t k = 1; k + 1 < f.size(); ++k) {
-      const auto& b = v[static_cast<std::size_t>(f[k])];
-      const auto& c = v[static_cast<std::size_t>(f[k + 1])];
-      const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      const double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      nsum[0] += u[1] * w[2] - u[2] * w[1];
-      nsum[1] += u[2] * w[0] - u[0] * w[2];
-      nsum[2] += u[0] * w[1] - u[1] * w[0];
-    }
+    const std::array<double, 3> nsum = fanNormal(v, f);
     const double len = std::sqrt(nsum[0] * nsum[0] + nsum[1] * nsum[1] + nsum[2] * nsum[2]);
     if (!(len > 0.0) || !std::isfinite(len)) {
       ++report.degenerate_faces;

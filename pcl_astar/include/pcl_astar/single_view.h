@@ -95,6 +95,9 @@ template <typename PointT>
 SingleViewEvidence
 singleViewEvidence(const pcl::PointCloud<PointT>& cloud, const Eigen::Vector3f& viewpoint)
 {
+  // Three measures over one sample, in the order they are reported: facing, the bucket grid of
+  // directions, behind; concentration. Kept in one function as they share the sample and its
+  // spacing (a header-only template, instantiated for any point type).
   SingleViewEvidence ev;
   typename pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
   std::vector<char> faces;

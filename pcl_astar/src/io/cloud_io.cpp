@@ -59,6 +59,9 @@ checkInputFile(const std::string& path)
 bool
 validatePcdHeader(const std::string& path, std::string& error)
 {
+  // One pass over the header lines, each check next to the line it reads (kept whole on
+  // purpose: the checks of a line depend on the lines before it, as in PCL's own reader, and
+  // every message names the line at fault). Then the declared sizes against the file's bytes.
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::vector<std::string> fields, sizes, types, counts;
@@ -196,6 +199,9 @@ validatePcdHeader(const std::string& path, std::string& error)
 bool
 validatePlyHeader(const std::string& path, std::string& error, long long* faces)
 {
+  // One pass over the header lines (kept whole for the same reason as validatePcdHeader):
+  // format, elements and their properties, then each element's smallest possible size against
+  // the bytes that follow the header.
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
@@ -306,6 +312,8 @@ validatePlyHeader(const std::string& path, std::string& error, long long* faces)
 int
 convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
 {
+  // Three passes, marked below: which fields to convert, the new layout, the copy (counting
+  // what rounding changed). Kept together: the layout and the copy share the offsets.
   static const char* names[] = {"x", "y", "z", "normal_x", "normal_y", "normal_z"};
   std::vector<bool> convert(cloud.fields.size(), false);
   int converted = 0;
@@ -369,6 +377,8 @@ convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
   return converted;
 }
 
+// loadCloud: the checks in the order a user meets them (extension, file, emptiness, header,
+// PCL's reader, declared against real sizes, doubles), each with its own message.
 bool
 loadCloud(const std::string& path,
           pcl::PCLPointCloud2& cloud,

@@ -21,6 +21,9 @@ readObj(const std::string& path,
         std::vector<std::array<double, 3>>& vertex_normals,
         std::string& error)
 {
+  // A line-by-line reader (v, vn, f records, each with its line number in the error), then the
+  // per-vertex normals the faces name. Kept whole: the three record kinds share the counters
+  // that relative (negative) indices refer to.
   std::vector<std::array<double, 3>> vn;
   std::vector<std::pair<long, long>> refs; // (vertex, normal) pairs that faces name (v//n)
   std::ifstream in(path);
