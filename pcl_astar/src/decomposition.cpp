@@ -96,18 +96,29 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
   // The main thread's query (the sequential ones: starts, lower-bound sets) may use them all.
   queries_pool_[0].setThreads(threads_);
   const std::size_t n = data_.size();
-  pos_.resize(n * D);
-  nrm_.resize(n * D);
   lo_.fill(std::numeric_limits<double>::infinity());
   hi_.fill(-std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = data_.originalIndex(i);
+  for (std::size_t i = 0; i < n; ++i)
     for (int j = 0; j < D; ++j) {
-      pos_[k * D + j] = data_.position(i)[j];
-      nrm_[k * D + j] = data_.normal(i)[j];
       lo_[j] = std::min(lo_[j], static_cast<double>(data_.position(i)[j]));
       hi_[j] = std::max(hi_[j], static_cast<double>(data_.position(i)[j]));
     }
+  // The kernel and the starts index points in input order. Without a tree that is PointData's
+  // own storage order: its arrays are used as they are, not copied.
+  if (n > 0 && data_.hasTree()) {
+    input_order_pos_.resize(n * D);
+    input_order_nrm_.resize(n * D);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = data_.originalIndex(i);
+      std::copy_n(data_.position(i), D, input_order_pos_.data() + k * D);
+      std::copy_n(data_.normal(i), D, input_order_nrm_.data() + k * D);
+    }
+    pos_ = input_order_pos_.data();
+    nrm_ = input_order_nrm_.data();
+  }
+  else if (n > 0) {
+    pos_ = data_.position(0);
+    nrm_ = data_.normal(0);
   }
   double d2 = 0.0;
   for (int j = 0; j < D; ++j)
@@ -211,7 +222,7 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
   std::vector<std::size_t> sizes;
   for (std::size_t round = 0; round < opt_.max_rounds; ++round) {
     const Kernel<D> k =
-        computeKernel<D>(pos_.data(), nrm_.data(), v, x.data(), clip_lo_.data(), clip_hi_.data());
+        computeKernel<D>(pos_, nrm_, v, x.data(), clip_lo_.data(), clip_hi_.data());
     ++kernels_;
     if (!k.ok) {
       ++kernel_failures_;

@@ -389,10 +389,11 @@ private:
   /** The k-NN callback of the epsilon estimate through the caller's search method. */
   pcl_astar::KnnSearch
   searchCallback(const pcl_astar::CloudArrays& arrays) const;
-  /** Run the core in dimension D and keep its results as cloud indices. */
+  /** Run the core in dimension D and keep its results as cloud indices. The arrays' positions
+   * and normals are moved into the core (not copied). */
   template <int D>
   void
-  run(const pcl_astar::CloudArrays& arrays, double epsilon);
+  run(pcl_astar::CloudArrays& arrays, double epsilon);
   /** labelCloud's fallback: points of \a cloud no guard sees take the label of their nearest
    * labelled input point. Returns how many did. */
   std::size_t

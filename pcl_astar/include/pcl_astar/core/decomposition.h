@@ -103,6 +103,9 @@ class PCL_ASTAR_CORE_EXPORTS StarDecomposer
 public:
   /** \throws std::invalid_argument on invalid options */
   StarDecomposer(const PointData<D>& data, const DecompositionOptions& options);
+  StarDecomposer(const StarDecomposer&) = delete; ///< holds pointers into itself
+  StarDecomposer&
+  operator=(const StarDecomposer&) = delete; ///< holds pointers into itself
 
   /** \brief Run the decomposition (Algorithm 6.1, then the lower bound). */
   DecompositionResult<D>
@@ -200,8 +203,11 @@ private:
   std::array<double, D> lo_{}, hi_{}, clip_lo_{}, clip_hi_{};
   double diagonal_ = 0.0;
   std::size_t queries_ = 0, kernels_ = 0, kernel_failures_ = 0, rounds_ = 0;
-  // Input-order copies for the kernel (PointData stores tree order).
-  std::vector<float> pos_, nrm_;
+  // Positions and normals in input order: PointData's own arrays without a tree, else a copy
+  // (the tree stores them in its order).
+  const float* pos_ = nullptr;
+  const float* nrm_ = nullptr;
+  std::vector<float> input_order_pos_, input_order_nrm_;
 };
 
 extern template class StarDecomposer<2>;

@@ -68,6 +68,13 @@ public:
             std::size_t n,
             bool build_tree = true,
             std::size_t leaf_size = 16);
+  /** \brief The same from arrays given away (moved in): the points are not copied.
+   * \throws std::invalid_argument when the arrays' sizes differ or are not a multiple of D,
+   * or on n too large or leaf_size 0 */
+  PointData(std::vector<float>&& positions,
+            std::vector<float>&& normals,
+            bool build_tree = true,
+            std::size_t leaf_size = 16);
 
   /** Number of points. */
   std::size_t
@@ -125,6 +132,9 @@ public:
   }
 
 private:
+  /** Checks, the identity permutation, the tree when asked for, the inverse permutation. */
+  void
+  init(bool build_tree);
   /** The box tree (Section 5.2) over the points, and the arrays put in its order. */
   void
   buildTree();

@@ -154,7 +154,7 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
     deinitCompute();
     return;
   }
-  const pcl_astar::CloudArrays arrays =
+  pcl_astar::CloudArrays arrays =
       pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), params_.dim);
   stats_.invalid_points = arrays.check.dropped();
   stats_.valid_points = arrays.size();
@@ -259,10 +259,11 @@ pcl::StarDecomposition<PointT, NormalT>::chooseEpsilon(const pcl_astar::CloudArr
 template <typename PointT, typename NormalT>
 template <int D>
 void
-pcl::StarDecomposition<PointT, NormalT>::run(const pcl_astar::CloudArrays& arrays, double epsilon)
+pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, double epsilon)
 {
-  pcl_astar::core::PointData<D> data(arrays.positions.data(), arrays.normals.data(),
-                                     arrays.size(), params_.box_tree, params_.leaf_size);
+  // The arrays' points move into PointData: the cloud's points are copied once, into arrays.
+  pcl_astar::core::PointData<D> data(std::move(arrays.positions), std::move(arrays.normals),
+                                     params_.box_tree, params_.leaf_size);
   pcl_astar::core::StarDecomposer<D> dec(data, coreOptions(epsilon));
   const pcl_astar::core::DecompositionResult<D> r = dec.run();
   // In 2D the guards lie in the cloud's plane: the mean z of the points (their common z for a

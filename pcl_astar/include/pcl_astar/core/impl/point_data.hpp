@@ -29,19 +29,45 @@ PointData<D>::PointData(const float* positions,
   if (n >= std::size_t{0xffffffffu})
     throw std::invalid_argument("PointData: at most 2^32 - 2 points are supported, got " +
                                 std::to_string(n));
-  if (leaf_size == 0)
-    throw std::invalid_argument("PointData: the box tree leaf size must be at least 1");
   if (n > 0 && (positions == nullptr || normals == nullptr))
     throw std::invalid_argument("PointData: null position or normal array");
-  positions_.assign(positions, positions + n * D);
-  normals_.assign(normals, normals + n * D);
-  perm_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
+  if (n > 0) {
+    positions_.assign(positions, positions + n * D);
+    normals_.assign(normals, normals + n * D);
+  }
+  init(build_tree);
+}
+
+template <int D>
+PointData<D>::PointData(std::vector<float>&& positions,
+                        std::vector<float>&& normals,
+                        bool build_tree,
+                        std::size_t leaf_size)
+: n_(positions.size() / D), leaf_size_(leaf_size)
+{
+  if (positions.size() != normals.size() || positions.size() % D != 0)
+    throw std::invalid_argument("PointData: positions and normals must hold D floats per point");
+  positions_ = std::move(positions);
+  normals_ = std::move(normals);
+  init(build_tree);
+}
+
+template <int D>
+void
+PointData<D>::init(bool build_tree)
+{
+  if (n_ >= std::size_t{0xffffffffu})
+    throw std::invalid_argument("PointData: at most 2^32 - 2 points are supported, got " +
+                                std::to_string(n_));
+  if (leaf_size_ == 0)
+    throw std::invalid_argument("PointData: the box tree leaf size must be at least 1");
+  perm_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i)
     perm_[i] = static_cast<std::uint32_t>(i);
-  if (build_tree && n > 0)
+  if (build_tree && n_ > 0)
     buildTree();
-  inverse_perm_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
+  inverse_perm_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i)
     inverse_perm_[perm_[i]] = static_cast<std::uint32_t>(i);
 }
 
