@@ -115,7 +115,8 @@ private:
 };
 
 /** Render one view into the tile [ox, ox + size) x [oy, oy + size) of img. The view is a
- * rotation R (rows: screen right, screen up, towards the viewer). */
+ * rotation R (rows: screen right, screen up, towards the viewer). Kept whole: a z-buffered
+ * splat of the points, then the guards' rings over them, sharing one projection. */
 inline void
 renderView(Image& img,
            int ox,

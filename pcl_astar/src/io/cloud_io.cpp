@@ -56,46 +56,57 @@ checkInputFile(const std::string& path)
   return true;
 }
 
-bool
-validatePcdHeader(const std::string& path, std::string& error)
+namespace {
+
+/** The whitespace-separated words of a header line. */
+std::vector<std::string>
+headerWords(const std::string& l)
 {
-  // One pass over the header lines, each check next to the line it reads (kept whole on
-  // purpose: the checks of a line depend on the lines before it, as in PCL's own reader, and
-  // every message names the line at fault). Then the declared sizes against the file's bytes.
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
+  std::vector<std::string> w;
+  std::string cur;
+  for (const char c : l) {
+    if (c == ' ' || c == '\t' || c == '\r') {
+      if (!cur.empty())
+        w.push_back(cur);
+      cur.clear();
+    }
+    else
+      cur += c;
+  }
+  if (!cur.empty())
+    w.push_back(cur);
+  return w;
+}
+
+/** A non-negative whole number of at most 18 digits. */
+bool
+headerInteger(const std::string& w, long long& v)
+{
+  if (w.empty() || w.size() > 18)
+    return false;
+  for (const char c : w)
+    if (c < '0' || c > '9')
+      return false;
+  v = std::stoll(w);
+  return true;
+}
+
+/** What a PCD header declares. */
+struct PcdHeader {
   std::vector<std::string> fields, sizes, types, counts;
   long long width = -1, height = -1, points = -1;
   std::string data;
-  std::size_t header_bytes = 0;
-  auto words = [](const std::string& l) {
-    std::vector<std::string> w;
-    std::string cur;
-    for (const char c : l) {
-      if (c == ' ' || c == '\t' || c == '\r') {
-        if (!cur.empty())
-          w.push_back(cur);
-        cur.clear();
-      }
-      else
-        cur += c;
-    }
-    if (!cur.empty())
-      w.push_back(cur);
-    return w;
-  };
-  auto integer = [](const std::string& w, long long& v) {
-    if (w.empty() || w.size() > 18)
-      return false;
-    for (const char c : w)
-      if (c < '0' || c > '9')
-        return false;
-    v = std::stoll(w);
-    return true;
-  };
-  while (header_bytes < (1u << 20) && std::getline(in, line)) {
-    header_bytes += line.size() + 1;
-    const auto w = words(line);
+  std::size_t bytes = 0; ///< length of the header, up to and with the DATA line
+};
+
+/** The header lines up to DATA, each checked as it is read. */
+bool
+readPcdHeader(std::istream& in, PcdHeader& h, std::string& error)
+{
+  std::string line;
+  while (h.bytes < (1u << 20) && std::getline(in, line)) {
+    h.bytes += line.size() + 1;
+    const auto w = headerWords(line);
     if (w.empty() || w[0][0] == '#')
       continue;
     const std::string& key = w[0];
@@ -103,20 +114,20 @@ validatePcdHeader(const std::string& path, std::string& error)
     if (key == "VERSION" || key == "VIEWPOINT")
       continue;
     if (key == "FIELDS" || key == "COLUMNS")
-      fields = rest;
+      h.fields = rest;
     else if (key == "SIZE")
-      sizes = rest;
+      h.sizes = rest;
     else if (key == "TYPE")
-      types = rest;
+      h.types = rest;
     else if (key == "COUNT")
-      counts = rest;
+      h.counts = rest;
     else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       long long v = 0;
-      if (rest.size() != 1 || !integer(rest[0], v)) {
+      if (rest.size() != 1 || !headerInteger(rest[0], v)) {
         error = key + " must be one non-negative whole number";
         return false;
       }
-      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = v;
+      (key == "WIDTH" ? h.width : key == "HEIGHT" ? h.height : h.points) = v;
     }
     else if (key == "DATA") {
       if (rest.size() != 1 || (rest[0] != "ascii" && rest[0] != "binary" &&
@@ -124,25 +135,30 @@ validatePcdHeader(const std::string& path, std::string& error)
         error = "DATA must be ascii, binary or binary_compressed";
         return false;
       }
-      data = rest[0];
-      break;
+      h.data = rest[0];
+      return true;
     }
     else {
       error = "unknown header line '" + key + "'";
       return false;
     }
   }
-  if (data.empty()) {
-    error = "no DATA line in the header";
-    return false;
-  }
-  // PCL 1.13's reader does not stop at DATA: it goes on taking lines as header lines while their
-  // first word begins with a header keyword (matched as a prefix: "COLUMNS.975" is a FIELDS
-  // line). Such a line after DATA redefines the fields behind the validated header (an empty
-  // field list made PCL's ASCII reader crash: shared/data/bad/columns_line_segfault.pcd), so
-  // it is refused here. Empty lines, comments and VERSION lines PCL skips, and so does this.
+  error = "no DATA line in the header";
+  return false;
+}
+
+/** No header keyword right after DATA. PCL 1.13's reader does not stop at DATA: it goes on
+ * taking lines as header lines while their first word begins with a header keyword (matched as
+ * a prefix: "COLUMNS.975" is a FIELDS line). Such a line redefines the fields behind the
+ * validated header (an empty field list made PCL's ASCII reader crash:
+ * shared/data/bad/columns_line_segfault.pcd). Empty lines, comments and VERSION lines PCL
+ * skips, and so does this. */
+bool
+nothingAfterData(std::istream& in, std::string& error)
+{
+  std::string line;
   for (int guard = 0; guard < 4096 && std::getline(in, line); ++guard) {
-    const auto w = words(line);
+    const auto w = headerWords(line);
     if (w.empty() || w[0][0] == '#' || w[0].rfind("VERSION", 0) == 0)
       continue;
     for (const char* keyword : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
@@ -154,41 +170,62 @@ validatePcdHeader(const std::string& path, std::string& error)
       }
     break;
   }
-  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
-      (!counts.empty() && counts.size() != fields.size())) {
+  return true;
+}
+
+/** The fields' SIZE, TYPE and COUNT; \a step gets the bytes of one point. */
+bool
+checkPcdFields(const PcdHeader& h, long long& step, std::string& error)
+{
+  if (h.fields.empty() || h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() ||
+      (!h.counts.empty() && h.counts.size() != h.fields.size())) {
     error = "FIELDS, SIZE, TYPE and COUNT must be present and list as many entries";
     return false;
   }
-  long long step = 0;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
+  step = 0;
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
     long long size = 0, count = 1;
-    if (!integer(sizes[i], size) || (size != 1 && size != 2 && size != 4 && size != 8)) {
-      error = "SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8";
+    if (!headerInteger(h.sizes[i], size) || (size != 1 && size != 2 && size != 4 && size != 8)) {
+      error = "SIZE of field '" + h.fields[i] + "' must be 1, 2, 4 or 8";
       return false;
     }
-    if (types[i] != "F" && types[i] != "I" && types[i] != "U") {
-      error = "TYPE of field '" + fields[i] + "' must be F, I or U";
+    if (h.types[i] != "F" && h.types[i] != "I" && h.types[i] != "U") {
+      error = "TYPE of field '" + h.fields[i] + "' must be F, I or U";
       return false;
     }
-    if (!counts.empty() && (!integer(counts[i], count) || count < 1 || count > 1000000)) {
-      error = "COUNT of field '" + fields[i] + "' must be a positive whole number";
+    if (!h.counts.empty() && (!headerInteger(h.counts[i], count) || count < 1 || count > 1000000)) {
+      error = "COUNT of field '" + h.fields[i] + "' must be a positive whole number";
       return false;
     }
     step += size * count;
   }
-  if (width < 0 || height < 0 || points < 0) {
+  return true;
+}
+
+} // namespace
+
+bool
+validatePcdHeader(const std::string& path, std::string& error)
+{
+  std::ifstream in(path, std::ios::binary);
+  PcdHeader h;
+  long long step = 0;
+  if (!readPcdHeader(in, h, error) || !nothingAfterData(in, error) ||
+      !checkPcdFields(h, step, error))
+    return false;
+  if (h.width < 0 || h.height < 0 || h.points < 0) {
     error = "WIDTH, HEIGHT and POINTS must all be given";
     return false;
   }
-  if (width * height != points) {
+  if (h.width * h.height != h.points) {
     error = "WIDTH x HEIGHT differs from POINTS";
     return false;
   }
-  if (data == "binary") {
+  if (h.data == "binary") { // the declared points must fit in the file
     in.clear();
     in.seekg(0, std::ios::end);
     const long long file = static_cast<long long>(in.tellg());
-    if (points > 0 && file - static_cast<long long>(header_bytes) < points * step) {
+    if (h.points > 0 && file - static_cast<long long>(h.bytes) < h.points * step) {
       error = "the binary data is shorter than POINTS x the point size (truncated)";
       return false;
     }
@@ -199,9 +236,9 @@ validatePcdHeader(const std::string& path, std::string& error)
 bool
 validatePlyHeader(const std::string& path, std::string& error, long long* faces)
 {
-  // One pass over the header lines (kept whole for the same reason as validatePcdHeader):
-  // format, elements and their properties, then each element's smallest possible size against
-  // the bytes that follow the header.
+  // One pass over the header lines, kept whole: a property line belongs to the element line
+  // before it, and each message names the line at fault. Then each element's smallest possible
+  // size against the bytes that follow the header.
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
