@@ -66,6 +66,18 @@ protected:
   {
     pcl::io::savePCDFileBinary(path(name), c);
   }
+  /** \a cloud saved as \a name makes the tool fail with \a message, leaving no other file. */
+  void
+  expectCloudRefused(const std::string& name,
+                     const pcl::PointCloud<pcl::PointNormal>& cloud,
+                     const std::string& message)
+  {
+    save(name, cloud);
+    const auto r = decomp(path(name));
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+    expectOnlyFiles({name});
+  }
   /** Each (options, message) pair makes the tool fail on \a input with that message, and no
    * file is left behind. */
   template <std::size_t N>
@@ -86,11 +98,7 @@ protected:
 TEST_F(BadInput, EmptyCloud)
 {
   pcl::PointCloud<pcl::PointNormal> empty;
-  save("empty.pcd", empty);
-  const auto r = decomp(path("empty.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("has no points"), std::string::npos) << r.output;
-  expectOnlyFiles({"empty.pcd"});
+  expectCloudRefused("empty.pcd", empty, "has no points");
 }
 
 TEST_F(BadInput, SinglePointIsOneComponent)
@@ -121,11 +129,7 @@ TEST_F(BadInput, AllNaN)
   for (auto& p : c)
     p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
   c.is_dense = false;
-  save("nan.pcd", c);
-  const auto r = decomp(path("nan.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("No valid point"), std::string::npos) << r.output;
-  expectOnlyFiles({"nan.pcd"});
+  expectCloudRefused("nan.pcd", c, "No valid point");
 }
 
 TEST_F(BadInput, SomeNaNAndZeroNormalsGetLabelZero)
