@@ -116,6 +116,8 @@ readMesh(const std::string& path,
          std::string& error,
          std::vector<std::array<double, 3>>* file_normals)
 {
+  // OBJ through readObj; PLY through PCL's reader after validatePlyHeader, then the vertex
+  // records checked (whole, float x y z) before they are trusted: each check names the file.
   std::vector<std::array<double, 3>> ignored;
   std::vector<std::array<double, 3>>& vertex_normals = file_normals ? *file_normals : ignored;
   vertex_normals.clear();
