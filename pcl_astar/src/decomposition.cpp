@@ -12,7 +12,6 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>

@@ -16,7 +16,6 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <thread>
 #include <type_traits>
 
 template <typename PointT, typename NormalT>
