@@ -21,6 +21,12 @@ if(VTK_FOUND)
     VTK::FiltersGeneral VTK::CommonDataModel)
   find_package(OpenMP REQUIRED)
   target_link_libraries(bench_exact_visibility PRIVATE OpenMP::OpenMP_CXX)
+  # The point-cloud winding number against the mesh's exact inside test.
+  add_executable(bench_winding_number bench_winding_number.cpp)
+  target_link_libraries(bench_winding_number PRIVATE pcl_astar::pcl_astar_io
+    VTK::FiltersGeneral VTK::CommonDataModel)
+  target_compile_definitions(bench_winding_number PRIVATE
+    PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
   target_compile_definitions(bench_exact_visibility PRIVATE
     PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
 else()
