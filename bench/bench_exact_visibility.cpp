@@ -21,9 +21,13 @@
  * same queries. Also reports how many guards lie outside the mesh (vtkOBBTree::InsideOrOutside)
  * and the true star-ness of the components whose guard is inside.
  */
+#include "mesh_sampling.h"
+
 #include <pcl_astar/io/cloud_io.h>
 #include <pcl_astar/io/mesh_io.h>
 
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/star_decomposition.h>
 
@@ -43,6 +47,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -72,7 +77,10 @@ main(int argc, char** argv)
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   int views = 10, randoms = 10;
-  std::string dump, expand = "limited";
+  std::string dump, expand = "limited", scales_arg = "0.5,0.75,1", occluders = "back";
+  double touch = pcl_astar::core::DiscModel<3>::kDefaultTouch;
+  int resolution = 0;
+  std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--models")
@@ -87,6 +95,16 @@ main(int argc, char** argv)
       dump = v;
     else if (a == "--expand")
       expand = v;
+    else if (a == "--disc-scales")
+      scales_arg = v;
+    else if (a == "--touch")
+      touch = std::stod(v);
+    else if (a == "--sample")
+      sample = std::stoul(v);
+    else if (a == "--occluders")
+      occluders = v;
+    else if (a == "--resolution")
+      resolution = std::stoi(v);
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -99,6 +117,13 @@ main(int argc, char** argv)
               "P / R at 2 eps | guards | truly seen from own guard | worst component | guards outside "
               "the mesh | truly seen, guards inside only | seconds (exact tests) |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> scales;
+  {
+    std::stringstream sl(scales_arg);
+    std::string t;
+    while (std::getline(sl, t, ','))
+      scales.push_back(std::stod(t));
+  }
   std::stringstream list(models);
   std::string name;
   while (std::getline(list, name, ',')) {
@@ -113,7 +138,8 @@ main(int argc, char** argv)
     }
     pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
     pcl_astar::MeshReport report;
-    if (!pcl_astar::meshToPointNormals(v, faces, *cloud, report, error)) {
+    if (sample > 0 ? !pcl_astar::bench::sampleMesh(v, faces, sample, 1, *cloud, error)
+                   : !pcl_astar::meshToPointNormals(v, faces, *cloud, report, error)) {
       std::printf("| %s | %s |\n", name.c_str(), error.c_str());
       continue;
     }
@@ -180,7 +206,7 @@ main(int argc, char** argv)
         for (long k = 0; k < count; ++k) {
           const std::size_t i = which ? static_cast<std::size_t>((*which)[static_cast<std::size_t>(k)])
                                       : static_cast<std::size_t>(k);
-          const double p[3] = {v[i][0], v[i][1], v[i][2]};
+          const double p[3] = {(*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z};
           const double d[3] = {p[0] - x[0], p[1] - x[1], p[2] - x[2]};
           const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
           if (len < 1e-9 * diag) {
@@ -219,6 +245,20 @@ main(int argc, char** argv)
       valid.push_back(static_cast<std::uint32_t>(i));
     }
     pcl_astar::core::PointData<3> pd(pos.data(), nrm.data(), valid.size(), false);
+    // Disc visibility, at each radius scale: the same points, with their box tree.
+    pcl_astar::core::PointData<3> pdt(pos.data(), nrm.data(), valid.size(), true);
+    const auto nb = pcl_astar::core::nearestNeighbours(pdt, 8);
+    std::vector<std::unique_ptr<pcl_astar::core::DiscModel<3>>> discs;
+    for (const double sc : scales) {
+      discs.push_back(std::make_unique<pcl_astar::core::DiscModel<3>>(pdt, nb, sc));
+      discs.back()->setTouch(touch);
+      discs.back()->setOccluders(occluders == "all" ? pcl_astar::core::DiscOccluders::All
+                                                    : pcl_astar::core::DiscOccluders::Back);
+      if (resolution > 0)
+        discs.back()->setResolution(resolution);
+    }
+    std::vector<PR> disc_pr(scales.size());
+    std::vector<double> disc_seconds(scales.size(), 0.0);
     PR pr[3];
     const double factors[3] = {0.5, 1.0, 2.0};
     std::vector<std::uint8_t> truth;
@@ -260,6 +300,27 @@ main(int argc, char** argv)
         for (std::size_t j = 0; j < valid.size(); j += stride)
           eval << static_cast<int>(q.visibleMask()[j] != 0);
         eval << "\n";
+      }
+      for (std::size_t m = 0; m < discs.size(); ++m) {
+        pcl_astar::core::DiscVisibilityQuery<3> q(*discs[m]);
+        const auto q0 = std::chrono::steady_clock::now();
+        q.compute(x.data());
+        disc_seconds[m] += std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
+        PR one;
+        for (std::size_t j = 0; j < valid.size(); j += stride) {
+          const bool predicted = q.visibleMask()[j] != 0, real = truth[valid[j]] != 0;
+          one.tp += predicted && real;
+          one.fp += predicted && !real;
+          one.fn += !predicted && real;
+        }
+        if (getenv("PERVIEW"))
+          std::fprintf(stderr, "  view %.4f %.4f %.4f scale %.2f: P / R %.3f / %.3f (tp %zu fp %zu fn %zu) nearest %.4f\n", x[0], x[1], x[2], scales[m], one.precision(), one.recall(), one.tp, one.fp, one.fn, q.nearestDistance());
+        for (std::size_t j = 0; j < valid.size(); j += stride) {
+          const bool predicted = q.visibleMask()[j] != 0, real = truth[valid[j]] != 0;
+          disc_pr[m].tp += predicted && real;
+          disc_pr[m].fp += predicted && !real;
+          disc_pr[m].fn += !predicted && real;
+        }
       }
       for (int f = 0; f < 3; ++f) {
         pcl_astar::core::EpsilonVisibilityQuery<3> q(pd, std::min(M_PI / 2, factors[f] * eps));
@@ -322,6 +383,11 @@ main(int argc, char** argv)
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (std::size_t m = 0; m < discs.size(); ++m)
+      std::fprintf(stderr, "[%s] disc scale %.2f (resolution %d, touch %.1f): P / R %.3f / %.3f, "
+                   "%.2f ms per query\n", name.c_str(), scales[m], discs[m]->resolution(), touch,
+                   disc_pr[m].precision(), disc_pr[m].recall(),
+                   1e3 * disc_seconds[m] / std::max<std::size_t>(1, vps.size()));
     std::printf("| %s | %zu | %.2f | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %zu | %.3f "
                 "| %.3f | %zu | %.3f | %.1f (%zu segments) |\n",
                 name.c_str(), cloud->size(), eps * 180.0 / M_PI, vps.size(), pr[0].precision(),

@@ -6,6 +6,8 @@
 #include "shapes.h"
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
 
 #include <gtest/gtest.h>
 
@@ -30,10 +32,11 @@ decompose(const Samples& s, DecompositionOptions opt)
   return dec.run();
 }
 
-/** Every covered point is epsilon-visible from its guard, and no closer guard sees it. */
+/** Every covered point is visible from its guard; without coherence sweeps no closer guard
+ * sees it (the paper's rule). */
 template <int D>
 void
-checkAssignment(const Samples& s, const DecompositionResult<D>& r)
+checkAssignment(const Samples& s, const DecompositionResult<D>& r, bool closest = false)
 {
   const std::size_t n = s.size();
   ASSERT_EQ(r.label.size(), n);
@@ -62,21 +65,35 @@ checkAssignment(const Samples& s, const DecompositionResult<D>& r)
       }
       return d2;
     };
-    for (auto g : gs)
-      ASSERT_GE(dist2(g), dist2(r.label[i])) << "a closer guard sees point " << i;
+    if (closest)
+      for (auto g : gs)
+        ASSERT_GE(dist2(g), dist2(r.label[i])) << "a closer guard sees point " << i;
   }
   EXPECT_EQ(covered, r.covered);
 }
 
+/** Each guard's set is its visible set under the model of \a opt, recomputed from scratch. */
 template <int D>
 void
-checkVisibleSetsAreTrue(const Samples& s, const DecompositionResult<D>& r, double eps)
+checkVisibleSetsAreTrue(const Samples& s, const DecompositionResult<D>& r, const DecompositionOptions& opt)
 {
   const PointData<D> data = makeData<D>(s);
-  EpsilonVisibilityQuery<D> q(data, eps);
-  for (std::size_t g = 0; g < r.guards.size(); ++g) {
-    q.compute(r.guards[g].data());
-    EXPECT_EQ(q.visibleIndices(), r.visible[g]) << "guard " << g;
+  if (opt.visibility == VisibilityModel::Epsilon) {
+    EpsilonVisibilityQuery<D> q(data, opt.epsilon);
+    for (std::size_t g = 0; g < r.guards.size(); ++g) {
+      q.compute(r.guards[g].data());
+      EXPECT_EQ(q.visibleIndices(), r.visible[g]) << "guard " << g;
+    }
+    return;
+  }
+  if constexpr (D == 2 || D == 3) {
+    DiscModel<D> model(data, nearestNeighbours(data, 8), opt.disc_scale);
+    model.setTouch(opt.disc_touch);
+    DiscVisibilityQuery<D> q(model);
+    for (std::size_t g = 0; g < r.guards.size(); ++g) {
+      q.compute(r.guards[g].data());
+      EXPECT_EQ(q.visibleIndices(), r.visible[g]) << "guard " << g;
+    }
   }
 }
 
@@ -241,7 +258,7 @@ TEST(StarDecomposer, TorusNeedsAFewGuards)
     EXPECT_GE(r.lower_bound, 1u);
     EXPECT_EQ(r.covered, s.size());
     checkAssignment<3>(s, r);
-    checkVisibleSetsAreTrue<3>(s, r, opt.epsilon);
+    checkVisibleSetsAreTrue<3>(s, r, opt);
   }
 }
 
@@ -269,6 +286,7 @@ TEST(StarDecomposer, ExpansionNeverShrinksTheVisibleSet)
     DecompositionOptions opt;
     opt.epsilon = 2.0 * kDeg;
     opt.expansion = e;
+    opt.visibility = VisibilityModel::Epsilon;
     StarDecomposer<3> dec(data, opt);
     EpsilonVisibilityQuery<3> q(data, opt.epsilon);
     std::uint64_t rng = 11;
@@ -352,10 +370,13 @@ TEST(StarDecomposer, WorksIn2DAnd4D)
   EXPECT_GE(r2.guards.size(), 1u);
   EXPECT_LE(r2.guards.size(), 2u);
   checkAssignment<2>(s2, r2);
-  // 4D: a union of boxes sharing a centre box is star-shaped; a few guards at most.
+  // 4D: a union of boxes sharing a centre box is star-shaped; a few guards at most. Discs exist
+  // in 2D and 3D only: asking for them in 4D is an error, not a silent switch.
   opt.epsilon = 6.0 * kDeg;
   const auto boxes4 = pcl_astar::test::randomBoxUnion(4, 3, 4);
   const Samples s4 = pcl_astar::test::sampleBoxUnion(boxes4, 15000, 4);
+  EXPECT_THROW(decompose<4>(s4, opt), std::invalid_argument);
+  opt.visibility = VisibilityModel::Epsilon;
   const auto r4 = decompose<4>(s4, opt);
   EXPECT_GE(r4.guards.size(), 1u);
   EXPECT_LE(r4.guards.size(), 6u);
@@ -380,6 +401,12 @@ TEST(StarDecomposer, RejectsNonsenseOptions)
   bad([](DecompositionOptions& o) { o.epsilon = 0.0; });
   bad([](DecompositionOptions& o) { o.epsilon = std::nan(""); });
   bad([](DecompositionOptions& o) { o.threads = -1; });
+  bad([](DecompositionOptions& o) { o.disc_scale = -1.0; });
+  bad([](DecompositionOptions& o) { o.disc_scale = std::nan(""); });
+  bad([](DecompositionOptions& o) { o.disc_touch = -1.0; });
+  // Disc visibility on data without its box tree: a clear error, not the weaker model.
+  const auto flat = makeData<3>(s, false);
+  EXPECT_THROW(StarDecomposer<3>(flat, DecompositionOptions{}), std::invalid_argument);
   bad([](DecompositionOptions& o) { o.candidate_pull = 1.0; });
   bad([](DecompositionOptions& o) { o.max_rounds = 0; });
 }
@@ -391,4 +418,75 @@ TEST(StarDecomposer, EmptyInputGivesEmptyResult)
   const auto r = dec.run();
   EXPECT_TRUE(r.guards.empty());
   EXPECT_EQ(r.covered, 0u);
+}
+
+TEST(StarDecomposer, PaperRuleAndEpsilonModelStayOneOptionAway)
+{
+  // Without coherence sweeps every point goes to the closest guard that sees it (Algorithm 6.1),
+  // under either model; the epsilon model's sets are its epsilon-visible sets.
+  const auto boxes = pcl_astar::test::lShape();
+  const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 8000, 3);
+  for (const VisibilityModel m : {VisibilityModel::Disc, VisibilityModel::Epsilon}) {
+    DecompositionOptions opt;
+    opt.epsilon = 3.0 * kDeg;
+    opt.visibility = m;
+    opt.coherence_sweeps = 0;
+    const auto r = decompose<3>(s, opt);
+    EXPECT_EQ(r.covered, s.size()) << toString(m);
+    EXPECT_EQ(r.relabelled, 0u);
+    checkAssignment<3>(s, r, true);
+    checkVisibleSetsAreTrue<3>(s, r, opt);
+  }
+}
+
+TEST(StarDecomposer, CoherenceSweepsMakeConnectedComponentsAndKeepEveryPointSeen)
+{
+  // A comb of 5 teeth: with sweeps, components are at least as coherent, and each point is
+  // still seen by its guard.
+  std::vector<Box> comb = {Box{{0, 0, 0}, {9, 1, 1}}};
+  for (int t = 0; t < 5; ++t)
+    comb.push_back(Box{{2.0 * t, 1, 0}, {2.0 * t + 1, 4, 1}});
+  const Samples s = pcl_astar::test::sampleBoxUnion(comb, 20000, 5);
+  DecompositionOptions opt;
+  opt.seed = 3;
+  opt.coherence_sweeps = 0;
+  const auto plain = decompose<3>(s, opt);
+  opt.coherence_sweeps = 8;
+  const auto swept = decompose<3>(s, opt);
+  std::printf("[ info ] comb: %zu guards, coherence %.4f without sweeps, %.4f with (%zu relabelled)\n",
+              swept.guards.size(), plain.coherence, swept.coherence, swept.relabelled);
+  EXPECT_EQ(plain.guards, swept.guards); // the sweeps change labels only
+  EXPECT_GE(swept.coherence, plain.coherence);
+  EXPECT_GE(swept.coherence, 0.98);
+  EXPECT_LE(swept.guards.size(), 10u);
+  checkAssignment<3>(s, swept);
+}
+
+TEST(StarDecomposer, GuardsStayInsideTheShape)
+{
+  // The winding number refuses starts and moves outside: on a torus (whose kernel candidates
+  // can reach through the hole) and a comb, no guard ends outside.
+  const Samples torus = pcl_astar::test::sampleTorus(20000, 1.0, 0.3, 2);
+  std::vector<Box> comb = {Box{{0, 0, 0}, {9, 1, 1}}};
+  for (int t = 0; t < 5; ++t)
+    comb.push_back(Box{{2.0 * t, 1, 0}, {2.0 * t + 1, 4, 1}});
+  const Samples cs = pcl_astar::test::sampleBoxUnion(comb, 20000, 5);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    DecompositionOptions opt;
+    opt.seed = seed;
+    const auto r = decompose<3>(torus, opt);
+    EXPECT_EQ(r.guards_outside, 0u) << "torus, seed " << seed;
+    for (const auto& g : r.guards) {
+      const double rho = std::hypot(g[0], g[1]);
+      EXPECT_LE(std::hypot(rho - 1.0, g[2]), 0.3 + 1e-9) << "a torus guard outside the tube";
+    }
+    const auto rc = decompose<3>(cs, opt);
+    EXPECT_EQ(rc.guards_outside, 0u) << "comb, seed " << seed;
+    for (const auto& g : rc.guards) {
+      bool in = false;
+      for (const auto& b : comb)
+        in = in || b.containsClosed(g.data(), 1e-9);
+      EXPECT_TRUE(in) << "a comb guard outside the comb";
+    }
+  }
 }

@@ -7,6 +7,8 @@
 
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/epsilon_estimation.h>
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/exceptions.h>
@@ -305,6 +307,8 @@ TEST(StarDecomposition, SameSeedSameLabelsForOneAndTwoThreads)
 
 TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
 {
+  for (const auto model : {pcl_astar::core::VisibilityModel::Disc, pcl_astar::core::VisibilityModel::Epsilon}) {
+    SCOPED_TRACE(pcl_astar::core::toString(model));
   // Decompose every 8th point of a torus, then label all of it.
   const auto full = toCloud(pcl_astar::test::sampleTorus(24000, 1.0, 0.3, 9));
   pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
@@ -316,6 +320,7 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   EXPECT_FALSE(astar.labelCloud(full, nullptr, labels)); // before extract()
   astar.setInputCloud(sub);
   astar.setEpsilon(3.0 * kDeg);
+  astar.setVisibilityModel(model);
   std::vector<pcl::PointIndices> comps;
   astar.extract(comps);
   ASSERT_GE(comps.size(), 3u);
@@ -325,7 +330,7 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   EXPECT_EQ(report.invalid, 1u);
   EXPECT_EQ(labels[5], 0u);
   EXPECT_EQ(report.by_guard + report.fallback + report.invalid, full->size());
-  // The rule, checked independently: per guard, an epsilon-visibility query on the full cloud.
+  // The rule, checked independently: per guard, a query of the model on the full cloud.
   std::vector<float> pos, nrm;
   std::vector<std::size_t> of;
   for (std::size_t i = 0; i < full->size(); ++i) {
@@ -336,16 +341,23 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
     nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
     of.push_back(i);
   }
-  pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), of.size(), false);
-  pcl_astar::core::EpsilonVisibilityQuery<3> q(data, 3.0 * kDeg);
+  pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), of.size(), true);
+  pcl_astar::core::EpsilonVisibilityQuery<3> eq(data, 3.0 * kDeg);
+  const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8));
+  pcl_astar::core::DiscVisibilityQuery<3> dq(discs);
+  const bool disc = model == pcl_astar::core::VisibilityModel::Disc;
   const auto& guards = astar.getGuardPositions(); // double precision, as labelCloud uses
   std::vector<double> best(of.size(), std::numeric_limits<double>::infinity());
   std::vector<std::uint32_t> expect(of.size(), 0);
   for (std::size_t g = 0; g < guards.size(); ++g) {
     const double* x = guards[g].data();
-    q.compute(x);
+    if (disc)
+      dq.compute(x);
+    else
+      eq.compute(x);
+    const auto& mask = disc ? dq.visibleMask() : eq.visibleMask();
     for (std::size_t k = 0; k < of.size(); ++k) {
-      if (!q.visibleMask()[k])
+      if (!mask[k])
         continue;
       double d2 = 0.0;
       for (int j = 0; j < 3; ++j)
@@ -366,6 +378,7 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   }
   EXPECT_EQ(by_guard, report.by_guard);
   EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
+  }
 }
 
 TEST(StarDecomposition, ResultSurfaceIsInCloudIndicesAndResetByEachRun)

@@ -4,7 +4,10 @@
  * The A* decomposition loop (Lien 2007, Algorithms 5.2, 5.3, 6.1, Section 7 lower bound).
  */
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/threads.h>
+#include <pcl_astar/core/winding_number.h>
 
 #include <algorithm>
 #include <chrono>
@@ -34,6 +37,12 @@ toString(Expansion e)
   return "?";
 }
 
+const char*
+toString(VisibilityModel m)
+{
+  return m == VisibilityModel::Disc ? "disc" : "epsilon";
+}
+
 void
 DecompositionOptions::validate() const
 {
@@ -52,6 +61,11 @@ DecompositionOptions::validate() const
     fail("guard_offset must be in [0, 0.1], got " + std::to_string(guard_offset));
   if (max_rounds == 0)
     fail("max_rounds must be at least 1");
+  if (!std::isfinite(disc_scale) || !(disc_scale >= 0.0))
+    fail("disc_scale must be finite and >= 0 (0: from the sampling), got " +
+         std::to_string(disc_scale));
+  if (!std::isfinite(disc_touch) || disc_touch < 0.0)
+    fail("disc_touch must be finite and >= 0, got " + std::to_string(disc_touch));
 }
 
 namespace {
@@ -72,7 +86,215 @@ since(Clock::time_point t)
 {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
+
+/** Union-find root of i, halving the path. */
+std::uint32_t
+findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i)
+{
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+/** Fraction of the labelled points in the largest k-NN-connected piece of their label. */
+double
+labelCoherence(const std::vector<std::int32_t>& label, const Neighbours& nb)
+{
+  const std::size_t n = label.size();
+  std::vector<std::uint32_t> parent(n);
+  for (std::size_t i = 0; i < n; ++i)
+    parent[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < nb.count; ++j) {
+      const std::uint32_t o = nb.index[i * nb.count + j];
+      if (label[i] >= 0 && label[o] == label[i]) {
+        const std::uint32_t a = findRoot(parent, static_cast<std::uint32_t>(i)), b = findRoot(parent, o);
+        if (a != b)
+          parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  std::vector<std::uint32_t> size(n, 0);
+  std::int32_t labels = 0;
+  std::size_t labelled = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (label[i] >= 0) {
+      ++size[findRoot(parent, static_cast<std::uint32_t>(i))];
+      labels = std::max(labels, label[i] + 1);
+      ++labelled;
+    }
+  std::vector<std::uint32_t> largest(static_cast<std::size_t>(labels), 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (label[i] >= 0 && parent[i] == i)
+      largest[static_cast<std::size_t>(label[i])] =
+          std::max(largest[static_cast<std::size_t>(label[i])], size[i]);
+  std::size_t in_main = 0;
+  for (const auto l : largest)
+    in_main += l;
+  return labelled ? static_cast<double>(in_main) / static_cast<double>(labelled) : 1.0;
+}
+
+/** The disc model and the winding number, where they exist (D = 2, 3). */
+template <int D, bool = (D == 2 || D == 3)>
+struct Geometry {
+  static constexpr bool kSupported = false;
+};
+template <int D>
+struct Geometry<D, true> {
+  static constexpr bool kSupported = true;
+  std::unique_ptr<DiscModel<D>> disc;
+  std::unique_ptr<WindingNumber<D>> winding;
+};
+
+/** One disc query, where discs exist. */
+template <int D, bool = (D == 2 || D == 3)>
+struct DiscQueryHolder {
+  explicit DiscQueryHolder(const Geometry<D>&) {}
+  std::size_t
+  compute(const double*)
+  {
+    throw std::logic_error("disc visibility is implemented in 2D and 3D");
+  }
+  const std::vector<std::uint8_t>&
+  mask() const
+  {
+    throw std::logic_error("disc visibility is implemented in 2D and 3D");
+  }
+  std::vector<std::uint32_t>
+  indices() const
+  {
+    return {};
+  }
+  bool
+  nearestIsBackPoint() const
+  {
+    return false;
+  }
+};
+template <int D>
+struct DiscQueryHolder<D, true> {
+  explicit DiscQueryHolder(const Geometry<D>& g) : q(*g.disc) {}
+  DiscVisibilityQuery<D> q;
+  std::size_t
+  compute(const double* x)
+  {
+    return q.compute(x);
+  }
+  const std::vector<std::uint8_t>&
+  mask() const
+  {
+    return q.visibleMask();
+  }
+  std::vector<std::uint32_t>
+  indices() const
+  {
+    return q.visibleIndices();
+  }
+  bool
+  nearestIsBackPoint() const
+  {
+    return q.nearestIsBackPoint();
+  }
+};
+
+/** Neighbours, discs and winding number of \a data for \a opt (what each needs and exists). */
+template <int D>
+void
+buildGeometry(const PointData<D>& data,
+              const DecompositionOptions& opt,
+              int threads,
+              Neighbours& nb,
+              Geometry<D>& geo)
+{
+  const bool disc = opt.visibility == VisibilityModel::Disc;
+  if (disc && !Geometry<D>::kSupported)
+    throw std::invalid_argument("disc visibility is implemented in 2D and 3D: use the epsilon "
+                                "visibility model in dimension " + std::to_string(D));
+  if (disc && data.size() > 0 && !data.hasTree())
+    throw std::invalid_argument("disc visibility needs PointData built with its box tree");
+  if (!data.hasTree() || data.size() == 0)
+    return;
+  if (disc || (opt.inside_test && Geometry<D>::kSupported) || opt.coherence_sweeps > 0)
+    nb = nearestNeighbours(data, 8, threads); // none for a single point: radius 0, area 0
+  if constexpr (Geometry<D>::kSupported) {
+    if (disc) {
+      geo.disc = std::make_unique<DiscModel<D>>(data, nb, opt.disc_scale,
+                                                DiscModel<D>::kDefaultNeighbour);
+      geo.disc->setTouch(opt.disc_touch);
+    }
+    if (opt.inside_test)
+      geo.winding = std::make_unique<WindingNumber<D>>(data, pointAreas<D>(nb, data.size()));
+  }
+}
 } // namespace
+
+template <int D>
+struct StarDecomposer<D>::Models {
+  Neighbours nb;
+  Geometry<D> geo;
+  /** Whether the points enclose a volume the winding number sees (see closedSurface). */
+  bool closed = false;
+};
+
+namespace {
+/** \brief Whether the winding number sees a closed surface: two neighbour distances inside
+ * 64 samples spread over the cloud (every n/64-th), most must be decidedly inside. A single
+ * view, an open sheet or a cloud too sparse for the winding number is not: its winding number
+ * fades from 1/2 to 0 behind the surface, and the inside test would refuse every move there. */
+template <int D>
+bool
+closedSurface(const PointData<D>& data, const Neighbours& nb, const Geometry<D>& geo)
+{
+  if constexpr (Geometry<D>::kSupported) {
+    if (!geo.winding || nb.count == 0)
+      return false;
+    const std::size_t n = data.size(), step = std::max<std::size_t>(1, n / 64);
+    std::size_t tried = 0, inside = 0;
+    for (std::size_t k = 0; k < n; k += step) {
+      const float* p = data.position(data.storageIndex(k));
+      const float* nr = data.normal(data.storageIndex(k));
+      const double depth = 2.0 * nb.kth(k, std::min<std::size_t>(8, nb.count));
+      double x[D];
+      for (int j = 0; j < D; ++j)
+        x[j] = p[j] - depth * nr[j];
+      inside += geo.winding->classify(x) == Inside::Yes;
+      ++tried;
+    }
+    return 2 * inside >= tried;
+  }
+  else
+    return false;
+}
+} // namespace
+
+/** A query of the chosen model: epsilon-visibility (with its method) or discs. */
+template <int D>
+struct StarDecomposer<D>::Viewer {
+  std::unique_ptr<EpsilonVisibilityQuery<D>> eps;
+  std::unique_ptr<DiscQueryHolder<D>> disc;
+  QueryMethod method = QueryMethod::FlatScan;
+  std::size_t
+  compute(const double* x)
+  {
+    return eps ? eps->compute(x, method) : disc->compute(x);
+  }
+  const std::vector<std::uint8_t>&
+  visibleMask() const
+  {
+    return eps ? eps->visibleMask() : disc->mask();
+  }
+  std::vector<std::uint32_t>
+  visibleIndices() const
+  {
+    return eps ? eps->visibleIndices() : disc->indices();
+  }
+  bool
+  nearestIsBackPoint() const
+  {
+    return eps ? eps->nearestIsBackPoint() : disc->nearestIsBackPoint();
+  }
+};
 
 template <int D>
 StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionOptions& options)
@@ -82,18 +304,33 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
   threads_ = resolveThreads(opt_.threads);
   if (opt_.method == QueryMethod::BoxTree && !data.hasTree() && data.size() > 0)
     throw std::invalid_argument("box-tree queries need PointData built with a tree");
-  // Each concurrent query holds the per-bucket minima of the whole grid: with a tiny epsilon,
-  // fewer queries run at once so that their sum stays within the budget (the result does not
-  // depend on the thread count).
-  const std::int64_t per_query = BucketGrid<D>(opt_.epsilon).bytesPerQuery();
-  threads_ = static_cast<int>(std::max<std::int64_t>(
-      1, std::min<std::int64_t>(threads_, BucketGrid<D>::kBucketMemoryBudget / per_query)));
+  models_ = std::make_unique<Models>();
+  buildGeometry(data_, opt_, threads_, models_->nb, models_->geo);
+  models_->closed = closedSurface(data_, models_->nb, models_->geo);
+  const bool disc = opt_.visibility == VisibilityModel::Disc;
+  if (!disc) {
+    // Each concurrent query holds the per-bucket minima of the whole grid: with a tiny
+    // epsilon, fewer queries run at once so that their sum stays within the budget (the
+    // result does not depend on the thread count).
+    const std::int64_t per_query = BucketGrid<D>(opt_.epsilon).bytesPerQuery();
+    threads_ = static_cast<int>(std::max<std::int64_t>(
+        1, std::min<std::int64_t>(threads_, BucketGrid<D>::kBucketMemoryBudget / per_query)));
+  }
   queries_pool_.reserve(static_cast<std::size_t>(threads_));
   thread_best_.resize(static_cast<std::size_t>(threads_));
-  for (int t = 0; t < threads_; ++t)
-    queries_pool_.emplace_back(data_, opt_.epsilon);
+  for (int t = 0; t < threads_; ++t) {
+    auto v = std::make_unique<Viewer>();
+    if (disc && data_.size() > 0)
+      v->disc = std::make_unique<DiscQueryHolder<D>>(models_->geo);
+    else {
+      v->eps = std::make_unique<EpsilonVisibilityQuery<D>>(data_, opt_.epsilon);
+      v->method = opt_.method;
+    }
+    queries_pool_.push_back(std::move(v));
+  }
   // The main thread's query (the sequential ones: starts, lower-bound sets) may use them all.
-  queries_pool_[0].setThreads(threads_);
+  if (queries_pool_[0]->eps)
+    queries_pool_[0]->eps->setThreads(threads_);
   const std::size_t n = data_.size();
   lo_.fill(std::numeric_limits<double>::infinity());
   hi_.fill(-std::numeric_limits<double>::infinity());
@@ -131,11 +368,29 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
 }
 
 template <int D>
+StarDecomposer<D>::~StarDecomposer() = default;
+
+template <int D>
+bool
+StarDecomposer<D>::outside(const double* x, bool strict) const
+{
+  if constexpr (Geometry<D>::kSupported) {
+    const auto& wn = models_->geo.winding;
+    if (!wn || !models_->closed)
+      return false;
+    const Inside where = wn->classify(x);
+    return where == Inside::No || (strict && where == Inside::Undecided);
+  }
+  else
+    return false;
+}
+
+template <int D>
 std::size_t
 StarDecomposer<D>::visibleSet(const double* x, std::vector<std::uint32_t>& out)
 {
-  EpsilonVisibilityQuery<D>& q = queries_pool_[0];
-  q.compute(x, opt_.method);
+  Viewer& q = *queries_pool_[0];
+  q.compute(x);
   ++queries_;
   out = q.visibleIndices();
   return out.size();
@@ -153,11 +408,18 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
   // the winner need not be queried again; the reduction below is in candidate order.
   for (auto& b : thread_best_)
     b = ThreadBest{};
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (count > 1 && threads_ > 1)
+  std::size_t refused = 0, ran = 0;
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (count > 1 && threads_ > 1) reduction(+ : refused, ran)
   for (long c = 0; c < count; ++c) {
     const int t = threadIndex();
-    auto& q = queries_pool_[static_cast<std::size_t>(t)];
-    const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data(), opt_.method);
+    // A move the winding number puts outside the shape is refused before it is queried.
+    if (outside(candidates[static_cast<std::size_t>(c)].data(), true)) {
+      ++refused;
+      continue;
+    }
+    ++ran;
+    Viewer& q = *queries_pool_[static_cast<std::size_t>(t)];
+    const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data());
     // A candidate that lost the point the guard must keep, or that is outside the shape (its
     // nearest sample faces it: the kernel of a partial visible set can reach through parts of
     // the surface that are not in the set), counts as no candidate.
@@ -171,7 +433,8 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
       b.set = q.visibleIndices();
     }
   }
-  queries_ += candidates.size();
+  queries_ += ran;
+  refused_outside_ += refused;
 }
 
 template <int D>
@@ -295,7 +558,18 @@ StarDecomposer<D>::run()
   }
   r.coverage = static_cast<double>(r.covered) / static_cast<double>(n);
   r.seconds_guards = since(t0);
-  r.seconds_assign = 0.0; // the assignment is kept up to date by accept()
+  t0 = Clock::now();
+  coherentLabels(r);
+  r.seconds_assign = since(t0); // the closest-guard assignment is kept up to date by accept()
+  if constexpr (Geometry<D>::kSupported) {
+    if (const auto& wn = models_->geo.winding; wn && models_->closed)
+      for (const auto& g : r.guards) {
+        const Inside where = wn->classify(g.data());
+        r.guards_outside += where == Inside::No;
+        r.guards_undecided += where == Inside::Undecided;
+      }
+  }
+  r.refused_outside = refused_outside_;
   t0 = Clock::now();
   if (opt_.lower_bound_samples > 0)
     lowerBound(state, r);
@@ -338,12 +612,16 @@ StarDecomposer<D>::startGuard(std::uint32_t seed_point,
   for (const double depth : {1.0, 0.1, 0.01, 0.0}) {
     for (int j = 0; j < D; ++j)
       x[j] = pos_[seed_point * D + j] - depth * offset * nrm_[seed_point * D + j];
-    visibleSet(x.data(), v);
-    // (Outside the shape when the nearest sample faces the start: a sliver thinner than the
-    // offset was crossed.)
-    if (std::binary_search(v.begin(), v.end(), seed_point) &&
-        !queries_pool_[0].nearestIsBackPoint())
-      return true;
+    // (Outside the shape when the winding number says so, or when the nearest sample faces
+    // the start: a sliver thinner than the offset was crossed.)
+    const bool refused = depth > 0.0 && outside(x.data(), false);
+    refused_outside_ += refused;
+    if (!refused) {
+      visibleSet(x.data(), v);
+      if (std::binary_search(v.begin(), v.end(), seed_point) &&
+          !queries_pool_[0]->nearestIsBackPoint())
+        return true;
+    }
     if (depth == 1.0)
       ++unguardable;
   }
@@ -380,6 +658,71 @@ StarDecomposer<D>::accept(const std::array<double, D>& x,
 
 template <int D>
 void
+StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
+{
+  // Which guards see each point (ascending), as a compressed row per point.
+  const Neighbours& nb = models_->nb;
+  const std::size_t n = r.label.size();
+  if (nb.count == 0 || n == 0)
+    return;
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (const auto& set : r.visible)
+    for (const std::uint32_t i : set)
+      ++start[i + 1];
+  for (std::size_t i = 0; i < n; ++i)
+    start[i + 1] += start[i];
+  std::vector<std::int32_t> seers(start[n]);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t g = 0; g < r.visible.size(); ++g)
+      for (const std::uint32_t i : r.visible[g])
+        seers[fill[i]++] = static_cast<std::int32_t>(g);
+  }
+  // Sweeps (each from the previous labels, so the order of the points does not matter): a point
+  // takes, among the guards that see it, the label most of its neighbours carry, keeping its
+  // own on a tie; ties between others go to the lower guard.
+  std::vector<std::int32_t> next(r.label);
+  const std::size_t k = nb.count;
+  for (std::size_t sweep = 0; sweep < opt_.coherence_sweeps; ++sweep) {
+    std::size_t changed = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : changed) if (threads_ > 1)
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
+      const auto i = static_cast<std::size_t>(is);
+      const std::int32_t own = r.label[i];
+      next[i] = own;
+      if (own < 0 || start[i + 1] - start[i] < 2)
+        continue;
+      auto votes = [&](std::int32_t g) {
+        std::size_t c = 0;
+        for (std::size_t j = 0; j < k; ++j)
+          c += r.label[nb.index[i * k + j]] == g;
+        return c;
+      };
+      std::size_t best_votes = votes(own);
+      std::int32_t best = own;
+      for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+        const std::int32_t g = seers[s];
+        if (g == own)
+          continue;
+        const std::size_t c = votes(g);
+        if (c > best_votes) {
+          best_votes = c;
+          best = g;
+        }
+      }
+      next[i] = best;
+      changed += best != own;
+    }
+    r.label.swap(next);
+    r.relabelled += changed;
+    if (changed == 0)
+      break;
+  }
+  r.coherence = labelCoherence(r.label, nb);
+}
+
+template <int D>
+void
 StarDecomposer<D>::lowerBoundSamples(std::vector<std::uint32_t>& pts,
                                      std::vector<std::vector<std::uint32_t>>& sets)
 {
@@ -403,8 +746,8 @@ StarDecomposer<D>::lowerBoundSamples(std::vector<std::uint32_t>& pts,
     double y[D];
     for (int j = 0; j < D; ++j)
       y[j] = pos_[p * D + j] - offset * nrm_[p * D + j];
-    auto& q = queries_pool_[static_cast<std::size_t>(t)];
-    q.compute(y, opt_.method);
+    Viewer& q = *queries_pool_[static_cast<std::size_t>(t)];
+    q.compute(y);
     sets[static_cast<std::size_t>(c)] = q.visibleIndices();
   }
   queries_ += m;
@@ -509,6 +852,94 @@ assignToGuards(const PointData<D>& data,
   }
   return label;
 }
+
+template <int D>
+std::vector<std::int32_t>
+assignToGuards(const PointData<D>& data,
+               const DecompositionOptions& options,
+               const std::vector<std::array<double, D>>& guards,
+               const std::function<void(std::size_t, std::size_t)>& progress)
+{
+  options.validate();
+  for (const auto& g : guards)
+    for (int j = 0; j < D; ++j)
+      if (!std::isfinite(g[j]))
+        throw std::invalid_argument("assignToGuards: a guard is not finite");
+  const int threads = resolveThreads(options.threads);
+  if (options.visibility == VisibilityModel::Epsilon)
+    return assignToGuards<D>(data, options.epsilon, guards, threads, progress);
+  const std::size_t n = data.size();
+  std::vector<std::int32_t> label(n, -1);
+  if (n == 0)
+    return label;
+  DecompositionOptions opt = options;
+  opt.inside_test = false;
+  opt.coherence_sweeps = 0;
+  Neighbours nb;
+  Geometry<D> geo;
+  buildGeometry(data, opt, threads, nb, geo);
+  // Guards in parallel, each thread keeping its own closest seer per point; merged by
+  // (distance, guard), so the labels do not depend on the threads.
+  const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
+  std::vector<std::vector<double>> best(static_cast<std::size_t>(t_count));
+  std::vector<std::vector<std::int32_t>> who(static_cast<std::size_t>(t_count));
+  std::size_t done = 0;
+#pragma omp parallel num_threads(t_count)
+  {
+    const auto t = static_cast<std::size_t>(threadIndex());
+    best[t].assign(n, std::numeric_limits<double>::infinity());
+    who[t].assign(n, -1);
+    DiscQueryHolder<D> q(geo);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t gs = 0; gs < static_cast<std::int64_t>(guards.size()); ++gs) {
+      const auto g = static_cast<std::size_t>(gs);
+      q.compute(guards[g].data());
+      const auto& mask = q.mask();
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!mask[k])
+          continue;
+        const float* p = data.position(data.storageIndex(k));
+        double d2 = 0.0;
+        for (int j = 0; j < D; ++j) {
+          const double d = p[j] - guards[g][j];
+          d2 += d * d;
+        }
+        if (d2 < best[t][k] || (d2 == best[t][k] && static_cast<std::int32_t>(g) < who[t][k])) {
+          best[t][k] = d2;
+          who[t][k] = static_cast<std::int32_t>(g);
+        }
+      }
+#pragma omp critical(pcl_astar_assign_progress)
+      {
+        ++done;
+        if (progress)
+          progress(done, guards.size());
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    double d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < best.size(); ++t)
+      if (who[t][k] >= 0 && (best[t][k] < d2 || (best[t][k] == d2 && who[t][k] < label[k]))) {
+        d2 = best[t][k];
+        label[k] = who[t][k];
+      }
+  }
+  return label;
+}
+
+template std::vector<std::int32_t>
+assignToGuards<2>(const PointData<2>&, const DecompositionOptions&,
+                  const std::vector<std::array<double, 2>>&,
+                  const std::function<void(std::size_t, std::size_t)>&);
+template std::vector<std::int32_t>
+assignToGuards<3>(const PointData<3>&, const DecompositionOptions&,
+                  const std::vector<std::array<double, 3>>&,
+                  const std::function<void(std::size_t, std::size_t)>&);
+template std::vector<std::int32_t>
+assignToGuards<4>(const PointData<4>&, const DecompositionOptions&,
+                  const std::vector<std::array<double, 4>>&,
+                  const std::function<void(std::size_t, std::size_t)>&);
 
 template std::vector<std::int32_t>
 assignToGuards<2>(const PointData<2>&, double, const std::vector<std::array<double, 2>>&, int,

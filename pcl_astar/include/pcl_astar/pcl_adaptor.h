@@ -166,9 +166,11 @@ toCloudArrays(const pcl::PointCloud<PointT>& cloud,
  * 0, so only a clearly negative score says "inward". */
 /** \brief The points of \a a with the repeats of an exact position left out (the first point
  * at each position stays, with its normal and cloud index). Density estimates (the sample
- * spacing behind epsilon) would otherwise see a spacing of zero between copies. */
+ * spacing behind epsilon, the disc radii) would otherwise see a spacing of zero between copies.
+ * \a unique_of, when given, receives for each point of \a a the index of its position's point
+ * in the result. */
 inline CloudArrays
-uniquePositions(const CloudArrays& a)
+uniquePositions(const CloudArrays& a, std::vector<std::uint32_t>* unique_of = nullptr)
 {
   const std::size_t n = a.size();
   const int d = a.dim;
@@ -189,20 +191,31 @@ uniquePositions(const CloudArrays& a)
   };
   std::sort(order.begin(), order.end(), less); // positions are finite in CloudArrays
   std::vector<char> keep(n, 1);
-  for (std::size_t t = 1; t < n; ++t)
-    if (same(order[t - 1], order[t]))
+  std::vector<std::size_t> first(n); // the first point (input order) at each point's position
+  for (std::size_t t = 0; t < n; ++t) {
+    const bool repeat = t > 0 && same(order[t - 1], order[t]);
+    first[order[t]] = repeat ? first[order[t - 1]] : order[t];
+    if (repeat)
       keep[order[t]] = 0;
+  }
   CloudArrays out;
   out.dim = d;
   out.check = a.check;
+  std::vector<std::uint32_t> index_of(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (keep[i]) {
+      index_of[i] = static_cast<std::uint32_t>(out.cloud_index.size());
       out.positions.insert(out.positions.end(), a.positions.begin() + i * d,
                            a.positions.begin() + (i + 1) * d);
       out.normals.insert(out.normals.end(), a.normals.begin() + i * d,
                          a.normals.begin() + (i + 1) * d);
       out.cloud_index.push_back(a.cloud_index[i]);
     }
+  if (unique_of) {
+    unique_of->resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      (*unique_of)[i] = index_of[first[i]];
+  }
   return out;
 }
 

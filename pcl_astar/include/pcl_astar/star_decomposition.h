@@ -38,6 +38,17 @@ struct StarDecompositionStatistics {
   double seconds_epsilon = 0.0;     ///< estimating epsilon (0 when fixed)
   double seconds_guards = 0.0;      ///< placing and expanding the guards
   double seconds_lower_bound = 0.0; ///< the lower bound
+  double seconds_assign = 0.0;      ///< the coherence sweeps
+  /** Guards the winding number puts outside the shape. */
+  std::size_t guards_outside = 0;
+  /** Guards too close to the surface for the winding number to decide. */
+  std::size_t guards_undecided = 0;
+  /** Starts and expansion moves refused as outside the shape. */
+  std::size_t refused_outside = 0;
+  /** Labels the coherence sweeps changed. */
+  std::size_t relabelled = 0;
+  /** Fraction of labelled points in the largest k-NN-connected piece of their component. */
+  double coherence = -1.0;
 };
 
 } // namespace pcl_astar
@@ -239,6 +250,44 @@ public:
    * candidates are placed, in [0, 1) (default 0.2). \throws pcl::PCLException otherwise */
   void
   setCandidatePull(double pull);
+  /** \brief The visibility of the whole decomposition (default Disc: disc visibility, measured
+   * closer to exact visibility on every shared model; Epsilon: the paper's). */
+  void
+  setVisibilityModel(pcl_astar::core::VisibilityModel m)
+  {
+    params_.visibility = m;
+  }
+  /** The visibility model. */
+  pcl_astar::core::VisibilityModel
+  getVisibilityModel() const
+  {
+    return params_.visibility;
+  }
+  /** \brief Refuse guards the winding number puts outside the shape (default on). */
+  void
+  setInsideTest(bool on)
+  {
+    params_.inside_test = on;
+  }
+  /** Whether guards outside the shape are refused. */
+  bool
+  getInsideTest() const
+  {
+    return params_.inside_test;
+  }
+  /** \brief Coherence sweeps: each point takes, among the guards that see it, its neighbours'
+   * majority label (default 8; 0: the paper's closest guard that sees it). */
+  void
+  setCoherenceSweeps(std::size_t sweeps)
+  {
+    params_.coherence_sweeps = sweeps;
+  }
+  /** The coherence sweeps. */
+  std::size_t
+  getCoherenceSweeps() const
+  {
+    return params_.coherence_sweeps;
+  }
   /** \brief Called after every guard with (guards so far, coverage so far). */
   void
   setProgressCallback(ProgressCallback cb)
@@ -379,6 +428,9 @@ private:
     bool box_tree = false;
     std::size_t leaf_size = 16;
     int dim = 3;
+    pcl_astar::core::VisibilityModel visibility = pcl_astar::core::VisibilityModel::Disc;
+    bool inside_test = true;
+    std::size_t coherence_sweeps = 8;
   };
   /** The core's options for one run at \a epsilon. */
   pcl_astar::core::DecompositionOptions

@@ -3,6 +3,7 @@
  */
 #pragma once
 
+#include <pcl_astar/core/disc_visibility.h>
 #include <pcl_astar/core/kernel.h>
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/pcl_astar_core_export.h>
@@ -11,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,9 +29,40 @@ enum class Expansion {
 PCL_ASTAR_CORE_EXPORTS const char*
 toString(Expansion e);
 
+/** Which visibility a decomposition (and its assignment) uses. */
+enum class VisibilityModel {
+  /** Disc (splat) visibility (DiscVisibilityQuery): each sample an oriented disc sized from
+   * its local spacing. Measured closer to exact visibility than epsilon-visibility on every
+   * shared model (docs/benchmarks.md); 2D and 3D. */
+  Disc,
+  /** The paper's epsilon-visibility (EpsilonVisibilityQuery, Lien 2007, Definition 3.7). */
+  Epsilon
+};
+
+PCL_ASTAR_CORE_EXPORTS const char*
+toString(VisibilityModel m);
+
 /** \brief The parameters of one StarDecomposer run (checked by validate()). */
 struct DecompositionOptions {
   double epsilon = 0.0349065850398866; ///< radians, (0, pi/2]; 2 degrees
+  /** The visibility of the whole loop: expansion candidates, coverage and assignment. Disc
+   * needs D = 2 or 3 and PointData with its box tree. */
+  VisibilityModel visibility = VisibilityModel::Disc;
+  /** Disc radius: this times the distance to the 6th nearest neighbour; 0 (the default): from
+   * the sampling (DiscModel::scaleFromSampling). */
+  double disc_scale = 0.0;
+  /** A disc within this many radii in front of a point does not hide it, >= 0. */
+  double disc_touch = DiscModel<3>::kDefaultTouch;
+  /** Refuse starts that the winding number (WindingNumber) puts outside the shape, and
+   * expansion moves it does not put inside (outside, or too near the surface to tell). Needs
+   * D = 2 or 3 and PointData with its box tree; ignored otherwise, and for points that do not
+   * enclose a volume (a single view, an open sheet, a very sparse cloud: most points pushed
+   * two neighbour distances inward are not decidedly inside). */
+  bool inside_test = true;
+  /** Relabel each point, among the guards that see it, by the majority of its nearest
+   * neighbours, so that components are connected patches (at most this many sweeps; 0: the
+   * closest guard that sees the point, as the paper). Needs the box tree; ignored without. */
+  std::size_t coherence_sweeps = 8;
   /** Guard expansion: none, A*-EXPAND2 (limited) or A*-EXPAND (full). */
   Expansion expansion = Expansion::Limited;
   double c = 1000.0;     ///< A*-EXPAND2 stops when a round gains at most |P| / c points
@@ -84,6 +117,19 @@ struct DecompositionResult {
   std::size_t kernels = 0;          ///< kernels computed
   std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
   std::size_t expansion_rounds = 0; ///< rounds that moved a guard
+  /** Guards the winding number puts outside the shape (counted on closed surfaces only, see
+   * DecompositionOptions::inside_test). */
+  std::size_t guards_outside = 0;
+  /** Guards the winding number cannot place inside or outside. */
+  std::size_t guards_undecided = 0;
+  /** Candidate guards (starts or expansion moves) refused as outside the shape. */
+  std::size_t refused_outside = 0;
+  /** Labels changed by the coherence sweeps. */
+  std::size_t relabelled = 0;
+  /** Fraction of the labelled points that lie in the largest connected piece of their
+   * component (pieces: the k-nearest-neighbour graph restricted to one label); 1 is perfectly
+   * coherent. -1 when not measured (no box tree). */
+  double coherence = -1.0;
   double seconds_guards = 0.0;      ///< placing and expanding the guards
   double seconds_assign = 0.0;      ///< the assignment (kept up to date while placing: 0)
   double seconds_lower_bound = 0.0; ///< the lower bound
@@ -103,6 +149,7 @@ class PCL_ASTAR_CORE_EXPORTS StarDecomposer
 public:
   /** \throws std::invalid_argument on invalid options */
   StarDecomposer(const PointData<D>& data, const DecompositionOptions& options);
+  ~StarDecomposer();
   StarDecomposer(const StarDecomposer&) = delete; ///< holds pointers into itself
   StarDecomposer&
   operator=(const StarDecomposer&) = delete; ///< holds pointers into itself
@@ -170,7 +217,10 @@ private:
          std::vector<std::uint32_t>&& v,
          RunState& state,
          DecompositionResult<D>& r) const;
-  /** Step 5: the greedy lower bound (Section 7). */
+  /** Step 5: among the guards that see each point, the label of most of its neighbours. */
+  void
+  coherentLabels(DecompositionResult<D>& r) const;
+  /** Step 6: the greedy lower bound (Section 7). */
   void
   lowerBound(RunState& state, DecompositionResult<D>& r);
   /** The random sample points of the lower bound and their visible sets. */
@@ -193,7 +243,17 @@ private:
   const PointData<D>& data_;
   DecompositionOptions opt_;
   int threads_ = 1;
-  std::vector<EpsilonVisibilityQuery<D>> queries_pool_;
+  /** The visibility queries (one per thread), of the chosen model. */
+  struct Viewer;
+  /** What the disc model and the inside test are built from: neighbours, discs, winding number. */
+  struct Models;
+  std::unique_ptr<Models> models_;
+  std::vector<std::unique_ptr<Viewer>> queries_pool_;
+  std::size_t refused_outside_ = 0;
+  /** Whether the inside test refuses \a x: outside the shape, or (\a strict, for expansion
+   * moves, which should go deeper than a start) too near the surface to tell. */
+  bool
+  outside(const double* x, bool strict) const;
   struct ThreadBest {
     std::size_t size = 0;
     std::size_t candidate = static_cast<std::size_t>(-1);
@@ -226,6 +286,19 @@ assignToGuards(const PointData<D>& data,
                double epsilon,
                const std::vector<std::array<double, D>>& guards,
                int threads = 1,
+               const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/** \brief Label the points of \a data (input order) by the closest of \a guards that sees each
+ * under the visibility model of \a options (its visibility, epsilon, disc_scale, disc_touch
+ * and threads): the assignment rule of the decomposition, without its coherence sweeps. -1
+ * when no guard sees a point. The same labels for any thread count.
+ * \throws std::invalid_argument on invalid options, a non-finite guard, or disc visibility on
+ * data without its box tree or in dimension 4 */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS std::vector<std::int32_t>
+assignToGuards(const PointData<D>& data,
+               const DecompositionOptions& options,
+               const std::vector<std::array<double, D>>& guards,
                const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /** splitmix64: the one random generator of the decomposition (portable, seedable). */

@@ -132,6 +132,9 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.candidate_pull = params_.candidate_pull;
   opt.lower_bound_samples = params_.lower_bound_samples;
   opt.progress = params_.progress;
+  opt.visibility = params_.visibility;
+  opt.inside_test = params_.inside_test;
+  opt.coherence_sweeps = params_.coherence_sweeps;
   return opt;
 }
 
@@ -260,11 +263,30 @@ template <int D>
 void
 pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, double epsilon)
 {
-  // The arrays' points move into PointData: the cloud's points are copied once, into arrays.
-  pcl_astar::core::PointData<D> data(std::move(arrays.positions), std::move(arrays.normals),
-                                     params_.box_tree, params_.leaf_size);
+  // Repeats of a position are decomposed once (they would make the sample spacing, and with it
+  // the discs, vanish) and take their position's results. The unique points move into PointData,
+  // whose box tree also carries the neighbour search, the discs and the winding number.
+  std::vector<std::uint32_t> unique_of;
+  pcl_astar::CloudArrays unique = pcl_astar::uniquePositions(arrays, &unique_of);
+  arrays.positions.clear();
+  arrays.positions.shrink_to_fit();
+  arrays.normals.clear();
+  arrays.normals.shrink_to_fit();
+  pcl_astar::core::PointData<D> data(std::move(unique.positions), std::move(unique.normals),
+                                     true, params_.leaf_size);
   pcl_astar::core::StarDecomposer<D> dec(data, coreOptions(epsilon));
   const pcl_astar::core::DecompositionResult<D> r = dec.run();
+  // The points (array indices) at each unique position, as compressed rows.
+  std::vector<std::uint32_t> row(unique.size() + 1, 0), members(unique_of.size());
+  for (const auto u : unique_of)
+    ++row[u + 1];
+  for (std::size_t u = 0; u < unique.size(); ++u)
+    row[u + 1] += row[u];
+  {
+    std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+    for (std::size_t j = 0; j < unique_of.size(); ++j)
+      members[fill[unique_of[j]]++] = static_cast<std::uint32_t>(j);
+  }
   // In 2D the guards lie in the cloud's plane: the mean z of the points (their common z for a
   // planar cloud), not z = 0.
   double plane_z = 0.0;
@@ -283,22 +305,26 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
     guards_.emplace_back(g[0], g[1], D == 2 ? plane_z : g[D - 1]);
   // Everything as cloud indices, each set once.
   labels_.assign(input_->size(), 0);
+  std::size_t covered = 0;
   for (std::size_t j = 0; j < arrays.size(); ++j)
-    if (r.label[j] >= 0)
+    if (r.label[unique_of[j]] >= 0) {
       labels_[static_cast<std::size_t>(arrays.cloud_index[j])] =
-          static_cast<std::uint32_t>(r.label[j]) + 1;
+          static_cast<std::uint32_t>(r.label[unique_of[j]]) + 1;
+      ++covered;
+    }
   visible_sets_.resize(r.visible.size());
   for (std::size_t g = 0; g < r.visible.size(); ++g) {
     auto& out = visible_sets_[g];
     out.reserve(r.visible[g].size());
-    for (const auto j : r.visible[g])
-      out.push_back(arrays.cloud_index[j]);
+    for (const auto u : r.visible[g])
+      for (std::uint32_t m = row[u]; m < row[u + 1]; ++m)
+        out.push_back(arrays.cloud_index[members[m]]);
     std::sort(out.begin(), out.end());
   }
-  for (const auto j : r.lower_bound_points)
-    witnesses_.push_back(arrays.cloud_index[j]);
-  stats_.covered = r.covered;
-  stats_.coverage = r.coverage;
+  for (const auto u : r.lower_bound_points)
+    witnesses_.push_back(unique.cloud_index[u]);
+  stats_.covered = covered;
+  stats_.coverage = arrays.size() ? static_cast<double>(covered) / static_cast<double>(arrays.size()) : 0.0;
   stats_.unguardable = r.unguardable;
   stats_.lower_bound = r.lower_bound;
   stats_.queries = r.queries;
@@ -307,6 +333,12 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   stats_.expansion_rounds = r.expansion_rounds;
   stats_.seconds_guards = r.seconds_guards;
   stats_.seconds_lower_bound = r.seconds_lower_bound;
+  stats_.seconds_assign = r.seconds_assign;
+  stats_.guards_outside = r.guards_outside;
+  stats_.guards_undecided = r.guards_undecided;
+  stats_.refused_outside = r.refused_outside;
+  stats_.relabelled = r.relabelled;
+  stats_.coherence = r.coherence;
 }
 
 template <typename PointT, typename NormalT>
@@ -326,27 +358,28 @@ pcl::StarDecomposition<PointT, NormalT>::makeComponents(
 namespace pcl_astar {
 namespace detail {
 
-/** Per valid point of \a arrays, the closest of \a guards that epsilon-sees it (-1: none). */
+/** Per valid point of \a arrays, the closest of \a guards that sees it under \a opt's
+ * visibility model (-1: none). */
 inline std::vector<std::int32_t>
 closestSeeingGuard(const CloudArrays& arrays,
                    int dim,
-                   double epsilon,
+                   const core::DecompositionOptions& opt,
                    const std::vector<Eigen::Vector3d>& guards,
-                   int threads,
                    const std::function<void(std::size_t, std::size_t)>& progress)
 {
+  const bool tree = opt.visibility == core::VisibilityModel::Disc;
   if (dim == 2) {
-    core::PointData<2> data(arrays.positions.data(), arrays.normals.data(), arrays.size(), false);
+    core::PointData<2> data(arrays.positions.data(), arrays.normals.data(), arrays.size(), tree);
     std::vector<std::array<double, 2>> g2;
     for (const auto& x : guards)
       g2.push_back({x[0], x[1]});
-    return core::assignToGuards<2>(data, epsilon, g2, threads, progress);
+    return core::assignToGuards<2>(data, opt, g2, progress);
   }
-  core::PointData<3> data(arrays.positions.data(), arrays.normals.data(), arrays.size(), false);
+  core::PointData<3> data(arrays.positions.data(), arrays.normals.data(), arrays.size(), tree);
   std::vector<std::array<double, 3>> g3;
   for (const auto& x : guards)
     g3.push_back({x[0], x[1], x[2]});
-  return core::assignToGuards<3>(data, epsilon, g3, threads, progress);
+  return core::assignToGuards<3>(data, opt, g3, progress);
 }
 
 } // namespace detail
@@ -384,9 +417,8 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   labels.assign(cloud->size(), 0);
   std::vector<std::int32_t> g;
   try {
-    g = pcl_astar::detail::closestSeeingGuard(arrays, params_.dim, used_epsilon_, guards_,
-                                              pcl_astar::core::resolveThreads(params_.threads),
-                                              progress);
+    g = pcl_astar::detail::closestSeeingGuard(arrays, params_.dim, coreOptions(used_epsilon_),
+                                              guards_, progress);
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] %s\n", e.what());

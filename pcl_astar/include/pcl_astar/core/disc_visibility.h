@@ -1,0 +1,246 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/core/neighbours.h>
+#include <pcl_astar/core/point_data.h>
+#include <pcl_astar/pcl_astar_core_export.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace pcl_astar {
+namespace core {
+
+/** Which discs hide points. */
+enum class DiscOccluders : std::uint8_t {
+  /** The back discs only (their normal faces the viewpoint), as the back points of
+   * epsilon-visibility: enough for a closed surface seen from inside. */
+  Back,
+  /** The others too, into a second map with a slack of two more radii: a hole in the
+   * back discs is then covered by the surface the ray left through. Higher precision
+   * (bench_exact_visibility), several times the time of a query. */
+  All
+};
+
+/** \brief The occluders of disc (splat) visibility: every sample an oriented disc (a segment in
+ * 2D) on its tangent plane, of a radius that follows the local spacing.
+ *
+ * Point k's radius is scale times the distance to its neighbour-th nearest neighbour. The
+ * defaults were measured against exact mesh visibility on the shared models
+ * (bench_exact_visibility, docs/benchmarks.md). Dimensions 2 and 3.
+ */
+template <int D>
+class PCL_ASTAR_CORE_EXPORTS DiscModel
+{
+public:
+  static_assert(D == 2 || D == 3, "disc visibility is implemented in 2D and 3D");
+  /** Radius scale of a regular sampling (times the distance to the 6th neighbour). */
+  static constexpr double kDefaultScale = 0.75;
+  /** Default neighbour rank of the radius rule. */
+  static constexpr std::size_t kDefaultNeighbour = 6;
+  /** Default touch factor: discs within this many own radii of a target do not hide it. */
+  static constexpr double kDefaultTouch = 0.5;
+
+  /** \brief Radii from the data: scale times the distance to the neighbour-th nearest point
+   * (from \a nb, which must list at least that many, or all other points). Scale 0 (the
+   * default): scaleFromSampling(nb).
+   * \throws std::invalid_argument for a negative or non-finite scale, a neighbour rank of 0,
+   * or neighbours of another cloud */
+  DiscModel(const PointData<D>& data,
+            const Neighbours& nb,
+            double scale = 0.0,
+            std::size_t neighbour = kDefaultNeighbour);
+  /** \brief The radius scale the sampling calls for. Discs must cover the surface without
+   * holes: a regular sampling (mesh vertices, scanner grids) needs kDefaultScale, a random one
+   * (uniform samples of an area) has larger gaps for the same spacing and needs 1.0. In 3D the
+   * median ratio of the nearest to the 6th-nearest neighbour distance tells them apart: 0.50 to
+   * 0.71 on the vertices of the shared models, 0.36 on uniform random samples of them; the scale
+   * goes from 1.0 at 0.40 to kDefaultScale at 0.50, linearly. In 2D: kDefaultScale. */
+  static double
+  scaleFromSampling(const Neighbours& nb);
+  /** The radius scale in use (0 when the radii were given). */
+  double
+  scale() const
+  {
+    return scale_;
+  }
+  /** \brief Radii given per point, in input order (finite, >= 0).
+   * \throws std::invalid_argument for a wrong count or a negative or non-finite radius */
+  DiscModel(const PointData<D>& data, const std::vector<float>& radii);
+
+  /** The points. */
+  const PointData<D>&
+  data() const
+  {
+    return data_;
+  }
+  /** Radius of the point at storage position i. */
+  float
+  radius(std::size_t i) const
+  {
+    return radius_[i];
+  }
+  /** Median radius. */
+  double
+  medianRadius() const
+  {
+    return median_radius_;
+  }
+  /** \brief Pixels along each side of a cube-map face (of the square's sides in 2D). Chosen
+   * from the data: a pixel about as wide, seen from half the diagonal, as the median disc. */
+  int
+  resolution() const
+  {
+    return resolution_;
+  }
+  /** \throws std::invalid_argument outside [4, 4096] in 3D, [4, 2^20] in 2D */
+  void
+  setResolution(int pixels);
+  /** How many own radii in front of a target a disc may be and still not hide it (default 0.5). */
+  double
+  touch() const
+  {
+    return touch_;
+  }
+  /** \throws std::invalid_argument for a negative or non-finite factor */
+  void
+  setTouch(double factor);
+  /** Which discs hide points (default Back). */
+  DiscOccluders
+  occluders() const
+  {
+    return occluders_;
+  }
+  /** Which discs hide points. */
+  void
+  setOccluders(DiscOccluders o)
+  {
+    occluders_ = o;
+  }
+
+private:
+  void
+  init();
+
+  const PointData<D>& data_;
+  std::vector<float> radius_; ///< storage order
+  double median_radius_ = 0.0;
+  double scale_ = 0.0;
+  int resolution_ = 64;
+  double touch_ = kDefaultTouch;
+  DiscOccluders occluders_ = DiscOccluders::Back;
+};
+
+/** \brief Disc visibility from a viewpoint: p is visible from x when p is not a back point of x
+ * (its normal faces away from x, as in Lien 2007, Definition 3.4) and the segment from x to p
+ * crosses no back disc more than touch() * r_p in front of p (DiscOccluders::All: nor any
+ * other disc more than (touch() + 2) * r_p in front of it).
+ *
+ * This is epsilon-visibility (Definition 3.7) with the epsilon-view buckets replaced by
+ * the exact footprints of the back samples' discs: a coarsely sampled far wall still hides
+ * what is behind it, and a near back point hides only what its disc covers. One query is two
+ * passes over the points: the back discs are rasterised into a cube map (pixel centres cast
+ * against each disc's plane, the nearest kept; a disc that covers no pixel centre marks the
+ * pixel of its centre), then each other point is tested against the depth of its pixel.
+ *
+ * One object per thread; the DiscModel must outlive it. The result is the same on every
+ * platform and for any thread count (a query is sequential).
+ */
+template <int D>
+class PCL_ASTAR_CORE_EXPORTS DiscVisibilityQuery
+{
+public:
+  /** A query over \a model's discs. */
+  explicit DiscVisibilityQuery(const DiscModel<D>& model);
+
+  /** \brief The visible set of viewpoint x (D finite coordinates).
+   * \return the number of visible points
+   * \throws std::invalid_argument for a non-finite viewpoint */
+  std::size_t
+  compute(const double* x);
+
+  /** Visibility of each input point (input order): 1 visible, 0 not. */
+  const std::vector<std::uint8_t>&
+  visibleMask() const
+  {
+    return visible_;
+  }
+  /** Input indices of the visible points, ascending. */
+  std::vector<std::uint32_t>
+  visibleIndices() const;
+  /** Number of points visible in the last query. */
+  std::size_t
+  numVisible() const
+  {
+    return num_visible_;
+  }
+  /** Whether the sample nearest to the last viewpoint is one of its back points (the
+   * viewpoint is then on the outer side of the surface nearest to it). */
+  bool
+  nearestIsBackPoint() const
+  {
+    return nearest_back_;
+  }
+  /** Distance from the last viewpoint to the nearest sample. */
+  double
+  nearestDistance() const
+  {
+    return std::sqrt(nearest_d2_);
+  }
+  /** The disc model. */
+  const DiscModel<D>&
+  model() const
+  {
+    return model_;
+  }
+
+private:
+  static constexpr int F = D - 1; ///< coordinates on a face
+  /** A cube map (a square's sides in 2D) of squared depths, 2D faces of resolution^(D-1). */
+  struct Map {
+    int resolution = 0;
+    std::size_t face_pixels = 0;
+    std::vector<float> depth2;
+    void
+    reset(int r)
+    {
+      resolution = r;
+      face_pixels = 1;
+      for (int m = 0; m < F; ++m)
+        face_pixels *= static_cast<std::size_t>(r);
+      depth2.assign(2 * D * face_pixels, std::numeric_limits<float>::infinity());
+    }
+  };
+  /** The face and pixel of direction u (not zero) in \a map. */
+  std::size_t
+  pixelOf(const Map& map, const double* u) const;
+  /** Rasterise the disc at storage position i (u = p_i - x, nu = n_i . u) into \a map. */
+  void
+  rasterise(Map& map, std::size_t i, const double* u, double nu);
+  /** Rasterise into face f of \a map the pixels [lo, hi] (per face coordinate); true when one
+   * was hit. */
+  bool
+  rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, const float* n, double nu, double r2);
+
+  const DiscModel<D>& model_;
+  double x_[D] = {};
+  Map back_;  ///< the back discs
+  Map front_; ///< the other discs
+  std::vector<std::uint8_t> visible_;
+  std::size_t num_visible_ = 0;
+  double nearest_d2_ = std::numeric_limits<double>::infinity();
+  bool nearest_back_ = false;
+};
+
+extern template class DiscModel<2>;
+extern template class DiscModel<3>;
+extern template class DiscVisibilityQuery<2>;
+extern template class DiscVisibilityQuery<3>;
+
+} // namespace core
+} // namespace pcl_astar

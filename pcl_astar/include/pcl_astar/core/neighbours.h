@@ -1,0 +1,65 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/core/point_data.h>
+#include <pcl_astar/pcl_astar_core_export.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pcl_astar {
+namespace core {
+
+/** \brief The k nearest other points of every point, in input order.
+ *
+ * Row k of each array (k * count .. k * count + count - 1) belongs to input point k, nearest
+ * first; ties in distance go to the lower input index, so the result is the same whatever the
+ * threads. A point never lists itself, but does list other points at its position. */
+struct Neighbours {
+  /** Neighbours per point (at most size() - 1 of the cloud). */
+  std::size_t count = 0;
+  /** Input indices of the neighbours. */
+  std::vector<std::uint32_t> index;
+  /** Their distances. */
+  std::vector<float> distance;
+
+  /** Distance from input point k to its j-th nearest neighbour (j = 1 .. count). */
+  float
+  kth(std::size_t k, std::size_t j) const
+  {
+    return distance[k * count + j - 1];
+  }
+};
+
+/** \brief The \a k nearest neighbours of every point of \a data, by best-first descent of its
+ * box tree (no other search structure is built). k is clamped to size() - 1.
+ * \param threads 0: all hardware threads
+ * \throws std::invalid_argument when \a data has no box tree (and more than one point) */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS Neighbours
+nearestNeighbours(const PointData<D>& data, std::size_t k, int threads = 0);
+
+/** \brief The area each sample stands for, pi d8^2 / 8 in 3D (d8: distance to its 8th nearest
+ * neighbour) and d8 / 4 in 2D: the area rule of the winding number (Barill et al. 2018's
+ * measurements on the shared models, bench_winding_number), in input order. Needs at least 8
+ * neighbours in \a nb (fewer points: the farthest one is used). */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS std::vector<float>
+pointAreas(const Neighbours& nb, std::size_t points);
+
+extern template PCL_ASTAR_CORE_EXPORTS Neighbours
+nearestNeighbours<2>(const PointData<2>&, std::size_t, int);
+extern template PCL_ASTAR_CORE_EXPORTS Neighbours
+nearestNeighbours<3>(const PointData<3>&, std::size_t, int);
+extern template PCL_ASTAR_CORE_EXPORTS Neighbours
+nearestNeighbours<4>(const PointData<4>&, std::size_t, int);
+extern template PCL_ASTAR_CORE_EXPORTS std::vector<float>
+pointAreas<2>(const Neighbours&, std::size_t);
+extern template PCL_ASTAR_CORE_EXPORTS std::vector<float>
+pointAreas<3>(const Neighbours&, std::size_t);
+
+} // namespace core
+} // namespace pcl_astar

@@ -1,0 +1,447 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Disc (splat) visibility: back samples' discs rasterised into a cube map, then a depth test.
+ */
+#include <pcl_astar/core/disc_visibility.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pcl_astar {
+namespace core {
+namespace {
+
+/** The axes of face coordinate m on a face whose own axis is a. */
+constexpr int
+faceAxis(int a, int m)
+{
+  return m < a ? m : m + 1;
+}
+
+} // namespace
+
+template <int D>
+DiscModel<D>::DiscModel(const PointData<D>& data, const Neighbours& nb, double scale, std::size_t neighbour)
+: data_(data)
+{
+  if (!(scale >= 0.0) || !std::isfinite(scale))
+    throw std::invalid_argument("DiscModel: the radius scale must be finite and >= 0 (0: from "
+                                "the sampling), got " + std::to_string(scale));
+  if (neighbour == 0)
+    throw std::invalid_argument("DiscModel: the neighbour rank must be at least 1");
+  const std::size_t n = data.size();
+  if (n > 1 && (nb.index.size() != n * nb.count || nb.count == 0))
+    throw std::invalid_argument("DiscModel: the neighbours are not those of this cloud");
+  if (scale == 0.0)
+    scale = scaleFromSampling(nb);
+  scale_ = scale;
+  radius_.assign(n, 0.f);
+  const std::size_t j = std::min(neighbour, nb.count);
+  for (std::size_t i = 0; i < n && j > 0; ++i)
+    radius_[i] = static_cast<float>(scale * nb.kth(data.originalIndex(i), j));
+  init();
+}
+
+template <int D>
+double
+DiscModel<D>::scaleFromSampling(const Neighbours& nb)
+{
+  if (D != 3 || nb.count < 6)
+    return kDefaultScale;
+  const std::size_t n = nb.distance.size() / nb.count;
+  std::vector<float> ratio;
+  ratio.reserve(n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (nb.kth(k, 6) > 0.f)
+      ratio.push_back(nb.kth(k, 1) / nb.kth(k, 6));
+  if (ratio.empty())
+    return kDefaultScale;
+  std::nth_element(ratio.begin(), ratio.begin() + static_cast<std::ptrdiff_t>(ratio.size() / 2),
+                   ratio.end());
+  const double m = ratio[ratio.size() / 2];
+  const double t = std::clamp((m - 0.40) / (0.50 - 0.40), 0.0, 1.0);
+  return 1.0 + t * (kDefaultScale - 1.0);
+}
+
+template <int D>
+DiscModel<D>::DiscModel(const PointData<D>& data, const std::vector<float>& radii) : data_(data)
+{
+  if (radii.size() != data.size())
+    throw std::invalid_argument("DiscModel: " + std::to_string(radii.size()) + " radii for " +
+                                std::to_string(data.size()) + " points");
+  radius_.resize(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const float r = radii[data.originalIndex(i)];
+    if (!(r >= 0.f) || !std::isfinite(r))
+      throw std::invalid_argument("DiscModel: radii must be finite and >= 0");
+    radius_[i] = r;
+  }
+  init();
+}
+
+template <int D>
+void
+DiscModel<D>::init()
+{
+  const std::size_t n = data_.size();
+  if (n == 0)
+    return;
+  std::vector<float> sorted(radius_);
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2), sorted.end());
+  median_radius_ = sorted[n / 2];
+  double lo[D], hi[D];
+  std::fill(lo, lo + D, std::numeric_limits<double>::infinity());
+  std::fill(hi, hi + D, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int j = 0; j < D; ++j) {
+      lo[j] = std::min(lo[j], static_cast<double>(data_.position(i)[j]));
+      hi[j] = std::max(hi[j], static_cast<double>(data_.position(i)[j]));
+    }
+  double d2 = 0.0;
+  for (int j = 0; j < D; ++j)
+    d2 += (hi[j] - lo[j]) * (hi[j] - lo[j]);
+  // A face spans 90 degrees over resolution pixels: a pixel as wide as the median disc seen
+  // from half the diagonal.
+  const double want = median_radius_ > 0.0 ? M_PI / 4.0 * std::sqrt(d2) / median_radius_ : 64.0;
+  const double cap = D == 2 ? 65536.0 : 1024.0;
+  resolution_ = static_cast<int>(std::clamp(std::ceil(want), 16.0, cap));
+}
+
+template <int D>
+void
+DiscModel<D>::setResolution(int pixels)
+{
+  const int cap = D == 2 ? (1 << 20) : 4096;
+  if (pixels < 4 || pixels > cap)
+    throw std::invalid_argument("DiscModel: resolution must be in [4, " + std::to_string(cap) +
+                                "], got " + std::to_string(pixels));
+  resolution_ = pixels;
+}
+
+template <int D>
+void
+DiscModel<D>::setTouch(double factor)
+{
+  if (!(factor >= 0.0) || !std::isfinite(factor))
+    throw std::invalid_argument("DiscModel: the touch factor must be finite and >= 0, got " +
+                                std::to_string(factor));
+  touch_ = factor;
+}
+
+template <int D>
+DiscVisibilityQuery<D>::DiscVisibilityQuery(const DiscModel<D>& model) : model_(model)
+{}
+
+template <int D>
+std::size_t
+DiscVisibilityQuery<D>::pixelOf(const Map& map, const double* u) const
+{
+  const int R = map.resolution;
+  int a = 0;
+  for (int j = 1; j < D; ++j)
+    if (std::abs(u[j]) > std::abs(u[a]))
+      a = j;
+  const int f = 2 * a + (u[a] < 0.0 ? 1 : 0);
+  const double ua = std::abs(u[a]);
+  std::size_t index = 0, stride = 1;
+  for (int m = 0; m < F; ++m) {
+    const double c = u[faceAxis(a, m)] / ua;
+    const int k = std::clamp(static_cast<int>(std::floor((c + 1.0) * 0.5 * R)), 0, R - 1);
+    index += static_cast<std::size_t>(k) * stride;
+    stride *= static_cast<std::size_t>(R);
+  }
+  return static_cast<std::size_t>(f) * map.face_pixels + index;
+}
+
+template <int D>
+bool
+DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, const float* n, double nu, double r2)
+{
+  const int R = map.resolution;
+  const int a = f >> 1;
+  const double sigma = (f & 1) ? -1.0 : 1.0;
+  const double scale = 2.0 / R;
+  float* face = map.depth2.data() + static_cast<std::size_t>(f) * map.face_pixels;
+  // The disc wholly in front of the face (its ball beyond the plane y_a = 0): along each row of
+  // pixels its footprint is one interval, the roots of a quadratic; else pixel by pixel.
+  const bool in_front = sigma * u[a] > std::sqrt(r2);
+  const int b0 = faceAxis(a, 0);
+  bool hit = false;
+  // Rows: the face coordinates after the first (none in 2D).
+  int idx[F];
+  for (int m = 0; m < F; ++m)
+    idx[m] = lo[m];
+  for (;;) {
+    // w0: the row's ray direction with first face coordinate 0.
+    double w0[D];
+    w0[a] = sigma;
+    w0[b0] = 0.0;
+    std::size_t row = 0, stride = static_cast<std::size_t>(R);
+    double w0w0 = 1.0;
+    for (int m = 1; m < F; ++m) {
+      const double c = (idx[m] + 0.5) * scale - 1.0;
+      w0[faceAxis(a, m)] = c;
+      w0w0 += c * c;
+      row += static_cast<std::size_t>(idx[m]) * stride;
+      stride *= static_cast<std::size_t>(R);
+    }
+    // The ray w = w0 + c e_b0 meets the disc's plane at lambda = nu / (n.w), n.w = alpha + beta c.
+    double alpha = 0.0;
+    for (int j = 0; j < D; ++j)
+      alpha += n[j] * w0[j];
+    const double beta = n[b0];
+    int first = lo[0], last = hi[0];
+    if (in_front) {
+      // |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with G0 = nu w0 - alpha u,
+      // G1 = nu e_b0 - beta u.
+      double g00 = 0.0, g01 = 0.0, g11 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double g0 = nu * w0[j] - alpha * u[j];
+        const double g1 = (j == b0 ? nu : 0.0) - beta * u[j];
+        g00 += g0 * g0;
+        g01 += g0 * g1;
+        g11 += g1 * g1;
+      }
+      const double A = g11 - r2 * beta * beta, B = 2.0 * (g01 - r2 * alpha * beta),
+                   C = g00 - r2 * alpha * alpha;
+      const double disc = B * B - 4.0 * A * C;
+      if (A > 0.0 && disc >= 0.0) {
+        const double root = std::sqrt(disc);
+        const double c0 = (-B - root) / (2.0 * A), c1 = (-B + root) / (2.0 * A);
+        // pixel centres (k + 0.5) scale - 1 within [c0, c1]
+        first = std::max(first, static_cast<int>(std::ceil((c0 + 1.0) / scale - 0.5)));
+        last = std::min(last, static_cast<int>(std::floor((c1 + 1.0) / scale - 0.5)));
+        for (int k = first; k <= last; ++k) {
+          const double c = (k + 0.5) * scale - 1.0;
+          const double nw = alpha + beta * c;
+          const float d2 = static_cast<float>(nu * nu * (w0w0 + c * c) / (nw * nw));
+          float& z = face[row + static_cast<std::size_t>(k)];
+          z = std::min(z, d2);
+        }
+        hit = hit || first <= last;
+      }
+    }
+    else {
+      for (int k = first; k <= last; ++k) {
+        const double c = (k + 0.5) * scale - 1.0;
+        const double nw = alpha + beta * c;
+        if (!(nw * nu > 0.0)) // the plane is met behind the viewpoint, or never
+          continue;
+        const double lambda = nu / nw;
+        double e2 = 0.0;
+        for (int j = 0; j < D; ++j) {
+          const double e = lambda * (w0[j] + (j == b0 ? c : 0.0)) - u[j];
+          e2 += e * e;
+        }
+        if (e2 <= r2) {
+          float& z = face[row + static_cast<std::size_t>(k)];
+          z = std::min(z, static_cast<float>(lambda * lambda * (w0w0 + c * c)));
+          hit = true;
+        }
+      }
+    }
+    int m = 1;
+    while (m < F && idx[m] == hi[m]) {
+      idx[m] = lo[m];
+      ++m;
+    }
+    if (m >= F)
+      break;
+    ++idx[m];
+  }
+  return hit;
+}
+
+template <int D>
+void
+DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, double nu)
+{
+  const int R = map.resolution;
+  // A disc nearer to the viewpoint than its radius would span a whole hemisphere, although the
+  // surface it stands for curves away within a radius: it is shrunk to half its distance.
+  double u2 = 0.0;
+  for (int j = 0; j < D; ++j)
+    u2 += u[j] * u[j];
+  const double r = std::min<double>(model_.radius(i), 0.5 * std::sqrt(u2));
+  const float* n = model_.data().normal(i);
+  // The disc lies in the ball of radius r about its centre: on a face at distance ua > r along
+  // the face's axis, face coordinate c = u_b / ua moves by at most r sqrt(1 + c^2) / (ua - r).
+  auto range = [&](int f, int* lo, int* hi) {
+    const int a = f >> 1;
+    const double ua = ((f & 1) ? -1.0 : 1.0) * u[a];
+    if (ua <= -r)
+      return false; // wholly behind this face
+    // The face sees the cone y_a >= |y_b| (every other axis b): the ball must reach each of its
+    // bounding half-spaces y_a -/+ y_b >= 0.
+    for (int m = 0; m < F; ++m)
+      if (ua - std::abs(u[faceAxis(a, m)]) < -r * M_SQRT2)
+        return false;
+    for (int m = 0; m < F; ++m) {
+      if (ua <= r) { // the ball reaches the face's plane through x: the whole face
+        lo[m] = 0;
+        hi[m] = R - 1;
+        continue;
+      }
+      const double c = u[faceAxis(a, m)] / ua;
+      const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
+      const double c0 = std::max(-1.0, c - h), c1 = std::min(1.0, c + h);
+      if (c0 > c1)
+        return false;
+      lo[m] = std::clamp(static_cast<int>(std::floor((c0 + 1.0) * 0.5 * R)), 0, R - 1);
+      hi[m] = std::clamp(static_cast<int>(std::floor((c1 + 1.0) * 0.5 * R)), 0, R - 1);
+    }
+    return true;
+  };
+  int a = 0;
+  for (int j = 1; j < D; ++j)
+    if (std::abs(u[j]) > std::abs(u[a]))
+      a = j;
+  const int own = 2 * a + (u[a] < 0.0 ? 1 : 0);
+  int lo[F], hi[F];
+  bool inside_one_face = std::abs(u[a]) > r;
+  for (int m = 0; m < F && inside_one_face; ++m) {
+    const double c = u[faceAxis(a, m)] / std::abs(u[a]);
+    const double h = r * std::sqrt(1.0 + c * c) / (std::abs(u[a]) - r);
+    inside_one_face = c - h >= -1.0 && c + h <= 1.0;
+  }
+  const double r2 = r * r;
+  bool hit = false;
+  if (inside_one_face) {
+    range(own, lo, hi);
+    hit = rasteriseFace(map, own, lo, hi, u, n, nu, r2);
+  }
+  else {
+    for (int f = 0; f < 2 * D; ++f)
+      if (range(f, lo, hi))
+        hit = rasteriseFace(map, f, lo, hi, u, n, nu, r2) || hit;
+  }
+  if (!hit) {
+    // Between pixel centres: it hides, from its centre on, its own pixel, and when its bounding
+    // box spans a few pixels (a disc seen edge-on, or far away), those too, so that a row of
+    // such discs leaves no gap.
+    const auto d2 = static_cast<float>(u2);
+    float& own_pixel = map.depth2[pixelOf(map, u)];
+    own_pixel = std::min(own_pixel, d2);
+    if (inside_one_face) {
+      std::size_t count = 1;
+      for (int m = 0; m < F; ++m)
+        count *= static_cast<std::size_t>(hi[m] - lo[m] + 1);
+      if (count <= 4) {
+        int idx[F];
+        for (int m = 0; m < F; ++m)
+          idx[m] = lo[m];
+        float* face = map.depth2.data() + static_cast<std::size_t>(own) * map.face_pixels;
+        for (;;) {
+          std::size_t pixel = 0, stride = 1;
+          for (int m = 0; m < F; ++m) {
+            pixel += static_cast<std::size_t>(idx[m]) * stride;
+            stride *= static_cast<std::size_t>(R);
+          }
+          face[pixel] = std::min(face[pixel], d2);
+          int m = 0;
+          while (m < F && idx[m] == hi[m]) {
+            idx[m] = lo[m];
+            ++m;
+          }
+          if (m == F)
+            break;
+          ++idx[m];
+        }
+      }
+    }
+  }
+}
+
+template <int D>
+std::size_t
+DiscVisibilityQuery<D>::compute(const double* x)
+{
+  for (int j = 0; j < D; ++j)
+    if (!std::isfinite(x[j]))
+      throw std::invalid_argument("DiscVisibilityQuery: the viewpoint must be finite");
+  std::copy(x, x + D, x_);
+  const PointData<D>& data = model_.data();
+  const std::size_t n = data.size();
+  back_.reset(model_.resolution());
+  if (model_.occluders() == DiscOccluders::All)
+    front_.reset(model_.resolution());
+  else
+    front_.depth2.clear();
+  visible_.assign(n, 0);
+  num_visible_ = 0;
+  nearest_d2_ = std::numeric_limits<double>::infinity();
+  nearest_back_ = false;
+  // Pass 1: the back discs (and with DiscOccluders::All the others, into their own map).
+  double u[D];
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = data.position(i);
+    const float* nr = data.normal(i);
+    double nu = 0.0, u2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      u[j] = static_cast<double>(p[j]) - x[j];
+      nu += nr[j] * u[j];
+      u2 += u[j] * u[j];
+    }
+    if (u2 < nearest_d2_) {
+      nearest_d2_ = u2;
+      nearest_back_ = nu < 0.0;
+    }
+    if (nu < 0.0 && u2 > 0.0)
+      rasterise(back_, i, u, nu);
+    else if (!front_.depth2.empty() && nu > 0.0)
+      rasterise(front_, i, u, nu);
+  }
+  // Pass 2: every other point against the depth of its pixel: hidden by a back disc more than
+  // touch * r in front of it, or (All) by another disc more than (touch + 2) * r in front of it.
+  const double touch = model_.touch();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = data.position(i);
+    const float* nr = data.normal(i);
+    double nu = 0.0, u2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      u[j] = static_cast<double>(p[j]) - x[j];
+      nu += nr[j] * u[j];
+      u2 += u[j] * u[j];
+    }
+    if (nu < 0.0)
+      continue;
+    bool seen = true;
+    const double slack = touch * model_.radius(i);
+    if (u2 > slack * slack) {
+      const double d = std::sqrt(u2) - slack;
+      seen = static_cast<double>(back_.depth2[pixelOf(back_, u)]) >= d * d;
+      if (seen && !front_.depth2.empty()) {
+        const double df = std::sqrt(u2) - (slack + 2.0 * model_.radius(i));
+        seen = df <= 0 || static_cast<double>(front_.depth2[pixelOf(front_, u)]) >= df * df;
+      }
+    }
+    if (seen) {
+      visible_[data.originalIndex(i)] = 1;
+      ++num_visible_;
+    }
+  }
+  return num_visible_;
+}
+
+template <int D>
+std::vector<std::uint32_t>
+DiscVisibilityQuery<D>::visibleIndices() const
+{
+  std::vector<std::uint32_t> out;
+  out.reserve(num_visible_);
+  for (std::size_t k = 0; k < visible_.size(); ++k)
+    if (visible_[k])
+      out.push_back(static_cast<std::uint32_t>(k));
+  return out;
+}
+
+template class DiscModel<2>;
+template class DiscModel<3>;
+template class DiscVisibilityQuery<2>;
+template class DiscVisibilityQuery<3>;
+
+} // namespace core
+} // namespace pcl_astar

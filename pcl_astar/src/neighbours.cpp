@@ -1,0 +1,185 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * k nearest neighbours over PointData's box tree, and the per-sample areas built on them.
+ */
+#include <pcl_astar/core/neighbours.h>
+#include <pcl_astar/core/threads.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace pcl_astar {
+namespace core {
+namespace {
+
+/** The k best (squared distance, input index) pairs seen so far, as a max-heap. */
+class BestK
+{
+public:
+  explicit BestK(std::size_t k) : k_(k) { heap_.reserve(k + 1); }
+  void
+  clear()
+  {
+    heap_.clear();
+  }
+  /** The bound below which a candidate can still enter. */
+  double
+  worst() const
+  {
+    return heap_.size() < k_ ? std::numeric_limits<double>::infinity() : heap_.front().first;
+  }
+  void
+  offer(double d2, std::uint32_t index)
+  {
+    const std::pair<double, std::uint32_t> item(d2, index);
+    if (heap_.size() < k_) {
+      heap_.push_back(item);
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+    else if (item < heap_.front()) { // (distance, index): ties go to the lower index
+      std::pop_heap(heap_.begin(), heap_.end());
+      heap_.back() = item;
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+  }
+  /** The pairs, nearest first (the heap is consumed). */
+  std::vector<std::pair<double, std::uint32_t>>&
+  sorted()
+  {
+    std::sort_heap(heap_.begin(), heap_.end());
+    return heap_;
+  }
+
+private:
+  std::size_t k_;
+  std::vector<std::pair<double, std::uint32_t>> heap_;
+};
+
+template <int D>
+double
+boxDistance2(const BoxNode<D>& node, const float* q)
+{
+  double d2 = 0.0;
+  for (int j = 0; j < D; ++j) {
+    const double below = static_cast<double>(node.lo[j]) - q[j];
+    const double above = static_cast<double>(q[j]) - node.hi[j];
+    const double e = std::max(0.0, std::max(below, above));
+    d2 += e * e;
+  }
+  return d2;
+}
+
+/** The k nearest neighbours of the point at storage position s. */
+template <int D>
+void
+searchOne(const PointData<D>& data,
+          std::size_t s,
+          BestK& best,
+          std::vector<std::pair<double, std::uint32_t>>& stack)
+{
+  const float* q = data.position(s);
+  const auto& nodes = data.nodes();
+  best.clear();
+  stack.clear();
+  stack.emplace_back(0.0, 0u);
+  while (!stack.empty()) {
+    const auto [near2, id] = stack.back();
+    stack.pop_back();
+    if (near2 > best.worst())
+      continue;
+    const BoxNode<D>& node = nodes[id];
+    if (node.isLeaf()) {
+      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+        if (i == s)
+          continue;
+        const float* p = data.position(i);
+        double d2 = 0.0;
+        for (int j = 0; j < D; ++j) {
+          const double e = static_cast<double>(p[j]) - q[j];
+          d2 += e * e;
+        }
+        if (d2 <= best.worst())
+          best.offer(d2, data.originalIndex(i));
+      }
+      continue;
+    }
+    // Children far to near on the stack, so that the nearest is opened first.
+    const std::size_t first = stack.size();
+    for (std::uint32_t c = 0; c < node.num_children; ++c) {
+      const std::uint32_t child = node.first_child + c;
+      const double d2 = boxDistance2(nodes[child], q);
+      if (d2 <= best.worst())
+        stack.emplace_back(d2, child);
+    }
+    std::sort(stack.begin() + static_cast<std::ptrdiff_t>(first), stack.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+  }
+}
+
+} // namespace
+
+template <int D>
+Neighbours
+nearestNeighbours(const PointData<D>& data, std::size_t k, int threads)
+{
+  Neighbours nb;
+  const std::size_t n = data.size();
+  nb.count = n > 0 ? std::min(k, n - 1) : 0;
+  if (nb.count == 0)
+    return nb;
+  if (!data.hasTree())
+    throw std::invalid_argument("nearestNeighbours: the PointData needs its box tree");
+  nb.index.resize(n * nb.count);
+  nb.distance.resize(n * nb.count);
+  const int t = resolveThreads(threads);
+#pragma omp parallel num_threads(t)
+  {
+    BestK best(nb.count);
+    std::vector<std::pair<double, std::uint32_t>> stack;
+#pragma omp for schedule(dynamic, 1024)
+    for (std::int64_t ss = 0; ss < static_cast<std::int64_t>(n); ++ss) {
+      const auto s = static_cast<std::size_t>(ss);
+      searchOne(data, s, best, stack);
+      const std::size_t row = data.originalIndex(s) * nb.count;
+      const auto& found = best.sorted();
+      for (std::size_t j = 0; j < nb.count; ++j) {
+        nb.index[row + j] = found[j].second;
+        nb.distance[row + j] = static_cast<float>(std::sqrt(found[j].first));
+      }
+    }
+  }
+  return nb;
+}
+
+template <int D>
+std::vector<float>
+pointAreas(const Neighbours& nb, std::size_t points)
+{
+  std::vector<float> areas(points, 0.f);
+  if (nb.count == 0)
+    return areas;
+  const std::size_t j = std::min<std::size_t>(8, nb.count);
+  for (std::size_t k = 0; k < points; ++k) {
+    const double d = nb.kth(k, j);
+    areas[k] = static_cast<float>(D == 2 ? d / 4.0 : M_PI * d * d / 8.0);
+  }
+  return areas;
+}
+
+template Neighbours
+nearestNeighbours<2>(const PointData<2>&, std::size_t, int);
+template Neighbours
+nearestNeighbours<3>(const PointData<3>&, std::size_t, int);
+template Neighbours
+nearestNeighbours<4>(const PointData<4>&, std::size_t, int);
+template std::vector<float>
+pointAreas<2>(const Neighbours&, std::size_t);
+template std::vector<float>
+pointAreas<3>(const Neighbours&, std::size_t);
+
+} // namespace core
+} // namespace pcl_astar

@@ -1,0 +1,279 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Disc visibility and the box-tree neighbour search: from inside a sphere (or a circle)
+ * everything is visible; a wall a few spacings thick is never seen through; on box unions (2D
+ * and 3D) the visible sets agree with exact segment tests; bad parameters are refused.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+using pcl_astar::core::DiscModel;
+using pcl_astar::core::DiscOccluders;
+using pcl_astar::core::DiscVisibilityQuery;
+using pcl_astar::core::nearestNeighbours;
+using pcl_astar::test::Box;
+using pcl_astar::test::makeData;
+using pcl_astar::test::PrecisionRecall;
+using pcl_astar::test::sampleBoxUnion;
+using pcl_astar::test::segmentInBoxUnion;
+
+TEST(Neighbours, MatchBruteForceWithTies)
+{
+  auto s = pcl_astar::test::sampleSphere(3, 3000, 1.0, 5);
+  // Duplicates: a point at another's position lists it at distance 0.
+  for (int j = 0; j < 3; ++j) {
+    s.pos.push_back(s.pos[j]);
+    s.nrm.push_back(s.nrm[j]);
+  }
+  const auto data = makeData<3>(s, true, 8);
+  const auto nb = nearestNeighbours(data, 7, 2);
+  ASSERT_EQ(nb.count, 7u);
+  const std::size_t n = s.size();
+  for (std::size_t k = 0; k < n; k += 37) {
+    std::vector<std::pair<double, std::uint32_t>> all;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i == k)
+        continue;
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const double e = static_cast<double>(s.pos[3 * i + j]) - s.pos[3 * k + j];
+        d2 += e * e;
+      }
+      all.emplace_back(d2, static_cast<std::uint32_t>(i));
+    }
+    std::sort(all.begin(), all.end());
+    for (std::size_t j = 0; j < 7; ++j) {
+      EXPECT_EQ(nb.index[k * 7 + j], all[j].second) << "point " << k << " rank " << j;
+      EXPECT_FLOAT_EQ(nb.kth(k, j + 1), static_cast<float>(std::sqrt(all[j].first)));
+    }
+  }
+  EXPECT_EQ(nb.index[(n - 1) * 7], 0u); // the duplicate of point 0
+  EXPECT_EQ(nb.kth(n - 1, 1), 0.f);
+  // The same for any thread count.
+  const auto one = nearestNeighbours(data, 7, 1);
+  EXPECT_EQ(one.index, nb.index);
+  EXPECT_EQ(one.distance, nb.distance);
+  // Without a tree: a clear error.
+  const auto flat = makeData<3>(s, false);
+  EXPECT_THROW(nearestNeighbours(flat, 7), std::invalid_argument);
+}
+
+TEST(DiscVisibility, InsideASphereOrCircleEverythingIsVisible)
+{
+  for (const int dim : {2, 3}) {
+    const auto s = pcl_astar::test::sampleSphere(dim, dim == 2 ? 2000 : 20000, 1.0, 11);
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(-0.6, 0.6);
+    for (int v = 0; v < 8; ++v) {
+      double x[3] = {u(rng), u(rng), u(rng)};
+      std::size_t seen = 0;
+      if (dim == 2) {
+        const auto data = makeData<2>(s);
+        const DiscModel<2> model(data, nearestNeighbours(data, 8));
+        DiscVisibilityQuery<2> q(model);
+        seen = q.compute(x);
+        EXPECT_FALSE(q.nearestIsBackPoint());
+      }
+      else {
+        const auto data = makeData<3>(s);
+        const DiscModel<3> model(data, nearestNeighbours(data, 8));
+        DiscVisibilityQuery<3> q(model);
+        seen = q.compute(x);
+        EXPECT_FALSE(q.nearestIsBackPoint());
+      }
+      EXPECT_EQ(seen, s.size()) << "dimension " << dim << ", viewpoint " << v;
+    }
+  }
+}
+
+TEST(DiscVisibility, OutsideASphereOnlyBackPointsFaceTheViewpointSoNothingIsVisible)
+{
+  const auto s = pcl_astar::test::sampleSphere(3, 5000, 1.0, 3);
+  const auto data = makeData<3>(s);
+  const DiscModel<3> model(data, nearestNeighbours(data, 8));
+  DiscVisibilityQuery<3> q(model);
+  const double x[3] = {0.0, 0.0, 3.0};
+  q.compute(x);
+  EXPECT_TRUE(q.nearestIsBackPoint());
+  // From outside, the near cap faces x (back points, never visible) and hides the far cap:
+  // only points grazed at the silhouette (within a few spacings of it) may pass.
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!q.visibleMask()[i])
+      continue;
+    const float* p = &s.pos[3 * i];
+    const double d[3] = {p[0] - x[0], p[1] - x[1], p[2] - x[2]};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double cosine = (s.nrm[3 * i] * d[0] + s.nrm[3 * i + 1] * d[1] + s.nrm[3 * i + 2] * d[2]) / len;
+    EXPECT_LT(cosine, 0.15) << "point " << i << " is far from the silhouette";
+  }
+  EXPECT_LT(q.numVisible(), s.size() / 100);
+}
+
+TEST(DiscVisibility, AWallAFewSpacingsThickIsNotSeenThrough)
+{
+  // Two slabs with a gap of about three sample spacings (0.0135) between them, joined at one
+  // end, sampled uniformly at random (whose gaps are the hardest case for discs).
+  const double gap = 0.04;
+  const std::vector<Box> shape = {Box{{0, 0, 0}, {1, 1, 0.2}},
+                                  Box{{0, 1 + gap, 0}, {1, 2 + gap, 0.2}},
+                                  Box{{1, 0, 0}, {1.3, 2 + gap, 0.2}}};
+  const auto s = sampleBoxUnion(shape, 30000, 4);
+  const auto data = makeData<3>(s);
+  const auto nb = nearestNeighbours(data, 8);
+  for (const DiscOccluders occ : {DiscOccluders::Back, DiscOccluders::All}) {
+    DiscModel<3> model(data, nb);
+    model.setOccluders(occ);
+    DiscVisibilityQuery<3> q(model);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    std::size_t across = 0, leaks = 0;
+    for (int v = 0; v < 10; ++v) {
+      const double x[3] = {u(rng), u(rng), 0.1}; // in the first slab
+      q.compute(x);
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        const float* p = &s.pos[3 * i];
+        // Behind the far side of the gap, by a segment that crosses that wall at least 1.5
+        // spacings inside its rim (points touching the discs that hide them, and rays grazing
+        // the rim, are below what samples resolve).
+        const double t = (1.0 + gap - x[1]) / (p[1] - x[1]);
+        const double cx = x[0] + t * (p[0] - x[0]), cz = x[2] + t * (p[2] - x[2]);
+        const bool clear = cx > 0.02 && cx < 0.98 && cz > 0.02 && cz < 0.18;
+        if (p[1] > 1.0 + gap + 0.05 && clear) {
+          ++across;
+          leaks += q.visibleMask()[i];
+        }
+      }
+    }
+    std::printf("[ info ] %s occluders: %zu of %zu points behind the wall seen\n",
+                occ == DiscOccluders::All ? "all" : "back", leaks, across);
+    EXPECT_GT(across, 5000u);
+    // Back discs alone: a hole between random samples may let a ray through, rarely; with the
+    // other side's discs too, never.
+    if (occ == DiscOccluders::All)
+      EXPECT_EQ(leaks, 0u);
+    else
+      EXPECT_LE(leaks * 1000, across);
+  }
+}
+
+TEST(DiscVisibility, AgreesWithExactVisibilityOnBoxUnions)
+{
+  // Precision and recall against exact segment tests, over the L and random unions, 2D and 3D.
+  PrecisionRecall pr3, pr2;
+  std::vector<std::vector<Box>> shapes3 = {pcl_astar::test::lShape()};
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    shapes3.push_back(pcl_astar::test::randomBoxUnion(3, 4, seed));
+  for (const auto& shape : shapes3) {
+    const auto s = sampleBoxUnion(shape, 20000, 9);
+    const auto data = makeData<3>(s);
+    const DiscModel<3> model(data, nearestNeighbours(data, 8));
+    DiscVisibilityQuery<3> q(model);
+    std::mt19937 rng(4);
+    for (int v = 0; v < 6; ++v) {
+      // A random interior point, at least 0.05 inside its box.
+      const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
+      double x[3];
+      for (int j = 0; j < 3; ++j)
+        x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
+      q.compute(x);
+      for (std::size_t i = 0; i < s.size(); ++i)
+        pr3.add(q.visibleMask()[i] != 0, segmentInBoxUnion(shape, x, &s.pos[3 * i]));
+    }
+  }
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const auto shape = pcl_astar::test::randomBoxUnion(2, 4, seed);
+    const auto s = sampleBoxUnion(shape, 4000, 9);
+    const auto data = makeData<2>(s);
+    const DiscModel<2> model(data, nearestNeighbours(data, 8));
+    DiscVisibilityQuery<2> q(model);
+    std::mt19937 rng(4);
+    for (int v = 0; v < 6; ++v) {
+      const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
+      double x[2];
+      for (int j = 0; j < 2; ++j)
+        x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
+      q.compute(x);
+      for (std::size_t i = 0; i < s.size(); ++i)
+        pr2.add(q.visibleMask()[i] != 0, segmentInBoxUnion(shape, x, &s.pos[2 * i]));
+    }
+  }
+  std::printf("3D: precision %.4f recall %.4f; 2D: precision %.4f recall %.4f\n", pr3.precision(),
+              pr3.recall(), pr2.precision(), pr2.recall());
+  EXPECT_GE(pr3.precision(), 0.98);
+  EXPECT_GE(pr3.recall(), 0.97);
+  EXPECT_GE(pr2.precision(), 0.98);
+  EXPECT_GE(pr2.recall(), 0.97);
+}
+
+TEST(DiscVisibility, AllOccludersNeverSeeMoreThanBackOnly)
+{
+  const auto shape = pcl_astar::test::randomBoxUnion(3, 5, 7);
+  const auto s = sampleBoxUnion(shape, 15000, 2);
+  const auto data = makeData<3>(s);
+  DiscModel<3> back(data, nearestNeighbours(data, 8));
+  DiscModel<3> all(data, nearestNeighbours(data, 8));
+  all.setOccluders(DiscOccluders::All);
+  DiscVisibilityQuery<3> qb(back), qa(all);
+  const double x[3] = {0.5, 0.5, 0.5};
+  qb.compute(x);
+  qa.compute(x);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (qa.visibleMask()[i])
+      EXPECT_TRUE(qb.visibleMask()[i]) << i;
+  // Deterministic: the same query twice gives the same set.
+  const auto first = qb.visibleIndices();
+  qb.compute(x);
+  EXPECT_EQ(qb.visibleIndices(), first);
+}
+
+TEST(DiscVisibility, RadiusScaleFollowsTheSampling)
+{
+  // Uniform random samples need larger discs than a regular grid of the same spacing.
+  const auto random = sampleBoxUnion({Box{{0, 0, 0}, {1, 1, 1}}}, 20000, 3);
+  const auto rdata = makeData<3>(random);
+  EXPECT_NEAR(DiscModel<3>::scaleFromSampling(nearestNeighbours(rdata, 8)), 1.0, 1e-9);
+  pcl_astar::test::Samples grid;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) {
+      const double p[3] = {i * 0.01, j * 0.01, 0.0}, n[3] = {0.0, 0.0, -1.0};
+      grid.add(p, n);
+    }
+  const auto gdata = makeData<3>(grid);
+  EXPECT_NEAR(DiscModel<3>::scaleFromSampling(nearestNeighbours(gdata, 8)),
+              DiscModel<3>::kDefaultScale, 1e-9);
+  const DiscModel<3> model(gdata, nearestNeighbours(gdata, 8));
+  EXPECT_NEAR(model.scale(), DiscModel<3>::kDefaultScale, 1e-9);
+  // d6 on a square grid: the diagonal, sqrt(2) spacings.
+  EXPECT_NEAR(model.medianRadius(), DiscModel<3>::kDefaultScale * std::sqrt(2.0) * 0.01, 1e-6);
+}
+
+TEST(DiscVisibility, RefusesBadParameters)
+{
+  const auto s = pcl_astar::test::sampleSphere(3, 500, 1.0, 3);
+  const auto data = makeData<3>(s);
+  const auto nb = nearestNeighbours(data, 8);
+  EXPECT_THROW(DiscModel<3>(data, nb, -0.5), std::invalid_argument);
+  EXPECT_THROW(DiscModel<3>(data, nb, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(DiscModel<3>(data, nb, 0.75, 0), std::invalid_argument);
+  EXPECT_THROW(DiscModel<3>(data, std::vector<float>(3, 0.1f)), std::invalid_argument);
+  std::vector<float> radii(s.size(), 0.1f);
+  radii[7] = -1.f;
+  EXPECT_THROW(DiscModel<3>(data, radii), std::invalid_argument);
+  DiscModel<3> model(data, nb);
+  EXPECT_THROW(model.setResolution(2), std::invalid_argument);
+  EXPECT_THROW(model.setTouch(-1.0), std::invalid_argument);
+  DiscVisibilityQuery<3> q(model);
+  const double bad[3] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  EXPECT_THROW(q.compute(bad), std::invalid_argument);
+}
