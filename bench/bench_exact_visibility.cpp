@@ -77,7 +77,7 @@ main(int argc, char** argv)
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   int views = 10, randoms = 10;
-  std::string dump, expand = "limited", scales_arg = "0.5,0.75,1", occluders = "back";
+  std::string dump, expand = "limited", scales_arg = "0", occluders = "back", visibility = "disc";
   double touch = pcl_astar::core::DiscModel<3>::kDefaultTouch;
   int resolution = 0;
   std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
@@ -99,6 +99,8 @@ main(int argc, char** argv)
       scales_arg = v;
     else if (a == "--touch")
       touch = std::stod(v);
+    else if (a == "--visibility")
+      visibility = v;
     else if (a == "--sample")
       sample = std::stoul(v);
     else if (a == "--occluders")
@@ -113,10 +115,13 @@ main(int argc, char** argv)
   std::printf("Exact visibility by vtkOBBTree; viewpoints per model: up to %d guards + %d random "
               "interior points\n\n",
               views, randoms);
+  std::printf("Decomposition: %s visibility, %s expansion, seed 1\n\n", visibility.c_str(),
+              expand.c_str());
   std::printf("| model | points | eps (deg) | viewpoints | P / R at 0.5 eps | P / R at eps | "
-              "P / R at 2 eps | guards | truly seen from own guard | worst component | guards outside "
-              "the mesh | truly seen, guards inside only | seconds (exact tests) |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "P / R at 2 eps | disc P / R (scale) | ms per disc query | guards | truly seen from "
+              "own guard | worst component | guards outside the mesh | coherence | seconds "
+              "(decomposition) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<double> scales;
   {
     std::stringstream sl(scales_arg);
@@ -186,8 +191,14 @@ main(int argc, char** argv)
     astar.setExpansion(expand == "none"   ? pcl_astar::core::Expansion::None
                        : expand == "full" ? pcl_astar::core::Expansion::Full
                                           : pcl_astar::core::Expansion::Limited);
+    astar.setVisibilityModel(visibility == "epsilon" ? pcl_astar::core::VisibilityModel::Epsilon
+                                                     : pcl_astar::core::VisibilityModel::Disc);
     std::vector<pcl::PointIndices> comps;
+    const auto d0 = std::chrono::steady_clock::now();
     astar.extract(comps);
+    const double decomposition_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
+    const auto stats = astar.getStatistics();
     const double eps = astar.getEpsilon();
     const auto guards = astar.getGuards();
     // Exact visibility of every vertex from x.
@@ -337,7 +348,7 @@ main(int argc, char** argv)
       eval << "ours_seconds_per_query " << ours_seconds / std::max<std::size_t>(1, ours_queries)
            << "\n";
     // True star-ness: each component against its own guard.
-    std::size_t truly = 0, total = 0, outside = 0, truly_in = 0, total_in = 0;
+    std::size_t truly = 0, total = 0, outside = 0;
     double worst = 1.0;
     for (std::size_t c = 0; c < comps.size(); ++c) {
       double x[3] = {(*guards)[c].x, (*guards)[c].y, (*guards)[c].z};
@@ -349,10 +360,6 @@ main(int argc, char** argv)
         t += truth[static_cast<std::size_t>(i)];
       truly += t;
       total += comps[c].indices.size();
-      if (inside) {
-        truly_in += t;
-        total_in += comps[c].indices.size();
-      }
       if (!inside) {
         // Where the guard is: its nearest vertex, the distance, and which side of that
         // vertex's tangent plane it is on (negative: behind the normal, i.e. inside locally).
@@ -388,13 +395,15 @@ main(int argc, char** argv)
                    "%.2f ms per query\n", name.c_str(), scales[m], discs[m]->resolution(), touch,
                    disc_pr[m].precision(), disc_pr[m].recall(),
                    1e3 * disc_seconds[m] / std::max<std::size_t>(1, vps.size()));
-    std::printf("| %s | %zu | %.2f | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %zu | %.3f "
-                "| %.3f | %zu | %.3f | %.1f (%zu segments) |\n",
+    std::printf("| %s | %zu | %.2f | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f "
+                "(%.2f) | %.2f | %zu | %.3f | %.3f | %zu | %.3f | %.2f |\n",
                 name.c_str(), cloud->size(), eps * 180.0 / M_PI, vps.size(), pr[0].precision(),
                 pr[0].recall(), pr[1].precision(), pr[1].recall(), pr[2].precision(),
-                pr[2].recall(), comps.size(), total ? static_cast<double>(truly) / total : 0.0,
-                worst, outside, total_in ? static_cast<double>(truly_in) / total_in : 0.0, secs,
-                tests);
+                pr[2].recall(), disc_pr[0].precision(), disc_pr[0].recall(), discs[0]->scale(),
+                1e3 * disc_seconds[0] / std::max<std::size_t>(1, vps.size()), comps.size(),
+                total ? static_cast<double>(truly) / total : 0.0, worst, outside,
+                stats.coherence, decomposition_seconds);
+    std::fprintf(stderr, "[%s] exact tests: %.1f s (%zu segments)\n", name.c_str(), secs, tests);
     std::fflush(stdout);
   }
   return 0;

@@ -750,7 +750,11 @@ TEST_F(BadInput, InwardBunnyScanIsFlipped)
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("look inward"), std::string::npos) << r.output;
   EXPECT_GE(guardsIn(r.output), 1) << r.output;
-  EXPECT_LE(guardsIn(r.output), 2) << r.output;
+  // One sparse view (397 points): 1 to 2 guards under epsilon-visibility, 3 under the default
+  // disc visibility, whose discs at this sparsity hide a little more.
+  EXPECT_LE(guardsIn(r.output), 3) << r.output;
+  const auto eps = decomp(kScans + "bun0.pcd", "-visibility epsilon");
+  EXPECT_LE(guardsIn(eps.output), 2) << eps.output;
   const auto keep = decomp(kScans + "bun0.pcd", "-normals keep");
   EXPECT_EQ(keep.code, 1) << keep.output;
 }

@@ -67,6 +67,14 @@ printHelp(const char* prog)
   print_info("  options:\n");
   print_info("    -epsilon deg       bucket size in degrees, (0, 90]      (default: estimated)\n");
   print_info("    -epsilon-rule r    robust | paper, when estimated        (default: robust)\n");
+  print_info("    -visibility m      disc | epsilon: disc (splat) visibility, each point an\n"
+             "                       oriented disc sized from its neighbours, measured closer\n"
+             "                       to exact visibility; epsilon: the paper's    (default: disc)\n");
+  print_info("    -coherence n       sweeps relabelling each point by its neighbours' majority\n"
+             "                       among the guards that see it; 0 = the paper's closest\n"
+             "                       guard that sees it                     (default: 8)\n");
+  print_info("    -inside on|off     refuse guards the winding number puts outside a closed\n"
+             "                       surface                                (default: on)\n");
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
@@ -177,6 +185,10 @@ struct Options {
   bool auto_eps = true;
   double eps_deg = NAN;
   std::string rule = "robust", expand = "limited", normals = "auto", dim = "auto";
+  std::string visibility = "disc";
+  pcl_astar::core::VisibilityModel model = pcl_astar::core::VisibilityModel::Disc;
+  long long coherence = 8;
+  bool inside = true;
   pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
   double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;
   long long seed = 1, threads = 0, lb = 200, leaf = 16, normal_k = 16, max_points = 0;
@@ -194,7 +206,7 @@ parseFiles(int argc, char** argv, Options& o)
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
-           "-voxel", "-max-points", "-viewpoint"},
+           "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -256,10 +268,30 @@ parseEpsilon(int argc, char** argv, Options& o)
   return true;
 }
 
-/** -expand, -c, -coverage, -seed, -threads, -lb-samples, -leaf, -pull. */
+/** -expand, -c, -coverage, -seed, -threads, -lb-samples, -leaf, -pull, -visibility,
+ * -coherence, -inside. */
 bool
 parseDecomposition(int argc, char** argv, Options& o)
 {
+  o.visibility = stringArg(argc, argv, "-visibility", "disc");
+  if (o.visibility == "disc" || o.visibility == "epsilon")
+    o.model = o.visibility == "disc" ? pcl_astar::core::VisibilityModel::Disc
+                                     : pcl_astar::core::VisibilityModel::Epsilon;
+  else {
+    print_error("-visibility must be disc or epsilon, got '%s'.\n", o.visibility.c_str());
+    return false;
+  }
+  const std::string inside = stringArg(argc, argv, "-inside", "on");
+  if (inside != "on" && inside != "off") {
+    print_error("-inside must be on or off, got '%s'.\n", inside.c_str());
+    return false;
+  }
+  o.inside = inside == "on";
+  if (!parseInteger(argc, argv, "-coherence", o.coherence) || o.coherence < 0 ||
+      o.coherence > 1000) {
+    print_error("-coherence must be a whole number in [0, 1000].\n");
+    return false;
+  }
   o.expand = stringArg(argc, argv, "-expand", "limited");
   if (o.expand == "none")
     o.expansion = pcl_astar::core::Expansion::None;
@@ -865,6 +897,9 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
   else
     astar.setEpsilon(o.eps_deg * M_PI / 180.0);
   astar.setExpansion(o.expansion);
+  astar.setVisibilityModel(o.model);
+  astar.setCoherenceSweeps(static_cast<std::size_t>(o.coherence));
+  astar.setInsideTest(o.inside);
   astar.setExpansionConstant(o.c);
   astar.setCoverage(o.coverage);
   astar.setSeed(static_cast<std::uint64_t>(o.seed));
@@ -906,6 +941,12 @@ decompose(const Options& o, const Prepared& p, Result& r)
     return false;
   }
   r.eps_fallback = o.auto_eps && astar.getNumValidPoints() < 5;
+  const auto& st = astar.getStatistics();
+  if (o.model == pcl_astar::core::VisibilityModel::Disc)
+    print_info("disc visibility (%zu guard%s outside the shape, coherence %.3f, %zu labels "
+               "changed by %lld sweeps); ",
+               st.guards_outside, st.guards_outside == 1 ? "" : "s", st.coherence, st.relabelled,
+               o.coherence);
   print_info("epsilon %.4f deg%s, %zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid "
              "point%s, %.3f s\n",
              astar.getEpsilon() * 180.0 / M_PI,
@@ -1086,7 +1127,15 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
      << "  \"covered_points\": " << stats.covered << ",\n"
      << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
-     << "  \"parameters\": {\"expand\": \"" << o.expand << "\", \"c\": " << o.c
+     << "  \"visibility\": \"" << o.visibility << "\",\n"
+     << "  \"guards_outside\": " << stats.guards_outside << ",\n"
+     << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"
+     << "  \"moves_refused_outside\": " << stats.refused_outside << ",\n"
+     << "  \"relabelled\": " << stats.relabelled << ",\n"
+     << "  \"coherence\": " << (stats.coherence >= 0.0 ? std::to_string(stats.coherence) : std::string("null")) << ",\n"
+     << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
+     << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
+     << ", \"expand\": \"" << o.expand << "\", \"c\": " << o.c
      << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed << ", \"threads\": "
      << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false") << ", \"leaf\": " << o.leaf
      << ", \"pull\": " << o.pull << ", \"lower_bound_samples\": " << o.lb << "},\n"
@@ -1096,6 +1145,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"kernel_failures\": " << stats.kernel_failures << ",\n"
      << "  \"seconds\": {\"load\": " << in.seconds << ", \"epsilon\": "
      << astar.getEpsilonSeconds() << ", \"guards\": " << stats.seconds_guards
+     << ", \"coherence\": " << stats.seconds_assign
      << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": " << r.seconds
      << "}\n"
      << "}\n";

@@ -98,9 +98,11 @@ findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i)
   return i;
 }
 
-/** Fraction of the labelled points in the largest k-NN-connected piece of their label. */
+/** Per point, whether it lies in the largest k-NN-connected piece of its label (pieces: the
+ * k-NN graph with the edges between equal labels); returns the fraction of labelled points
+ * that do. */
 double
-labelCoherence(const std::vector<std::int32_t>& label, const Neighbours& nb)
+mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::vector<std::uint8_t>& in_main)
 {
   const std::size_t n = label.size();
   std::vector<std::uint32_t> parent(n);
@@ -124,15 +126,22 @@ labelCoherence(const std::vector<std::int32_t>& label, const Neighbours& nb)
       labels = std::max(labels, label[i] + 1);
       ++labelled;
     }
-  std::vector<std::uint32_t> largest(static_cast<std::size_t>(labels), 0);
+  // The main piece of a label: its largest, the lowest root on a tie.
+  std::vector<std::uint32_t> best(static_cast<std::size_t>(labels), 0);
+  std::vector<std::uint32_t> root_of(static_cast<std::size_t>(labels), static_cast<std::uint32_t>(-1));
   for (std::size_t i = 0; i < n; ++i)
-    if (label[i] >= 0 && parent[i] == i)
-      largest[static_cast<std::size_t>(label[i])] =
-          std::max(largest[static_cast<std::size_t>(label[i])], size[i]);
-  std::size_t in_main = 0;
-  for (const auto l : largest)
-    in_main += l;
-  return labelled ? static_cast<double>(in_main) / static_cast<double>(labelled) : 1.0;
+    if (label[i] >= 0 && parent[i] == i && size[i] > best[static_cast<std::size_t>(label[i])]) {
+      best[static_cast<std::size_t>(label[i])] = size[i];
+      root_of[static_cast<std::size_t>(label[i])] = static_cast<std::uint32_t>(i);
+    }
+  in_main.assign(n, 0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (label[i] >= 0 && findRoot(parent, static_cast<std::uint32_t>(i)) == root_of[static_cast<std::size_t>(label[i])]) {
+      in_main[i] = 1;
+      ++count;
+    }
+  return labelled ? static_cast<double>(count) / static_cast<double>(labelled) : 1.0;
 }
 
 /** The disc model and the winding number, where they exist (D = 2, 3). */
@@ -599,6 +608,29 @@ StarDecomposer<D>::pickSeed(RunState& state, std::uint32_t& seed_point) const
 
 template <int D>
 bool
+StarDecomposer<D>::deepStart(std::uint32_t seed_point,
+                             std::array<double, D>& x,
+                             std::vector<std::uint32_t>& v)
+{
+  if constexpr (Geometry<D>::kSupported) {
+    const Neighbours& nb = models_->nb;
+    if (!models_->closed || !models_->geo.winding || nb.count == 0)
+      return false;
+    const double depth = 2.0 * nb.kth(seed_point, std::min<std::size_t>(8, nb.count));
+    for (int j = 0; j < D; ++j)
+      x[j] = pos_[seed_point * D + j] - depth * nrm_[seed_point * D + j];
+    if (models_->geo.winding->classify(x.data()) != Inside::Yes)
+      return false;
+    visibleSet(x.data(), v);
+    return std::binary_search(v.begin(), v.end(), seed_point) &&
+           !queries_pool_[0]->nearestIsBackPoint();
+  }
+  else
+    return false;
+}
+
+template <int D>
+bool
 StarDecomposer<D>::startGuard(std::uint32_t seed_point,
                               std::array<double, D>& x,
                               std::vector<std::uint32_t>& v,
@@ -608,6 +640,12 @@ StarDecomposer<D>::startGuard(std::uint32_t seed_point,
   // offset, a reflex corner), come closer, and finally start at the point itself, which always
   // sees itself: so every guard covers at least its seed and the loop ends. (Going deeper
   // instead could cross a thin wall and put the guard outside the shape.)
+  //
+  // On a closed surface the winding number can look deeper: first try two neighbour distances
+  // inside, where it decides; taken only when it says inside and the start sees its seed (a
+  // start that deep is not at the mercy of the sample's own tangent plane).
+  if (deepStart(seed_point, x, v))
+    return true;
   const double offset = opt_.guard_offset * diagonal_;
   for (const double depth : {1.0, 0.1, 0.01, 0.0}) {
     for (int j = 0; j < D; ++j)
@@ -718,7 +756,41 @@ StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
     if (changed == 0)
       break;
   }
-  r.coherence = labelCoherence(r.label, nb);
+  // Then the stray pieces: a point outside its label's main piece takes, among the guards that
+  // see it, the label most of its neighbours in their own main piece carry.
+  std::vector<std::uint8_t> in_main;
+  r.coherence = mainPieces(r.label, nb, in_main);
+  for (std::size_t round = 0; round < opt_.coherence_sweeps && r.coherence < 1.0; ++round) {
+    std::size_t changed = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : changed) if (threads_ > 1)
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
+      const auto i = static_cast<std::size_t>(is);
+      next[i] = r.label[i];
+      if (r.label[i] < 0 || in_main[i])
+        continue;
+      std::size_t best_votes = 0;
+      std::int32_t best = r.label[i];
+      for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
+        const std::int32_t g = seers[s];
+        std::size_t c = 0;
+        for (std::size_t j = 0; j < k; ++j) {
+          const std::uint32_t o = nb.index[i * k + j];
+          c += r.label[o] == g && in_main[o];
+        }
+        if (c > best_votes) {
+          best_votes = c;
+          best = g;
+        }
+      }
+      next[i] = best;
+      changed += best != r.label[i];
+    }
+    r.label.swap(next);
+    r.relabelled += changed;
+    if (changed == 0)
+      break;
+    r.coherence = mainPieces(r.label, nb, in_main);
+  }
 }
 
 template <int D>

@@ -261,11 +261,13 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
 {
   const int R = map.resolution;
   // A disc nearer to the viewpoint than its radius would span a whole hemisphere, although the
-  // surface it stands for curves away within a radius: it is shrunk to half its distance.
+  // surface it stands for curves away within a radius: it is shrunk to a quarter of its
+  // distance (it then spans at most 29 degrees; a half gave the same precision and recall on
+  // the shared models, at a higher cost near the surface).
   double u2 = 0.0;
   for (int j = 0; j < D; ++j)
     u2 += u[j] * u[j];
-  const double r = std::min<double>(model_.radius(i), 0.5 * std::sqrt(u2));
+  const double r = std::min<double>(model_.radius(i), 0.25 * std::sqrt(u2));
   const float* n = model_.data().normal(i);
   // The disc lies in the ball of radius r about its centre: on a face at distance ua > r along
   // the face's axis, face coordinate c = u_b / ua moves by at most r sqrt(1 + c^2) / (ua - r).

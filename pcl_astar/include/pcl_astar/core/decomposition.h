@@ -211,6 +211,10 @@ private:
              std::array<double, D>& x,
              std::vector<std::uint32_t>& v,
              std::size_t& unguardable);
+  /** Step 2, first try: two neighbour distances inside the seed, where the winding number
+   * decides (closed surfaces only); true when that start is inside and sees the seed. */
+  bool
+  deepStart(std::uint32_t seed_point, std::array<double, D>& x, std::vector<std::uint32_t>& v);
   /** Step 4: the guard and its set join the result; its points are covered and assigned. */
   void
   accept(const std::array<double, D>& x,
