@@ -70,9 +70,13 @@ s3=$(( seeds < 3 ? seeds : 3 ))
     "$b/bench_models" --data "$data" --models "$models" --seeds "$s3" --coverage "$c" 2>/dev/null | tee "$work/fig10_$c.md"
   done
   echo
-  echo "## epsilon-visibility against exact visibility, and true star-ness"
+  echo "## Disc and epsilon-visibility against exact visibility, and true star-ness"
   echo
   "$b/bench_exact_visibility" --data "$data" --models "$models" --views "$views" --random "$randoms" --dump "$work/hpr" 2>"$work/exact.log"
+  echo
+  echo "The same, the decomposition on the paper's epsilon-visibility (-visibility epsilon):"
+  echo
+  "$b/bench_exact_visibility" --data "$data" --models "$models" --views "$views" --random "$randoms" --visibility epsilon 2>>"$work/exact.log"
   echo
   echo "Components whose guard sees less than half of them truly (from the run above):"
   echo
