@@ -59,7 +59,8 @@ namespace pcl {
  *
  * J.-M. Lien, "Approximate Star-Shaped Decomposition of Point Set Data", Eurographics
  * Symposium on Point-Based Graphics 2007: the points are split into components, each
- * epsilon-visible from one guard point (Algorithm 6.1), with guards improved by kernel-based
+ * visible from one guard point (Algorithm 6.1; by default under disc visibility, the paper's
+ * epsilon-visibility with setVisibilityModel(Epsilon)), with guards improved by kernel-based
  * expansion (A*-EXPAND2 by default), epsilon estimated from the data (Lemma 6.1, robust variant
  * by default) and a greedy lower bound on the number of guards (Section 7).
  *
@@ -311,8 +312,8 @@ public:
   {
     return guards_;
   }
-  /** \brief Per guard, the cloud indices (ascending) epsilon-visible from it: a superset of
-   * its component. */
+  /** \brief Per guard, the cloud indices (ascending) visible from it under the visibility
+   * model (setVisibilityModel): a superset of its component. */
   const std::vector<pcl::Indices>&
   getGuardVisibleSets() const
   {
@@ -340,7 +341,7 @@ public:
 
   /** \brief What labelCloud did. */
   struct LabelReport {
-    std::size_t by_guard = 0; ///< points labelled by the closest guard that epsilon-sees them
+    std::size_t by_guard = 0; ///< points labelled by the closest guard that sees them
     std::size_t fallback = 0; ///< points no guard sees: label of the nearest labelled input point
     std::size_t invalid = 0;  ///< non-finite position or zero normal: label 0
     double seconds = 0.0;     ///< time taken
