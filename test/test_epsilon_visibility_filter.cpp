@@ -6,6 +6,8 @@
  */
 #include "pcl_shapes.h"
 
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/epsilon_visibility.h>
 
 #include <pcl/exceptions.h>
@@ -215,4 +217,43 @@ TEST(EpsilonVisibilityFilter, OtherPointTypes)
   pcl::Indices out;
   vis.filter(out);
   EXPECT_EQ(out, run(base));
+}
+
+TEST(DiscVisibilityFilter, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContract)
+{
+  const auto cloud = lCloud();
+  pcl::DiscVisibility<pcl::PointNormal> vis(true);
+  EXPECT_EQ(vis.getVisibilityModel(), pcl_astar::core::VisibilityModel::Disc);
+  vis.setInputCloud(cloud);
+  vis.setViewPoint(1.8f, 0.5f, 0.5f);
+  pcl::Indices kept;
+  vis.filter(kept);
+  // The same set as the core's disc query on the same points.
+  std::vector<float> pos, nrm;
+  for (const auto& p : *cloud) {
+    pos.insert(pos.end(), {p.x, p.y, p.z});
+    nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+  }
+  const pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), cloud->size(), true);
+  const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8));
+  pcl_astar::core::DiscVisibilityQuery<3> q(discs);
+  const double x[3] = {1.8, 0.5, 0.5};
+  q.compute(x);
+  const auto expect = q.visibleIndices();
+  ASSERT_EQ(kept.size(), expect.size());
+  for (std::size_t i = 0; i < kept.size(); ++i)
+    EXPECT_EQ(static_cast<std::uint32_t>(kept[i]), expect[i]);
+  // From inside the L's long arm, the short arm's far wall is hidden: some points removed.
+  EXPECT_LT(kept.size(), cloud->size());
+  EXPECT_EQ(kept.size() + vis.getRemovedIndices()->size(), cloud->size());
+  // Negative mode: the complement.
+  vis.setNegative(true);
+  pcl::Indices hidden;
+  vis.filter(hidden);
+  EXPECT_EQ(hidden.size() + kept.size(), cloud->size());
+  EXPECT_THROW(vis.setDiscScale(-1.0), pcl::PCLException);
+  EXPECT_THROW(vis.setDiscScale(std::nan("")), pcl::PCLException);
+  // The epsilon filter can use discs too, and says which model it uses.
+  pcl::EpsilonVisibility<pcl::PointNormal> eps;
+  EXPECT_EQ(eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
 }

@@ -51,6 +51,14 @@ TEST_F(ToolTest, VisibleRunsOnTheBundledCloud)
   pcl::PointCloud<pcl::PointNormal> everything;
   ASSERT_EQ(pcl::io::loadPCDFile(path("all.pcd"), everything), 0);
   EXPECT_EQ(everything.size(), in.size());
+  EXPECT_NE(all.output.find("disc visibility"), std::string::npos) << all.output; // the default
+  // The epsilon model with its epsilon estimated from the data sees everything there too.
+  const auto eps = runTool(kVisible, "'" + kSample + "' '" + path("eps.pcd") + "' -vp 2,2,2 -model epsilon");
+  ASSERT_EQ(eps.code, 0) << eps.output;
+  EXPECT_NE(eps.output.find("(estimated)"), std::string::npos) << eps.output;
+  pcl::PointCloud<pcl::PointNormal> eps_out;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("eps.pcd"), eps_out), 0);
+  EXPECT_EQ(eps_out.size(), in.size());
 }
 
 TEST_F(ToolTest, VisibleRejectsBadArguments)
@@ -68,6 +76,10 @@ TEST_F(ToolTest, VisibleRejectsBadArguments)
       {in + out + " -vp 2,2,2 -epsilon 91", "outside (0, 90]"},
       {in + out + " -vp 2,2,2 -epsilon -3", "outside (0, 90]"},
       {in + out + " -vp 2,2,2 -epsilon abc", "-epsilon"},
+      {in + out + " -vp 2,2,2 -model foo", "-model must be disc or epsilon"},
+      {in + out + " -vp 2,2,2 -model disc -epsilon 3", "give one of them"},
+      {in + out + " -vp 2,2,2 -model epsilon -disc-scale 1", "-model disc only"},
+      {in + out + " -vp 2,2,2 -disc-scale 0", "positive number"},
       {in + out + " -vp 2,2,2 -epsilon 0.01", "too small"},
       {in + out + " -vp 2,2,2 -leaf 0", "at least 1"},
       {in + out + " -vp 2,2,2 -bogus", "Unknown option"},

@@ -8,7 +8,9 @@
 #include "tool_common.h"
 
 #include <pcl_astar/core/bucket_grid.h>
+#include <pcl_astar/epsilon_estimation.h>
 #include <pcl_astar/epsilon_visibility.h>
+#include <pcl_astar/pcl_adaptor.h>
 
 #include <pcl/console/time.h>
 #include <pcl/console/parse.h>
@@ -25,19 +27,24 @@ using namespace pcl::console;
 
 namespace {
 
-constexpr double kDefaultEpsilonDeg = 2.0;
 
 void
 printHelp(const char* prog)
 {
   print_error("Syntax is: %s input.{pcd,ply} output.pcd -vp x,y,z <options>\n", prog);
-  print_info("  Keeps the points epsilon-visible from the viewpoint (which should be inside the\n"
-             "  shape). The input needs outward normals (normal_x normal_y normal_z).\n");
+  print_info("  Keeps the points visible from the viewpoint (which should be inside the shape).\n"
+             "  The input needs outward normals (normal_x normal_y normal_z).\n");
   print_info("  where options are:\n");
   print_info("                     -vp x,y,z   = the viewpoint (required)\n");
-  print_info("                     -epsilon d  = bucket size in degrees, in (0, 90] (default: ");
-  print_value("%g", kDefaultEpsilonDeg);
-  print_info(")\n");
+  print_info("                     -model m    = disc | epsilon (default: disc): disc visibility,\n"
+             "                                   each point an oriented disc sized from its\n"
+             "                                   neighbours (measured closer to exact\n"
+             "                                   visibility), or the paper's epsilon-visibility\n");
+  print_info("                     -disc-scale s = disc radius over the 6th-neighbour distance,\n"
+             "                                   > 0 (default: from the sampling, 0.75 to 1)\n");
+  print_info("                     -epsilon d  = bucket size in degrees, in (0, 90], with -model\n"
+             "                                   epsilon, which it implies (default: estimated from\n"
+             "                                   the sampling density, as pcl_astar_decomp does)\n");
   print_info("                     -negative   = keep the points that are NOT visible instead\n");
   print_info("                     -tree       = use the box tree (paper Section 5.2) instead of "
              "the flat scan\n");
@@ -54,20 +61,52 @@ printHelp(const char* prog)
 struct Options {
   std::string input, output;
   double vx = NAN, vy = NAN, vz = NAN;
-  double eps_deg = kDefaultEpsilonDeg;
+  double eps_deg = NAN; ///< NAN: estimated from the data
+  std::string model = "disc";
+  double disc_scale = 0.0; ///< 0: from the sampling
   int leaf = 16;
   bool negative = false, flat = true;
 };
 
-/** -epsilon, -leaf, -negative, -flat / -tree. */
+bool
+parseSearch(int argc, char** argv, Options& o);
+
+/** -model, -disc-scale, -epsilon, then parseSearch. */
 bool
 parseNumbers(int argc, char** argv, Options& o)
 {
+  // -epsilon alone chooses the epsilon model (it means nothing to discs).
+  const bool given_model = find_argument(argc, argv, "-model") >= 0;
+  if (given_model)
+    parse_argument(argc, argv, "-model", o.model);
+  else if (find_argument(argc, argv, "-epsilon") >= 0)
+    o.model = "epsilon";
+  if (o.model != "disc" && o.model != "epsilon") {
+    print_error("-model must be disc or epsilon, got '%s'.\n", o.model.c_str());
+    return false;
+  }
+  if (find_argument(argc, argv, "-disc-scale") >= 0 &&
+      (parse_argument(argc, argv, "-disc-scale", o.disc_scale) < 0 ||
+       !std::isfinite(o.disc_scale) || !(o.disc_scale > 0.0))) {
+    print_error("-disc-scale needs a positive number.\n");
+    return false;
+  }
+  if (o.model == "disc" && find_argument(argc, argv, "-epsilon") >= 0) {
+    print_error("-epsilon is the bucket size of -model epsilon; with -model disc it would be "
+                "ignored: give one of them.\n");
+    return false;
+  }
+  if (o.model == "epsilon" && find_argument(argc, argv, "-disc-scale") >= 0) {
+    print_error("-disc-scale applies to -model disc only.\n");
+    return false;
+  }
   if (find_argument(argc, argv, "-epsilon") >= 0 &&
       parse_argument(argc, argv, "-epsilon", o.eps_deg) < 0) {
     print_error("-epsilon needs a number of degrees.\n");
     return false;
   }
+  if (find_argument(argc, argv, "-epsilon") < 0)
+    return parseSearch(argc, argv, o);
   if (!std::isfinite(o.eps_deg) || !(o.eps_deg > 0.0) || !(o.eps_deg <= 90.0)) {
     print_error("-epsilon %g is outside (0, 90] degrees.\n", o.eps_deg);
     return false;
@@ -78,6 +117,13 @@ parseNumbers(int argc, char** argv, Options& o)
                 o.eps_deg, pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
     return false;
   }
+  return parseSearch(argc, argv, o);
+}
+
+/** -leaf, -negative, -flat / -tree. */
+bool
+parseSearch(int argc, char** argv, Options& o)
+{
   if (find_argument(argc, argv, "-leaf") >= 0 && parse_argument(argc, argv, "-leaf", o.leaf) < 0) {
     print_error("-leaf needs a whole number.\n");
     return false;
@@ -99,7 +145,7 @@ bool
 parseOptions(int argc, char** argv, Options& o)
 {
   std::vector<std::string> files;
-  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf"},
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf", "-model", "-disc-scale"},
                                         {"-negative", "-flat", "-tree"}, files))
     return false;
   if (files.size() != 2) {
@@ -177,6 +223,18 @@ loadInput(const Options& o, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
   return true;
 }
 
+/** Epsilon from the sampling density (the decomposition's robust rule); 2 degrees when there
+ * are too few valid points to estimate it. */
+double
+estimatedEpsilonDegrees(const pcl::PointCloud<pcl::PointNormal>& cloud)
+{
+  const pcl_astar::CloudArrays arrays =
+      pcl_astar::uniquePositions(pcl_astar::toCloudArrays(cloud, cloud, nullptr, 3));
+  if (arrays.size() < 5)
+    return 2.0;
+  return pcl_astar::estimateEpsilon(arrays, pcl_astar::EpsilonRule::Robust).epsilon * 180.0 / M_PI;
+}
+
 /** The kept indices: the visible points (or, with -negative, the others). */
 bool
 filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cloud,
@@ -187,13 +245,24 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
   try {
     vis.setInputCloud(cloud);
     vis.setViewPoint(static_cast<float>(o.vx), static_cast<float>(o.vy), static_cast<float>(o.vz));
-    vis.setEpsilon(o.eps_deg * M_PI / 180.0);
     vis.setNegative(o.negative);
-    vis.setUseBoxTree(!o.flat);
     vis.setLeafSize(static_cast<std::size_t>(o.leaf));
     tt.tic();
-    print_highlight("Computing epsilon-visibility from (%g, %g, %g), epsilon %g deg, %s ", o.vx,
-                    o.vy, o.vz, o.eps_deg, o.flat ? "flat scan" : "box tree");
+    if (o.model == "disc") {
+      vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
+      vis.setDiscScale(o.disc_scale);
+      print_highlight("Computing disc visibility from (%g, %g, %g), disc radius %s ", o.vx, o.vy,
+                      o.vz, o.disc_scale > 0.0 ? (std::to_string(o.disc_scale) + " x d6").c_str()
+                                               : "from the sampling");
+    }
+    else {
+      const double eps_deg = std::isnan(o.eps_deg) ? estimatedEpsilonDegrees(*cloud) : o.eps_deg;
+      vis.setEpsilon(eps_deg * M_PI / 180.0);
+      vis.setUseBoxTree(!o.flat);
+      print_highlight("Computing epsilon-visibility from (%g, %g, %g), epsilon %g deg%s, %s ",
+                      o.vx, o.vy, o.vz, eps_deg, std::isnan(o.eps_deg) ? " (estimated)" : "",
+                      o.flat ? "flat scan" : "box tree");
+    }
     vis.filter(kept);
   }
   catch (const std::exception& e) {

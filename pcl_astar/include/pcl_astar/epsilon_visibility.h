@@ -3,6 +3,7 @@
  */
 #pragma once
 
+#include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <pcl/filters/filter_indices.h>
@@ -127,6 +128,32 @@ public:
     return leaf_size_;
   }
 
+  /** \brief The visibility model: the paper's epsilon-visibility (this class's default) or
+   * disc visibility (pcl::DiscVisibility's default; measured closer to exact visibility,
+   * docs/visibility.md). With discs, epsilon and the box-tree switch do not apply. */
+  void
+  setVisibilityModel(pcl_astar::core::VisibilityModel m)
+  {
+    model_ = m;
+  }
+  /** The visibility model. */
+  pcl_astar::core::VisibilityModel
+  getVisibilityModel() const
+  {
+    return model_;
+  }
+  /** \brief Disc radius scale, times the distance to the 6th neighbour (default 0: chosen from
+   * the sampling, pcl_astar::core::DiscModel::scaleFromSampling).
+   * \throws pcl::PCLException when negative or not finite */
+  void
+  setDiscScale(double scale);
+  /** The disc radius scale (0: from the sampling). */
+  double
+  getDiscScale() const
+  {
+    return disc_scale_;
+  }
+
   /** Points of the last call skipped for a non-finite position or a bad normal. */
   std::size_t
   getNumInvalidPoints() const
@@ -153,13 +180,47 @@ protected:
   applyFilter(Indices& indices) override;
 
 private:
+  /** The visible mask (input order of the arrays) from the chosen model. */
+  void
+  visibleMask(const std::vector<float>& positions,
+              const std::vector<float>& normals,
+              std::size_t n,
+              std::vector<std::uint8_t>& mask) const;
+
   NormalsConstPtr normals_;
   float viewpoint_[3] = {0.f, 0.f, 0.f};
+  pcl_astar::core::VisibilityModel model_ = pcl_astar::core::VisibilityModel::Epsilon;
+  double disc_scale_ = 0.0;
   double epsilon_ = 2.0 * M_PI / 180.0;
   bool use_box_tree_ = false;
   std::size_t leaf_size_ = 16;
   std::size_t num_invalid_ = 0;
   std::size_t num_renormalised_ = 0;
+};
+
+/** \brief Keeps the points of a cloud that are visible from a viewpoint under disc visibility:
+ * each sample an oriented disc of a radius that follows its local spacing, a point visible when
+ * no back disc lies between it and the viewpoint (pcl_astar::core::DiscVisibilityQuery). The
+ * same filter as pcl::EpsilonVisibility (indices, negative mode, invalid points, normals), with
+ * the model measured closer to exact visibility as its default.
+ * \code
+ * pcl::DiscVisibility<pcl::PointNormal> vis;
+ * vis.setInputCloud(cloud);
+ * vis.setViewPoint(0.f, 0.f, 0.f);
+ * pcl::Indices visible;
+ * vis.filter(visible);
+ * \endcode
+ */
+template <typename PointT, typename NormalT = PointT>
+class DiscVisibility : public EpsilonVisibility<PointT, NormalT> {
+public:
+  /** \param[in] extract_removed_indices keep the removed indices (getRemovedIndices) */
+  explicit DiscVisibility(bool extract_removed_indices = false)
+  : EpsilonVisibility<PointT, NormalT>(extract_removed_indices)
+  {
+    this->filter_name_ = "DiscVisibility";
+    this->setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
+  }
 };
 
 } // namespace pcl

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <pcl_astar/pcl_adaptor.h>
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/epsilon_visibility.h>
 
@@ -51,6 +53,42 @@ pcl::EpsilonVisibility<PointT, NormalT>::setLeafSize(std::size_t leaf_size)
 
 template <typename PointT, typename NormalT>
 void
+pcl::EpsilonVisibility<PointT, NormalT>::setDiscScale(double scale)
+{
+  if (!std::isfinite(scale) || scale < 0.0)
+    PCL_THROW_EXCEPTION(pcl::PCLException,
+                        "[pcl::" << filter_name_ << "::setDiscScale] the disc radius scale must "
+                        "be finite and >= 0 (0: from the sampling), got " << scale);
+  disc_scale_ = scale;
+}
+
+template <typename PointT, typename NormalT>
+void
+pcl::EpsilonVisibility<PointT, NormalT>::visibleMask(const std::vector<float>& positions,
+                                                     const std::vector<float>& normals,
+                                                     std::size_t n,
+                                                     std::vector<std::uint8_t>& mask) const
+{
+  const double x[3] = {viewpoint_[0], viewpoint_[1], viewpoint_[2]};
+  if (model_ == pcl_astar::core::VisibilityModel::Disc) {
+    pcl_astar::core::PointData<3> data(positions.data(), normals.data(), n, true, leaf_size_);
+    const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8),
+                                              disc_scale_);
+    pcl_astar::core::DiscVisibilityQuery<3> query(discs);
+    query.compute(x);
+    mask = query.visibleMask();
+    return;
+  }
+  pcl_astar::core::PointData<3> data(positions.data(), normals.data(), n, use_box_tree_,
+                                     leaf_size_);
+  pcl_astar::core::EpsilonVisibilityQuery<3> query(data, epsilon_);
+  query.compute(x, use_box_tree_ ? pcl_astar::core::QueryMethod::BoxTree
+                                 : pcl_astar::core::QueryMethod::FlatScan);
+  mask = query.visibleMask();
+}
+
+template <typename PointT, typename NormalT>
+void
 pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
 {
   indices.clear();
@@ -77,13 +115,8 @@ pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
 
   std::vector<std::uint8_t> visible(input_->size(), 0);
   try {
-    pcl_astar::core::PointData<3> data(arrays.positions.data(), arrays.normals.data(),
-                                       arrays.size(), use_box_tree_, leaf_size_);
-    pcl_astar::core::EpsilonVisibilityQuery<3> query(data, epsilon_);
-    const double x[3] = {viewpoint_[0], viewpoint_[1], viewpoint_[2]};
-    query.compute(x, use_box_tree_ ? pcl_astar::core::QueryMethod::BoxTree
-                                   : pcl_astar::core::QueryMethod::FlatScan);
-    const auto& mask = query.visibleMask();
+    std::vector<std::uint8_t> mask;
+    visibleMask(arrays.positions, arrays.normals, arrays.size(), mask);
     for (std::size_t j = 0; j < mask.size(); ++j)
       if (mask[j])
         visible[static_cast<std::size_t>(arrays.cloud_index[j])] = 1;
