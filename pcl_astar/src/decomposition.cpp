@@ -13,6 +13,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <tuple>
 #include <stdexcept>
 #include <string>
 
@@ -696,6 +698,60 @@ StarDecomposer<D>::accept(const std::array<double, D>& x,
 
 template <int D>
 void
+StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r,
+                                  const std::vector<std::uint32_t>& start,
+                                  const std::vector<std::int32_t>& seers) const
+{
+  // Every component grown from its guard's nearest visible point over the k-NN graph, through
+  // points the guard sees, nearest first (Dijkstra from all guards at once; ties to the lower
+  // guard): each is then one connected patch. Points no front reaches keep the closest guard
+  // that sees them.
+  const Neighbours& nb = models_->nb;
+  const std::size_t n = r.label.size(), k = nb.count;
+  using Item = std::tuple<float, std::int32_t, std::uint32_t>; // distance, guard, point
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (std::size_t g = 0; g < r.guards.size(); ++g) {
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t at = 0;
+    for (const std::uint32_t i : r.visible[g]) {
+      double d2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double d = pos_[i * D + j] - r.guards[g][j];
+        d2 += d * d;
+      }
+      if (d2 < best) {
+        best = d2;
+        at = i;
+      }
+    }
+    if (!r.visible[g].empty())
+      heap.emplace(0.f, static_cast<std::int32_t>(g), at);
+  }
+  std::vector<std::int32_t> grown(n, -1);
+  auto sees = [&](std::int32_t g, std::uint32_t i) {
+    return std::binary_search(seers.begin() + start[i], seers.begin() + start[i + 1], g);
+  };
+  while (!heap.empty()) {
+    const auto [d, g, i] = heap.top();
+    heap.pop();
+    if (grown[i] >= 0)
+      continue;
+    grown[i] = g;
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::uint32_t o = nb.index[i * k + j];
+      if (grown[o] < 0 && sees(g, o))
+        heap.emplace(d + nb.distance[i * k + j], g, o);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (grown[i] >= 0 && grown[i] != r.label[i]) {
+      r.label[i] = grown[i];
+      ++r.relabelled;
+    }
+}
+
+template <int D>
+void
 StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
 {
   // Which guards see each point (ascending), as a compressed row per point.
@@ -716,6 +772,8 @@ StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
       for (const std::uint32_t i : r.visible[g])
         seers[fill[i]++] = static_cast<std::int32_t>(g);
   }
+  if (opt_.coherence_sweeps > 0)
+    growFromGuards(r, start, seers);
   // Sweeps (each from the previous labels, so the order of the points does not matter): a point
   // takes, among the guards that see it, the label most of its neighbours carry, keeping its
   // own on a tie; ties between others go to the lower guard.

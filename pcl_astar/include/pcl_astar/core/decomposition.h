@@ -221,6 +221,11 @@ private:
          std::vector<std::uint32_t>&& v,
          RunState& state,
          DecompositionResult<D>& r) const;
+  /** Step 5a: components grown from their guards over the k-NN graph, through seen points. */
+  void
+  growFromGuards(DecompositionResult<D>& r,
+                 const std::vector<std::uint32_t>& start,
+                 const std::vector<std::int32_t>& seers) const;
   /** Step 5: among the guards that see each point, the label of most of its neighbours. */
   void
   coherentLabels(DecompositionResult<D>& r) const;
