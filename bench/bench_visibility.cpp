@@ -9,6 +9,9 @@
  */
 #include "shapes.h"
 
+#include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/neighbours.h>
+
 #include <pcl_astar/core/visibility.h>
 
 #include <benchmark/benchmark.h>
@@ -136,6 +139,48 @@ BM_StreamingPass(benchmark::State& state)
                                           benchmark::Counter::kInvert);
 }
 
+/** One disc-visibility query (DiscVisibilityQuery) on the same shapes and guards: its cost
+ * against one epsilon query of the same run. The disc model (neighbours, radii) is built once,
+ * outside the timing, as the decomposition does. eps_deg is not used (kept so the rows line up
+ * with the epsilon queries'). */
+void
+BM_DiscQuery(benchmark::State& state)
+{
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const int id = static_cast<int>(state.range(2));
+  const Fixture& f = shape(id % 2, n);
+  static std::map<std::pair<int, std::size_t>, std::unique_ptr<DiscModel<3>>> models;
+  auto& model = models[{id % 2, n}];
+  if (!model)
+    model = std::make_unique<DiscModel<3>>(*f.data, nearestNeighbours(*f.data, 8));
+  DiscVisibilityQuery<3> q(*model);
+  std::vector<std::array<double, 3>> guards;
+  if (id == 0)
+    guards.push_back({1.0, 0.05, 0.1});
+  else if (id == 1)
+    guards.push_back({0.7, 0.6, 0.5});
+  else
+    for (std::size_t k = 0; k < 16; ++k) {
+      const std::size_t i = (k * 7919u) % f.samples.size();
+      std::array<double, 3> g;
+      for (int j = 0; j < 3; ++j)
+        g[j] = f.samples.pos[3 * i + j] - 1e-3 * f.samples.nrm[3 * i + j];
+      guards.push_back(g);
+    }
+  std::size_t visible = 0, k = 0;
+  for (const auto& g : guards)
+    visible += q.compute(g.data());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(q.compute(guards[k].data()));
+    k = (k + 1) % guards.size();
+  }
+  state.counters["ns_per_point"] = benchmark::Counter(
+      static_cast<double>(n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                          benchmark::Counter::kInvert);
+  state.counters["visible"] = static_cast<double>(visible) / static_cast<double>(n * guards.size());
+  state.counters["resolution"] = model->resolution();
+}
+
 void
 BM_BuildTree(benchmark::State& state)
 {
@@ -160,6 +205,7 @@ args(benchmark::internal::Benchmark* b)
 BENCHMARK(BM_FlatScan)->Apply(args);
 BENCHMARK(BM_BoxTree)->Apply(args);
 BENCHMARK(BM_StreamingPass)->Apply(args);
+BENCHMARK(BM_DiscQuery)->Apply(args);
 BENCHMARK(BM_BuildTree)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 /** Console output plus a closing table of flat / tree time ratios from this same run. */
@@ -201,6 +247,13 @@ public:
       std::printf("  %-36s flat scan %7.1f M/s  streaming %7.1f M/s  flat / streaming time "
                   "%.1fx\n",
                   args.c_str(), n / f->second, n / st->second, f->second / st->second);
+    }
+    std::printf("\nDisc query against the epsilon flat scan (same run, same guards):\n");
+    for (const auto& [args, t] : times_) {
+      const auto f = t.find("BM_FlatScan"), d = t.find("BM_DiscQuery");
+      if (f != t.end() && d != t.end())
+        std::printf("  %-36s disc %10.1f us  flat %10.1f us  disc / flat time %.2fx\n",
+                    args.c_str(), d->second, f->second, d->second / f->second);
     }
   }
 
