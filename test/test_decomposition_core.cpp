@@ -426,10 +426,12 @@ TEST(StarDecomposer, PaperRuleAndEpsilonModelStayOneOptionAway)
   // under either model; the epsilon model's sets are its epsilon-visible sets.
   const auto boxes = pcl_astar::test::lShape();
   const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 8000, 3);
-  for (const VisibilityModel m : {VisibilityModel::Disc, VisibilityModel::Epsilon}) {
+  for (const int variant : {0, 1, 2}) { // discs with epsilon candidates, discs alone, epsilon
+    const VisibilityModel m = variant == 2 ? VisibilityModel::Epsilon : VisibilityModel::Disc;
     DecompositionOptions opt;
     opt.epsilon = 3.0 * kDeg;
     opt.visibility = m;
+    opt.epsilon_candidates = variant == 0;
     opt.coherence_sweeps = 0;
     const auto r = decompose<3>(s, opt);
     EXPECT_EQ(r.covered, s.size()) << toString(m);

@@ -279,31 +279,38 @@ closedSurface(const PointData<D>& data, const Neighbours& nb, const Geometry<D>&
 }
 } // namespace
 
-/** A query of the chosen model: epsilon-visibility (with its method) or discs. */
+/** A query of the chosen model: epsilon-visibility (with its method) or discs; with discs and
+ * epsilon candidates, both, the epsilon one for expansion candidates (candidate = true). */
 template <int D>
 struct StarDecomposer<D>::Viewer {
   std::unique_ptr<EpsilonVisibilityQuery<D>> eps;
   std::unique_ptr<DiscQueryHolder<D>> disc;
   QueryMethod method = QueryMethod::FlatScan;
+  bool candidate = false; ///< the next calls are about an expansion candidate
+  bool
+  useEps() const
+  {
+    return eps && (!disc || candidate);
+  }
   std::size_t
   compute(const double* x)
   {
-    return eps ? eps->compute(x, method) : disc->compute(x);
+    return useEps() ? eps->compute(x, method) : disc->compute(x);
   }
   const std::vector<std::uint8_t>&
   visibleMask() const
   {
-    return eps ? eps->visibleMask() : disc->mask();
+    return useEps() ? eps->visibleMask() : disc->mask();
   }
   std::vector<std::uint32_t>
   visibleIndices() const
   {
-    return eps ? eps->visibleIndices() : disc->indices();
+    return useEps() ? eps->visibleIndices() : disc->indices();
   }
   bool
   nearestIsBackPoint() const
   {
-    return eps ? eps->nearestIsBackPoint() : disc->nearestIsBackPoint();
+    return useEps() ? eps->nearestIsBackPoint() : disc->nearestIsBackPoint();
   }
 };
 
@@ -319,7 +326,8 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
   buildGeometry(data_, opt_, threads_, models_->nb, models_->geo);
   models_->closed = closedSurface(data_, models_->nb, models_->geo);
   const bool disc = opt_.visibility == VisibilityModel::Disc;
-  if (!disc) {
+  hybrid_ = disc && opt_.epsilon_candidates && data_.size() > 0;
+  if (!disc || hybrid_) {
     // Each concurrent query holds the per-bucket minima of the whole grid: with a tiny
     // epsilon, fewer queries run at once so that their sum stays within the budget (the
     // result does not depend on the thread count).
@@ -333,7 +341,7 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
     auto v = std::make_unique<Viewer>();
     if (disc && data_.size() > 0)
       v->disc = std::make_unique<DiscQueryHolder<D>>(models_->geo);
-    else {
+    if (!v->disc || hybrid_) {
       v->eps = std::make_unique<EpsilonVisibilityQuery<D>>(data_, opt_.epsilon);
       v->method = opt_.method;
     }
@@ -430,6 +438,7 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
     }
     ++ran;
     Viewer& q = *queries_pool_[static_cast<std::size_t>(t)];
+    q.candidate = true;
     const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data());
     // A candidate that lost the point the guard must keep, or that is outside the shape (its
     // nearest sample faces it: the kernel of a partial visible set can reach through parts of
@@ -443,6 +452,7 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
       b.candidate = static_cast<std::size_t>(c);
       b.set = q.visibleIndices();
     }
+    q.candidate = false;
   }
   queries_ += ran;
   refused_outside_ += refused;
@@ -520,8 +530,11 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
         taken = true;
         break;
       }
-    if (!taken)
+    if (!taken) {
+      queries_pool_[0]->candidate = true;
       visibleSet(x.data(), v);
+      queries_pool_[0]->candidate = false;
+    }
     ++rounds_;
     const double gain = static_cast<double>(v.size()) - static_cast<double>(current);
     if (opt_.expansion == Expansion::Limited && !(gain > min_gain))
@@ -561,7 +574,23 @@ StarDecomposer<D>::run()
       state.seed_points.push_back(seed_point);
       state.seed_sets.push_back(v); // before expansion: a lower-bound candidate for free
     }
-    expand(x, v, state.rng, seed_point);
+    if (hybrid_) {
+      // Expansion scored by epsilon-visibility; the guard keeps its move only if, under discs,
+      // it still sees its seed and sees at least what its start saw.
+      const std::array<double, D> x0 = x;
+      std::vector<std::uint32_t> v0 = v;
+      expand(x, v, state.rng, seed_point);
+      if (x != x0) {
+        visibleSet(x.data(), v);
+        if (v.size() < v0.size() || !std::binary_search(v.begin(), v.end(), seed_point)) {
+          x = x0;
+          v.swap(v0);
+          ++hybrid_reverts_;
+        }
+      }
+    }
+    else
+      expand(x, v, state.rng, seed_point);
     accept(x, std::move(v), state, r);
     v.clear();
     if (opt_.progress)

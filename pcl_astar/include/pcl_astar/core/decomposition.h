@@ -53,6 +53,10 @@ struct DecompositionOptions {
   double disc_scale = 0.0;
   /** A disc within this many radii in front of a point does not hide it, >= 0. */
   double disc_touch = DiscModel<3>::kDefaultTouch;
+  /** With disc visibility: score expansion candidates by epsilon-visibility (several times
+   * cheaper), then keep a move only if, under discs, the guard still sees its seed and at least
+   * as much as from its start. Coverage and assignment stay on discs. */
+  bool epsilon_candidates = true;
   /** Refuse starts that the winding number (WindingNumber) puts outside the shape, and
    * expansion moves it does not put inside (outside, or too near the surface to tell). Needs
    * D = 2 or 3 and PointData with its box tree; ignored otherwise, and for points that do not
@@ -259,6 +263,8 @@ private:
   std::unique_ptr<Models> models_;
   std::vector<std::unique_ptr<Viewer>> queries_pool_;
   std::size_t refused_outside_ = 0;
+  bool hybrid_ = false;            ///< disc visibility with epsilon candidates
+  std::size_t hybrid_reverts_ = 0; ///< moves undone because discs saw less
   /** Whether the inside test refuses \a x: outside the shape, or (\a strict, for expansion
    * moves, which should go deeper than a start) too near the surface to tell. */
   bool
