@@ -264,6 +264,20 @@ public:
   {
     return params_.visibility;
   }
+  /** \brief With disc visibility, score expansion candidates by epsilon-visibility and keep a
+   * move only if discs confirm it (default off; about half the time, more coherent components,
+   * less truly seen worst components: pcl_astar::core::DecompositionOptions::epsilon_candidates). */
+  void
+  setEpsilonCandidates(bool on)
+  {
+    params_.epsilon_candidates = on;
+  }
+  /** Whether expansion candidates are scored by epsilon-visibility. */
+  bool
+  getEpsilonCandidates() const
+  {
+    return params_.epsilon_candidates;
+  }
   /** \brief Refuse guards the winding number puts outside the shape (default on). */
   void
   setInsideTest(bool on)
@@ -432,6 +446,7 @@ private:
     pcl_astar::core::VisibilityModel visibility = pcl_astar::core::VisibilityModel::Disc;
     bool inside_test = true;
     std::size_t coherence_sweeps = 8;
+    bool epsilon_candidates = false;
   };
   /** The core's options for one run at \a epsilon. */
   pcl_astar::core::DecompositionOptions

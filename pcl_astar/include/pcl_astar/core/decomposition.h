@@ -55,8 +55,11 @@ struct DecompositionOptions {
   double disc_touch = DiscModel<3>::kDefaultTouch;
   /** With disc visibility: score expansion candidates by epsilon-visibility (several times
    * cheaper), then keep a move only if, under discs, the guard still sees its seed and at least
-   * as much as from its start. Coverage and assignment stay on discs. */
-  bool epsilon_candidates = true;
+   * as much as from its start. Coverage and assignment stay on discs. Off by default: on the
+   * shared models it halved the time and made components more coherent, but their worst
+   * components were less truly seen (horse 0.07 against 0.97, one guard outside the mesh);
+   * docs/benchmarks.md. */
+  bool epsilon_candidates = false;
   /** Refuse starts that the winding number (WindingNumber) puts outside the shape, and
    * expansion moves it does not put inside (outside, or too near the surface to tell). Needs
    * D = 2 or 3 and PointData with its box tree; ignored otherwise, and for points that do not

@@ -135,6 +135,7 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.visibility = params_.visibility;
   opt.inside_test = params_.inside_test;
   opt.coherence_sweeps = params_.coherence_sweeps;
+  opt.epsilon_candidates = params_.epsilon_candidates;
   return opt;
 }
 
