@@ -59,17 +59,12 @@ shape(int id, std::size_t n)
   return it->second;
 }
 
-void
-query(benchmark::State& state, QueryMethod method)
+/** The guards of a shape: shape 0/1 one interior point; shapes 2/3 (torus / staircase again)
+ * 16 samples of the cloud moved 1e-3 inward along their normal, as the decomposition loop does
+ * (Algorithm 6.1 starts every guard at a point of P). */
+std::vector<std::array<double, 3>>
+guardsOf(int id, const Fixture& f)
 {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  const double eps = static_cast<double>(state.range(1)) * M_PI / 180.0;
-  const int id = static_cast<int>(state.range(2));
-  const Fixture& f = shape(id % 2, n);
-  EpsilonVisibilityQuery<3> q(*f.data, eps);
-  // Guards: shape 0/1 use one interior point; shapes 2/3 (torus / staircase again) use 16
-  // samples of the cloud moved 1e-3 inward along their normal, as the decomposition loop does
-  // (Algorithm 6.1 starts every guard at a point of P).
   std::vector<std::array<double, 3>> guards;
   if (id == 0)
     guards.push_back({1.0, 0.05, 0.1});
@@ -83,6 +78,18 @@ query(benchmark::State& state, QueryMethod method)
         g[j] = f.samples.pos[3 * i + j] - 1e-3 * f.samples.nrm[3 * i + j];
       guards.push_back(g);
     }
+  return guards;
+}
+
+void
+query(benchmark::State& state, QueryMethod method)
+{
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const double eps = static_cast<double>(state.range(1)) * M_PI / 180.0;
+  const int id = static_cast<int>(state.range(2));
+  const Fixture& f = shape(id % 2, n);
+  EpsilonVisibilityQuery<3> q(*f.data, eps);
+  const std::vector<std::array<double, 3>> guards = guardsOf(id, f);
   std::size_t visible = 0, examined = 0, k = 0;
   for (const auto& g : guards) { // warm the scratch buffers and count
     visible += q.compute(g.data(), method);
@@ -154,19 +161,7 @@ BM_DiscQuery(benchmark::State& state)
   if (!model)
     model = std::make_unique<DiscModel<3>>(*f.data, nearestNeighbours(*f.data, 8));
   DiscVisibilityQuery<3> q(*model);
-  std::vector<std::array<double, 3>> guards;
-  if (id == 0)
-    guards.push_back({1.0, 0.05, 0.1});
-  else if (id == 1)
-    guards.push_back({0.7, 0.6, 0.5});
-  else
-    for (std::size_t k = 0; k < 16; ++k) {
-      const std::size_t i = (k * 7919u) % f.samples.size();
-      std::array<double, 3> g;
-      for (int j = 0; j < 3; ++j)
-        g[j] = f.samples.pos[3 * i + j] - 1e-3 * f.samples.nrm[3 * i + j];
-      guards.push_back(g);
-    }
+  const std::vector<std::array<double, 3>> guards = guardsOf(id, f);
   std::size_t visible = 0, k = 0;
   for (const auto& g : guards)
     visible += q.compute(g.data());

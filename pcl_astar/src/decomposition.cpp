@@ -783,10 +783,10 @@ template <int D>
 void
 StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
 {
-  // Which guards see each point (ascending), as a compressed row per point.
-  const Neighbours& nb = models_->nb;
+  // Which guards see each point (ascending), as a compressed row per point; then the
+  // components grown from their guards, the majority sweeps and the stray pieces.
   const std::size_t n = r.label.size();
-  if (nb.count == 0 || n == 0)
+  if (models_->nb.count == 0 || n == 0)
     return;
   std::vector<std::uint32_t> start(n + 1, 0);
   for (const auto& set : r.visible)
@@ -803,11 +803,22 @@ StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
   }
   if (opt_.coherence_sweeps > 0)
     growFromGuards(r, start, seers);
-  // Sweeps (each from the previous labels, so the order of the points does not matter): a point
+  majoritySweeps(r, start, seers);
+  strayPieceSweeps(r, start, seers);
+}
+
+template <int D>
+void
+StarDecomposer<D>::majoritySweeps(DecompositionResult<D>& r,
+                                  const std::vector<std::uint32_t>& start,
+                                  const std::vector<std::int32_t>& seers) const
+{
+  // Each sweep from the previous labels, so the order of the points does not matter: a point
   // takes, among the guards that see it, the label most of its neighbours carry, keeping its
   // own on a tie; ties between others go to the lower guard.
+  const Neighbours& nb = models_->nb;
+  const std::size_t n = r.label.size(), k = nb.count;
   std::vector<std::int32_t> next(r.label);
-  const std::size_t k = nb.count;
   for (std::size_t sweep = 0; sweep < opt_.coherence_sweeps; ++sweep) {
     std::size_t changed = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : changed) if (threads_ > 1)
@@ -843,8 +854,19 @@ StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
     if (changed == 0)
       break;
   }
-  // Then the stray pieces: a point outside its label's main piece takes, among the guards that
-  // see it, the label most of its neighbours in their own main piece carry.
+}
+
+template <int D>
+void
+StarDecomposer<D>::strayPieceSweeps(DecompositionResult<D>& r,
+                                    const std::vector<std::uint32_t>& start,
+                                    const std::vector<std::int32_t>& seers) const
+{
+  // A point outside its label's main piece takes, among the guards that see it, the label most
+  // of its neighbours in their own main piece carry; the coherence is measured on the way.
+  const Neighbours& nb = models_->nb;
+  const std::size_t n = r.label.size(), k = nb.count;
+  std::vector<std::int32_t> next(r.label);
   std::vector<std::uint8_t> in_main;
   r.coherence = mainPieces(r.label, nb, in_main);
   for (std::size_t round = 0; round < opt_.coherence_sweeps && r.coherence < 1.0; ++round) {

@@ -320,40 +320,47 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
       if (range(f, lo, hi))
         hit = rasteriseFace(map, f, lo, hi, u, n, nu, r2) || hit;
   }
-  if (!hit) {
-    // Between pixel centres: it hides, from its centre on, its own pixel, and when its bounding
-    // box spans a few pixels (a disc seen edge-on, or far away), those too, so that a row of
-    // such discs leaves no gap.
-    const auto d2 = static_cast<float>(u2);
-    float& own_pixel = map.depth2[pixelOf(map, u)];
-    own_pixel = std::min(own_pixel, d2);
-    if (inside_one_face) {
-      std::size_t count = 1;
-      for (int m = 0; m < F; ++m)
-        count *= static_cast<std::size_t>(hi[m] - lo[m] + 1);
-      if (count <= 4) {
-        int idx[F];
-        for (int m = 0; m < F; ++m)
-          idx[m] = lo[m];
-        float* face = map.depth2.data() + static_cast<std::size_t>(own) * map.face_pixels;
-        for (;;) {
-          std::size_t pixel = 0, stride = 1;
-          for (int m = 0; m < F; ++m) {
-            pixel += static_cast<std::size_t>(idx[m]) * stride;
-            stride *= static_cast<std::size_t>(R);
-          }
-          face[pixel] = std::min(face[pixel], d2);
-          int m = 0;
-          while (m < F && idx[m] == hi[m]) {
-            idx[m] = lo[m];
-            ++m;
-          }
-          if (m == F)
-            break;
-          ++idx[m];
-        }
-      }
+  if (!hit)
+    markBetweenCentres(map, inside_one_face ? own : -1, lo, hi, u, u2);
+}
+
+template <int D>
+void
+DiscVisibilityQuery<D>::markBetweenCentres(Map& map, int face, const int* lo, const int* hi, const double* u, double u2)
+{
+  // A disc between pixel centres hides, from its centre on, its own pixel, and when its bounding
+  // box on its one face spans a few pixels (a disc seen edge-on, or far away), those too, so
+  // that a row of such discs leaves no gap.
+  const int R = map.resolution;
+  const auto d2 = static_cast<float>(u2);
+  float& own_pixel = map.depth2[pixelOf(map, u)];
+  own_pixel = std::min(own_pixel, d2);
+  if (face < 0)
+    return;
+  std::size_t count = 1;
+  for (int m = 0; m < F; ++m)
+    count *= static_cast<std::size_t>(hi[m] - lo[m] + 1);
+  if (count > 4)
+    return;
+  int idx[F];
+  for (int m = 0; m < F; ++m)
+    idx[m] = lo[m];
+  float* pixels = map.depth2.data() + static_cast<std::size_t>(face) * map.face_pixels;
+  for (;;) {
+    std::size_t pixel = 0, stride = 1;
+    for (int m = 0; m < F; ++m) {
+      pixel += static_cast<std::size_t>(idx[m]) * stride;
+      stride *= static_cast<std::size_t>(R);
     }
+    pixels[pixel] = std::min(pixels[pixel], d2);
+    int m = 0;
+    while (m < F && idx[m] == hi[m]) {
+      idx[m] = lo[m];
+      ++m;
+    }
+    if (m == F)
+      break;
+    ++idx[m];
   }
 }
 

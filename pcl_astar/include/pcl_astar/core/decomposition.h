@@ -236,6 +236,17 @@ private:
   /** Step 5: among the guards that see each point, the label of most of its neighbours. */
   void
   coherentLabels(DecompositionResult<D>& r) const;
+  /** Step 5b: a point takes its neighbours' majority label among the guards that see it. */
+  void
+  majoritySweeps(DecompositionResult<D>& r,
+                 const std::vector<std::uint32_t>& start,
+                 const std::vector<std::int32_t>& seers) const;
+  /** Step 5c: points outside their label's main piece join a neighbouring main piece whose
+   * guard sees them; sets the coherence. */
+  void
+  strayPieceSweeps(DecompositionResult<D>& r,
+                   const std::vector<std::uint32_t>& start,
+                   const std::vector<std::int32_t>& seers) const;
   /** Step 6: the greedy lower bound (Section 7). */
   void
   lowerBound(RunState& state, DecompositionResult<D>& r);

@@ -222,6 +222,10 @@ private:
   /** Rasterise the disc at storage position i (u = p_i - x, nu = n_i . u) into \a map. */
   void
   rasterise(Map& map, std::size_t i, const double* u, double nu);
+  /** A disc that covered no pixel centre: its own pixel, and on its one \a face (-1: it
+   * straddles faces) the pixels [lo, hi] when they are at most four. */
+  void
+  markBetweenCentres(Map& map, int face, const int* lo, const int* hi, const double* u, double u2);
   /** Rasterise into face f of \a map the pixels [lo, hi] (per face coordinate); true when one
    * was hit. */
   bool
