@@ -21,6 +21,78 @@ faceAxis(int a, int m)
   return m < a ? m : m + 1;
 }
 
+/** One row of pixels of a cube-map face: rays w = w0 + c e_b0 through the pixel centres
+ * c = (k + 0.5) scale - 1, with n.w = alpha + beta c for the disc's normal n. */
+template <int D>
+struct FaceRow {
+  const double* w0;
+  double w0w0, alpha, beta;
+  int b0;
+  double scale;
+  float* pixels; ///< the row's first pixel
+};
+
+/** A disc wholly in front of the face: its footprint on the row is one interval of c, the
+ * roots of |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with G0 = nu w0 - alpha
+ * u and G1 = nu e_b0 - beta u. Keeps the nearest depth in pixels [first, last]; true if any. */
+template <int D>
+bool
+spanRow(const FaceRow<D>& row, int first, int last, const double* u, double nu, double r2)
+{
+  double g00 = 0.0, g01 = 0.0, g11 = 0.0;
+  for (int j = 0; j < D; ++j) {
+    const double g0 = nu * row.w0[j] - row.alpha * u[j];
+    const double g1 = (j == row.b0 ? nu : 0.0) - row.beta * u[j];
+    g00 += g0 * g0;
+    g01 += g0 * g1;
+    g11 += g1 * g1;
+  }
+  const double A = g11 - r2 * row.beta * row.beta, B = 2.0 * (g01 - r2 * row.alpha * row.beta),
+               C = g00 - r2 * row.alpha * row.alpha;
+  const double disc = B * B - 4.0 * A * C;
+  if (!(A > 0.0 && disc >= 0.0))
+    return false;
+  const double root = std::sqrt(disc);
+  const double c0 = (-B - root) / (2.0 * A), c1 = (-B + root) / (2.0 * A);
+  // pixel centres (k + 0.5) scale - 1 within [c0, c1]
+  first = std::max(first, static_cast<int>(std::ceil((c0 + 1.0) / row.scale - 0.5)));
+  last = std::min(last, static_cast<int>(std::floor((c1 + 1.0) / row.scale - 0.5)));
+  for (int k = first; k <= last; ++k) {
+    const double c = (k + 0.5) * row.scale - 1.0;
+    const double nw = row.alpha + row.beta * c;
+    const float d2 = static_cast<float>(nu * nu * (row.w0w0 + c * c) / (nw * nw));
+    float& z = row.pixels[k];
+    z = std::min(z, d2);
+  }
+  return first <= last;
+}
+
+/** Any other disc: each pixel's ray against the disc's plane and radius. */
+template <int D>
+bool
+pixelRow(const FaceRow<D>& row, int first, int last, const double* u, double nu, double r2)
+{
+  bool hit = false;
+  for (int k = first; k <= last; ++k) {
+    const double c = (k + 0.5) * row.scale - 1.0;
+    const double nw = row.alpha + row.beta * c;
+    if (!(nw * nu > 0.0)) // the plane is met behind the viewpoint, or never
+      continue;
+    const double lambda = nu / nw;
+    double e2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      const double e = lambda * (row.w0[j] + (j == row.b0 ? c : 0.0)) - u[j];
+      e2 += e * e;
+    }
+    if (e2 <= r2) {
+      float& z = row.pixels[k];
+      z = std::min(z, static_cast<float>(lambda * lambda * (row.w0w0 + c * c)));
+      hit = true;
+    }
+  }
+  return hit;
+}
+
 } // namespace
 
 template <int D>
@@ -166,7 +238,7 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
   const double scale = 2.0 / R;
   float* face = map.depth2.data() + static_cast<std::size_t>(f) * map.face_pixels;
   // The disc wholly in front of the face (its ball beyond the plane y_a = 0): along each row of
-  // pixels its footprint is one interval, the roots of a quadratic; else pixel by pixel.
+  // pixels its footprint is one interval (spanRow); else pixel by pixel (pixelRow).
   const bool in_front = sigma * u[a] > std::sqrt(r2);
   const int b0 = faceAxis(a, 0);
   bool hit = false;
@@ -192,57 +264,9 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
     double alpha = 0.0;
     for (int j = 0; j < D; ++j)
       alpha += n[j] * w0[j];
-    const double beta = n[b0];
-    int first = lo[0], last = hi[0];
-    if (in_front) {
-      // |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with G0 = nu w0 - alpha u,
-      // G1 = nu e_b0 - beta u.
-      double g00 = 0.0, g01 = 0.0, g11 = 0.0;
-      for (int j = 0; j < D; ++j) {
-        const double g0 = nu * w0[j] - alpha * u[j];
-        const double g1 = (j == b0 ? nu : 0.0) - beta * u[j];
-        g00 += g0 * g0;
-        g01 += g0 * g1;
-        g11 += g1 * g1;
-      }
-      const double A = g11 - r2 * beta * beta, B = 2.0 * (g01 - r2 * alpha * beta),
-                   C = g00 - r2 * alpha * alpha;
-      const double disc = B * B - 4.0 * A * C;
-      if (A > 0.0 && disc >= 0.0) {
-        const double root = std::sqrt(disc);
-        const double c0 = (-B - root) / (2.0 * A), c1 = (-B + root) / (2.0 * A);
-        // pixel centres (k + 0.5) scale - 1 within [c0, c1]
-        first = std::max(first, static_cast<int>(std::ceil((c0 + 1.0) / scale - 0.5)));
-        last = std::min(last, static_cast<int>(std::floor((c1 + 1.0) / scale - 0.5)));
-        for (int k = first; k <= last; ++k) {
-          const double c = (k + 0.5) * scale - 1.0;
-          const double nw = alpha + beta * c;
-          const float d2 = static_cast<float>(nu * nu * (w0w0 + c * c) / (nw * nw));
-          float& z = face[row + static_cast<std::size_t>(k)];
-          z = std::min(z, d2);
-        }
-        hit = hit || first <= last;
-      }
-    }
-    else {
-      for (int k = first; k <= last; ++k) {
-        const double c = (k + 0.5) * scale - 1.0;
-        const double nw = alpha + beta * c;
-        if (!(nw * nu > 0.0)) // the plane is met behind the viewpoint, or never
-          continue;
-        const double lambda = nu / nw;
-        double e2 = 0.0;
-        for (int j = 0; j < D; ++j) {
-          const double e = lambda * (w0[j] + (j == b0 ? c : 0.0)) - u[j];
-          e2 += e * e;
-        }
-        if (e2 <= r2) {
-          float& z = face[row + static_cast<std::size_t>(k)];
-          z = std::min(z, static_cast<float>(lambda * lambda * (w0w0 + c * c)));
-          hit = true;
-        }
-      }
-    }
+    const FaceRow<D> line{w0, w0w0, alpha, n[b0], b0, scale, face + row};
+    hit = (in_front ? spanRow(line, lo[0], hi[0], u, nu, r2)
+                    : pixelRow(line, lo[0], hi[0], u, nu, r2)) || hit;
     int m = 1;
     while (m < F && idx[m] == hi[m]) {
       idx[m] = lo[m];
