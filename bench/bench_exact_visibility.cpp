@@ -14,7 +14,14 @@
  * Prints a Markdown table.
  *
  *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
- *                          [--dump DIR] [--expand none|limited|full]
+ *                          [--dump DIR] [--expand none|limited|full] [--visibility disc|epsilon]
+ *                          [--sample N] [--disc-scales s,...] [--touch t] [--occluders back|all]
+ *                          [--resolution R]
+ * --visibility: the decomposition's model (default disc). --sample N: N points uniform on the
+ * triangles (face normals) instead of the vertices. --disc-scales: the disc radius scales whose
+ * precision / recall go to stderr (0, the default: from the sampling; the table shows the
+ * first). --touch, --occluders, --resolution: the DiscModel settings. With the environment
+ * variable PERVIEW set, precision and recall per viewpoint go to stderr too.
  * --dump writes, per model, DIR/<model>.pcd (the points, x y z) and DIR/<model>_eval.txt (the
  * viewpoints, the targets, exact visibility and our prediction at the estimated epsilon, and
  * our time per query), for bench/hpr_compare.py to run Open3D's hidden point removal on the
