@@ -5,6 +5,7 @@
  */
 #include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/guard_cover.h>
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/core/winding_number.h>
@@ -40,6 +41,34 @@ toString(Expansion e)
 }
 
 const char*
+toString(Start s)
+{
+  switch (s) {
+  case Start::Surface:
+    return "surface";
+  case Start::Deep:
+    return "deep";
+  case Start::Medial:
+    return "medial";
+  }
+  return "?";
+}
+
+const char*
+toString(Refinement r)
+{
+  switch (r) {
+  case Refinement::None:
+    return "none";
+  case Refinement::Prune:
+    return "prune";
+  case Refinement::Cover:
+    return "cover";
+  }
+  return "?";
+}
+
+const char*
 toString(VisibilityModel m)
 {
   return m == VisibilityModel::Disc ? "disc" : "epsilon";
@@ -68,6 +97,11 @@ DecompositionOptions::validate() const
          std::to_string(disc_scale));
   if (!std::isfinite(disc_touch) || disc_touch < 0.0)
     fail("disc_touch must be finite and >= 0, got " + std::to_string(disc_touch));
+  if (!std::isfinite(refine_seconds) || refine_seconds < 0.0)
+    fail("refine_seconds must be finite and >= 0 (0: no limit), got " +
+         std::to_string(refine_seconds));
+  if (pool_size > (std::size_t(1) << 24))
+    fail("pool_size must be at most 16777216, got " + std::to_string(pool_size));
 }
 
 namespace {
@@ -570,10 +604,6 @@ StarDecomposer<D>::run()
       state.seen[seed_point] = 1; // cannot happen (a guard at a point sees it); no loop
       continue;
     }
-    if (opt_.lower_bound_samples > 0) {
-      state.seed_points.push_back(seed_point);
-      state.seed_sets.push_back(v); // before expansion: a lower-bound candidate for free
-    }
     if (hybrid_) {
       // Expansion scored by epsilon-visibility; the guard keeps its move only if, under discs,
       // it still sees its seed and sees at least what its start saw.
@@ -598,6 +628,10 @@ StarDecomposer<D>::run()
   }
   r.coverage = static_cast<double>(r.covered) / static_cast<double>(n);
   r.seconds_guards = since(t0);
+  r.guards_placed = r.guards.size();
+  t0 = Clock::now();
+  refine(r);
+  r.seconds_refine = since(t0);
   t0 = Clock::now();
   coherentLabels(r);
   r.seconds_assign = since(t0); // the closest-guard assignment is kept up to date by accept()
@@ -612,7 +646,7 @@ StarDecomposer<D>::run()
   r.refused_outside = refused_outside_;
   t0 = Clock::now();
   if (opt_.lower_bound_samples > 0)
-    lowerBound(state, r);
+    lowerBound(r);
   r.seconds_lower_bound = since(t0);
   r.queries = queries_;
   r.kernels = kernels_;
@@ -639,6 +673,13 @@ StarDecomposer<D>::pickSeed(RunState& state, std::uint32_t& seed_point) const
 
 template <int D>
 bool
+StarDecomposer<D>::seesSeed(const Viewer& q, std::uint32_t seed, const std::vector<std::uint32_t>& v) const
+{
+  return std::binary_search(v.begin(), v.end(), seed) && !q.nearestIsBackPoint();
+}
+
+template <int D>
+bool
 StarDecomposer<D>::deepStart(std::uint32_t seed_point,
                              std::array<double, D>& x,
                              std::vector<std::uint32_t>& v)
@@ -653,8 +694,46 @@ StarDecomposer<D>::deepStart(std::uint32_t seed_point,
     if (models_->geo.winding->classify(x.data()) != Inside::Yes)
       return false;
     visibleSet(x.data(), v);
-    return std::binary_search(v.begin(), v.end(), seed_point) &&
-           !queries_pool_[0]->nearestIsBackPoint();
+    return seesSeed(*queries_pool_[0], seed_point, v);
+  }
+  else
+    return false;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::medialPoint(std::uint32_t i,
+                               std::array<double, D>& x,
+                               std::vector<std::pair<float, std::uint32_t>>& scratch) const
+{
+  // The inward ball, its wall the samples within two neighbour distances (as deepStart's depth):
+  // a centre nearer the surface than that is left to deepStart.
+  const Neighbours& nb = models_->nb;
+  if (!models_->closed || nb.count == 0)
+    return false;
+  const double wall = 2.0 * nb.kth(i, std::min<std::size_t>(8, nb.count));
+  const double r = inwardBall(data_, pos_ + std::size_t(i) * D, nrm_ + std::size_t(i) * D, wall,
+                              0.5 * diagonal_, scratch);
+  if (!(r > wall))
+    return false;
+  for (int j = 0; j < D; ++j)
+    x[j] = pos_[i * D + j] - r * nrm_[i * D + j];
+  return true;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::medialStart(std::uint32_t seed_point,
+                               std::array<double, D>& x,
+                               std::vector<std::uint32_t>& v)
+{
+  if constexpr (Geometry<D>::kSupported) {
+    if (!models_->geo.winding || !medialPoint(seed_point, x, ball_scratch_))
+      return false;
+    if (models_->geo.winding->classify(x.data()) != Inside::Yes)
+      return false;
+    visibleSet(x.data(), v);
+    return seesSeed(*queries_pool_[0], seed_point, v);
   }
   else
     return false;
@@ -675,7 +754,9 @@ StarDecomposer<D>::startGuard(std::uint32_t seed_point,
   // On a closed surface the winding number can look deeper: first try two neighbour distances
   // inside, where it decides; taken only when it says inside and the start sees its seed (a
   // start that deep is not at the mercy of the sample's own tangent plane).
-  if (deepStart(seed_point, x, v))
+  if (opt_.start == Start::Medial && medialStart(seed_point, x, v))
+    return true;
+  if (opt_.start != Start::Surface && deepStart(seed_point, x, v))
     return true;
   const double offset = opt_.guard_offset * diagonal_;
   for (const double depth : {1.0, 0.1, 0.01, 0.0}) {
@@ -723,6 +804,116 @@ StarDecomposer<D>::accept(const std::array<double, D>& x,
   }
   r.guards.push_back(x);
   r.visible.push_back(std::move(v));
+}
+
+template <int D>
+void
+StarDecomposer<D>::closestLabels(DecompositionResult<D>& r) const
+{
+  const std::size_t n = r.label.size();
+  std::vector<double> best_d2(n, std::numeric_limits<double>::infinity());
+  r.label.assign(n, -1);
+  r.covered = 0;
+  for (std::size_t g = 0; g < r.guards.size(); ++g)
+    for (const std::uint32_t i : r.visible[g]) {
+      double d2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double d = pos_[i * D + j] - r.guards[g][j];
+        d2 += d * d;
+      }
+      r.covered += r.label[i] < 0;
+      if (d2 < best_d2[i]) {
+        best_d2[i] = d2;
+        r.label[i] = static_cast<std::int32_t>(g);
+      }
+    }
+  r.coverage = n ? static_cast<double>(r.covered) / static_cast<double>(n) : 0.0;
+}
+
+template <int D>
+void
+StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
+                                  std::vector<std::vector<std::uint32_t>>& sets,
+                                  Clock::time_point t0)
+{
+  // pool_size distinct random sample points (their own random stream: the loop's draws stay
+  // as they were), in batches of a few per thread so that a time budget can stop between them.
+  const std::size_t n = data_.size(), m = std::min(n, opt_.pool_size);
+  std::uint64_t prng = opt_.seed ^ 0x9E3779B97F4A7C15ull;
+  std::vector<std::uint32_t> pts(n);
+  for (std::size_t i = 0; i < n; ++i)
+    pts[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < m; ++i)
+    std::swap(pts[i], pts[i + randomBelow(prng, n - i)]);
+  const std::size_t batch = 8 * static_cast<std::size_t>(threads_);
+  for (std::size_t b0 = 0; b0 < m; b0 += batch) {
+    if (opt_.refine_seconds > 0.0 && since(t0) > opt_.refine_seconds)
+      break;
+    const std::size_t b1 = std::min(m, b0 + batch);
+    std::vector<std::array<double, D>> x(b1 - b0);
+    std::vector<std::vector<std::uint32_t>> v(b1 - b0);
+    std::vector<std::uint8_t> ok(b1 - b0, 0);
+    std::size_t ran = 0;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1) reduction(+ : ran)
+    {
+      std::vector<std::pair<float, std::uint32_t>> scratch;
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(b1 - b0); ++cs) {
+        const auto c = static_cast<std::size_t>(cs);
+        const std::uint32_t p = pts[b0 + c];
+        if (!medialPoint(p, x[c], scratch) || outside(x[c].data(), true))
+          continue; // (medialPoint needs a closed surface: outside() then asks the winding number)
+        Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
+        q.compute(x[c].data());
+        ++ran;
+        v[c] = q.visibleIndices();
+        ok[c] = seesSeed(q, p, v[c]);
+      }
+    }
+    queries_ += ran;
+    for (std::size_t c = 0; c < b1 - b0; ++c)
+      if (ok[c]) {
+        where.push_back(x[c]);
+        sets.push_back(std::move(v[c]));
+      }
+  }
+}
+
+template <int D>
+void
+StarDecomposer<D>::refine(DecompositionResult<D>& r)
+{
+  // The points to keep covered: those the loop covered. Candidates: the loop's guards first
+  // (ties in the cover go to them), then the pool.
+  if (opt_.refinement == Refinement::None || r.guards.empty())
+    return;
+  const auto t0 = Clock::now();
+  const std::size_t n = data_.size(), placed = r.guards.size();
+  std::vector<std::uint8_t> need(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    need[i] = r.label[i] >= 0;
+  std::vector<std::array<double, D>> where = std::move(r.guards);
+  std::vector<std::vector<std::uint32_t>> sets = std::move(r.visible);
+  std::vector<std::size_t> chosen(placed);
+  for (std::size_t g = 0; g < placed; ++g)
+    chosen[g] = g;
+  if (opt_.refinement == Refinement::Cover && models_->closed) {
+    poolCandidates(where, sets, t0);
+    r.pool = where.size() - placed;
+    pool_seers_.assign(n, 0); // for the lower bound's witness order
+    for (const auto& set : sets)
+      for (const std::uint32_t i : set)
+        ++pool_seers_[i];
+    chosen = greedyCover(sets, n, need);
+  }
+  chosen = pruneRedundant(sets, std::move(chosen), n, need);
+  r.guards.clear();
+  r.visible.clear();
+  for (const std::size_t c : chosen) {
+    r.guards.push_back(where[c]);
+    r.visible.push_back(std::move(sets[c]));
+  }
+  closestLabels(r);
 }
 
 template <int D>
@@ -904,84 +1095,101 @@ StarDecomposer<D>::strayPieceSweeps(DecompositionResult<D>& r,
 
 template <int D>
 void
-StarDecomposer<D>::lowerBoundSamples(std::vector<std::uint32_t>& pts,
-                                     std::vector<std::vector<std::uint32_t>>& sets)
+StarDecomposer<D>::witnessOrder(const DecompositionResult<D>& r, std::vector<std::uint32_t>& order) const
 {
-  // lower_bound_samples random points, each looking from just inside itself.
+  // Fewest seers first: the points the guards (and the cover's pool) see least lie in
+  // pockets and crevices, where visible sets are small. Ties in a random order of the seed.
   const std::size_t n = data_.size();
-  const double offset = opt_.guard_offset * diagonal_;
-  std::uint64_t lrng = opt_.seed ^ 0x5DEECE66Dull;
-  const std::size_t m = std::min(n, opt_.lower_bound_samples);
-  pts.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    pts[i] = static_cast<std::uint32_t>(i);
-  for (std::size_t i = 0; i < m; ++i)
-    std::swap(pts[i], pts[i + randomBelow(lrng, n - i)]);
-  pts.resize(m);
-  sets.assign(m, {});
-  const auto count = static_cast<long>(m);
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 4) if (threads_ > 1)
-  for (long c = 0; c < count; ++c) {
-    const int t = threadIndex();
-    const std::uint32_t p = pts[static_cast<std::size_t>(c)];
-    double y[D];
-    for (int j = 0; j < D; ++j)
-      y[j] = pos_[p * D + j] - offset * nrm_[p * D + j];
-    Viewer& q = *queries_pool_[static_cast<std::size_t>(t)];
-    q.compute(y);
-    sets[static_cast<std::size_t>(c)] = q.visibleIndices();
+  std::vector<std::uint32_t> seers = pool_seers_;
+  if (seers.size() != n) {
+    seers.assign(n, 0);
+    for (const auto& set : r.visible)
+      for (const std::uint32_t i : set)
+        ++seers[i];
   }
-  queries_ += m;
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t h = opt_.seed ^ (0x5DEECE66Dull + i);
+    key[i] = nextRandom(h);
+  }
+  order.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return seers[a] != seers[b] ? seers[a] < seers[b] : key[a] != key[b] ? key[a] < key[b] : a < b;
+  });
 }
 
 template <int D>
 void
-StarDecomposer<D>::lowerBound(RunState& state, DecompositionResult<D>& r)
+StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
 {
-  // Section 7: sample points whose visible sets are pairwise disjoint, chosen greedily from the
-  // smallest sets up, as no guard sees two of them. Candidates: lower_bound_samples random
-  // points and the seed point of every guard (its set before expansion is already known; later
-  // seeds lie in the pockets that earlier guards missed, where sets are small).
+  // Section 7: witness points whose visible sets (seen from just inside each) are pairwise
+  // disjoint, as no guard sees two of them; candidates in witnessOrder(), at most
+  // lower_bound_samples queries. A point inside a taken witness's set cannot be one (it sees
+  // itself): it costs no query.
+  //
+  // Disjoint sets alone do not prove that no location sees two witnesses (on a line of points
+  // whose normals turn, every set is a single point, yet one guard sees many): the guards placed
+  // are such locations, so a witness is also refused when a guard that sees it already sees a
+  // taken witness. At full coverage every witness is seen by some guard and each guard by at
+  // most one witness, so the bound never exceeds the guards.
+  const std::size_t n = data_.size();
+  std::vector<std::uint32_t> order;
+  witnessOrder(r, order);
+  const double offset = opt_.guard_offset * diagonal_;
+  std::vector<std::uint8_t> taken(n, 0), guard_used(r.guards.size(), 0);
+  auto seersOf = [&](std::uint32_t p, std::vector<std::size_t>& out) {
+    out.clear();
+    for (std::size_t g = 0; g < r.visible.size(); ++g)
+      if (std::binary_search(r.visible[g].begin(), r.visible[g].end(), p))
+        out.push_back(g);
+  };
+  auto allFree = [&](const std::vector<std::size_t>& gs) {
+    return std::none_of(gs.begin(), gs.end(), [&](std::size_t g) { return guard_used[g] != 0; });
+  };
+  std::size_t next = 0, budget = opt_.lower_bound_samples;
+  const std::size_t batch = 2 * static_cast<std::size_t>(threads_);
   std::vector<std::uint32_t> pts;
   std::vector<std::vector<std::uint32_t>> sets;
-  lowerBoundSamples(pts, sets);
-  for (std::size_t i = 0; i < state.seed_points.size(); ++i) {
-    pts.push_back(state.seed_points[i]);
-    sets.push_back(std::move(state.seed_sets[i]));
-  }
-  std::vector<std::size_t> order(pts.size());
-  for (std::size_t i = 0; i < order.size(); ++i)
-    order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return sets[a].size() < sets[b].size(); });
-  // Disjoint sample sets alone do not prove that no location sees two witnesses (on a line of
-  // points whose normals turn, every set is a single point, yet one guard sees many): the
-  // guards placed are such locations, so a witness is also refused when a guard that sees it
-  // already sees a taken witness. At full coverage every witness is seen by some guard and each
-  // guard by at most one witness, so the bound never exceeds the guards.
-  std::vector<std::uint8_t> taken(data_.size(), 0);
-  std::vector<std::uint8_t> guard_used(r.guards.size(), 0);
-  std::vector<std::size_t> seers;
-  for (const std::size_t c : order) {
-    const auto& s = sets[c];
-    if (s.empty() || !std::binary_search(s.begin(), s.end(), pts[c]))
-      continue;
-    if (std::any_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; }))
-      continue;
-    bool free = true;
-    seers.clear();
-    for (std::size_t g = 0; g < r.visible.size() && free; ++g)
-      if (std::binary_search(r.visible[g].begin(), r.visible[g].end(), pts[c])) {
-        free = !guard_used[g];
-        seers.push_back(g);
-      }
-    if (!free)
-      continue;
-    for (const std::size_t g : seers)
-      guard_used[g] = 1;
-    for (const std::uint32_t i : s)
-      taken[i] = 1;
-    r.lower_bound_points.push_back(pts[c]);
+  std::vector<std::size_t> gs;
+  while (budget > 0 && next < n) {
+    pts.clear();
+    while (pts.size() < std::min(batch, budget) && next < n) {
+      const std::uint32_t p = order[next++];
+      if (taken[p])
+        continue;
+      seersOf(p, gs);
+      if (allFree(gs))
+        pts.push_back(p);
+    }
+    budget -= pts.size();
+    sets.assign(pts.size(), {});
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (threads_ > 1)
+    for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(pts.size()); ++cs) {
+      const auto c = static_cast<std::size_t>(cs);
+      double y[D];
+      for (int j = 0; j < D; ++j)
+        y[j] = pos_[pts[c] * D + j] - offset * nrm_[pts[c] * D + j];
+      Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
+      q.compute(y);
+      sets[c] = q.visibleIndices();
+    }
+    queries_ += pts.size();
+    for (std::size_t c = 0; c < pts.size(); ++c) {
+      const auto& s = sets[c];
+      if (!std::binary_search(s.begin(), s.end(), pts[c]) ||
+          std::any_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; }))
+        continue;
+      seersOf(pts[c], gs);
+      if (!allFree(gs))
+        continue;
+      for (const std::size_t g : gs)
+        guard_used[g] = 1;
+      for (const std::uint32_t i : s)
+        taken[i] = 1;
+      r.lower_bound_points.push_back(pts[c]);
+    }
   }
   r.lower_bound = r.lower_bound_points.size();
 }

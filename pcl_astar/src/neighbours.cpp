@@ -73,15 +73,15 @@ boxDistance2(const BoxNode<D>& node, const float* q)
   return d2;
 }
 
-/** The k nearest neighbours of the point at storage position s. */
+/** The k nearest points to q, skipping the point at storage position \a skip (none: size()). */
 template <int D>
 void
 searchOne(const PointData<D>& data,
-          std::size_t s,
+          const float* q,
+          std::size_t skip,
           BestK& best,
           std::vector<std::pair<double, std::uint32_t>>& stack)
 {
-  const float* q = data.position(s);
   const auto& nodes = data.nodes();
   best.clear();
   stack.clear();
@@ -94,7 +94,7 @@ searchOne(const PointData<D>& data,
     const BoxNode<D>& node = nodes[id];
     if (node.isLeaf()) {
       for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        if (i == s)
+        if (i == skip)
           continue;
         const float* p = data.position(i);
         double d2 = 0.0;
@@ -143,7 +143,7 @@ nearestNeighbours(const PointData<D>& data, std::size_t k, int threads)
 #pragma omp for schedule(dynamic, 1024)
     for (std::int64_t ss = 0; ss < static_cast<std::int64_t>(n); ++ss) {
       const auto s = static_cast<std::size_t>(ss);
-      searchOne(data, s, best, stack);
+      searchOne(data, data.position(s), s, best, stack);
       const std::size_t row = data.originalIndex(s) * nb.count;
       const auto& found = best.sorted();
       for (std::size_t j = 0; j < nb.count; ++j) {
@@ -153,6 +153,77 @@ nearestNeighbours(const PointData<D>& data, std::size_t k, int threads)
     }
   }
   return nb;
+}
+
+template <int D>
+void
+nearestTo(const PointData<D>& data,
+          const float* q,
+          std::size_t k,
+          std::vector<std::pair<float, std::uint32_t>>& out)
+{
+  out.clear();
+  if (data.size() == 0 || k == 0)
+    return;
+  if (!data.hasTree())
+    throw std::invalid_argument("nearestTo: the PointData needs its box tree");
+  BestK best(std::min(k, data.size()));
+  std::vector<std::pair<double, std::uint32_t>> stack;
+  searchOne(data, q, data.size(), best, stack);
+  for (const auto& [d2, i] : best.sorted())
+    out.emplace_back(static_cast<float>(std::sqrt(d2)), i);
+}
+
+template <int D>
+double
+inwardBall(const PointData<D>& data,
+           const float* p,
+           const float* n,
+           double exclusion,
+           double r_max,
+           std::vector<std::pair<float, std::uint32_t>>& scratch)
+{
+  // Ma et al. 2012: the ball tangent at p on its inner side, shrunk to pass through the
+  // nearest sample in it, until it holds none (at most 40 steps; it converges in a few).
+  const double exclusion2 = exclusion * exclusion;
+  double r = r_max;
+  bool shrunk = false;
+  for (int it = 0; it < 40; ++it) {
+    float c[D];
+    for (int j = 0; j < D; ++j)
+      c[j] = static_cast<float>(p[j] - r * n[j]);
+    const float* q = nullptr;
+    double dq = 0.0;
+    for (std::size_t k = 16; q == nullptr && k <= 256; k *= 4) {
+      nearestTo(data, c, k, scratch);
+      for (const auto& [d, i] : scratch) {
+        const float* pi = data.position(data.storageIndex(i));
+        double e2 = 0.0;
+        for (int j = 0; j < D; ++j)
+          e2 += (static_cast<double>(pi[j]) - p[j]) * (static_cast<double>(pi[j]) - p[j]);
+        if (e2 > exclusion2) {
+          q = pi;
+          dq = d;
+          break;
+        }
+      }
+      if (scratch.size() < k)
+        break; // the whole cloud was searched
+    }
+    if (q == nullptr || dq >= r * (1.0 - 1e-6))
+      break; // empty ball: r is final
+    double dd = 0.0, dn = 0.0;
+    for (int j = 0; j < D; ++j) {
+      const double v = static_cast<double>(q[j]) - p[j];
+      dd += v * v;
+      dn -= v * n[j];
+    }
+    if (!(dn > 0.0) || !(dd / (2.0 * dn) < r))
+      break;
+    r = dd / (2.0 * dn);
+    shrunk = true;
+  }
+  return shrunk ? r : -1.0;
 }
 
 template <int D>
@@ -176,6 +247,21 @@ template Neighbours
 nearestNeighbours<3>(const PointData<3>&, std::size_t, int);
 template Neighbours
 nearestNeighbours<4>(const PointData<4>&, std::size_t, int);
+template void
+nearestTo<2>(const PointData<2>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
+template void
+nearestTo<3>(const PointData<3>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
+template void
+nearestTo<4>(const PointData<4>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
+template double
+inwardBall<2>(const PointData<2>&, const float*, const float*, double, double,
+              std::vector<std::pair<float, std::uint32_t>>&);
+template double
+inwardBall<3>(const PointData<3>&, const float*, const float*, double, double,
+              std::vector<std::pair<float, std::uint32_t>>&);
+template double
+inwardBall<4>(const PointData<4>&, const float*, const float*, double, double,
+              std::vector<std::pair<float, std::uint32_t>>&);
 template std::vector<float>
 pointAreas<2>(const Neighbours&, std::size_t);
 template std::vector<float>

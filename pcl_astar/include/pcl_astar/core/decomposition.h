@@ -9,11 +9,13 @@
 #include <pcl_astar/pcl_astar_core_export.h>
 
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pcl_astar {
@@ -41,6 +43,37 @@ enum class VisibilityModel {
 
 PCL_ASTAR_CORE_EXPORTS const char*
 toString(VisibilityModel m);
+
+/** Where a new guard starts, below its random seed point p (the paper: "inside", no more). */
+enum class Start {
+  /** guard_offset of the diagonal inside p, along -n_p (closer, down to p itself, when that
+   * does not see p). */
+  Surface,
+  /** Two neighbour distances inside p, where the winding number decides inside or outside;
+   * taken when it says inside and the start sees p, else Surface. */
+  Deep,
+  /** At the centre of the inward shrinking ball below p (inwardBall: its inner medial point),
+   * taken when the winding number says inside and it sees p; else Deep. The reference
+   * experiment of docs/decomposition.md: starts at half the inward depth need about half the
+   * guards of shallow ones. */
+  Medial
+};
+
+PCL_ASTAR_CORE_EXPORTS const char*
+toString(Start s);
+
+/** What is done with the guards once the loop has covered the points. */
+enum class Refinement {
+  None,  ///< keep them all (the paper)
+  /** Drop guards, smallest visible set first, whose every point another guard sees. */
+  Prune,
+  /** Pool them with the medial points of pool_size random sample points, choose a cover of the
+   * points they covered greedily, then prune it. */
+  Cover
+};
+
+PCL_ASTAR_CORE_EXPORTS const char*
+toString(Refinement r);
 
 /** \brief The parameters of one StarDecomposer run (checked by validate()). */
 struct DecompositionOptions {
@@ -70,6 +103,18 @@ struct DecompositionOptions {
    * neighbours, so that components are connected patches (at most this many sweeps; 0: the
    * closest guard that sees the point, as the paper). Needs the box tree; ignored without. */
   std::size_t coherence_sweeps = 8;
+  /** Where new guards start. Deep and Medial need the winding number (inside_test, a closed
+   * surface, D = 2 or 3): without it, guards start at the Surface. */
+  Start start = Start::Medial;
+  /** After the loop: none, prune, or a pooled cover (then pruned). */
+  Refinement refinement = Refinement::Cover;
+  /** Cover: extra candidates in the pool, the medial points of this many random sample points
+   * (those outside the shape, or not seeing their sample, are dropped). */
+  std::size_t pool_size = 256;
+  /** Cover: stop adding pool candidates once the refinement has run this long, in seconds (0:
+   * no limit). A budget that is hit makes the result depend on the machine's speed; the
+   * statistics say how many candidates were pooled. */
+  double refine_seconds = 0.0;
   /** Guard expansion: none, A*-EXPAND2 (limited) or A*-EXPAND (full). */
   Expansion expansion = Expansion::Limited;
   double c = 1000.0;     ///< A*-EXPAND2 stops when a round gains at most |P| / c points
@@ -88,8 +133,8 @@ struct DecompositionOptions {
    * box diagonal along -n_p, off the surface (a guard exactly on a sample sits on its plane). */
   double guard_offset = 1e-4;
   std::size_t max_rounds = 64; ///< expansion rounds per guard, at most
-  /** Random sample points tried for the lower bound, besides every guard's seed point
-   * (0: no lower bound). */
+  /** Candidate witnesses of the lower bound, at most (each one visibility query): the points
+   * the guards (and the cover's pool) see least, first (0: no lower bound). */
   std::size_t lower_bound_samples = 200;
   /** Called after every guard with (guards so far, coverage so far). */
   std::function<void(std::size_t, double)> progress;
@@ -115,6 +160,10 @@ struct DecompositionResult {
   /** Seed points not seen from their usual start just inside them, for which a closer start
    * or the point itself was used. */
   std::size_t unguardable = 0;
+  /** Guards the loop placed, before the refinement. */
+  std::size_t guards_placed = 0;
+  /** Pool candidates whose visible sets the cover refinement computed (besides the guards). */
+  std::size_t pool = 0;
   /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
    * sets (Section 7). 0 when not computed. */
   std::size_t lower_bound = 0;
@@ -138,6 +187,7 @@ struct DecompositionResult {
    * coherent. -1 when not measured (no box tree). */
   double coherence = -1.0;
   double seconds_guards = 0.0;      ///< placing and expanding the guards
+  double seconds_refine = 0.0;      ///< the refinement (pool, cover, prune)
   double seconds_assign = 0.0;      ///< the assignment (kept up to date while placing: 0)
   double seconds_lower_bound = 0.0; ///< the lower bound
 };
@@ -200,14 +250,14 @@ public:
   }
 
 private:
+  /** A visibility query of the chosen model (one per thread, queries_pool_). */
+  struct Viewer;
   /** What one run() carries from step to step. */
   struct RunState {
     std::uint64_t rng = 1;
     std::vector<std::uint8_t> seen;     ///< covered, or given up as a seed
     std::vector<double> best_d2;        ///< squared distance to the closest guard that sees it
     std::vector<std::uint32_t> pool;    ///< seed candidates (seen ones removed lazily)
-    std::vector<std::uint32_t> seed_points;           ///< lower-bound candidates: the seeds
-    std::vector<std::vector<std::uint32_t>> seed_sets; ///< and their sets before expansion
   };
   /** Step 1: a random point not yet seen; false when none is left. */
   bool
@@ -222,6 +272,29 @@ private:
    * decides (closed surfaces only); true when that start is inside and sees the seed. */
   bool
   deepStart(std::uint32_t seed_point, std::array<double, D>& x, std::vector<std::uint32_t>& v);
+  /** Step 2, medial try: the centre of the inward shrinking ball below the seed; true when the
+   * winding number puts it inside and it sees the seed. */
+  bool
+  medialStart(std::uint32_t seed_point, std::array<double, D>& x, std::vector<std::uint32_t>& v);
+  /** Whether a start whose set the query \a q just computed into \a v may be taken: it sees its
+   * seed, and its nearest sample is not a back point (a wall was crossed). */
+  bool
+  seesSeed(const Viewer& q, std::uint32_t seed, const std::vector<std::uint32_t>& v) const;
+  /** The inner medial point below input point \a i into \a x; false when there is none. */
+  bool
+  medialPoint(std::uint32_t i, std::array<double, D>& x, std::vector<std::pair<float, std::uint32_t>>& scratch) const;
+  /** Step 4b (refinement): prune the guards, or pool and cover, then prune; the labels are
+   * recomputed as the closest guard that sees each point. */
+  void
+  refine(DecompositionResult<D>& r);
+  /** The pool of the cover: medial points of random samples and their visible sets. */
+  void
+  poolCandidates(std::vector<std::array<double, D>>& where,
+                 std::vector<std::vector<std::uint32_t>>& sets,
+                 std::chrono::steady_clock::time_point t0);
+  /** Every point's label: the closest guard of \a r that sees it (ties: the lower guard). */
+  void
+  closestLabels(DecompositionResult<D>& r) const;
   /** Step 4: the guard and its set join the result; its points are covered and assigned. */
   void
   accept(const std::array<double, D>& x,
@@ -249,10 +322,10 @@ private:
                    const std::vector<std::int32_t>& seers) const;
   /** Step 6: the greedy lower bound (Section 7). */
   void
-  lowerBound(RunState& state, DecompositionResult<D>& r);
-  /** The random sample points of the lower bound and their visible sets. */
+  lowerBound(DecompositionResult<D>& r);
+  /** The lower bound's candidate witnesses: every point, the least seen first. */
   void
-  lowerBoundSamples(std::vector<std::uint32_t>& pts, std::vector<std::vector<std::uint32_t>>& sets);
+  witnessOrder(const DecompositionResult<D>& r, std::vector<std::uint32_t>& order) const;
   /** Candidate guards of one expansion round: kernel vertices pulled toward its interior. */
   void
   kernelCandidates(const Kernel<D>& k,
@@ -270,13 +343,14 @@ private:
   const PointData<D>& data_;
   DecompositionOptions opt_;
   int threads_ = 1;
-  /** The visibility queries (one per thread), of the chosen model. */
-  struct Viewer;
   /** What the disc model and the inside test are built from: neighbours, discs, winding number. */
   struct Models;
   std::unique_ptr<Models> models_;
-  std::vector<std::unique_ptr<Viewer>> queries_pool_;
+  std::vector<std::unique_ptr<Viewer>> queries_pool_; ///< one per thread
   std::size_t refused_outside_ = 0;
+  std::vector<std::pair<float, std::uint32_t>> ball_scratch_; ///< the main thread's inwardBall
+  /** Per point, how many of the cover's candidates see it (empty without a pool). */
+  std::vector<std::uint32_t> pool_seers_;
   bool hybrid_ = false;            ///< disc visibility with epsilon candidates
   std::size_t hybrid_reverts_ = 0; ///< moves undone because discs saw less
   /** Whether the inside test refuses \a x: outside the shape, or (\a strict, for expansion

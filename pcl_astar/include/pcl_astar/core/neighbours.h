@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace pcl_astar {
@@ -42,6 +43,32 @@ template <int D>
 PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours(const PointData<D>& data, std::size_t k, int threads = 0);
 
+/** \brief The \a k points of \a data nearest to the location \a q (D coordinates), nearest
+ * first, as (distance, input index); ties go to the lower input index.
+ * \throws std::invalid_argument when \a data has no box tree (and at least one point) */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS void
+nearestTo(const PointData<D>& data,
+          const float* q,
+          std::size_t k,
+          std::vector<std::pair<float, std::uint32_t>>& out);
+
+/** \brief The radius of the inward shrinking ball at \a p (Ma et al. 2012): the largest ball
+ * tangent to p's plane on the side opposite its outward normal \a n (unit), centre p - r n,
+ * that holds no sample farther than \a exclusion from p (the nearer ones are p's own wall: their
+ * noise would shrink the ball to the sampling scale). Its centre approximates the inner medial
+ * point below p. Starts from \a r_max; -1 when the ball never met a sample within r_max.
+ * \param scratch reused between calls
+ * \throws std::invalid_argument when \a data has no box tree */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS double
+inwardBall(const PointData<D>& data,
+           const float* p,
+           const float* n,
+           double exclusion,
+           double r_max,
+           std::vector<std::pair<float, std::uint32_t>>& scratch);
+
 /** \brief The area each sample stands for, pi d8^2 / 8 in 3D (d8: distance to its 8th nearest
  * neighbour) and d8 / 4 in 2D: the area rule of the winding number (Barill et al. 2018's
  * measurements on the shared models, bench_winding_number), in input order. Needs at least 8
@@ -56,6 +83,21 @@ extern template PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours<3>(const PointData<3>&, std::size_t, int);
 extern template PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours<4>(const PointData<4>&, std::size_t, int);
+extern template PCL_ASTAR_CORE_EXPORTS void
+nearestTo<2>(const PointData<2>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
+extern template PCL_ASTAR_CORE_EXPORTS void
+nearestTo<3>(const PointData<3>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
+extern template PCL_ASTAR_CORE_EXPORTS void
+nearestTo<4>(const PointData<4>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
+extern template PCL_ASTAR_CORE_EXPORTS double
+inwardBall<2>(const PointData<2>&, const float*, const float*, double, double,
+              std::vector<std::pair<float, std::uint32_t>>&);
+extern template PCL_ASTAR_CORE_EXPORTS double
+inwardBall<3>(const PointData<3>&, const float*, const float*, double, double,
+              std::vector<std::pair<float, std::uint32_t>>&);
+extern template PCL_ASTAR_CORE_EXPORTS double
+inwardBall<4>(const PointData<4>&, const float*, const float*, double, double,
+              std::vector<std::pair<float, std::uint32_t>>&);
 extern template PCL_ASTAR_CORE_EXPORTS std::vector<float>
 pointAreas<2>(const Neighbours&, std::size_t);
 extern template PCL_ASTAR_CORE_EXPORTS std::vector<float>

@@ -1,0 +1,40 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl_astar/pcl_astar_core_export.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pcl_astar {
+namespace core {
+
+/** \brief Greedy set cover: candidates chosen one at a time, each the one that sees the most
+ * points still uncovered, until every point that some candidate sees and \a need marks is
+ * covered (Chvátal's greedy rule: within a factor 1 + ln(max set) of the smallest cover of the
+ * pool, never claimed optimal). Ties go to the lower candidate index, so the result depends on
+ * nothing but the sets.
+ * \param sets per candidate, the point indices it sees (ascending, each below \a points)
+ * \param need per point, 1 when it must be covered; empty: every point some set holds
+ * \return the chosen candidates, in the order chosen */
+PCL_ASTAR_CORE_EXPORTS std::vector<std::size_t>
+greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
+            std::size_t points,
+            const std::vector<std::uint8_t>& need = {});
+
+/** \brief Drops redundant candidates from \a chosen: one at a time, smallest set first (ties: the
+ * higher candidate index first), a candidate goes when every point it sees that \a need marks
+ * (empty: every point) is still seen by another kept one. No kept candidate is then redundant,
+ * and the kept ones cover what \a chosen covered.
+ * \return the kept candidates, ascending */
+PCL_ASTAR_CORE_EXPORTS std::vector<std::size_t>
+pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
+               std::vector<std::size_t> chosen,
+               std::size_t points,
+               const std::vector<std::uint8_t>& need = {});
+
+} // namespace core
+} // namespace pcl_astar

@@ -1,0 +1,113 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Greedy set cover and redundancy pruning over candidate guards' visible sets.
+ */
+#include <pcl_astar/core/guard_cover.h>
+
+#include <algorithm>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace pcl_astar {
+namespace core {
+namespace {
+
+void
+checkSets(const std::vector<std::vector<std::uint32_t>>& sets,
+          std::size_t points,
+          const std::vector<std::uint8_t>& need)
+{
+  if (!need.empty() && need.size() != points)
+    throw std::invalid_argument("set cover: need has " + std::to_string(need.size()) +
+                                " entries for " + std::to_string(points) + " points");
+  for (std::size_t c = 0; c < sets.size(); ++c)
+    for (const std::uint32_t i : sets[c])
+      if (i >= points)
+        throw std::invalid_argument("set cover: candidate " + std::to_string(c) + " sees point " +
+                                    std::to_string(i) + " of " + std::to_string(points));
+}
+
+} // namespace
+
+std::vector<std::size_t>
+greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
+            std::size_t points,
+            const std::vector<std::uint8_t>& need)
+{
+  checkSets(sets, points, need);
+  // Points still to cover: needed and seen by some candidate.
+  std::vector<std::uint8_t> open(points, 0);
+  for (const auto& s : sets)
+    for (const std::uint32_t i : s)
+      open[i] = need.empty() || need[i];
+  auto gain = [&](std::size_t c) {
+    std::size_t g = 0;
+    for (const std::uint32_t i : sets[c])
+      g += open[i];
+    return g;
+  };
+  // Lazy greedy: gains only fall as points get covered, so a candidate whose recomputed gain
+  // still tops the heap is the best one. Heap order: larger gain, then lower index.
+  using Item = std::pair<std::size_t, std::size_t>; // gain, candidate
+  auto worse = [](const Item& a, const Item& b) {
+    return a.first != b.first ? a.first < b.first : a.second > b.second;
+  };
+  std::priority_queue<Item, std::vector<Item>, decltype(worse)> heap(worse);
+  for (std::size_t c = 0; c < sets.size(); ++c)
+    if (const std::size_t g = gain(c); g > 0)
+      heap.emplace(g, c);
+  std::vector<std::size_t> chosen;
+  while (!heap.empty()) {
+    const auto [stale, c] = heap.top();
+    heap.pop();
+    const std::size_t g = gain(c);
+    if (g == 0)
+      continue;
+    if (g < stale && !heap.empty() && worse(Item(g, c), heap.top())) {
+      heap.emplace(g, c); // another may be better now
+      continue;
+    }
+    chosen.push_back(c);
+    for (const std::uint32_t i : sets[c])
+      open[i] = 0;
+  }
+  return chosen;
+}
+
+std::vector<std::size_t>
+pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
+               std::vector<std::size_t> chosen,
+               std::size_t points,
+               const std::vector<std::uint8_t>& need)
+{
+  checkSets(sets, points, need);
+  std::vector<std::uint32_t> seers(points, 0);
+  for (const std::size_t c : chosen) {
+    if (c >= sets.size())
+      throw std::invalid_argument("pruneRedundant: no candidate " + std::to_string(c));
+    for (const std::uint32_t i : sets[c])
+      ++seers[i];
+  }
+  std::stable_sort(chosen.begin(), chosen.end(), [&](std::size_t a, std::size_t b) {
+    return sets[a].size() != sets[b].size() ? sets[a].size() < sets[b].size() : a > b;
+  });
+  std::vector<std::size_t> kept;
+  for (const std::size_t c : chosen) {
+    const bool redundant = std::all_of(sets[c].begin(), sets[c].end(), [&](std::uint32_t i) {
+      return seers[i] > 1 || (!need.empty() && !need[i]);
+    });
+    if (redundant)
+      for (const std::uint32_t i : sets[c])
+        --seers[i];
+    else
+      kept.push_back(c);
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+} // namespace core
+} // namespace pcl_astar
