@@ -18,6 +18,7 @@ pcl_astar_add_test(test_visibility_2d pcl_astar::pcl_astar_core test_visibility_
 pcl_astar_add_test(test_decomposition_core pcl_astar::pcl_astar_core test_decomposition_core.cpp)
 pcl_astar_add_test(test_winding_number pcl_astar::pcl_astar_core test_winding_number.cpp)
 pcl_astar_add_test(test_disc_visibility pcl_astar::pcl_astar_core test_disc_visibility.cpp)
+pcl_astar_add_test(test_guard_cover pcl_astar::pcl_astar_core test_guard_cover.cpp)
 if(PCL_ASTAR_CORE_ONLY)
   return()
 endif()

@@ -431,7 +431,9 @@ TEST_F(BadInput, NumericOptionsAtTheirLimitsAreAccepted)
                       "-c 1e-9",      "-c 1e9",       "-threads 1",    "-threads 256",
                       "-seed 0",      "-seed 9223372036854775807",     "-leaf 1",
                       "-lb-samples 0", "-pull 0",     "-pull 0.999",   "-expand full",
-                      "-expand none", "-dim 3",       "-epsilon-rule paper"};
+                      "-expand none", "-dim 3",       "-epsilon-rule paper",
+                      "-pool 0",      "-pool 1000000", "-refine-seconds 0", "-refine none",
+                      "-refine prune", "-start surface", "-start deep"};
   for (const char* o : ok) {
     const auto r = decomp(kComb, o);
     EXPECT_EQ(r.code, 0) << o << "\n" << r.output;
@@ -453,6 +455,10 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-leaf 0", "-leaf must"},                {"-lb-samples -3", "-lb-samples must"},
       {"-pull 1", "-pull must be in [0, 1)"},   {"-pull -0.1", "-pull must"},
       {"-epsilon", "needs a value"},
+      {"-pool -1", "-pool must"},               {"-pool 1000001", "-pool must"},
+      {"-refine-seconds -1", "-refine-seconds must"}, {"-refine-seconds nan", "-refine-seconds must"},
+      {"-refine all", "-refine must be none, prune or cover"}, {"-start middle", "-start must"},
+      {"-refine none -pool 8", "belong to -refine cover"},
   };
   expectRefused(kComb, bad);
 }

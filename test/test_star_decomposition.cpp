@@ -286,6 +286,10 @@ TEST(StarDecomposition, NonsenseParametersThrow)
   EXPECT_THROW(a.setDimension(4), pcl::PCLException);
   EXPECT_THROW(a.setCandidatePull(1.0), pcl::PCLException);
   EXPECT_THROW(a.setAutomaticEpsilon(pcl_astar::EpsilonRule::Robust, 0.0), pcl::PCLException);
+  EXPECT_THROW(a.setRefineSeconds(-1.0), pcl::PCLException);
+  EXPECT_THROW(a.setRefineSeconds(std::nan("")), pcl::PCLException);
+  EXPECT_THROW(a.setPoolSize((std::size_t(1) << 24) + 1), pcl::PCLException);
+  EXPECT_EQ(a.getPoolSize(), 256u) << "a rejected value leaves the old one";
   EXPECT_DOUBLE_EQ(a.getCoverage(), 1.0) << "a rejected value leaves the old one";
 }
 

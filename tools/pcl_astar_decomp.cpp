@@ -75,6 +75,17 @@ printHelp(const char* prog)
              "                       guard that sees it                     (default: 8)\n");
   print_info("    -inside on|off     refuse guards the winding number puts outside a closed\n"
              "                       surface                                (default: on)\n");
+  print_info("    -start s           surface | deep | medial: where a new guard starts below\n"
+             "                       its seed: just inside, two neighbour distances inside, or\n"
+             "                       at the inner medial point (inward shrinking ball); deep\n"
+             "                       and medial on closed surfaces only   (default: medial)\n");
+  print_info("    -refine r          none | prune | cover: after the loop keep all guards,\n"
+             "                       drop the redundant ones, or pool them with -pool medial\n"
+             "                       candidates, cover greedily and prune (default: cover)\n");
+  print_info("    -pool n            cover: medial candidates of n random samples, [0, 1e6]\n"
+             "                                                             (default: 256)\n");
+  print_info("    -refine-seconds s  cover: stop pooling after s seconds; 0 = no limit (a hit\n"
+             "                       limit makes the result depend on the machine) (default: 0)\n");
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
@@ -105,7 +116,8 @@ printHelp(const char* prog)
   print_info("    -leaf n            box-tree leaf size, with -tree       (default: 16)\n");
   print_info("    -pull f            candidates this far from a kernel vertex toward its\n"
              "                       interior point, [0, 1)                (default: 0.2)\n");
-  print_info("    -lb-samples n      random samples for the lower bound, 0 = skip (default: 200)\n");
+  print_info("    -lb-samples n      candidate witnesses of the lower bound, least seen\n"
+             "                       first; 0 = skip                        (default: 64)\n");
   print_info("    -guards file.pcd   also write the guards (x y z label)\n");
   print_info("    -json file.json    also write a summary\n");
   print_info("    -png file.png      also write a picture: components in colours, guards as\n"
@@ -189,9 +201,12 @@ struct Options {
   pcl_astar::core::VisibilityModel model = pcl_astar::core::VisibilityModel::Disc;
   long long coherence = 8;
   bool inside = true;
+  std::string start = "medial", refine = "cover";
+  long long pool = 256;
+  double refine_seconds = 0.0;
   pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
   double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;
-  long long seed = 1, threads = 0, lb = 200, leaf = 16, normal_k = 16, max_points = 0;
+  long long seed = 1, threads = 0, lb = 64, leaf = 16, normal_k = 16, max_points = 0;
   bool given_viewpoint = false;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   bool tree = false, quiet = false;
@@ -206,7 +221,8 @@ parseFiles(int argc, char** argv, Options& o)
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
-           "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside"},
+           "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside",
+           "-start", "-refine", "-pool", "-refine-seconds"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -263,6 +279,39 @@ parseEpsilon(int argc, char** argv, Options& o)
     print_error("-epsilon-rule chooses how epsilon is estimated; with a fixed -epsilon %s it "
                 "would be ignored: give one of them.\n",
                 eps_s.c_str());
+    return false;
+  }
+  return true;
+}
+
+/** -start, -refine, -pool, -refine-seconds. */
+bool
+parseRefinement(int argc, char** argv, Options& o)
+{
+  o.start = stringArg(argc, argv, "-start", "medial");
+  if (o.start != "surface" && o.start != "deep" && o.start != "medial") {
+    print_error("-start must be surface, deep or medial, got '%s'.\n", o.start.c_str());
+    return false;
+  }
+  o.refine = stringArg(argc, argv, "-refine", "cover");
+  if (o.refine != "none" && o.refine != "prune" && o.refine != "cover") {
+    print_error("-refine must be none, prune or cover, got '%s'.\n", o.refine.c_str());
+    return false;
+  }
+  if (!parseInteger(argc, argv, "-pool", o.pool) || o.pool < 0 || o.pool > 1000000) {
+    print_error("-pool must be a whole number in [0, 1000000].\n");
+    return false;
+  }
+  if (!parseDouble(argc, argv, "-refine-seconds", o.refine_seconds) ||
+      !std::isfinite(o.refine_seconds) || o.refine_seconds < 0.0) {
+    print_error("-refine-seconds must be a number of seconds >= 0 (0: no limit).\n");
+    return false;
+  }
+  if (o.refine != "cover" &&
+      (find_argument(argc, argv, "-pool") >= 0 || find_argument(argc, argv, "-refine-seconds") >= 0)) {
+    print_error("-pool and -refine-seconds belong to -refine cover; with -refine %s they would "
+                "be ignored.\n",
+                o.refine.c_str());
     return false;
   }
   return true;
@@ -399,7 +448,8 @@ bool
 parseOptions(int argc, char** argv, Options& o)
 {
   return parseFiles(argc, argv, o) && parseEpsilon(argc, argv, o) &&
-         parseDecomposition(argc, argv, o) && parseNormals(argc, argv, o) &&
+         parseDecomposition(argc, argv, o) && parseRefinement(argc, argv, o) &&
+         parseNormals(argc, argv, o) &&
          parseSubsampleAndOutputs(argc, argv, o);
 }
 
@@ -900,6 +950,14 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
   astar.setVisibilityModel(o.model);
   astar.setCoherenceSweeps(static_cast<std::size_t>(o.coherence));
   astar.setInsideTest(o.inside);
+  astar.setStart(o.start == "surface" ? pcl_astar::core::Start::Surface
+                 : o.start == "deep"  ? pcl_astar::core::Start::Deep
+                                      : pcl_astar::core::Start::Medial);
+  astar.setRefinement(o.refine == "none"    ? pcl_astar::core::Refinement::None
+                      : o.refine == "prune" ? pcl_astar::core::Refinement::Prune
+                                            : pcl_astar::core::Refinement::Cover);
+  astar.setPoolSize(static_cast<std::size_t>(o.pool));
+  astar.setRefineSeconds(o.refine_seconds);
   astar.setExpansionConstant(o.c);
   astar.setCoverage(o.coverage);
   astar.setSeed(static_cast<std::uint64_t>(o.seed));
@@ -947,6 +1005,10 @@ decompose(const Options& o, const Prepared& p, Result& r)
                "changed by %lld sweeps); ",
                st.guards_outside, st.guards_outside == 1 ? "" : "s", st.coherence, st.relabelled,
                o.coherence);
+  if (o.refine != "none")
+    print_info("%s refinement (%zu guards placed, %zu pool candidates, no cover from them below "
+               "%zu, %.3f s); ",
+               o.refine.c_str(), st.guards_placed, st.pool, st.pool_bound, st.seconds_refine);
   print_info("epsilon %.4f deg%s, %zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid "
              "point%s, %.3f s\n",
              astar.getEpsilon() * 180.0 / M_PI,
@@ -1122,6 +1184,14 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
              : std::string("null"))
      << ",\n"
      << "  \"lower_bound_is_for\": \"full coverage\",\n"
+     << "  \"lower_bound_kind\": \"witnesses with disjoint visible sets under the visibility "
+        "model (Lien 2007, Section 7): an estimate, not a proof, and never an optimum\",\n"
+     << "  \"guards_placed\": " << stats.guards_placed << ",\n"
+     << "  \"pool_candidates\": " << stats.pool << ",\n"
+     << "  \"pool_bound\": " << stats.pool_bound << ",\n"
+     << "  \"pool_bound_kind\": \"no cover drawn from the refinement's candidates (the loop's "
+        "guards and the pool) has fewer guards, under the visibility model; not a bound over "
+        "every location in the shape\",\n"
      << "  \"guards\": " << r.components.size() << ",\n"
      << "  \"lower_bound\": " << astar.getLowerBound() << ",\n"
      << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
@@ -1135,6 +1205,8 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"coherence\": " << (stats.coherence >= 0.0 ? std::to_string(stats.coherence) : std::string("null")) << ",\n"
      << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
      << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
+     << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
+     << ", \"refine_seconds\": " << o.refine_seconds
      << ", \"expand\": \"" << o.expand << "\", \"c\": " << o.c
      << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed << ", \"threads\": "
      << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false") << ", \"leaf\": " << o.leaf
@@ -1145,7 +1217,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"kernel_failures\": " << stats.kernel_failures << ",\n"
      << "  \"seconds\": {\"load\": " << in.seconds << ", \"epsilon\": "
      << astar.getEpsilonSeconds() << ", \"guards\": " << stats.seconds_guards
-     << ", \"coherence\": " << stats.seconds_assign
+     << ", \"refine\": " << stats.seconds_refine << ", \"coherence\": " << stats.seconds_assign
      << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": " << r.seconds
      << "}\n"
      << "}\n";

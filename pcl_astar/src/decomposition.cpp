@@ -836,15 +836,16 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
                                   std::vector<std::vector<std::uint32_t>>& sets,
                                   Clock::time_point t0)
 {
-  // pool_size distinct random sample points (their own random stream: the loop's draws stay
-  // as they were), in batches of a few per thread so that a time budget can stop between them.
+  // pool_size sample points spread evenly along the box tree's order (which keeps near points
+  // together), the same for every seed: the pool, and so the cover, depends on the seed only
+  // through the loop's guards. In batches of a few per thread, so that a time budget can stop
+  // between them.
   const std::size_t n = data_.size(), m = std::min(n, opt_.pool_size);
-  std::uint64_t prng = opt_.seed ^ 0x9E3779B97F4A7C15ull;
-  std::vector<std::uint32_t> pts(n);
-  for (std::size_t i = 0; i < n; ++i)
-    pts[i] = static_cast<std::uint32_t>(i);
-  for (std::size_t i = 0; i < m; ++i)
-    std::swap(pts[i], pts[i + randomBelow(prng, n - i)]);
+  std::vector<std::uint32_t> pts(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t at = (2 * k + 1) * n / (2 * m); // the middle of the k-th stretch
+    pts[k] = static_cast<std::uint32_t>(data_.hasTree() ? data_.originalIndex(at) : at);
+  }
   const std::size_t batch = 8 * static_cast<std::size_t>(threads_);
   for (std::size_t b0 = 0; b0 < m; b0 += batch) {
     if (opt_.refine_seconds > 0.0 && since(t0) > opt_.refine_seconds)
@@ -900,12 +901,15 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   if (opt_.refinement == Refinement::Cover && models_->closed) {
     poolCandidates(where, sets, t0);
     r.pool = where.size() - placed;
-    pool_seers_.assign(n, 0); // for the lower bound's witness order
-    for (const auto& set : sets)
-      for (const std::uint32_t i : set)
-        ++pool_seers_[i];
     chosen = greedyCover(sets, n, need);
   }
+  pool_seers_.assign(n, 0); // the least-seen points first: for both bounds
+  for (const auto& set : sets)
+    for (const std::uint32_t i : set)
+      ++pool_seers_[i];
+  std::vector<std::uint32_t> order;
+  witnessOrder(r, order);
+  r.pool_bound = packingBound(sets, n, order, need).size();
   chosen = pruneRedundant(sets, std::move(chosen), n, need);
   r.guards.clear();
   r.visible.clear();

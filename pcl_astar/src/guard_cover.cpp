@@ -109,5 +109,44 @@ pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
   return kept;
 }
 
+std::vector<std::uint32_t>
+packingBound(const std::vector<std::vector<std::uint32_t>>& sets,
+             std::size_t points,
+             const std::vector<std::uint32_t>& order,
+             const std::vector<std::uint8_t>& need)
+{
+  checkSets(sets, points, need);
+  // The candidates of each point, as compressed rows.
+  std::vector<std::size_t> start(points + 1, 0);
+  for (const auto& s : sets)
+    for (const std::uint32_t i : s)
+      ++start[i + 1];
+  for (std::size_t i = 0; i < points; ++i)
+    start[i + 1] += start[i];
+  std::vector<std::uint32_t> seer(start[points]);
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t c = 0; c < sets.size(); ++c)
+      for (const std::uint32_t i : sets[c])
+        seer[fill[i]++] = static_cast<std::uint32_t>(c);
+  }
+  std::vector<std::uint8_t> used(sets.size(), 0);
+  std::vector<std::uint32_t> witnesses;
+  for (const std::uint32_t p : order) {
+    if (p >= points)
+      throw std::invalid_argument("packingBound: no point " + std::to_string(p));
+    if (start[p] == start[p + 1] || (!need.empty() && !need[p]))
+      continue;
+    if (std::any_of(seer.begin() + static_cast<std::ptrdiff_t>(start[p]),
+                    seer.begin() + static_cast<std::ptrdiff_t>(start[p + 1]),
+                    [&](std::uint32_t c) { return used[c] != 0; }))
+      continue;
+    for (std::size_t k = start[p]; k < start[p + 1]; ++k)
+      used[seer[k]] = 1;
+    witnesses.push_back(p);
+  }
+  return witnesses;
+}
+
 } // namespace core
 } // namespace pcl_astar

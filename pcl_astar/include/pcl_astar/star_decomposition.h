@@ -39,6 +39,13 @@ struct StarDecompositionStatistics {
   double seconds_guards = 0.0;      ///< placing and expanding the guards
   double seconds_lower_bound = 0.0; ///< the lower bound
   double seconds_assign = 0.0;      ///< the coherence sweeps
+  double seconds_refine = 0.0;      ///< the refinement (pool, cover, prune)
+  /** Guards the loop placed, before the refinement removed any. */
+  std::size_t guards_placed = 0;
+  /** Pool candidates the cover refinement evaluated (besides the loop's guards). */
+  std::size_t pool = 0;
+  /** Lower bound on any cover drawn from the refinement's candidates (0: no refinement). */
+  std::size_t pool_bound = 0;
   /** Guards the winding number puts outside the shape. */
   std::size_t guards_outside = 0;
   /** Guards too close to the surface for the winding number to decide. */
@@ -240,8 +247,8 @@ public:
   {
     return params_.dim;
   }
-  /** Random points tried for the lower bound besides the guards' seeds (default 200; 0 skips
-   * the lower bound). */
+  /** Candidate witnesses of the lower bound, each one visibility query, the least-seen points
+   * first (default 64; 0 skips the lower bound). */
   void
   setLowerBoundSamples(std::size_t n)
   {
@@ -302,6 +309,54 @@ public:
   getCoherenceSweeps() const
   {
     return params_.coherence_sweeps;
+  }
+  /** \brief Where new guards start (default Start::Medial: the inner medial point below the
+   * seed, where the winding number puts it inside; see pcl_astar::core::Start). */
+  void
+  setStart(pcl_astar::core::Start start)
+  {
+    params_.start = start;
+  }
+  /** Where new guards start. */
+  pcl_astar::core::Start
+  getStart() const
+  {
+    return params_.start;
+  }
+  /** \brief What follows the loop (default Refinement::Cover: the guards pooled with medial
+   * candidates, a greedy cover of what they covered, then pruned; Prune: redundant guards
+   * dropped; None: the paper). */
+  void
+  setRefinement(pcl_astar::core::Refinement refinement)
+  {
+    params_.refinement = refinement;
+  }
+  /** What follows the loop. */
+  pcl_astar::core::Refinement
+  getRefinement() const
+  {
+    return params_.refinement;
+  }
+  /** \brief The cover's extra candidates: medial points of this many sample points, spread
+   * over the cloud (default 256). \throws pcl::PCLException above 2^24 */
+  void
+  setPoolSize(std::size_t n);
+  /** The cover's pool size. */
+  std::size_t
+  getPoolSize() const
+  {
+    return params_.pool_size;
+  }
+  /** \brief Stop pooling after this many seconds of refinement (default 0: no limit; a budget
+   * that is hit makes the result depend on the machine's speed).
+   * \throws pcl::PCLException when negative or not finite */
+  void
+  setRefineSeconds(double seconds);
+  /** The refinement's time budget (0: none). */
+  double
+  getRefineSeconds() const
+  {
+    return params_.refine_seconds;
   }
   /** \brief Called after every guard with (guards so far, coverage so far). */
   void
@@ -433,7 +488,7 @@ private:
     double coverage = 1.0;
     std::uint64_t seed = 1;
     int threads = 0;
-    std::size_t lower_bound_samples = 200;
+    std::size_t lower_bound_samples = 64;
     double candidate_pull = 0.2;
     ProgressCallback progress;
     double epsilon = 2.0 * M_PI / 180.0;
@@ -447,6 +502,10 @@ private:
     bool inside_test = true;
     std::size_t coherence_sweeps = 8;
     bool epsilon_candidates = false;
+    pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
+    pcl_astar::core::Refinement refinement = pcl_astar::core::Refinement::Cover;
+    std::size_t pool_size = 256;
+    double refine_seconds = 0.0;
   };
   /** The core's options for one run at \a epsilon. */
   pcl_astar::core::DecompositionOptions

@@ -135,7 +135,7 @@ struct DecompositionOptions {
   std::size_t max_rounds = 64; ///< expansion rounds per guard, at most
   /** Candidate witnesses of the lower bound, at most (each one visibility query): the points
    * the guards (and the cover's pool) see least, first (0: no lower bound). */
-  std::size_t lower_bound_samples = 200;
+  std::size_t lower_bound_samples = 64;
   /** Called after every guard with (guards so far, coverage so far). */
   std::function<void(std::size_t, double)> progress;
 
@@ -164,6 +164,10 @@ struct DecompositionResult {
   std::size_t guards_placed = 0;
   /** Pool candidates whose visible sets the cover refinement computed (besides the guards). */
   std::size_t pool = 0;
+  /** With a refinement: a lower bound on any cover drawn from the refinement's candidates (the
+   * loop's guards, and the cover's pool), under the visibility model (packingBound). A bound
+   * relative to that pool, not to every location in the shape; 0 without a refinement. */
+  std::size_t pool_bound = 0;
   /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
    * sets (Section 7). 0 when not computed. */
   std::size_t lower_bound = 0;

@@ -36,5 +36,19 @@ pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
                std::size_t points,
                const std::vector<std::uint8_t>& need = {});
 
+/** \brief A lower bound on any cover drawn from \a sets: points, taken in \a order, no two of
+ * which one candidate sees (each taken point's candidates are used up). Every cover from these
+ * candidates needs one candidate per such point, so their number bounds the smallest cover of
+ * this pool from below: a bound relative to the pool and its visibility model, not to every
+ * location in the shape.
+ * \param order the points to try, in order (the least seen first gives the larger bound);
+ *        points no candidate sees, or \a need does not mark, are skipped
+ * \return the witnesses taken */
+PCL_ASTAR_CORE_EXPORTS std::vector<std::uint32_t>
+packingBound(const std::vector<std::vector<std::uint32_t>>& sets,
+             std::size_t points,
+             const std::vector<std::uint32_t>& order,
+             const std::vector<std::uint8_t>& need = {});
+
 } // namespace core
 } // namespace pcl_astar

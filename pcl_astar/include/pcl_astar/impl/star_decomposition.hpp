@@ -74,6 +74,27 @@ pcl::StarDecomposition<PointT, NormalT>::setNumberOfThreads(int threads)
 
 template <typename PointT, typename NormalT>
 void
+pcl::StarDecomposition<PointT, NormalT>::setPoolSize(std::size_t n)
+{
+  if (n > (std::size_t(1) << 24))
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setPoolSize] the pool "
+                                           "size must be at most 16777216, got " << n);
+  params_.pool_size = n;
+}
+
+template <typename PointT, typename NormalT>
+void
+pcl::StarDecomposition<PointT, NormalT>::setRefineSeconds(double seconds)
+{
+  if (!std::isfinite(seconds) || seconds < 0.0)
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setRefineSeconds] the "
+                                           "budget must be finite and >= 0 seconds (0: no "
+                                           "limit), got " << seconds);
+  params_.refine_seconds = seconds;
+}
+
+template <typename PointT, typename NormalT>
+void
 pcl::StarDecomposition<PointT, NormalT>::setLeafSize(std::size_t leaf_size)
 {
   if (leaf_size == 0)
@@ -136,6 +157,10 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.inside_test = params_.inside_test;
   opt.coherence_sweeps = params_.coherence_sweeps;
   opt.epsilon_candidates = params_.epsilon_candidates;
+  opt.start = params_.start;
+  opt.refinement = params_.refinement;
+  opt.pool_size = params_.pool_size;
+  opt.refine_seconds = params_.refine_seconds;
   return opt;
 }
 
@@ -335,6 +360,10 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   stats_.seconds_guards = r.seconds_guards;
   stats_.seconds_lower_bound = r.seconds_lower_bound;
   stats_.seconds_assign = r.seconds_assign;
+  stats_.seconds_refine = r.seconds_refine;
+  stats_.guards_placed = r.guards_placed;
+  stats_.pool = r.pool;
+  stats_.pool_bound = r.pool_bound;
   stats_.guards_outside = r.guards_outside;
   stats_.guards_undecided = r.guards_undecided;
   stats_.refused_outside = r.refused_outside;

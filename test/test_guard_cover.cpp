@@ -1,0 +1,251 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Greedy set cover, redundancy pruning and the packing bound on small sets with known answers,
+ * and the decomposition's refinement on shapes with known guard numbers.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/guard_cover.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+using namespace pcl_astar::core;
+using pcl_astar::test::Box;
+using pcl_astar::test::Samples;
+using pcl_astar::test::makeData;
+
+namespace {
+
+using Sets = std::vector<std::vector<std::uint32_t>>;
+
+std::vector<std::uint32_t>
+seersCount(const Sets& sets, const std::vector<std::size_t>& chosen, std::size_t points)
+{
+  std::vector<std::uint32_t> c(points, 0);
+  for (const std::size_t k : chosen)
+    for (const std::uint32_t i : sets[k])
+      ++c[i];
+  return c;
+}
+
+/** Random sets over \a points points, each point in at least one. */
+Sets
+randomSets(std::size_t candidates, std::size_t points, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  Sets sets(candidates);
+  for (std::size_t c = 0; c < candidates; ++c)
+    for (std::uint32_t i = 0; i < points; ++i)
+      if (rng() % 7 == 0)
+        sets[c].push_back(i);
+  for (std::uint32_t i = 0; i < points; ++i) {
+    auto& s = sets[rng() % candidates];
+    if (!std::binary_search(s.begin(), s.end(), i))
+      s.insert(std::upper_bound(s.begin(), s.end(), i), i);
+  }
+  return sets;
+}
+
+DecompositionResult<3>
+decompose(const Samples& s, const DecompositionOptions& opt)
+{
+  const PointData<3> data = makeData<3>(s);
+  StarDecomposer<3> dec(data, opt);
+  return dec.run();
+}
+
+/** The points some guard of \a r sees. */
+std::vector<std::uint8_t>
+coveredBy(const DecompositionResult<3>& r, std::size_t n)
+{
+  std::vector<std::uint8_t> c(n, 0);
+  for (const auto& set : r.visible)
+    for (const std::uint32_t i : set)
+      c[i] = 1;
+  return c;
+}
+
+/** k teeth of 1 x 3 x 1 on a 1-high bar: every tooth's top is seen only from its own column, and
+ * a guard at a tooth's foot sees its tooth and the bar: exactly k guards. */
+std::vector<Box>
+comb(int k)
+{
+  std::vector<Box> boxes = {Box{{0, 0, 0}, {2.0 * k - 1, 1, 1}}};
+  for (int t = 0; t < k; ++t)
+    boxes.push_back(Box{{2.0 * t, 1, 0}, {2.0 * t + 1, 4, 1}});
+  return boxes;
+}
+
+} // namespace
+
+TEST(GreedyCover, PicksTheLargestGainAndCoversTheUnion)
+{
+  // The classic case where greedy is not optimal: two halves {0..5}, {6..11} cover all, but the
+  // greedy rule first takes the 7-point set, then needs both halves' rest.
+  const Sets sets = {{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9, 10, 11}, {0, 1, 2, 6, 7, 8, 9}};
+  const auto chosen = greedyCover(sets, 12);
+  EXPECT_EQ(chosen, (std::vector<std::size_t>{2, 0, 1}));
+  // Pruning then drops the middle one: both halves are needed, it is not.
+  EXPECT_EQ(pruneRedundant(sets, chosen, 12), (std::vector<std::size_t>{0, 1}));
+  // Ties go to the lower index.
+  EXPECT_EQ(greedyCover({{0, 1}, {0, 1}, {2}}, 3), (std::vector<std::size_t>{0, 2}));
+  // Points outside every set, or not needed, are not asked for.
+  EXPECT_EQ(greedyCover({{0}, {1}, {2}}, 5, {1, 0, 1, 1, 1}), (std::vector<std::size_t>{0, 2}));
+  EXPECT_TRUE(greedyCover({}, 4).empty());
+}
+
+TEST(GreedyCover, RandomSetsAreCoveredAndNoKeptSetIsRedundant)
+{
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::size_t points = 300;
+    const Sets sets = randomSets(40, points, seed);
+    const auto chosen = greedyCover(sets, points);
+    const auto count = seersCount(sets, chosen, points);
+    for (std::size_t i = 0; i < points; ++i)
+      ASSERT_GE(count[i], 1u) << "point " << i << " uncovered, seed " << seed;
+    const auto kept = pruneRedundant(sets, chosen, points);
+    EXPECT_LE(kept.size(), chosen.size());
+    EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+    const auto kc = seersCount(sets, kept, points);
+    for (std::size_t i = 0; i < points; ++i)
+      ASSERT_GE(kc[i], 1u) << "pruning uncovered point " << i;
+    for (const std::size_t k : kept) {
+      const bool needed = std::any_of(sets[k].begin(), sets[k].end(),
+                                      [&](std::uint32_t i) { return kc[i] == 1; });
+      EXPECT_TRUE(needed) << "set " << k << " is redundant after pruning, seed " << seed;
+    }
+    // The packing bound never exceeds any cover from these sets, and its witnesses share no set.
+    std::vector<std::uint32_t> order(points);
+    for (std::uint32_t i = 0; i < points; ++i)
+      order[i] = i;
+    const auto w = packingBound(sets, points, order);
+    EXPECT_LE(w.size(), kept.size());
+    EXPECT_GE(w.size(), 1u);
+    for (const auto& s : sets) {
+      std::size_t in = 0;
+      for (const std::uint32_t p : w)
+        in += std::binary_search(s.begin(), s.end(), p);
+      EXPECT_LE(in, 1u) << "one set holds two witnesses";
+    }
+  }
+}
+
+TEST(GreedyCover, PackingBoundIsTightOnDisjointSetsAndRejectsBadInput)
+{
+  // k disjoint sets: every cover needs all k, and the bound says so.
+  const Sets sets = {{0, 1}, {2, 3, 4}, {5}};
+  EXPECT_EQ(packingBound(sets, 6, {0, 1, 2, 3, 4, 5}).size(), 3u);
+  EXPECT_THROW(greedyCover({{7}}, 5), std::invalid_argument);
+  EXPECT_THROW(greedyCover({{0}}, 2, {1}), std::invalid_argument);
+  EXPECT_THROW(pruneRedundant({{0}}, {3}, 2), std::invalid_argument);
+  EXPECT_THROW(packingBound({{0}}, 2, {5}), std::invalid_argument);
+}
+
+TEST(Refinement, ConvexShapeGetsOneGuardAndCombOfKTeethGetsK)
+{
+  DecompositionOptions opt;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    opt.seed = seed;
+    const Samples box = pcl_astar::test::sampleBoxUnion({Box{{0, 0, 0}, {3, 1, 2}}}, 6000, seed);
+    const auto rb = decompose(box, opt);
+    EXPECT_EQ(rb.guards.size(), 1u) << "box, seed " << seed;
+    EXPECT_EQ(rb.covered, box.size());
+    for (const int k : {3, 5}) {
+      const auto teeth = comb(k);
+      const Samples s = pcl_astar::test::sampleBoxUnion(teeth, 6000 * static_cast<std::size_t>(k), seed);
+      const auto r = decompose(s, opt);
+      std::printf("[ info ] comb of %d teeth, seed %u: %zu guards placed, %zu after the cover "
+                  "(pool %zu, no cover from it below %zu)\n",
+                  k, seed, r.guards_placed, r.guards.size(), r.pool, r.pool_bound);
+      EXPECT_EQ(r.guards.size(), static_cast<std::size_t>(k)) << k << " teeth, seed " << seed;
+      EXPECT_EQ(r.covered, s.size());
+      EXPECT_LE(r.pool_bound, r.guards.size());
+      EXPECT_LE(r.lower_bound, r.guards.size());
+    }
+  }
+}
+
+TEST(Refinement, NoGuardIsRedundantAndTheUnrefinedCoverIsKept)
+{
+  const Samples s = pcl_astar::test::sampleTorus(15000, 1.0, 0.3, 4);
+  for (unsigned seed = 1; seed <= 2; ++seed) {
+    DecompositionOptions opt;
+    opt.seed = seed;
+    opt.refinement = Refinement::None;
+    const auto plain = decompose(s, opt);
+    for (const Refinement how : {Refinement::Prune, Refinement::Cover}) {
+      opt.refinement = how;
+      const auto r = decompose(s, opt);
+      EXPECT_EQ(r.guards_placed, plain.guards.size());
+      EXPECT_LE(r.guards.size(), plain.guards.size()) << toString(how);
+      const auto before = coveredBy(plain, s.size()), after = coveredBy(r, s.size());
+      for (std::size_t i = 0; i < s.size(); ++i)
+        ASSERT_TRUE(!before[i] || after[i]) << toString(how) << " lost point " << i;
+      std::vector<std::uint32_t> count(s.size(), 0);
+      for (const auto& set : r.visible)
+        for (const std::uint32_t i : set)
+          ++count[i];
+      for (std::size_t g = 0; g < r.visible.size(); ++g)
+        EXPECT_TRUE(std::any_of(r.visible[g].begin(), r.visible[g].end(),
+                                [&](std::uint32_t i) { return count[i] == 1; }))
+            << toString(how) << ": guard " << g << " is redundant";
+      for (std::size_t i = 0; i < s.size(); ++i)
+        if (r.label[i] >= 0)
+          ASSERT_TRUE(std::binary_search(r.visible[r.label[i]].begin(), r.visible[r.label[i]].end(),
+                                         static_cast<std::uint32_t>(i)))
+              << "point " << i << " labelled with a guard that does not see it";
+      std::printf("[ info ] torus, seed %u, %s: %zu guards of %zu, pool %zu, pool bound %zu\n", seed,
+                  toString(how), r.guards.size(), plain.guards.size(), r.pool, r.pool_bound);
+    }
+  }
+}
+
+TEST(Refinement, SameSeedSameResultForAnyThreadCount)
+{
+  const Samples s = pcl_astar::test::sampleBoxUnion(comb(4), 20000, 9);
+  DecompositionOptions opt;
+  opt.seed = 7;
+  opt.threads = 1;
+  const auto a = decompose(s, opt);
+  opt.threads = 2;
+  const auto b = decompose(s, opt);
+  opt.threads = 3;
+  const auto c = decompose(s, opt);
+  EXPECT_EQ(a.guards, b.guards);
+  EXPECT_EQ(a.guards, c.guards);
+  EXPECT_EQ(a.label, b.label);
+  EXPECT_EQ(a.label, c.label);
+  EXPECT_EQ(a.pool, b.pool);
+  EXPECT_EQ(a.pool_bound, c.pool_bound);
+  EXPECT_EQ(a.lower_bound, c.lower_bound);
+}
+
+TEST(Refinement, EveryStartRuleKeepsGuardsInside)
+{
+  // Every start rule keeps the guards inside the comb; medial starts need no more guards than
+  // surface ones once covered and pruned.
+  const auto teeth = comb(3);
+  const Samples s = pcl_astar::test::sampleBoxUnion(teeth, 18000, 3);
+  std::size_t guards[3] = {0, 0, 0};
+  for (const Start st : {Start::Surface, Start::Deep, Start::Medial}) {
+    DecompositionOptions opt;
+    opt.start = st;
+    const auto r = decompose(s, opt);
+    for (const auto& g : r.guards) {
+      bool in = false;
+      for (const auto& b : teeth)
+        in = in || b.containsClosed(g.data(), 1e-9);
+      EXPECT_TRUE(in) << toString(st) << ": a guard outside the comb";
+    }
+    EXPECT_EQ(r.covered, s.size());
+    guards[static_cast<int>(st)] = r.guards_placed;
+  }
+  std::printf("[ info ] comb of 3: guards placed with surface / deep / medial starts: %zu / %zu / %zu\n",
+              guards[0], guards[1], guards[2]);
+  EXPECT_LE(guards[2], guards[0]);
+}
