@@ -11,6 +11,9 @@ add_executable(bench_models bench_models.cpp)
 
 target_link_libraries(bench_models PRIVATE pcl_astar::pcl_astar_io)
 target_compile_definitions(bench_models PRIVATE PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
+add_executable(bench_refinement bench_refinement.cpp)
+target_link_libraries(bench_refinement PRIVATE pcl_astar::pcl_astar_io)
+target_compile_definitions(bench_refinement PRIVATE PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
 
 # Exact visibility on the meshes through VTK (PCL's own dependency, found with pcl_io).
 find_package(VTK QUIET COMPONENTS FiltersGeneral CommonDataModel)
