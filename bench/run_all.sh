@@ -52,6 +52,12 @@ s3=$(( seeds < 3 ? seeds : 3 ))
   echo "The paper reports guards / lower bound of 1.1 to 1.5 on fat models, up to 2.7, and 4.9 on"
   echo "David, and minutes per model (2007, one core). Why our bound is weaker: docs/decomposition.md."
   echo
+  echo "## Fewer guards: where guards start, and pooled cover ($seeds seeds)"
+  echo
+  "$b/bench_refinement" --data "$data" --models "$models" --seeds "$seeds" 2>/dev/null
+  echo
+  echo "Pool bound: no cover drawn from the refinement's candidates is smaller (docs/decomposition.md)."
+  echo
   echo "## Figure 8: no, limited and full expansion"
   for e in none limited full; do
     echo
