@@ -16,7 +16,9 @@
  *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
  *                          [--dump DIR] [--expand none|limited|full] [--visibility disc|epsilon]
  *                          [--sample N] [--disc-scales s,...] [--touch t] [--occluders back|all]
- *                          [--resolution R]
+ *                          [--resolution R] [--refine none|prune|cover]
+ *                          [--start surface|deep|medial]
+ * --refine, --start: the decomposition's refinement and starts (defaults: cover, medial).
  * --visibility: the decomposition's model (default disc). --sample N: N points uniform on the
  * triangles (face normals) instead of the vertices. --disc-scales: the disc radius scales whose
  * precision / recall go to stderr (0, the default: from the sampling; the table shows the
@@ -84,7 +86,7 @@ main(int argc, char** argv)
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   int views = 10, randoms = 10;
-  std::string dump, expand = "limited", scales_arg = "0", occluders = "back", visibility = "disc";
+  std::string dump, expand = "limited", scales_arg = "0", occluders = "back", visibility = "disc", refine = "cover", start = "medial";
   double touch = pcl_astar::core::DiscModel<3>::kDefaultTouch;
   int resolution = 0;
   std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
@@ -114,6 +116,10 @@ main(int argc, char** argv)
       occluders = v;
     else if (a == "--resolution")
       resolution = std::stoi(v);
+    else if (a == "--refine")
+      refine = v;
+    else if (a == "--start")
+      start = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -200,6 +206,12 @@ main(int argc, char** argv)
                                           : pcl_astar::core::Expansion::Limited);
     astar.setVisibilityModel(visibility == "epsilon" ? pcl_astar::core::VisibilityModel::Epsilon
                                                      : pcl_astar::core::VisibilityModel::Disc);
+    astar.setRefinement(refine == "none"    ? pcl_astar::core::Refinement::None
+                        : refine == "prune" ? pcl_astar::core::Refinement::Prune
+                                            : pcl_astar::core::Refinement::Cover);
+    astar.setStart(start == "surface" ? pcl_astar::core::Start::Surface
+                   : start == "deep"  ? pcl_astar::core::Start::Deep
+                                      : pcl_astar::core::Start::Medial);
     std::vector<pcl::PointIndices> comps;
     const auto d0 = std::chrono::steady_clock::now();
     astar.extract(comps);

@@ -718,7 +718,14 @@ StarDecomposer<D>::medialPoint(std::uint32_t i,
     return false;
   for (int j = 0; j < D; ++j)
     x[j] = pos_[i * D + j] - r * nrm_[i * D + j];
-  return true;
+  // The ball ignored p's own wall; near a reflex edge that wall can come close to the centre,
+  // and a guard there sees along it at grazing angles. Taken only with half the radius clear
+  // (on the shared models this dropped only pool candidates the cover did not choose).
+  float c[D];
+  for (int j = 0; j < D; ++j)
+    c[j] = static_cast<float>(x[j]);
+  nearestTo(data_, c, 1, scratch);
+  return !scratch.empty() && scratch[0].first >= 0.5 * r;
 }
 
 template <int D>
