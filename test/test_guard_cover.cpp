@@ -135,6 +135,27 @@ TEST(GreedyCover, RandomSetsAreCoveredAndNoKeptSetIsRedundant)
   }
 }
 
+TEST(GreedyCover, SwapPairsReplacesTwoByOne)
+{
+  // a and b see 0..3 between them, d sees 4, 5; c alone sees all that a and b see.
+  const Sets sets = {{0, 1}, {2, 3}, {4, 5}, {0, 1, 2, 3}};
+  EXPECT_EQ(swapPairs(sets, {0, 1, 2}, 6), (std::vector<std::size_t>{2, 3}));
+  // Nothing to swap: the cover stays.
+  EXPECT_EQ(swapPairs({{0, 1}, {2, 3}, {1, 2}}, {0, 1}, 4), (std::vector<std::size_t>{0, 1}));
+  // On random sets the swapped cover still covers everything, and is never larger.
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::size_t points = 300;
+    const Sets rs = randomSets(60, points, seed);
+    const auto greedy = pruneRedundant(rs, greedyCover(rs, points), points);
+    const auto swapped = pruneRedundant(rs, swapPairs(rs, greedy, points), points);
+    EXPECT_LE(swapped.size(), greedy.size());
+    const auto count = seersCount(rs, swapped, points);
+    for (std::size_t i = 0; i < points; ++i)
+      ASSERT_GE(count[i], 1u) << "point " << i << " uncovered after the swaps, seed " << seed;
+  }
+  EXPECT_THROW(swapPairs({{0}}, {4}, 1), std::invalid_argument);
+}
+
 TEST(GreedyCover, PackingBoundIsTightOnDisjointSetsAndRejectsBadInput)
 {
   // k disjoint sets: every cover needs all k, and the bound says so.

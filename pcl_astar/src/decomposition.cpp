@@ -908,7 +908,7 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   if (opt_.refinement == Refinement::Cover && models_->closed) {
     poolCandidates(where, sets, t0);
     r.pool = where.size() - placed;
-    chosen = greedyCover(sets, n, need);
+    chosen = swapPairs(sets, greedyCover(sets, n, need), n, need);
   }
   pool_seers_.assign(n, 0); // the least-seen points first: for both bounds
   for (const auto& set : sets)

@@ -30,7 +30,117 @@ checkSets(const std::vector<std::vector<std::uint32_t>>& sets,
                                     std::to_string(i) + " of " + std::to_string(points));
 }
 
+/** The candidates of each point, as compressed rows (ascending candidate per row). */
+struct Seers {
+  std::vector<std::size_t> start;
+  std::vector<std::uint32_t> seer;
+  Seers(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points)
+  : start(points + 1, 0)
+  {
+    for (const auto& s : sets)
+      for (const std::uint32_t i : s)
+        ++start[i + 1];
+    for (std::size_t i = 0; i < points; ++i)
+      start[i + 1] += start[i];
+    seer.resize(start[points]);
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t c = 0; c < sets.size(); ++c)
+      for (const std::uint32_t i : sets[c])
+        seer[fill[i]++] = static_cast<std::uint32_t>(c);
+  }
+  std::size_t
+  count(std::uint32_t p) const
+  {
+    return start[p + 1] - start[p];
+  }
+  bool
+  sees(std::uint32_t c, std::uint32_t p) const
+  {
+    return std::binary_search(seer.begin() + static_cast<std::ptrdiff_t>(start[p]),
+                              seer.begin() + static_cast<std::ptrdiff_t>(start[p + 1]), c);
+  }
+};
+
 } // namespace
+
+std::vector<std::size_t>
+swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
+          std::vector<std::size_t> chosen,
+          std::size_t points,
+          const std::vector<std::uint8_t>& need)
+{
+  checkSets(sets, points, need);
+  for (const std::size_t c : chosen)
+    if (c >= sets.size())
+      throw std::invalid_argument("swapPairs: no candidate " + std::to_string(c));
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  const Seers all(sets, points);
+  std::vector<std::uint32_t> count(points, 0); // chosen candidates seeing each point
+  for (const std::size_t c : chosen)
+    for (const std::uint32_t i : sets[c])
+      ++count[i];
+  auto needed = [&](std::uint32_t i) { return need.empty() || need[i]; };
+  std::vector<std::uint32_t> only, cand;
+  for (bool improved = true; improved;) {
+    improved = false;
+    // Per chosen guard (by position in chosen), the points only it sees; per pair, the points
+    // only the two see.
+    const std::size_t k = chosen.size();
+    std::vector<std::vector<std::uint32_t>> alone(k);
+    std::vector<std::vector<std::uint32_t>> two(k * k);
+    std::vector<std::uint32_t> first(points, 0), second(points, 0);
+    std::vector<std::uint8_t> seen_by(points, 0);
+    for (std::size_t g = 0; g < k; ++g)
+      for (const std::uint32_t i : sets[chosen[g]]) {
+        if (!needed(i) || count[i] > 2)
+          continue;
+        (seen_by[i]++ == 0 ? first : second)[i] = static_cast<std::uint32_t>(g);
+      }
+    for (std::uint32_t i = 0; i < points; ++i) {
+      if (seen_by[i] == 1)
+        alone[first[i]].push_back(i);
+      else if (seen_by[i] == 2)
+        two[first[i] * k + second[i]].push_back(i);
+    }
+    for (std::size_t ia = 0; ia < k && !improved; ++ia)
+      for (std::size_t ib = ia + 1; ib < k && !improved; ++ib) {
+        only = alone[ia];
+        only.insert(only.end(), alone[ib].begin(), alone[ib].end());
+        only.insert(only.end(), two[ia * k + ib].begin(), two[ia * k + ib].end());
+        if (only.empty())
+          continue; // together redundant: pruning removes one of them
+        const std::size_t a = chosen[ia], b = chosen[ib];
+        // The candidates seeing all of them: those of the least-seen one, filtered.
+        const auto least = *std::min_element(only.begin(), only.end(), [&](std::uint32_t x, std::uint32_t y) {
+          return all.count(x) < all.count(y);
+        });
+        cand.assign(all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least]),
+                    all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least + 1]));
+        cand.erase(std::remove_if(cand.begin(), cand.end(),
+                                  [&](std::uint32_t c) { return c == a || c == b; }),
+                   cand.end());
+        for (std::size_t j = 0; j < only.size() && !cand.empty(); ++j)
+          cand.erase(std::remove_if(cand.begin(), cand.end(),
+                                    [&](std::uint32_t c) { return !all.sees(c, only[j]); }),
+                     cand.end());
+        if (cand.empty())
+          continue;
+        const std::size_t c = cand.front(); // not chosen: it would see "only" points itself
+        for (const std::uint32_t i : sets[a])
+          --count[i];
+        for (const std::uint32_t i : sets[b])
+          --count[i];
+        for (const std::uint32_t i : sets[c])
+          ++count[i];
+        chosen.erase(chosen.begin() + static_cast<std::ptrdiff_t>(ib));
+        chosen.erase(chosen.begin() + static_cast<std::ptrdiff_t>(ia));
+        chosen.insert(std::upper_bound(chosen.begin(), chosen.end(), c), c);
+        improved = true;
+      }
+  }
+  return chosen;
+}
 
 std::vector<std::size_t>
 greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,

@@ -36,6 +36,17 @@ pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
                std::size_t points,
                const std::vector<std::uint8_t>& need = {});
 
+/** \brief Local search on a cover: while some candidate sees every point that only a pair of the
+ * chosen ones sees (among the points \a need marks; empty: all), that pair is replaced by it,
+ * one guard fewer each time (pairs in ascending order, the lowest such candidate). The result
+ * covers what \a chosen covered; prune it afterwards.
+ * \return the candidates kept, ascending */
+PCL_ASTAR_CORE_EXPORTS std::vector<std::size_t>
+swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
+          std::vector<std::size_t> chosen,
+          std::size_t points,
+          const std::vector<std::uint8_t>& need = {});
+
 /** \brief A lower bound on any cover drawn from \a sets: points, taken in \a order, no two of
  * which one candidate sees (each taken point's candidates are used up). Every cover from these
  * candidates needs one candidate per such point, so their number bounds the smallest cover of
