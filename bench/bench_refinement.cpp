@@ -80,7 +80,7 @@ main(int argc, char** argv)
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   std::string variants = "surface:none,medial:none,medial:prune,medial:cover", expand = "limited";
   int seeds = 10, threads = 0;
-  std::size_t pool = 256;
+  std::size_t pool = 0; // 0: automatic
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--seeds")

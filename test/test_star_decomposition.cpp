@@ -289,7 +289,7 @@ TEST(StarDecomposition, NonsenseParametersThrow)
   EXPECT_THROW(a.setRefineSeconds(-1.0), pcl::PCLException);
   EXPECT_THROW(a.setRefineSeconds(std::nan("")), pcl::PCLException);
   EXPECT_THROW(a.setPoolSize((std::size_t(1) << 24) + 1), pcl::PCLException);
-  EXPECT_EQ(a.getPoolSize(), 256u) << "a rejected value leaves the old one";
+  EXPECT_EQ(a.getPoolSize(), 0u) << "a rejected value leaves the old one";
   EXPECT_DOUBLE_EQ(a.getCoverage(), 1.0) << "a rejected value leaves the old one";
 }
 

@@ -82,8 +82,8 @@ printHelp(const char* prog)
   print_info("    -refine r          none | prune | cover: after the loop keep all guards,\n"
              "                       drop the redundant ones, or pool them with -pool medial\n"
              "                       candidates, cover greedily and prune (default: cover)\n");
-  print_info("    -pool n            cover: medial candidates of n random samples, [0, 1e6]\n"
-             "                                                             (default: 256)\n");
+  print_info("    -pool n            cover: medial candidates of n sample points, [0, 1e6];\n"
+             "                       0 = 256 up to 100k points, fewer above (default: 0)\n");
   print_info("    -refine-seconds s  cover: stop pooling after s seconds; 0 = no limit (a hit\n"
              "                       limit makes the result depend on the machine) (default: 0)\n");
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");
@@ -202,7 +202,7 @@ struct Options {
   long long coherence = 8;
   bool inside = true;
   std::string start = "medial", refine = "cover";
-  long long pool = 256;
+  long long pool = 0;
   double refine_seconds = 0.0;
   pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
   double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;

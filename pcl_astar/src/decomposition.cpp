@@ -843,11 +843,11 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
                                   std::vector<std::vector<std::uint32_t>>& sets,
                                   Clock::time_point t0)
 {
-  // pool_size sample points spread evenly along the box tree's order (which keeps near points
+  // poolSizeFor(n) sample points spread evenly along the box tree's order (which keeps near points
   // together), the same for every seed: the pool, and so the cover, depends on the seed only
   // through the loop's guards. In batches of a few per thread, so that a time budget can stop
   // between them.
-  const std::size_t n = data_.size(), m = std::min(n, opt_.pool_size);
+  const std::size_t n = data_.size(), m = std::min(n, opt_.poolSizeFor(n));
   std::vector<std::uint32_t> pts(m);
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t at = (2 * k + 1) * n / (2 * m); // the middle of the k-th stretch

@@ -338,7 +338,9 @@ public:
     return params_.refinement;
   }
   /** \brief The cover's extra candidates: medial points of this many sample points, spread
-   * over the cloud (default 256). \throws pcl::PCLException above 2^24 */
+   * over the cloud (default 0: automatic, 256 up to 100,000 points and proportionally fewer
+   * above, at least 16; see DecompositionOptions::pool_size). \throws pcl::PCLException
+   * above 2^24 */
   void
   setPoolSize(std::size_t n);
   /** The cover's pool size. */
@@ -504,7 +506,7 @@ private:
     bool epsilon_candidates = false;
     pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
     pcl_astar::core::Refinement refinement = pcl_astar::core::Refinement::Cover;
-    std::size_t pool_size = 256;
+    std::size_t pool_size = 0;
     double refine_seconds = 0.0;
   };
   /** The core's options for one run at \a epsilon. */

@@ -8,6 +8,7 @@
 #include <pcl_astar/core/visibility.h>
 #include <pcl_astar/pcl_astar_core_export.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstddef>
@@ -67,7 +68,7 @@ enum class Refinement {
   None,  ///< keep them all (the paper)
   /** Drop guards, smallest visible set first, whose every point another guard sees. */
   Prune,
-  /** Pool them with the medial points of pool_size random sample points, choose a cover of the
+  /** Pool them with the medial points of sample points (pool_size), choose a cover of the
    * points they covered greedily, then prune it. */
   Cover
 };
@@ -108,9 +109,22 @@ struct DecompositionOptions {
   Start start = Start::Medial;
   /** After the loop: none, prune, or a pooled cover (then pruned). */
   Refinement refinement = Refinement::Cover;
-  /** Cover: extra candidates in the pool, the medial points of this many random sample points
-   * (those outside the shape, or not seeing their sample, are dropped). */
-  std::size_t pool_size = 256;
+  /** Cover: extra candidates in the pool, the medial points of this many sample points (those
+   * outside the shape, or not seeing their sample, are dropped). 0 (the default): kAutoPool up
+   * to 100,000 points, fewer above (each candidate is one query over every point, so the pool
+   * costs at most about kAutoPool queries at 100,000 points; at least 16). */
+  std::size_t pool_size = 0;
+  /** The automatic pool size, up to 100,000 points. */
+  static constexpr std::size_t kAutoPool = 256;
+  /** The pool size used for \a points points. */
+  std::size_t
+  poolSizeFor(std::size_t points) const
+  {
+    if (pool_size > 0)
+      return pool_size;
+    const std::size_t scaled = points > 0 ? kAutoPool * 100000 / points : kAutoPool;
+    return std::max<std::size_t>(16, std::min(kAutoPool, scaled));
+  }
   /** Cover: stop adding pool candidates once the refinement has run this long, in seconds (0:
    * no limit). A budget that is hit makes the result depend on the machine's speed; the
    * statistics say how many candidates were pooled. */
