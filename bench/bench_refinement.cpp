@@ -115,10 +115,11 @@ main(int argc, char** argv)
   const auto mode = expand == "none"   ? pcl_astar::core::Expansion::None
                     : expand == "full" ? pcl_astar::core::Expansion::Full
                                        : pcl_astar::core::Expansion::Limited;
-  std::printf("Machine: %u hardware threads; threads used: %d (0 = all); expansion %s; pool %zu; "
+  const std::string pool_text = pool > 0 ? std::to_string(pool) : std::string("automatic");
+  std::printf("Machine: %u hardware threads; threads used: %d (0 = all); expansion %s; pool %s; "
               "disc visibility; %d seeds. Per variant: guards mean (min to max, largest "
               "deviation from the mean) / pool bound (max) / Section 7 bound (max) / seconds mean\n\n",
-              std::thread::hardware_concurrency(), threads, expand.c_str(), pool, seeds);
+              std::thread::hardware_concurrency(), threads, expand.c_str(), pool_text.c_str(), seeds);
   std::printf("| model | points |");
   for (const auto& v : vs)
     std::printf(" %s |", v.name.c_str());

@@ -9,6 +9,7 @@
 
 #include <random>
 #include <set>
+#include <sys/stat.h>
 
 using namespace pcl_astar_test;
 namespace fs = std::filesystem;
@@ -332,6 +333,28 @@ writeLMeshObj(const std::string& path)
 }
 
 } // namespace
+
+TEST_F(ToolTest, OutputsGetTheUsualPermissions)
+{
+  // Outputs are written to a private temporary file and moved into place: the result must
+  // still be readable like any file the user creates (0666 less the umask), and an output that
+  // replaces a file keeps that file's mode.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  const std::string out = path("perm.pcd"), json = path("perm.json");
+  auto r = runTool(kDecomp, "'" + kSample + "' '" + out + "' -json '" + json + "' -quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  struct stat st;
+  for (const auto& f : {out, json}) {
+    ASSERT_EQ(::stat(f.c_str(), &st), 0) << f;
+    EXPECT_EQ(st.st_mode & 0777, 0666 & ~mask) << f;
+  }
+  ASSERT_EQ(::chmod(out.c_str(), 0640), 0);
+  r = runTool(kDecomp, "'" + kSample + "' '" + out + "' -quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(::stat(out.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0640u);
+}
 
 TEST_F(ToolTest, DecompRunsOnTheBundledCloud)
 {

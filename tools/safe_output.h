@@ -161,7 +161,13 @@ public:
       if (!checkTarget(o))
         return false;
     }
+    const mode_t mask = ::umask(0); // (read it back: the tools are single-threaded here)
+    ::umask(mask);
     for (auto& o : outputs_) {
+      struct stat existing;
+      o.mode = ::stat(o.target.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)
+                   ? (existing.st_mode & 07777)
+                   : (0666 & ~mask);
       std::string pattern = o.target + ".tmpXXXXXX";
       std::vector<char> buf(pattern.begin(), pattern.end());
       buf.push_back('\0');
@@ -171,6 +177,9 @@ public:
       const int fd = ::mkstemp(buf.data());
       const int mkstemp_errno = errno;
       if (fd >= 0) {
+        // mkstemp makes the file private (0600); the finished output gets the mode of the file
+        // it replaces, or that of any new file (0666 less the umask).
+        ::fchmod(fd, o.mode);
         ::close(fd);
         o.temp = buf.data();
         o.slot = detail::registerTemp(o.temp);
@@ -242,6 +251,7 @@ private:
     std::string role, target, temp;
     int slot;
     bool committed;
+    mode_t mode = 0644; ///< the finished file's permissions
   };
 
   static bool
