@@ -246,6 +246,31 @@ TEST(Refinement, SameSeedSameResultForAnyThreadCount)
   EXPECT_EQ(a.lower_bound, c.lower_bound);
 }
 
+TEST(Refinement, TimeBudgetAndPoolSizeBoundThePool)
+{
+  const Samples s = pcl_astar::test::sampleBoxUnion(comb(3), 12000, 4);
+  DecompositionOptions opt;
+  opt.pool_size = 40;
+  const auto sized = decompose(s, opt);
+  EXPECT_LE(sized.pool, 40u);
+  EXPECT_GT(sized.pool, 0u);
+  // A budget already spent when pooling starts: no pool, the loop's guards covered and pruned.
+  opt.refine_seconds = 1e-12;
+  const auto hurried = decompose(s, opt);
+  EXPECT_EQ(hurried.pool, 0u);
+  EXPECT_EQ(hurried.covered, s.size());
+  EXPECT_LE(hurried.guards.size(), hurried.guards_placed);
+  // The automatic size: 256 up to 100,000 points, fewer above, at least 16.
+  DecompositionOptions a;
+  EXPECT_EQ(a.poolSizeFor(50000), 256u);
+  EXPECT_EQ(a.poolSizeFor(1000000), 25u);
+  EXPECT_EQ(a.poolSizeFor(100000000), 16u);
+  a.pool_size = 7;
+  EXPECT_EQ(a.poolSizeFor(1000000), 7u);
+  a.refine_seconds = -1.0;
+  EXPECT_THROW(a.validate(), std::invalid_argument);
+}
+
 TEST(Refinement, EveryStartRuleKeepsGuardsInside)
 {
   // Every start rule keeps the guards inside the comb; medial starts need no more guards than
