@@ -1142,6 +1142,43 @@ jsonNormalRecords(const Prepared& p)
 }
 
 /** The summary: inputs, the normal rule and its evidence, epsilon, guards, bound, timings. */
+/** The JSON's guard count, both lower bounds and what each bounds, and the refinement's counts. */
+std::string
+jsonGuardsAndBounds(const Result& r)
+{
+  const auto& stats = r.astar.getStatistics();
+  std::ostringstream js;
+  js << "  \"lower_bound_is_for\": \"full coverage\",\n"
+     << "  \"lower_bound_kind\": \"witnesses with disjoint visible sets under the visibility "
+        "model (Lien 2007, Section 7): an estimate, not a proof, and never an optimum\",\n"
+     << "  \"guards_placed\": " << stats.guards_placed << ",\n"
+     << "  \"pool_candidates\": " << stats.pool << ",\n"
+     << "  \"pool_bound\": " << stats.pool_bound << ",\n"
+     << "  \"pool_bound_kind\": \"no cover drawn from the refinement's candidates (the loop's "
+        "guards and the pool) has fewer guards, under the visibility model; not a bound over "
+        "every location in the shape\",\n"
+     << "  \"guards\": " << r.components.size() << ",\n"
+     << "  \"lower_bound\": " << r.astar.getLowerBound() << ",\n";
+  return js.str();
+}
+
+/** The JSON's "parameters" object: the decomposition's options as given. */
+std::string
+jsonParameters(const Options& o)
+{
+  std::ostringstream js;
+  js << std::setprecision(10);
+  js << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
+     << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
+     << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
+     << ", \"refine_seconds\": " << o.refine_seconds << ", \"expand\": \"" << o.expand
+     << "\", \"c\": " << o.c << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed
+     << ", \"threads\": " << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false")
+     << ", \"leaf\": " << o.leaf << ", \"pull\": " << o.pull
+     << ", \"lower_bound_samples\": " << o.lb << "},\n";
+  return js.str();
+}
+
 bool
 writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
           const std::string& path)
@@ -1183,17 +1220,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
              ? std::to_string(astar.getEpsilonEstimate().literal_max * 180.0 / M_PI)
              : std::string("null"))
      << ",\n"
-     << "  \"lower_bound_is_for\": \"full coverage\",\n"
-     << "  \"lower_bound_kind\": \"witnesses with disjoint visible sets under the visibility "
-        "model (Lien 2007, Section 7): an estimate, not a proof, and never an optimum\",\n"
-     << "  \"guards_placed\": " << stats.guards_placed << ",\n"
-     << "  \"pool_candidates\": " << stats.pool << ",\n"
-     << "  \"pool_bound\": " << stats.pool_bound << ",\n"
-     << "  \"pool_bound_kind\": \"no cover drawn from the refinement's candidates (the loop's "
-        "guards and the pool) has fewer guards, under the visibility model; not a bound over "
-        "every location in the shape\",\n"
-     << "  \"guards\": " << r.components.size() << ",\n"
-     << "  \"lower_bound\": " << astar.getLowerBound() << ",\n"
+     << jsonGuardsAndBounds(r)
      << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
      << "  \"covered_points\": " << stats.covered << ",\n"
      << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
@@ -1203,14 +1230,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"moves_refused_outside\": " << stats.refused_outside << ",\n"
      << "  \"relabelled\": " << stats.relabelled << ",\n"
      << "  \"coherence\": " << (stats.coherence >= 0.0 ? std::to_string(stats.coherence) : std::string("null")) << ",\n"
-     << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
-     << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
-     << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
-     << ", \"refine_seconds\": " << o.refine_seconds
-     << ", \"expand\": \"" << o.expand << "\", \"c\": " << o.c
-     << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed << ", \"threads\": "
-     << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false") << ", \"leaf\": " << o.leaf
-     << ", \"pull\": " << o.pull << ", \"lower_bound_samples\": " << o.lb << "},\n"
+     << jsonParameters(o)
      << "  \"seed\": " << o.seed << ",\n"
      << "  \"queries\": " << stats.queries << ",\n"
      << "  \"kernels\": " << stats.kernels << ",\n"

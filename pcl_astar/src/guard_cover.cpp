@@ -61,6 +61,71 @@ struct Seers {
   }
 };
 
+/** Among the needed points seen by at most two chosen guards: per guard (its position in
+ * chosen), the points only it sees, and per pair of positions, the points only those two see. */
+struct OnlySeen {
+  std::vector<std::vector<std::uint32_t>> alone;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs; ///< (ia * k + ib, point), sorted
+  std::size_t k = 0;
+
+  OnlySeen(const std::vector<std::vector<std::uint32_t>>& sets,
+           const std::vector<std::size_t>& chosen,
+           const std::vector<std::uint32_t>& count,
+           const std::vector<std::uint8_t>& need)
+  : alone(chosen.size()), k(chosen.size())
+  {
+    const std::size_t points = count.size();
+    std::vector<std::uint32_t> first(points, 0), second(points, 0);
+    std::vector<std::uint8_t> seen_by(points, 0);
+    for (std::size_t g = 0; g < k; ++g)
+      for (const std::uint32_t i : sets[chosen[g]])
+        if ((need.empty() || need[i]) && count[i] <= 2)
+          (seen_by[i]++ == 0 ? first : second)[i] = static_cast<std::uint32_t>(g);
+    for (std::uint32_t i = 0; i < points; ++i) {
+      if (seen_by[i] == 1)
+        alone[first[i]].push_back(i);
+      else if (seen_by[i] == 2)
+        pairs.emplace_back(std::uint64_t(first[i]) * k + second[i], i);
+    }
+    std::sort(pairs.begin(), pairs.end());
+  }
+  /** The points only the guards at positions ia < ib see. */
+  void
+  of(std::size_t ia, std::size_t ib, std::vector<std::uint32_t>& out) const
+  {
+    out = alone[ia];
+    out.insert(out.end(), alone[ib].begin(), alone[ib].end());
+    const std::uint64_t key = std::uint64_t(ia) * k + ib;
+    auto it = std::lower_bound(pairs.begin(), pairs.end(), std::make_pair(key, std::uint32_t(0)));
+    for (; it != pairs.end() && it->first == key; ++it)
+      out.push_back(it->second);
+  }
+};
+
+/** The lowest candidate other than \a a and \a b that sees every point of \a only (not
+ * empty); sets.size() when there is none. */
+std::size_t
+coveringCandidate(const Seers& all,
+                  const std::vector<std::uint32_t>& only,
+                  std::size_t a,
+                  std::size_t b,
+                  std::size_t none,
+                  std::vector<std::uint32_t>& cand)
+{
+  // The candidates of the least-seen point, filtered by the others.
+  const auto least = *std::min_element(only.begin(), only.end(), [&](std::uint32_t x, std::uint32_t y) {
+    return all.count(x) < all.count(y);
+  });
+  cand.assign(all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least]),
+              all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least + 1]));
+  cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return c == a || c == b; }),
+             cand.end());
+  for (std::size_t j = 0; j < only.size() && !cand.empty(); ++j)
+    cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return !all.sees(c, only[j]); }),
+               cand.end());
+  return cand.empty() ? none : cand.front();
+}
+
 } // namespace
 
 std::vector<std::size_t>
@@ -80,53 +145,20 @@ swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
   for (const std::size_t c : chosen)
     for (const std::uint32_t i : sets[c])
       ++count[i];
-  auto needed = [&](std::uint32_t i) { return need.empty() || need[i]; };
   std::vector<std::uint32_t> only, cand;
+  // One swap per pass; the tables of points only one or two guards see are rebuilt after it.
   for (bool improved = true; improved;) {
     improved = false;
-    // Per chosen guard (by position in chosen), the points only it sees; per pair, the points
-    // only the two see.
-    const std::size_t k = chosen.size();
-    std::vector<std::vector<std::uint32_t>> alone(k);
-    std::vector<std::vector<std::uint32_t>> two(k * k);
-    std::vector<std::uint32_t> first(points, 0), second(points, 0);
-    std::vector<std::uint8_t> seen_by(points, 0);
-    for (std::size_t g = 0; g < k; ++g)
-      for (const std::uint32_t i : sets[chosen[g]]) {
-        if (!needed(i) || count[i] > 2)
-          continue;
-        (seen_by[i]++ == 0 ? first : second)[i] = static_cast<std::uint32_t>(g);
-      }
-    for (std::uint32_t i = 0; i < points; ++i) {
-      if (seen_by[i] == 1)
-        alone[first[i]].push_back(i);
-      else if (seen_by[i] == 2)
-        two[first[i] * k + second[i]].push_back(i);
-    }
-    for (std::size_t ia = 0; ia < k && !improved; ++ia)
-      for (std::size_t ib = ia + 1; ib < k && !improved; ++ib) {
-        only = alone[ia];
-        only.insert(only.end(), alone[ib].begin(), alone[ib].end());
-        only.insert(only.end(), two[ia * k + ib].begin(), two[ia * k + ib].end());
+    const OnlySeen seen(sets, chosen, count, need);
+    for (std::size_t ia = 0; ia < chosen.size() && !improved; ++ia)
+      for (std::size_t ib = ia + 1; ib < chosen.size() && !improved; ++ib) {
+        seen.of(ia, ib, only);
         if (only.empty())
           continue; // together redundant: pruning removes one of them
         const std::size_t a = chosen[ia], b = chosen[ib];
-        // The candidates seeing all of them: those of the least-seen one, filtered.
-        const auto least = *std::min_element(only.begin(), only.end(), [&](std::uint32_t x, std::uint32_t y) {
-          return all.count(x) < all.count(y);
-        });
-        cand.assign(all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least]),
-                    all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least + 1]));
-        cand.erase(std::remove_if(cand.begin(), cand.end(),
-                                  [&](std::uint32_t c) { return c == a || c == b; }),
-                   cand.end());
-        for (std::size_t j = 0; j < only.size() && !cand.empty(); ++j)
-          cand.erase(std::remove_if(cand.begin(), cand.end(),
-                                    [&](std::uint32_t c) { return !all.sees(c, only[j]); }),
-                     cand.end());
-        if (cand.empty())
-          continue;
-        const std::size_t c = cand.front(); // not chosen: it would see "only" points itself
+        const std::size_t c = coveringCandidate(all, only, a, b, sets.size(), cand);
+        if (c == sets.size())
+          continue; // (c is never chosen already: it would see the "only" points itself)
         for (const std::uint32_t i : sets[a])
           --count[i];
         for (const std::uint32_t i : sets[b])
