@@ -588,6 +588,7 @@ StarDecomposer<D>::run()
     return r;
   auto t0 = Clock::now();
   RunState state;
+  witness_order_.clear();
   state.rng = opt_.seed;
   state.seen.assign(n, 0);
   state.best_d2.assign(n, std::numeric_limits<double>::infinity());
@@ -910,13 +911,13 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     r.pool = where.size() - placed;
     chosen = swapPairs(sets, greedyCover(sets, n, need), n, need);
   }
-  pool_seers_.assign(n, 0); // the least-seen points first: for both bounds
+  // Both bounds take the points the fewest candidates see first.
+  std::vector<std::uint32_t> seers(n, 0);
   for (const auto& set : sets)
     for (const std::uint32_t i : set)
-      ++pool_seers_[i];
-  std::vector<std::uint32_t> order;
-  witnessOrder(r, order);
-  r.pool_bound = packingBound(sets, n, order, need).size();
+      ++seers[i];
+  witnessOrder(seers, witness_order_);
+  r.pool_bound = packingBound(sets, n, witness_order_, need).size();
   chosen = pruneRedundant(sets, std::move(chosen), n, need);
   r.guards.clear();
   r.visible.clear();
@@ -1106,18 +1107,12 @@ StarDecomposer<D>::strayPieceSweeps(DecompositionResult<D>& r,
 
 template <int D>
 void
-StarDecomposer<D>::witnessOrder(const DecompositionResult<D>& r, std::vector<std::uint32_t>& order) const
+StarDecomposer<D>::witnessOrder(const std::vector<std::uint32_t>& seers,
+                                std::vector<std::uint32_t>& order) const
 {
   // Fewest seers first: the points the guards (and the cover's pool) see least lie in
   // pockets and crevices, where visible sets are small. Ties in a random order of the seed.
-  const std::size_t n = data_.size();
-  std::vector<std::uint32_t> seers = pool_seers_;
-  if (seers.size() != n) {
-    seers.assign(n, 0);
-    for (const auto& set : r.visible)
-      for (const std::uint32_t i : set)
-        ++seers[i];
-  }
+  const std::size_t n = seers.size();
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t h = opt_.seed ^ (0x5DEECE66Dull + i);
@@ -1146,8 +1141,14 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
   // taken witness. At full coverage every witness is seen by some guard and each guard by at
   // most one witness, so the bound never exceeds the guards.
   const std::size_t n = data_.size();
-  std::vector<std::uint32_t> order;
-  witnessOrder(r, order);
+  if (witness_order_.size() != n) { // no refinement ordered them
+    std::vector<std::uint32_t> seers(n, 0);
+    for (const auto& set : r.visible)
+      for (const std::uint32_t i : set)
+        ++seers[i];
+    witnessOrder(seers, witness_order_);
+  }
+  const std::vector<std::uint32_t>& order = witness_order_;
   const double offset = opt_.guard_offset * diagonal_;
   std::vector<std::uint8_t> taken(n, 0), guard_used(r.guards.size(), 0);
   auto seersOf = [&](std::uint32_t p, std::vector<std::size_t>& out) {

@@ -341,9 +341,9 @@ private:
   /** Step 6: the greedy lower bound (Section 7). */
   void
   lowerBound(DecompositionResult<D>& r);
-  /** The lower bound's candidate witnesses: every point, the least seen first. */
+  /** Every point, the least seen first (\a seers: per point, how many candidates see it). */
   void
-  witnessOrder(const DecompositionResult<D>& r, std::vector<std::uint32_t>& order) const;
+  witnessOrder(const std::vector<std::uint32_t>& seers, std::vector<std::uint32_t>& order) const;
   /** Candidate guards of one expansion round: kernel vertices pulled toward its interior. */
   void
   kernelCandidates(const Kernel<D>& k,
@@ -367,8 +367,9 @@ private:
   std::vector<std::unique_ptr<Viewer>> queries_pool_; ///< one per thread
   std::size_t refused_outside_ = 0;
   std::vector<std::pair<float, std::uint32_t>> ball_scratch_; ///< the main thread's inwardBall
-  /** Per point, how many of the cover's candidates see it (empty without a pool). */
-  std::vector<std::uint32_t> pool_seers_;
+  /** The bounds' candidate witnesses, the least seen first (witnessOrder), set by the
+   * refinement or by lowerBound. */
+  std::vector<std::uint32_t> witness_order_;
   bool hybrid_ = false;            ///< disc visibility with epsilon candidates
   std::size_t hybrid_reverts_ = 0; ///< moves undone because discs saw less
   /** Whether the inside test refuses \a x: outside the shape, or (\a strict, for expansion
