@@ -123,6 +123,17 @@ since(Clock::time_point t)
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+/** Per point, how many of \a sets hold it. */
+std::vector<std::uint32_t>
+seerCounts(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points)
+{
+  std::vector<std::uint32_t> count(points, 0);
+  for (const auto& set : sets)
+    for (const std::uint32_t i : set)
+      ++count[i];
+  return count;
+}
+
 /** Union-find root of i, halving the path. */
 std::uint32_t
 findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i)
@@ -912,11 +923,7 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     chosen = swapPairs(sets, greedyCover(sets, n, need), n, need);
   }
   // Both bounds take the points the fewest candidates see first.
-  std::vector<std::uint32_t> seers(n, 0);
-  for (const auto& set : sets)
-    for (const std::uint32_t i : set)
-      ++seers[i];
-  witnessOrder(seers, witness_order_);
+  witnessOrder(seerCounts(sets, n), witness_order_);
   r.pool_bound = packingBound(sets, n, witness_order_, need).size();
   chosen = pruneRedundant(sets, std::move(chosen), n, need);
   r.guards.clear();
@@ -1141,13 +1148,8 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
   // taken witness. At full coverage every witness is seen by some guard and each guard by at
   // most one witness, so the bound never exceeds the guards.
   const std::size_t n = data_.size();
-  if (witness_order_.size() != n) { // no refinement ordered them
-    std::vector<std::uint32_t> seers(n, 0);
-    for (const auto& set : r.visible)
-      for (const std::uint32_t i : set)
-        ++seers[i];
-    witnessOrder(seers, witness_order_);
-  }
+  if (witness_order_.size() != n) // no refinement ordered them
+    witnessOrder(seerCounts(r.visible, n), witness_order_);
   const std::vector<std::uint32_t>& order = witness_order_;
   const double offset = opt_.guard_offset * diagonal_;
   std::vector<std::uint8_t> taken(n, 0), guard_used(r.guards.size(), 0);

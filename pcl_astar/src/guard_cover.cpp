@@ -53,11 +53,21 @@ struct Seers {
   {
     return start[p + 1] - start[p];
   }
+  /** The row of point p: the candidates that see it, ascending. */
+  std::vector<std::uint32_t>::const_iterator
+  first(std::uint32_t p) const
+  {
+    return seer.begin() + static_cast<std::ptrdiff_t>(start[p]);
+  }
+  std::vector<std::uint32_t>::const_iterator
+  last(std::uint32_t p) const
+  {
+    return seer.begin() + static_cast<std::ptrdiff_t>(start[p + 1]);
+  }
   bool
   sees(std::uint32_t c, std::uint32_t p) const
   {
-    return std::binary_search(seer.begin() + static_cast<std::ptrdiff_t>(start[p]),
-                              seer.begin() + static_cast<std::ptrdiff_t>(start[p + 1]), c);
+    return std::binary_search(first(p), last(p), c);
   }
 };
 
@@ -116,8 +126,7 @@ coveringCandidate(const Seers& all,
   const auto least = *std::min_element(only.begin(), only.end(), [&](std::uint32_t x, std::uint32_t y) {
     return all.count(x) < all.count(y);
   });
-  cand.assign(all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least]),
-              all.seer.begin() + static_cast<std::ptrdiff_t>(all.start[least + 1]));
+  cand.assign(all.first(least), all.last(least));
   cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return c == a || c == b; }),
              cand.end());
   for (std::size_t j = 0; j < only.size() && !cand.empty(); ++j)
@@ -258,33 +267,18 @@ packingBound(const std::vector<std::vector<std::uint32_t>>& sets,
              const std::vector<std::uint8_t>& need)
 {
   checkSets(sets, points, need);
-  // The candidates of each point, as compressed rows.
-  std::vector<std::size_t> start(points + 1, 0);
-  for (const auto& s : sets)
-    for (const std::uint32_t i : s)
-      ++start[i + 1];
-  for (std::size_t i = 0; i < points; ++i)
-    start[i + 1] += start[i];
-  std::vector<std::uint32_t> seer(start[points]);
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t c = 0; c < sets.size(); ++c)
-      for (const std::uint32_t i : sets[c])
-        seer[fill[i]++] = static_cast<std::uint32_t>(c);
-  }
+  const Seers all(sets, points);
   std::vector<std::uint8_t> used(sets.size(), 0);
   std::vector<std::uint32_t> witnesses;
   for (const std::uint32_t p : order) {
     if (p >= points)
       throw std::invalid_argument("packingBound: no point " + std::to_string(p));
-    if (start[p] == start[p + 1] || (!need.empty() && !need[p]))
+    if (all.count(p) == 0 || (!need.empty() && !need[p]))
       continue;
-    if (std::any_of(seer.begin() + static_cast<std::ptrdiff_t>(start[p]),
-                    seer.begin() + static_cast<std::ptrdiff_t>(start[p + 1]),
-                    [&](std::uint32_t c) { return used[c] != 0; }))
+    if (std::any_of(all.first(p), all.last(p), [&](std::uint32_t c) { return used[c] != 0; }))
       continue;
-    for (std::size_t k = start[p]; k < start[p + 1]; ++k)
-      used[seer[k]] = 1;
+    for (auto it = all.first(p); it != all.last(p); ++it)
+      used[*it] = 1;
     witnesses.push_back(p);
   }
   return witnesses;
