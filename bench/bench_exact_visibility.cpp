@@ -218,7 +218,13 @@ main(int argc, char** argv)
     const double decomposition_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
     const auto stats = astar.getStatistics();
-    const double eps = astar.getEpsilon();
+    // Disc visibility uses no epsilon; epsilon-visibility is still measured below at the one
+    // the data call for.
+    const double eps = astar.usesEpsilon()
+                           ? astar.getEpsilon()
+                           : pcl_astar::estimateEpsilon(pcl_astar::toCloudArrays(*cloud, *cloud, nullptr, 3),
+                                                        pcl_astar::EpsilonRule::Robust)
+                                 .epsilon;
     const auto guards = astar.getGuards();
     // Exact visibility of every vertex from x.
     const auto t0 = std::chrono::steady_clock::now();

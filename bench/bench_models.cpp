@@ -60,7 +60,7 @@ main(int argc, char** argv)
               std::thread::hardware_concurrency(), threads, expand.c_str(), coverage,
               tree ? "box tree" : "flat scan", seeds);
   std::printf("| model | points | epsilon (deg) | paper's literal epsilon (deg) | guards mean ± sd | "
-              "lower bound (max) | guards / lower bound | seconds mean (epsilon + decomposition) |\n");
+              "lower bound (max) | guards / lower bound | seconds mean (extract(): epsilon when used, decomposition) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   std::stringstream list(models);
   std::string name;
@@ -100,7 +100,7 @@ main(int argc, char** argv)
       secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       guards.push_back(static_cast<double>(comps.size()));
       lb = std::max(lb, astar.getLowerBound());
-      eps = astar.getEpsilon();
+      eps = astar.usesEpsilon() ? astar.getEpsilon() : 0.0;
       std::fprintf(stderr, "\r%s: seed %d/%d, %zu guards   ", name.c_str(), s, seeds, comps.size());
     }
     std::fprintf(stderr, "\n");
@@ -114,8 +114,11 @@ main(int argc, char** argv)
     for (double t : secs)
       tmean += t;
     tmean /= secs.size();
-    std::printf("| %s | %zu | %.2f | %.1f | %.1f ± %.1f | %zu | %.1f | %.3f |\n", name.c_str(),
-                cloud->size(), eps * 180.0 / M_PI, literal.epsilon * 180.0 / M_PI, mean, sd, lb,
+    char eps_text[32] = "not used (discs)";
+    if (eps > 0.0)
+      std::snprintf(eps_text, sizeof eps_text, "%.2f", eps * 180.0 / M_PI);
+    std::printf("| %s | %zu | %s | %.1f | %.1f ± %.1f | %zu | %.1f | %.3f |\n", name.c_str(),
+                cloud->size(), eps_text, literal.epsilon * 180.0 / M_PI, mean, sd, lb,
                 lb ? mean / static_cast<double>(lb) : 0.0, tmean);
     std::fflush(stdout);
   }

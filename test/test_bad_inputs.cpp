@@ -971,8 +971,8 @@ TEST_F(BadInput, DuplicatedPointsDoNotSpoilTheNormals)
   }
   pcl::io::savePCDFileBinary(path("once.pcd"), once);
   pcl::io::savePCDFileBinary(path("thrice.pcd"), thrice);
-  const auto a = decomp(path("once.pcd"), "-json '" + path("a.json") + "'");
-  const auto b = decomp(path("thrice.pcd"), "-json '" + path("b.json") + "'");
+  const auto a = decomp(path("once.pcd"), "-visibility epsilon -json '" + path("a.json") + "'");
+  const auto b = decomp(path("thrice.pcd"), "-visibility epsilon -json '" + path("b.json") + "'");
   ASSERT_EQ(a.code, 0) << a.output;
   ASSERT_EQ(b.code, 0) << b.output;
   // The same orientation (confidence and parts) and the same guards as the cloud given once.
@@ -1002,6 +1002,14 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
   auto r = runTool(kDecomp, "-h");
   EXPECT_NE(r.output.find("-leaf n"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("-viewpoint x,y,z"), std::string::npos) << r.output;
+  // A fixed epsilon with disc visibility (the default): accepted with a warning that no query
+  // uses it; the JSON says so.
+  r = decomp(kComb, "-epsilon 3 -json '" + path("e.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("disc visibility (the default) uses no epsilon"), std::string::npos)
+      << r.output;
+  EXPECT_NE(slurpFile(path("e.json")).find("\"epsilon_used\": false"), std::string::npos);
+  EXPECT_NE(slurpFile(path("e.json")).find("\"epsilon_degrees\": null"), std::string::npos);
   // A fixed epsilon with an estimation rule: refused, not silently ignored.
   r = decomp(kComb, "-epsilon 3 -epsilon-rule paper");
   EXPECT_EQ(r.code, 1) << r.output;
@@ -1013,7 +1021,7 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
   const std::string js = slurpFile(path("s.json"));
   EXPECT_NE(js.find("\"epsilon_paper_literal_degrees\": null"), std::string::npos) << js;
   EXPECT_NE(js.find("\"lower_bound_is_for\": \"full coverage\""), std::string::npos) << js;
-  r = decomp(kComb, "-epsilon-rule paper -json '" + path("p.json") + "'");
+  r = decomp(kComb, "-visibility epsilon -epsilon-rule paper -json '" + path("p.json") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(slurpFile(path("p.json")).find("\"epsilon_paper_literal_degrees\": null"),
             std::string::npos);
@@ -1071,7 +1079,7 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
     three.push_back(p);
   }
   save("three.pcd", three);
-  r = decomp(path("three.pcd"), "-dim 3");
+  r = decomp(path("three.pcd"), "-dim 3 -visibility epsilon");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find(", 1 guard, "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("(fallback: too few points to estimate it)"), std::string::npos)

@@ -172,6 +172,9 @@ TEST(StarDecomposition, AutomaticEpsilonAndSearchMethod)
   pcl::StarDecomposition<pcl::PointNormal> a, b;
   a.setInputCloud(cloud);
   b.setInputCloud(cloud);
+  a.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
+  b.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
+  EXPECT_TRUE(a.usesEpsilon());
   b.setSearchMethod(pcl::search::KdTree<pcl::PointNormal>::Ptr(new pcl::search::KdTree<pcl::PointNormal>));
   std::vector<pcl::PointIndices> ca, cb;
   a.extract(ca);
@@ -182,6 +185,20 @@ TEST(StarDecomposition, AutomaticEpsilonAndSearchMethod)
   EXPECT_DOUBLE_EQ(a.getEpsilon(), b.getEpsilon()) << "same estimate with a user search";
   EXPECT_EQ(ca.size(), cb.size());
   EXPECT_GE(a.getEpsilonEstimate().literal_max, 0.0);
+  EXPECT_GT(a.getStatistics().seconds_epsilon, 0.0);
+  // Disc visibility (the default) uses no epsilon: nothing is estimated. With expansion
+  // candidates scored by epsilon it is estimated again.
+  pcl::StarDecomposition<pcl::PointNormal> disc;
+  disc.setInputCloud(cloud);
+  EXPECT_FALSE(disc.usesEpsilon());
+  disc.extract(ca);
+  EXPECT_FALSE(ca.empty());
+  EXPECT_EQ(disc.getStatistics().seconds_epsilon, 0.0);
+  EXPECT_EQ(disc.getEpsilonEstimate().epsilon, pcl_astar::EpsilonEstimate{}.epsilon);
+  disc.setEpsilonCandidates(true);
+  EXPECT_TRUE(disc.usesEpsilon());
+  disc.extract(ca);
+  EXPECT_DOUBLE_EQ(disc.getEpsilon(), a.getEpsilon());
 }
 
 TEST(EpsilonEstimation, PaperRuleIsFragileRobustRuleIsNot)
@@ -402,9 +419,7 @@ TEST(StarDecomposition, ResultSurfaceIsInCloudIndicesAndResetByEachRun)
   EXPECT_EQ(stats.valid_points, half->size());
   EXPECT_EQ(stats.covered, half->size());
   EXPECT_GT(stats.queries, 0u);
-  EXPECT_GT(stats.seconds_epsilon, 0.0); // automatic epsilon
-  EXPECT_GT(astar.getEpsilonEstimate().epsilon, 0.0);
-  EXPECT_DOUBLE_EQ(astar.getEpsilon(), astar.getEpsilonEstimate().epsilon);
+  EXPECT_EQ(stats.seconds_epsilon, 0.0); // disc visibility: no epsilon estimated
   // Witnesses: as many as the bound, odd cloud indices, no two seen by one guard.
   const auto& w = astar.getLowerBoundWitnesses();
   ASSERT_EQ(w.size(), astar.getLowerBound());

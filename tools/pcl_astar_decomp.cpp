@@ -65,7 +65,8 @@ printHelp(const char* prog)
       "  (1..K, 0 = not covered) and the normals used: a cloud keeps its layout, VIEWPOINT and\n"
       "  other fields; a mesh's points are pcl::PointXYZLNormal. View it with pcl_viewer.\n");
   print_info("  options:\n");
-  print_info("    -epsilon deg       bucket size in degrees, (0, 90]      (default: estimated)\n");
+  print_info("    -epsilon deg       bucket size in degrees, (0, 90], of -visibility epsilon\n"
+             "                       (disc visibility uses none)         (default: estimated)\n");
   print_info("    -epsilon-rule r    robust | paper, when estimated        (default: robust)\n");
   print_info("    -visibility m      disc | epsilon: disc (splat) visibility, each point an\n"
              "                       oriented disc sized from its neighbours, measured closer\n"
@@ -447,10 +448,15 @@ parseSubsampleAndOutputs(int argc, char** argv, Options& o)
 bool
 parseOptions(int argc, char** argv, Options& o)
 {
-  return parseFiles(argc, argv, o) && parseEpsilon(argc, argv, o) &&
-         parseDecomposition(argc, argv, o) && parseRefinement(argc, argv, o) &&
-         parseNormals(argc, argv, o) &&
-         parseSubsampleAndOutputs(argc, argv, o);
+  if (!(parseFiles(argc, argv, o) && parseEpsilon(argc, argv, o) &&
+        parseDecomposition(argc, argv, o) && parseRefinement(argc, argv, o) &&
+        parseNormals(argc, argv, o) && parseSubsampleAndOutputs(argc, argv, o)))
+    return false;
+  if (o.model == pcl_astar::core::VisibilityModel::Disc &&
+      (find_argument(argc, argv, "-epsilon") >= 0 || find_argument(argc, argv, "-epsilon-rule") >= 0))
+    print_warn("-epsilon and -epsilon-rule set the bucket size of epsilon-visibility; disc "
+               "visibility (the default) uses no epsilon: add -visibility epsilon to use it.\n");
+  return true;
 }
 
 /** The output files, checked against the input and each other before any work. */
@@ -998,7 +1004,7 @@ decompose(const Options& o, const Prepared& p, Result& r)
                     : "");
     return false;
   }
-  r.eps_fallback = o.auto_eps && astar.getNumValidPoints() < 5;
+  r.eps_fallback = o.auto_eps && astar.usesEpsilon() && astar.getNumValidPoints() < 5;
   const auto& st = astar.getStatistics();
   if (o.model == pcl_astar::core::VisibilityModel::Disc)
     print_info("disc visibility (%zu guard%s outside the shape, coherence %.3f, %zu labels "
@@ -1009,12 +1015,12 @@ decompose(const Options& o, const Prepared& p, Result& r)
     print_info("%s refinement (%zu guards placed, %zu pool candidates, no cover from them below "
                "%zu, %.3f s); ",
                o.refine.c_str(), st.guards_placed, st.pool, st.pool_bound, st.seconds_refine);
-  print_info("epsilon %.4f deg%s, %zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid "
-             "point%s, %.3f s\n",
-             astar.getEpsilon() * 180.0 / M_PI,
-             r.eps_fallback ? " (fallback: too few points to estimate it)"
-             : o.auto_eps   ? " (estimated)"
-                            : "",
+  if (astar.usesEpsilon())
+    print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
+               r.eps_fallback ? " (fallback: too few points to estimate it)"
+               : o.auto_eps   ? " (estimated)"
+                              : "");
+  print_info("%zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid point%s, %.3f s\n",
              r.components.size(), r.components.size() == 1 ? "" : "s", astar.getLowerBound(),
              o.coverage < 1.0 ? " (for full coverage)" : "", 100.0 * astar.getCoverageReached(),
              astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s", r.seconds);
@@ -1185,7 +1191,14 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
 {
   const auto& astar = r.astar;
   const auto& stats = astar.getStatistics();
+  // Disc visibility uses no epsilon: it is neither estimated nor reported.
+  const bool eps_used = astar.usesEpsilon();
   const double eps = astar.getEpsilon();
+  const auto eps_field = [eps_used](double v) {
+    std::ostringstream f;
+    f << std::setprecision(10) << v;
+    return eps_used ? f.str() : std::string("null");
+  };
   std::ofstream js(path);
   js << std::setprecision(10);
   js << "{\n"
@@ -1211,12 +1224,15 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
                         : std::string("null"))
      << ",\n"
      << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
-     << "  \"epsilon_radians\": " << eps << ",\n"
-     << "  \"epsilon_degrees\": " << eps * 180.0 / M_PI << ",\n"
-     << "  \"epsilon_estimated\": " << (o.auto_eps ? "true" : "false") << ",\n"
-     << "  \"epsilon_rule\": \"" << (o.auto_eps ? o.rule : "fixed") << "\",\n"
+     << "  \"epsilon_used\": " << (eps_used ? "true" : "false") << ",\n"
+     << "  \"epsilon_radians\": " << eps_field(eps) << ",\n"
+     << "  \"epsilon_degrees\": " << eps_field(eps * 180.0 / M_PI) << ",\n"
+     << "  \"epsilon_estimated\": " << (eps_used && o.auto_eps ? "true" : "false") << ",\n"
+     << "  \"epsilon_rule\": "
+     << (eps_used ? "\"" + (o.auto_eps ? o.rule : std::string("fixed")) + "\"" : std::string("null"))
+     << ",\n"
      << "  \"epsilon_paper_literal_degrees\": "
-     << (o.auto_eps && o.rule == "paper" && !r.eps_fallback
+     << (eps_used && o.auto_eps && o.rule == "paper" && !r.eps_fallback
              ? std::to_string(astar.getEpsilonEstimate().literal_max * 180.0 / M_PI)
              : std::string("null"))
      << ",\n"

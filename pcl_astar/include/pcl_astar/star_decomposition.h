@@ -35,7 +35,7 @@ struct StarDecompositionStatistics {
   std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
   std::size_t expansion_rounds = 0; ///< rounds that moved a guard
   double orientation_score = 0.0;   ///< pcl_astar::orientationScore of the input
-  double seconds_epsilon = 0.0;     ///< estimating epsilon (0 when fixed)
+  double seconds_epsilon = 0.0;     ///< estimating epsilon (0 when fixed or not used)
   double seconds_guards = 0.0;      ///< placing and expanding the guards
   double seconds_lower_bound = 0.0; ///< the lower bound
   double seconds_assign = 0.0;      ///< the coherence sweeps
@@ -68,8 +68,8 @@ namespace pcl {
  * Symposium on Point-Based Graphics 2007: the points are split into components, each
  * visible from one guard point (Algorithm 6.1; by default under disc visibility, the paper's
  * epsilon-visibility with setVisibilityModel(Epsilon)), with guards improved by kernel-based
- * expansion (A*-EXPAND2 by default), epsilon estimated from the data (Lemma 6.1, robust variant
- * by default) and a greedy lower bound on the number of guards (Section 7).
+ * expansion (A*-EXPAND2 by default), epsilon estimated from the data when it is used (Lemma
+ * 6.1, robust variant by default) and a greedy lower bound on the number of guards (Section 7).
  *
  * Normals come from the cloud when PointT == NormalT (pcl::PointNormal), or from
  * setInputNormals. Points with a non-finite position or a zero/non-finite normal are left out
@@ -143,11 +143,21 @@ public:
   setAutomaticEpsilon(pcl_astar::EpsilonRule rule = pcl_astar::EpsilonRule::Robust,
                       double quantile = 0.5);
   /** \brief The epsilon of the last successful extract() (radians), else the one set (2
-   * degrees before any, with automatic epsilon). */
+   * degrees before any, with automatic epsilon). When usesEpsilon() is false nothing is
+   * estimated and this is the value set (2 degrees by default), which no query uses. */
   double
   getEpsilon() const
   {
     return used_epsilon_ > 0.0 ? used_epsilon_ : params_.epsilon;
+  }
+  /** \brief Whether the options use epsilon at all: epsilon-visibility, or disc visibility with
+   * expansion candidates scored by epsilon (setEpsilonCandidates). Disc visibility alone (the
+   * default) does not: extract() then skips the estimate (a tenth of a run at 50k points). */
+  bool
+  usesEpsilon() const
+  {
+    return params_.visibility == pcl_astar::core::VisibilityModel::Epsilon ||
+           params_.epsilon_candidates;
   }
   /** Whether epsilon is estimated from the data. */
   bool
@@ -155,8 +165,8 @@ public:
   {
     return params_.auto_epsilon;
   }
-  /** \brief The estimate of the last extract() when epsilon was automatic (reset by every
-   * extract()). */
+  /** \brief The estimate of the last extract() when epsilon was automatic and used (reset by
+   * every extract()). */
   const pcl_astar::EpsilonEstimate&
   getEpsilonEstimate() const
   {

@@ -261,7 +261,7 @@ template <typename PointT, typename NormalT>
 double
 pcl::StarDecomposition<PointT, NormalT>::chooseEpsilon(const pcl_astar::CloudArrays& arrays)
 {
-  if (!params_.auto_epsilon)
+  if (!params_.auto_epsilon || !usesEpsilon())
     return params_.epsilon;
   const auto t0 = std::chrono::steady_clock::now();
   const pcl_astar::KnnSearch knn = search_ ? searchCallback(arrays) : pcl_astar::KnnSearch{};
