@@ -32,36 +32,81 @@ struct FaceRow {
   float* pixels; ///< the row's first pixel
 };
 
-/** A disc wholly in front of the face: its footprint on the row is one interval of c, the
- * roots of |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with G0 = nu w0 - alpha
- * u and G1 = nu e_b0 - beta u. Keeps the nearest depth in pixels [first, last]; true if any. */
+/** A disc wholly in front of a face, on that face: along a row, its footprint is one interval of
+ * c, the roots of |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with
+ * G0 = nu w0 - alpha u and G1 = nu e_b0 - beta u. G1, and with it A, are the same on every row
+ * of the face; G0 is linear in the row's coordinates (G0 = P + sum_m c_m Q_m), so a row costs a
+ * few products and one square root. */
+template <int D>
+struct FaceConic {
+  static constexpr int F = D - 1;
+  double P[D] = {};
+  double Q[F > 1 ? F - 1 : 1][D] = {};
+  double G1[D] = {};
+  double A = 0.0, inv_2a = 0.0, r2 = 0.0, beta = 0.0, nu2 = 0.0;
+
+  /** For face axis a (sign sigma), first face axis b0, disc at u with normal n, nu = n.u, of
+   * squared radius r2. */
+  FaceConic(int a, double sigma, int b0, const double* u, const float* n, double nu, double r2_)
+  {
+    r2 = r2_;
+    beta = n[b0];
+    nu2 = nu * nu;
+    double g11 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      P[j] = (j == a ? nu * sigma : 0.0) - sigma * n[a] * u[j];
+      G1[j] = (j == b0 ? nu : 0.0) - beta * u[j];
+      g11 += G1[j] * G1[j];
+    }
+    for (int m = 1; m < F; ++m) {
+      const int b = m < a ? m : m + 1; // faceAxis(a, m)
+      for (int j = 0; j < D; ++j)
+        Q[m - 1][j] = (j == b ? nu : 0.0) - n[b] * u[j];
+    }
+    A = g11 - r2 * beta * beta;
+    inv_2a = A > 0.0 ? 0.5 / A : 0.0;
+  }
+};
+
+/** One row of pixels of a cube-map face, the ray w = w0 + c e_b0 through pixel centres
+ * c = (k + 0.5) scale - 1: keeps the nearest depth of the disc in pixels [first, last] within
+ * its footprint; true if any. \a rc: the row's coordinates after the first, alpha = n.w0. */
 template <int D>
 bool
-spanRow(const FaceRow<D>& row, int first, int last, const double* u, double nu, double r2)
+spanRow(const FaceConic<D>& q, const double* rc, double alpha, double w0w0, double scale, int first, int last, float* pixels)
 {
-  double g00 = 0.0, g01 = 0.0, g11 = 0.0;
+  if (!(q.A > 0.0))
+    return false;
+  double G0[D];
   for (int j = 0; j < D; ++j) {
-    const double g0 = nu * row.w0[j] - row.alpha * u[j];
-    const double g1 = (j == row.b0 ? nu : 0.0) - row.beta * u[j];
-    g00 += g0 * g0;
-    g01 += g0 * g1;
-    g11 += g1 * g1;
+    double g = q.P[j];
+    for (int m = 1; m < D - 1; ++m)
+      g += rc[m - 1] * q.Q[m - 1][j];
+    G0[j] = g;
   }
-  const double A = g11 - r2 * row.beta * row.beta, B = 2.0 * (g01 - r2 * row.alpha * row.beta),
-               C = g00 - r2 * row.alpha * row.alpha;
-  const double disc = B * B - 4.0 * A * C;
-  if (!(A > 0.0 && disc >= 0.0))
+  double g00 = 0.0, g01 = 0.0;
+  for (int j = 0; j < D; ++j) {
+    g00 += G0[j] * G0[j];
+    g01 += G0[j] * q.G1[j];
+  }
+  const double B = 2.0 * (g01 - q.r2 * alpha * q.beta), C = g00 - q.r2 * alpha * alpha;
+  const double disc = B * B - 4.0 * q.A * C;
+  if (!(disc >= 0.0))
     return false;
   const double root = std::sqrt(disc);
-  const double c0 = (-B - root) / (2.0 * A), c1 = (-B + root) / (2.0 * A);
+  const double c0 = (-B - root) * q.inv_2a, c1 = (-B + root) * q.inv_2a;
   // pixel centres (k + 0.5) scale - 1 within [c0, c1]
-  first = std::max(first, static_cast<int>(std::ceil((c0 + 1.0) / row.scale - 0.5)));
-  last = std::min(last, static_cast<int>(std::floor((c1 + 1.0) / row.scale - 0.5)));
+  const double per_pixel = 1.0 / scale;
+  // (clamped before the conversion: a footprint reaching far past the face stays in range)
+  const double k0 = std::clamp(std::ceil((c0 + 1.0) * per_pixel - 0.5), -1.0, last + 1.0);
+  const double k1 = std::clamp(std::floor((c1 + 1.0) * per_pixel - 0.5), first - 1.0, last + 1.0);
+  first = std::max(first, static_cast<int>(k0));
+  last = std::min(last, static_cast<int>(k1));
   for (int k = first; k <= last; ++k) {
-    const double c = (k + 0.5) * row.scale - 1.0;
-    const double nw = row.alpha + row.beta * c;
-    const float d2 = static_cast<float>(nu * nu * (row.w0w0 + c * c) / (nw * nw));
-    float& z = row.pixels[k];
+    const double c = (k + 0.5) * scale - 1.0;
+    const double nw = alpha + q.beta * c;
+    const float d2 = static_cast<float>(q.nu2 * (w0w0 + c * c) / (nw * nw));
+    float& z = pixels[k];
     z = std::min(z, d2);
   }
   return first <= last;
@@ -241,6 +286,7 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
   // pixels its footprint is one interval (spanRow); else pixel by pixel (pixelRow).
   const bool in_front = sigma * u[a] > std::sqrt(r2);
   const int b0 = faceAxis(a, 0);
+  const FaceConic<D> conic(a, sigma, b0, u, n, nu, r2);
   bool hit = false;
   // Rows: the face coordinates after the first (none in 2D).
   int idx[F];
@@ -264,9 +310,16 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
     double alpha = 0.0;
     for (int j = 0; j < D; ++j)
       alpha += n[j] * w0[j];
-    const FaceRow<D> line{w0, w0w0, alpha, n[b0], b0, scale, face + row};
-    hit = (in_front ? spanRow(line, lo[0], hi[0], u, nu, r2)
-                    : pixelRow(line, lo[0], hi[0], u, nu, r2)) || hit;
+    if (in_front) {
+      double rc[F];
+      for (int m = 1; m < F; ++m)
+        rc[m - 1] = w0[faceAxis(a, m)];
+      hit = spanRow(conic, rc, alpha, w0w0, scale, lo[0], hi[0], face + row) || hit;
+    }
+    else {
+      const FaceRow<D> line{w0, w0w0, alpha, n[b0], b0, scale, face + row};
+      hit = pixelRow(line, lo[0], hi[0], u, nu, r2) || hit;
+    }
     int m = 1;
     while (m < F && idx[m] == hi[m]) {
       idx[m] = lo[m];
