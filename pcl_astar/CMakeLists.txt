@@ -46,6 +46,7 @@ pcl_astar_library(pcl_astar_core PCL_ASTAR_CORE
   src/decomposition.cpp
   src/winding_number.cpp
   src/neighbours.cpp
+  src/grid_neighbours.cpp
   src/guard_cover.cpp
   src/disc_visibility.cpp)
 target_link_libraries(pcl_astar_core PUBLIC Eigen3::Eigen)

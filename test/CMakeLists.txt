@@ -19,6 +19,7 @@ pcl_astar_add_test(test_decomposition_core pcl_astar::pcl_astar_core test_decomp
 pcl_astar_add_test(test_winding_number pcl_astar::pcl_astar_core test_winding_number.cpp)
 pcl_astar_add_test(test_disc_visibility pcl_astar::pcl_astar_core test_disc_visibility.cpp)
 pcl_astar_add_test(test_guard_cover pcl_astar::pcl_astar_core test_guard_cover.cpp)
+pcl_astar_add_test(test_neighbours pcl_astar::pcl_astar_core test_neighbours.cpp)
 if(PCL_ASTAR_CORE_ONLY)
   return()
 endif()

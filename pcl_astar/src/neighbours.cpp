@@ -3,6 +3,8 @@
  *
  * k nearest neighbours over PointData's box tree, and the per-sample areas built on them.
  */
+#include "grid_neighbours.h"
+
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/threads.h>
 
@@ -126,33 +128,18 @@ template <int D>
 Neighbours
 nearestNeighbours(const PointData<D>& data, std::size_t k, int threads)
 {
-  Neighbours nb;
   const std::size_t n = data.size();
-  nb.count = n > 0 ? std::min(k, n - 1) : 0;
-  if (nb.count == 0)
-    return nb;
-  if (!data.hasTree())
-    throw std::invalid_argument("nearestNeighbours: the PointData needs its box tree");
-  nb.index.resize(n * nb.count);
-  nb.distance.resize(n * nb.count);
-  const int t = resolveThreads(threads);
-#pragma omp parallel num_threads(t)
-  {
-    BestK best(nb.count);
-    std::vector<std::pair<double, std::uint32_t>> stack;
-#pragma omp for schedule(dynamic, 1024)
-    for (std::int64_t ss = 0; ss < static_cast<std::int64_t>(n); ++ss) {
-      const auto s = static_cast<std::size_t>(ss);
-      searchOne(data, data.position(s), s, best, stack);
-      const std::size_t row = data.originalIndex(s) * nb.count;
-      const auto& found = best.sorted();
-      for (std::size_t j = 0; j < nb.count; ++j) {
-        nb.index[row + j] = found[j].second;
-        nb.distance[row + j] = static_cast<float>(std::sqrt(found[j].first));
-      }
-    }
-  }
-  return nb;
+  std::vector<std::uint32_t> ids(n);
+  for (std::size_t s = 0; s < n; ++s)
+    ids[s] = static_cast<std::uint32_t>(data.originalIndex(s));
+  return detail::gridNeighbours<D>(n > 0 ? data.position(0) : nullptr, n, ids.data(), k, threads);
+}
+
+template <int D>
+Neighbours
+nearestNeighbours(const float* positions, std::size_t n, std::size_t k, int threads)
+{
+  return detail::gridNeighbours<D>(positions, n, nullptr, k, threads);
 }
 
 template <int D>
@@ -247,6 +234,12 @@ template Neighbours
 nearestNeighbours<3>(const PointData<3>&, std::size_t, int);
 template Neighbours
 nearestNeighbours<4>(const PointData<4>&, std::size_t, int);
+template Neighbours
+nearestNeighbours<2>(const float*, std::size_t, std::size_t, int);
+template Neighbours
+nearestNeighbours<3>(const float*, std::size_t, std::size_t, int);
+template Neighbours
+nearestNeighbours<4>(const float*, std::size_t, std::size_t, int);
 template void
 nearestTo<2>(const PointData<2>&, const float*, std::size_t, std::vector<std::pair<float, std::uint32_t>>&);
 template void

@@ -1,0 +1,146 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The grid k-nearest-neighbour search against brute force: exact lists, nearest first, ties to
+ * the lower index, on even, uneven, clustered and degenerate point sets in 2D, 3D and 4D.
+ */
+#include "shapes.h"
+
+#include <pcl_astar/core/neighbours.h>
+#include <pcl_astar/core/point_data.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace pcl_astar::core;
+
+namespace {
+
+/** Brute force: for each point the k nearest others by (squared distance in double, index). */
+template <int D>
+Neighbours
+bruteForce(const std::vector<float>& pos, std::size_t k)
+{
+  const std::size_t n = pos.size() / D;
+  Neighbours nb;
+  nb.count = std::min(k, n - 1);
+  std::vector<std::pair<double, std::uint32_t>> all;
+  for (std::size_t i = 0; i < n; ++i) {
+    all.clear();
+    for (std::size_t t = 0; t < n; ++t) {
+      if (t == i)
+        continue;
+      double d2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double v = static_cast<double>(pos[t * D + j]) - pos[i * D + j];
+        d2 += v * v;
+      }
+      all.emplace_back(d2, static_cast<std::uint32_t>(t));
+    }
+    std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(nb.count), all.end());
+    for (std::size_t j = 0; j < nb.count; ++j) {
+      nb.index.push_back(all[j].second);
+      nb.distance.push_back(static_cast<float>(std::sqrt(all[j].first)));
+    }
+  }
+  return nb;
+}
+
+template <int D>
+void
+expectSameAsBruteForce(const std::vector<float>& pos, std::size_t k, const char* what)
+{
+  const std::size_t n = pos.size() / D;
+  const Neighbours want = bruteForce<D>(pos, k);
+  for (const int threads : {1, 2}) {
+    const Neighbours got = nearestNeighbours<D>(pos.data(), n, k, threads);
+    ASSERT_EQ(got.count, want.count) << what;
+    EXPECT_EQ(got.index, want.index) << what << ", " << threads << " thread(s)";
+    EXPECT_EQ(got.distance, want.distance) << what;
+  }
+  // Through PointData (storage order differs from input order): the same rows in input order.
+  std::vector<float> nrm(pos.size(), 0.f);
+  for (std::size_t i = 0; i < n; ++i)
+    nrm[i * D] = 1.f;
+  const PointData<D> data(pos.data(), nrm.data(), n, true, 16);
+  const Neighbours via = nearestNeighbours(data, k, 2);
+  EXPECT_EQ(via.index, want.index) << what << " (PointData)";
+}
+
+std::vector<float>
+uniformCube(std::size_t n, int dim, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::vector<float> pos(n * static_cast<std::size_t>(dim));
+  for (auto& v : pos)
+    v = u(rng);
+  return pos;
+}
+
+} // namespace
+
+TEST(Neighbours, GridSearchIsExactOnATorusSurface)
+{
+  const auto s = pcl_astar::test::sampleTorus(3000, 1.0, 0.3, 7);
+  expectSameAsBruteForce<3>(s.pos, 16, "torus, k 16");
+  expectSameAsBruteForce<3>(s.pos, 1, "torus, k 1");
+}
+
+TEST(Neighbours, GridSearchIsExactOnUnevenAndClusteredSets)
+{
+  // A dense ball beside a sparse shell, and a few far outliers: the search must widen.
+  std::mt19937 rng(3);
+  std::normal_distribution<float> g(0.f, 1.f);
+  std::vector<float> pos;
+  for (int i = 0; i < 2000; ++i)
+    for (int j = 0; j < 3; ++j)
+      pos.push_back(0.01f * g(rng));
+  for (int i = 0; i < 300; ++i) {
+    float v[3] = {g(rng), g(rng), g(rng)};
+    const float l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (float c : v)
+      pos.push_back(5.f * c / l);
+  }
+  for (const float far : {100.f, -250.f, 1000.f})
+    pos.insert(pos.end(), {far, 0.5f * far, 0.f});
+  expectSameAsBruteForce<3>(pos, 16, "cluster, shell and outliers");
+  expectSameAsBruteForce<3>(pos, 40, "cluster, shell and outliers, k 40");
+}
+
+TEST(Neighbours, GridSearchBreaksTiesByTheLowerIndex)
+{
+  // An integer lattice: many equal distances, and repeated positions.
+  std::vector<float> pos;
+  for (int x = 0; x < 12; ++x)
+    for (int y = 0; y < 12; ++y)
+      for (int z = 0; z < 3; ++z)
+        pos.insert(pos.end(), {static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)});
+  pos.insert(pos.end(), pos.begin(), pos.begin() + 60); // 20 points twice
+  expectSameAsBruteForce<3>(pos, 8, "lattice with repeats");
+}
+
+TEST(Neighbours, GridSearchInTwoAndFourDimensionsAndDegenerateSets)
+{
+  expectSameAsBruteForce<2>(uniformCube(1500, 2, 1), 10, "2D square");
+  expectSameAsBruteForce<4>(uniformCube(1500, 4, 2), 10, "4D cube");
+  // A flat set in 3D (z = 0), a line, and every point at one position.
+  auto flat = uniformCube(1000, 3, 4);
+  for (std::size_t i = 2; i < flat.size(); i += 3)
+    flat[i] = 0.f;
+  expectSameAsBruteForce<3>(flat, 12, "plane in 3D");
+  std::vector<float> line;
+  for (int i = 0; i < 500; ++i)
+    line.insert(line.end(), {0.37f * static_cast<float>(i), 0.f, 0.f});
+  expectSameAsBruteForce<3>(line, 6, "line in 3D");
+  const std::vector<float> same(3 * 50, 2.5f);
+  expectSameAsBruteForce<3>(same, 7, "one position");
+  // Fewer points than k: every other point.
+  expectSameAsBruteForce<3>(uniformCube(5, 3, 5), 16, "five points");
+  EXPECT_EQ(nearestNeighbours<3>(same.data(), 1, 4).count, 0u);
+  EXPECT_EQ(nearestNeighbours<3>(nullptr, 0, 4).count, 0u);
+}
