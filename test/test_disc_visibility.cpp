@@ -64,9 +64,9 @@ TEST(Neighbours, MatchBruteForceWithTies)
   const auto one = nearestNeighbours(data, 7, 1);
   EXPECT_EQ(one.index, nb.index);
   EXPECT_EQ(one.distance, nb.distance);
-  // Without a tree: a clear error.
+  // Without a box tree (the grid search needs none): the same lists.
   const auto flat = makeData<3>(s, false);
-  EXPECT_THROW(nearestNeighbours(flat, 7), std::invalid_argument);
+  EXPECT_EQ(nearestNeighbours(flat, 7).index, nb.index);
 }
 
 TEST(DiscVisibility, InsideASphereOrCircleEverythingIsVisible)

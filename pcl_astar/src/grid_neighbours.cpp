@@ -13,6 +13,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -157,6 +159,9 @@ private:
     std::fill(hi, hi + D, -std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < n_; ++i)
       for (int j = 0; j < D; ++j) {
+        if (!std::isfinite(pos_[i * D + j]))
+          throw std::invalid_argument("nearestNeighbours: point " + std::to_string(i) +
+                                      " has a non-finite coordinate");
         lo_[j] = std::min(lo_[j], static_cast<double>(pos_[i * D + j]));
         hi[j] = std::max(hi[j], static_cast<double>(pos_[i * D + j]));
       }

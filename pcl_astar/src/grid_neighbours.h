@@ -23,7 +23,8 @@ namespace detail {
  * A uniform grid with about k/2 points per occupied cell: a point's 3^D block of cells holds
  * every point nearer than a cell width, which is where its k nearest are for all but sparse
  * spots; there the search widens ring by ring (up to three), then scans every occupied cell
- * that can still hold a nearer point. Exact, and the same lists as the box-tree search. */
+ * that can still hold a nearer point. Exact, and the same lists as the box-tree search.
+ * \throws std::invalid_argument for a non-finite coordinate */
 template <int D>
 Neighbours
 gridNeighbours(const float* positions, std::size_t n, const std::uint32_t* ids, std::size_t k, int threads);

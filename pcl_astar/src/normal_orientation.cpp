@@ -4,11 +4,10 @@
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_orientation.h>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
-
+#include <pcl_astar/core/neighbours.h>
 
 #include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +38,27 @@ OrientationReport::summary() const
 namespace {
 
 constexpr std::uint32_t kNone = 0xffffffffu;
+
+/** Least-significant-digit radix sort of 64-bit keys, 16 bits a pass (a pass whose digit is
+ * the same for every key is skipped). */
+void
+radixSort(std::vector<std::uint64_t>& keys)
+{
+  std::vector<std::uint64_t> tmp(keys.size());
+  std::vector<std::size_t> count(65537);
+  for (int shift = 0; shift < 64; shift += 16) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const std::uint64_t k : keys)
+      ++count[((k >> shift) & 0xffffu) + 1];
+    if (std::any_of(count.begin() + 1, count.end(), [&](std::size_t c) { return c == keys.size(); }))
+      continue;
+    for (std::size_t d = 0; d < 65536; ++d)
+      count[d + 1] += count[d];
+    for (const std::uint64_t k : keys)
+      tmp[count[(k >> shift) & 0xffffu]++] = k;
+    keys.swap(tmp);
+  }
+}
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
@@ -120,8 +140,9 @@ public:
   Orientation(const std::vector<float>& positions,
               std::vector<float>& normals,
               int dim,
-              const OrientationOptions& options)
-  : positions_(positions), normals_(normals), dim_(dim), options_(options)
+              const OrientationOptions& options,
+              const core::Neighbours* given)
+  : positions_(positions), normals_(normals), dim_(dim), options_(options), given_(given)
   {}
 
   OrientationReport
@@ -135,7 +156,7 @@ public:
     sign_.assign(n, 1); // relative to the input normal: +1 keep, -1 flip
     if (progress)
       progress("neighbours");
-    weighEdges(neighbourPairs());
+    weighEdges(neighbourPairs(given_));
     if (progress)
       progress("tree");
     propagate(spanningForest());
@@ -189,45 +210,72 @@ private:
       ids_[k] = ids[order[k]];
   }
 
-  /** Step 1: the symmetrised k-nearest-neighbour pairs (a < b, as a << 32 | b), sorted. */
-  std::vector<std::uint64_t>
-  neighbourPairs() const
+  /** Step 1a: each valid point's nearest valid points, as Morton positions (kNone: a given
+   * neighbour that is not valid), \a per to a point. From \a given when there is one (rows and
+   * indices in input order), else by the grid search over the valid points. */
+  std::vector<std::uint32_t>
+  neighbourLists(const core::Neighbours* given, std::size_t& per) const
   {
     const std::size_t n = ids_.size();
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    cloud->resize(n);
+    const std::size_t want = std::min<std::size_t>(static_cast<std::size_t>(options_.neighbours), n - 1);
+    if (given != nullptr && given->count > 0) {
+      per = std::min(want, given->count);
+      std::vector<std::uint32_t> at(positions_.size() / dim_, kNone);
+      for (std::size_t k = 0; k < n; ++k)
+        at[ids_[k]] = static_cast<std::uint32_t>(k);
+      std::vector<std::uint32_t> list(n * per);
+      for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t j = 0; j < per; ++j)
+          list[k * per + j] = at[given->index[static_cast<std::size_t>(ids_[k]) * given->count + j]];
+      return list;
+    }
+    std::vector<float> valid_pos(n * 3);
     for (std::size_t k = 0; k < n; ++k) {
       const Vec3 p = point(ids_[k]);
-      (*cloud)[k] = pcl::PointXYZ(static_cast<float>(p.x), static_cast<float>(p.y),
-                                  static_cast<float>(p.z));
+      valid_pos[3 * k] = static_cast<float>(p.x);
+      valid_pos[3 * k + 1] = static_cast<float>(p.y);
+      valid_pos[3 * k + 2] = static_cast<float>(p.z);
     }
-    const int k_nn = static_cast<int>(std::min<std::size_t>(options_.neighbours + 1, n));
-    std::vector<std::uint64_t> keys(n * static_cast<std::size_t>(k_nn - 1), ~std::uint64_t{0});
-    if (k_nn > 1) {
-      pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
-      tree.setInputCloud(cloud);
-#pragma omp parallel num_threads(core::resolveThreads(options_.threads))
-      {
-        pcl::Indices nn;
-        std::vector<float> d2;
-#pragma omp for schedule(dynamic, 1024)
-        for (std::int64_t ks = 0; ks < static_cast<std::int64_t>(n); ++ks) {
-          const std::size_t k = static_cast<std::size_t>(ks);
-          tree.nearestKSearch((*cloud)[k], k_nn, nn, d2);
-          std::size_t slot = k * (k_nn - 1);
-          for (const pcl::index_t j : nn) {
-            if (static_cast<std::size_t>(j) == k || slot == (k + 1) * (k_nn - 1))
-              continue;
-            const std::uint64_t a = std::min<std::uint64_t>(k, j), b = std::max<std::uint64_t>(k, j);
-            keys[slot++] = (a << 32) | b;
-          }
+    core::Neighbours nb = core::nearestNeighbours<3>(valid_pos.data(), n, want, options_.threads);
+    per = nb.count;
+    return std::move(nb.index);
+  }
+
+  /** Step 1b: the symmetrised pairs (a < b, as a << 32 | b), sorted: counted into buckets by
+   * a, each bucket's few b sorted and made unique (a full sort of the n k keys cost as much as
+   * the search). */
+  std::vector<std::uint64_t>
+  neighbourPairs(const core::Neighbours* given) const
+  {
+    const std::size_t n = ids_.size();
+    if (n < 2)
+      return {};
+    std::size_t per = 0;
+    const std::vector<std::uint32_t> list = neighbourLists(given, per);
+    std::vector<std::uint32_t> start(n + 1, 0);
+    auto each = [&](auto&& f) {
+      for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t j = 0; j < per; ++j) {
+          const std::uint32_t b = list[k * per + j];
+          if (b != kNone && b != k)
+            f(std::min<std::uint32_t>(static_cast<std::uint32_t>(k), b),
+              std::max<std::uint32_t>(static_cast<std::uint32_t>(k), b));
         }
-      }
+    };
+    each([&](std::uint32_t a, std::uint32_t) { ++start[a + 1]; });
+    for (std::size_t a = 0; a < n; ++a)
+      start[a + 1] += start[a];
+    std::vector<std::uint32_t> other(start[n]), fill(start.begin(), start.end() - 1);
+    each([&](std::uint32_t a, std::uint32_t b) { other[fill[a]++] = b; });
+    std::vector<std::uint64_t> keys;
+    keys.reserve(other.size());
+    for (std::size_t a = 0; a < n; ++a) {
+      const auto b0 = other.begin() + start[a], b1 = other.begin() + start[a + 1];
+      std::sort(b0, b1);
+      const auto last = std::unique(b0, b1);
+      for (auto it = b0; it != last; ++it)
+        keys.push_back((static_cast<std::uint64_t>(a) << 32) | *it);
     }
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    while (!keys.empty() && keys.back() == ~std::uint64_t{0})
-      keys.pop_back();
     return keys;
   }
 
@@ -260,12 +308,19 @@ private:
   spanningForest() const
   {
     const std::size_t n = ids_.size(), m = pairs_.size();
+    // Weights are in [0, 1]: their bits order as they do, so (weight, edge) sorts as one
+    // 64-bit key, by a radix sort.
+    std::vector<std::uint64_t> keyed(m);
+    for (std::size_t e = 0; e < m; ++e) {
+      std::uint32_t bits;
+      const float w = weights_[e] > 0.f ? weights_[e] : 0.f; // (-0 and NaN as 0)
+      std::memcpy(&bits, &w, sizeof bits);
+      keyed[e] = (static_cast<std::uint64_t>(bits) << 32) | e;
+    }
+    radixSort(keyed);
     std::vector<std::uint32_t> by_weight(m);
     for (std::size_t e = 0; e < m; ++e)
-      by_weight[e] = static_cast<std::uint32_t>(e);
-    std::sort(by_weight.begin(), by_weight.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return weights_[a] < weights_[b] || (weights_[a] == weights_[b] && a < b);
-    });
+      by_weight[e] = static_cast<std::uint32_t>(keyed[e] & 0xffffffffu);
     std::vector<std::uint32_t> parent(n), size(n, 1);
     for (std::size_t v = 0; v < n; ++v)
       parent[v] = static_cast<std::uint32_t>(v);
@@ -423,6 +478,7 @@ private:
   std::vector<float>& normals_;
   const int dim_;
   const OrientationOptions& options_;
+  const core::Neighbours* given_;
   OrientationReport report_;
   std::vector<std::uint32_t> ids_; ///< valid point (Morton order) -> input index
   std::vector<signed char> sign_;
@@ -438,7 +494,8 @@ orientNormals(const std::vector<float>& positions,
               std::vector<float>& normals,
               int dim,
               const OrientationOptions& options,
-              const std::function<void(const char*)>& progress)
+              const std::function<void(const char*)>& progress,
+              const core::Neighbours* neighbours)
 {
   if (dim != 2 && dim != 3)
     throw std::invalid_argument("orientNormals: dim must be 2 or 3");
@@ -451,7 +508,10 @@ orientNormals(const std::vector<float>& positions,
     throw std::invalid_argument("orientNormals: hull_directions must be in [6, 100000]");
   if (positions.size() / dim >= kNone)
     throw std::invalid_argument("orientNormals: more than 4 billion points");
-  return Orientation(positions, normals, dim, options).run(progress);
+  if (neighbours != nullptr && neighbours->count > 0 &&
+      neighbours->index.size() != positions.size() / dim * neighbours->count)
+    throw std::invalid_argument("orientNormals: the neighbour lists are not those of these points");
+  return Orientation(positions, normals, dim, options, neighbours).run(progress);
 }
 
 } // namespace pcl_astar

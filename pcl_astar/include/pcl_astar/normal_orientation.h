@@ -2,16 +2,18 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * Consistent, outward orientation of unoriented normals on plain arrays: the engine of
- * pcl::OutwardNormalEstimation. An adaptor, not part of pcl_astar_core: its neighbour graph
- * comes from PCL's kd-tree (pcl_kdtree, FLANN).
+ * pcl::OutwardNormalEstimation. An adaptor, not part of pcl_astar_core; its neighbour graph
+ * comes from the core's grid search (core::nearestNeighbours), or from the caller.
  */
 #pragma once
 
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+
 #include <string>
 #include <vector>
 
@@ -97,12 +99,19 @@ mortonOrder(const float* positions, std::size_t n, int dim);
  * Points with a non-finite position or a normal of length below 1e-6 are left as they are
  * and counted in OrientationReport::skipped.
  *
- * \param progress optional, called with a phase name ("neighbours", "tree", "signs"). */
+ * \param progress optional, called with a phase name ("neighbours", "tree", "signs").
+ * \param neighbours optional: the points' nearest neighbours (rows and indices in the order of
+ * \a positions, as core::nearestNeighbours gives them), when the caller has them already
+ * (pcl::OutwardNormalEstimation shares one search between the plane fits and this graph); the
+ * first OrientationOptions::neighbours of each row are used, those that are not valid points
+ * left out. Without them the graph's search is run here (core::nearestNeighbours).
+ * \throws std::invalid_argument for lists of another size */
 PCL_ASTAR_EXPORTS OrientationReport
 orientNormals(const std::vector<float>& positions,
               std::vector<float>& normals,
               int dim,
               const OrientationOptions& options = {},
-              const std::function<void(const char*)>& progress = {});
+              const std::function<void(const char*)>& progress = {},
+              const core::Neighbours* neighbours = nullptr);
 
 } // namespace pcl_astar

@@ -113,9 +113,14 @@ private:
   /** Indices, and given normals, fit the input; else PCL_ERROR and false. */
   bool
   checkInput() const;
-  /** PCA normals (PCL's NormalEstimationOMP) of the points \a idx, in that order. */
+  /** PCA normals (PCL's NormalEstimationOMP, with its search) of the points \a idx, in that
+   * order: the radius search. */
   void
   estimate(const pcl::Indices& idx, Normals& normals) const;
+  /** PCA normals of the points \a pos (3 floats each) over each one and its k - 1 nearest in
+   * \a nb: the k search, shared with the orientation. */
+  void
+  estimate(const std::vector<float>& pos, const pcl_astar::core::Neighbours& nb, Normals& normals) const;
   /** One output point per index: its coordinates (when PointOutT has them) and the oriented
    * normal of its distinct position (NaN where none could be computed). */
   void

@@ -48,7 +48,8 @@ PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours(const PointData<D>& data, std::size_t k, int threads = 0);
 
 /** \brief The \a k nearest other points of each of \a n points given as D floats each
- * (\a positions), rows and indices in array order, by the same grid search. */
+ * (\a positions), rows and indices in array order, by the same grid search.
+ * \throws std::invalid_argument for a non-finite coordinate */
 template <int D>
 PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours(const float* positions, std::size_t n, std::size_t k, int threads = 0);

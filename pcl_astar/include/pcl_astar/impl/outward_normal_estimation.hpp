@@ -4,12 +4,14 @@
 #pragma once
 
 #include <pcl_astar/pcl_adaptor.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/outward_normal_estimation.h>
 
 #include <pcl/common/copy_point.h>
 #include <pcl/console/print.h>
 #include <pcl/exceptions.h>
+#include <pcl/features/normal_3d.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/search/kdtree.h>
 
@@ -21,6 +23,39 @@
 
 namespace pcl_astar {
 namespace detail {
+/** The \a k nearest neighbours of the finite points among \a pos (3 floats each; rows and
+ * indices in that order). A row of a non-finite point lists the point itself; no row lists a
+ * non-finite point. */
+inline core::Neighbours
+finiteNeighbours(const std::vector<float>& pos, std::size_t k, int threads)
+{
+  const std::size_t m = pos.size() / 3;
+  std::vector<std::uint32_t> finite;
+  finite.reserve(m);
+  for (std::size_t i = 0; i < m; ++i)
+    if (std::isfinite(pos[3 * i]) && std::isfinite(pos[3 * i + 1]) && std::isfinite(pos[3 * i + 2]))
+      finite.push_back(static_cast<std::uint32_t>(i));
+  if (finite.size() == m)
+    return core::nearestNeighbours<3>(pos.data(), m, k, threads);
+  std::vector<float> compact(finite.size() * 3);
+  for (std::size_t f = 0; f < finite.size(); ++f)
+    std::copy_n(pos.data() + 3 * static_cast<std::size_t>(finite[f]), 3, compact.data() + 3 * f);
+  const core::Neighbours sub = core::nearestNeighbours<3>(compact.data(), finite.size(), k, threads);
+  core::Neighbours nb;
+  nb.count = sub.count;
+  nb.index.resize(m * nb.count);
+  nb.distance.assign(m * nb.count, 0.f);
+  for (std::size_t i = 0; i < m; ++i)
+    std::fill_n(nb.index.begin() + static_cast<std::ptrdiff_t>(i * nb.count), nb.count,
+                static_cast<std::uint32_t>(i));
+  for (std::size_t f = 0; f < finite.size(); ++f)
+    for (std::size_t j = 0; j < nb.count; ++j) {
+      nb.index[finite[f] * nb.count + j] = finite[sub.index[f * nb.count + j]];
+      nb.distance[finite[f] * nb.count + j] = sub.distance[f * nb.count + j];
+    }
+  return nb;
+}
+
 /** The entries of \a all at distinct positions: \a distinct gets the cloud index of the first
  * point at each position (in the order of \a all), \a slot_of[k] the place in \a distinct of
  * entry k's position. Points with a non-finite coordinate stand alone (NaN has no order). */
@@ -163,6 +198,50 @@ OutwardNormalEstimation<PointInT, PointOutT>::estimate(const pcl::Indices& idx, 
 }
 
 template <typename PointInT, typename PointOutT>
+void
+OutwardNormalEstimation<PointInT, PointOutT>::estimate(const std::vector<float>& pos,
+                                                       const pcl_astar::core::Neighbours& nb,
+                                                       Normals& normals) const
+{
+  // PCL's own plane fit (computePointNormal, flipped toward the origin as NormalEstimation does
+  // by default) over each point and its k - 1 nearest others, from the shared search.
+  const std::size_t m = pos.size() / 3;
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  xyz.resize(m);
+  for (std::size_t i = 0; i < m; ++i)
+    xyz[i] = pcl::PointXYZ(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+  normals.resize(m);
+  const std::size_t others = std::min(static_cast<std::size_t>(k_ - 1), nb.count);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+#pragma omp parallel num_threads(pcl_astar::core::resolveThreads(threads_))
+  {
+    pcl::Indices nn(others + 1);
+#pragma omp for schedule(static, 4096)
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(m); ++is) {
+      const auto i = static_cast<std::size_t>(is);
+      pcl::Normal& out = normals[i];
+      if (!pcl::isFinite(xyz[i])) {
+        out.normal_x = out.normal_y = out.normal_z = out.curvature = nan;
+        continue;
+      }
+      nn[0] = static_cast<pcl::index_t>(i);
+      for (std::size_t j = 0; j < others; ++j)
+        nn[j + 1] = static_cast<pcl::index_t>(nb.index[i * nb.count + j]);
+      Eigen::Vector4f plane;
+      if (!pcl::computePointNormal(xyz, nn, plane, out.curvature)) {
+        out.normal_x = out.normal_y = out.normal_z = out.curvature = nan;
+        continue;
+      }
+      out.normal_x = plane[0];
+      out.normal_y = plane[1];
+      out.normal_z = plane[2];
+      pcl::flipNormalTowardsViewpoint(xyz[i], 0.f, 0.f, 0.f, out.normal_x, out.normal_y,
+                                      out.normal_z);
+    }
+  }
+}
+
+template <typename PointInT, typename PointOutT>
 bool
 OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
 {
@@ -185,6 +264,24 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   std::vector<std::size_t> first_of;
   pcl::Indices idx;
   pcl_astar::detail::distinctPositions(*input_, all, idx, first_of);
+  std::vector<float> pos(idx.size() * 3), nrm(idx.size() * 3);
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const PointInT& p = (*input_)[idx[k]];
+    pos[3 * k] = p.x;
+    pos[3 * k + 1] = p.y;
+    pos[3 * k + 2] = p.z;
+  }
+  // With k neighbours (not a radius) one search serves the plane fits and the orientation's
+  // graph.
+  const bool shared = !(radius_ > 0.0);
+  pcl_astar::core::Neighbours nb;
+  if (shared) {
+    if (progress_)
+      progress_("neighbours");
+    nb = pcl_astar::detail::finiteNeighbours(pos, std::max<std::size_t>(static_cast<std::size_t>(k_ - 1),
+                                                             static_cast<std::size_t>(options_.neighbours)),
+                                  threads_);
+  }
   Normals normals;
   if (given_) {
     normals.resize(idx.size());
@@ -194,19 +291,17 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   else {
     if (progress_)
       progress_("estimating");
-    estimate(idx, normals);
+    if (shared)
+      estimate(pos, nb, normals);
+    else
+      estimate(idx, normals);
   }
-  std::vector<float> pos(idx.size() * 3), nrm(idx.size() * 3);
   for (std::size_t k = 0; k < idx.size(); ++k) {
-    const PointInT& p = (*input_)[idx[k]];
-    pos[3 * k] = p.x;
-    pos[3 * k + 1] = p.y;
-    pos[3 * k + 2] = p.z;
     nrm[3 * k] = normals[k].normal_x;
     nrm[3 * k + 1] = normals[k].normal_y;
     nrm[3 * k + 2] = normals[k].normal_z;
   }
-  report_ = pcl_astar::orientNormals(pos, nrm, 3, options_, progress_);
+  report_ = pcl_astar::orientNormals(pos, nrm, 3, options_, progress_, shared ? &nb : nullptr);
   report_.duplicates = all.size() - idx.size();
   if (10 * report_.duplicates >= all.size())
     PCL_WARN("[pcl::OutwardNormalEstimation::compute] Only %zu distinct positions among %zu "
