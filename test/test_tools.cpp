@@ -334,6 +334,24 @@ writeLMeshObj(const std::string& path)
 
 } // namespace
 
+TEST_F(ToolTest, OpenMpThreadsWaitPassivelyUnlessTheUserSaysOtherwise)
+{
+  // Spinning idle threads made the default two threads slower than one on a machine where
+  // another job held a core: the tools set OMP_WAIT_POLICY=passive before libgomp starts, and
+  // keep a value the user gave. (libgomp prints its settings with OMP_DISPLAY_ENV.)
+  ::setenv("OMP_DISPLAY_ENV", "true", 1);
+  ::unsetenv("OMP_WAIT_POLICY");
+  auto r = runTool(kDecomp, "'" + kSample + "' '" + path("p.pcd") + "' -quiet");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("OMP_WAIT_POLICY = 'PASSIVE'"), std::string::npos) << r.output;
+  ::setenv("OMP_WAIT_POLICY", "active", 1);
+  r = runTool(kVisible, "'" + kSample + "' '" + path("v.pcd") + "' -vp 2,2,2");
+  ::unsetenv("OMP_WAIT_POLICY");
+  ::unsetenv("OMP_DISPLAY_ENV");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << r.output;
+}
+
 TEST_F(ToolTest, OutputsGetTheUsualPermissions)
 {
   // Outputs are written to a private temporary file and moved into place: the result must

@@ -8,6 +8,7 @@
  * loadInput (pcl_astar_io), prepareNormals, decompose, labelAll, writeOutputs.
  */
 #include "render.h"
+#include "passive_openmp.h"
 #include "safe_output.h"
 #include "tool_common.h"
 

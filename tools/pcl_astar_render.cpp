@@ -5,6 +5,7 @@
  * guards as markers. Software rendering: no display, GPU or VTK window needed.
  */
 #include "render.h"
+#include "passive_openmp.h"
 #include "safe_output.h"
 #include "tool_common.h"
 

@@ -4,6 +4,7 @@
  * pcl_astar_visible: keep the points of a cloud that are epsilon-visible from a viewpoint
  * (Lien 2007, Section 3 and Algorithm 5.1, with the box tree of Section 5.2).
  */
+#include "passive_openmp.h"
 #include "safe_output.h"
 #include "tool_common.h"
 
