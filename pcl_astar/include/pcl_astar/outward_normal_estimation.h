@@ -121,6 +121,9 @@ private:
    * \a nb: the k search, shared with the orientation. */
   void
   estimate(const std::vector<float>& pos, const pcl_astar::core::Neighbours& nb, Normals& normals) const;
+  /** \a idx in Morton order, \a first_of (slots into idx) following it. */
+  void
+  mortonSort(pcl::Indices& idx, std::vector<std::size_t>& first_of) const;
   /** One output point per index: its coordinates (when PointOutT has them) and the oriented
    * normal of its distinct position (NaN where none could be computed). */
   void

@@ -67,23 +67,35 @@ distinctPositions(const pcl::PointCloud<PointT>& cloud,
                   std::vector<std::size_t>& slot_of)
 {
   std::vector<std::size_t> first_of(all.size());
-  std::vector<std::size_t> order;
+  // (x, y, z, entry) sorted as one contiguous array (a comparator reaching into the cloud was
+  // a tenth of the normals' time at 1M points); the entry breaks ties, so each run of one
+  // position starts with its first entry.
+  struct Keyed {
+    float x, y, z;
+    std::uint32_t k;
+    bool
+    operator<(const Keyed& o) const
+    {
+      return std::tie(x, y, z, k) < std::tie(o.x, o.y, o.z, o.k);
+    }
+    bool
+    samePlace(const Keyed& o) const
+    {
+      return x == o.x && y == o.y && z == o.z;
+    }
+  };
+  std::vector<Keyed> order;
   order.reserve(all.size());
   for (std::size_t k = 0; k < all.size(); ++k) {
     const PointT& p = cloud[all[k]];
     first_of[k] = k;
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
-      order.push_back(k);
+      order.push_back({p.x, p.y, p.z, static_cast<std::uint32_t>(k)});
   }
-  auto key = [&](std::size_t k) {
-    const PointT& p = cloud[all[k]];
-    return std::make_tuple(p.x, p.y, p.z);
-  };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  std::sort(order.begin(), order.end());
   for (std::size_t t = 1; t < order.size(); ++t)
-    if (key(order[t - 1]) == key(order[t]))
-      first_of[order[t]] = first_of[order[t - 1]];
+    if (order[t - 1].samePlace(order[t]))
+      first_of[order[t].k] = first_of[order[t - 1].k];
   distinct.clear();
   slot_of.assign(all.size(), 0);
   for (std::size_t k = 0; k < all.size(); ++k)
@@ -242,6 +254,33 @@ OutwardNormalEstimation<PointInT, PointOutT>::estimate(const std::vector<float>&
 }
 
 template <typename PointInT, typename PointOutT>
+void
+OutwardNormalEstimation<PointInT, PointOutT>::mortonSort(pcl::Indices& idx,
+                                                         std::vector<std::size_t>& first_of) const
+{
+  // Points near in space made near in memory: a cloud stored in scan or random order then
+  // costs no more than a sorted one (the search writes each point's row, the fits and the
+  // graph read its neighbours'): 1M points in random order, 4.5 s before, 3.6 s after.
+  std::vector<float> xyz(idx.size() * 3);
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const PointInT& p = (*input_)[idx[k]];
+    xyz[3 * k] = p.x;
+    xyz[3 * k + 1] = p.y;
+    xyz[3 * k + 2] = p.z;
+  }
+  const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), idx.size(), 3);
+  pcl::Indices sorted(idx.size());
+  std::vector<std::size_t> slot(idx.size());
+  for (std::size_t s = 0; s < idx.size(); ++s) {
+    sorted[s] = idx[order[s]];
+    slot[order[s]] = s;
+  }
+  idx.swap(sorted);
+  for (auto& f : first_of)
+    f = slot[f];
+}
+
+template <typename PointInT, typename PointOutT>
 bool
 OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
 {
@@ -264,6 +303,9 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   std::vector<std::size_t> first_of;
   pcl::Indices idx;
   pcl_astar::detail::distinctPositions(*input_, all, idx, first_of);
+  const bool shared = !(radius_ > 0.0);
+  if (shared)
+    mortonSort(idx, first_of);
   std::vector<float> pos(idx.size() * 3), nrm(idx.size() * 3);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const PointInT& p = (*input_)[idx[k]];
@@ -273,7 +315,6 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   }
   // With k neighbours (not a radius) one search serves the plane fits and the orientation's
   // graph.
-  const bool shared = !(radius_ > 0.0);
   pcl_astar::core::Neighbours nb;
   if (shared) {
     if (progress_)
