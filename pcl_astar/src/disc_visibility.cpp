@@ -32,6 +32,22 @@ struct FaceRow {
   float* pixels; ///< the row's first pixel
 };
 
+/** floor and ceil of a double in int range, as integer arithmetic: x86-64's baseline (no
+ * SSE4.1 rounding instruction) turns std::floor into a slow sequence, and these ran for every
+ * row of every disc (a tenth of a query). */
+inline int
+floorInt(double x)
+{
+  const int i = static_cast<int>(x); // truncation toward zero
+  return i - (x < i ? 1 : 0);
+}
+inline int
+ceilInt(double x)
+{
+  const int i = static_cast<int>(x);
+  return i + (x > i ? 1 : 0);
+}
+
 /** A disc wholly in front of a face, on that face: along a row, its footprint is one interval of
  * c, the roots of |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with
  * G0 = nu w0 - alpha u and G1 = nu e_b0 - beta u. G1, and with it A, are the same on every row
@@ -98,10 +114,8 @@ spanRow(const FaceConic<D>& q, const double* rc, double alpha, double w0w0, doub
   // pixel centres (k + 0.5) scale - 1 within [c0, c1]
   const double per_pixel = 1.0 / scale;
   // (clamped before the conversion: a footprint reaching far past the face stays in range)
-  const double k0 = std::clamp(std::ceil((c0 + 1.0) * per_pixel - 0.5), -1.0, last + 1.0);
-  const double k1 = std::clamp(std::floor((c1 + 1.0) * per_pixel - 0.5), first - 1.0, last + 1.0);
-  first = std::max(first, static_cast<int>(k0));
-  last = std::min(last, static_cast<int>(k1));
+  first = std::max(first, ceilInt(std::clamp((c0 + 1.0) * per_pixel - 0.5, -2.0, last + 2.0)));
+  last = std::min(last, floorInt(std::clamp((c1 + 1.0) * per_pixel - 0.5, first - 2.0, last + 2.0)));
   for (int k = first; k <= last; ++k) {
     const double c = (k + 0.5) * scale - 1.0;
     const double nw = alpha + q.beta * c;
@@ -266,7 +280,8 @@ DiscVisibilityQuery<D>::pixelOf(const Map& map, const double* u) const
   std::size_t index = 0, stride = 1;
   for (int m = 0; m < F; ++m) {
     const double c = u[faceAxis(a, m)] / ua;
-    const int k = std::clamp(static_cast<int>(std::floor((c + 1.0) * 0.5 * R)), 0, R - 1);
+    // c in [-1, 1] (a is the largest axis): the product is >= 0, and truncation is its floor.
+    const int k = std::clamp(static_cast<int>((c + 1.0) * 0.5 * R), 0, R - 1);
     index += static_cast<std::size_t>(k) * stride;
     stride *= static_cast<std::size_t>(R);
   }
@@ -369,8 +384,9 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
       const double c0 = std::max(-1.0, c - h), c1 = std::min(1.0, c + h);
       if (c0 > c1)
         return false;
-      lo[m] = std::clamp(static_cast<int>(std::floor((c0 + 1.0) * 0.5 * R)), 0, R - 1);
-      hi[m] = std::clamp(static_cast<int>(std::floor((c1 + 1.0) * 0.5 * R)), 0, R - 1);
+      // c0 >= -1 and c1 >= c0: both products are >= 0, and truncation is their floor.
+      lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
+      hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
     }
     return true;
   };
