@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -235,6 +237,35 @@ TEST(DiscVisibility, AllOccludersNeverSeeMoreThanBackOnly)
   const auto first = qb.visibleIndices();
   qb.compute(x);
   EXPECT_EQ(qb.visibleIndices(), first);
+}
+
+TEST(DiscVisibility, OneQueryOnSeveralThreadsGivesTheSequentialResult)
+{
+  // Above 16,384 points a query splits its passes over threads (maps merged by their minimum):
+  // masks, counts and the nearest-sample test must be those of one thread, for both occluder
+  // rules, from inside and from outside.
+  const auto shape = pcl_astar::test::randomBoxUnion(3, 5, 11);
+  const auto s = sampleBoxUnion(shape, 40000, 3);
+  ASSERT_GT(s.size(), 16384u);
+  const auto data = makeData<3>(s);
+  const pcl_astar::core::Neighbours nb = nearestNeighbours(data, 8);
+  for (const DiscOccluders rule : {DiscOccluders::Back, DiscOccluders::All}) {
+    DiscModel<3> model(data, nb);
+    model.setOccluders(rule);
+    DiscVisibilityQuery<3> one(model), two(model), three(model);
+    two.setThreads(2);
+    three.setThreads(3);
+    for (const auto& x : {std::array<double, 3>{0.5, 0.5, 0.5}, std::array<double, 3>{0.2, 0.7, 0.4},
+                          std::array<double, 3>{5.0, -3.0, 2.0}}) {
+      const std::size_t n1 = one.compute(x.data());
+      EXPECT_EQ(two.compute(x.data()), n1);
+      EXPECT_EQ(three.compute(x.data()), n1);
+      EXPECT_EQ(two.visibleMask(), one.visibleMask());
+      EXPECT_EQ(three.visibleMask(), one.visibleMask());
+      EXPECT_EQ(two.nearestIsBackPoint(), one.nearestIsBackPoint());
+      EXPECT_EQ(three.nearestDistance(), one.nearestDistance());
+    }
+  }
 }
 
 TEST(DiscVisibility, RadiusScaleFollowsTheSampling)

@@ -207,6 +207,9 @@ struct Geometry<D, true> {
 template <int D, bool = (D == 2 || D == 3)>
 struct DiscQueryHolder {
   explicit DiscQueryHolder(const Geometry<D>&) {}
+  void
+  setThreads(int)
+  {}
   std::size_t
   compute(const double*)
   {
@@ -232,6 +235,11 @@ template <int D>
 struct DiscQueryHolder<D, true> {
   explicit DiscQueryHolder(const Geometry<D>& g) : q(*g.disc) {}
   DiscVisibilityQuery<D> q;
+  void
+  setThreads(int t)
+  {
+    q.setThreads(t);
+  }
   std::size_t
   compute(const double* x)
   {
@@ -395,6 +403,8 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
   // The main thread's query (the sequential ones: starts, lower-bound sets) may use them all.
   if (queries_pool_[0]->eps)
     queries_pool_[0]->eps->setThreads(threads_);
+  if (queries_pool_[0]->disc)
+    queries_pool_[0]->disc->setThreads(threads_);
   const std::size_t n = data_.size();
   lo_.fill(std::numeric_limits<double>::infinity());
   hi_.fill(-std::numeric_limits<double>::infinity());

@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace pcl_astar {
 namespace core {
 namespace {
@@ -458,53 +462,56 @@ DiscVisibilityQuery<D>::markBetweenCentres(Map& map, int face, const int* lo, co
 }
 
 template <int D>
-std::size_t
-DiscVisibilityQuery<D>::compute(const double* x)
+void
+DiscVisibilityQuery<D>::setThreads(int threads)
 {
-  for (int j = 0; j < D; ++j)
-    if (!std::isfinite(x[j]))
-      throw std::invalid_argument("DiscVisibilityQuery: the viewpoint must be finite");
-  std::copy(x, x + D, x_);
+  threads_ = std::max(1, threads);
+}
+
+template <int D>
+void
+DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near)
+{
+  // Pass 1 over points [b, e): the back discs (and with DiscOccluders::All the others, into
+  // their own map).
   const PointData<D>& data = model_.data();
-  const std::size_t n = data.size();
-  back_.reset(model_.resolution());
-  if (model_.occluders() == DiscOccluders::All)
-    front_.reset(model_.resolution());
-  else
-    front_.depth2.clear();
-  visible_.assign(n, 0);
-  num_visible_ = 0;
-  nearest_d2_ = std::numeric_limits<double>::infinity();
-  nearest_back_ = false;
-  // Pass 1: the back discs (and with DiscOccluders::All the others, into their own map).
   double u[D];
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = b; i < e; ++i) {
     const float* p = data.position(i);
     const float* nr = data.normal(i);
     double nu = 0.0, u2 = 0.0;
     for (int j = 0; j < D; ++j) {
-      u[j] = static_cast<double>(p[j]) - x[j];
+      u[j] = static_cast<double>(p[j]) - x_[j];
       nu += nr[j] * u[j];
       u2 += u[j] * u[j];
     }
-    if (u2 < nearest_d2_) {
-      nearest_d2_ = u2;
-      nearest_back_ = nu < 0.0;
+    if (u2 < near.d2) {
+      near.d2 = u2;
+      near.back = nu < 0.0;
     }
     if (nu < 0.0 && u2 > 0.0)
-      rasterise(back_, i, u, nu);
-    else if (!front_.depth2.empty() && nu > 0.0)
-      rasterise(front_, i, u, nu);
+      rasterise(back, i, u, nu);
+    else if (front != nullptr && nu > 0.0)
+      rasterise(*front, i, u, nu);
   }
-  // Pass 2: every other point against the depth of its pixel: hidden by a back disc more than
-  // touch * r in front of it, or (All) by another disc more than (touch + 2) * r in front of it.
+}
+
+template <int D>
+std::size_t
+DiscVisibilityQuery<D>::testRange(std::size_t b, std::size_t e)
+{
+  // Pass 2 over points [b, e): each against the depth of its pixel: hidden by a back disc more
+  // than touch * r in front of it, or (All) by another disc more than (touch + 2) * r in front.
+  const PointData<D>& data = model_.data();
   const double touch = model_.touch();
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t visible = 0;
+  double u[D];
+  for (std::size_t i = b; i < e; ++i) {
     const float* p = data.position(i);
     const float* nr = data.normal(i);
     double nu = 0.0, u2 = 0.0;
     for (int j = 0; j < D; ++j) {
-      u[j] = static_cast<double>(p[j]) - x[j];
+      u[j] = static_cast<double>(p[j]) - x_[j];
       nu += nr[j] * u[j];
       u2 += u[j] * u[j];
     }
@@ -522,9 +529,90 @@ DiscVisibilityQuery<D>::compute(const double* x)
     }
     if (seen) {
       visible_[data.originalIndex(i)] = 1;
-      ++num_visible_;
+      ++visible;
     }
   }
+  return visible;
+}
+
+template <int D>
+std::size_t
+DiscVisibilityQuery<D>::compute(const double* x)
+{
+  for (int j = 0; j < D; ++j)
+    if (!std::isfinite(x[j]))
+      throw std::invalid_argument("DiscVisibilityQuery: the viewpoint must be finite");
+  std::copy(x, x + D, x_);
+  const std::size_t n = model_.data().size();
+  const bool all = model_.occluders() == DiscOccluders::All;
+  back_.reset(model_.resolution());
+  if (all)
+    front_.reset(model_.resolution());
+  else
+    front_.depth2.clear();
+  visible_.assign(n, 0);
+  const int t = n >= kParallelPoints ? threads_ : 1;
+  if (t <= 1) {
+    Nearest near;
+    rasteriseRange(0, n, back_, all ? &front_ : nullptr, near);
+    nearest_d2_ = near.d2;
+    nearest_back_ = near.back;
+    num_visible_ = testRange(0, n);
+    return num_visible_;
+  }
+  // One query on t threads: each rasterises a contiguous part of the points into its own maps,
+  // the maps are merged by their minimum (exact, in any order), then each tests a part. The
+  // nearest sample is the first of the parts' nearest, in point order, as in one pass: the
+  // result is the sequential one.
+  extra_back_.resize(static_cast<std::size_t>(t - 1));
+  extra_front_.resize(all ? static_cast<std::size_t>(t - 1) : 0);
+  std::vector<Nearest> near(static_cast<std::size_t>(t));
+  std::size_t visible = 0;
+  const std::size_t pixels = back_.depth2.size();
+#pragma omp parallel num_threads(t) reduction(+ : visible)
+  {
+#ifdef _OPENMP
+    const int k = omp_get_thread_num(), got = omp_get_num_threads();
+#else
+    const int k = 0, got = 1;
+#endif
+    const std::size_t b = n * static_cast<std::size_t>(k) / static_cast<std::size_t>(got);
+    const std::size_t e = n * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(got);
+    Map* back = &back_;
+    Map* front = all ? &front_ : nullptr;
+    if (k > 0) {
+      back = &extra_back_[static_cast<std::size_t>(k - 1)];
+      back->reset(model_.resolution());
+      if (all) {
+        front = &extra_front_[static_cast<std::size_t>(k - 1)];
+        front->reset(model_.resolution());
+      }
+    }
+    rasteriseRange(b, e, *back, front, near[static_cast<std::size_t>(k)]);
+#pragma omp barrier
+    const std::size_t p0 = pixels * static_cast<std::size_t>(k) / static_cast<std::size_t>(got);
+    const std::size_t p1 = pixels * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(got);
+    for (int o = 0; o + 1 < got; ++o) {
+      const auto& other = extra_back_[static_cast<std::size_t>(o)].depth2;
+      for (std::size_t p = p0; p < p1; ++p)
+        back_.depth2[p] = std::min(back_.depth2[p], other[p]);
+      if (all) {
+        const auto& other_front = extra_front_[static_cast<std::size_t>(o)].depth2;
+        for (std::size_t p = p0; p < p1; ++p)
+          front_.depth2[p] = std::min(front_.depth2[p], other_front[p]);
+      }
+    }
+#pragma omp barrier
+    visible += testRange(b, e);
+  }
+  nearest_d2_ = std::numeric_limits<double>::infinity();
+  nearest_back_ = false;
+  for (const Nearest& part : near)
+    if (part.d2 < nearest_d2_) {
+      nearest_d2_ = part.d2;
+      nearest_back_ = part.back;
+    }
+  num_visible_ = visible;
   return num_visible_;
 }
 

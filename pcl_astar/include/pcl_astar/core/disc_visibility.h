@@ -149,7 +149,7 @@ private:
  * pixel of its centre), then each other point is tested against the depth of its pixel.
  *
  * One object per thread; the DiscModel must outlive it. The result is the same on every
- * platform and for any thread count (a query is sequential).
+ * platform and for any thread count (setThreads).
  */
 template <int D>
 class PCL_ASTAR_CORE_EXPORTS DiscVisibilityQuery
@@ -157,6 +157,13 @@ class PCL_ASTAR_CORE_EXPORTS DiscVisibilityQuery
 public:
   /** A query over \a model's discs. */
   explicit DiscVisibilityQuery(const DiscModel<D>& model);
+
+  /** \brief Threads one query may use (default 1; at least 1). From 16,384 points a query
+   * splits both passes by points, each thread into its own depth maps, merged by their minimum:
+   * the result is the same for any count. A query run inside a parallel region stays on its
+   * thread (OpenMP's nested regions are off by default). */
+  void
+  setThreads(int threads);
 
   /** \brief The visible set of viewpoint x (D finite coordinates).
    * \return the number of visible points
@@ -231,10 +238,26 @@ private:
   bool
   rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, const float* n, double nu, double r2);
 
+  /** The sample nearest to the viewpoint among some points: squared distance, back point. */
+  struct Nearest {
+    double d2 = std::numeric_limits<double>::infinity();
+    bool back = false;
+  };
+  /** Pass 1 over storage positions [b, e) into \a back (and \a front, when not null). */
+  void
+  rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near);
+  /** Pass 2 over storage positions [b, e): marks visible_, returns how many are visible. */
+  std::size_t
+  testRange(std::size_t b, std::size_t e);
+  /** Fewer points than this: one thread (the threads' maps cost more than they save). */
+  static constexpr std::size_t kParallelPoints = 16384;
+
   const DiscModel<D>& model_;
   double x_[D] = {};
+  int threads_ = 1;
   Map back_;  ///< the back discs
   Map front_; ///< the other discs
+  std::vector<Map> extra_back_, extra_front_; ///< the other threads' maps of one query
   std::vector<std::uint8_t> visible_;
   std::size_t num_visible_ = 0;
   double nearest_d2_ = std::numeric_limits<double>::infinity();
