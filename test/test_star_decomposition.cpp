@@ -389,16 +389,82 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
       }
     }
   }
-  std::size_t by_guard = 0;
+  if (!disc) {
+    std::size_t by_guard = 0;
+    for (std::size_t k = 0; k < of.size(); ++k) {
+      EXPECT_GE(labels[of[k]], 1u) << "point " << of[k] << " unlabelled";
+      if (expect[k] > 0) {
+        EXPECT_EQ(labels[of[k]], expect[k]) << "point " << of[k];
+        ++by_guard;
+      }
+    }
+    EXPECT_EQ(by_guard, report.by_guard);
+    EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
+    continue;
+  }
+  // Discs: each point is tested, under the subsample's discs, against the guards that see its
+  // nearest subsample point; checked by brute force here. The labels mostly agree with the
+  // full-cloud rule above (one query per guard over every point).
+  std::vector<float> spos, snrm;
+  for (const auto& p : *sub) {
+    spos.insert(spos.end(), {p.x, p.y, p.z});
+    snrm.insert(snrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+  }
+  pcl_astar::core::PointData<3> sdata(spos.data(), snrm.data(), sub->size(), true);
+  const pcl_astar::core::DiscModel<3> sdiscs(sdata, pcl_astar::core::nearestNeighbours(sdata, 8));
+  pcl_astar::core::DiscVisibilityQuery<3> sq(sdiscs);
+  std::vector<std::size_t> near(of.size());
+  for (std::size_t k = 0; k < of.size(); ++k) {
+    double bd = std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < sub->size(); ++t) {
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j)
+        d2 += (static_cast<double>(spos[3 * t + j]) - pos[3 * k + j]) *
+              (static_cast<double>(spos[3 * t + j]) - pos[3 * k + j]);
+      if (d2 < bd) {
+        bd = d2;
+        near[k] = t;
+      }
+    }
+  }
+  std::vector<double> sbest(of.size(), std::numeric_limits<double>::infinity());
+  std::vector<std::uint32_t> sexpect(of.size(), 0);
+  const auto& sets = astar.getGuardVisibleSets();
+  for (std::size_t g = 0; g < guards.size(); ++g) {
+    const double* x = guards[g].data();
+    sq.compute(x);
+    for (std::size_t k = 0; k < of.size(); ++k) {
+      const auto s_idx = static_cast<pcl::index_t>(near[k]);
+      if (!std::binary_search(sets[g].begin(), sets[g].end(), s_idx) ||
+          !sq.seesPoint(&pos[3 * k], &nrm[3 * k], sdiscs.radius(sdata.storageIndex(near[k]))))
+        continue;
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j)
+        d2 += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
+      if (d2 < sbest[k]) {
+        sbest[k] = d2;
+        sexpect[k] = static_cast<std::uint32_t>(g + 1);
+      }
+    }
+  }
+  std::size_t by_guard = 0, agree = 0, both = 0;
   for (std::size_t k = 0; k < of.size(); ++k) {
     EXPECT_GE(labels[of[k]], 1u) << "point " << of[k] << " unlabelled";
-    if (expect[k] > 0) {
-      EXPECT_EQ(labels[of[k]], expect[k]) << "point " << of[k];
+    if (sexpect[k] > 0) {
+      EXPECT_EQ(labels[of[k]], sexpect[k]) << "point " << of[k];
       ++by_guard;
+    }
+    if (sexpect[k] > 0 && expect[k] > 0) {
+      ++both;
+      agree += sexpect[k] == expect[k];
     }
   }
   EXPECT_EQ(by_guard, report.by_guard);
   EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
+  ASSERT_GT(both, 0u);
+  std::printf("disc labels through the subsample: %.4f agree with the full-cloud rule\n",
+              static_cast<double>(agree) / static_cast<double>(both));
+  EXPECT_GT(static_cast<double>(agree) / static_cast<double>(both), 0.97);
   }
 }
 

@@ -1341,6 +1341,128 @@ assignToGuards(const PointData<D>& data,
   return label;
 }
 
+template <int D>
+std::vector<std::int32_t>
+assignThroughSubsample(const PointData<D>& sub,
+                       const DecompositionOptions& options,
+                       const std::vector<std::array<double, D>>& guards,
+                       const std::vector<std::vector<std::uint32_t>>& seen_by,
+                       const float* positions,
+                       const float* normals,
+                       std::size_t m,
+                       const std::vector<std::uint32_t>& nearest,
+                       const std::function<void(std::size_t, std::size_t)>& progress)
+{
+  options.validate();
+  if (options.visibility != VisibilityModel::Disc || !Geometry<D>::kSupported)
+    throw std::invalid_argument("assignThroughSubsample: disc visibility in 2D or 3D only");
+  if (seen_by.size() != guards.size() || nearest.size() != m)
+    throw std::invalid_argument("assignThroughSubsample: one visible set per guard and one "
+                                "nearest sub point per point are needed");
+  for (const auto& g : guards)
+    for (int j = 0; j < D; ++j)
+      if (!std::isfinite(g[j]))
+        throw std::invalid_argument("assignThroughSubsample: a guard is not finite");
+  std::vector<std::int32_t> label(m, -1);
+  if constexpr (Geometry<D>::kSupported) {
+    const std::size_t ns = sub.size();
+    for (const auto s : nearest)
+      if (s >= ns)
+        throw std::invalid_argument("assignThroughSubsample: a nearest index is not of sub");
+    if (m == 0 || ns == 0 || guards.empty())
+      return label;
+    const int threads = resolveThreads(options.threads);
+    DecompositionOptions opt = options;
+    opt.inside_test = false;
+    opt.coherence_sweeps = 0;
+    Neighbours nb;
+    Geometry<D> geo;
+    buildGeometry(sub, opt, threads, nb, geo);
+    // The points near each sub point, as compressed rows.
+    std::vector<std::uint32_t> row(ns + 1, 0), members(m);
+    for (const auto s : nearest)
+      ++row[s + 1];
+    for (std::size_t s = 0; s < ns; ++s)
+      row[s + 1] += row[s];
+    {
+      std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+      for (std::size_t j = 0; j < m; ++j)
+        members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
+    }
+    // Guards in parallel, each thread its closest seer per point, merged by (distance, guard).
+    const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
+    std::vector<std::vector<double>> best(static_cast<std::size_t>(t_count));
+    std::vector<std::vector<std::int32_t>> who(static_cast<std::size_t>(t_count));
+    std::size_t done = 0;
+#pragma omp parallel num_threads(t_count)
+    {
+      const auto t = static_cast<std::size_t>(threadIndex());
+      best[t].assign(m, std::numeric_limits<double>::infinity());
+      who[t].assign(m, -1);
+      DiscVisibilityQuery<D> q(*geo.disc);
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t gs = 0; gs < static_cast<std::int64_t>(guards.size()); ++gs) {
+        const auto g = static_cast<std::size_t>(gs);
+        q.compute(guards[g].data());
+        for (const std::uint32_t s : seen_by[g]) {
+          if (s >= ns)
+            continue;
+          const double radius = geo.disc->radius(sub.storageIndex(s));
+          for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
+            const std::uint32_t j = members[k];
+            const float* p = positions + static_cast<std::size_t>(j) * D;
+            if (!q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius))
+              continue;
+            double d2 = 0.0;
+            for (int c = 0; c < D; ++c) {
+              const double e = p[c] - guards[g][c];
+              d2 += e * e;
+            }
+            if (d2 < best[t][j] || (d2 == best[t][j] && static_cast<std::int32_t>(g) < who[t][j])) {
+              best[t][j] = d2;
+              who[t][j] = static_cast<std::int32_t>(g);
+            }
+          }
+        }
+#pragma omp critical(pcl_astar_subsample_progress)
+        {
+          ++done;
+          if (progress)
+            progress(done, guards.size());
+        }
+      }
+    }
+    for (std::size_t j = 0; j < m; ++j) {
+      double d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t t = 0; t < best.size(); ++t)
+        if (who[t][j] >= 0 && (best[t][j] < d2 || (best[t][j] == d2 && who[t][j] < label[j]))) {
+          d2 = best[t][j];
+          label[j] = who[t][j];
+        }
+    }
+  }
+  return label;
+}
+
+template std::vector<std::int32_t>
+assignThroughSubsample<2>(const PointData<2>&, const DecompositionOptions&,
+                          const std::vector<std::array<double, 2>>&,
+                          const std::vector<std::vector<std::uint32_t>>&, const float*, const float*,
+                          std::size_t, const std::vector<std::uint32_t>&,
+                          const std::function<void(std::size_t, std::size_t)>&);
+template std::vector<std::int32_t>
+assignThroughSubsample<3>(const PointData<3>&, const DecompositionOptions&,
+                          const std::vector<std::array<double, 3>>&,
+                          const std::vector<std::vector<std::uint32_t>>&, const float*, const float*,
+                          std::size_t, const std::vector<std::uint32_t>&,
+                          const std::function<void(std::size_t, std::size_t)>&);
+template std::vector<std::int32_t>
+assignThroughSubsample<4>(const PointData<4>&, const DecompositionOptions&,
+                          const std::vector<std::array<double, 4>>&,
+                          const std::vector<std::vector<std::uint32_t>>&, const float*, const float*,
+                          std::size_t, const std::vector<std::uint32_t>&,
+                          const std::function<void(std::size_t, std::size_t)>&);
+
 template std::vector<std::int32_t>
 assignToGuards<2>(const PointData<2>&, const DecompositionOptions&,
                   const std::vector<std::array<double, 2>>&,

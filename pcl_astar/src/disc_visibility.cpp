@@ -503,7 +503,6 @@ DiscVisibilityQuery<D>::testRange(std::size_t b, std::size_t e)
   // Pass 2 over points [b, e): each against the depth of its pixel: hidden by a back disc more
   // than touch * r in front of it, or (All) by another disc more than (touch + 2) * r in front.
   const PointData<D>& data = model_.data();
-  const double touch = model_.touch();
   std::size_t visible = 0;
   double u[D];
   for (std::size_t i = b; i < e; ++i) {
@@ -517,22 +516,43 @@ DiscVisibilityQuery<D>::testRange(std::size_t b, std::size_t e)
     }
     if (nu < 0.0)
       continue;
-    bool seen = true;
-    const double slack = touch * model_.radius(i);
-    if (u2 > slack * slack) {
-      const double d = std::sqrt(u2) - slack;
-      seen = static_cast<double>(back_.depth2[pixelOf(back_, u)]) >= d * d;
-      if (seen && !front_.depth2.empty()) {
-        const double df = std::sqrt(u2) - (slack + 2.0 * model_.radius(i));
-        seen = df <= 0 || static_cast<double>(front_.depth2[pixelOf(front_, u)]) >= df * df;
-      }
-    }
-    if (seen) {
+    if (seen(u, u2, model_.radius(i))) {
       visible_[data.originalIndex(i)] = 1;
       ++visible;
     }
   }
   return visible;
+}
+
+template <int D>
+bool
+DiscVisibilityQuery<D>::seen(const double* u, double u2, double radius) const
+{
+  const double slack = model_.touch() * radius;
+  if (!(u2 > slack * slack))
+    return true;
+  const double d = std::sqrt(u2) - slack;
+  if (!(static_cast<double>(back_.depth2[pixelOf(back_, u)]) >= d * d))
+    return false;
+  if (front_.depth2.empty())
+    return true;
+  const double df = std::sqrt(u2) - (slack + 2.0 * radius);
+  return df <= 0 || static_cast<double>(front_.depth2[pixelOf(front_, u)]) >= df * df;
+}
+
+template <int D>
+bool
+DiscVisibilityQuery<D>::seesPoint(const float* p, const float* n, double radius) const
+{
+  if (back_.depth2.empty())
+    return false; // no query yet
+  double u[D], nu = 0.0, u2 = 0.0;
+  for (int j = 0; j < D; ++j) {
+    u[j] = static_cast<double>(p[j]) - x_[j];
+    nu += n[j] * u[j];
+    u2 += u[j] * u[j];
+  }
+  return nu >= 0.0 && seen(u, u2, radius);
 }
 
 template <int D>

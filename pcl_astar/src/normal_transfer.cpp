@@ -32,6 +32,13 @@ GridNearest::GridNearest(const pcl::PointCloud<pcl::PointXYZ>& pts, double cell)
   }
   std::sort(keyed.begin(), keyed.end());
   order_.resize(keyed.size());
+  sorted_.resize(3 * keyed.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    const auto& p = pts[keyed[i].second];
+    sorted_[3 * i] = p.x;
+    sorted_[3 * i + 1] = p.y;
+    sorted_[3 * i + 2] = p.z;
+  }
   cells_.reserve(keyed.size() / 2 + 1);
   for (std::size_t i = 0; i < keyed.size(); ++i) {
     order_[i] = keyed[i].second;
@@ -59,9 +66,9 @@ GridNearest::nearest(float x, float y, float z) const
         if (it == cells_.end())
           continue;
         for (std::uint32_t j = it->second.first; j < it->second.second; ++j) {
-          const auto& p = pts_[order_[j]];
-          const double ex = p.x - static_cast<double>(x), ey = p.y - static_cast<double>(y),
-                       ez = p.z - static_cast<double>(z);
+          const float* p = &sorted_[3 * static_cast<std::size_t>(j)];
+          const double ex = p[0] - static_cast<double>(x), ey = p[1] - static_cast<double>(y),
+                       ez = p[2] - static_cast<double>(z);
           const double d2 = ex * ex + ey * ey + ez * ez;
           if (d2 < best || (d2 == best && order_[j] < static_cast<std::uint32_t>(arg))) {
             best = d2;
@@ -70,6 +77,62 @@ GridNearest::nearest(float x, float y, float z) const
         }
       }
   return best <= cell_ * cell_ ? arg : -1;
+}
+
+long
+GridNearest::nearest(float x, float y, float z, Block& block) const
+{
+  if (!usable_)
+    return -1;
+  const double q[3] = {x, y, z};
+  std::int64_t c[3];
+  for (int j = 0; j < 3; ++j) {
+    const double v = std::floor((q[j] - lo_[j]) / cell_);
+    if (!(v >= -1048575.0 && v < 1048575.0))
+      return -1;
+    c[j] = static_cast<std::int64_t>(v);
+  }
+  if (!block.valid || c[0] != block.cell[0] || c[1] != block.cell[1] || c[2] != block.cell[2]) {
+    block.valid = true;
+    block.off_grid = false;
+    block.ranges.clear();
+    std::copy(c, c + 3, block.cell);
+    for (int dx = -1; dx <= 1 && !block.off_grid; ++dx)
+      for (int dy = -1; dy <= 1 && !block.off_grid; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          std::uint64_t k;
+          if (!key(x, y, z, dx, dy, dz, k)) {
+            block.off_grid = true;
+            break;
+          }
+          const auto it = cells_.find(k);
+          if (it != cells_.end())
+            block.ranges.push_back(it->second);
+        }
+  }
+  if (block.off_grid)
+    return -1;
+  double best = HUGE_VAL;
+  long arg = -1;
+  for (const auto& [b, e] : block.ranges)
+    for (std::uint32_t j = b; j < e; ++j) {
+      const float* p = &sorted_[3 * static_cast<std::size_t>(j)]; // cell order: no indirection
+      const double ex = p[0] - static_cast<double>(x), ey = p[1] - static_cast<double>(y),
+                   ez = p[2] - static_cast<double>(z);
+      const double d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 < best || (d2 == best && order_[j] < static_cast<std::uint32_t>(arg))) {
+        best = d2;
+        arg = order_[j];
+      }
+    }
+  return best <= cell_ * cell_ ? arg : -1;
+}
+
+bool
+GridNearest::cellKey(float x, float y, float z, std::uint64_t& k) const
+{
+  return usable_ && std::isfinite(x) && std::isfinite(y) && std::isfinite(z) &&
+         key(x, y, z, 0, 0, 0, k);
 }
 
 bool
@@ -134,63 +197,95 @@ mortonSortedSubsample(const pcl::PointCloud<pcl::PointNormal>& sub,
 
 } // namespace
 
+std::vector<std::uint32_t>
+nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads)
+{
+  std::vector<std::uint32_t> out(n, kNoPoint);
+  if (fixed.empty() || n == 0)
+    return out;
+  pcl::PointCloud<pcl::PointXYZ>::ConstPtr xyz(new pcl::PointCloud<pcl::PointXYZ>(fixed));
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+  tree.setInputCloud(xyz);
+  // A hash grid answers most queries (PCL's kd-tree took about 5.7 us per query per thread,
+  // 29 s for 10M points). The queries go cell by cell, so that each cell's block of 27 is
+  // looked up once (in Morton order the lookups were a third of the time).
+  const GridNearest grid(*xyz, gridCell(tree, *xyz));
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint64_t k = ~std::uint64_t{0};
+      const float* p = queries + 3 * i;
+      if (!grid.cellKey(p[0], p[1], p[2], k))
+        k = ~std::uint64_t{0};
+      keyed[i] = {k, static_cast<std::uint32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t i = 0; i < n; ++i)
+      order[i] = keyed[i].second;
+  }
+#pragma omp parallel num_threads(core::resolveThreads(threads))
+  {
+    pcl::Indices nn(1);
+    std::vector<float> d2(1);
+    GridNearest::Block block;
+#pragma omp for schedule(dynamic, 4096)
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
+      const std::uint32_t i = order[static_cast<std::size_t>(is)];
+      const float* p = queries + 3 * static_cast<std::size_t>(i);
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        continue;
+      long near = grid.nearest(p[0], p[1], p[2], block);
+      if (near < 0) {
+        if (tree.nearestKSearch(pcl::PointXYZ(p[0], p[1], p[2]), 1, nn, d2) < 1)
+          continue;
+        near = nn[0];
+      }
+      out[i] = static_cast<std::uint32_t>(near);
+    }
+  }
+  return out;
+}
+
 std::size_t
 transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
                 pcl::PointCloud<pcl::PointNormal>& full,
                 NormalTransfer mode,
                 int threads)
 {
-  // The subsample's points and the queries go in Morton order, so that consecutive queries
-  // touch the same cells.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::PointCloud<pcl::PointXYZ> xyz;
   std::vector<std::size_t> of;
-  mortonSortedSubsample(sub, *xyz, of);
-  if (xyz->empty())
+  mortonSortedSubsample(sub, xyz, of);
+  if (xyz.empty())
     return 0;
-  std::vector<std::uint32_t> order;
-  {
-    std::vector<float> full_pos(3 * full.size());
-    for (std::size_t i = 0; i < full.size(); ++i) {
-      full_pos[3 * i] = full[i].x;
-      full_pos[3 * i + 1] = full[i].y;
-      full_pos[3 * i + 2] = full[i].z;
-    }
-    order = mortonOrder(full_pos.data(), full.size(), 3);
+  std::vector<float> full_pos(3 * full.size());
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    full_pos[3 * i] = full[i].x;
+    full_pos[3 * i + 1] = full[i].y;
+    full_pos[3 * i + 2] = full[i].z;
   }
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
-  tree.setInputCloud(xyz);
-  // A hash grid answers most queries (PCL's kd-tree took about 5.7 us per query per thread,
-  // 29 s for 10M points).
-  const GridNearest grid(*xyz, gridCell(tree, *xyz));
+  const std::vector<std::uint32_t> near = nearestPoints(xyz, full_pos.data(), full.size(), threads);
+  full_pos.clear();
+  full_pos.shrink_to_fit();
   std::size_t done = 0;
-#pragma omp parallel num_threads(core::resolveThreads(threads)) reduction(+ : done)
-  {
-    pcl::Indices nn(1);
-    std::vector<float> d2(1);
-#pragma omp for schedule(dynamic, 4096)
-    for (std::int64_t is = 0; is < static_cast<std::int64_t>(full.size()); ++is) {
-      auto& p = full[order[static_cast<std::size_t>(is)]];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        continue;
-      long near = grid.nearest(p.x, p.y, p.z);
-      if (near < 0) {
-        if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, p.z), 1, nn, d2) < 1)
-          continue;
-        near = nn[0];
-      }
-      const auto& q = sub[of[static_cast<std::size_t>(near)]];
-      ++done;
-      if (mode == NormalTransfer::Copy) {
-        p.normal_x = q.normal_x;
-        p.normal_y = q.normal_y;
-        p.normal_z = q.normal_z;
-        p.curvature = q.curvature;
-      }
-      else if (p.normal_x * q.normal_x + p.normal_y * q.normal_y + p.normal_z * q.normal_z < 0.f) {
-        p.normal_x = -p.normal_x;
-        p.normal_y = -p.normal_y;
-        p.normal_z = -p.normal_z;
-      }
+#pragma omp parallel for schedule(static) num_threads(core::resolveThreads(threads)) reduction(+ : done)
+  for (std::int64_t is = 0; is < static_cast<std::int64_t>(full.size()); ++is) {
+    const auto i = static_cast<std::size_t>(is);
+    if (near[i] == kNoPoint)
+      continue;
+    auto& p = full[i];
+    const auto& q = sub[of[near[i]]];
+    ++done;
+    if (mode == NormalTransfer::Copy) {
+      p.normal_x = q.normal_x;
+      p.normal_y = q.normal_y;
+      p.normal_z = q.normal_z;
+      p.curvature = q.curvature;
+    }
+    else if (p.normal_x * q.normal_x + p.normal_y * q.normal_y + p.normal_z * q.normal_z < 0.f) {
+      p.normal_x = -p.normal_x;
+      p.normal_y = -p.normal_y;
+      p.normal_z = -p.normal_z;
     }
   }
   return done;

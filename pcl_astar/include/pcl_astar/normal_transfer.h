@@ -34,6 +34,21 @@ public:
   long
   nearest(float x, float y, float z) const;
 
+  /** The 27 cells around one cell, kept between queries: consecutive queries in one cell (a
+   * dense cloud in Morton order) look the cells up once. One per thread. */
+  struct Block {
+    std::int64_t cell[3] = {0, 0, 0};
+    bool valid = false;
+    bool off_grid = false;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+  };
+  /** The key of the cell of (x, y, z); false off the grid (or when it is not usable). */
+  bool
+  cellKey(float x, float y, float z, std::uint64_t& k) const;
+  /** \brief nearest(), reusing \a block when the query lies in the same cell as the last. */
+  long
+  nearest(float x, float y, float z, Block& block) const;
+
   /** \brief Whether the grid was built (false for no points, a bad cell or a huge extent:
    * then every query returns -1). */
   bool
@@ -50,9 +65,18 @@ private:
   double cell_ = 0.0;
   double lo_[3] = {0, 0, 0};
   std::vector<std::uint32_t> order_;
+  std::vector<float> sorted_; ///< the points in cell order, x y z each
   std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;
   bool usable_ = false;
 };
+
+/** \brief For each of the \a n points \a queries (x y z floats each; non-finite ones get
+ * kNoPoint), the index of the nearest of \a fixed (finite points), ties to the lower index:
+ * a hash grid with a kd-tree behind it, the queries in Morton order. The same answer for any
+ * \a threads (0: all hardware threads). */
+constexpr std::uint32_t kNoPoint = 0xffffffffu;
+PCL_ASTAR_EXPORTS std::vector<std::uint32_t>
+nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads = 0);
 
 /** What transferNormals does with the nearest subsample point's normal. */
 enum class NormalTransfer {

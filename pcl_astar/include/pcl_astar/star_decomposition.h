@@ -535,6 +535,11 @@ private:
   run(pcl_astar::CloudArrays& arrays, double epsilon);
   /** labelCloud's fallback: points of \a cloud no guard sees take the label of their nearest
    * labelled input point. Returns how many did. */
+  /** labelCloud's disc path: per valid point of \a full, the closest guard that sees it among
+   * those that see its nearest decomposed point (-1: none). */
+  std::vector<std::int32_t>
+  throughSubsample(const pcl_astar::CloudArrays& full,
+                   const std::function<void(std::size_t, std::size_t)>& progress) const;
   std::size_t
   labelByNearest(const PointCloud& cloud,
                  const pcl_astar::CloudArrays& arrays,

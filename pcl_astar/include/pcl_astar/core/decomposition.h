@@ -423,6 +423,31 @@ assignToGuards(const PointData<D>& data,
                const std::vector<std::array<double, D>>& guards,
                const std::function<void(std::size_t, std::size_t)>& progress = {});
 
+/** \brief Label a denser sampling of the same surface through a decomposition of \a sub (its
+ * subsample): point j of the \a m points (\a positions and unit \a normals, D floats each) is
+ * tested, under the disc model of \a sub (options' disc_scale and disc_touch), only against the
+ * guards that see its nearest point of sub, \a nearest[j] (an input index of sub); the label
+ * is the closest of those that sees it, -1 when none does.
+ *
+ * \a seen_by lists per guard the input indices of sub it sees. One query per guard over sub's
+ * points (not over the m points), and a depth test per point and candidate guard: 10M points
+ * labelled from a 1M-point subsample in a few seconds, where a query per guard over all of them
+ * took 39 s and 2.7 GB. The touch slack of a point is that of its nearest sub point's disc.
+ * The same labels for any thread count.
+ * \throws std::invalid_argument without disc visibility, in dimension 4, or for lists of
+ * another size */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS std::vector<std::int32_t>
+assignThroughSubsample(const PointData<D>& sub,
+                       const DecompositionOptions& options,
+                       const std::vector<std::array<double, D>>& guards,
+                       const std::vector<std::vector<std::uint32_t>>& seen_by,
+                       const float* positions,
+                       const float* normals,
+                       std::size_t m,
+                       const std::vector<std::uint32_t>& nearest,
+                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+
 /** splitmix64: the one random generator of the decomposition (portable, seedable). */
 inline std::uint64_t
 nextRandom(std::uint64_t& state)

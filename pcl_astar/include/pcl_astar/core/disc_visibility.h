@@ -171,6 +171,13 @@ public:
   std::size_t
   compute(const double* x);
 
+  /** \brief After compute(): whether a point that is not one of the model's (\a p, its unit
+   * normal \a n, D floats each) is visible from the same viewpoint under the same rule, its
+   * touch slack taken as that of a disc of radius \a radius. Labels a denser sampling of the
+   * surface from its subsample's discs. */
+  bool
+  seesPoint(const float* p, const float* n, double radius) const;
+
   /** Visibility of each input point (input order): 1 visible, 0 not. */
   const std::vector<std::uint8_t>&
   visibleMask() const
@@ -246,6 +253,9 @@ private:
   /** Pass 1 over storage positions [b, e) into \a back (and \a front, when not null). */
   void
   rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near);
+  /** The depth test of pass 2 for u = p - x (nu = n.u >= 0), of touch radius \a radius. */
+  bool
+  seen(const double* u, double u2, double radius) const;
   /** Pass 2 over storage positions [b, e): marks visible_, returns how many are visible. */
   std::size_t
   testRange(std::size_t b, std::size_t e);

@@ -6,6 +6,7 @@
 #include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/label_colours.h>
+#include <pcl_astar/normal_transfer.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/console/print.h>
@@ -447,8 +448,10 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   labels.assign(cloud->size(), 0);
   std::vector<std::int32_t> g;
   try {
-    g = pcl_astar::detail::closestSeeingGuard(arrays, params_.dim, coreOptions(used_epsilon_),
-                                              guards_, progress);
+    g = params_.visibility == pcl_astar::core::VisibilityModel::Disc
+            ? throughSubsample(arrays, progress)
+            : pcl_astar::detail::closestSeeingGuard(arrays, params_.dim,
+                                                    coreOptions(used_epsilon_), guards_, progress);
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] %s\n", e.what());
@@ -465,6 +468,67 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   if (report)
     *report = rep;
   return true;
+}
+
+template <typename PointT, typename NormalT>
+std::vector<std::int32_t>
+pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
+    const pcl_astar::CloudArrays& full,
+    const std::function<void(std::size_t, std::size_t)>& progress) const
+{
+  // The decomposed points again, each position once (as extract() had them), their discs,
+  // and per guard the ones it saw; each point of the dense cloud is tested against the guards
+  // that see its nearest decomposed point (pcl_astar::core::assignThroughSubsample).
+  const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
+      input_, normals_, "pcl::StarDecomposition::labelCloud");
+  if (!normals)
+    throw std::invalid_argument("the decomposed cloud's normals are gone");
+  const pcl_astar::CloudArrays arrays =
+      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), params_.dim);
+  std::vector<std::uint32_t> unique_of;
+  pcl_astar::CloudArrays unique = pcl_astar::uniquePositions(arrays, &unique_of);
+  std::vector<std::uint32_t> unique_of_cloud(input_->size(), pcl_astar::kNoPoint);
+  for (std::size_t j = 0; j < arrays.size(); ++j)
+    unique_of_cloud[static_cast<std::size_t>(arrays.cloud_index[j])] = unique_of[j];
+  std::vector<std::vector<std::uint32_t>> seen_by(visible_sets_.size());
+  for (std::size_t k = 0; k < visible_sets_.size(); ++k) {
+    for (const auto idx : visible_sets_[k])
+      if (unique_of_cloud[static_cast<std::size_t>(idx)] != pcl_astar::kNoPoint)
+        seen_by[k].push_back(unique_of_cloud[static_cast<std::size_t>(idx)]);
+    std::sort(seen_by[k].begin(), seen_by[k].end());
+    seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
+  }
+  const int dim = params_.dim;
+  pcl::PointCloud<pcl::PointXYZ> fixed;
+  fixed.resize(unique.size());
+  for (std::size_t u = 0; u < unique.size(); ++u)
+    fixed[u] = pcl::PointXYZ(unique.positions[u * dim], unique.positions[u * dim + 1],
+                             dim == 3 ? unique.positions[u * dim + 2] : 0.f);
+  std::vector<float> queries(3 * full.size(), 0.f);
+  for (std::size_t j = 0; j < full.size(); ++j)
+    for (int c = 0; c < dim; ++c)
+      queries[3 * j + c] = full.positions[j * dim + c];
+  const std::vector<std::uint32_t> nearest =
+      pcl_astar::nearestPoints(fixed, queries.data(), full.size(), params_.threads);
+  queries.clear();
+  queries.shrink_to_fit();
+  const pcl_astar::core::DecompositionOptions opt = coreOptions(used_epsilon_);
+  auto run = [&](auto dims) {
+    constexpr int D = decltype(dims)::value;
+    const pcl_astar::core::PointData<D> sub(std::move(unique.positions), std::move(unique.normals),
+                                            true, params_.leaf_size);
+    std::vector<std::array<double, D>> g;
+    for (const auto& x : guards_) {
+      std::array<double, D> a;
+      for (int c = 0; c < D; ++c)
+        a[static_cast<std::size_t>(c)] = x[c];
+      g.push_back(a);
+    }
+    return pcl_astar::core::assignThroughSubsample<D>(sub, opt, g, seen_by, full.positions.data(),
+                                                      full.normals.data(), full.size(), nearest,
+                                                      progress);
+  };
+  return dim == 2 ? run(std::integral_constant<int, 2>{}) : run(std::integral_constant<int, 3>{});
 }
 
 template <typename PointT, typename NormalT>
