@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <random>
 #include <vector>
 
@@ -143,4 +145,43 @@ TEST(Neighbours, GridSearchInTwoAndFourDimensionsAndDegenerateSets)
   expectSameAsBruteForce<3>(uniformCube(5, 3, 5), 16, "five points");
   EXPECT_EQ(nearestNeighbours<3>(same.data(), 1, 4).count, 0u);
   EXPECT_EQ(nearestNeighbours<3>(nullptr, 0, 4).count, 0u);
+}
+
+TEST(Neighbours, NearestIndicesOfOutsidePointsAreExact)
+{
+  // Queries near the fixed points, far outside their box, exactly on them, and on a lattice of
+  // ties: the index of the nearest fixed point, ties to the lower index, as brute force.
+  const auto torus = pcl_astar::test::sampleTorus(2000, 1.0, 0.3, 5);
+  std::vector<float> fixed(torus.pos.begin(), torus.pos.end());
+  for (int x = 0; x < 5; ++x)
+    for (int y = 0; y < 5; ++y)
+      fixed.insert(fixed.end(), {3.f + x, 3.f + y, 0.f});
+  fixed.insert(fixed.end(), {3.f, 3.f, 0.f}); // a repeat: the lower index wins
+  std::vector<float> queries = uniformCube(3000, 3, 9);
+  for (auto& v : queries)
+    v *= 1.6f;
+  queries.insert(queries.end(), {100.f, -50.f, 7.f, -1e4f, 0.f, 0.f, 3.5f, 3.5f, 0.f, 4.f, 5.f, 0.f});
+  queries.insert(queries.end(), fixed.begin(), fixed.begin() + 30); // on fixed points
+  const std::size_t nf = fixed.size() / 3, nq = queries.size() / 3;
+  std::vector<std::uint32_t> want(nq);
+  for (std::size_t q = 0; q < nq; ++q) {
+    std::pair<double, std::uint32_t> best(std::numeric_limits<double>::infinity(), 0);
+    for (std::size_t f = 0; f < nf; ++f) {
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const double v = static_cast<double>(fixed[3 * f + j]) - queries[3 * q + j];
+        d2 += v * v;
+      }
+      best = std::min(best, std::make_pair(d2, static_cast<std::uint32_t>(f)));
+    }
+    want[q] = best.second;
+  }
+  for (const int threads : {1, 2})
+    EXPECT_EQ(nearestIndices<3>(fixed.data(), nf, queries.data(), nq, threads), want);
+  EXPECT_EQ(nearestIndices<3>(fixed.data(), 0, queries.data(), 2),
+            std::vector<std::uint32_t>(2, 0xffffffffu));
+  const float bad[3] = {0.f, std::numeric_limits<float>::quiet_NaN(), 0.f};
+  EXPECT_THROW(nearestIndices<3>(fixed.data(), nf, bad, 1), std::invalid_argument);
+  const float two_bad[6] = {0.f, 0.f, 0.f, 1.f, std::numeric_limits<float>::infinity(), 0.f};
+  EXPECT_THROW(nearestNeighbours<3>(two_bad, 2, 1), std::invalid_argument);
 }

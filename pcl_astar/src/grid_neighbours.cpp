@@ -41,13 +41,27 @@ public:
   void
   add(double d2, std::uint32_t id)
   {
-    if (d2 <= worst_)
-      items_.emplace_back(d2, id);
+    if (!(d2 <= worst_))
+      return;
+    if (k_ == 1) { // the nearest only: kept as it comes
+      const std::pair<double, std::uint32_t> item(d2, id);
+      if (items_.empty())
+        items_.push_back(item);
+      else if (item < items_[0])
+        items_[0] = item;
+      worst_ = items_[0].first;
+      return;
+    }
+    items_.emplace_back(d2, id);
   }
   /** Keep the k best, sorted. */
   void
   select()
   {
+    if (k_ == 1) {
+      worst_ = items_.empty() ? std::numeric_limits<double>::infinity() : items_[0].first;
+      return;
+    }
     if (items_.size() > k_) {
       std::nth_element(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(k_ - 1), items_.end());
       items_.resize(k_);
@@ -85,6 +99,8 @@ template <int D>
 class Grid
 {
 public:
+  using Coords = std::array<std::int64_t, D>;
+
   Grid(const float* pos, std::size_t n, const std::uint32_t* ids, std::size_t k)
   : pos_(pos), n_(n), ids_(ids), k_(k)
   {
@@ -148,8 +164,91 @@ public:
     return cell_key_.size();
   }
 
+  /** The cell an outside point \a q falls in (clamped to the grid), as a sort key. */
+  std::uint64_t
+  cellKeyOf(const float* q) const
+  {
+    return keyOf(q, h_, dims_);
+  }
+
+  /** The nearest of the grid's points to an outside point \a q (its id; ties to the lower
+   * id), starting from cell \a c (the cell q is clamped into, or any occupied one near it);
+   * \a ranges: that cell's block (shells 0 and 1), gathered once for all queries of the cell. */
+  std::uint32_t
+  nearestTo(const float* q, const Coords& cc,
+            const std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges, Candidates& best) const
+  {
+    best.clear();
+    for (const auto& [b, e] : ranges)
+      scan(q, kNoSelf, b, e, best);
+    best.select();
+    for (int r = 1;; ++r) {
+      if (best.full()) {
+        const double sure = guaranteed(q, cc, r);
+        if (best.worst() <= sure * sure)
+          return best.items().front().second;
+      }
+      if (r == 3)
+        break;
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> ring;
+      addShellAt(cc, r + 1, ring);
+      for (const auto& [b, e] : ring)
+        scan(q, kNoSelf, b, e, best);
+      best.select();
+    }
+    // Far from every point (or at the grid's edge): every cell that can hold a nearer one.
+    for (std::size_t f = 0; f < cell_key_.size(); ++f) {
+      double box2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double cell_lo = lo_[j] + static_cast<double>(cell_coords_[f][j]) * h_ - 1e-6 * h_;
+        const double cell_hi = cell_lo + h_ * (1.0 + 2e-6);
+        const double e = std::max(0.0, std::max(cell_lo - q[j], static_cast<double>(q[j]) - cell_hi));
+        box2 += e * e;
+      }
+      if (box2 <= best.worst())
+        scan(q, kNoSelf, cell_start_[f], cell_start_[f + 1], best);
+    }
+    best.select();
+    return best.items().front().second;
+  }
+
+  /** The occupied cells of the block of radius 1 around coordinates \a cc, as point ranges. */
+  void
+  blockAt(const Coords& cc, std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) const
+  {
+    ranges.clear();
+    addShellAt(cc, 0, ranges);
+    addShellAt(cc, 1, ranges);
+  }
+
+  /** The cell coordinates of an outside point, clamped to the grid. */
+  Coords
+  coordsOfPoint(const float* q) const
+  {
+    Coords c;
+    coordsOf(q, h_, dims_, c);
+    return c;
+  }
+
+  static constexpr std::uint32_t kNoSelf = 0xffffffffu;
+
 private:
-  using Coords = std::array<std::int64_t, D>;
+  /** How far from \a q every point is known to have been scanned, once the cells within
+   * Chebyshev distance r of \a cc have been: the distance to the block's faces, a face on the
+   * grid's edge not counting (nothing lies beyond it); a hair less, for rounding. */
+  double
+  guaranteed(const float* q, const Coords& cc, int r) const
+  {
+    double sure = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < D; ++j) {
+      if (cc[j] - r > 0)
+        sure = std::min(sure, static_cast<double>(q[j]) - (lo_[j] + static_cast<double>(cc[j] - r) * h_));
+      if (cc[j] + r < dims_[j] - 1)
+        sure = std::min(sure, lo_[j] + static_cast<double>(cc[j] + r + 1) * h_ - static_cast<double>(q[j]));
+    }
+    return sure - 1e-6 * h_;
+  }
+
 
   void
   bounds()
@@ -314,7 +413,12 @@ private:
   void
   addShell(std::size_t c, int r, std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) const
   {
-    const Coords& cc = cell_coords_[c];
+    addShellAt(cell_coords_[c], r, ranges);
+  }
+
+  void
+  addShellAt(const Coords& cc, int r, std::vector<std::pair<std::uint32_t, std::uint32_t>>& ranges) const
+  {
     std::array<int, D> o;
     o.fill(-r);
     for (;;) {
@@ -437,6 +541,56 @@ gridNeighbours(const float* positions, std::size_t n, const std::uint32_t* ids, 
   }
   return nb;
 }
+
+template <int D>
+std::vector<std::uint32_t>
+gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads)
+{
+  std::vector<std::uint32_t> out(nq, 0xffffffffu);
+  if (nf == 0 || nq == 0)
+    return out;
+  for (std::size_t i = 0; i < nq * D; ++i)
+    if (!std::isfinite(queries[i]))
+      throw std::invalid_argument("nearestIndices: query " + std::to_string(i / D) +
+                                  " has a non-finite coordinate");
+  const Grid<D> grid(fixed, nf, nullptr, std::min<std::size_t>(std::max<std::size_t>(nf - 1, 1), 2));
+  // Queries cell by cell: each cell's block is gathered once.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(nq);
+  for (std::size_t i = 0; i < nq; ++i)
+    order[i] = {grid.cellKeyOf(queries + i * D), static_cast<std::uint32_t>(i)};
+  std::sort(order.begin(), order.end());
+  const auto count = static_cast<std::int64_t>(nq);
+  const std::int64_t chunk = 4096;
+  const int t = resolveThreads(threads);
+#pragma omp parallel num_threads(t)
+  {
+    Candidates best(1);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t c0 = 0; c0 < count; c0 += chunk) {
+      std::uint64_t key = ~std::uint64_t{0};
+      typename Grid<D>::Coords cc{};
+      for (std::int64_t k = c0; k < std::min(count, c0 + chunk); ++k) {
+        const auto& [kk, i] = order[static_cast<std::size_t>(k)];
+        const float* q = queries + static_cast<std::size_t>(i) * D;
+        if (kk != key || k == c0) {
+          key = kk;
+          cc = grid.coordsOfPoint(q);
+          grid.blockAt(cc, ranges);
+        }
+        out[i] = grid.nearestTo(q, cc, ranges, best);
+      }
+    }
+  }
+  return out;
+}
+
+template std::vector<std::uint32_t>
+gridNearestOf<2>(const float*, std::size_t, const float*, std::size_t, int);
+template std::vector<std::uint32_t>
+gridNearestOf<3>(const float*, std::size_t, const float*, std::size_t, int);
+template std::vector<std::uint32_t>
+gridNearestOf<4>(const float*, std::size_t, const float*, std::size_t, int);
 
 template Neighbours
 gridNeighbours<2>(const float*, std::size_t, const std::uint32_t*, std::size_t, int);

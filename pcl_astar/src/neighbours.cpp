@@ -143,6 +143,20 @@ nearestNeighbours(const float* positions, std::size_t n, std::size_t k, int thre
 }
 
 template <int D>
+std::vector<std::uint32_t>
+nearestIndices(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads)
+{
+  return detail::gridNearestOf<D>(fixed, nf, queries, nq, threads);
+}
+
+template std::vector<std::uint32_t>
+nearestIndices<2>(const float*, std::size_t, const float*, std::size_t, int);
+template std::vector<std::uint32_t>
+nearestIndices<3>(const float*, std::size_t, const float*, std::size_t, int);
+template std::vector<std::uint32_t>
+nearestIndices<4>(const float*, std::size_t, const float*, std::size_t, int);
+
+template <int D>
 void
 nearestTo(const PointData<D>& data,
           const float* q,

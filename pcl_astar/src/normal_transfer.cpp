@@ -3,6 +3,7 @@
  */
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_orientation.h>
+#include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/normal_transfer.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
@@ -79,62 +80,6 @@ GridNearest::nearest(float x, float y, float z) const
   return best <= cell_ * cell_ ? arg : -1;
 }
 
-long
-GridNearest::nearest(float x, float y, float z, Block& block) const
-{
-  if (!usable_)
-    return -1;
-  const double q[3] = {x, y, z};
-  std::int64_t c[3];
-  for (int j = 0; j < 3; ++j) {
-    const double v = std::floor((q[j] - lo_[j]) / cell_);
-    if (!(v >= -1048575.0 && v < 1048575.0))
-      return -1;
-    c[j] = static_cast<std::int64_t>(v);
-  }
-  if (!block.valid || c[0] != block.cell[0] || c[1] != block.cell[1] || c[2] != block.cell[2]) {
-    block.valid = true;
-    block.off_grid = false;
-    block.ranges.clear();
-    std::copy(c, c + 3, block.cell);
-    for (int dx = -1; dx <= 1 && !block.off_grid; ++dx)
-      for (int dy = -1; dy <= 1 && !block.off_grid; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          std::uint64_t k;
-          if (!key(x, y, z, dx, dy, dz, k)) {
-            block.off_grid = true;
-            break;
-          }
-          const auto it = cells_.find(k);
-          if (it != cells_.end())
-            block.ranges.push_back(it->second);
-        }
-  }
-  if (block.off_grid)
-    return -1;
-  double best = HUGE_VAL;
-  long arg = -1;
-  for (const auto& [b, e] : block.ranges)
-    for (std::uint32_t j = b; j < e; ++j) {
-      const float* p = &sorted_[3 * static_cast<std::size_t>(j)]; // cell order: no indirection
-      const double ex = p[0] - static_cast<double>(x), ey = p[1] - static_cast<double>(y),
-                   ez = p[2] - static_cast<double>(z);
-      const double d2 = ex * ex + ey * ey + ez * ez;
-      if (d2 < best || (d2 == best && order_[j] < static_cast<std::uint32_t>(arg))) {
-        best = d2;
-        arg = order_[j];
-      }
-    }
-  return best <= cell_ * cell_ ? arg : -1;
-}
-
-bool
-GridNearest::cellKey(float x, float y, float z, std::uint64_t& k) const
-{
-  return usable_ && std::isfinite(x) && std::isfinite(y) && std::isfinite(z) &&
-         key(x, y, z, 0, 0, 0, k);
-}
-
 bool
 GridNearest::key(double x, double y, double z, int dx, int dy, int dz, std::uint64_t& k) const
 {
@@ -151,24 +96,6 @@ GridNearest::key(double x, double y, double z, int dx, int dy, int dz, std::uint
 }
 
 namespace {
-
-/** Twice the median nearest-neighbour spacing of (at most about 2000 of) the points: the cell
- * of the hash grid. 0 when no spacing is known. */
-double
-gridCell(const pcl::KdTreeFLANN<pcl::PointXYZ>& tree, const pcl::PointCloud<pcl::PointXYZ>& xyz)
-{
-  std::vector<float> spacing;
-  pcl::Indices nn(2);
-  std::vector<float> d2(2);
-  const std::size_t step = std::max<std::size_t>(1, xyz.size() / 2000);
-  for (std::size_t k = 0; k < xyz.size(); k += step)
-    if (tree.nearestKSearch(xyz[k], 2, nn, d2) == 2)
-      spacing.push_back(std::sqrt(d2[1]));
-  if (spacing.empty())
-    return 0.0;
-  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-  return 2.0 * spacing[spacing.size() / 2];
-}
 
 /** The finite points (with finite normals) of \a sub in Morton order, and for each its index
  * in \a sub. */
@@ -200,50 +127,32 @@ mortonSortedSubsample(const pcl::PointCloud<pcl::PointNormal>& sub,
 std::vector<std::uint32_t>
 nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads)
 {
+  // The core's grid search (exact, queries cell by cell); GridNearest with PCL's kd-tree behind
+  // it took 9 s for 10M queries among 1M points, mostly in hash lookups and the tree's setup.
   std::vector<std::uint32_t> out(n, kNoPoint);
   if (fixed.empty() || n == 0)
     return out;
-  pcl::PointCloud<pcl::PointXYZ>::ConstPtr xyz(new pcl::PointCloud<pcl::PointXYZ>(fixed));
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
-  tree.setInputCloud(xyz);
-  // A hash grid answers most queries (PCL's kd-tree took about 5.7 us per query per thread,
-  // 29 s for 10M points). The queries go cell by cell, so that each cell's block of 27 is
-  // looked up once (in Morton order the lookups were a third of the time).
-  const GridNearest grid(*xyz, gridCell(tree, *xyz));
-  std::vector<std::uint32_t> order(n);
-  {
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint64_t k = ~std::uint64_t{0};
-      const float* p = queries + 3 * i;
-      if (!grid.cellKey(p[0], p[1], p[2], k))
-        k = ~std::uint64_t{0};
-      keyed[i] = {k, static_cast<std::uint32_t>(i)};
-    }
-    std::sort(keyed.begin(), keyed.end());
-    for (std::size_t i = 0; i < n; ++i)
-      order[i] = keyed[i].second;
+  std::vector<float> pts(3 * fixed.size());
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    pts[3 * i] = fixed[i].x;
+    pts[3 * i + 1] = fixed[i].y;
+    pts[3 * i + 2] = fixed[i].z;
   }
-#pragma omp parallel num_threads(core::resolveThreads(threads))
-  {
-    pcl::Indices nn(1);
-    std::vector<float> d2(1);
-    GridNearest::Block block;
-#pragma omp for schedule(dynamic, 4096)
-    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
-      const std::uint32_t i = order[static_cast<std::size_t>(is)];
-      const float* p = queries + 3 * static_cast<std::size_t>(i);
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-        continue;
-      long near = grid.nearest(p[0], p[1], p[2], block);
-      if (near < 0) {
-        if (tree.nearestKSearch(pcl::PointXYZ(p[0], p[1], p[2]), 1, nn, d2) < 1)
-          continue;
-        near = nn[0];
-      }
-      out[i] = static_cast<std::uint32_t>(near);
-    }
-  }
+  std::vector<std::uint32_t> finite;
+  finite.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isfinite(queries[3 * i]) && std::isfinite(queries[3 * i + 1]) &&
+        std::isfinite(queries[3 * i + 2]))
+      finite.push_back(static_cast<std::uint32_t>(i));
+  if (finite.size() == n)
+    return core::nearestIndices<3>(pts.data(), fixed.size(), queries, n, threads);
+  std::vector<float> q(3 * finite.size());
+  for (std::size_t f = 0; f < finite.size(); ++f)
+    std::copy_n(queries + 3 * static_cast<std::size_t>(finite[f]), 3, q.data() + 3 * f);
+  const std::vector<std::uint32_t> near =
+      core::nearestIndices<3>(pts.data(), fixed.size(), q.data(), finite.size(), threads);
+  for (std::size_t f = 0; f < finite.size(); ++f)
+    out[finite[f]] = near[f];
   return out;
 }
 

@@ -34,21 +34,6 @@ public:
   long
   nearest(float x, float y, float z) const;
 
-  /** The 27 cells around one cell, kept between queries: consecutive queries in one cell (a
-   * dense cloud in Morton order) look the cells up once. One per thread. */
-  struct Block {
-    std::int64_t cell[3] = {0, 0, 0};
-    bool valid = false;
-    bool off_grid = false;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
-  };
-  /** The key of the cell of (x, y, z); false off the grid (or when it is not usable). */
-  bool
-  cellKey(float x, float y, float z, std::uint64_t& k) const;
-  /** \brief nearest(), reusing \a block when the query lies in the same cell as the last. */
-  long
-  nearest(float x, float y, float z, Block& block) const;
-
   /** \brief Whether the grid was built (false for no points, a bad cell or a huge extent:
    * then every query returns -1). */
   bool
