@@ -428,9 +428,14 @@ public:
     double seconds = 0.0;     ///< time taken
   };
   /** \brief Label every point of another cloud of the same object (typically the dense
-   * original of a subsampled input) as the last extract() would have: the closest guard that
-   * epsilon-sees the point (at the epsilon of the last extract()), else the label of the
+   * original of a subsampled input) by the closest guard that sees it, else the label of the
    * nearest labelled input point. Labels are component + 1; 0 for invalid points.
+   *
+   * Under disc visibility (the default) a point is tested only against the guards that see
+   * its nearest input point, under the input's discs (pcl_astar::core::assignThroughSubsample:
+   * one query per guard over the input, not over the cloud; 10M points from 1M in about 20 s).
+   * Under epsilon-visibility, one query per guard over the whole cloud at the epsilon of the
+   * last extract(). The input must be the one extract() decomposed (same normals).
    * \param normals the cloud's normals; may be null when PointT == NormalT
    * \param progress optional, called after each guard with (guards done, guards)
    * \return false, with a PCL_ERROR, when extract() has not succeeded or the normals are
