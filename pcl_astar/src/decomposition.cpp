@@ -1266,6 +1266,68 @@ assignToGuards(const PointData<D>& data,
   return label;
 }
 
+namespace {
+
+/** The closest guard that sees each of n points, gathered by several threads (guards in
+ * parallel, each thread its own best per point) and merged by (distance, guard): the labels do
+ * not depend on the threads. */
+class ClosestSeers
+{
+public:
+  ClosestSeers(std::size_t n, int threads) : n_(n), best_(static_cast<std::size_t>(threads)), who_(best_.size()) {}
+  /** Called once by thread t before its offers. */
+  void
+  start(std::size_t t)
+  {
+    best_[t].assign(n_, std::numeric_limits<double>::infinity());
+    who_[t].assign(n_, -1);
+  }
+  /** Thread t found guard g seeing point k at squared distance d2. */
+  void
+  offer(std::size_t t, std::size_t k, double d2, std::int32_t g)
+  {
+    if (d2 < best_[t][k] || (d2 == best_[t][k] && g < who_[t][k])) {
+      best_[t][k] = d2;
+      who_[t][k] = g;
+    }
+  }
+  /** The closest seer per point (-1: none). */
+  std::vector<std::int32_t>
+  merge() const
+  {
+    std::vector<std::int32_t> label(n_, -1);
+    for (std::size_t k = 0; k < n_; ++k) {
+      double d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t t = 0; t < best_.size(); ++t)
+        if (who_[t][k] >= 0 && (best_[t][k] < d2 || (best_[t][k] == d2 && who_[t][k] < label[k]))) {
+          d2 = best_[t][k];
+          label[k] = who_[t][k];
+        }
+    }
+    return label;
+  }
+
+private:
+  std::size_t n_;
+  std::vector<std::vector<double>> best_;
+  std::vector<std::vector<std::int32_t>> who_;
+};
+
+/** Squared distance from a float point to a guard. */
+template <int D>
+double
+squaredDistance(const float* p, const std::array<double, D>& g)
+{
+  double d2 = 0.0;
+  for (int j = 0; j < D; ++j) {
+    const double d = p[j] - g[j];
+    d2 += d * d;
+  }
+  return d2;
+}
+
+} // namespace
+
 template <int D>
 std::vector<std::int32_t>
 assignToGuards(const PointData<D>& data,
@@ -1291,37 +1353,23 @@ assignToGuards(const PointData<D>& data,
   Neighbours nb;
   Geometry<D> geo;
   buildGeometry(data, opt, threads, nb, geo);
-  // Guards in parallel, each thread keeping its own closest seer per point; merged by
-  // (distance, guard), so the labels do not depend on the threads.
   const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
-  std::vector<std::vector<double>> best(static_cast<std::size_t>(t_count));
-  std::vector<std::vector<std::int32_t>> who(static_cast<std::size_t>(t_count));
+  ClosestSeers seers(n, t_count);
   std::size_t done = 0;
 #pragma omp parallel num_threads(t_count)
   {
     const auto t = static_cast<std::size_t>(threadIndex());
-    best[t].assign(n, std::numeric_limits<double>::infinity());
-    who[t].assign(n, -1);
+    seers.start(t);
     DiscQueryHolder<D> q(geo);
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t gs = 0; gs < static_cast<std::int64_t>(guards.size()); ++gs) {
       const auto g = static_cast<std::size_t>(gs);
       q.compute(guards[g].data());
       const auto& mask = q.mask();
-      for (std::size_t k = 0; k < n; ++k) {
-        if (!mask[k])
-          continue;
-        const float* p = data.position(data.storageIndex(k));
-        double d2 = 0.0;
-        for (int j = 0; j < D; ++j) {
-          const double d = p[j] - guards[g][j];
-          d2 += d * d;
-        }
-        if (d2 < best[t][k] || (d2 == best[t][k] && static_cast<std::int32_t>(g) < who[t][k])) {
-          best[t][k] = d2;
-          who[t][k] = static_cast<std::int32_t>(g);
-        }
-      }
+      for (std::size_t k = 0; k < n; ++k)
+        if (mask[k])
+          seers.offer(t, k, squaredDistance<D>(data.position(data.storageIndex(k)), guards[g]),
+                      static_cast<std::int32_t>(g));
 #pragma omp critical(pcl_astar_assign_progress)
       {
         ++done;
@@ -1330,15 +1378,7 @@ assignToGuards(const PointData<D>& data,
       }
     }
   }
-  for (std::size_t k = 0; k < n; ++k) {
-    double d2 = std::numeric_limits<double>::infinity();
-    for (std::size_t t = 0; t < best.size(); ++t)
-      if (who[t][k] >= 0 && (best[t][k] < d2 || (best[t][k] == d2 && who[t][k] < label[k]))) {
-        d2 = best[t][k];
-        label[k] = who[t][k];
-      }
-  }
-  return label;
+  return seers.merge();
 }
 
 template <int D>
@@ -1389,16 +1429,13 @@ assignThroughSubsample(const PointData<D>& sub,
       for (std::size_t j = 0; j < m; ++j)
         members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
     }
-    // Guards in parallel, each thread its closest seer per point, merged by (distance, guard).
     const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
-    std::vector<std::vector<double>> best(static_cast<std::size_t>(t_count));
-    std::vector<std::vector<std::int32_t>> who(static_cast<std::size_t>(t_count));
+    ClosestSeers seers(m, t_count);
     std::size_t done = 0;
 #pragma omp parallel num_threads(t_count)
     {
       const auto t = static_cast<std::size_t>(threadIndex());
-      best[t].assign(m, std::numeric_limits<double>::infinity());
-      who[t].assign(m, -1);
+      seers.start(t);
       DiscVisibilityQuery<D> q(*geo.disc);
 #pragma omp for schedule(dynamic, 1)
       for (std::int64_t gs = 0; gs < static_cast<std::int64_t>(guards.size()); ++gs) {
@@ -1411,17 +1448,8 @@ assignThroughSubsample(const PointData<D>& sub,
           for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
             const std::uint32_t j = members[k];
             const float* p = positions + static_cast<std::size_t>(j) * D;
-            if (!q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius))
-              continue;
-            double d2 = 0.0;
-            for (int c = 0; c < D; ++c) {
-              const double e = p[c] - guards[g][c];
-              d2 += e * e;
-            }
-            if (d2 < best[t][j] || (d2 == best[t][j] && static_cast<std::int32_t>(g) < who[t][j])) {
-              best[t][j] = d2;
-              who[t][j] = static_cast<std::int32_t>(g);
-            }
+            if (q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius))
+              seers.offer(t, j, squaredDistance<D>(p, guards[g]), static_cast<std::int32_t>(g));
           }
         }
 #pragma omp critical(pcl_astar_subsample_progress)
@@ -1432,14 +1460,7 @@ assignThroughSubsample(const PointData<D>& sub,
         }
       }
     }
-    for (std::size_t j = 0; j < m; ++j) {
-      double d2 = std::numeric_limits<double>::infinity();
-      for (std::size_t t = 0; t < best.size(); ++t)
-        if (who[t][j] >= 0 && (best[t][j] < d2 || (best[t][j] == d2 && who[t][j] < label[j]))) {
-          d2 = best[t][j];
-          label[j] = who[t][j];
-        }
-    }
+    label = seers.merge();
   }
   return label;
 }

@@ -121,6 +121,9 @@ private:
    * \a nb: the k search, shared with the orientation. */
   void
   estimate(const std::vector<float>& pos, const pcl_astar::core::Neighbours& nb, Normals& normals) const;
+  /** x y z of the input points \a idx, in that order. */
+  std::vector<float>
+  positionsOf(const pcl::Indices& idx) const;
   /** \a idx in Morton order, \a first_of (slots into idx) following it. */
   void
   mortonSort(pcl::Indices& idx, std::vector<std::size_t>& first_of) const;

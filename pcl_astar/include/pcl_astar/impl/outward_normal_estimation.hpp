@@ -181,13 +181,7 @@ OutwardNormalEstimation<PointInT, PointOutT>::estimate(const pcl::Indices& idx, 
 {
   // PCA over a copy in Morton order: neighbours near in memory make the search several times
   // faster on clouds stored in random or scan order.
-  std::vector<float> xyz(idx.size() * 3);
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    const PointInT& p = (*input_)[idx[k]];
-    xyz[3 * k] = p.x;
-    xyz[3 * k + 1] = p.y;
-    xyz[3 * k + 2] = p.z;
-  }
+  const std::vector<float> xyz = positionsOf(idx);
   const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), idx.size(), 3);
   typename PointCloudIn::Ptr sorted(new PointCloudIn);
   sorted->resize(idx.size());
@@ -254,13 +248,9 @@ OutwardNormalEstimation<PointInT, PointOutT>::estimate(const std::vector<float>&
 }
 
 template <typename PointInT, typename PointOutT>
-void
-OutwardNormalEstimation<PointInT, PointOutT>::mortonSort(pcl::Indices& idx,
-                                                         std::vector<std::size_t>& first_of) const
+std::vector<float>
+OutwardNormalEstimation<PointInT, PointOutT>::positionsOf(const pcl::Indices& idx) const
 {
-  // Points near in space made near in memory: a cloud stored in scan or random order then
-  // costs no more than a sorted one (the search writes each point's row, the fits and the
-  // graph read its neighbours'): 1M points in random order, 4.5 s before, 3.6 s after.
   std::vector<float> xyz(idx.size() * 3);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const PointInT& p = (*input_)[idx[k]];
@@ -268,6 +258,18 @@ OutwardNormalEstimation<PointInT, PointOutT>::mortonSort(pcl::Indices& idx,
     xyz[3 * k + 1] = p.y;
     xyz[3 * k + 2] = p.z;
   }
+  return xyz;
+}
+
+template <typename PointInT, typename PointOutT>
+void
+OutwardNormalEstimation<PointInT, PointOutT>::mortonSort(pcl::Indices& idx,
+                                                         std::vector<std::size_t>& first_of) const
+{
+  // Points near in space made near in memory: a cloud stored in scan or random order then
+  // costs no more than a sorted one (the search writes each point's row, the fits and the
+  // graph read its neighbours'): 1M points in random order, 4.5 s before, 3.6 s after.
+  const std::vector<float> xyz = positionsOf(idx);
   const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), idx.size(), 3);
   pcl::Indices sorted(idx.size());
   std::vector<std::size_t> slot(idx.size());
@@ -306,13 +308,8 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   const bool shared = !(radius_ > 0.0);
   if (shared)
     mortonSort(idx, first_of);
-  std::vector<float> pos(idx.size() * 3), nrm(idx.size() * 3);
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    const PointInT& p = (*input_)[idx[k]];
-    pos[3 * k] = p.x;
-    pos[3 * k + 1] = p.y;
-    pos[3 * k + 2] = p.z;
-  }
+  const std::vector<float> pos = positionsOf(idx);
+  std::vector<float> nrm(idx.size() * 3);
   // With k neighbours (not a radius) one search serves the plane fits and the orientation's
   // graph.
   pcl_astar::core::Neighbours nb;
