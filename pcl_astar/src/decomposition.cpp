@@ -1313,6 +1313,23 @@ private:
   std::vector<std::vector<std::int32_t>> who_;
 };
 
+/** The points whose nearest sub point is s, for each of the \a ns sub points, as compressed
+ * rows: members[row[s] .. row[s + 1]). */
+void
+pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
+           std::vector<std::uint32_t>& row, std::vector<std::uint32_t>& members)
+{
+  row.assign(ns + 1, 0);
+  members.resize(nearest.size());
+  for (const auto s : nearest)
+    ++row[s + 1];
+  for (std::size_t s = 0; s < ns; ++s)
+    row[s + 1] += row[s];
+  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+  for (std::size_t j = 0; j < nearest.size(); ++j)
+    members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
+}
+
 /** Squared distance from a float point to a guard. */
 template <int D>
 double
@@ -1418,17 +1435,8 @@ assignThroughSubsample(const PointData<D>& sub,
     Neighbours nb;
     Geometry<D> geo;
     buildGeometry(sub, opt, threads, nb, geo);
-    // The points near each sub point, as compressed rows.
-    std::vector<std::uint32_t> row(ns + 1, 0), members(m);
-    for (const auto s : nearest)
-      ++row[s + 1];
-    for (std::size_t s = 0; s < ns; ++s)
-      row[s + 1] += row[s];
-    {
-      std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
-      for (std::size_t j = 0; j < m; ++j)
-        members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
-    }
+    std::vector<std::uint32_t> row, members;
+    pointsNear(nearest, ns, row, members);
     const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
     ClosestSeers seers(m, t_count);
     std::size_t done = 0;
