@@ -99,6 +99,20 @@ TEST(GreedyCover, PicksTheLargestGainAndCoversTheUnion)
   EXPECT_TRUE(greedyCover({}, 4).empty());
 }
 
+TEST(GreedyCover, PruningTriesTheFlaggedCandidatesFirst)
+{
+  // {0, 1} and {1, 2} are each redundant beside {0, 1, 2}... but only one of them is, given the
+  // other: without flags the smaller sets go first (here the flagged 2 before 1, by index);
+  // flagged, the large set 0 goes first and both small ones stay.
+  const Sets sets = {{0, 1, 2}, {0, 1}, {1, 2}};
+  EXPECT_EQ(pruneRedundant(sets, {0, 1, 2}, 3), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(pruneRedundant(sets, {0, 1, 2}, 3, {}, {1, 0, 0}), (std::vector<std::size_t>{1, 2}));
+  // Flagging one of two equal sets decides which goes.
+  EXPECT_EQ(pruneRedundant({{0, 1}, {0, 1}}, {0, 1}, 2, {}, {1, 0}), (std::vector<std::size_t>{1}));
+  EXPECT_EQ(pruneRedundant({{0, 1}, {0, 1}}, {0, 1}, 2, {}, {0, 1}), (std::vector<std::size_t>{0}));
+  EXPECT_THROW(pruneRedundant(sets, {0}, 3, {}, {1}), std::invalid_argument);
+}
+
 TEST(GreedyCover, RandomSetsAreCoveredAndNoKeptSetIsRedundant)
 {
   for (unsigned seed = 1; seed <= 5; ++seed) {
@@ -269,6 +283,52 @@ TEST(Refinement, TimeBudgetAndPoolSizeBoundThePool)
   EXPECT_EQ(a.poolSizeFor(1000000), 7u);
   a.refine_seconds = -1.0;
   EXPECT_THROW(a.validate(), std::invalid_argument);
+}
+
+TEST(Refinement, GuardsNotDecidedlyInsideLabelOnlyWhatNoOtherGuardSees)
+{
+  // A cube with an L-shaped fin about a sample spacing thick, its upright part hidden from the
+  // cube; guards start just under the surface and are neither expanded nor refined, so some are
+  // too near the surface for the inside test to decide (and are moved inside, or kept). Such a
+  // guard keeps only the points no guard decidedly inside sees, and every point stays covered.
+  const std::vector<Box> shape = {Box{{0, 0, 0}, {1, 1, 1}}, Box{{1, 0, 0.49}, {2.5, 1, 0.51}},
+                                  Box{{2.48, 0, 0.51}, {2.5, 1, 1.5}}};
+  const Samples s = pcl_astar::test::sampleBoxUnion(shape, 30000, 7);
+  std::size_t undecided = 0;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    DecompositionOptions opt;
+    opt.seed = seed;
+    opt.start = Start::Surface;
+    opt.expansion = Expansion::None;
+    opt.refinement = Refinement::None;
+    const auto r = decompose(s, opt);
+    ASSERT_EQ(r.guard_inside.size(), r.guards.size());
+    EXPECT_EQ(r.covered, s.size());
+    std::vector<std::uint8_t> decided_sees(s.size(), 0);
+    std::size_t u = 0;
+    for (std::size_t g = 0; g < r.guards.size(); ++g) {
+      EXPECT_NE(r.guard_inside[g], Inside::No) << "seed " << seed << ", guard " << g;
+      u += r.guard_inside[g] != Inside::Yes;
+      if (r.guard_inside[g] == Inside::Yes)
+        for (const std::uint32_t i : r.visible[g])
+          decided_sees[i] = 1;
+    }
+    EXPECT_EQ(u, r.guards_undecided);
+    undecided += u + r.relocated;
+    for (std::size_t g = 0; g < r.guards.size(); ++g) {
+      EXPECT_FALSE(r.visible[g].empty());
+      if (r.guard_inside[g] != Inside::Yes)
+        for (const std::uint32_t i : r.visible[g])
+          ASSERT_FALSE(decided_sees[i]) << "seed " << seed << ": undecided guard " << g
+                                        << " keeps point " << i << ", which a decided guard sees";
+    }
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (r.label[i] >= 0 && r.guard_inside[static_cast<std::size_t>(r.label[i])] != Inside::Yes)
+        ASSERT_FALSE(decided_sees[i]);
+    std::printf("[ info ] cube with a fin, seed %u: %zu guards, %zu undecided, %zu relocated inside\n",
+                seed, r.guards.size(), r.guards_undecided, r.relocated);
+  }
+  EXPECT_GT(undecided, 0u) << "the fin should need guards near its surface";
 }
 
 TEST(Refinement, EveryStartRuleKeepsGuardsInside)

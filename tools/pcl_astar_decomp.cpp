@@ -1244,6 +1244,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"visibility\": \"" << o.visibility << "\",\n"
      << "  \"guards_outside\": " << stats.guards_outside << ",\n"
      << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"
+     << "  \"guards_relocated_inside\": " << stats.relocated << ",\n"
      << "  \"moves_refused_outside\": " << stats.refused_outside << ",\n"
      << "  \"relabelled\": " << stats.relabelled << ",\n"
      << "  \"coherence\": " << (stats.coherence >= 0.0 ? std::to_string(stats.coherence) : std::string("null")) << ",\n"

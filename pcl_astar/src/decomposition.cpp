@@ -449,14 +449,47 @@ bool
 StarDecomposer<D>::outside(const double* x, bool strict) const
 {
   if constexpr (Geometry<D>::kSupported) {
-    const auto& wn = models_->geo.winding;
-    if (!wn || !models_->closed)
+    if (!models_->geo.winding || !models_->closed)
       return false;
-    const Inside where = wn->classify(x);
-    return where == Inside::No || (strict && where == Inside::Undecided);
+    const Inside w = inside(x);
+    return w == Inside::No || (strict && w == Inside::Undecided);
   }
   else
     return false;
+}
+
+template <int D>
+Inside
+StarDecomposer<D>::inside(const double* x) const
+{
+  if constexpr (Geometry<D>::kSupported) {
+    const Inside w = models_->geo.winding->classify(x);
+    const Neighbours& nb = models_->nb;
+    if (w != Inside::Yes || nb.count == 0)
+      return w;
+    float c[D];
+    for (int j = 0; j < D; ++j)
+      c[j] = static_cast<float>(x[j]);
+    std::vector<std::pair<float, std::uint32_t>> nearest;
+    nearestTo(data_, c, 8, nearest);
+    if (nearest.empty())
+      return w;
+    const double spacing = nb.kth(nearest[0].second, std::min<std::size_t>(8, nb.count));
+    if (nearest[0].first >= 0.5 * spacing)
+      return w;
+    for (const auto& [d, i] : nearest) {
+      if (d > spacing)
+        break;
+      double side = 0.0;
+      for (int j = 0; j < D; ++j)
+        side += (x[j] - pos_[i * D + j]) * nrm_[i * D + j];
+      if (side > 0.0)
+        return Inside::Undecided;
+    }
+    return w;
+  }
+  else
+    return Inside::Undecided;
 }
 
 template <int D>
@@ -653,6 +686,7 @@ StarDecomposer<D>::run()
   r.guards_placed = r.guards.size();
   t0 = Clock::now();
   refine(r);
+  trimUntrusted(r);
   r.seconds_refine = since(t0);
   t0 = Clock::now();
   coherentLabels(r);
@@ -660,9 +694,10 @@ StarDecomposer<D>::run()
   if constexpr (Geometry<D>::kSupported) {
     if (const auto& wn = models_->geo.winding; wn && models_->closed)
       for (const auto& g : r.guards) {
-        const Inside where = wn->classify(g.data());
-        r.guards_outside += where == Inside::No;
-        r.guards_undecided += where == Inside::Undecided;
+        const Inside w = inside(g.data());
+        r.guards_outside += w == Inside::No;
+        r.guards_undecided += w == Inside::Undecided;
+        r.guard_inside.push_back(w);
       }
   }
   r.refused_outside = refused_outside_;
@@ -713,7 +748,7 @@ StarDecomposer<D>::deepStart(std::uint32_t seed_point,
     const double depth = 2.0 * nb.kth(seed_point, std::min<std::size_t>(8, nb.count));
     for (int j = 0; j < D; ++j)
       x[j] = pos_[seed_point * D + j] - depth * nrm_[seed_point * D + j];
-    if (models_->geo.winding->classify(x.data()) != Inside::Yes)
+    if (inside(x.data()) != Inside::Yes)
       return false;
     visibleSet(x.data(), v);
     return seesSeed(*queries_pool_[0], seed_point, v);
@@ -759,7 +794,7 @@ StarDecomposer<D>::medialStart(std::uint32_t seed_point,
   if constexpr (Geometry<D>::kSupported) {
     if (!models_->geo.winding || !medialPoint(seed_point, x, ball_scratch_))
       return false;
-    if (models_->geo.winding->classify(x.data()) != Inside::Yes)
+    if (inside(x.data()) != Inside::Yes)
       return false;
     visibleSet(x.data(), v);
     return seesSeed(*queries_pool_[0], seed_point, v);
@@ -927,15 +962,21 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   std::vector<std::size_t> chosen(placed);
   for (std::size_t g = 0; g < placed; ++g)
     chosen[g] = g;
-  if (opt_.refinement == Refinement::Cover && models_->closed) {
+  if (opt_.refinement == Refinement::Cover && models_->closed)
     poolCandidates(where, sets, t0);
-    r.pool = where.size() - placed;
-    chosen = swapPairs(sets, greedyCover(sets, n, need), n, need);
+  r.pool = where.size() - placed;
+  std::vector<std::uint8_t> untrusted(where.size(), 0);
+  if constexpr (Geometry<D>::kSupported) {
+    if (models_->closed && models_->geo.winding)
+      for (std::size_t c = 0; c < where.size(); ++c)
+        untrusted[c] = inside(where[c].data()) != Inside::Yes;
   }
+  if (opt_.refinement == Refinement::Cover && models_->closed)
+    chosen = coverTrustedFirst(sets, untrusted, need);
   // Both bounds take the points the fewest candidates see first.
   witnessOrder(seerCounts(sets, n), witness_order_);
   r.pool_bound = packingBound(sets, n, witness_order_, need).size();
-  chosen = pruneRedundant(sets, std::move(chosen), n, need);
+  chosen = pruneRedundant(sets, std::move(chosen), n, need, untrusted);
   r.guards.clear();
   r.visible.clear();
   for (const std::size_t c : chosen) {
@@ -943,6 +984,135 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     r.visible.push_back(std::move(sets[c]));
   }
   closestLabels(r);
+}
+
+template <int D>
+void
+StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r)
+{
+  if constexpr (Geometry<D>::kSupported) {
+    if (!models_->closed || !models_->geo.winding)
+      return;
+    const std::size_t guards = r.guards.size();
+    std::vector<std::uint8_t> untrusted(guards, 0);
+    for (std::size_t g = 0; g < guards; ++g)
+      untrusted[g] = inside(r.guards[g].data()) != Inside::Yes;
+    if (std::none_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; }))
+      return;
+    std::vector<std::uint8_t> trusted_sees(data_.size(), 0);
+    for (std::size_t g = 0; g < guards; ++g)
+      if (!untrusted[g])
+        for (const std::uint32_t i : r.visible[g])
+          trusted_sees[i] = 1;
+    for (std::size_t g = 0; g < guards; ++g)
+      if (untrusted[g]) {
+        auto& v = r.visible[g];
+        v.erase(std::remove_if(v.begin(), v.end(), [&](std::uint32_t i) { return trusted_sees[i] != 0; }), v.end());
+      }
+    // Moved inside where possible; one left with nothing (without the cover, a later guard saw
+    // its seed) is dropped.
+    std::array<double, D> x;
+    std::vector<std::uint32_t> v;
+    for (std::size_t g = 0; g < guards; ++g)
+      if (untrusted[g] && !r.visible[g].empty() && relocate(r.visible[g], x, v)) {
+        r.guards[g] = x;
+        r.visible[g] = std::move(v);
+        ++r.relocated;
+      }
+    std::size_t kept = 0;
+    for (std::size_t g = 0; g < guards; ++g)
+      if (!r.visible[g].empty()) {
+        if (kept != g) {
+          r.guards[kept] = r.guards[g];
+          r.visible[kept] = std::move(r.visible[g]);
+        }
+        ++kept;
+      }
+    r.guards.resize(kept);
+    r.visible.resize(kept);
+    closestLabels(r);
+  }
+  else
+    (void)r;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::relocate(const std::vector<std::uint32_t>& keep,
+                            std::array<double, D>& x,
+                            std::vector<std::uint32_t>& v)
+{
+  if constexpr (Geometry<D>::kSupported) {
+    const Neighbours& nb = models_->nb;
+    if (nb.count == 0)
+      return false;
+    // The kept points, then their neighbours, each once, in that order.
+    constexpr std::size_t kMaxQueries = 16;
+    std::vector<std::uint32_t> from;
+    auto add = [&](std::uint32_t p) {
+      if (std::find(from.begin(), from.end(), p) == from.end())
+        from.push_back(p);
+    };
+    for (std::size_t k = 0; k < keep.size() && from.size() < kMaxQueries; ++k)
+      add(keep[k]);
+    for (std::size_t k = 0; k < keep.size() && from.size() < kMaxQueries; ++k)
+      for (std::size_t j = 0; j < std::min<std::size_t>(8, nb.count) && from.size() < kMaxQueries; ++j)
+        add(nb.index[keep[k] * nb.count + j]);
+    std::size_t queries = 0;
+    for (int attempt = 0; attempt < 2; ++attempt) // medial points first, then deep starts
+      for (const std::uint32_t p : from) {
+        if (queries == kMaxQueries)
+          return false;
+        if (attempt == 0 && !medialPoint(p, x, ball_scratch_))
+          continue;
+        if (attempt == 1) {
+          const double depth = 2.0 * nb.kth(p, std::min<std::size_t>(8, nb.count));
+          for (int j = 0; j < D; ++j)
+            x[j] = pos_[p * D + j] - depth * nrm_[p * D + j];
+        }
+        if (inside(x.data()) != Inside::Yes)
+          continue;
+        ++queries;
+        visibleSet(x.data(), v);
+        if (std::includes(v.begin(), v.end(), keep.begin(), keep.end()) && !queries_pool_[0]->nearestIsBackPoint())
+          return true;
+      }
+    return false;
+  }
+  else {
+    (void)keep, (void)x, (void)v;
+    return false;
+  }
+}
+
+template <int D>
+std::vector<std::size_t>
+StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& sets,
+                                     const std::vector<std::uint8_t>& untrusted,
+                                     const std::vector<std::uint8_t>& need) const
+{
+  const std::size_t n = data_.size();
+  if (std::none_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; }))
+    return swapPairs(sets, greedyCover(sets, n, need), n, need);
+  // The sets of one kind are moved aside while the other is covered from, then moved back.
+  std::vector<std::vector<std::uint32_t>> aside(sets.size());
+  auto setAside = [&](bool kind) {
+    for (std::size_t c = 0; c < sets.size(); ++c)
+      if ((untrusted[c] != 0) == kind)
+        std::swap(aside[c], sets[c]);
+  };
+  setAside(true);
+  std::vector<std::size_t> chosen = swapPairs(sets, greedyCover(sets, n, need), n, need);
+  std::vector<std::uint8_t> rest = need;
+  for (const std::size_t c : chosen)
+    for (const std::uint32_t i : sets[c])
+      rest[i] = 0;
+  setAside(true);
+  setAside(false);
+  for (const std::size_t c : greedyCover(sets, n, rest))
+    chosen.push_back(c);
+  setAside(false);
+  return chosen;
 }
 
 template <int D>

@@ -232,9 +232,13 @@ std::vector<std::size_t>
 pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
                std::vector<std::size_t> chosen,
                std::size_t points,
-               const std::vector<std::uint8_t>& need)
+               const std::vector<std::uint8_t>& need,
+               const std::vector<std::uint8_t>& first)
 {
   checkSets(sets, points, need);
+  if (!first.empty() && first.size() != sets.size())
+    throw std::invalid_argument("pruneRedundant: " + std::to_string(first.size()) + " 'first' flags for " +
+                                std::to_string(sets.size()) + " candidates");
   std::vector<std::uint32_t> seers(points, 0);
   for (const std::size_t c : chosen) {
     if (c >= sets.size())
@@ -242,7 +246,10 @@ pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
     for (const std::uint32_t i : sets[c])
       ++seers[i];
   }
+  auto early = [&](std::size_t c) { return !first.empty() && first[c]; };
   std::stable_sort(chosen.begin(), chosen.end(), [&](std::size_t a, std::size_t b) {
+    if (early(a) != early(b))
+      return early(a);
     return sets[a].size() != sets[b].size() ? sets[a].size() < sets[b].size() : a > b;
   });
   std::vector<std::size_t> kept;

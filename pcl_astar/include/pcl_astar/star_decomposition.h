@@ -48,8 +48,11 @@ struct StarDecompositionStatistics {
   std::size_t pool_bound = 0;
   /** Guards the winding number puts outside the shape. */
   std::size_t guards_outside = 0;
-  /** Guards too close to the surface for the winding number to decide. */
+  /** Guards too close to the surface for the winding number to decide (each labels only the
+   * points no other guard sees). */
   std::size_t guards_undecided = 0;
+  /** Such guards moved decidedly inside, still seeing the points they kept. */
+  std::size_t relocated = 0;
   /** Starts and expansion moves refused as outside the shape. */
   std::size_t refused_outside = 0;
   /** Labels the coherence sweeps changed. */

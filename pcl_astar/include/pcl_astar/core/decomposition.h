@@ -6,6 +6,7 @@
 #include <pcl_astar/core/disc_visibility.h>
 #include <pcl_astar/core/kernel.h>
 #include <pcl_astar/core/visibility.h>
+#include <pcl_astar/core/winding_number.h>
 #include <pcl_astar/pcl_astar_core_export.h>
 
 #include <algorithm>
@@ -163,7 +164,10 @@ template <int D>
 struct DecompositionResult {
   /** The guards, one per component. */
   std::vector<std::array<double, D>> guards;
-  /** Per guard, the input indices (ascending) of the points epsilon-visible from it. */
+  /** Per guard, the input indices (ascending) of the points visible from it under the
+   * visibility model. On closed surfaces, a guard the inside test cannot place decidedly inside
+   * (within half a spacing of the surface) keeps only the points no decidedly inside guard
+   * sees: it labels only what nothing else can. */
   std::vector<std::vector<std::uint32_t>> visible;
   /** Per input point, its component (the closest guard that sees it), -1 when none does. */
   std::vector<std::int32_t> label;
@@ -194,8 +198,15 @@ struct DecompositionResult {
   /** Guards the winding number puts outside the shape (counted on closed surfaces only, see
    * DecompositionOptions::inside_test). */
   std::size_t guards_outside = 0;
-  /** Guards the winding number cannot place inside or outside. */
+  /** Guards the inside test cannot place inside or outside (within half a spacing of the
+   * surface, or where the winding number is near 1/2): each labels only points no other guard
+   * sees. */
   std::size_t guards_undecided = 0;
+  /** Undecided guards moved to a location decidedly inside that sees the points they kept. */
+  std::size_t relocated = 0;
+  /** Per guard, where the inside test places it (empty when it did not run: inside_test off,
+   * or not a closed surface). */
+  std::vector<Inside> guard_inside;
   /** Candidate guards (starts or expansion moves) refused as outside the shape. */
   std::size_t refused_outside = 0;
   /** Labels changed by the coherence sweeps. */
@@ -305,6 +316,21 @@ private:
    * recomputed as the closest guard that sees each point. */
   void
   refine(DecompositionResult<D>& r);
+  /** Step 4c: a guard not decidedly inside (inside() not Yes) keeps, of its visible set, only
+   * the points no guard decidedly inside sees, so that it labels only what nothing else can;
+   * the labels are then recomputed (closed surfaces with the winding number only). Such a
+   * guard sits within half a spacing of the surface, where the discs beside it are shrunk and
+   * the winding number cannot tell inside from outside: on david one such guard, in a
+   * crumpled fold, lay outside the mesh and took 599 points, 0.5% of them truly seen. Such a
+   * guard is then moved, when it can be, to a location decidedly inside that sees what it
+   * kept (relocate). */
+  void
+  trimUntrusted(DecompositionResult<D>& r);
+  /** For trimUntrusted: a location decidedly inside that sees all of \a keep (a guard's trimmed
+   * set), from the medial and deep starts of keep's points and of their nearest neighbours (at
+   * most 16 queries); its visible set in \a v. False when none was found. */
+  bool
+  relocate(const std::vector<std::uint32_t>& keep, std::array<double, D>& x, std::vector<std::uint32_t>& v);
   /** The pool of the cover: medial points of random samples and their visible sets. */
   void
   poolCandidates(std::vector<std::array<double, D>>& where,
@@ -376,6 +402,23 @@ private:
    * moves, which should go deeper than a start) too near the surface to tell. */
   bool
   outside(const double* x, bool strict) const;
+  /** Where \a x is (closed surfaces with the winding number only): the winding number's
+   * classification, except that a location nearer its nearest sample than half that sample's
+   * 8th-neighbour distance (the spacing) is Undecided when a sample within a spacing of it has
+   * it in front of its tangent plane. The winding number alone is not to be trusted there: on
+   * david a guard 0.17 spacings from a crumpled fold had w >= 3/4 and lay outside the mesh,
+   * seeing 0.4% of its component; a sample of the fold's other wall faced it. (Undecided for
+   * every location so near the surface cost armadillo 6 guards.) */
+  Inside
+  inside(const double* x) const;
+  /** The refinement's cover of \a need (greedy, then swapPairs) from the candidates decidedly
+   * inside first; those \a untrusted marks (inside() not Yes: starts left near the surface,
+   * where neither the winding number nor the discs next to the guard can be trusted) only
+   * cover what the others cannot. \a sets is restored before returning. */
+  std::vector<std::size_t>
+  coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& sets,
+                    const std::vector<std::uint8_t>& untrusted,
+                    const std::vector<std::uint8_t>& need) const;
   struct ThreadBest {
     std::size_t size = 0;
     std::size_t candidate = static_cast<std::size_t>(-1);

@@ -29,12 +29,15 @@ greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
  * higher candidate index first), a candidate goes when every point it sees that \a need marks
  * (empty: every point) is still seen by another kept one. No kept candidate is then redundant,
  * and the kept ones cover what \a chosen covered.
+ * \param first per candidate (empty: none), 1 for those to try before all the others (in the
+ *        same order among themselves): the ones to lose first when there is a choice
  * \return the kept candidates, ascending */
 PCL_ASTAR_CORE_EXPORTS std::vector<std::size_t>
 pruneRedundant(const std::vector<std::vector<std::uint32_t>>& sets,
                std::vector<std::size_t> chosen,
                std::size_t points,
-               const std::vector<std::uint8_t>& need = {});
+               const std::vector<std::uint8_t>& need = {},
+               const std::vector<std::uint8_t>& first = {});
 
 /** \brief Local search on a cover: while some candidate sees every point that only a pair of the
  * chosen ones sees (among the points \a need marks; empty: all), that pair is replaced by it,

@@ -368,6 +368,7 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   stats_.guards_outside = r.guards_outside;
   stats_.guards_undecided = r.guards_undecided;
   stats_.refused_outside = r.refused_outside;
+  stats_.relocated = r.relocated;
   stats_.relabelled = r.relabelled;
   stats_.coherence = r.coherence;
 }
