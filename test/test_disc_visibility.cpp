@@ -122,6 +122,39 @@ TEST(DiscVisibility, OutsideASphereOnlyBackPointsFaceTheViewpointSoNothingIsVisi
   EXPECT_LT(q.numVisible(), s.size() / 100);
 }
 
+TEST(DiscVisibility, AFaceSeenEdgeOnIsNotSeenButAViewpointOnAPointSeesIt)
+{
+  // The box [0,2]^3: from (1, 1, 2), in the plane of the top face, the top face's points are
+  // seen edge-on (n.u = 0 exactly) and are not visible; the other faces are seen from inside
+  // (except the four side faces' points on their own top edge row, edge-on as well).
+  const pcl_astar::test::Samples s = pcl_astar::test::sampleBoxUnion({pcl_astar::test::Box{{0, 0, 0}, {2, 2, 2}}}, 6000, 4);
+  const auto data = makeData<3>(s);
+  const DiscModel<3> model(data, nearestNeighbours(data, 8));
+  DiscVisibilityQuery<3> q(model);
+  const double x[3] = {1.0, 1.0, 2.0};
+  q.compute(x);
+  std::size_t top = 0, below = 0, seen_below = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const float* p = &s.pos[3 * i];
+    if (p[2] == 2.0f && s.nrm[3 * i + 2] == 1.0f) {
+      ++top;
+      EXPECT_FALSE(q.visibleMask()[i]) << "top-face point " << i << " seen edge-on";
+    }
+    else if (p[2] < 1.9f) {
+      ++below;
+      seen_below += q.visibleMask()[i];
+    }
+  }
+  EXPECT_GT(top, 500u);
+  EXPECT_GT(seen_below, below * 99 / 100);
+  // A viewpoint exactly on a sample sees that sample (the loop's last-resort start).
+  for (const std::size_t i : {std::size_t(0), s.size() / 2}) {
+    const double at[3] = {s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]};
+    q.compute(at);
+    EXPECT_TRUE(q.visibleMask()[i]) << "point " << i << " from itself";
+  }
+}
+
 TEST(DiscVisibility, AWallAFewSpacingsThickIsNotSeenThrough)
 {
   // Two slabs with a gap of about three sample spacings (0.0135) between them, joined at one

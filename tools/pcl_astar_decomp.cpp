@@ -1008,10 +1008,15 @@ decompose(const Options& o, const Prepared& p, Result& r)
   r.eps_fallback = o.auto_eps && astar.usesEpsilon() && astar.getNumValidPoints() < 5;
   const auto& st = astar.getStatistics();
   if (o.model == pcl_astar::core::VisibilityModel::Disc)
-    print_info("disc visibility (%zu guard%s outside the shape, coherence %.3f, %zu labels "
+    print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
                "changed by %lld sweeps); ",
-               st.guards_outside, st.guards_outside == 1 ? "" : "s", st.coherence, st.relabelled,
-               o.coherence);
+               st.guards_outside, st.guards_outside == 1 ? "" : "s",
+               st.guards_undecided == 0
+                   ? ""
+                   : (", " + std::to_string(st.guards_undecided) +
+                      " too near the surface to tell, labelling only points no other guard sees")
+                         .c_str(),
+               st.coherence, st.relabelled, o.coherence);
   if (o.refine != "none")
     print_info("%s refinement (%zu guards placed, %zu pool candidates, no cover from them below "
                "%zu, %.3f s); ",

@@ -18,6 +18,17 @@ namespace pcl_astar {
 namespace core {
 namespace {
 
+/** Whether a point at offset u from the viewpoint (n.u = \a nu, |u|^2 = \a u2) can be seen: its
+ * outward normal faces away from the viewpoint, or it is the viewpoint itself. A point seen
+ * exactly edge-on (nu = 0: the ray runs in its tangent plane, as from a guard in the plane of a
+ * flat face) is not: exact ray casting blocks such rays at the face's edge, and a view along a
+ * face sees none of it. */
+inline bool
+facesViewpoint(double nu, double u2)
+{
+  return nu > 0.0 || (nu == 0.0 && u2 == 0.0);
+}
+
 /** The axes of face coordinate m on a face whose own axis is a. */
 constexpr int
 faceAxis(int a, int m)
@@ -514,7 +525,7 @@ DiscVisibilityQuery<D>::testRange(std::size_t b, std::size_t e)
       nu += nr[j] * u[j];
       u2 += u[j] * u[j];
     }
-    if (nu < 0.0)
+    if (!facesViewpoint(nu, u2))
       continue;
     if (seen(u, u2, model_.radius(i))) {
       visible_[data.originalIndex(i)] = 1;
@@ -552,7 +563,7 @@ DiscVisibilityQuery<D>::seesPoint(const float* p, const float* n, double radius)
     nu += n[j] * u[j];
     u2 += u[j] * u[j];
   }
-  return nu >= 0.0 && seen(u, u2, radius);
+  return facesViewpoint(nu, u2) && seen(u, u2, radius);
 }
 
 template <int D>
