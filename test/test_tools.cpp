@@ -46,15 +46,17 @@ TEST_F(ToolTest, VisibleRunsOnTheBundledCloud)
   ASSERT_EQ(same.size(), out.size());
   for (std::size_t i = 0; i < out.size(); ++i)
     EXPECT_EQ(same[i].x, out[i].x);
-  // From the centre of the central cube (whose arms are all seen from it) every point is kept.
-  const auto all = runTool(kVisible, "'" + kSample + "' '" + path("all.pcd") + "' -vp 2,2,2");
+  // From near the centre of the central cube (whose arms are all seen from it) every point is
+  // kept. (Not from the centre itself: it lies in the plane of one arm's top face, which it sees
+  // edge-on, and so not at all.)
+  const auto all = runTool(kVisible, "'" + kSample + "' '" + path("all.pcd") + "' -vp 2,2,1.5");
   ASSERT_EQ(all.code, 0) << all.output;
   pcl::PointCloud<pcl::PointNormal> everything;
   ASSERT_EQ(pcl::io::loadPCDFile(path("all.pcd"), everything), 0);
   EXPECT_EQ(everything.size(), in.size());
   EXPECT_NE(all.output.find("disc visibility"), std::string::npos) << all.output; // the default
   // The epsilon model with its epsilon estimated from the data sees everything there too.
-  const auto eps = runTool(kVisible, "'" + kSample + "' '" + path("eps.pcd") + "' -vp 2,2,2 -model epsilon");
+  const auto eps = runTool(kVisible, "'" + kSample + "' '" + path("eps.pcd") + "' -vp 2,2,1.5 -model epsilon");
   ASSERT_EQ(eps.code, 0) << eps.output;
   EXPECT_NE(eps.output.find("(estimated)"), std::string::npos) << eps.output;
   pcl::PointCloud<pcl::PointNormal> eps_out;
@@ -150,7 +152,7 @@ TEST_F(ToolTest, VisibleCountsInvalidPointsAndAcceptsUppercaseExtensions)
   cloud[1].normal_x = cloud[1].normal_y = cloud[1].normal_z = 0.f;
   cloud.is_dense = false;
   pcl::io::savePCDFileBinary(path("bad.PCD"), cloud);
-  const auto r = runTool(kVisible, "'" + path("bad.PCD") + "' '" + path("out.pcd") + "' -vp 2,2,2");
+  const auto r = runTool(kVisible, "'" + path("bad.PCD") + "' '" + path("out.pcd") + "' -vp 2,2,1.5");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("2 points had a non-finite position"), std::string::npos) << r.output;
   pcl::PointCloud<pcl::PointNormal> out;
