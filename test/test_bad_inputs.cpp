@@ -433,7 +433,7 @@ TEST_F(BadInput, NumericOptionsAtTheirLimitsAreAccepted)
                       "-lb-samples 0", "-pull 0",     "-pull 0.999",   "-expand full",
                       "-expand none", "-dim 3",       "-epsilon-rule paper",
                       "-pool 0",      "-pool 1000000", "-refine-seconds 0", "-refine none",
-                      "-refine prune", "-start surface", "-start deep"};
+                      "-refine prune", "-start surface", "-start deep", "-coarse off"};
   for (const char* o : ok) {
     const auto r = decomp(kComb, o);
     EXPECT_EQ(r.code, 0) << o << "\n" << r.output;
@@ -459,6 +459,7 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-refine-seconds -1", "-refine-seconds must"}, {"-refine-seconds nan", "-refine-seconds must"},
       {"-refine all", "-refine must be none, prune or cover"}, {"-start middle", "-start must"},
       {"-refine none -pool 8", "belong to -refine cover"},
+      {"-coarse yes", "-coarse must be on or off"},
   };
   expectRefused(kComb, bad);
 }

@@ -420,6 +420,36 @@ TEST(StarDecomposer, EmptyInputGivesEmptyResult)
   EXPECT_EQ(r.covered, 0u);
 }
 
+TEST(StarDecomposer, CoarseScoresMoveGuardsOnlyWhereTheFullModelSeesMore)
+{
+  // Expansion candidates scored on the coarse discs (the default from 8192 points on): the sets
+  // are still the full model's, every point is covered and seen by its guard, and the guard
+  // count stays near that of full-model scores. Off, small clouds and no expansion: no coarse
+  // query.
+  const Samples torus = pcl_astar::test::sampleTorus(20000, 1.0, 0.3, 5);
+  DecompositionOptions opt;
+  opt.seed = 7;
+  const auto on = decompose<3>(torus, opt);
+  opt.coarse_candidates = false;
+  const auto off = decompose<3>(torus, opt);
+  std::printf("[ info ] torus: %zu guards (%zu full and %zu coarse queries) with coarse scores, "
+              "%zu (%zu queries) without\n",
+              on.guards.size(), on.queries, on.coarse_queries, off.guards.size(), off.queries);
+  EXPECT_GT(on.coarse_queries, 0u);
+  EXPECT_EQ(off.coarse_queries, 0u);
+  EXPECT_LT(on.queries, off.queries);
+  EXPECT_EQ(on.covered, torus.size());
+  EXPECT_LE(on.guards.size(), off.guards.size() + off.guards.size() / 2 + 1);
+  opt.coarse_candidates = true;
+  checkAssignment<3>(torus, on);
+  checkVisibleSetsAreTrue<3>(torus, on, opt);
+  opt.expansion = Expansion::None;
+  EXPECT_EQ(decompose<3>(torus, opt).coarse_queries, 0u);
+  opt.expansion = Expansion::Limited;
+  const Samples small = pcl_astar::test::sampleTorus(6000, 1.0, 0.3, 5);
+  EXPECT_EQ(decompose<3>(small, opt).coarse_queries, 0u);
+}
+
 TEST(StarDecomposer, PaperRuleAndEpsilonModelStayOneOptionAway)
 {
   // Without coherence sweeps every point goes to the closest guard that sees it (Algorithm 6.1),

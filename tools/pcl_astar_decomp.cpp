@@ -77,6 +77,9 @@ printHelp(const char* prog)
              "                       guard that sees it                     (default: 8)\n");
   print_info("    -inside on|off     refuse guards the winding number puts outside a closed\n"
              "                       surface                                (default: on)\n");
+  print_info("    -coarse on|off     score expansion candidates on coarse discs (every 4th\n"
+             "                       point, from 8192 points on), query the best on all\n"
+             "                                                             (default: on)\n");
   print_info("    -start s           surface | deep | medial: where a new guard starts below\n"
              "                       its seed: just inside, two neighbour distances inside, or\n"
              "                       at the inner medial point (inward shrinking ball); deep\n"
@@ -203,6 +206,7 @@ struct Options {
   pcl_astar::core::VisibilityModel model = pcl_astar::core::VisibilityModel::Disc;
   long long coherence = 8;
   bool inside = true;
+  bool coarse = true;
   std::string start = "medial", refine = "cover";
   long long pool = 0;
   double refine_seconds = 0.0;
@@ -223,7 +227,7 @@ parseFiles(int argc, char** argv, Options& o)
           argc, argv,
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
-           "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside",
+           "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
            "-start", "-refine", "-pool", "-refine-seconds"},
           {"-tree", "-quiet"}, files))
     return false;
@@ -338,6 +342,12 @@ parseDecomposition(int argc, char** argv, Options& o)
     return false;
   }
   o.inside = inside == "on";
+  const std::string coarse = stringArg(argc, argv, "-coarse", "on");
+  if (coarse != "on" && coarse != "off") {
+    print_error("-coarse must be on or off, got '%s'.\n", coarse.c_str());
+    return false;
+  }
+  o.coarse = coarse == "on";
   if (!parseInteger(argc, argv, "-coherence", o.coherence) || o.coherence < 0 ||
       o.coherence > 1000) {
     print_error("-coherence must be a whole number in [0, 1000].\n");
@@ -957,6 +967,7 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
   astar.setVisibilityModel(o.model);
   astar.setCoherenceSweeps(static_cast<std::size_t>(o.coherence));
   astar.setInsideTest(o.inside);
+  astar.setCoarseCandidates(o.coarse);
   astar.setStart(o.start == "surface" ? pcl_astar::core::Start::Surface
                  : o.start == "deep"  ? pcl_astar::core::Start::Deep
                                       : pcl_astar::core::Start::Medial);
@@ -1182,6 +1193,7 @@ jsonParameters(const Options& o)
   js << std::setprecision(10);
   js << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
      << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
+     << ", \"coarse_candidates\": " << (o.coarse ? "true" : "false")
      << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
      << ", \"refine_seconds\": " << o.refine_seconds << ", \"expand\": \"" << o.expand
      << "\", \"c\": " << o.c << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed
@@ -1256,6 +1268,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << jsonParameters(o)
      << "  \"seed\": " << o.seed << ",\n"
      << "  \"queries\": " << stats.queries << ",\n"
+     << "  \"coarse_queries\": " << stats.coarse_queries << ",\n"
      << "  \"kernels\": " << stats.kernels << ",\n"
      << "  \"kernel_failures\": " << stats.kernel_failures << ",\n"
      << "  \"seconds\": {\"load\": " << in.seconds << ", \"epsilon\": "

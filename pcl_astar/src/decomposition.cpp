@@ -106,6 +106,10 @@ DecompositionOptions::validate() const
 
 namespace {
 using Clock = std::chrono::steady_clock;
+/** The coarse discs of the expansion scores: every kCoarseStep-th point, from this many points
+ * on (below, a query is cheap enough as it is). */
+constexpr std::size_t kCoarseStep = 4;
+constexpr std::size_t kCoarseMinPoints = 8192;
 
 /** This thread's index in the current parallel region (0 outside one, or without OpenMP). */
 int
@@ -201,6 +205,11 @@ struct Geometry<D, true> {
   static constexpr bool kSupported = true;
   std::unique_ptr<DiscModel<D>> disc;
   std::unique_ptr<WindingNumber<D>> winding;
+  /** Every kCoarseStep-th point in storage order (the box tree's, which keeps near points
+   * together) as discs of the same scale, so about twice as wide: the expansion candidates'
+   * scores (see StarDecomposer::evaluate). */
+  std::unique_ptr<PointData<D>> coarse_data;
+  std::unique_ptr<DiscModel<D>> coarse;
 };
 
 /** One disc query, where discs exist. */
@@ -230,11 +239,46 @@ struct DiscQueryHolder {
   {
     return false;
   }
+  bool
+  hasCoarse() const
+  {
+    return false;
+  }
+  std::size_t
+  coarseCompute(const double*)
+  {
+    return 0;
+  }
+  bool
+  coarseSees(const float*, const float*, double) const
+  {
+    return false;
+  }
 };
 template <int D>
 struct DiscQueryHolder<D, true> {
-  explicit DiscQueryHolder(const Geometry<D>& g) : q(*g.disc) {}
+  explicit DiscQueryHolder(const Geometry<D>& g) : q(*g.disc)
+  {
+    if (g.coarse)
+      coarse = std::make_unique<DiscVisibilityQuery<D>>(*g.coarse);
+  }
   DiscVisibilityQuery<D> q;
+  std::unique_ptr<DiscVisibilityQuery<D>> coarse; ///< on Geometry::coarse, when there is one
+  bool
+  hasCoarse() const
+  {
+    return coarse != nullptr;
+  }
+  std::size_t
+  coarseCompute(const double* x)
+  {
+    return coarse->compute(x);
+  }
+  bool
+  coarseSees(const float* p, const float* n, double radius) const
+  {
+    return coarse->seesPoint(p, n, radius);
+  }
   void
   setThreads(int t)
   {
@@ -262,6 +306,30 @@ struct DiscQueryHolder<D, true> {
   }
 };
 
+/** Geometry::coarse: every kCoarseStep-th point of \a data in storage order, as discs of
+ * \a full's scale sized from their own spacing, with its resolution chosen as usual (so
+ * about half \a full's). */
+template <int D>
+void
+buildCoarse(const PointData<D>& data, const DiscModel<D>& full, const DecompositionOptions& opt, int threads, Geometry<D>& geo)
+{
+  if constexpr (Geometry<D>::kSupported) {
+    const std::size_t m = data.size() / kCoarseStep;
+    std::vector<float> pos(m * D), nrm(m * D);
+    for (std::size_t k = 0; k < m; ++k) {
+      std::copy_n(data.position(k * kCoarseStep), D, pos.data() + k * D);
+      std::copy_n(data.normal(k * kCoarseStep), D, nrm.data() + k * D);
+    }
+    geo.coarse_data = std::make_unique<PointData<D>>(std::move(pos), std::move(nrm), true);
+    const Neighbours cnb = nearestNeighbours(*geo.coarse_data, 8, threads);
+    geo.coarse = std::make_unique<DiscModel<D>>(*geo.coarse_data, cnb, full.scale(),
+                                                DiscModel<D>::kDefaultNeighbour);
+    geo.coarse->setTouch(opt.disc_touch);
+  }
+  else
+    (void)data, (void)full, (void)opt, (void)threads, (void)geo;
+}
+
 /** Neighbours, discs and winding number of \a data for \a opt (what each needs and exists). */
 template <int D>
 void
@@ -286,6 +354,9 @@ buildGeometry(const PointData<D>& data,
       geo.disc = std::make_unique<DiscModel<D>>(data, nb, opt.disc_scale,
                                                 DiscModel<D>::kDefaultNeighbour);
       geo.disc->setTouch(opt.disc_touch);
+      if (opt.coarse_candidates && opt.expansion != Expansion::None && !opt.epsilon_candidates &&
+          data.size() >= kCoarseMinPoints)
+        buildCoarse(data, *geo.disc, opt, threads, geo);
     }
     if (opt.inside_test)
       geo.winding = std::make_unique<WindingNumber<D>>(data, pointAreas<D>(nb, data.size()));
@@ -364,6 +435,12 @@ struct StarDecomposer<D>::Viewer {
   nearestIsBackPoint() const
   {
     return useEps() ? eps->nearestIsBackPoint() : disc->nearestIsBackPoint();
+  }
+  /** Whether expansion candidates are scored on the coarse discs. */
+  bool
+  scoresCoarse() const
+  {
+    return !eps && disc && disc->hasCoarse();
   }
 };
 
@@ -526,6 +603,14 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
     }
     ++ran;
     Viewer& q = *queries_pool_[static_cast<std::size_t>(t)];
+    if (q.scoresCoarse()) {
+      // The coarse score: how many coarse points it sees, 0 when it loses the required point
+      // (tested as an outside point under the coarse discs, with its own radius).
+      const std::size_t size = q.disc->coarseCompute(candidates[static_cast<std::size_t>(c)].data());
+      const bool keeps = required == kNone || q.disc->coarseSees(pos_ + required * D, nrm_ + required * D, requiredRadius(required));
+      sizes[static_cast<std::size_t>(c)] = keeps ? size : 0;
+      continue;
+    }
     q.candidate = true;
     const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data());
     // A candidate that lost the point the guard must keep, or that is outside the shape (its
@@ -542,8 +627,65 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
     }
     q.candidate = false;
   }
-  queries_ += ran;
+  (queries_pool_[0]->scoresCoarse() ? coarse_queries_ : queries_) += ran;
   refused_outside_ += refused;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::coarseMove(const std::vector<std::array<double, D>>& candidates,
+                              const std::vector<std::size_t>& sizes,
+                              std::size_t required,
+                              std::array<double, D>& x,
+                              std::vector<std::uint32_t>& v,
+                              std::size_t& coarse_now)
+{
+  // The candidates scored above the guard's own coarse score, best first (ties: lower index);
+  // the first two are queried on the full model, the first that sees more, keeps the required
+  // point and has no back point nearest is taken.
+  std::vector<std::size_t> order;
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    if (sizes[c] > coarse_now)
+      order.push_back(c);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sizes[a] > sizes[b]; });
+  std::vector<std::uint32_t> w;
+  for (std::size_t k = 0; k < std::min<std::size_t>(2, order.size()); ++k) {
+    const std::size_t c = order[k];
+    visibleSet(candidates[c].data(), w);
+    const bool keeps = required == kNone || std::binary_search(w.begin(), w.end(), static_cast<std::uint32_t>(required));
+    if (keeps && !queries_pool_[0]->nearestIsBackPoint() && w.size() > v.size()) {
+      x = candidates[c];
+      v.swap(w);
+      coarse_now = sizes[c];
+      return true;
+    }
+  }
+  return false;
+}
+
+template <int D>
+double
+StarDecomposer<D>::requiredRadius(std::size_t i) const
+{
+  if constexpr (Geometry<D>::kSupported) {
+    const Neighbours& nb = models_->nb;
+    const auto& disc = models_->geo.disc;
+    if (!disc || nb.count == 0)
+      return 0.0;
+    return disc->scale() * nb.kth(i, std::min<std::size_t>(DiscModel<D>::kDefaultNeighbour, nb.count));
+  }
+  else {
+    (void)i;
+    return 0.0;
+  }
+}
+
+template <int D>
+std::size_t
+StarDecomposer<D>::coarseSize(const double* x)
+{
+  ++coarse_queries_;
+  return queries_pool_[0]->disc->coarseCompute(x);
 }
 
 template <int D>
@@ -591,6 +733,9 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
   const double min_gain = static_cast<double>(data_.size()) / opt_.c;
   std::vector<std::array<double, D>> candidates;
   std::vector<std::size_t> sizes;
+  // With coarse scores: the guard's own coarse score, and its set's size.
+  std::size_t coarse_now = queries_pool_[0]->scoresCoarse() ? coarseSize(x.data()) : 0;
+  std::size_t current_size = v.size();
   for (std::size_t round = 0; round < opt_.max_rounds; ++round) {
     const Kernel<D> k =
         computeKernel<D>(pos_, nrm_, v, x.data(), clip_lo_.data(), clip_hi_.data());
@@ -601,6 +746,16 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
     }
     kernelCandidates(k, rng, candidates);
     evaluate(candidates, required, sizes);
+    if (queries_pool_[0]->scoresCoarse()) {
+      if (!coarseMove(candidates, sizes, required, x, v, coarse_now))
+        return;
+      ++rounds_;
+      const double gain = static_cast<double>(v.size()) - static_cast<double>(current_size);
+      current_size = v.size();
+      if (opt_.expansion == Expansion::Limited && !(gain > min_gain))
+        return;
+      continue;
+    }
     std::size_t best = 0;
     for (std::size_t c = 1; c < candidates.size(); ++c)
       if (sizes[c] > sizes[best])
@@ -706,6 +861,7 @@ StarDecomposer<D>::run()
     lowerBound(r);
   r.seconds_lower_bound = since(t0);
   r.queries = queries_;
+  r.coarse_queries = coarse_queries_;
   r.kernels = kernels_;
   r.kernel_failures = kernel_failures_;
   r.expansion_rounds = rounds_;

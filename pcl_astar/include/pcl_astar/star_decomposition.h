@@ -31,6 +31,7 @@ struct StarDecompositionStatistics {
   std::size_t unguardable = 0;      ///< seeds not seen from their usual start just inside them
   std::size_t lower_bound = 0;      ///< greedy lower bound on the guards (0: not computed)
   std::size_t queries = 0;          ///< visibility queries run
+  std::size_t coarse_queries = 0;   ///< expansion candidates scored on the coarse discs
   std::size_t kernels = 0;          ///< kernels computed
   std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
   std::size_t expansion_rounds = 0; ///< rounds that moved a guard
@@ -298,6 +299,20 @@ public:
   {
     return params_.epsilon_candidates;
   }
+  /** \brief With disc visibility and expansion, from 8192 points on, score expansion candidates
+   * on coarse discs (every 4th point) and query only the best ones on the full model (default
+   * on: pcl_astar::core::DecompositionOptions::coarse_candidates). */
+  void
+  setCoarseCandidates(bool on)
+  {
+    params_.coarse_candidates = on;
+  }
+  /** Whether expansion candidates are scored on coarse discs. */
+  bool
+  getCoarseCandidates() const
+  {
+    return params_.coarse_candidates;
+  }
   /** \brief Refuse guards the winding number puts outside the shape (default on). */
   void
   setInsideTest(bool on)
@@ -522,6 +537,7 @@ private:
     bool inside_test = true;
     std::size_t coherence_sweeps = 8;
     bool epsilon_candidates = false;
+    bool coarse_candidates = true;
     pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
     pcl_astar::core::Refinement refinement = pcl_astar::core::Refinement::Cover;
     std::size_t pool_size = 0;

@@ -95,6 +95,14 @@ struct DecompositionOptions {
    * components were less truly seen (horse 0.07 against 0.97, one guard outside the mesh);
    * docs/benchmarks.md. */
   bool epsilon_candidates = false;
+  /** With disc visibility and expansion, from 8192 points on: score expansion candidates on a
+   * coarse disc model (every 4th point in the box tree's order, discs of the same scale sized
+   * from their own spacing, so about twice as wide, and a cube map about half as fine: about a
+   * quarter of a query's cost), then query the best-scored one (the second best too, when the
+   * best fails) on the full model and move there only if it sees more than the guard does now,
+   * still sees the seed and has no back point nearest. Sets, coverage and assignment stay on
+   * the full model. */
+  bool coarse_candidates = true;
   /** Refuse starts that the winding number (WindingNumber) puts outside the shape, and
    * expansion moves it does not put inside (outside, or too near the surface to tell). Needs
    * D = 2 or 3 and PointData with its box tree; ignored otherwise, and for points that do not
@@ -191,7 +199,8 @@ struct DecompositionResult {
   std::size_t lower_bound = 0;
   /** The lower bound's witnesses: points no two of which one guard sees. */
   std::vector<std::uint32_t> lower_bound_points;
-  std::size_t queries = 0;          ///< visibility queries run
+  std::size_t queries = 0;          ///< visibility queries run (on the full model)
+  std::size_t coarse_queries = 0;   ///< expansion scores on the coarse discs (coarse_candidates)
   std::size_t kernels = 0;          ///< kernels computed
   std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
   std::size_t expansion_rounds = 0; ///< rounds that moved a guard
@@ -427,7 +436,24 @@ private:
   std::vector<ThreadBest> thread_best_;
   std::array<double, D> lo_{}, hi_{}, clip_lo_{}, clip_hi_{};
   double diagonal_ = 0.0;
-  std::size_t queries_ = 0, kernels_ = 0, kernel_failures_ = 0, rounds_ = 0;
+  std::size_t queries_ = 0, kernels_ = 0, kernel_failures_ = 0, rounds_ = 0, coarse_queries_ = 0;
+  /** The full model's disc radius of input point \a i (0 without discs). */
+  double
+  requiredRadius(std::size_t i) const;
+  /** One coarse query of the main thread at \a x: the coarse points it sees. */
+  std::size_t
+  coarseSize(const double* x);
+  /** After evaluate() scored \a candidates on the coarse discs: the best one (the second best
+   * too, when the best fails) queried on the full model; moves (x, v) there, and sets
+   * \a coarse_now to its score, when it sees more than v, keeps \a required and has no back
+   * point nearest. False when no move was made. */
+  bool
+  coarseMove(const std::vector<std::array<double, D>>& candidates,
+             const std::vector<std::size_t>& sizes,
+             std::size_t required,
+             std::array<double, D>& x,
+             std::vector<std::uint32_t>& v,
+             std::size_t& coarse_now);
   // Positions and normals in input order: PointData's own arrays without a tree, else a copy
   // (the tree stores them in its order).
   const float* pos_ = nullptr;

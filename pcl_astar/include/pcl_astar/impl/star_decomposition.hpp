@@ -158,6 +158,7 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.inside_test = params_.inside_test;
   opt.coherence_sweeps = params_.coherence_sweeps;
   opt.epsilon_candidates = params_.epsilon_candidates;
+  opt.coarse_candidates = params_.coarse_candidates;
   opt.start = params_.start;
   opt.refinement = params_.refinement;
   opt.pool_size = params_.pool_size;
@@ -355,6 +356,7 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   stats_.unguardable = r.unguardable;
   stats_.lower_bound = r.lower_bound;
   stats_.queries = r.queries;
+  stats_.coarse_queries = r.coarse_queries;
   stats_.kernels = r.kernels;
   stats_.kernel_failures = r.kernel_failures;
   stats_.expansion_rounds = r.expansion_rounds;
