@@ -266,12 +266,20 @@ TEST(Refinement, TimeBudgetAndPoolSizeBoundThePool)
   DecompositionOptions opt;
   opt.pool_size = 40;
   const auto sized = decompose(s, opt);
-  EXPECT_LE(sized.pool, 40u);
-  EXPECT_GT(sized.pool, 0u);
+  EXPECT_LE(sized.pool_scored, 40u);
+  EXPECT_GT(sized.pool_scored, 0u);
+  EXPECT_LE(sized.pool, sized.pool_scored); // (only the coarse covers' picks get full sets)
+  opt.coarse_candidates = false;
+  const auto full = decompose(s, opt);
+  EXPECT_LE(full.pool, 40u);
+  EXPECT_GT(full.pool, 0u);
+  EXPECT_EQ(full.pool, full.pool_scored);
+  opt.coarse_candidates = true;
   // A budget already spent when pooling starts: no pool, the loop's guards covered and pruned.
   opt.refine_seconds = 1e-12;
   const auto hurried = decompose(s, opt);
   EXPECT_EQ(hurried.pool, 0u);
+  EXPECT_EQ(hurried.pool_scored, 0u);
   EXPECT_EQ(hurried.covered, s.size());
   EXPECT_LE(hurried.guards.size(), hurried.guards_placed);
   // The automatic size: 256 up to 100,000 points, fewer above, at least 16.

@@ -1029,9 +1029,13 @@ decompose(const Options& o, const Prepared& p, Result& r)
                          .c_str(),
                st.coherence, st.relabelled, o.coherence);
   if (o.refine != "none")
-    print_info("%s refinement (%zu guards placed, %zu pool candidates, no cover from them below "
-               "%zu, %.3f s); ",
-               o.refine.c_str(), st.guards_placed, st.pool, st.pool_bound, st.seconds_refine);
+    print_info("%s refinement (%zu guards placed, %zu pool candidates%s, no cover from them "
+               "below %zu, %.3f s); ",
+               o.refine.c_str(), st.guards_placed, st.pool,
+               st.pool_scored == st.pool
+                   ? ""
+                   : (" picked from " + std::to_string(st.pool_scored) + " scored on coarse discs").c_str(),
+               st.pool_bound, st.seconds_refine);
   if (astar.usesEpsilon())
     print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
                r.eps_fallback ? " (fallback: too few points to estimate it)"
@@ -1176,6 +1180,7 @@ jsonGuardsAndBounds(const Result& r)
         "model (Lien 2007, Section 7): an estimate, not a proof, and never an optimum\",\n"
      << "  \"guards_placed\": " << stats.guards_placed << ",\n"
      << "  \"pool_candidates\": " << stats.pool << ",\n"
+     << "  \"pool_candidates_scored\": " << stats.pool_scored << ",\n"
      << "  \"pool_bound\": " << stats.pool_bound << ",\n"
      << "  \"pool_bound_kind\": \"no cover drawn from the refinement's candidates (the loop's "
         "guards and the pool) has fewer guards, under the visibility model; not a bound over "

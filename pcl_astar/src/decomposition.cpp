@@ -254,6 +254,11 @@ struct DiscQueryHolder {
   {
     return false;
   }
+  std::vector<std::uint32_t>
+  coarseIndices() const
+  {
+    return {};
+  }
 };
 template <int D>
 struct DiscQueryHolder<D, true> {
@@ -278,6 +283,11 @@ struct DiscQueryHolder<D, true> {
   coarseSees(const float* p, const float* n, double radius) const
   {
     return coarse->seesPoint(p, n, radius);
+  }
+  std::vector<std::uint32_t>
+  coarseIndices() const
+  {
+    return coarse->visibleIndices();
   }
   void
   setThreads(int t)
@@ -1051,21 +1061,26 @@ StarDecomposer<D>::closestLabels(DecompositionResult<D>& r) const
 }
 
 template <int D>
-void
+std::size_t
 StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
                                   std::vector<std::vector<std::uint32_t>>& sets,
+                                  const std::vector<std::uint8_t>& need,
                                   Clock::time_point t0)
 {
   // poolSizeFor(n) sample points spread evenly along the box tree's order (which keeps near points
   // together), the same for every seed: the pool, and so the cover, depends on the seed only
   // through the loop's guards. In batches of a few per thread, so that a time budget can stop
-  // between them.
+  // between them. With coarse discs the pool is scored on them first (pickFromCoarse).
   const std::size_t n = data_.size(), m = std::min(n, opt_.poolSizeFor(n));
+  const bool coarse = queries_pool_[0]->scoresCoarse();
   std::vector<std::uint32_t> pts(m);
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t at = (2 * k + 1) * n / (2 * m); // the middle of the k-th stretch
     pts[k] = static_cast<std::uint32_t>(data_.hasTree() ? data_.originalIndex(at) : at);
   }
+  std::vector<std::array<double, D>> px;
+  std::vector<std::vector<std::uint32_t>> pv;
+  std::vector<std::uint32_t> pp; // each candidate's sample point
   const std::size_t batch = 8 * static_cast<std::size_t>(threads_);
   for (std::size_t b0 = 0; b0 < m; b0 += batch) {
     if (opt_.refine_seconds > 0.0 && since(t0) > opt_.refine_seconds)
@@ -1085,19 +1100,105 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
         if (!medialPoint(p, x[c], scratch) || outside(x[c].data(), true))
           continue; // (medialPoint needs a closed surface: outside() then asks the winding number)
         Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
-        q.compute(x[c].data());
         ++ran;
-        v[c] = q.visibleIndices();
-        ok[c] = seesSeed(q, p, v[c]);
+        if (coarse) {
+          q.disc->coarseCompute(x[c].data());
+          v[c] = q.disc->coarseIndices();
+          ok[c] = q.disc->coarseSees(pos_ + std::size_t(p) * D, nrm_ + std::size_t(p) * D, requiredRadius(p));
+        }
+        else {
+          q.compute(x[c].data());
+          v[c] = q.visibleIndices();
+          ok[c] = seesSeed(q, p, v[c]);
+        }
       }
     }
-    queries_ += ran;
+    (coarse ? coarse_queries_ : queries_) += ran;
     for (std::size_t c = 0; c < b1 - b0; ++c)
       if (ok[c]) {
-        where.push_back(x[c]);
-        sets.push_back(std::move(v[c]));
+        px.push_back(x[c]);
+        pv.push_back(std::move(v[c]));
+        pp.push_back(pts[b0 + c]);
       }
   }
+  const std::size_t scored = px.size();
+  if (coarse)
+    pickFromCoarse(sets, need, px, pv, pp);
+  for (std::size_t c = 0; c < px.size(); ++c) {
+    where.push_back(px[c]);
+    sets.push_back(std::move(pv[c]));
+  }
+  return scored;
+}
+
+template <int D>
+void
+StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets,
+                                  const std::vector<std::uint8_t>& need,
+                                  std::vector<std::array<double, D>>& px,
+                                  std::vector<std::vector<std::uint32_t>>& pv,
+                                  std::vector<std::uint32_t>& pp)
+{
+  // The cover (greedy, then the swaps) on the coarse points, from the loop's guards (their full
+  // sets restricted to the coarse points) and the pool's coarse sets; the pool candidates it
+  // chooses are then queried on the full model, and only those stay in the pool.
+  const std::size_t n = data_.size(), m = n / kCoarseStep, placed = guard_sets.size();
+  std::vector<std::int32_t> coarse_of(n, -1);
+  for (std::size_t k = 0; k < m; ++k)
+    coarse_of[data_.originalIndex(k * kCoarseStep)] = static_cast<std::int32_t>(k);
+  std::vector<std::vector<std::uint32_t>> cs(placed);
+  for (std::size_t g = 0; g < placed; ++g) {
+    for (const std::uint32_t i : guard_sets[g])
+      if (coarse_of[i] >= 0)
+        cs[g].push_back(static_cast<std::uint32_t>(coarse_of[i]));
+    std::sort(cs[g].begin(), cs[g].end());
+  }
+  for (auto& v : pv)
+    cs.push_back(std::move(v));
+  std::vector<std::uint8_t> cneed(m, 0);
+  for (std::size_t k = 0; k < m; ++k)
+    cneed[k] = need[data_.originalIndex(k * kCoarseStep)];
+  // Six covers, each without the candidates the ones before picked, so that the full cover
+  // still has a choice (seed 1: one cover's picks alone cost horse 4 and skull 9 more guards,
+  // three covers' david 3 and horse 2; six covers' 0 to 1).
+  std::vector<std::size_t> picked;
+  constexpr int kRounds = 6;
+  for (int round = 0; round < kRounds; ++round) {
+    std::size_t before = picked.size();
+    for (const std::size_t c : swapPairs(cs, greedyCover(cs, m, cneed), m, cneed))
+      if (c >= placed)
+        picked.push_back(c - placed);
+    for (std::size_t k = before; k < picked.size(); ++k)
+      cs[placed + picked[k]].clear();
+    if (picked.size() == before)
+      break;
+  }
+  std::sort(picked.begin(), picked.end());
+  // The picked candidates on the full model, in parallel; kept when they see their sample.
+  const auto count = static_cast<std::int64_t>(picked.size());
+  std::vector<std::vector<std::uint32_t>> full(picked.size());
+  std::vector<std::uint8_t> ok(picked.size(), 0);
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (threads_ > 1 && count > 1)
+  for (std::int64_t k = 0; k < count; ++k) {
+    const std::size_t c = picked[static_cast<std::size_t>(k)];
+    Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
+    q.compute(px[c].data());
+    full[static_cast<std::size_t>(k)] = q.visibleIndices();
+    ok[static_cast<std::size_t>(k)] = seesSeed(q, pp[c], full[static_cast<std::size_t>(k)]);
+  }
+  queries_ += picked.size();
+  std::vector<std::array<double, D>> kx;
+  std::vector<std::vector<std::uint32_t>> kv;
+  std::vector<std::uint32_t> kp;
+  for (std::size_t k = 0; k < picked.size(); ++k)
+    if (ok[k]) {
+      kx.push_back(px[picked[k]]);
+      kv.push_back(std::move(full[k]));
+      kp.push_back(pp[picked[k]]);
+    }
+  px.swap(kx);
+  pv.swap(kv);
+  pp.swap(kp);
 }
 
 template <int D>
@@ -1119,7 +1220,7 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   for (std::size_t g = 0; g < placed; ++g)
     chosen[g] = g;
   if (opt_.refinement == Refinement::Cover && models_->closed)
-    poolCandidates(where, sets, t0);
+    r.pool_scored = poolCandidates(where, sets, need, t0);
   r.pool = where.size() - placed;
   std::vector<std::uint8_t> untrusted(where.size(), 0);
   if constexpr (Geometry<D>::kSupported) {

@@ -43,8 +43,11 @@ struct StarDecompositionStatistics {
   double seconds_refine = 0.0;      ///< the refinement (pool, cover, prune)
   /** Guards the loop placed, before the refinement removed any. */
   std::size_t guards_placed = 0;
-  /** Pool candidates the cover refinement evaluated (besides the loop's guards). */
+  /** Pool candidates the cover refinement evaluated on the full model (besides the loop's
+   * guards): with coarse discs, those their covers picked. */
   std::size_t pool = 0;
+  /** Pool candidates evaluated at all (with coarse discs, scored on them). */
+  std::size_t pool_scored = 0;
   /** Lower bound on any cover drawn from the refinement's candidates (0: no refinement). */
   std::size_t pool_bound = 0;
   /** Guards the winding number puts outside the shape. */

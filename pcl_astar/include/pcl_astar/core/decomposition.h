@@ -188,8 +188,12 @@ struct DecompositionResult {
   std::size_t unguardable = 0;
   /** Guards the loop placed, before the refinement. */
   std::size_t guards_placed = 0;
-  /** Pool candidates whose visible sets the cover refinement computed (besides the guards). */
+  /** Pool candidates whose visible sets the cover refinement computed on the full model (besides
+   * the guards): with coarse discs, those the coarse covers picked. */
   std::size_t pool = 0;
+  /** Pool candidates evaluated at all (with coarse discs, scored on them), at most the pool
+   * size. */
+  std::size_t pool_scored = 0;
   /** With a refinement: a lower bound on any cover drawn from the refinement's candidates (the
    * loop's guards, and the cover's pool), under the visibility model (packingBound). A bound
    * relative to that pool, not to every location in the shape; 0 without a refinement. */
@@ -340,11 +344,23 @@ private:
    * most 16 queries); its visible set in \a v. False when none was found. */
   bool
   relocate(const std::vector<std::uint32_t>& keep, std::array<double, D>& x, std::vector<std::uint32_t>& v);
-  /** The pool of the cover: medial points of random samples and their visible sets. */
-  void
+  /** The pool of the cover: medial points of samples spread along the tree and their visible
+   * sets, appended to \a where and \a sets (the loop's guards, \a need the points to cover);
+   * returns how many candidates were evaluated (with coarse discs, scored before the pick). */
+  std::size_t
   poolCandidates(std::vector<std::array<double, D>>& where,
                  std::vector<std::vector<std::uint32_t>>& sets,
+                 const std::vector<std::uint8_t>& need,
                  std::chrono::steady_clock::time_point t0);
+  /** With coarse discs: of the pool candidates \a px (coarse sets \a pv, sample points \a pp),
+   * keeps only those a cover of the coarse points chooses beside the loop's guards
+   * (\a guard_sets), with their sets recomputed on the full model (and seeing their sample). */
+  void
+  pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets,
+                 const std::vector<std::uint8_t>& need,
+                 std::vector<std::array<double, D>>& px,
+                 std::vector<std::vector<std::uint32_t>>& pv,
+                 std::vector<std::uint32_t>& pp);
   /** Every point's label: the closest guard of \a r that sees it (ties: the lower guard). */
   void
   closestLabels(DecompositionResult<D>& r) const;

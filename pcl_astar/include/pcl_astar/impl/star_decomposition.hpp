@@ -366,6 +366,7 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   stats_.seconds_refine = r.seconds_refine;
   stats_.guards_placed = r.guards_placed;
   stats_.pool = r.pool;
+  stats_.pool_scored = r.pool_scored;
   stats_.pool_bound = r.pool_bound;
   stats_.guards_outside = r.guards_outside;
   stats_.guards_undecided = r.guards_undecided;
