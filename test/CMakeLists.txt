@@ -36,6 +36,7 @@ pcl_astar_add_test(test_pipeline pcl_astar::pcl_astar test_pipeline.cpp)
 pcl_astar_add_test(test_epsilon_visibility_filter pcl_astar::pcl_astar_io
   test_epsilon_visibility_filter.cpp)
 pcl_astar_add_test(test_io pcl_astar::pcl_astar_io test_io.cpp)
+pcl_astar_add_test(test_shared_models pcl_astar::pcl_astar_io test_shared_models.cpp)
 
 if(PCL_ASTAR_BUILD_TOOLS)
   pcl_astar_add_test(test_tools pcl_astar::pcl_astar_io test_tools.cpp)

@@ -72,9 +72,11 @@ printHelp(const char* prog)
   print_info("    -visibility m      disc | epsilon: disc (splat) visibility, each point an\n"
              "                       oriented disc sized from its neighbours, measured closer\n"
              "                       to exact visibility; epsilon: the paper's    (default: disc)\n");
-  print_info("    -coherence n       sweeps relabelling each point by its neighbours' majority\n"
-             "                       among the guards that see it; 0 = the paper's closest\n"
-             "                       guard that sees it                     (default: 8)\n");
+  print_info("    -coherence n       components grown from their guards through the points\n"
+             "                       they see, unreached pockets bridged, then n sweeps moving\n"
+             "                       stray pieces to a neighbouring component whose guard sees\n"
+             "                       them; 0 = the paper's closest guard that sees each point\n"
+             "                                                             (default: 8)\n");
   print_info("    -inside on|off     refuse guards the winding number puts outside a closed\n"
              "                       surface                                (default: on)\n");
   print_info("    -coarse on|off     score expansion candidates on coarse discs (every 4th\n"

@@ -110,6 +110,11 @@ using Clock = std::chrono::steady_clock;
  * on (below, a query is cheap enough as it is). */
 constexpr std::size_t kCoarseStep = 4;
 constexpr std::size_t kCoarseMinPoints = 8192;
+/** Coherence: rounds of pocket bridging, and the breadth-first search's limit per pocket point. */
+constexpr std::size_t kBridgeRounds = 4;
+constexpr std::size_t kBridgeVisits = 64;
+constexpr std::size_t kBridgeHops = 3;
+constexpr std::size_t kBridgeRetries = 8;
 
 /** This thread's index in the current parallel region (0 outside one, or without OpenMP). */
 int
@@ -194,6 +199,234 @@ mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::ve
     }
   return labelled ? static_cast<double>(count) / static_cast<double>(labelled) : 1.0;
 }
+
+/** Labels grown over the k-NN graph from many fronts at once, nearest first, each front only
+ * through the points its guard sees (Dijkstra; ties to the lower guard). \a start and \a seers:
+ * per point, the guards that see it (ascending), as compressed rows. */
+class Fronts {
+public:
+  Fronts(const Neighbours& nb, const std::vector<std::uint32_t>& start, const std::vector<std::int32_t>& seers)
+  : grown(start.size() - 1, -1), nb_(nb), start_(start), seers_(seers), prev_(start.size() - 1, {0u, 0u}), reached_(start.size() - 1, 0), blocked_(start.size() - 1, 0)
+  {}
+
+  /** A front of guard \a g at point \a i. */
+  void
+  seed(std::int32_t g, std::uint32_t i)
+  {
+    heap_.emplace(0.f, g, i);
+  }
+
+  /** Every front grown until none can take another point. */
+  void
+  grow()
+  {
+    while (!heap_.empty()) {
+      const auto [d, g, i] = heap_.top();
+      heap_.pop();
+      if (grown[i] < 0)
+        claim(g, i, d);
+    }
+  }
+
+  /** Each pocket of unreached points (a k-NN-connected piece of them) is joined to the points
+   * of the guard that sees most of it, by the shortest chain of neighbours that guard sees
+   * (breadth first, at most kBridgeVisits points searched per pocket point); the chain takes
+   * the guard's label and its front. Returns how many pockets were bridged. */
+  std::size_t
+  bridge(std::size_t guards)
+  {
+    std::vector<std::uint32_t> votes(guards, 0);
+    std::size_t bridged = 0;
+    for (const auto& pocket : unreachedPieces()) {
+      for (const std::int32_t h : seersByVotes(pocket, votes))
+        if (chainTo(h, pocket)) {
+          ++bridged;
+          break;
+        }
+    }
+    return bridged;
+  }
+
+  std::vector<std::int32_t> grown; ///< per point, the guard whose front took it, or -1
+
+private:
+  using Item = std::tuple<float, std::int32_t, std::uint32_t>; // distance, guard, point
+
+  bool
+  sees(std::int32_t g, std::uint32_t i) const
+  {
+    return std::binary_search(seers_.begin() + start_[i], seers_.begin() + start_[i + 1], g);
+  }
+
+  void
+  claim(std::int32_t g, std::uint32_t i, float d)
+  {
+    grown[i] = g;
+    const std::size_t k = nb_.count;
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::uint32_t o = nb_.index[i * k + j];
+      if (grown[o] < 0 && sees(g, o))
+        heap_.emplace(d + nb_.distance[i * k + j], g, o);
+    }
+  }
+
+  /** The guards that see any of \a points, the one that sees most first (the lower on a tie);
+   * \a votes: zeros per guard, left so. */
+  std::vector<std::int32_t>
+  seersByVotes(const std::vector<std::uint32_t>& points, std::vector<std::uint32_t>& votes) const
+  {
+    std::vector<std::int32_t> guards;
+    for (const std::uint32_t i : points)
+      for (std::uint32_t s = start_[i]; s < start_[i + 1]; ++s)
+        if (votes[static_cast<std::size_t>(seers_[s])]++ == 0)
+          guards.push_back(seers_[s]);
+    std::sort(guards.begin(), guards.end(), [&](std::int32_t a, std::int32_t b) {
+      const std::uint32_t va = votes[static_cast<std::size_t>(a)], vb = votes[static_cast<std::size_t>(b)];
+      return va != vb ? va > vb : a < b;
+    });
+    for (const std::int32_t g : guards)
+      votes[static_cast<std::size_t>(g)] = 0;
+    return guards;
+  }
+
+  /** Whether taking point \a c from its label leaves its neighbours of that label connected
+   * nearby (through at most kBridgeHops neighbour steps among points of that label, out of \a c). */
+  bool
+  removable(std::uint32_t c)
+  {
+    const std::size_t k = nb_.count;
+    const std::int32_t g = grown[c];
+    std::vector<std::uint32_t>& near = near_;
+    near.clear();
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::uint32_t o = nb_.index[c * k + j];
+      if (grown[o] == g && o != c)
+        near.push_back(o);
+    }
+    if (near.size() < 2)
+      return true;
+    // Breadth first from one of them; the stamp marks the points reached in this call.
+    ++stamp_;
+    std::vector<std::pair<std::uint32_t, std::size_t>>& reach = reach_; // point, steps
+    reach.assign(1, {near[0], 0});
+    reached_[near[0]] = stamp_;
+    for (std::size_t q = 0; q < reach.size(); ++q) {
+      const auto [i, steps] = reach[q];
+      for (std::size_t j = 0; steps < kBridgeHops && j < k; ++j) {
+        const std::uint32_t o = nb_.index[i * k + j];
+        if (o != c && grown[o] == g && reached_[o] != stamp_) {
+          reached_[o] = stamp_;
+          reach.emplace_back(o, steps + 1);
+        }
+      }
+    }
+    return std::all_of(near.begin(), near.end(), [&](std::uint32_t o) { return reached_[o] == stamp_; });
+  }
+
+  /** The k-NN-connected pieces of the unreached points, each ascending, by lowest point. */
+  std::vector<std::vector<std::uint32_t>>
+  unreachedPieces() const
+  {
+    const std::size_t n = grown.size(), k = nb_.count;
+    std::vector<std::uint32_t> parent(n);
+    for (std::size_t i = 0; i < n; ++i)
+      parent[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; grown[i] < 0 && j < k; ++j) {
+        const std::uint32_t o = nb_.index[i * k + j];
+        if (grown[o] < 0) {
+          const std::uint32_t a = findRoot(parent, static_cast<std::uint32_t>(i)), b = findRoot(parent, o);
+          if (a != b)
+            parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+    std::vector<std::vector<std::uint32_t>> pieces;
+    std::vector<std::int64_t> piece_of(n, -1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (grown[i] < 0 && start_[i + 1] > start_[i]) {
+        const std::uint32_t root = findRoot(parent, static_cast<std::uint32_t>(i));
+        if (piece_of[root] < 0) {
+          piece_of[root] = static_cast<std::int64_t>(pieces.size());
+          pieces.emplace_back();
+        }
+        pieces[static_cast<std::size_t>(piece_of[root])].push_back(static_cast<std::uint32_t>(i));
+      }
+    return pieces;
+  }
+
+  /** The shortest chain from \a pocket to a point labelled \a h through points \a h sees,
+   * claimed for \a h; false when there is none within the search limit. */
+  bool
+  chainTo(std::int32_t h, const std::vector<std::uint32_t>& pocket)
+  {
+    // A chain through a point whose taking would split its label there is searched again
+    // with that point blocked.
+    const std::uint32_t attempt = ++stamp_;
+    for (std::size_t retry = 0; retry < kBridgeRetries; ++retry) {
+      const std::int64_t found = shortestChain(h, pocket, attempt);
+      if (found < 0)
+        return false;
+      bool whole = true;
+      for (std::uint32_t c = prev_[static_cast<std::size_t>(found)].second;; c = prev_[c].second) {
+        if (grown[c] >= 0 && !removable(c)) {
+          blocked_[c] = attempt;
+          whole = false;
+        }
+        if (prev_[c].second == c)
+          break;
+      }
+      if (!whole)
+        continue;
+      for (std::uint32_t c = prev_[static_cast<std::size_t>(found)].second;; c = prev_[c].second) {
+        claim(h, c, 0.f);
+        if (prev_[c].second == c)
+          break;
+      }
+      return true;
+    }
+    return false;
+  }
+
+  /** Breadth first from the points of \a pocket that \a h sees, through points \a h sees and
+   * not blocked in \a attempt, to the first point labelled \a h (returned; -1: none within
+   * the limit). prev_ then leads back from it to the pocket. */
+  std::int64_t
+  shortestChain(std::int32_t h, const std::vector<std::uint32_t>& pocket, std::uint32_t attempt)
+  {
+    const std::size_t k = nb_.count, limit = kBridgeVisits * pocket.size();
+    const std::uint32_t search = ++stamp_;
+    std::vector<std::uint32_t>& queue = queue_;
+    queue.clear();
+    for (const std::uint32_t i : pocket)
+      if (sees(h, i)) {
+        prev_[i] = {search, i};
+        queue.push_back(i);
+      }
+    for (std::size_t q = 0; q < queue.size() && queue.size() < limit; ++q)
+      for (std::size_t j = 0; j < k; ++j) {
+        const std::uint32_t o = nb_.index[queue[q] * k + j];
+        if (prev_[o].first == search || blocked_[o] == attempt || !sees(h, o))
+          continue;
+        prev_[o] = {search, queue[q]};
+        if (grown[o] == h)
+          return o;
+        queue.push_back(o);
+      }
+    return -1;
+  }
+
+  const Neighbours& nb_;
+  const std::vector<std::uint32_t>& start_;
+  const std::vector<std::int32_t>& seers_;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> prev_; // chainTo(): per point, search and predecessor
+  std::vector<std::uint32_t> near_;                      // removable(): scratch
+  std::vector<std::pair<std::uint32_t, std::size_t>> reach_;
+  std::vector<std::uint32_t> reached_; // removable(): per point, the call that reached it
+  std::vector<std::uint32_t> blocked_; // chainTo(): per point, the attempt that blocked it
+  std::vector<std::uint32_t> queue_;   // shortestChain(): scratch
+  std::uint32_t stamp_ = 0;
+};
 
 /** The disc model and the winding number, where they exist (D = 2, 3). */
 template <int D, bool = (D == 2 || D == 3)>
@@ -1379,13 +1612,10 @@ StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r,
                                   const std::vector<std::int32_t>& seers) const
 {
   // Every component grown from its guard's nearest visible point over the k-NN graph, through
-  // points the guard sees, nearest first (Dijkstra from all guards at once; ties to the lower
-  // guard): each is then one connected patch. Points no front reaches keep the closest guard
-  // that sees them.
-  const Neighbours& nb = models_->nb;
-  const std::size_t n = r.label.size(), k = nb.count;
-  using Item = std::tuple<float, std::int32_t, std::uint32_t>; // distance, guard, point
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  // points the guard sees, nearest first: each is then one connected patch. Pockets no front
+  // reaches are bridged to a guard that sees them, and the fronts grow on from the bridges.
+  // Points still unreached keep the closest guard that sees them.
+  Fronts fronts(models_->nb, start, seers);
   for (std::size_t g = 0; g < r.guards.size(); ++g) {
     double best = std::numeric_limits<double>::infinity();
     std::uint32_t at = 0;
@@ -1401,27 +1631,15 @@ StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r,
       }
     }
     if (!r.visible[g].empty())
-      heap.emplace(0.f, static_cast<std::int32_t>(g), at);
+      fronts.seed(static_cast<std::int32_t>(g), at);
   }
-  std::vector<std::int32_t> grown(n, -1);
-  auto sees = [&](std::int32_t g, std::uint32_t i) {
-    return std::binary_search(seers.begin() + start[i], seers.begin() + start[i + 1], g);
-  };
-  while (!heap.empty()) {
-    const auto [d, g, i] = heap.top();
-    heap.pop();
-    if (grown[i] >= 0)
-      continue;
-    grown[i] = g;
-    for (std::size_t j = 0; j < k; ++j) {
-      const std::uint32_t o = nb.index[i * k + j];
-      if (grown[o] < 0 && sees(g, o))
-        heap.emplace(d + nb.distance[i * k + j], g, o);
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    if (grown[i] >= 0 && grown[i] != r.label[i]) {
-      r.label[i] = grown[i];
+  fronts.grow();
+  for (std::size_t round = 0; round < kBridgeRounds && fronts.bridge(r.guards.size()) > 0; ++round)
+    fronts.grow();
+
+  for (std::size_t i = 0; i < r.label.size(); ++i)
+    if (fronts.grown[i] >= 0 && fronts.grown[i] != r.label[i]) {
+      r.label[i] = fronts.grown[i];
       ++r.relabelled;
     }
 }
@@ -1431,7 +1649,7 @@ void
 StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
 {
   // Which guards see each point (ascending), as a compressed row per point; then the
-  // components grown from their guards, the majority sweeps and the stray pieces.
+  // components grown from their guards with their pockets bridged, and the stray pieces.
   const std::size_t n = r.label.size();
   if (models_->nb.count == 0 || n == 0)
     return;
@@ -1450,57 +1668,7 @@ StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
   }
   if (opt_.coherence_sweeps > 0)
     growFromGuards(r, start, seers);
-  majoritySweeps(r, start, seers);
   strayPieceSweeps(r, start, seers);
-}
-
-template <int D>
-void
-StarDecomposer<D>::majoritySweeps(DecompositionResult<D>& r,
-                                  const std::vector<std::uint32_t>& start,
-                                  const std::vector<std::int32_t>& seers) const
-{
-  // Each sweep from the previous labels, so the order of the points does not matter: a point
-  // takes, among the guards that see it, the label most of its neighbours carry, keeping its
-  // own on a tie; ties between others go to the lower guard.
-  const Neighbours& nb = models_->nb;
-  const std::size_t n = r.label.size(), k = nb.count;
-  std::vector<std::int32_t> next(r.label);
-  for (std::size_t sweep = 0; sweep < opt_.coherence_sweeps; ++sweep) {
-    std::size_t changed = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : changed) if (threads_ > 1)
-    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
-      const auto i = static_cast<std::size_t>(is);
-      const std::int32_t own = r.label[i];
-      next[i] = own;
-      if (own < 0 || start[i + 1] - start[i] < 2)
-        continue;
-      auto votes = [&](std::int32_t g) {
-        std::size_t c = 0;
-        for (std::size_t j = 0; j < k; ++j)
-          c += r.label[nb.index[i * k + j]] == g;
-        return c;
-      };
-      std::size_t best_votes = votes(own);
-      std::int32_t best = own;
-      for (std::uint32_t s = start[i]; s < start[i + 1]; ++s) {
-        const std::int32_t g = seers[s];
-        if (g == own)
-          continue;
-        const std::size_t c = votes(g);
-        if (c > best_votes) {
-          best_votes = c;
-          best = g;
-        }
-      }
-      next[i] = best;
-      changed += best != own;
-    }
-    r.label.swap(next);
-    r.relabelled += changed;
-    if (changed == 0)
-      break;
-  }
 }
 
 template <int D>

@@ -328,8 +328,10 @@ public:
   {
     return params_.inside_test;
   }
-  /** \brief Coherence sweeps: each point takes, among the guards that see it, its neighbours'
-   * majority label (default 8; 0: the paper's closest guard that sees it). */
+  /** \brief Coherent components: above 0, components grown from their guards through the
+   * points they see, unreached pockets bridged, then at most this many sweeps moving stray
+   * pieces to a neighbouring main piece whose guard sees them (default 8; 0: the paper's
+   * closest guard that sees each point). */
   void
   setCoherenceSweeps(std::size_t sweeps)
   {

@@ -109,9 +109,11 @@ struct DecompositionOptions {
    * enclose a volume (a single view, an open sheet, a very sparse cloud: most points pushed
    * two neighbour distances inward are not decidedly inside). */
   bool inside_test = true;
-  /** Relabel each point, among the guards that see it, by the majority of its nearest
-   * neighbours, so that components are connected patches (at most this many sweeps; 0: the
-   * closest guard that sees the point, as the paper). Needs the box tree; ignored without. */
+  /** Coherent components: when above 0, each component is grown from its guard over the k-NN
+   * graph through the points its guard sees, pockets no component reaches are bridged to a
+   * guard that sees them, and then at most this many sweeps move the points of stray pieces
+   * to a neighbouring main piece whose guard sees them. 0: every point goes to the closest
+   * guard that sees it, as the paper. Needs the box tree; ignored without. */
   std::size_t coherence_sweeps = 8;
   /** Where new guards start. Deep and Medial need the winding number (inside_test, a closed
    * surface, D = 2 or 3): without it, guards start at the Surface. */
@@ -370,7 +372,8 @@ private:
          std::vector<std::uint32_t>&& v,
          RunState& state,
          DecompositionResult<D>& r) const;
-  /** Step 5a: components grown from their guards over the k-NN graph, through seen points. */
+  /** Step 5a: components grown from their guards over the k-NN graph, through seen points,
+   * and pockets of unreached points bridged to a guard that sees them. */
   void
   growFromGuards(DecompositionResult<D>& r,
                  const std::vector<std::uint32_t>& start,
@@ -378,12 +381,7 @@ private:
   /** Step 5: among the guards that see each point, the label of most of its neighbours. */
   void
   coherentLabels(DecompositionResult<D>& r) const;
-  /** Step 5b: a point takes its neighbours' majority label among the guards that see it. */
-  void
-  majoritySweeps(DecompositionResult<D>& r,
-                 const std::vector<std::uint32_t>& start,
-                 const std::vector<std::int32_t>& seers) const;
-  /** Step 5c: points outside their label's main piece join a neighbouring main piece whose
+  /** Step 5b: points outside their label's main piece join a neighbouring main piece whose
    * guard sees them; sets the coherence. */
   void
   strayPieceSweeps(DecompositionResult<D>& r,
