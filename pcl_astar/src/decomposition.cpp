@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <set>
 #include <tuple>
 #include <stdexcept>
 #include <string>
@@ -113,6 +114,7 @@ constexpr std::size_t kCoarseMinPoints = 8192;
 /** Coherence: rounds of pocket bridging, and the breadth-first search's limit per pocket point. */
 constexpr std::size_t kBridgeRounds = 4;
 constexpr std::size_t kBridgeVisits = 64;
+constexpr std::size_t kBridgeWide = 1024;
 constexpr std::size_t kBridgeHops = 3;
 constexpr std::size_t kBridgeRetries = 8;
 
@@ -230,19 +232,28 @@ public:
 
   /** Each pocket of unreached points (a k-NN-connected piece of them) is joined to the points
    * of the guard that sees most of it, by the shortest chain of neighbours that guard sees
-   * (breadth first, at most kBridgeVisits points searched per pocket point); the chain takes
-   * the guard's label and its front. Returns how many pockets were bridged. */
+   * (breadth first, at most searchBudget() points per pocket and guard); the chain takes
+   * the guard's label and its front. A pocket no chain joined is not searched again
+   * while it stays the same. Returns how many pockets were bridged. */
   std::size_t
   bridge(std::size_t guards)
   {
     std::vector<std::uint32_t> votes(guards, 0);
     std::size_t bridged = 0;
     for (const auto& pocket : unreachedPieces()) {
+      const std::pair<std::uint32_t, std::size_t> key(pocket.front(), pocket.size());
+      if (failed_.count(key) != 0)
+        continue;
+      bool joined = false;
       for (const std::int32_t h : seersByVotes(pocket, votes))
-        if (chainTo(h, pocket)) {
-          ++bridged;
+        if (std::size_t budget = searchBudget(pocket.size()); chainTo(h, pocket, budget)) {
+          joined = true;
           break;
         }
+      if (joined)
+        ++bridged;
+      else
+        failed_.insert(key);
     }
     return bridged;
   }
@@ -268,6 +279,14 @@ private:
       if (grown[o] < 0 && sees(g, o))
         heap_.emplace(d + nb_.distance[i * k + j], g, o);
     }
+  }
+
+  /** Points searched per pocket of \a size and guard: the pocket itself, then kBridgeVisits per
+   * point up to kBridgeWide points (beyond, a pocket's rim grows more slowly than its area). */
+  static std::size_t
+  searchBudget(std::size_t size)
+  {
+    return size + kBridgeVisits * std::min(size, kBridgeWide);
   }
 
   /** The guards that see any of \a points, the one that sees most first (the lower on a tie);
@@ -357,13 +376,13 @@ private:
   /** The shortest chain from \a pocket to a point labelled \a h through points \a h sees,
    * claimed for \a h; false when there is none within the search limit. */
   bool
-  chainTo(std::int32_t h, const std::vector<std::uint32_t>& pocket)
+  chainTo(std::int32_t h, const std::vector<std::uint32_t>& pocket, std::size_t& budget)
   {
     // A chain through a point whose taking would split its label there is searched again
     // with that point blocked.
     const std::uint32_t attempt = ++stamp_;
     for (std::size_t retry = 0; retry < kBridgeRetries; ++retry) {
-      const std::int64_t found = shortestChain(h, pocket, attempt);
+      const std::int64_t found = shortestChain(h, pocket, attempt, budget);
       if (found < 0)
         return false;
       bool whole = true;
@@ -391,9 +410,9 @@ private:
    * not blocked in \a attempt, to the first point labelled \a h (returned; -1: none within
    * the limit). prev_ then leads back from it to the pocket. */
   std::int64_t
-  shortestChain(std::int32_t h, const std::vector<std::uint32_t>& pocket, std::uint32_t attempt)
+  shortestChain(std::int32_t h, const std::vector<std::uint32_t>& pocket, std::uint32_t attempt, std::size_t& budget)
   {
-    const std::size_t k = nb_.count, limit = kBridgeVisits * pocket.size();
+    const std::size_t k = nb_.count;
     const std::uint32_t search = ++stamp_;
     std::vector<std::uint32_t>& queue = queue_;
     queue.clear();
@@ -402,7 +421,7 @@ private:
         prev_[i] = {search, i};
         queue.push_back(i);
       }
-    for (std::size_t q = 0; q < queue.size() && queue.size() < limit; ++q)
+    for (std::size_t q = 0; q < queue.size() && budget > 0; ++q, --budget)
       for (std::size_t j = 0; j < k; ++j) {
         const std::uint32_t o = nb_.index[queue[q] * k + j];
         if (prev_[o].first == search || blocked_[o] == attempt || !sees(h, o))
@@ -425,6 +444,7 @@ private:
   std::vector<std::uint32_t> reached_; // removable(): per point, the call that reached it
   std::vector<std::uint32_t> blocked_; // chainTo(): per point, the attempt that blocked it
   std::vector<std::uint32_t> queue_;   // shortestChain(): scratch
+  std::set<std::pair<std::uint32_t, std::size_t>> failed_; // bridge(): pockets (lowest point, size) no chain joined
   std::uint32_t stamp_ = 0;
 };
 
