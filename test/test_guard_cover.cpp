@@ -170,6 +170,38 @@ TEST(GreedyCover, SwapPairsReplacesTwoByOne)
   EXPECT_THROW(swapPairs({{0}}, {4}, 1), std::invalid_argument);
 }
 
+TEST(GreedyCover, RarityRuleTakesTheFewSeersOfAPocketFirst)
+{
+  // Points 4 and 5 are each seen by one candidate only. The plain rule takes the largest set
+  // (1) first and then needs both others; weighing points by 1 / seers takes 0 and 2, and
+  // covers with two.
+  const Sets sets = {{2, 3, 5, 6}, {0, 1, 2, 3, 6}, {0, 1, 4}};
+  EXPECT_EQ(greedyCover(sets, 7).size(), 3u);
+  auto rare = rarityGreedyCover(sets, 7);
+  std::sort(rare.begin(), rare.end());
+  EXPECT_EQ(rare, (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(smallestCover(sets, 7), (std::vector<std::size_t>{0, 2}));
+  // On random sets: the smallest cover covers everything, has no redundant member, and is no
+  // larger than either rule's own (swapped and pruned) cover.
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::size_t points = 300;
+    const Sets rs = randomSets(60, points, seed);
+    const auto best = smallestCover(rs, points);
+    EXPECT_TRUE(std::is_sorted(best.begin(), best.end()));
+    EXPECT_EQ(pruneRedundant(rs, best, points), best) << "seed " << seed;
+    for (const bool rarity : {false, true}) {
+      const auto one = rarity ? rarityGreedyCover(rs, points) : greedyCover(rs, points);
+      EXPECT_LE(best.size(), pruneRedundant(rs, swapPairs(rs, one, points), points).size());
+    }
+    const auto count = seersCount(rs, best, points);
+    for (std::size_t i = 0; i < points; ++i)
+      ASSERT_GE(count[i], 1u) << "point " << i << " uncovered, seed " << seed;
+  }
+  // Only the needed points are covered.
+  EXPECT_EQ(smallestCover({{0}, {1}}, 2, {1, 0}), (std::vector<std::size_t>{0}));
+  EXPECT_THROW(rarityGreedyCover({{3}}, 2), std::invalid_argument);
+}
+
 TEST(GreedyCover, PackingBoundIsTightOnDisjointSetsAndRejectsBadInput)
 {
   // k disjoint sets: every cover needs all k, and the bound says so.
@@ -282,9 +314,10 @@ TEST(Refinement, TimeBudgetAndPoolSizeBoundThePool)
   EXPECT_EQ(hurried.pool_scored, 0u);
   EXPECT_EQ(hurried.covered, s.size());
   EXPECT_LE(hurried.guards.size(), hurried.guards_placed);
-  // The automatic size: 256 up to 100,000 points, fewer above, at least 16.
+  // The automatic size: 512 up to 50,000 points, fewer above (256 at 100,000), at least 16.
   DecompositionOptions a;
-  EXPECT_EQ(a.poolSizeFor(50000), 256u);
+  EXPECT_EQ(a.poolSizeFor(50000), 512u);
+  EXPECT_EQ(a.poolSizeFor(100000), 256u);
   EXPECT_EQ(a.poolSizeFor(1000000), 25u);
   EXPECT_EQ(a.poolSizeFor(100000000), 16u);
   a.pool_size = 7;

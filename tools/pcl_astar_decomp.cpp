@@ -90,7 +90,7 @@ printHelp(const char* prog)
              "                       drop the redundant ones, or pool them with -pool medial\n"
              "                       candidates, cover greedily and prune (default: cover)\n");
   print_info("    -pool n            cover: medial candidates of n sample points, [0, 1e6];\n"
-             "                       0 = 256 up to 100k points, fewer above (default: 0)\n");
+             "                       0 = 512 up to 50k points, fewer above (default: 0)\n");
   print_info("    -refine-seconds s  cover: stop pooling after s seconds; 0 = no limit (a hit\n"
              "                       limit makes the result depend on the machine) (default: 0)\n");
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");

@@ -1603,7 +1603,7 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
 {
   const std::size_t n = data_.size();
   if (std::none_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; }))
-    return swapPairs(sets, greedyCover(sets, n, need), n, need);
+    return smallestCover(sets, n, need);
   // The sets of one kind are moved aside while the other is covered from, then moved back.
   std::vector<std::vector<std::uint32_t>> aside(sets.size());
   auto setAside = [&](bool kind) {
@@ -1612,7 +1612,7 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
         std::swap(aside[c], sets[c]);
   };
   setAside(true);
-  std::vector<std::size_t> chosen = swapPairs(sets, greedyCover(sets, n, need), n, need);
+  std::vector<std::size_t> chosen = smallestCover(sets, n, need);
   std::vector<std::uint8_t> rest = need;
   for (const std::size_t c : chosen)
     for (const std::uint32_t i : sets[c])

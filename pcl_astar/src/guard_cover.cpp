@@ -183,39 +183,45 @@ swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
   return chosen;
 }
 
+namespace {
+
+/** Lazy greedy cover, the gain of a candidate being the summed \a weight of its points still
+ * open (gains only fall as points get covered, so a candidate whose recomputed gain still tops
+ * the heap is the best one). Heap order: larger gain, then lower index. */
+template <typename Weight>
 std::vector<std::size_t>
-greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
-            std::size_t points,
-            const std::vector<std::uint8_t>& need)
+lazyGreedy(const std::vector<std::vector<std::uint32_t>>& sets,
+           std::size_t points,
+           const std::vector<std::uint8_t>& need,
+           Weight weight)
 {
-  checkSets(sets, points, need);
   // Points still to cover: needed and seen by some candidate.
   std::vector<std::uint8_t> open(points, 0);
   for (const auto& s : sets)
     for (const std::uint32_t i : s)
       open[i] = need.empty() || need[i];
+  using Gain = decltype(weight(std::uint32_t(0)));
   auto gain = [&](std::size_t c) {
-    std::size_t g = 0;
+    Gain g = 0;
     for (const std::uint32_t i : sets[c])
-      g += open[i];
+      if (open[i])
+        g += weight(i);
     return g;
   };
-  // Lazy greedy: gains only fall as points get covered, so a candidate whose recomputed gain
-  // still tops the heap is the best one. Heap order: larger gain, then lower index.
-  using Item = std::pair<std::size_t, std::size_t>; // gain, candidate
+  using Item = std::pair<Gain, std::size_t>; // gain, candidate
   auto worse = [](const Item& a, const Item& b) {
     return a.first != b.first ? a.first < b.first : a.second > b.second;
   };
   std::priority_queue<Item, std::vector<Item>, decltype(worse)> heap(worse);
   for (std::size_t c = 0; c < sets.size(); ++c)
-    if (const std::size_t g = gain(c); g > 0)
+    if (const Gain g = gain(c); g > 0)
       heap.emplace(g, c);
   std::vector<std::size_t> chosen;
   while (!heap.empty()) {
     const auto [stale, c] = heap.top();
     heap.pop();
-    const std::size_t g = gain(c);
-    if (g == 0)
+    const Gain g = gain(c);
+    if (g <= 0)
       continue;
     if (g < stale && !heap.empty() && worse(Item(g, c), heap.top())) {
       heap.emplace(g, c); // another may be better now
@@ -226,6 +232,47 @@ greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
       open[i] = 0;
   }
   return chosen;
+}
+
+} // namespace
+
+std::vector<std::size_t>
+greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
+            std::size_t points,
+            const std::vector<std::uint8_t>& need)
+{
+  checkSets(sets, points, need);
+  return lazyGreedy(sets, points, need, [](std::uint32_t) { return std::size_t(1); });
+}
+
+std::vector<std::size_t>
+rarityGreedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
+                  std::size_t points,
+                  const std::vector<std::uint8_t>& need)
+{
+  checkSets(sets, points, need);
+  std::vector<double> weight(points, 0.0);
+  for (const auto& s : sets)
+    for (const std::uint32_t i : s)
+      weight[i] += 1.0;
+  for (double& w : weight)
+    w = w > 0.0 ? 1.0 / w : 0.0;
+  return lazyGreedy(sets, points, need, [&](std::uint32_t i) { return weight[i]; });
+}
+
+std::vector<std::size_t>
+smallestCover(const std::vector<std::vector<std::uint32_t>>& sets,
+              std::size_t points,
+              const std::vector<std::uint8_t>& need)
+{
+  std::vector<std::size_t> best;
+  for (const bool rarity : {false, true}) {
+    std::vector<std::size_t> c = rarity ? rarityGreedyCover(sets, points, need) : greedyCover(sets, points, need);
+    c = pruneRedundant(sets, swapPairs(sets, std::move(c), points, need), points, need);
+    if (!rarity || c.size() < best.size())
+      best = std::move(c);
+  }
+  return best;
 }
 
 std::vector<std::size_t>

@@ -371,8 +371,8 @@ public:
     return params_.refinement;
   }
   /** \brief The cover's extra candidates: medial points of this many sample points, spread
-   * over the cloud (default 0: automatic, 256 up to 100,000 points and proportionally fewer
-   * above, at least 16; see DecompositionOptions::pool_size). \throws pcl::PCLException
+   * over the cloud (default 0: automatic, 512 up to 50,000 points and proportionally fewer
+   * above, 256 at 100,000, at least 16; see DecompositionOptions::pool_size). \throws pcl::PCLException
    * above 2^24 */
   void
   setPoolSize(std::size_t n);

@@ -122,18 +122,21 @@ struct DecompositionOptions {
   Refinement refinement = Refinement::Cover;
   /** Cover: extra candidates in the pool, the medial points of this many sample points (those
    * outside the shape, or not seeing their sample, are dropped). 0 (the default): kAutoPool up
-   * to 100,000 points, fewer above (each candidate is one query over every point, so the pool
-   * costs at most about kAutoPool queries at 100,000 points; at least 16). */
+   * to 50,000 points, fewer above, so that candidates times points stay within kAutoPoolWork
+   * (each candidate is one query over every point: 256 at 100,000 points, 25 at 1M; at
+   * least 16). */
   std::size_t pool_size = 0;
-  /** The automatic pool size, up to 100,000 points. */
-  static constexpr std::size_t kAutoPool = 256;
+  /** The automatic pool size, up to 50,000 points. */
+  static constexpr std::size_t kAutoPool = 512;
+  /** The automatic pool's candidates times points, above 50,000 points. */
+  static constexpr std::size_t kAutoPoolWork = 25600000;
   /** The pool size used for \a points points. */
   std::size_t
   poolSizeFor(std::size_t points) const
   {
     if (pool_size > 0)
       return pool_size;
-    const std::size_t scaled = points > 0 ? kAutoPool * 100000 / points : kAutoPool;
+    const std::size_t scaled = points > 0 ? kAutoPoolWork / points : kAutoPool;
     return std::max<std::size_t>(16, std::min(kAutoPool, scaled));
   }
   /** Cover: stop adding pool candidates once the refinement has run this long, in seconds (0:

@@ -25,6 +25,23 @@ greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
             std::size_t points,
             const std::vector<std::uint8_t>& need = {});
 
+/** \brief Greedy set cover weighing each point by the inverse of how many candidates see it:
+ * the candidate chosen is the one whose still uncovered points are the rarest in sum, so the
+ * few candidates that see a pocket are taken before those that see only what many others see.
+ * Ties go to the lower candidate index. Parameters and result as greedyCover(). */
+PCL_ASTAR_CORE_EXPORTS std::vector<std::size_t>
+rarityGreedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
+                  std::size_t points,
+                  const std::vector<std::uint8_t>& need = {});
+
+/** \brief The smaller of two covers, each from its greedy rule (greedyCover(), then
+ * rarityGreedyCover()), improved by swapPairs() and pruneRedundant(); the plain one on a tie.
+ * \return the chosen candidates, ascending */
+PCL_ASTAR_CORE_EXPORTS std::vector<std::size_t>
+smallestCover(const std::vector<std::vector<std::uint32_t>>& sets,
+              std::size_t points,
+              const std::vector<std::uint8_t>& need = {});
+
 /** \brief Drops redundant candidates from \a chosen: one at a time, smallest set first (ties: the
  * higher candidate index first), a candidate goes when every point it sees that \a need marks
  * (empty: every point) is still seen by another kept one. No kept candidate is then redundant,
