@@ -1759,6 +1759,18 @@ StarDecomposer<D>::witnessOrder(const std::vector<std::uint32_t>& seers,
 }
 
 template <int D>
+bool
+StarDecomposer<D>::coarseSeesTaken(Viewer& q, const double* y, const std::vector<std::uint8_t>& taken) const
+{
+  // A coarse point is every kCoarseStep-th point in the tree's order.
+  q.disc->coarseCompute(y);
+  const auto& seen = q.disc->coarseIndices();
+  return std::any_of(seen.begin(), seen.end(), [&](std::uint32_t k) {
+    return taken[data_.originalIndex(std::size_t(k) * kCoarseStep)] != 0;
+  });
+}
+
+template <int D>
 void
 StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
 {
@@ -1804,17 +1816,23 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
     }
     budget -= pts.size();
     sets.assign(pts.size(), {});
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (threads_ > 1)
+    std::size_t full = 0;
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) reduction(+ : full) if (threads_ > 1)
     for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(pts.size()); ++cs) {
       const auto c = static_cast<std::size_t>(cs);
       double y[D];
       for (int j = 0; j < D; ++j)
         y[j] = pos_[pts[c] * D + j] - offset * nrm_[pts[c] * D + j];
       Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
+      if (q.scoresCoarse() && coarseSeesTaken(q, y, taken))
+        continue; // refused without a full query (its empty set is refused below)
       q.compute(y);
       sets[c] = q.visibleIndices();
+      ++full;
     }
-    queries_ += pts.size();
+    queries_ += full;
+    if (queries_pool_[0]->scoresCoarse())
+      coarse_queries_ += pts.size();
     for (std::size_t c = 0; c < pts.size(); ++c) {
       const auto& s = sets[c];
       if (!std::binary_search(s.begin(), s.end(), pts[c]) ||

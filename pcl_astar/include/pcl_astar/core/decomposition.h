@@ -393,6 +393,9 @@ private:
   /** Step 6: the greedy lower bound (Section 7). */
   void
   lowerBound(DecompositionResult<D>& r);
+  /** Whether \a q, from \a y, sees on its coarse discs a point that \a taken marks. */
+  bool
+  coarseSeesTaken(Viewer& q, const double* y, const std::vector<std::uint8_t>& taken) const;
   /** Every point, the least seen first (\a seers: per point, how many candidates see it). */
   void
   witnessOrder(const std::vector<std::uint32_t>& seers, std::vector<std::uint32_t>& order) const;
