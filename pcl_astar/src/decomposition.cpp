@@ -107,9 +107,12 @@ DecompositionOptions::validate() const
 
 namespace {
 using Clock = std::chrono::steady_clock;
-/** The coarse discs of the expansion scores: every kCoarseStep-th point, from this many points
- * on (below, a query is cheap enough as it is). */
+/** The coarse discs of the expansion scores: every kCoarseStep-th point, from kCoarseMinPoints
+ * points on (below, a query is cheap enough as it is). Above 4 * kCoarseMaxPoints points the
+ * step grows so that the coarse discs stay about that many (1M points: every 8th; a coarse
+ * query then costs about an eighth of a full one). */
 constexpr std::size_t kCoarseStep = 4;
+constexpr std::size_t kCoarseMaxPoints = 131072;
 constexpr std::size_t kCoarseMinPoints = 8192;
 /** Coherence: rounds of pocket bridging, and the breadth-first search's limit per pocket point. */
 constexpr std::size_t kBridgeRounds = 4;
@@ -452,17 +455,19 @@ private:
 template <int D, bool = (D == 2 || D == 3)>
 struct Geometry {
   static constexpr bool kSupported = false;
+  static constexpr std::size_t coarse_step = kCoarseStep;
 };
 template <int D>
 struct Geometry<D, true> {
   static constexpr bool kSupported = true;
   std::unique_ptr<DiscModel<D>> disc;
   std::unique_ptr<WindingNumber<D>> winding;
-  /** Every kCoarseStep-th point in storage order (the box tree's, which keeps near points
+  /** Every coarse_step-th point in storage order (the box tree's, which keeps near points
    * together) as discs of the same scale, so about twice as wide: the expansion candidates'
    * scores (see StarDecomposer::evaluate). */
   std::unique_ptr<PointData<D>> coarse_data;
   std::unique_ptr<DiscModel<D>> coarse;
+  std::size_t coarse_step = kCoarseStep; ///< coarse point k is point k * coarse_step
 };
 
 /** One disc query, where discs exist. */
@@ -569,7 +574,7 @@ struct DiscQueryHolder<D, true> {
   }
 };
 
-/** Geometry::coarse: every kCoarseStep-th point of \a data in storage order, as discs of
+/** Geometry::coarse: every coarse_step-th point of \a data in storage order, as discs of
  * \a full's scale sized from their own spacing, with its resolution chosen as usual (so
  * about half \a full's). */
 template <int D>
@@ -577,11 +582,13 @@ void
 buildCoarse(const PointData<D>& data, const DiscModel<D>& full, const DecompositionOptions& opt, int threads, Geometry<D>& geo)
 {
   if constexpr (Geometry<D>::kSupported) {
-    const std::size_t m = data.size() / kCoarseStep;
+    const std::size_t step = std::max(kCoarseStep, (data.size() + kCoarseMaxPoints - 1) / kCoarseMaxPoints);
+    const std::size_t m = data.size() / step;
+    geo.coarse_step = step;
     std::vector<float> pos(m * D), nrm(m * D);
     for (std::size_t k = 0; k < m; ++k) {
-      std::copy_n(data.position(k * kCoarseStep), D, pos.data() + k * D);
-      std::copy_n(data.normal(k * kCoarseStep), D, nrm.data() + k * D);
+      std::copy_n(data.position(k * step), D, pos.data() + k * D);
+      std::copy_n(data.normal(k * step), D, nrm.data() + k * D);
     }
     geo.coarse_data = std::make_unique<PointData<D>>(std::move(pos), std::move(nrm), true);
     const Neighbours cnb = nearestNeighbours(*geo.coarse_data, 8, threads);
@@ -1395,10 +1402,10 @@ StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>&
   // The cover (greedy, then the swaps) on the coarse points, from the loop's guards (their full
   // sets restricted to the coarse points) and the pool's coarse sets; the pool candidates it
   // chooses are then queried on the full model, and only those stay in the pool.
-  const std::size_t n = data_.size(), m = n / kCoarseStep, placed = guard_sets.size();
+  const std::size_t step = models_->geo.coarse_step, n = data_.size(), m = n / step, placed = guard_sets.size();
   std::vector<std::int32_t> coarse_of(n, -1);
   for (std::size_t k = 0; k < m; ++k)
-    coarse_of[data_.originalIndex(k * kCoarseStep)] = static_cast<std::int32_t>(k);
+    coarse_of[data_.originalIndex(k * step)] = static_cast<std::int32_t>(k);
   std::vector<std::vector<std::uint32_t>> cs(placed);
   for (std::size_t g = 0; g < placed; ++g) {
     for (const std::uint32_t i : guard_sets[g])
@@ -1410,7 +1417,7 @@ StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>&
     cs.push_back(std::move(v));
   std::vector<std::uint8_t> cneed(m, 0);
   for (std::size_t k = 0; k < m; ++k)
-    cneed[k] = need[data_.originalIndex(k * kCoarseStep)];
+    cneed[k] = need[data_.originalIndex(k * step)];
   // Six covers, each without the candidates the ones before picked, so that the full cover
   // still has a choice (seed 1: one cover's picks alone cost horse 4 and skull 9 more guards,
   // three covers' david 3 and horse 2; six covers' 0 to 1).
@@ -1766,7 +1773,7 @@ StarDecomposer<D>::coarseSeesTaken(Viewer& q, const double* y, const std::vector
   q.disc->coarseCompute(y);
   const auto& seen = q.disc->coarseIndices();
   return std::any_of(seen.begin(), seen.end(), [&](std::uint32_t k) {
-    return taken[data_.originalIndex(std::size_t(k) * kCoarseStep)] != 0;
+    return taken[data_.originalIndex(std::size_t(k) * models_->geo.coarse_step)] != 0;
   });
 }
 
