@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -116,6 +117,11 @@ constexpr std::size_t kCoarseMaxPoints = 131072;
 constexpr std::size_t kCoarseMinPoints = 8192;
 /** Coherence: rounds of pocket bridging, and the breadth-first search's limit per pocket point. */
 constexpr std::size_t kBridgeRounds = 4;
+/** Coherence: a point its guard sees under a cosine below this (beyond 75.5 degrees, where the
+ * disc model errs most) moves to a neighbouring component whose guard sees it more squarely;
+ * at most this many sweeps. */
+constexpr double kGrazingCos = 0.25;
+constexpr std::size_t kSquareSweeps = 8;
 constexpr std::size_t kBridgeVisits = 64;
 constexpr std::size_t kBridgeWide = 1024;
 constexpr std::size_t kBridgeHops = 3;
@@ -211,7 +217,13 @@ mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::ve
 class Fronts {
 public:
   Fronts(const Neighbours& nb, const std::vector<std::uint32_t>& start, const std::vector<std::int32_t>& seers)
-  : grown(start.size() - 1, -1), nb_(nb), start_(start), seers_(seers), prev_(start.size() - 1, {0u, 0u}), reached_(start.size() - 1, 0), blocked_(start.size() - 1, 0)
+  : grown(start.size() - 1, -1)
+  , nb_(nb)
+  , start_(start)
+  , seers_(seers)
+  , prev_(start.size() - 1, {0u, 0u})
+  , reached_(start.size() - 1, 0)
+  , blocked_(start.size() - 1, 0)
   {}
 
   /** A front of guard \a g at point \a i. */
@@ -259,6 +271,47 @@ public:
         failed_.insert(key);
     }
     return bridged;
+  }
+
+  /** Sweeps over the points, in order: a point whose guard sees it under a cosine below
+   * \a grazing moves to a neighbouring label whose guard sees it more squarely (the most
+   * squarely of those), when taking it leaves its own label connected nearby. \a cosine(g, i):
+   * of the angle guard g sees point i under. Returns the points moved. */
+  std::size_t
+  squareUp(const std::function<double(std::int32_t, std::uint32_t)>& cosine, double grazing, std::size_t sweeps)
+  {
+    const std::size_t n = grown.size(), k = nb_.count;
+    std::size_t moved = 0;
+    for (std::size_t sweep = 0; sweep < sweeps; ++sweep) {
+      std::size_t now = 0;
+      for (std::size_t is = 0; is < n; ++is) {
+        const auto i = static_cast<std::uint32_t>(is);
+        const std::int32_t g = grown[i];
+        if (g < 0)
+          continue;
+        const double own = cosine(g, i);
+        if (own >= grazing)
+          continue;
+        std::int32_t best = g;
+        double best_cos = own;
+        for (std::size_t j = 0; j < k; ++j) {
+          const std::int32_t h = grown[nb_.index[i * k + j]];
+          if (h >= 0 && h != best && sees(h, i))
+            if (const double c = cosine(h, i); c > best_cos || (c == best_cos && h < best)) {
+              best = h;
+              best_cos = c;
+            }
+        }
+        if (best != g && removable(i)) {
+          grown[i] = best;
+          ++now;
+        }
+      }
+      moved += now;
+      if (now == 0)
+        break;
+    }
+    return moved;
   }
 
   std::vector<std::int32_t> grown; ///< per point, the guard whose front took it, or -1
@@ -1639,9 +1692,20 @@ StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r,
                                   const std::vector<std::int32_t>& seers) const
 {
   // Every component grown from its guard's nearest visible point over the k-NN graph, through
-  // points the guard sees, nearest first: each is then one connected patch. Pockets no front
-  // reaches are bridged to a guard that sees them, and the fronts grow on from the bridges.
-  // Points still unreached keep the closest guard that sees them.
+  // points the guard sees, nearest first: each is then one connected patch. Points seen nearly
+  // edge-on move to a neighbouring component whose guard sees them more squarely. Pockets no
+  // front reaches are bridged to a guard that sees them, and the fronts grow on from the
+  // bridges. Points still unreached keep the closest guard that sees them.
+  // The cosine of the angle guard g sees point i under (outward normals face away from it).
+  auto cosine = [&](std::int32_t g, std::uint32_t i) {
+    double dot = 0.0, l2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      const double e = pos_[i * D + j] - r.guards[static_cast<std::size_t>(g)][j];
+      dot += e * nrm_[i * D + j];
+      l2 += e * e;
+    }
+    return l2 > 0.0 ? dot / std::sqrt(l2) : 1.0;
+  };
   Fronts fronts(models_->nb, start, seers);
   for (std::size_t g = 0; g < r.guards.size(); ++g) {
     double best = std::numeric_limits<double>::infinity();
@@ -1661,9 +1725,9 @@ StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r,
       fronts.seed(static_cast<std::int32_t>(g), at);
   }
   fronts.grow();
+  fronts.squareUp(cosine, kGrazingCos, kSquareSweeps);
   for (std::size_t round = 0; round < kBridgeRounds && fronts.bridge(r.guards.size()) > 0; ++round)
     fronts.grow();
-
   for (std::size_t i = 0; i < r.label.size(); ++i)
     if (fronts.grown[i] >= 0 && fronts.grown[i] != r.label[i]) {
       r.label[i] = fronts.grown[i];
