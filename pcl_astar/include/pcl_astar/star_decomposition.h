@@ -562,6 +562,28 @@ private:
   template <int D>
   void
   run(pcl_astar::CloudArrays& arrays, double epsilon);
+  /** run(): the guards, as PCL points (in 2D in the cloud's mean z plane). */
+  template <int D>
+  void
+  keepGuards(const pcl_astar::core::DecompositionResult<D>& r, const pcl_astar::CloudArrays& arrays);
+  /** run(): the labels per cloud index (\a unique_of: per array point, its unique position);
+   * returns the points labelled. */
+  template <int D>
+  std::size_t
+  keepLabels(const pcl_astar::core::DecompositionResult<D>& r,
+             const pcl_astar::CloudArrays& arrays,
+             const std::vector<std::uint32_t>& unique_of);
+  /** run(): the visible sets as cloud indices, every repeat of a position included. */
+  template <int D>
+  void
+  keepVisibleSets(const pcl_astar::core::DecompositionResult<D>& r,
+                  const pcl_astar::CloudArrays& arrays,
+                  const std::vector<std::uint32_t>& unique_of,
+                  std::size_t unique);
+  /** run(): the core's counters and timings. */
+  template <int D>
+  void
+  keepStatistics(const pcl_astar::core::DecompositionResult<D>& r);
   /** labelCloud's fallback: points of \a cloud no guard sees take the label of their nearest
    * labelled input point. Returns how many did. */
   /** labelCloud's disc path: per valid point of \a full, the closest guard that sees it among

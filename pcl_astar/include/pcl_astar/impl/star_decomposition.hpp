@@ -304,17 +304,22 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
                                      true, params_.leaf_size);
   pcl_astar::core::StarDecomposer<D> dec(data, coreOptions(epsilon));
   const pcl_astar::core::DecompositionResult<D> r = dec.run();
-  // The points (array indices) at each unique position, as compressed rows.
-  std::vector<std::uint32_t> row(unique.size() + 1, 0), members(unique_of.size());
-  for (const auto u : unique_of)
-    ++row[u + 1];
-  for (std::size_t u = 0; u < unique.size(); ++u)
-    row[u + 1] += row[u];
-  {
-    std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
-    for (std::size_t j = 0; j < unique_of.size(); ++j)
-      members[fill[unique_of[j]]++] = static_cast<std::uint32_t>(j);
-  }
+  keepGuards<D>(r, arrays);
+  const std::size_t covered = keepLabels<D>(r, arrays, unique_of);
+  keepVisibleSets<D>(r, arrays, unique_of, unique.size());
+  for (const auto u : r.lower_bound_points)
+    witnesses_.push_back(unique.cloud_index[u]);
+  stats_.covered = covered;
+  stats_.coverage = arrays.size() ? static_cast<double>(covered) / static_cast<double>(arrays.size()) : 0.0;
+  keepStatistics<D>(r);
+}
+
+template <typename PointT, typename NormalT>
+template <int D>
+void
+pcl::StarDecomposition<PointT, NormalT>::keepGuards(const pcl_astar::core::DecompositionResult<D>& r,
+                                                    const pcl_astar::CloudArrays& arrays)
+{
   // In 2D the guards lie in the cloud's plane: the mean z of the points (their common z for a
   // planar cloud), not z = 0.
   double plane_z = 0.0;
@@ -331,7 +336,15 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   }
   for (const auto& g : r.guards)
     guards_.emplace_back(g[0], g[1], D == 2 ? plane_z : g[D - 1]);
-  // Everything as cloud indices, each set once.
+}
+
+template <typename PointT, typename NormalT>
+template <int D>
+std::size_t
+pcl::StarDecomposition<PointT, NormalT>::keepLabels(const pcl_astar::core::DecompositionResult<D>& r,
+                                                    const pcl_astar::CloudArrays& arrays,
+                                                    const std::vector<std::uint32_t>& unique_of)
+{
   labels_.assign(input_->size(), 0);
   std::size_t covered = 0;
   for (std::size_t j = 0; j < arrays.size(); ++j)
@@ -340,6 +353,29 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
           static_cast<std::uint32_t>(r.label[unique_of[j]]) + 1;
       ++covered;
     }
+  return covered;
+}
+
+template <typename PointT, typename NormalT>
+template <int D>
+void
+pcl::StarDecomposition<PointT, NormalT>::keepVisibleSets(const pcl_astar::core::DecompositionResult<D>& r,
+                                                         const pcl_astar::CloudArrays& arrays,
+                                                         const std::vector<std::uint32_t>& unique_of,
+                                                         std::size_t unique)
+{
+  // The points (array indices) at each unique position, as compressed rows; the sets as cloud
+  // indices, each once, ascending.
+  std::vector<std::uint32_t> row(unique + 1, 0), members(unique_of.size());
+  for (const auto u : unique_of)
+    ++row[u + 1];
+  for (std::size_t u = 0; u < unique; ++u)
+    row[u + 1] += row[u];
+  {
+    std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+    for (std::size_t j = 0; j < unique_of.size(); ++j)
+      members[fill[unique_of[j]]++] = static_cast<std::uint32_t>(j);
+  }
   visible_sets_.resize(r.visible.size());
   for (std::size_t g = 0; g < r.visible.size(); ++g) {
     auto& out = visible_sets_[g];
@@ -349,10 +385,13 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
         out.push_back(arrays.cloud_index[members[m]]);
     std::sort(out.begin(), out.end());
   }
-  for (const auto u : r.lower_bound_points)
-    witnesses_.push_back(unique.cloud_index[u]);
-  stats_.covered = covered;
-  stats_.coverage = arrays.size() ? static_cast<double>(covered) / static_cast<double>(arrays.size()) : 0.0;
+}
+
+template <typename PointT, typename NormalT>
+template <int D>
+void
+pcl::StarDecomposition<PointT, NormalT>::keepStatistics(const pcl_astar::core::DecompositionResult<D>& r)
+{
   stats_.unguardable = r.unguardable;
   stats_.lower_bound = r.lower_bound;
   stats_.queries = r.queries;
