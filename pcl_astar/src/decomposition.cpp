@@ -115,13 +115,15 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kCoarseStep = 4;
 constexpr std::size_t kCoarseMaxPoints = 131072;
 constexpr std::size_t kCoarseMinPoints = 8192;
-/** Coherence: rounds of pocket bridging, and the breadth-first search's limit per pocket point. */
-constexpr std::size_t kBridgeRounds = 4;
 /** Coherence: a point its guard sees under a cosine below this (beyond 75.5 degrees, where the
  * disc model errs most) moves to a neighbouring component whose guard sees it more squarely;
  * at most this many sweeps. */
 constexpr double kGrazingCos = 0.25;
 constexpr std::size_t kSquareSweeps = 8;
+/** Coherence, pocket bridging: rounds; the search budget (Fronts::searchBudget); the steps
+ * within which a taken point's neighbours must still reach each other (Fronts::removable);
+ * the searches per pocket and guard when chain points are blocked. */
+constexpr std::size_t kBridgeRounds = 4;
 constexpr std::size_t kBridgeVisits = 64;
 constexpr std::size_t kBridgeWide = 1024;
 constexpr std::size_t kBridgeHops = 3;
@@ -246,9 +248,9 @@ public:
   }
 
   /** Each pocket of unreached points (a k-NN-connected piece of them) is joined to the points
-   * of the guard that sees most of it, by the shortest chain of neighbours that guard sees
-   * (breadth first, at most searchBudget() points per pocket and guard); the chain takes
-   * the guard's label and its front. A pocket no chain joined is not searched again
+   * of a guard that sees some of it (those that see most of it tried first), by the shortest
+   * chain of neighbours that guard sees (breadth first, at most searchBudget() points per
+   * pocket and guard; see chainTo); the chain takes the guard's label and its front. A pocket no chain joined is not searched again
    * while it stays the same. Returns how many pockets were bridged. */
   std::size_t
   bridge(std::size_t guards)
