@@ -1928,6 +1928,21 @@ template class StarDecomposer<2>;
 template class StarDecomposer<3>;
 template class StarDecomposer<4>;
 
+void
+pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
+           std::vector<std::uint32_t>& row, std::vector<std::uint32_t>& members)
+{
+  row.assign(ns + 1, 0);
+  members.resize(nearest.size());
+  for (const auto s : nearest)
+    ++row[s + 1];
+  for (std::size_t s = 0; s < ns; ++s)
+    row[s + 1] += row[s];
+  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
+  for (std::size_t j = 0; j < nearest.size(); ++j)
+    members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
+}
+
 template <int D>
 std::vector<std::int32_t>
 assignToGuards(const PointData<D>& data,
@@ -2018,23 +2033,6 @@ private:
   std::vector<std::vector<double>> best_;
   std::vector<std::vector<std::int32_t>> who_;
 };
-
-/** The points whose nearest sub point is s, for each of the \a ns sub points, as compressed
- * rows: members[row[s] .. row[s + 1]). */
-void
-pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
-           std::vector<std::uint32_t>& row, std::vector<std::uint32_t>& members)
-{
-  row.assign(ns + 1, 0);
-  members.resize(nearest.size());
-  for (const auto s : nearest)
-    ++row[s + 1];
-  for (std::size_t s = 0; s < ns; ++s)
-    row[s + 1] += row[s];
-  std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
-  for (std::size_t j = 0; j < nearest.size(); ++j)
-    members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
-}
 
 /** Squared distance from a float point to a guard. */
 template <int D>

@@ -512,6 +512,12 @@ assignToGuards(const PointData<D>& data,
                const std::vector<std::array<double, D>>& guards,
                const std::function<void(std::size_t, std::size_t)>& progress = {});
 
+/** \brief Indices grouped by a key: for each key s below \a ns, the indices j with
+ * nearest[j] == s, ascending, as compressed rows members[row[s] .. row[s + 1]). */
+PCL_ASTAR_CORE_EXPORTS void
+pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
+           std::vector<std::uint32_t>& row, std::vector<std::uint32_t>& members);
+
 /** \brief Label a denser sampling of the same surface through a decomposition of \a sub (its
  * subsample): point j of the \a m points (\a positions and unit \a normals, D floats each) is
  * tested, under the disc model of \a sub (options' disc_scale and disc_touch), only against the

@@ -366,16 +366,8 @@ pcl::StarDecomposition<PointT, NormalT>::keepVisibleSets(const pcl_astar::core::
 {
   // The points (array indices) at each unique position, as compressed rows; the sets as cloud
   // indices, each once, ascending.
-  std::vector<std::uint32_t> row(unique + 1, 0), members(unique_of.size());
-  for (const auto u : unique_of)
-    ++row[u + 1];
-  for (std::size_t u = 0; u < unique; ++u)
-    row[u + 1] += row[u];
-  {
-    std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
-    for (std::size_t j = 0; j < unique_of.size(); ++j)
-      members[fill[unique_of[j]]++] = static_cast<std::uint32_t>(j);
-  }
+  std::vector<std::uint32_t> row, members;
+  pcl_astar::core::pointsNear(unique_of, unique, row, members);
   visible_sets_.resize(r.visible.size());
   for (std::size_t g = 0; g < r.visible.size(); ++g) {
     auto& out = visible_sets_[g];
