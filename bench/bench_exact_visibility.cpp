@@ -428,6 +428,10 @@ main(int argc, char** argv)
                 1e3 * disc_seconds[0] / std::max<std::size_t>(1, vps.size()), comps.size(),
                 total ? static_cast<double>(truly) / total : 0.0, worst, outside,
                 stats.coherence, decomposition_seconds);
+    if (stats.uncovered_undecided > 0)
+      std::fprintf(stderr, "[%s] %zu point(s) left uncovered: normals against their neighbours', "
+                   "seen only from an undecided guard, dropped\n", name.c_str(),
+                   stats.uncovered_undecided);
     std::fprintf(stderr, "[%s] exact tests: %.1f s (%zu segments)\n", name.c_str(), secs, tests);
     std::fflush(stdout);
   }

@@ -331,7 +331,8 @@ TEST(Refinement, GuardsNotDecidedlyInsideLabelOnlyWhatNoOtherGuardSees)
   // A cube with an L-shaped fin about a sample spacing thick, its upright part hidden from the
   // cube; guards start just under the surface and are neither expanded nor refined, so some are
   // too near the surface for the inside test to decide (and are moved inside, or kept). Such a
-  // guard keeps only the points no guard decidedly inside sees, and every point stays covered.
+  // guard keeps only the points no guard decidedly inside sees, and every point stays covered:
+  // none is dropped, as no sample's normal points against its neighbours'.
   const std::vector<Box> shape = {Box{{0, 0, 0}, {1, 1, 1}}, Box{{1, 0, 0.49}, {2.5, 1, 0.51}},
                                   Box{{2.48, 0, 0.51}, {2.5, 1, 1.5}}};
   const Samples s = pcl_astar::test::sampleBoxUnion(shape, 30000, 7);
@@ -345,6 +346,7 @@ TEST(Refinement, GuardsNotDecidedlyInsideLabelOnlyWhatNoOtherGuardSees)
     const auto r = decompose(s, opt);
     ASSERT_EQ(r.guard_inside.size(), r.guards.size());
     EXPECT_EQ(r.covered, s.size());
+    EXPECT_EQ(r.uncovered_undecided, 0u);
     std::vector<std::uint8_t> decided_sees(s.size(), 0);
     std::size_t u = 0;
     for (std::size_t g = 0; g < r.guards.size(); ++g) {
@@ -370,6 +372,32 @@ TEST(Refinement, GuardsNotDecidedlyInsideLabelOnlyWhatNoOtherGuardSees)
                 seed, r.guards.size(), r.guards_undecided, r.relocated);
   }
   EXPECT_GT(undecided, 0u) << "the fin should need guards near its surface";
+}
+
+TEST(Refinement, ASampleWhoseNormalFacesInwardIsLeftUncoveredNotGuardedFromOutside)
+{
+  // One sample of a sphere with its normal reversed: no guard inside sees it (it faces them),
+  // and a guard just under it sits outside the sphere. By default that guard is dropped, the
+  // point left uncovered and counted, and every guard is inside; kept, its guard is the one
+  // undecided.
+  Samples s = pcl_astar::test::sampleSphere(3, 4000, 1.0, 5);
+  for (int j = 0; j < 3; ++j)
+    s.nrm[j] = -s.nrm[j];
+  const auto dropped = decompose(s, DecompositionOptions{});
+  EXPECT_EQ(dropped.guards.size(), 1u);
+  EXPECT_EQ(dropped.guards_undecided + dropped.guards_outside, 0u);
+  EXPECT_EQ(dropped.label[0], -1);
+  EXPECT_EQ(dropped.uncovered_undecided, 1u);
+  EXPECT_EQ(dropped.covered, s.size() - 1);
+  for (std::size_t i = 1; i < s.size(); ++i)
+    ASSERT_EQ(dropped.label[i], 0) << "point " << i;
+  DecompositionOptions keep;
+  keep.keep_undecided_guards = true;
+  const auto kept = decompose(s, keep);
+  EXPECT_EQ(kept.covered, s.size());
+  EXPECT_EQ(kept.uncovered_undecided, 0u);
+  EXPECT_EQ(kept.guards.size(), 2u);
+  EXPECT_EQ(kept.guards_undecided, 1u);
 }
 
 TEST(Refinement, EveryStartRuleKeepsGuardsInside)

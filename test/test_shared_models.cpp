@@ -76,7 +76,12 @@ TEST_P(SharedModel, CoherentComponentsStaySeenByTheirGuards)
           << "point " << i << " is not in the visible set of its guard " << g;
     }
   EXPECT_EQ(labelled, coherent.stats.covered);
-  EXPECT_EQ(coherent.stats.covered, cloud->size());
+  // Every guard decidedly inside; at most a few points (samples whose normal faces away from all
+  // their neighbours', as one of david's) left uncovered for want of a guard decidedly inside.
+  EXPECT_EQ(coherent.stats.guards_undecided, 0u);
+  EXPECT_EQ(coherent.stats.guards_outside, 0u);
+  EXPECT_EQ(coherent.stats.covered + coherent.stats.uncovered_undecided, cloud->size());
+  EXPECT_LE(coherent.stats.uncovered_undecided, cloud->size() / 10000);
   // The same guards, labelled coherently: at least as coherent as the paper's rule, and most
   // points in the main piece of their component.
   EXPECT_EQ(coherent.components.size(), paper.components.size());

@@ -79,6 +79,11 @@ printHelp(const char* prog)
              "                                                             (default: 8)\n");
   print_info("    -inside on|off     refuse guards the winding number puts outside a closed\n"
              "                       surface                                (default: on)\n");
+  print_info("    -undecided m       drop | keep a guard too near the surface for the inside\n"
+             "                       test to tell that cannot be moved deeper, when it sees\n"
+             "                       only samples whose normals point against most of their\n"
+             "                       neighbours' (it is then outside the surface around them);\n"
+             "                       drop leaves those points uncovered (label 0) (default: drop)\n");
   print_info("    -coarse on|off     score expansion candidates on coarse discs (every 4th\n"
              "                       point, from 8192 points on), query the best on all\n"
              "                                                             (default: on)\n");
@@ -208,6 +213,7 @@ struct Options {
   pcl_astar::core::VisibilityModel model = pcl_astar::core::VisibilityModel::Disc;
   long long coherence = 8;
   bool inside = true;
+  bool keep_undecided = false;
   bool coarse = true;
   std::string start = "medial", refine = "cover";
   long long pool = 0;
@@ -230,7 +236,7 @@ parseFiles(int argc, char** argv, Options& o)
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
            "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
-           "-start", "-refine", "-pool", "-refine-seconds"},
+           "-undecided", "-start", "-refine", "-pool", "-refine-seconds"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -344,6 +350,12 @@ parseDecomposition(int argc, char** argv, Options& o)
     return false;
   }
   o.inside = inside == "on";
+  const std::string undecided = stringArg(argc, argv, "-undecided", "drop");
+  if (undecided != "drop" && undecided != "keep") {
+    print_error("-undecided must be drop or keep, got '%s'.\n", undecided.c_str());
+    return false;
+  }
+  o.keep_undecided = undecided == "keep";
   const std::string coarse = stringArg(argc, argv, "-coarse", "on");
   if (coarse != "on" && coarse != "off") {
     print_error("-coarse must be on or off, got '%s'.\n", coarse.c_str());
@@ -945,6 +957,19 @@ private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+/** The summary's words on guards the inside test could not place (empty when there are none). */
+std::string
+undecidedNote(const pcl_astar::StarDecompositionStatistics& st)
+{
+  if (st.guards_undecided > 0)
+    return ", " + std::to_string(st.guards_undecided) +
+           " too near the surface to tell, labelling only points no other guard sees";
+  if (st.uncovered_undecided > 0)
+    return ", " + std::to_string(st.uncovered_undecided) +
+           " point(s) with a normal against its neighbours' left uncovered";
+  return "";
+}
+
 /** The decomposition and what it gave. */
 struct Result {
   pcl::StarDecomposition<pcl::PointNormal> astar;
@@ -969,6 +994,7 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
   astar.setVisibilityModel(o.model);
   astar.setCoherenceSweeps(static_cast<std::size_t>(o.coherence));
   astar.setInsideTest(o.inside);
+  astar.setKeepUndecidedGuards(o.keep_undecided);
   astar.setCoarseCandidates(o.coarse);
   astar.setStart(o.start == "surface" ? pcl_astar::core::Start::Surface
                  : o.start == "deep"  ? pcl_astar::core::Start::Deep
@@ -1024,12 +1050,7 @@ decompose(const Options& o, const Prepared& p, Result& r)
     print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
                "changed by %lld sweeps); ",
                st.guards_outside, st.guards_outside == 1 ? "" : "s",
-               st.guards_undecided == 0
-                   ? ""
-                   : (", " + std::to_string(st.guards_undecided) +
-                      " too near the surface to tell, labelling only points no other guard sees")
-                         .c_str(),
-               st.coherence, st.relabelled, o.coherence);
+               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.coherence);
   if (o.refine != "none")
     print_info("%s refinement (%zu guards placed, %zu pool candidates%s, no cover from them "
                "below %zu, %.3f s); ",
@@ -1045,11 +1066,18 @@ decompose(const Options& o, const Prepared& p, Result& r)
                               : "");
   print_info("%zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid point%s, %.3f s\n",
              r.components.size(), r.components.size() == 1 ? "" : "s", astar.getLowerBound(),
-             o.coverage < 1.0 ? " (for full coverage)" : "", 100.0 * astar.getCoverageReached(),
+             o.coverage < 1.0 ? " (for full coverage)" : "",
+             // Floored, so that a few points left uncovered never read as 100.00%.
+             std::floor(1e4 * astar.getCoverageReached()) / 100.0,
              astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s", r.seconds);
   if (astar.getNumInvalidPoints() > 0)
     print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
                astar.getNumInvalidPoints());
+  if (st.uncovered_undecided > 0)
+    print_warn("%zu point%s with a normal against its neighbours', seen only from a guard too "
+               "near the surface to tell inside from outside, which was dropped: label 0 "
+               "(-undecided keep keeps such guards).\n",
+               st.uncovered_undecided, st.uncovered_undecided == 1 ? "" : "s");
   return true;
 }
 
@@ -1200,6 +1228,7 @@ jsonParameters(const Options& o)
   js << std::setprecision(10);
   js << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
      << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
+     << ", \"undecided\": \"" << (o.keep_undecided ? "keep" : "drop") << "\""
      << ", \"coarse_candidates\": " << (o.coarse ? "true" : "false")
      << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
      << ", \"refine_seconds\": " << o.refine_seconds << ", \"expand\": \"" << o.expand
@@ -1269,6 +1298,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"guards_outside\": " << stats.guards_outside << ",\n"
      << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"
      << "  \"guards_relocated_inside\": " << stats.relocated << ",\n"
+     << "  \"uncovered_undecided\": " << stats.uncovered_undecided << ",\n"
      << "  \"moves_refused_outside\": " << stats.refused_outside << ",\n"
      << "  \"relabelled\": " << stats.relabelled << ",\n"
      << "  \"coherence\": " << (stats.coherence >= 0.0 ? std::to_string(stats.coherence) : std::string("null")) << ",\n"

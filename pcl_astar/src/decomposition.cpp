@@ -1590,7 +1590,20 @@ StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r)
         r.guards[g] = x;
         r.visible[g] = std::move(v);
         ++r.relocated;
+        untrusted[g] = 0;
       }
+    // One that stays undecided for samples whose normals point against their neighbours' has
+    // no inside to be in: it sits under a normal that says the shape is where the surface
+    // around says it is not (on the shared models each such guard was outside the mesh).
+    // Dropped, and those points are left uncovered, unless asked to keep it. Any other stays:
+    // near a sharp corner it is inside, only too close to the walls to be decided.
+    if (!opt_.keep_undecided_guards)
+      for (std::size_t g = 0; g < guards; ++g)
+        if (untrusted[g] && std::all_of(r.visible[g].begin(), r.visible[g].end(),
+                                        [&](std::uint32_t i) { return againstNeighbours(i); })) {
+          r.uncovered_undecided += r.visible[g].size();
+          r.visible[g].clear();
+        }
     std::size_t kept = 0;
     for (std::size_t g = 0; g < guards; ++g)
       if (!r.visible[g].empty()) {
@@ -1606,6 +1619,23 @@ StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r)
   }
   else
     (void)r;
+}
+
+template <int D>
+bool
+StarDecomposer<D>::againstNeighbours(std::uint32_t i) const
+{
+  const Neighbours& nb = models_->nb;
+  const std::size_t k = std::min<std::size_t>(8, nb.count);
+  std::size_t against = 0;
+  for (std::size_t j = 0; j < k; ++j) {
+    const std::uint32_t q = nb.index[i * nb.count + j];
+    double dot = 0.0;
+    for (int c = 0; c < D; ++c)
+      dot += static_cast<double>(nrm_[i * D + c]) * nrm_[q * D + c];
+    against += dot < 0.0;
+  }
+  return k > 0 && 2 * against > k;
 }
 
 template <int D>

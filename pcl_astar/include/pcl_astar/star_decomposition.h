@@ -57,6 +57,9 @@ struct StarDecompositionStatistics {
   std::size_t guards_undecided = 0;
   /** Such guards moved decidedly inside, still seeing the points they kept. */
   std::size_t relocated = 0;
+  /** Points left uncovered because only an undecided guard saw them, and it was dropped
+   * (setKeepUndecidedGuards(false), the default). */
+  std::size_t uncovered_undecided = 0;
   /** Starts and expansion moves refused as outside the shape. */
   std::size_t refused_outside = 0;
   /** Labels the coherence sweeps changed. */
@@ -328,6 +331,21 @@ public:
   {
     return params_.inside_test;
   }
+  /** \brief Keep a guard the inside test cannot place decidedly inside and that cannot be moved
+   * there (it may lie outside the shape; it labels only the points no other guard sees).
+   * Default false: it is dropped and those points are left uncovered (label 0), counted in
+   * StarDecompositionStatistics::uncovered_undecided, so that every guard is decidedly inside. */
+  void
+  setKeepUndecidedGuards(bool keep)
+  {
+    params_.keep_undecided_guards = keep;
+  }
+  /** Whether undecided guards are kept. */
+  bool
+  getKeepUndecidedGuards() const
+  {
+    return params_.keep_undecided_guards;
+  }
   /** \brief Coherent components: above 0, components grown from their guards through the
    * points they see, unreached pockets bridged, then at most this many sweeps moving stray
    * pieces to a neighbouring main piece whose guard sees them (default 8; 0: the paper's
@@ -540,6 +558,7 @@ private:
     int dim = 3;
     pcl_astar::core::VisibilityModel visibility = pcl_astar::core::VisibilityModel::Disc;
     bool inside_test = true;
+    bool keep_undecided_guards = false;
     std::size_t coherence_sweeps = 8;
     bool epsilon_candidates = false;
     bool coarse_candidates = true;

@@ -109,6 +109,16 @@ struct DecompositionOptions {
    * enclose a volume (a single view, an open sheet, a very sparse cloud: most points pushed
    * two neighbour distances inward are not decidedly inside). */
   bool inside_test = true;
+  /** With the inside test on a closed surface: a guard it cannot place decidedly inside (within
+   * half a spacing of the surface, a sample facing it), which no nearby medial or deep location
+   * can replace, labels only the points no other guard sees. When all of those are samples whose
+   * normals point against most of their 8 nearest neighbours' (then the guard, just under such
+   * a normal, is on the wrong side of the surface around it), false (the default) drops the
+   * guard and leaves those points uncovered (label -1, counted in
+   * DecompositionResult::uncovered_undecided); true keeps it. Other undecided guards are kept
+   * either way (guards_undecided counts them): near a sharp corner they are inside, only too
+   * close to the walls for the test to decide. */
+  bool keep_undecided_guards = false;
   /** Coherent components: when above 0, each component is grown from its guard over the k-NN
    * graph through the points its guard sees, pockets no component reaches are bridged to a
    * guard that sees them, and then at most this many sweeps move the points of stray pieces
@@ -222,6 +232,10 @@ struct DecompositionResult {
   std::size_t guards_undecided = 0;
   /** Undecided guards moved to a location decidedly inside that sees the points they kept. */
   std::size_t relocated = 0;
+  /** Points left uncovered because only an undecided guard saw them, and it was dropped: samples
+   * whose normals point against their neighbours' (DecompositionOptions::keep_undecided_guards
+   * false); they lower the coverage. */
+  std::size_t uncovered_undecided = 0;
   /** Per guard, where the inside test places it (empty when it did not run: inside_test off,
    * or not a closed surface). */
   std::vector<Inside> guard_inside;
@@ -344,6 +358,10 @@ private:
    * kept (relocate). */
   void
   trimUntrusted(DecompositionResult<D>& r);
+  /** Whether sample \a i's normal points against (negative dot product) those of most of its 8
+   * nearest neighbours. */
+  bool
+  againstNeighbours(std::uint32_t i) const;
   /** For trimUntrusted: a location decidedly inside that sees all of \a keep (a guard's trimmed
    * set), from the medial and deep starts of keep's points and of their nearest neighbours (at
    * most 16 queries); its visible set in \a v. False when none was found. */

@@ -156,6 +156,7 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.progress = params_.progress;
   opt.visibility = params_.visibility;
   opt.inside_test = params_.inside_test;
+  opt.keep_undecided_guards = params_.keep_undecided_guards;
   opt.coherence_sweeps = params_.coherence_sweeps;
   opt.epsilon_candidates = params_.epsilon_candidates;
   opt.coarse_candidates = params_.coarse_candidates;
@@ -403,6 +404,7 @@ pcl::StarDecomposition<PointT, NormalT>::keepStatistics(const pcl_astar::core::D
   stats_.guards_undecided = r.guards_undecided;
   stats_.refused_outside = r.refused_outside;
   stats_.relocated = r.relocated;
+  stats_.uncovered_undecided = r.uncovered_undecided;
   stats_.relabelled = r.relabelled;
   stats_.coherence = r.coherence;
 }
