@@ -120,6 +120,10 @@ constexpr std::size_t kCoarseMinPoints = 8192;
  * at most this many sweeps. */
 constexpr double kGrazingCos = 0.25;
 constexpr std::size_t kSquareSweeps = 8;
+/** Coherence, growth: a front's step onto a point its guard sees under cosine c costs the
+ * neighbour distance over max(c, kStepCosFloor)^2, so that a front seeing a point squarely wins
+ * it over one seeing it nearly edge-on (docs/decomposition.md). */
+constexpr double kStepCosFloor = 0.05;
 /** Coherence, pocket bridging: rounds; the search budget (Fronts::searchBudget); the steps
  * within which a taken point's neighbours must still reach each other (Fronts::removable);
  * the searches per pocket and guard when chain points are blocked. */
@@ -218,8 +222,13 @@ mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::ve
  * per point, the guards that see it (ascending), as compressed rows. */
 class Fronts {
 public:
-  Fronts(const Neighbours& nb, const std::vector<std::uint32_t>& start, const std::vector<std::int32_t>& seers)
+  /** \a step(g, i): the factor on the neighbour distance of guard g's front stepping onto i. */
+  Fronts(const Neighbours& nb,
+         const std::vector<std::uint32_t>& start,
+         const std::vector<std::int32_t>& seers,
+         std::function<float(std::int32_t, std::uint32_t)> step)
   : grown(start.size() - 1, -1)
+  , step_(std::move(step))
   , nb_(nb)
   , start_(start)
   , seers_(seers)
@@ -335,7 +344,7 @@ private:
     for (std::size_t j = 0; j < k; ++j) {
       const std::uint32_t o = nb_.index[i * k + j];
       if (grown[o] < 0 && sees(g, o))
-        heap_.emplace(d + nb_.distance[i * k + j], g, o);
+        heap_.emplace(d + nb_.distance[i * k + j] * step_(g, o), g, o);
     }
   }
 
@@ -492,6 +501,7 @@ private:
     return -1;
   }
 
+  std::function<float(std::int32_t, std::uint32_t)> step_;
   const Neighbours& nb_;
   const std::vector<std::uint32_t>& start_;
   const std::vector<std::int32_t>& seers_;
@@ -1738,7 +1748,10 @@ StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r,
     }
     return l2 > 0.0 ? dot / std::sqrt(l2) : 1.0;
   };
-  Fronts fronts(models_->nb, start, seers);
+  Fronts fronts(models_->nb, start, seers, [&](std::int32_t g, std::uint32_t i) {
+    const double c = std::max(cosine(g, i), kStepCosFloor);
+    return static_cast<float>(1.0 / (c * c));
+  });
   for (std::size_t g = 0; g < r.guards.size(); ++g) {
     double best = std::numeric_limits<double>::infinity();
     std::uint32_t at = 0;
