@@ -6,6 +6,7 @@
  */
 #include "shapes.h"
 
+#include <pcl_astar/core/huge_pages.h>
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/point_data.h>
 
@@ -184,4 +185,30 @@ TEST(Neighbours, NearestIndicesOfOutsidePointsAreExact)
   EXPECT_THROW(nearestIndices<3>(fixed.data(), nf, bad, 1), std::invalid_argument);
   const float two_bad[6] = {0.f, 0.f, 0.f, 1.f, std::numeric_limits<float>::infinity(), 0.f};
   EXPECT_THROW(nearestNeighbours<3>(two_bad, 2, 1), std::invalid_argument);
+}
+
+TEST(HugePages, ResizeAssignAndReserveBehaveAsTheVectorCallsTheyReplace)
+{
+  // Big enough (24 MB) for the advice to be given, and small ones where it is not: the same
+  // sizes, values and contents as resize, assign and reserve.
+  for (const std::size_t n : {std::size_t(0), std::size_t(10), std::size_t(3) << 20}) {
+    std::vector<std::uint64_t> a;
+    pcl_astar::core::resizeHuge(a, n);
+    ASSERT_EQ(a.size(), n);
+    EXPECT_TRUE(std::all_of(a.begin(), a.end(), [](std::uint64_t v) { return v == 0; }));
+    std::vector<float> b;
+    pcl_astar::core::assignHuge(b, n, 2.5f);
+    ASSERT_EQ(b.size(), n);
+    EXPECT_TRUE(std::all_of(b.begin(), b.end(), [](float v) { return v == 2.5f; }));
+    std::vector<int> c = {4, 5, 6};
+    pcl_astar::core::reserveHuge(c, n);
+    EXPECT_GE(c.capacity(), n);
+    EXPECT_EQ(c, (std::vector<int>{4, 5, 6}));
+    // A vector already large enough keeps its storage.
+    const std::uint64_t* before = a.data();
+    pcl_astar::core::resizeHuge(a, n / 2);
+    EXPECT_EQ(a.data(), before);
+    EXPECT_EQ(a.size(), n / 2);
+  }
+  pcl_astar::core::adviseHugePages(nullptr, std::size_t(1) << 30); // ignored
 }

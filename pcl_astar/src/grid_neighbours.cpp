@@ -7,6 +7,7 @@
  */
 #include "grid_neighbours.h"
 
+#include <pcl_astar/core/huge_pages.h>
 #include <pcl_astar/core/threads.h>
 
 #include <algorithm>
@@ -354,12 +355,13 @@ private:
   build()
   {
     gridDims(h_, dims_);
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n_);
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+    resizeHuge(order, n_);
     for (std::size_t i = 0; i < n_; ++i)
       order[i] = {keyOf(pos_ + i * D, h_, dims_), static_cast<std::uint32_t>(i)};
     std::sort(order.begin(), order.end());
-    sorted_pos_.resize(n_ * D);
-    sorted_id_.resize(n_);
+    resizeHuge(sorted_pos_, n_ * D);
+    resizeHuge(sorted_id_, n_);
     for (std::size_t s = 0; s < n_; ++s) {
       const std::uint32_t i = order[s].second;
       std::copy_n(pos_ + static_cast<std::size_t>(i) * D, D, sorted_pos_.data() + s * D);
@@ -524,8 +526,8 @@ gridNeighbours(const float* positions, std::size_t n, const std::uint32_t* ids, 
   nb.count = n > 0 ? std::min(k, n - 1) : 0;
   if (nb.count == 0)
     return nb;
-  nb.index.resize(n * nb.count);
-  nb.distance.resize(n * nb.count);
+  resizeHuge(nb.index, n * nb.count);
+  resizeHuge(nb.distance, n * nb.count);
   const Grid<D> grid(positions, n, ids, nb.count);
   const auto cells = static_cast<std::int64_t>(grid.cells());
   const std::int64_t chunk = 64;

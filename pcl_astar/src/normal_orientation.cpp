@@ -1,6 +1,7 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  */
+#include <pcl_astar/core/huge_pages.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_orientation.h>
 
@@ -44,7 +45,8 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 void
 radixSort(std::vector<std::uint64_t>& keys)
 {
-  std::vector<std::uint64_t> tmp(keys.size());
+  std::vector<std::uint64_t> tmp;
+  core::resizeHuge(tmp, keys.size());
   std::vector<std::size_t> count(65537);
   for (int shift = 0; shift < 64; shift += 16) {
     std::fill(count.begin(), count.end(), 0);
@@ -109,7 +111,8 @@ mortonOrder(const float* positions, std::size_t n, int dim)
   for (int j = 0; j < d; ++j)
     scale = std::max(scale, hi[j] - lo[j]);
   scale = scale > 0.0 ? 2097151.0 / scale : 0.0;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+  core::resizeHuge(keyed, n);
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t key = ~std::uint64_t{0};
     if (finite(i)) {
@@ -123,8 +126,11 @@ mortonOrder(const float* positions, std::size_t n, int dim)
     }
     keyed[i] = {key, static_cast<std::uint32_t>(i)};
   }
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<std::uint32_t> order(n);
+  // (Points already in Morton order, as the normals' are when they are oriented, skip the sort.)
+  if (!std::is_sorted(keyed.begin(), keyed.end()))
+    std::sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order;
+  core::resizeHuge(order, n);
   for (std::size_t i = 0; i < n; ++i)
     order[i] = keyed[i].second;
   return order;
@@ -220,10 +226,11 @@ private:
     const std::size_t want = std::min<std::size_t>(static_cast<std::size_t>(options_.neighbours), n - 1);
     if (given != nullptr && given->count > 0) {
       per = std::min(want, given->count);
-      std::vector<std::uint32_t> at(positions_.size() / dim_, kNone);
+      std::vector<std::uint32_t> at, list;
+      core::assignHuge(at, positions_.size() / dim_, kNone);
       for (std::size_t k = 0; k < n; ++k)
         at[ids_[k]] = static_cast<std::uint32_t>(k);
-      std::vector<std::uint32_t> list(n * per);
+      core::resizeHuge(list, n * per);
       for (std::size_t k = 0; k < n; ++k)
         for (std::size_t j = 0; j < per; ++j)
           list[k * per + j] = at[given->index[static_cast<std::size_t>(ids_[k]) * given->count + j]];
@@ -265,10 +272,11 @@ private:
     each([&](std::uint32_t a, std::uint32_t) { ++start[a + 1]; });
     for (std::size_t a = 0; a < n; ++a)
       start[a + 1] += start[a];
-    std::vector<std::uint32_t> other(start[n]), fill(start.begin(), start.end() - 1);
+    std::vector<std::uint32_t> other, fill(start.begin(), start.end() - 1);
+    core::resizeHuge(other, start[n]);
     each([&](std::uint32_t a, std::uint32_t b) { other[fill[a]++] = b; });
     std::vector<std::uint64_t> keys;
-    keys.reserve(other.size());
+    core::reserveHuge(keys, other.size());
     for (std::size_t a = 0; a < n; ++a) {
       const auto b0 = other.begin() + start[a], b1 = other.begin() + start[a + 1];
       std::sort(b0, b1);
@@ -284,9 +292,9 @@ private:
   weighEdges(const std::vector<std::uint64_t>& keys)
   {
     const std::size_t m = keys.size();
-    pairs_.resize(m);
-    weights_.resize(m);
-    test_.resize(m);
+    core::resizeHuge(pairs_, m);
+    core::resizeHuge(weights_, m);
+    core::resizeHuge(test_, m);
 #pragma omp parallel for schedule(static) num_threads(core::resolveThreads(options_.threads))
     for (std::int64_t es = 0; es < static_cast<std::int64_t>(m); ++es) {
       const std::size_t e = static_cast<std::size_t>(es);
@@ -310,7 +318,8 @@ private:
     const std::size_t n = ids_.size(), m = pairs_.size();
     // Weights are in [0, 1]: their bits order as they do, so (weight, edge) sorts as one
     // 64-bit key, by a radix sort.
-    std::vector<std::uint64_t> keyed(m);
+    std::vector<std::uint64_t> keyed;
+    core::resizeHuge(keyed, m);
     for (std::size_t e = 0; e < m; ++e) {
       std::uint32_t bits;
       const float w = weights_[e] > 0.f ? weights_[e] : 0.f; // (-0 and NaN as 0)
@@ -318,7 +327,8 @@ private:
       keyed[e] = (static_cast<std::uint64_t>(bits) << 32) | e;
     }
     radixSort(keyed);
-    std::vector<std::uint32_t> by_weight(m);
+    std::vector<std::uint32_t> by_weight;
+    core::resizeHuge(by_weight, m);
     for (std::size_t e = 0; e < m; ++e)
       by_weight[e] = static_cast<std::uint32_t>(keyed[e] & 0xffffffffu);
     std::vector<std::uint32_t> parent(n), size(n, 1);

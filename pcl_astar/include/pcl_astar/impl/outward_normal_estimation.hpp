@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/pcl_adaptor.h>
+#include <pcl_astar/core/huge_pages.h>
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/outward_normal_estimation.h>
@@ -66,7 +67,8 @@ distinctPositions(const pcl::PointCloud<PointT>& cloud,
                   pcl::Indices& distinct,
                   std::vector<std::size_t>& slot_of)
 {
-  std::vector<std::size_t> first_of(all.size());
+  std::vector<std::size_t> first_of;
+  core::resizeHuge(first_of, all.size());
   // (x, y, z, entry) sorted as one contiguous array (a comparator reaching into the cloud was
   // a tenth of the normals' time at 1M points); the entry breaks ties, so each run of one
   // position starts with its first entry.
@@ -85,7 +87,7 @@ distinctPositions(const pcl::PointCloud<PointT>& cloud,
     }
   };
   std::vector<Keyed> order;
-  order.reserve(all.size());
+  core::reserveHuge(order, all.size());
   for (std::size_t k = 0; k < all.size(); ++k) {
     const PointT& p = cloud[all[k]];
     first_of[k] = k;
@@ -97,7 +99,8 @@ distinctPositions(const pcl::PointCloud<PointT>& cloud,
     if (order[t - 1].samePlace(order[t]))
       first_of[order[t].k] = first_of[order[t - 1].k];
   distinct.clear();
-  slot_of.assign(all.size(), 0);
+  core::reserveHuge(distinct, all.size());
+  core::assignHuge(slot_of, all.size(), 0);
   for (std::size_t k = 0; k < all.size(); ++k)
     if (first_of[k] == k) {
       slot_of[k] = distinct.size();
@@ -213,10 +216,14 @@ OutwardNormalEstimation<PointInT, PointOutT>::estimate(const std::vector<float>&
   // by default) over each point and its k - 1 nearest others, from the shared search.
   const std::size_t m = pos.size() / 3;
   pcl::PointCloud<pcl::PointXYZ> xyz;
-  xyz.resize(m);
+  pcl_astar::core::resizeHuge(xyz.points, m);
+  xyz.width = static_cast<std::uint32_t>(m);
+  xyz.height = 1;
   for (std::size_t i = 0; i < m; ++i)
     xyz[i] = pcl::PointXYZ(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-  normals.resize(m);
+  pcl_astar::core::resizeHuge(normals.points, m);
+  normals.width = static_cast<std::uint32_t>(m);
+  normals.height = 1;
   const std::size_t others = std::min(static_cast<std::size_t>(k_ - 1), nb.count);
   const float nan = std::numeric_limits<float>::quiet_NaN();
 #pragma omp parallel num_threads(pcl_astar::core::resolveThreads(threads_))
@@ -251,7 +258,8 @@ template <typename PointInT, typename PointOutT>
 std::vector<float>
 OutwardNormalEstimation<PointInT, PointOutT>::positionsOf(const pcl::Indices& idx) const
 {
-  std::vector<float> xyz(idx.size() * 3);
+  std::vector<float> xyz;
+  pcl_astar::core::resizeHuge(xyz, idx.size() * 3);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const PointInT& p = (*input_)[idx[k]];
     xyz[3 * k] = p.x;
