@@ -15,7 +15,7 @@
 #include <functional>
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <cstring>
 #include <set>
 #include <tuple>
 #include <stdexcept>
@@ -217,6 +217,68 @@ mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::ve
   return labelled ? static_cast<double>(count) / static_cast<double>(labelled) : 1.0;
 }
 
+/** A monotone priority queue of (distance, guard, point), the smallest distance first and the
+ * lower guard on a tie (a radix heap: each item moves down at most 64 buckets, no comparisons
+ * of items): every item pushed is no smaller than the last popped, as in Dijkstra's growth.
+ * Among items of the same distance and guard the order is unspecified; Fronts does not depend on
+ * it (each claims a different point, and an item whose point is taken is skipped). */
+class FrontQueue {
+public:
+  bool
+  empty() const
+  {
+    return size_ == 0;
+  }
+
+  void
+  push(float d, std::int32_t g, std::uint32_t i)
+  {
+    if (size_ == 0)
+      last_ = 0; // a new growth (after the bridging) starts again from 0
+    std::uint32_t bits;
+    std::memcpy(&bits, &d, sizeof bits); // d >= 0: its bits order as it does
+    const std::uint64_t key = (std::uint64_t(bits) << 32) | static_cast<std::uint32_t>(g);
+    buckets_[bucketOf(key)].emplace_back(key, i);
+    ++size_;
+  }
+
+  /** The smallest item, removed. */
+  std::tuple<float, std::int32_t, std::uint32_t>
+  pop()
+  {
+    if (buckets_[0].empty()) {
+      std::size_t b = 1;
+      while (buckets_[b].empty())
+        ++b;
+      std::uint64_t least = buckets_[b].front().first;
+      for (const auto& item : buckets_[b])
+        least = std::min(least, item.first);
+      last_ = least;
+      for (const auto& item : buckets_[b])
+        buckets_[bucketOf(item.first)].push_back(item);
+      buckets_[b].clear();
+    }
+    const auto [key, i] = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    const auto bits = static_cast<std::uint32_t>(key >> 32);
+    float d;
+    std::memcpy(&d, &bits, sizeof d);
+    return {d, static_cast<std::int32_t>(key & 0xffffffffu), i};
+  }
+
+private:
+  std::size_t
+  bucketOf(std::uint64_t key) const
+  {
+    return key == last_ ? 0 : 64 - static_cast<std::size_t>(__builtin_clzll(key ^ last_));
+  }
+
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> buckets_[65];
+  std::uint64_t last_ = 0;
+  std::size_t size_ = 0;
+};
+
 /** Labels grown over the k-NN graph from many fronts at once, nearest first, each front only
  * through the points its guard sees (Dijkstra; ties to the lower guard). \a start and \a seers:
  * per point, the guards that see it (ascending), as compressed rows. */
@@ -241,7 +303,7 @@ public:
   void
   seed(std::int32_t g, std::uint32_t i)
   {
-    heap_.emplace(0.f, g, i);
+    heap_.push(0.f, g, i);
   }
 
   /** Every front grown until none can take another point. */
@@ -249,8 +311,7 @@ public:
   grow()
   {
     while (!heap_.empty()) {
-      const auto [d, g, i] = heap_.top();
-      heap_.pop();
+      const auto [d, g, i] = heap_.pop();
       if (grown[i] < 0)
         claim(g, i, d);
     }
@@ -328,7 +389,6 @@ public:
   std::vector<std::int32_t> grown; ///< per point, the guard whose front took it, or -1
 
 private:
-  using Item = std::tuple<float, std::int32_t, std::uint32_t>; // distance, guard, point
 
   bool
   sees(std::int32_t g, std::uint32_t i) const
@@ -344,7 +404,7 @@ private:
     for (std::size_t j = 0; j < k; ++j) {
       const std::uint32_t o = nb_.index[i * k + j];
       if (grown[o] < 0 && sees(g, o))
-        heap_.emplace(d + nb_.distance[i * k + j] * step_(g, o), g, o);
+        heap_.push(d + nb_.distance[i * k + j] * step_(g, o), g, o);
     }
   }
 
@@ -505,7 +565,7 @@ private:
   const Neighbours& nb_;
   const std::vector<std::uint32_t>& start_;
   const std::vector<std::int32_t>& seers_;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap_;
+  FrontQueue heap_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> prev_; // chainTo(): per point, search and predecessor
   std::vector<std::uint32_t> near_;                      // removable(): scratch
   std::vector<std::pair<std::uint32_t, std::size_t>> reach_;
