@@ -9,6 +9,7 @@
 #include <pcl_astar/epsilon_estimation.h>
 #include <pcl_astar/core/disc_visibility.h>
 #include <pcl_astar/core/neighbours.h>
+#include <pcl_astar/normal_transfer.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/exceptions.h>
@@ -324,6 +325,54 @@ TEST(StarDecomposition, SameSeedSameLabelsForOneAndTwoThreads)
     labels[t - 1] = a.getLabels();
   }
   EXPECT_EQ(labels[0], labels[1]);
+}
+
+TEST(StarDecomposition, LabelCloudReusesTheNearestPointsOfTheNormalTransfer)
+{
+  // A dense torus whose normals are carried from every 8th point: the transfer's nearest points
+  // are the true nearest ones, and labelling with them gives the labels of labelling without.
+  const auto full = toCloud(pcl_astar::test::sampleTorus(24000, 1.0, 0.3, 4));
+  pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t i = 0; i < full->size(); i += 8)
+    sub->push_back((*full)[i]);
+  (*full)[3].y = std::numeric_limits<float>::quiet_NaN(); // not carried to, not labelled
+  std::vector<std::uint32_t> nearest;
+  pcl::PointCloud<pcl::PointNormal> carried = *full;
+  EXPECT_EQ(pcl_astar::transferNormals(*sub, carried, pcl_astar::NormalTransfer::Copy, 0, &nearest),
+            full->size() - 1);
+  ASSERT_EQ(nearest.size(), full->size());
+  EXPECT_EQ(nearest[3], pcl_astar::kNoPoint);
+  auto d2 = [](const pcl::PointNormal& a, const pcl::PointNormal& b) {
+    return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z);
+  };
+  for (std::size_t i = 0; i < full->size(); i += 97) {
+    if (i == 3)
+      continue;
+    ASSERT_LT(nearest[i], sub->size());
+    float best = std::numeric_limits<float>::infinity();
+    for (const auto& q : *sub)
+      best = std::min(best, d2(q, (*full)[i]));
+    EXPECT_EQ(d2((*sub)[nearest[i]], (*full)[i]), best) << "point " << i;
+    EXPECT_EQ(carried[i].normal_x, (*sub)[nearest[i]].normal_x);
+  }
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(sub);
+  std::vector<pcl::PointIndices> comps;
+  astar.extract(comps);
+  ASSERT_GE(comps.size(), 3u);
+  std::vector<std::uint32_t> searched, reused, partly;
+  ASSERT_TRUE(astar.labelCloud(full, nullptr, searched));
+  ASSERT_TRUE(astar.labelCloud(full, nullptr, reused, nullptr, {}, &nearest));
+  EXPECT_EQ(reused, searched);
+  // Entries it cannot use (unknown, or out of range) are searched.
+  std::vector<std::uint32_t> holes = nearest;
+  for (std::size_t i = 0; i < holes.size(); i += 5)
+    holes[i] = i % 2 ? pcl_astar::kNoPoint : static_cast<std::uint32_t>(sub->size() + i);
+  ASSERT_TRUE(astar.labelCloud(full, nullptr, partly, nullptr, {}, &holes));
+  EXPECT_EQ(partly, searched);
+  const std::vector<std::uint32_t> short_list(full->size() - 1, 0);
+  std::vector<std::uint32_t> refused;
+  EXPECT_FALSE(astar.labelCloud(full, nullptr, refused, nullptr, {}, &short_list));
 }
 
 TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)

@@ -537,6 +537,9 @@ struct Prepared {
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud; ///< every input point
   pcl::PointCloud<pcl::PointNormal>::Ptr work;  ///< the decomposed points (cloud, or a subsample)
+  /** Per point of cloud, its nearest point of work, when the normals were carried (else empty):
+   * the labelling reuses it. */
+  std::vector<std::uint32_t> nearest_work;
   pcl_astar::OrientationReport orientation;
   bool mst_ran = false; ///< the spanning-tree orientation ran (its report goes to the JSON)
   pcl_astar::SingleViewEvidence view;
@@ -882,7 +885,7 @@ estimateNormals(const Options& o, Prepared& p)
     pcl_astar::transferNormals(*p.work, *p.cloud,
                                p.estimating ? pcl_astar::NormalTransfer::Copy
                                             : pcl_astar::NormalTransfer::SignOnly,
-                               static_cast<int>(o.threads));
+                               static_cast<int>(o.threads), &p.nearest_work);
     print_info("Normals carried to all %zu points from their nearest subsample point in "
                "%.3f s.\n",
                p.cloud->size(), tt.toc() / 1000.0);
@@ -1096,7 +1099,8 @@ labelAll(const Options& o, const Prepared& p, Result& r)
         line.print(done == all, "labelling all points: guard %zu of %zu", done, all);
         if (done == all && kProgressToTerminal && !o.quiet)
           std::fprintf(stderr, "\n");
-      });
+      },
+      p.nearest_work.empty() ? nullptr : &p.nearest_work);
   if (!ok)
     return false;
   print_info("Labelled all %zu points in %.3f s: %zu by the closest guard that sees them, %zu "

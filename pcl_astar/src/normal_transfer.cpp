@@ -160,11 +160,14 @@ std::size_t
 transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
                 pcl::PointCloud<pcl::PointNormal>& full,
                 NormalTransfer mode,
-                int threads)
+                int threads,
+                std::vector<std::uint32_t>* nearest)
 {
   pcl::PointCloud<pcl::PointXYZ> xyz;
   std::vector<std::size_t> of;
   mortonSortedSubsample(sub, xyz, of);
+  if (nearest)
+    nearest->assign(full.size(), kNoPoint);
   if (xyz.empty())
     return 0;
   std::vector<float> full_pos(3 * full.size());
@@ -184,6 +187,8 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
       continue;
     auto& p = full[i];
     const auto& q = sub[of[near[i]]];
+    if (nearest)
+      (*nearest)[i] = static_cast<std::uint32_t>(of[near[i]]);
     ++done;
     if (mode == NormalTransfer::Copy) {
       p.normal_x = q.normal_x;

@@ -76,11 +76,15 @@ enum class NormalTransfer {
  * pcl::StarSubsample), carry them to every point, decompose the subsample, then label every
  * point with pcl::StarDecomposition::labelCloud. Points of \a full with a non-finite position
  * are left as they are. The answer does not depend on \a threads (0: all hardware threads).
+ * \param nearest optional: per point of \a full, the index in \a sub of the point it took
+ * from (kNoPoint: none), for pcl::StarDecomposition::labelCloud's \a nearest_input when \a sub
+ * is what was decomposed
  * \return the number of points of \a full that got a normal (or a sign) */
 PCL_ASTAR_EXPORTS std::size_t
 transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
                 pcl::PointCloud<pcl::PointNormal>& full,
                 NormalTransfer mode = NormalTransfer::Copy,
-                int threads = 0);
+                int threads = 0,
+                std::vector<std::uint32_t>* nearest = nullptr);
 
 } // namespace pcl_astar

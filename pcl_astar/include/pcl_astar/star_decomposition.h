@@ -479,14 +479,19 @@ public:
    * last extract(). The input must be the one extract() decomposed (same normals).
    * \param normals the cloud's normals; may be null when PointT == NormalT
    * \param progress optional, called after each guard with (guards done, guards)
-   * \return false, with a PCL_ERROR, when extract() has not succeeded or the normals are
-   * missing or of another size */
+   * \param nearest_input optional, under disc visibility: per point of \a cloud, the index in
+   * the input cloud of its nearest input point (pcl_astar::kNoPoint: not known), as
+   * pcl_astar::transferNormals gives it when it carried the input's normals to \a cloud; saves
+   * the search for them (10M points: about 3 s). Points it does not answer are searched.
+   * \return false, with a PCL_ERROR, when extract() has not succeeded, the normals are
+   * missing or of another size, or \a nearest_input is of another size */
   bool
   labelCloud(const typename PointCloud::ConstPtr& cloud,
              const NormalsConstPtr& normals,
              std::vector<std::uint32_t>& labels,
              LabelReport* report = nullptr,
-             const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
+             const std::function<void(std::size_t, std::size_t)>& progress = {},
+             const std::vector<std::uint32_t>* nearest_input = nullptr) const;
 
   /** \brief Counters and timings of the last extract() (all zero before, or after a failure). */
   const pcl_astar::StarDecompositionStatistics&
@@ -609,7 +614,8 @@ private:
    * those that see its nearest decomposed point (-1: none). */
   std::vector<std::int32_t>
   throughSubsample(const pcl_astar::CloudArrays& full,
-                   const std::function<void(std::size_t, std::size_t)>& progress) const;
+                   const std::function<void(std::size_t, std::size_t)>& progress,
+                   const std::vector<std::uint32_t>* nearest_input) const;
   std::size_t
   labelByNearest(const PointCloud& cloud,
                  const pcl_astar::CloudArrays& arrays,

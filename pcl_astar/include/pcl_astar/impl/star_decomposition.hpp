@@ -460,7 +460,8 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
     const NormalsConstPtr& cloud_normals,
     std::vector<std::uint32_t>& labels,
     LabelReport* report,
-    const std::function<void(std::size_t, std::size_t)>& progress) const
+    const std::function<void(std::size_t, std::size_t)>& progress,
+    const std::vector<std::uint32_t>* nearest_input) const
 {
   // The closest guard that sees a point labels it; the others take their nearest labelled
   // input point's label.
@@ -472,6 +473,12 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   }
   if (!cloud) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] No cloud to label.\n");
+    return false;
+  }
+  if (nearest_input && nearest_input->size() != cloud->size()) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] %zu nearest input points for a cloud of %zu "
+              "points; they must match one to one.\n",
+              nearest_input->size(), static_cast<std::size_t>(cloud->size()));
     return false;
   }
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
@@ -486,7 +493,7 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   std::vector<std::int32_t> g;
   try {
     g = params_.visibility == pcl_astar::core::VisibilityModel::Disc
-            ? throughSubsample(arrays, progress)
+            ? throughSubsample(arrays, progress, nearest_input)
             : pcl_astar::detail::closestSeeingGuard(arrays, params_.dim,
                                                     coreOptions(used_epsilon_), guards_, progress);
   }
@@ -511,7 +518,8 @@ template <typename PointT, typename NormalT>
 std::vector<std::int32_t>
 pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     const pcl_astar::CloudArrays& full,
-    const std::function<void(std::size_t, std::size_t)>& progress) const
+    const std::function<void(std::size_t, std::size_t)>& progress,
+    const std::vector<std::uint32_t>* nearest_input) const
 {
   // The decomposed points again, each position once (as extract() had them), their discs,
   // and per guard the ones it saw; each point of the dense cloud is tested against the guards
@@ -535,20 +543,34 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     std::sort(seen_by[k].begin(), seen_by[k].end());
     seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
   }
+  // Each point's nearest decomposed position: from nearest_input where it names a decomposed
+  // point, else searched (all of them without nearest_input).
+  std::vector<std::uint32_t> nearest(full.size(), pcl_astar::kNoPoint);
+  std::vector<std::uint32_t> ask;
+  for (std::size_t j = 0; j < full.size(); ++j) {
+    const std::uint32_t at =
+        nearest_input ? (*nearest_input)[static_cast<std::size_t>(full.cloud_index[j])] : pcl_astar::kNoPoint;
+    if (at < unique_of_cloud.size() && unique_of_cloud[at] != pcl_astar::kNoPoint)
+      nearest[j] = unique_of_cloud[at];
+    else
+      ask.push_back(static_cast<std::uint32_t>(j));
+  }
   const int dim = params_.dim;
-  pcl::PointCloud<pcl::PointXYZ> fixed;
-  fixed.resize(unique.size());
-  for (std::size_t u = 0; u < unique.size(); ++u)
-    fixed[u] = pcl::PointXYZ(unique.positions[u * dim], unique.positions[u * dim + 1],
-                             dim == 3 ? unique.positions[u * dim + 2] : 0.f);
-  std::vector<float> queries(3 * full.size(), 0.f);
-  for (std::size_t j = 0; j < full.size(); ++j)
-    for (int c = 0; c < dim; ++c)
-      queries[3 * j + c] = full.positions[j * dim + c];
-  const std::vector<std::uint32_t> nearest =
-      pcl_astar::nearestPoints(fixed, queries.data(), full.size(), params_.threads);
-  queries.clear();
-  queries.shrink_to_fit();
+  if (!ask.empty()) {
+    pcl::PointCloud<pcl::PointXYZ> fixed;
+    fixed.resize(unique.size());
+    for (std::size_t u = 0; u < unique.size(); ++u)
+      fixed[u] = pcl::PointXYZ(unique.positions[u * dim], unique.positions[u * dim + 1],
+                               dim == 3 ? unique.positions[u * dim + 2] : 0.f);
+    std::vector<float> queries(3 * ask.size(), 0.f);
+    for (std::size_t a = 0; a < ask.size(); ++a)
+      for (int c = 0; c < dim; ++c)
+        queries[3 * a + c] = full.positions[ask[a] * dim + c];
+    const std::vector<std::uint32_t> found =
+        pcl_astar::nearestPoints(fixed, queries.data(), ask.size(), params_.threads);
+    for (std::size_t a = 0; a < ask.size(); ++a)
+      nearest[ask[a]] = found[a];
+  }
   const pcl_astar::core::DecompositionOptions opt = coreOptions(used_epsilon_);
   auto run = [&](auto dims) {
     constexpr int D = decltype(dims)::value;
