@@ -2244,38 +2244,36 @@ assignThroughSubsample(const PointData<D>& sub,
     buildGeometry(sub, opt, threads, nb, geo);
     std::vector<std::uint32_t> row, members;
     pointsNear(nearest, ns, row, members);
-    const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
-    ClosestSeers seers(m, t_count);
-    std::size_t done = 0;
-#pragma omp parallel num_threads(t_count)
-    {
-      const auto t = static_cast<std::size_t>(threadIndex());
-      seers.start(t);
-      DiscVisibilityQuery<D> q(*geo.disc);
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t gs = 0; gs < static_cast<std::int64_t>(guards.size()); ++gs) {
-        const auto g = static_cast<std::size_t>(gs);
-        q.compute(guards[g].data());
-        for (const std::uint32_t s : seen_by[g]) {
-          if (s >= ns)
+    // Guard by guard, in order, each query on all threads and its tests split over them: a point
+    // is tested once per guard (it has one nearest sub point), so one closest-so-far array does,
+    // and taking the guards in order keeps ties with the lower guard, as the closest-guard rule.
+    std::vector<double> best(m, std::numeric_limits<double>::infinity());
+    DiscVisibilityQuery<D> q(*geo.disc);
+    q.setThreads(threads);
+    for (std::size_t g = 0; g < guards.size(); ++g) {
+      q.compute(guards[g].data());
+      const auto& seen = seen_by[g];
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1)
+      for (std::int64_t ks = 0; ks < static_cast<std::int64_t>(seen.size()); ++ks) {
+        const std::uint32_t s = seen[static_cast<std::size_t>(ks)];
+        if (s >= ns)
+          continue;
+        const double radius = geo.disc->radius(sub.storageIndex(s));
+        for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
+          const std::uint32_t j = members[k];
+          const float* p = positions + static_cast<std::size_t>(j) * D;
+          if (!q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius))
             continue;
-          const double radius = geo.disc->radius(sub.storageIndex(s));
-          for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
-            const std::uint32_t j = members[k];
-            const float* p = positions + static_cast<std::size_t>(j) * D;
-            if (q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius))
-              seers.offer(t, j, squaredDistance<D>(p, guards[g]), static_cast<std::int32_t>(g));
+          const double d2 = squaredDistance<D>(p, guards[g]);
+          if (d2 < best[j]) {
+            best[j] = d2;
+            label[j] = static_cast<std::int32_t>(g);
           }
         }
-#pragma omp critical(pcl_astar_subsample_progress)
-        {
-          ++done;
-          if (progress)
-            progress(done, guards.size());
-        }
       }
+      if (progress)
+        progress(g + 1, guards.size());
     }
-    label = seers.merge();
   }
   return label;
 }
