@@ -10,10 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -114,4 +117,71 @@ TEST(MeshIo, ObjWithFacesBecomesOutwardPoints)
   const auto bad = writeFile("bad.obj", "v 0 0 0\nf 1 2 3\n");
   EXPECT_FALSE(pcl_astar::io::loadMeshAsPoints(bad, "obj", out, report, error));
   EXPECT_NE(error.find("vertex"), std::string::npos) << error;
+}
+
+TEST(MeshIo, PlyHeadersAreCheckedLineByLineWithTheFaultNamed)
+{
+  const std::string ok = "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\n"
+                         "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+                         "property list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  std::string why;
+  long long faces = -1;
+  EXPECT_TRUE(pcl_astar::io::validatePlyHeader(writeFile("ok.ply", ok), why, &faces)) << why;
+  EXPECT_EQ(faces, 1);
+  const std::pair<std::string, std::string> bad[] = {
+      {"plx\nformat ascii 1.0\nend_header\n", "it does not start with 'ply'"},
+      {"ply\nformat utf8 1.0\nend_header\n", "unknown format 'utf8'"},
+      {"ply\nformat ascii 1.0\nproperty float x\nend_header\n", "a property comes before any element"},
+      {"ply\nformat ascii 1.0\nelement vertex many\nend_header\n", "element 'vertex' has no valid count"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty half x\nend_header\n0\n",
+       "unknown property type 'half'"},
+      {"ply\nformat ascii 1.0\nelement face 1\nproperty list uchar text v\nend_header\n3 0 1 2\n",
+       "unknown list property types"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nvertices 3\nend_header\n",
+       "unknown header line 'vertices'"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "no end_header"},
+      {"ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+       "property float y\nproperty float z\nend_header\n0123456789",
+       "the header declares more data than the file holds"},
+  };
+  for (const auto& [text, message] : bad) {
+    why.clear();
+    EXPECT_FALSE(pcl_astar::io::validatePlyHeader(writeFile("bad.ply", text), why)) << text;
+    EXPECT_NE(why.find(message), std::string::npos) << "got '" << why << "' for\n" << text;
+  }
+}
+
+TEST(MeshIo, ObjRecordsAreReadWithTheirLineInEveryError)
+{
+  std::vector<std::array<double, 3>> v, vn;
+  std::vector<std::vector<long>> f;
+  std::string why;
+  // Relative indices, v//n references summed per vertex.
+  const auto good = writeFile("ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 2\n"
+                                        "f 1//1 2//2 -1//-1\nf -3/7/2 2 3\n");
+  ASSERT_TRUE(pcl_astar::io::readObj(good, v, f, vn, why)) << why;
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0], (std::vector<long>{0, 1, 2}));
+  EXPECT_EQ(f[1], (std::vector<long>{0, 1, 2}));
+  ASSERT_EQ(vn.size(), 3u);
+  EXPECT_EQ(vn[0][2], 3.0); // 1//1 and -3/7/2
+  EXPECT_EQ(vn[1][2], 2.0);
+  EXPECT_EQ(vn[2][2], 2.0);
+  const std::pair<std::string, std::string> bad[] = {
+      {"v 0 0 0\nv 1 x 0\n", ":2: malformed vertex line"},
+      {"v 0 0 0\n\nvn 0 0\n", ":3: malformed normal line"},
+      {"v 0 0 0\nf 1 a 1\n", ":2: malformed face index 'a'"},
+      {"v 0 0 0\nvn 0 0 1\nf 1//x 1 1\n", ":3: malformed normal index '1//x'"},
+      {"v 0 0 0\nvn 0 0 1\nf 1//4 1 1\n", "a face names normal 4 but the file has 1"},
+  };
+  for (const auto& [text, message] : bad) {
+    v.clear();
+    f.clear();
+    why.clear();
+    EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
+    EXPECT_NE(why.find(message), std::string::npos) << "got '" << why << "' for\n" << text;
+  }
+  EXPECT_FALSE(pcl_astar::io::readObj(testing::TempDir() + "no_such_file.obj", v, f, vn, why));
+  EXPECT_NE(why.find("cannot open"), std::string::npos);
 }

@@ -233,12 +233,134 @@ validatePcdHeader(const std::string& path, std::string& error)
   return true;
 }
 
+namespace {
+
+/** Bytes of a PLY scalar type; 0 for an unknown one. */
+int
+plyTypeSize(const std::string& t)
+{
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
+    return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
+    return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
+    return 4;
+  if (t == "double" || t == "float64")
+    return 8;
+  return 0;
+}
+
+/** A PLY header read line by line: a property line belongs to the element line before it. */
+class PlyHeader {
+public:
+  bool binary = false, seen_format = false, ended = false;
+  long long faces = 0;
+
+  /** One header line (without its end of line); false with \a error naming what is wrong. */
+  bool
+  read(const std::string& line, std::string& error)
+  {
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key.empty() || key == "comment" || key == "obj_info")
+      return true;
+    if (key == "format")
+      return format(ss, error);
+    if (key == "element")
+      return element(ss, error);
+    if (key == "property")
+      return property(ss, error);
+    if (key == "end_header") {
+      ended = true;
+      return true;
+    }
+    error = "unknown header line '" + key + "'";
+    return false;
+  }
+
+  /** The smallest body the elements need: count times the smallest record. */
+  long double
+  minimumBody() const
+  {
+    long double need = 0;
+    for (const auto& [count, bytes] : elements_)
+      need += static_cast<long double>(count) * bytes;
+    return need;
+  }
+
+private:
+  bool
+  format(std::istringstream& ss, std::string& error)
+  {
+    std::string f;
+    ss >> f;
+    if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") {
+      error = "unknown format '" + f + "'";
+      return false;
+    }
+    binary = f != "ascii";
+    seen_format = true;
+    return true;
+  }
+
+  bool
+  element(std::istringstream& ss, std::string& error)
+  {
+    std::string name, count;
+    ss >> name >> count;
+    if (count.empty() || count.size() > 12 ||
+        count.find_first_not_of("0123456789") != std::string::npos) {
+      error = "element '" + name + "' has no valid count";
+      return false;
+    }
+    elements_.push_back({std::stoll(count), 0});
+    if (name == "face")
+      faces = elements_.back().first;
+    return true;
+  }
+
+  bool
+  property(std::istringstream& ss, std::string& error)
+  {
+    if (elements_.empty()) {
+      error = "a property comes before any element";
+      return false;
+    }
+    std::string type;
+    ss >> type;
+    int size = 0;
+    if (type == "list") {
+      std::string count_type, item_type;
+      ss >> count_type >> item_type;
+      if (!plyTypeSize(count_type) || !plyTypeSize(item_type)) {
+        error = "unknown list property types";
+        return false;
+      }
+      size = plyTypeSize(count_type);
+    }
+    else {
+      size = plyTypeSize(type);
+      if (!size) {
+        error = "unknown property type '" + type + "'";
+        return false;
+      }
+    }
+    // ASCII: at least one digit and a separator per value.
+    elements_.back().second += binary ? size : 2;
+    return true;
+  }
+
+  std::vector<std::pair<long long, long long>> elements_; ///< count, smallest record in bytes
+};
+
+} // namespace
+
 bool
 validatePlyHeader(const std::string& path, std::string& error, long long* faces)
 {
-  // One pass over the header lines, kept whole: a property line belongs to the element line
-  // before it, and each message names the line at fault. Then each element's smallest possible
-  // size against the bytes that follow the header.
+  // The header line by line (PlyHeader; each message names the line at fault), then each
+  // element's smallest possible size against the bytes that follow the header.
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) {
@@ -246,100 +368,25 @@ validatePlyHeader(const std::string& path, std::string& error, long long* faces)
     return false;
   }
   std::size_t header_bytes = line.size() + 1;
-  bool binary = false, seen_format = false, ended = false;
-  struct Element {
-    long long count = 0;
-    long long min_bytes = 0;
-  };
-  std::vector<Element> elements;
   if (faces)
     *faces = 0;
-  auto type_size = [](const std::string& t) -> int {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8")
-      return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16")
-      return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
-        t == "float32")
-      return 4;
-    if (t == "double" || t == "float64")
-      return 8;
-    return 0;
-  };
-  while (header_bytes < (1u << 20) && std::getline(in, line)) {
+  PlyHeader header;
+  while (header_bytes < (1u << 20) && !header.ended && std::getline(in, line)) {
     header_bytes += line.size() + 1;
     if (!line.empty() && line.back() == '\r')
       line.pop_back();
-    std::istringstream ss(line);
-    std::string key;
-    ss >> key;
-    if (key.empty() || key == "comment" || key == "obj_info")
-      continue;
-    if (key == "format") {
-      std::string f;
-      ss >> f;
-      if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian") {
-        error = "unknown format '" + f + "'";
-        return false;
-      }
-      binary = f != "ascii";
-      seen_format = true;
-    }
-    else if (key == "element") {
-      std::string name, count;
-      ss >> name >> count;
-      if (count.empty() || count.size() > 12 ||
-          count.find_first_not_of("0123456789") != std::string::npos) {
-        error = "element '" + name + "' has no valid count";
-        return false;
-      }
-      elements.push_back({std::stoll(count), 0});
-      if (faces && name == "face")
-        *faces = elements.back().count;
-    }
-    else if (key == "property") {
-      if (elements.empty()) {
-        error = "a property comes before any element";
-        return false;
-      }
-      std::string type;
-      ss >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        ss >> count_type >> item_type;
-        if (!type_size(count_type) || !type_size(item_type)) {
-          error = "unknown list property types";
-          return false;
-        }
-        elements.back().min_bytes += binary ? type_size(count_type) : 2;
-      }
-      else {
-        if (!type_size(type)) {
-          error = "unknown property type '" + type + "'";
-          return false;
-        }
-        elements.back().min_bytes += binary ? type_size(type) : 2;
-      }
-    }
-    else if (key == "end_header") {
-      ended = true;
-      break;
-    }
-    else {
-      error = "unknown header line '" + key + "'";
+    if (!header.read(line, error))
       return false;
-    }
+    if (faces)
+      *faces = header.faces;
   }
-  if (!seen_format || !ended) {
+  if (!header.seen_format || !header.ended) {
     error = "the header has no format line or no end_header";
     return false;
   }
   in.seekg(0, std::ios::end);
   const long double body = static_cast<long double>(in.tellg()) - header_bytes;
-  long double need = 0;
-  for (const auto& e : elements)
-    need += static_cast<long double>(e.count) * e.min_bytes;
-  if (need > body + 1) {
+  if (header.minimumBody() > body + 1) {
     error = "the header declares more data than the file holds";
     return false;
   }

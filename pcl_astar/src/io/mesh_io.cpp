@@ -14,6 +14,84 @@
 namespace pcl_astar {
 namespace io {
 
+namespace {
+
+/** The three numbers of a v or vn record, after its first \a skip characters. */
+bool
+readTriple(const std::string& line, std::size_t skip, std::array<double, 3>& out)
+{
+  std::istringstream ss(line.substr(skip));
+  return static_cast<bool>(ss >> out[0] >> out[1] >> out[2]);
+}
+
+/** An f record: its vertex indices, 0-based (relative ones counted back from the \a vertices
+ * and \a normals read so far), into \a f; the (vertex, normal) pairs of its v/t/n and v//n
+ * tokens appended to \a refs. Returns what is malformed, or an empty string. */
+std::string
+readFace(const std::string& line,
+         std::size_t vertices,
+         std::size_t normals,
+         std::vector<long>& f,
+         std::vector<std::pair<long, long>>& refs)
+{
+  std::istringstream ss(line.substr(2));
+  std::string tok;
+  while (ss >> tok) {
+    const auto slash = tok.find('/');
+    long idx = 0;
+    try {
+      idx = std::stol(tok.substr(0, slash));
+    }
+    catch (...) {
+      return "malformed face index '" + tok + "'";
+    }
+    f.push_back(idx > 0 ? idx - 1 : static_cast<long>(vertices) + idx);
+    const auto second = slash == std::string::npos ? slash : tok.find('/', slash + 1);
+    if (second != std::string::npos && second + 1 < tok.size()) {
+      try {
+        const long ni = std::stol(tok.substr(second + 1));
+        refs.push_back({f.back(), ni > 0 ? ni - 1 : static_cast<long>(normals) + ni});
+      }
+      catch (...) {
+        return "malformed normal index '" + tok + "'";
+      }
+    }
+  }
+  return {};
+}
+
+/** Per-vertex normals from the file: the normals the faces name for each vertex (summed), or,
+ * without such references, vn i for v i when there are as many of both (a point-cloud OBJ). */
+bool
+fileVertexNormals(const std::string& path,
+                  std::size_t vertices,
+                  const std::vector<std::array<double, 3>>& vn,
+                  const std::vector<std::pair<long, long>>& refs,
+                  std::vector<std::array<double, 3>>& vertex_normals,
+                  std::string& error)
+{
+  vertex_normals.clear();
+  if (refs.empty()) {
+    if (!vn.empty() && vn.size() == vertices)
+      vertex_normals = vn;
+    return true;
+  }
+  vertex_normals.assign(vertices, {0.0, 0.0, 0.0});
+  for (const auto& [vi, ni] : refs) {
+    if (vi < 0 || static_cast<std::size_t>(vi) >= vertices || ni < 0 ||
+        static_cast<std::size_t>(ni) >= vn.size()) {
+      error = path + ": a face names normal " + std::to_string(ni + 1) + " but the file has " +
+              std::to_string(vn.size());
+      return false;
+    }
+    for (int j = 0; j < 3; ++j)
+      vertex_normals[static_cast<std::size_t>(vi)][j] += vn[static_cast<std::size_t>(ni)][j];
+  }
+  return true;
+}
+
+} // namespace
+
 bool
 readObj(const std::string& path,
         std::vector<std::array<double, 3>>& v,
@@ -21,9 +99,8 @@ readObj(const std::string& path,
         std::vector<std::array<double, 3>>& vertex_normals,
         std::string& error)
 {
-  // A line-by-line reader (v, vn, f records, each with its line number in the error), then the
-  // per-vertex normals the faces name. Kept whole: the three record kinds share the counters
-  // that relative (negative) indices refer to.
+  // Line by line (v, vn, f records; every error names its line): relative (negative) indices
+  // count back from the records read so far. Then the per-vertex normals the faces name.
   std::vector<std::array<double, 3>> vn;
   std::vector<std::pair<long, long>> refs; // (vertex, normal) pairs that faces name (v//n)
   std::ifstream in(path);
@@ -33,79 +110,36 @@ readObj(const std::string& path,
   }
   std::string line;
   std::size_t lineno = 0;
+  auto fail = [&](const std::string& what) {
+    error = path + ":" + std::to_string(lineno) + ": " + what;
+    return false;
+  };
   while (std::getline(in, line)) {
     ++lineno;
     if (line.size() < 2)
       continue;
-    if (line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
-      std::istringstream ss(line.substr(2));
+    const bool blank1 = line[1] == ' ' || line[1] == '\t';
+    if (line[0] == 'v' && blank1) {
       std::array<double, 3> p;
-      if (!(ss >> p[0] >> p[1] >> p[2])) {
-        error = path + ":" + std::to_string(lineno) + ": malformed vertex line";
-        return false;
-      }
+      if (!readTriple(line, 2, p))
+        return fail("malformed vertex line");
       v.push_back(p);
     }
     else if (line.size() > 2 && line[0] == 'v' && line[1] == 'n' &&
              (line[2] == ' ' || line[2] == '\t')) {
-      std::istringstream ss(line.substr(3));
       std::array<double, 3> n;
-      if (!(ss >> n[0] >> n[1] >> n[2])) {
-        error = path + ":" + std::to_string(lineno) + ": malformed normal line";
-        return false;
-      }
+      if (!readTriple(line, 3, n))
+        return fail("malformed normal line");
       vn.push_back(n);
     }
-    else if (line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
-      std::istringstream ss(line.substr(2));
-      std::string tok;
+    else if (line[0] == 'f' && blank1) {
       std::vector<long> f;
-      while (ss >> tok) {
-        const auto slash = tok.find('/');
-        long idx = 0;
-        try {
-          idx = std::stol(tok.substr(0, slash));
-        }
-        catch (...) {
-          error = path + ":" + std::to_string(lineno) + ": malformed face index '" + tok + "'";
-          return false;
-        }
-        f.push_back(idx > 0 ? idx - 1 : static_cast<long>(v.size()) + idx);
-        // v/t/n or v//n: the vertex's normal in the file.
-        const auto second = slash == std::string::npos ? slash : tok.find('/', slash + 1);
-        if (second != std::string::npos && second + 1 < tok.size()) {
-          try {
-            const long ni = std::stol(tok.substr(second + 1));
-            refs.push_back({f.back(), ni > 0 ? ni - 1 : static_cast<long>(vn.size()) + ni});
-          }
-          catch (...) {
-            error = path + ":" + std::to_string(lineno) + ": malformed normal index '" + tok + "'";
-            return false;
-          }
-        }
-      }
+      if (const std::string bad = readFace(line, v.size(), vn.size(), f, refs); !bad.empty())
+        return fail(bad);
       faces.push_back(f);
     }
   }
-  // Per-vertex normals from the file: the normals the faces name for each vertex (summed), or,
-  // without such references, vn i for v i when there are as many of both (a point-cloud OBJ).
-  vertex_normals.clear();
-  if (!refs.empty()) {
-    vertex_normals.assign(v.size(), {0.0, 0.0, 0.0});
-    for (const auto& [vi, ni] : refs) {
-      if (vi < 0 || static_cast<std::size_t>(vi) >= v.size() || ni < 0 ||
-          static_cast<std::size_t>(ni) >= vn.size()) {
-        error = path + ": a face names normal " + std::to_string(ni + 1) + " but the file has " +
-                std::to_string(vn.size());
-        return false;
-      }
-      for (int j = 0; j < 3; ++j)
-        vertex_normals[static_cast<std::size_t>(vi)][j] += vn[static_cast<std::size_t>(ni)][j];
-    }
-  }
-  else if (!vn.empty() && vn.size() == v.size())
-    vertex_normals = vn;
-  return true;
+  return fileVertexNormals(path, v.size(), vn, refs, vertex_normals, error);
 }
 
 bool
