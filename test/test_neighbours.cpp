@@ -204,6 +204,12 @@ TEST(HugePages, ResizeAssignAndReserveBehaveAsTheVectorCallsTheyReplace)
     pcl_astar::core::reserveHuge(c, n);
     EXPECT_GE(c.capacity(), n);
     EXPECT_EQ(c, (std::vector<int>{4, 5, 6}));
+    // resize keeps the elements there are.
+    std::vector<int> d = {1, 2};
+    pcl_astar::core::resizeHuge(d, n + 2);
+    ASSERT_EQ(d.size(), n + 2);
+    EXPECT_EQ(d[0], 1);
+    EXPECT_EQ(d[1], 2);
     // A vector already large enough keeps its storage.
     const std::uint64_t* before = a.data();
     pcl_astar::core::resizeHuge(a, n / 2);

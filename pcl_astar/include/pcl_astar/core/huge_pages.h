@@ -20,48 +20,39 @@ namespace core {
 PCL_ASTAR_CORE_EXPORTS void
 adviseHugePages(void* p, std::size_t bytes);
 
-/** \brief v.resize(n), with the new storage advised for huge pages (adviseHugePages) before it
- * is written. For a vector that is empty or about to be overwritten whole (a reallocation would
- * copy, and an existing allocation is left as it is). */
-template <typename Vector>
-void
-resizeHuge(Vector& v, std::size_t n)
-{
-  if (v.capacity() < n) {
-    Vector fresh;
-    fresh.reserve(n);
-    adviseHugePages(fresh.data(), n * sizeof(typename Vector::value_type));
-    v.swap(fresh);
-  }
-  v.resize(n);
-}
-
-/** \brief v.assign(n, value), as resizeHuge. */
-template <typename Vector, typename T>
-void
-assignHuge(Vector& v, std::size_t n, const T& value)
-{
-  if (v.capacity() < n) {
-    Vector fresh;
-    fresh.reserve(n);
-    adviseHugePages(fresh.data(), n * sizeof(typename Vector::value_type));
-    v.swap(fresh);
-  }
-  v.assign(n, value);
-}
-
-/** \brief v.reserve(n), as resizeHuge (for vectors filled by push_back). */
+/** \brief Storage for at least \a n elements in \a v, advised for huge pages
+ * (adviseHugePages) before it is written; the elements \a v holds are kept. A vector with room
+ * enough keeps its storage. */
 template <typename Vector>
 void
 reserveHuge(Vector& v, std::size_t n)
 {
-  if (v.capacity() < n) {
-    Vector fresh;
-    fresh.reserve(n);
-    adviseHugePages(fresh.data(), n * sizeof(typename Vector::value_type));
-    fresh.insert(fresh.end(), v.begin(), v.end());
-    v.swap(fresh);
-  }
+  if (v.capacity() >= n)
+    return;
+  Vector fresh;
+  fresh.reserve(n);
+  adviseHugePages(fresh.data(), n * sizeof(typename Vector::value_type));
+  fresh.insert(fresh.end(), v.begin(), v.end());
+  v.swap(fresh);
+}
+
+/** \brief v.resize(n), with any new storage from reserveHuge. */
+template <typename Vector>
+void
+resizeHuge(Vector& v, std::size_t n)
+{
+  reserveHuge(v, n);
+  v.resize(n);
+}
+
+/** \brief v.assign(n, value), with any new storage from reserveHuge. */
+template <typename Vector, typename T>
+void
+assignHuge(Vector& v, std::size_t n, const T& value)
+{
+  v.clear();
+  reserveHuge(v, n);
+  v.assign(n, value);
 }
 
 } // namespace core
