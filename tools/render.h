@@ -114,49 +114,65 @@ private:
   std::vector<std::uint8_t> rgb_;
 };
 
-/** Render one view into the tile [ox, ox + size) x [oy, oy + size) of img. The view is a
- * rotation R (rows: screen right, screen up, towards the viewer). Kept whole: a z-buffered
- * splat of the points, then the guards' rings over them, sharing one projection. */
-inline void
-renderView(Image& img,
-           int ox,
-           int oy,
-           int size,
-           const std::array<std::array<double, 3>, 3>& R,
-           const std::vector<RenderPoint>& pts,
-           const std::vector<RenderGuard>& guards)
-{
-  if (pts.empty())
-    return;
-  auto project = [&](float x, float y, float z, double& u, double& v, double& d) {
-    u = R[0][0] * x + R[0][1] * y + R[0][2] * z;
-    v = R[1][0] * x + R[1][1] * y + R[1][2] * z;
+/** One view's projection: a rotation R (rows: screen right, screen up, towards the viewer)
+ * and the fit of the points into the tile [ox, ox + size) x [oy, oy + size). */
+struct ViewFrame {
+  const std::array<std::array<double, 3>, 3>& R;
+  int ox, oy, size;
+  double cu = 0.0, cv = 0.0, scale = 1.0;
+
+  /** Screen position (px, py) and depth d (larger: nearer the viewer) of (x, y, z). */
+  void
+  project(double x, double y, double z, double& px, double& py, double& d) const
+  {
+    const double u = R[0][0] * x + R[0][1] * y + R[0][2] * z;
+    const double v = R[1][0] * x + R[1][1] * y + R[1][2] * z;
     d = R[2][0] * x + R[2][1] * y + R[2][2] * z;
-  };
-  double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
-  for (const auto& p : pts) {
-    double u, v, d;
-    project(p.x, p.y, p.z, u, v, d);
-    umin = std::min(umin, u);
-    umax = std::max(umax, u);
-    vmin = std::min(vmin, v);
-    vmax = std::max(vmax, v);
+    px = ox + size / 2.0 + (u - cu) * scale;
+    py = oy + size / 2.0 - (v - cv) * scale;
   }
-  const double span = std::max({umax - umin, vmax - vmin, 1e-12});
-  const double margin = 0.06 * size;
-  const double scale = (size - 2 * margin) / span;
-  const double cu = 0.5 * (umin + umax), cv = 0.5 * (vmin + vmax);
-  // Splat radius from the density: about the sample spacing on screen.
+
+  /** Whether pixel (x, y) lies in the tile. */
+  bool
+  inTile(int x, int y) const
+  {
+    return x >= ox && y >= oy && x < ox + size && y < oy + size;
+  }
+
+  /** The points' extent, centred, with a margin of 6% of the tile. */
+  void
+  fit(const std::vector<RenderPoint>& pts)
+  {
+    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+    for (const auto& p : pts) {
+      const double u = R[0][0] * p.x + R[0][1] * p.y + R[0][2] * p.z;
+      const double v = R[1][0] * p.x + R[1][1] * p.y + R[1][2] * p.z;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
+    const double span = std::max({umax - umin, vmax - vmin, 1e-12});
+    const double margin = 0.06 * size;
+    scale = (size - 2 * margin) / span;
+    cu = 0.5 * (umin + umax);
+    cv = 0.5 * (vmin + vmax);
+  }
+};
+
+/** The points as z-buffered discs about a sample spacing wide on screen, shaded by a headlight. */
+inline void
+splatPoints(Image& img, const ViewFrame& view, const std::vector<RenderPoint>& pts)
+{
+  const int size = view.size;
   const double radius = std::clamp(1.1 * size / std::sqrt(static_cast<double>(pts.size()) / 2.0),
                                    1.0, 6.0);
   const int ri = static_cast<int>(std::ceil(radius));
   std::vector<double> depth(static_cast<std::size_t>(size) * size, -INFINITY);
+  const auto& R = view.R;
   for (const auto& p : pts) {
-    double u, v, d;
-    project(p.x, p.y, p.z, u, v, d);
-    const double px = ox + size / 2.0 + (u - cu) * scale;
-    const double py = oy + size / 2.0 - (v - cv) * scale;
-    // Headlight shading from the normal's component towards the viewer.
+    double px, py, d;
+    view.project(p.x, p.y, p.z, px, py, d);
     double shade = 0.85;
     const double nlen = std::sqrt(p.nx * p.nx + p.ny * p.ny + p.nz * p.nz);
     if (nlen > 0) {
@@ -171,30 +187,33 @@ renderView(Image& img,
         if (dx * dx + dy * dy > radius * radius)
           continue;
         const int x = static_cast<int>(px) + dx, y = static_cast<int>(py) + dy;
-        if (x < ox || y < oy || x >= ox + size || y >= oy + size)
+        if (!view.inTile(x, y))
           continue;
-        double& z = depth[static_cast<std::size_t>(y - oy) * size + (x - ox)];
+        double& z = depth[static_cast<std::size_t>(y - view.oy) * size + (x - view.ox)];
         if (d > z) {
           z = d;
           img.set(x, y, r, g, b);
         }
       }
   }
-  // Guards on top: black ring, white ring, the component's colour inside.
+}
+
+/** Each guard on top: a black ring, a white ring, its component's colour inside. */
+inline void
+drawGuards(Image& img, const ViewFrame& view, const std::vector<RenderGuard>& guards)
+{
+  const double R0 = std::max(4.0, view.size / 90.0);
+  const int rr = static_cast<int>(std::ceil(R0));
   for (const auto& gd : guards) {
-    double u, v, d;
-    project(gd.x, gd.y, gd.z, u, v, d);
-    const double px = ox + size / 2.0 + (u - cu) * scale;
-    const double py = oy + size / 2.0 - (v - cv) * scale;
-    const double R0 = std::max(4.0, size / 90.0);
-    const int rr = static_cast<int>(std::ceil(R0));
+    double px, py, d;
+    view.project(gd.x, gd.y, gd.z, px, py, d);
     for (int dy = -rr; dy <= rr; ++dy)
       for (int dx = -rr; dx <= rr; ++dx) {
         const double q = std::sqrt(static_cast<double>(dx * dx + dy * dy));
         if (q > R0)
           continue;
         const int x = static_cast<int>(px) + dx, y = static_cast<int>(py) + dy;
-        if (x < ox || y < oy || x >= ox + size || y >= oy + size)
+        if (!view.inTile(x, y))
           continue;
         if (q > R0 - 1.5)
           img.set(x, y, 0, 0, 0);
@@ -204,7 +223,25 @@ renderView(Image& img,
           img.set(x, y, gd.r, gd.g, gd.b);
       }
   }
-  // Tile border.
+}
+
+/** Render one view into the tile [ox, ox + size) x [oy, oy + size) of img: the points, the
+ * guards over them, the tile's border. R: rows screen right, screen up, towards the viewer. */
+inline void
+renderView(Image& img,
+           int ox,
+           int oy,
+           int size,
+           const std::array<std::array<double, 3>, 3>& R,
+           const std::vector<RenderPoint>& pts,
+           const std::vector<RenderGuard>& guards)
+{
+  if (pts.empty())
+    return;
+  ViewFrame view{R, ox, oy, size};
+  view.fit(pts);
+  splatPoints(img, view, pts);
+  drawGuards(img, view, guards);
   for (int i = 0; i < size; ++i) {
     img.set(ox + i, oy, 200, 200, 200);
     img.set(ox + i, oy + size - 1, 200, 200, 200);
