@@ -433,7 +433,8 @@ TEST_F(BadInput, NumericOptionsAtTheirLimitsAreAccepted)
                       "-lb-samples 0", "-pull 0",     "-pull 0.999",   "-expand full",
                       "-expand none", "-dim 3",       "-epsilon-rule paper",
                       "-pool 0",      "-pool 1000000", "-refine-seconds 0", "-refine none",
-                      "-refine prune", "-start surface", "-start deep", "-coarse off"};
+                      "-refine prune", "-start surface", "-start deep", "-coarse off",
+                      "-undecided keep", "-undecided drop"};
   for (const char* o : ok) {
     const auto r = decomp(kComb, o);
     EXPECT_EQ(r.code, 0) << o << "\n" << r.output;
@@ -460,6 +461,7 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-refine all", "-refine must be none, prune or cover"}, {"-start middle", "-start must"},
       {"-refine none -pool 8", "belong to -refine cover"},
       {"-coarse yes", "-coarse must be on or off"},
+      {"-undecided maybe", "-undecided must be drop or keep"}, {"-undecided", "needs a value"},
   };
   expectRefused(kComb, bad);
 }

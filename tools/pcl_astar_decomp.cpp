@@ -964,13 +964,14 @@ private:
 std::string
 undecidedNote(const pcl_astar::StarDecompositionStatistics& st)
 {
+  std::string note;
   if (st.guards_undecided > 0)
-    return ", " + std::to_string(st.guards_undecided) +
-           " too near the surface to tell, labelling only points no other guard sees";
+    note += ", " + std::to_string(st.guards_undecided) +
+            " too near the surface to tell, labelling only points no other guard sees";
   if (st.uncovered_undecided > 0)
-    return ", " + std::to_string(st.uncovered_undecided) +
-           " point(s) with a normal against its neighbours' left uncovered";
-  return "";
+    note += ", " + std::to_string(st.uncovered_undecided) +
+            " point(s) with a normal against its neighbours' left uncovered";
+  return note;
 }
 
 /** The decomposition and what it gave. */

@@ -389,7 +389,6 @@ public:
   std::vector<std::int32_t> grown; ///< per point, the guard whose front took it, or -1
 
 private:
-
   bool
   sees(std::int32_t g, std::uint32_t i) const
   {
