@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -98,6 +99,75 @@ TEST(CloudIo, MergeFieldsKeepsLayoutAndReplacesInPlace)
   EXPECT_EQ(merged[3].x, 103.f);
   EXPECT_EQ(merged[3].r, 30);
   EXPECT_EQ(merged[3].label, 4u);
+}
+
+TEST(CloudIo, WriteMergedBinaryWritesWhatPclWritesForTheMergedCloud)
+{
+  // More points than one written block (65,536), organized, with a sensor pose: the file reads
+  // back as the merged cloud, and its bytes are those of pcl::PCDWriter::writeBinary.
+  const std::uint32_t width = 300, height = 250;
+  pcl::PointCloud<pcl::PointXYZRGB> base(width, height);
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    base[i].x = static_cast<float>(i);
+    base[i].y = 2.f;
+    base[i].z = 1.f;
+    base[i].r = static_cast<std::uint8_t>(i % 251);
+  }
+  pcl::PointCloud<pcl::PointXYZL> extra(width, height);
+  for (std::size_t i = 0; i < extra.size(); ++i) {
+    extra[i].x = 7.f + static_cast<float>(i); // x y z replace base's, in their place
+    extra[i].y = -static_cast<float>(i) * 0.5f;
+    extra[i].z = 0.f;
+    extra[i].label = static_cast<std::uint32_t>(i * 3 + 1);
+  }
+  pcl::PCLPointCloud2 b, e, merged;
+  pcl::toPCLPointCloud2(base, b);
+  pcl::toPCLPointCloud2(extra, e);
+  pcl_astar::io::mergeFields(b, e, merged);
+  const Eigen::Vector4f origin(1.f, 2.f, 3.f, 0.f);
+  const Eigen::Quaternionf orientation(0.f, 1.f, 0.f, 0.f);
+  const std::string ours = testing::TempDir() + "/pcl_astar_merged_stream.pcd";
+  const std::string pcls = testing::TempDir() + "/pcl_astar_merged_pcl.pcd";
+  std::size_t filled = 0;
+  auto fill = [&](std::size_t begin, std::size_t end, std::uint8_t* out) {
+    std::memcpy(out, e.data.data() + begin * e.point_step, (end - begin) * e.point_step);
+    filled += end - begin;
+  };
+  ASSERT_TRUE(pcl_astar::io::writeMergedBinary(ours, b, e.fields, e.point_step, fill, origin,
+                                               orientation));
+  EXPECT_EQ(filled, base.size());
+  ASSERT_GE(pcl::PCDWriter().writeBinary(pcls, merged, origin, orientation), 0);
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string a = bytes(ours), z = bytes(pcls);
+  ASSERT_LE(a.size(), z.size());
+  EXPECT_EQ(a, z.substr(0, a.size())); // PCL pads its file to a whole page with zeros
+  EXPECT_EQ(z.find_first_not_of('\0', a.size()), std::string::npos);
+  pcl::PointCloud<pcl::PointXYZRGBL> back;
+  Eigen::Vector4f o;
+  Eigen::Quaternionf q;
+  pcl::PCLPointCloud2 blob;
+  int version = 0;
+  ASSERT_EQ(pcl::PCDReader().read(ours, blob, o, q, version), 0);
+  pcl::fromPCLPointCloud2(blob, back);
+  ASSERT_EQ(back.width, width);
+  ASSERT_EQ(back.height, height);
+  EXPECT_EQ(back[70000].x, 70007.f);
+  EXPECT_EQ(back[70000].y, -35000.f);
+  EXPECT_EQ(back[70000].z, 0.f);
+  EXPECT_EQ(back[70000].r, 70000 % 251);
+  EXPECT_EQ(back[70000].label, 210001u);
+  EXPECT_EQ(o, origin);
+  // A file that cannot be opened, or a base that holds fewer bytes than its points need.
+  EXPECT_FALSE(pcl_astar::io::writeMergedBinary(testing::TempDir() + "/no/such/dir/x.pcd", b,
+                                                e.fields, e.point_step, fill, origin, orientation));
+  b.data.resize(b.data.size() / 2);
+  EXPECT_FALSE(pcl_astar::io::writeMergedBinary(ours, b, e.fields, e.point_step, fill, origin,
+                                                orientation));
+  std::remove(ours.c_str());
+  std::remove(pcls.c_str());
 }
 
 TEST(MeshIo, ObjWithFacesBecomesOutwardPoints)

@@ -1126,11 +1126,9 @@ writeCloud(const Input& in, const Prepared& p, const Result& r, const std::strin
     labelled.is_dense = false;
     return writer.writeBinary(path, labelled) >= 0;
   }
-  const auto& blob = in.file.blob;
-  pcl::PCLPointCloud2 extra, merged;
-  extra.width = blob.width;
-  extra.height = blob.height;
-  extra.is_dense = false;
+  // The merged cloud is written a block at a time: at 10M points it would otherwise be held
+  // whole twice (the normals and labels, then the merged records).
+  std::vector<pcl::PCLPointField> extra;
   const char* names[] = {"normal_x", "normal_y", "normal_z", "label"};
   for (std::uint32_t k = 0; k < 4; ++k) {
     pcl::PCLPointField f;
@@ -1138,20 +1136,18 @@ writeCloud(const Input& in, const Prepared& p, const Result& r, const std::strin
     f.offset = 4 * k;
     f.datatype = k < 3 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32;
     f.count = 1;
-    extra.fields.push_back(f);
+    extra.push_back(f);
   }
-  extra.point_step = 16;
-  extra.row_step = 16 * extra.width;
-  extra.data.resize(16 * p.cloud->size());
-  for (std::size_t i = 0; i < p.cloud->size(); ++i) {
-    const auto& q = (*p.cloud)[i];
-    const float n[3] = {q.normal_x, q.normal_y, q.normal_z};
-    std::memcpy(&extra.data[16 * i], n, 12);
-    std::memcpy(&extra.data[16 * i + 12], &r.labels[i], 4);
-  }
-  pcl_astar::io::mergeFields(blob, extra, merged);
-  merged.is_dense = false;
-  return writer.writeBinary(path, merged, in.file.origin, in.file.orientation) >= 0;
+  auto fill = [&](std::size_t begin, std::size_t end, std::uint8_t* out) {
+    for (std::size_t i = begin; i < end; ++i, out += 16) {
+      const auto& q = (*p.cloud)[i];
+      const float n[3] = {q.normal_x, q.normal_y, q.normal_z};
+      std::memcpy(out, n, 12);
+      std::memcpy(out + 12, &r.labels[i], 4);
+    }
+  };
+  return pcl_astar::io::writeMergedBinary(path, in.file.blob, extra, 16, fill, in.file.origin,
+                                          in.file.orientation);
 }
 
 /** The guards, x y z label (label = component). */

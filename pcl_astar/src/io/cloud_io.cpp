@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -614,58 +615,134 @@ fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
   cloud.is_dense = xyz.is_dense;
 }
 
+namespace {
+
+/** Where each field of a merged record comes from: base's record or extra's, at which offset. */
+struct MergedLayout {
+  struct Source {
+    bool from_extra;
+    std::uint32_t offset; ///< in the source's record
+    std::size_t bytes;
+  };
+  std::vector<Source> sources; ///< in the merged record's order
+  std::vector<pcl::PCLPointField> fields;
+  std::uint32_t point_step = 0;
+};
+
+/** A field of base that extra also has keeps its place and takes extra's values; extra's other
+ * fields follow base's. */
+MergedLayout
+mergedLayout(const std::vector<pcl::PCLPointField>& base, const std::vector<pcl::PCLPointField>& extra)
+{
+  auto bytesOf = [](const pcl::PCLPointField& f) {
+    return static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(1, f.count);
+  };
+  MergedLayout out;
+  auto add = [&](const pcl::PCLPointField& f, bool from_extra) {
+    pcl::PCLPointField g = f;
+    g.offset = out.point_step;
+    out.sources.push_back({from_extra, f.offset, bytesOf(f)});
+    out.point_step += static_cast<std::uint32_t>(bytesOf(f));
+    out.fields.push_back(g);
+  };
+  std::vector<bool> placed(extra.size(), false);
+  for (const auto& f : base) {
+    bool replaced = false;
+    for (std::size_t k = 0; k < extra.size() && !replaced; ++k)
+      if (extra[k].name == f.name) {
+        add(extra[k], true);
+        placed[k] = replaced = true;
+      }
+    if (!replaced)
+      add(f, false);
+  }
+  for (std::size_t k = 0; k < extra.size(); ++k)
+    if (!placed[k])
+      add(extra[k], true);
+  return out;
+}
+
+/** Records [0, count) of the merged layout from base's records at \a b and extra's at \a e. */
+void
+mergeRecords(const MergedLayout& layout, const std::uint8_t* b, std::size_t b_step, const std::uint8_t* e,
+             std::size_t e_step, std::size_t count, std::uint8_t* out)
+{
+  for (std::size_t i = 0; i < count; ++i)
+    for (const auto& src : layout.sources)
+      out = std::copy_n((src.from_extra ? e + i * e_step : b + i * b_step) + src.offset, src.bytes, out);
+}
+
+} // namespace
+
 void
 mergeFields(const pcl::PCLPointCloud2& base, const pcl::PCLPointCloud2& extra,
             pcl::PCLPointCloud2& out)
 {
-  struct Source {
-    const pcl::PCLPointCloud2* cloud;
-    pcl::PCLPointField field;
-    std::size_t bytes;
-  };
-  std::vector<Source> sources;
-  auto bytesOf = [](const pcl::PCLPointField& f) {
-    return static_cast<std::size_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(1, f.count);
-  };
-  // A field of base that extra also has keeps its place and takes extra's values; extra's other
-  // fields follow base's.
-  std::vector<bool> placed(extra.fields.size(), false);
-  for (const auto& f : base.fields) {
-    bool replaced = false;
-    for (std::size_t k = 0; k < extra.fields.size() && !replaced; ++k)
-      if (extra.fields[k].name == f.name) {
-        sources.push_back({&extra, extra.fields[k], bytesOf(extra.fields[k])});
-        placed[k] = replaced = true;
-      }
-    if (!replaced)
-      sources.push_back({&base, f, bytesOf(f)});
-  }
-  for (std::size_t k = 0; k < extra.fields.size(); ++k)
-    if (!placed[k])
-      sources.push_back({&extra, extra.fields[k], bytesOf(extra.fields[k])});
+  const MergedLayout layout = mergedLayout(base.fields, extra.fields);
   out = pcl::PCLPointCloud2();
   out.header = base.header;
   out.width = base.width;
   out.height = base.height;
   out.is_bigendian = base.is_bigendian;
   out.is_dense = base.is_dense && extra.is_dense;
-  std::uint32_t offset = 0;
-  for (const auto& src : sources) {
-    pcl::PCLPointField f = src.field;
-    f.offset = offset;
-    offset += static_cast<std::uint32_t>(src.bytes);
-    out.fields.push_back(f);
-  }
-  out.point_step = offset;
+  out.fields = layout.fields;
+  out.point_step = layout.point_step;
   out.row_step = out.point_step * out.width;
   const std::size_t n = static_cast<std::size_t>(base.width) * base.height;
   out.data.resize(n * out.point_step);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < sources.size(); ++k) {
-      const auto& src = sources[k];
-      std::memcpy(&out.data[i * out.point_step + out.fields[k].offset],
-                  &src.cloud->data[i * src.cloud->point_step + src.field.offset], src.bytes);
-    }
+  mergeRecords(layout, base.data.data(), base.point_step, extra.data.data(), extra.point_step, n,
+               out.data.data());
+}
+
+bool
+writeMergedBinary(const std::string& path,
+                  const pcl::PCLPointCloud2& base,
+                  const std::vector<pcl::PCLPointField>& extra_fields,
+                  std::uint32_t extra_step,
+                  const std::function<void(std::size_t, std::size_t, std::uint8_t*)>& fill,
+                  const Eigen::Vector4f& origin,
+                  const Eigen::Quaternionf& orientation)
+{
+  const MergedLayout layout = mergedLayout(base.fields, extra_fields);
+  const std::size_t n = static_cast<std::size_t>(base.width) * base.height;
+  if (base.data.size() < n * base.point_step) {
+    pcl::console::print_error("Cannot write %s: the cloud holds %zu bytes for %zu points of %u "
+                              "bytes.\n", path.c_str(), base.data.size(), n, base.point_step);
+    return false;
+  }
+  pcl::PCLPointCloud2 shape; // the header's fields and size, without the data
+  shape.width = base.width;
+  shape.height = base.height;
+  shape.fields = layout.fields;
+  shape.point_step = layout.point_step;
+  shape.row_step = shape.point_step * shape.width;
+  const std::string header =
+      pcl::PCDWriter().generateHeaderBinary(shape, origin, orientation) + "DATA binary\n";
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) {
+    pcl::console::print_error("Cannot write %s: %s.\n", path.c_str(), std::strerror(errno));
+    return false;
+  }
+  bool ok = std::fwrite(header.data(), 1, header.size(), f) == header.size();
+  constexpr std::size_t kBlock = 1 << 16; // points merged and written at a time
+  std::vector<std::uint8_t> extra(kBlock * extra_step), merged(kBlock * layout.point_step);
+  for (std::size_t b = 0; b < n && ok; b += kBlock) {
+    const std::size_t e = std::min(n, b + kBlock);
+    fill(b, e, extra.data());
+    mergeRecords(layout, base.data.data() + b * base.point_step, base.point_step, extra.data(),
+                 extra_step, e - b, merged.data());
+    const std::size_t bytes = (e - b) * layout.point_step;
+    ok = std::fwrite(merged.data(), 1, bytes, f) == bytes;
+  }
+  const int err = ok ? 0 : errno;
+  if (std::fclose(f) != 0 && ok) {
+    ok = false;
+    pcl::console::print_error("Cannot write %s: %s.\n", path.c_str(), std::strerror(errno));
+  }
+  else if (!ok)
+    pcl::console::print_error("Cannot write %s: %s.\n", path.c_str(),
+                              err ? std::strerror(err) : "short write");
+  return ok;
 }
 
 } // namespace io

@@ -20,7 +20,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace pcl_astar {
 namespace io {
@@ -113,6 +116,23 @@ fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
 PCL_ASTAR_IO_EXPORTS void
 mergeFields(const pcl::PCLPointCloud2& base, const pcl::PCLPointCloud2& extra,
             pcl::PCLPointCloud2& out);
+
+/** \brief Writes, as a binary PCD file at \a path, what mergeFields would make of \a base and a
+ * cloud with \a extra_fields (records of \a extra_step bytes), without holding either the extra
+ * or the merged cloud whole: \a fill(begin, end, out) writes the extra records of points [begin,
+ * end) to \a out, a block of points at a time, and each block is merged and written. The bytes
+ * are those pcl::PCDWriter::writeBinary writes for the merged cloud (without the zeros it pads
+ * the file with to a whole page).
+ * \return false, with the reason printed, when the file cannot be written (the caller removes
+ * it) */
+PCL_ASTAR_IO_EXPORTS bool
+writeMergedBinary(const std::string& path,
+                  const pcl::PCLPointCloud2& base,
+                  const std::vector<pcl::PCLPointField>& extra_fields,
+                  std::uint32_t extra_step,
+                  const std::function<void(std::size_t, std::size_t, std::uint8_t*)>& fill,
+                  const Eigen::Vector4f& origin,
+                  const Eigen::Quaternionf& orientation);
 
 } // namespace io
 } // namespace pcl_astar
