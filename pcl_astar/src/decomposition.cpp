@@ -2261,10 +2261,10 @@ assignThroughSubsample(const PointData<D>& sub,
         for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
           const std::uint32_t j = members[k];
           const float* p = positions + static_cast<std::size_t>(j) * D;
-          if (!q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius))
-            continue;
+          // The distance first: a guard no closer than one that sees the point already needs
+          // no visibility test.
           const double d2 = squaredDistance<D>(p, guards[g]);
-          if (d2 < best[j]) {
+          if (d2 < best[j] && q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius)) {
             best[j] = d2;
             label[j] = static_cast<std::int32_t>(g);
           }
