@@ -384,7 +384,9 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
   for (std::size_t i = 0; i < full->size(); i += 8)
     sub->push_back((*full)[i]);
-  (*full)[5].x = std::numeric_limits<float>::quiet_NaN(); // one invalid point
+  (*full)[5].x = std::numeric_limits<float>::quiet_NaN(); // an invalid position,
+  (*full)[11].normal_x = (*full)[11].normal_y = (*full)[11].normal_z = 0.f; // an invalid normal,
+  (*full)[13].getNormalVector3fMap() *= 3.f; // and one not of unit length (valid)
   pcl::StarDecomposition<pcl::PointNormal> astar;
   std::vector<std::uint32_t> labels;
   EXPECT_FALSE(astar.labelCloud(full, nullptr, labels)); // before extract()
@@ -397,14 +399,16 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   pcl::StarDecomposition<pcl::PointNormal>::LabelReport report;
   ASSERT_TRUE(astar.labelCloud(full, nullptr, labels, &report));
   ASSERT_EQ(labels.size(), full->size());
-  EXPECT_EQ(report.invalid, 1u);
+  EXPECT_EQ(report.invalid, 2u);
   EXPECT_EQ(labels[5], 0u);
+  EXPECT_EQ(labels[11], 0u);
+  EXPECT_GE(labels[13], 1u);
   EXPECT_EQ(report.by_guard + report.fallback + report.invalid, full->size());
   // The rule, checked independently: per guard, a query of the model on the full cloud.
   std::vector<float> pos, nrm;
   std::vector<std::size_t> of;
   for (std::size_t i = 0; i < full->size(); ++i) {
-    if (i == 5)
+    if (i == 5 || i == 11)
       continue;
     const auto& p = (*full)[i];
     pos.insert(pos.end(), {p.x, p.y, p.z});

@@ -2035,14 +2035,16 @@ pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
            std::vector<std::uint32_t>& row, std::vector<std::uint32_t>& members)
 {
   row.assign(ns + 1, 0);
-  members.resize(nearest.size());
   for (const auto s : nearest)
-    ++row[s + 1];
+    if (s < ns)
+      ++row[s + 1];
   for (std::size_t s = 0; s < ns; ++s)
     row[s + 1] += row[s];
+  members.resize(row[ns]);
   std::vector<std::uint32_t> fill(row.begin(), row.end() - 1);
   for (std::size_t j = 0; j < nearest.size(); ++j)
-    members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
+    if (nearest[j] < ns)
+      members[fill[nearest[j]]++] = static_cast<std::uint32_t>(j);
 }
 
 template <int D>
@@ -2136,6 +2138,20 @@ private:
   std::vector<std::vector<std::int32_t>> who_;
 };
 
+/** The discs of a labelling pass: no inside test, no coherence, no coarse discs; the neighbour
+ * lists go once the radii are taken (at 1M points they are 64 MB). */
+template <int D>
+void
+labellingGeometry(const PointData<D>& data, const DecompositionOptions& options, int threads, Geometry<D>& geo)
+{
+  DecompositionOptions opt = options;
+  opt.inside_test = false;
+  opt.coherence_sweeps = 0;
+  opt.coarse_candidates = false;
+  Neighbours nb;
+  buildGeometry(data, opt, threads, nb, geo);
+}
+
 /** Squared distance from a float point to a guard. */
 template <int D>
 double
@@ -2170,12 +2186,8 @@ assignToGuards(const PointData<D>& data,
   std::vector<std::int32_t> label(n, -1);
   if (n == 0)
     return label;
-  DecompositionOptions opt = options;
-  opt.inside_test = false;
-  opt.coherence_sweeps = 0;
-  Neighbours nb;
   Geometry<D> geo;
-  buildGeometry(data, opt, threads, nb, geo);
+  labellingGeometry(data, options, threads, geo);
   const int t_count = std::max(1, std::min<int>(threads, static_cast<int>(guards.size())));
   ClosestSeers seers(n, t_count);
   std::size_t done = 0;
@@ -2210,12 +2222,11 @@ assignThroughSubsample(const PointData<D>& sub,
                        const DecompositionOptions& options,
                        const std::vector<std::array<double, D>>& guards,
                        const std::vector<std::vector<std::uint32_t>>& seen_by,
-                       const float* positions,
-                       const float* normals,
-                       std::size_t m,
-                       const std::vector<std::uint32_t>& nearest,
+                       const StridedPoints& points,
+                       std::vector<std::uint32_t> nearest,
                        const std::function<void(std::size_t, std::size_t)>& progress)
 {
+  const std::size_t m = points.size;
   options.validate();
   if (options.visibility != VisibilityModel::Disc || !Geometry<D>::kSupported)
     throw std::invalid_argument("assignThroughSubsample: disc visibility in 2D or 3D only");
@@ -2230,23 +2241,21 @@ assignThroughSubsample(const PointData<D>& sub,
   if constexpr (Geometry<D>::kSupported) {
     const std::size_t ns = sub.size();
     for (const auto s : nearest)
-      if (s >= ns)
+      if (s >= ns && s != kNotLabelled)
         throw std::invalid_argument("assignThroughSubsample: a nearest index is not of sub");
     if (m == 0 || ns == 0 || guards.empty())
       return label;
     const int threads = resolveThreads(options.threads);
-    DecompositionOptions opt = options;
-    opt.inside_test = false;
-    opt.coherence_sweeps = 0;
-    Neighbours nb;
     Geometry<D> geo;
-    buildGeometry(sub, opt, threads, nb, geo);
+    labellingGeometry(sub, options, threads, geo);
     std::vector<std::uint32_t> row, members;
     pointsNear(nearest, ns, row, members);
+    nearest.clear(); // the rows hold it now (40 MB at 10M points)
+    nearest.shrink_to_fit();
     // Guard by guard, in order, each query on all threads and its tests split over them: a point
-    // is tested once per guard (it has one nearest sub point), so one closest-so-far array does,
-    // and taking the guards in order keeps ties with the lower guard, as the closest-guard rule.
-    std::vector<double> best(m, std::numeric_limits<double>::infinity());
+    // is tested once per guard (it has one nearest sub point), so its label so far gives the
+    // distance to beat, and taking the guards in order keeps ties with the lower guard, as the
+    // closest-guard rule.
     DiscVisibilityQuery<D> q(*geo.disc);
     q.setThreads(threads);
     for (std::size_t g = 0; g < guards.size(); ++g) {
@@ -2260,14 +2269,14 @@ assignThroughSubsample(const PointData<D>& sub,
         const double radius = geo.disc->radius(sub.storageIndex(s));
         for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
           const std::uint32_t j = members[k];
-          const float* p = positions + static_cast<std::size_t>(j) * D;
+          const float* p = points.position(j);
           // The distance first: a guard no closer than one that sees the point already needs
           // no visibility test.
           const double d2 = squaredDistance<D>(p, guards[g]);
-          if (d2 < best[j] && q.seesPoint(p, normals + static_cast<std::size_t>(j) * D, radius)) {
-            best[j] = d2;
+          if (label[j] >= 0 && !(d2 < squaredDistance<D>(p, guards[static_cast<std::size_t>(label[j])])))
+            continue;
+          if (q.seesPoint(p, points.normal(j), radius))
             label[j] = static_cast<std::int32_t>(g);
-          }
         }
       }
       if (progress)
@@ -2280,20 +2289,20 @@ assignThroughSubsample(const PointData<D>& sub,
 template std::vector<std::int32_t>
 assignThroughSubsample<2>(const PointData<2>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 2>>&,
-                          const std::vector<std::vector<std::uint32_t>>&, const float*, const float*,
-                          std::size_t, const std::vector<std::uint32_t>&,
+                          const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
+                          std::vector<std::uint32_t>,
                           const std::function<void(std::size_t, std::size_t)>&);
 template std::vector<std::int32_t>
 assignThroughSubsample<3>(const PointData<3>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 3>>&,
-                          const std::vector<std::vector<std::uint32_t>>&, const float*, const float*,
-                          std::size_t, const std::vector<std::uint32_t>&,
+                          const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
+                          std::vector<std::uint32_t>,
                           const std::function<void(std::size_t, std::size_t)>&);
 template std::vector<std::int32_t>
 assignThroughSubsample<4>(const PointData<4>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 4>>&,
-                          const std::vector<std::vector<std::uint32_t>>&, const float*, const float*,
-                          std::size_t, const std::vector<std::uint32_t>&,
+                          const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
+                          std::vector<std::uint32_t>,
                           const std::function<void(std::size_t, std::size_t)>&);
 
 template std::vector<std::int32_t>

@@ -108,6 +108,37 @@ checkIndices(const pcl::Indices* indices, std::size_t size, const std::string& w
   return true;
 }
 
+/** \brief Whether a point is valid (CloudArrays): its \a dim coordinates finite, its normal
+ * finite and longer than 1e-6, whose length goes to \a len. Counts it in \a check (considered,
+ * and invalid_position or invalid_normal when it is not). */
+template <typename PointT, typename NormalT>
+bool
+checkPoint(const PointT& p, const NormalT& nrm, int dim, CloudCheck& check, double& len)
+{
+  ++check.considered;
+  const float pv[3] = {p.x, p.y, p.z};
+  const float nv[3] = {nrm.normal_x, nrm.normal_y, nrm.normal_z};
+  bool finite = true;
+  for (int j = 0; j < dim; ++j)
+    finite = finite && std::isfinite(pv[j]);
+  if (!finite) {
+    ++check.invalid_position;
+    return false;
+  }
+  double len2 = 0.0;
+  bool nfinite = true;
+  for (int j = 0; j < dim; ++j) {
+    nfinite = nfinite && std::isfinite(nv[j]);
+    len2 += static_cast<double>(nv[j]) * nv[j];
+  }
+  len = std::sqrt(len2);
+  if (!nfinite || !(len > 1e-6)) {
+    ++check.invalid_normal;
+    return false;
+  }
+  return true;
+}
+
 /** \brief Copy the points given by \a indices (all when null) of \a cloud, with normals from
  * \a normals (same size as cloud, indexed alike), into CloudArrays of dimension \a dim
  * (2 takes x, y and normal_x, normal_y; 3 takes all three). */
@@ -126,29 +157,13 @@ toCloudArrays(const pcl::PointCloud<PointT>& cloud,
   out.cloud_index.reserve(count);
   for (std::size_t k = 0; k < count; ++k) {
     const pcl::index_t idx = indices ? (*indices)[k] : static_cast<pcl::index_t>(k);
-    ++out.check.considered;
     const PointT& p = cloud[idx];
     const NormalT& nrm = normals[idx];
+    double len = 0.0;
+    if (!checkPoint(p, nrm, dim, out.check, len))
+      continue;
     const float pv[3] = {p.x, p.y, p.z};
     const float nv[3] = {nrm.normal_x, nrm.normal_y, nrm.normal_z};
-    bool finite = true;
-    for (int j = 0; j < dim; ++j)
-      finite = finite && std::isfinite(pv[j]);
-    if (!finite) {
-      ++out.check.invalid_position;
-      continue;
-    }
-    double len2 = 0.0;
-    bool nfinite = true;
-    for (int j = 0; j < dim; ++j) {
-      nfinite = nfinite && std::isfinite(nv[j]);
-      len2 += static_cast<double>(nv[j]) * nv[j];
-    }
-    const double len = std::sqrt(len2);
-    if (!nfinite || !(len > 1e-6)) {
-      ++out.check.invalid_normal;
-      continue;
-    }
     const bool renorm = std::abs(len - 1.0) > 1e-4;
     out.check.renormalised += renorm;
     for (int j = 0; j < dim; ++j) {

@@ -608,17 +608,20 @@ private:
   template <int D>
   void
   keepStatistics(const pcl_astar::core::DecompositionResult<D>& r);
-  /** labelCloud's fallback: points of \a cloud no guard sees take the label of their nearest
-   * labelled input point. Returns how many did. */
-  /** labelCloud's disc path: per valid point of \a full, the closest guard that sees it among
-   * those that see its nearest decomposed point (-1: none). */
+  /** labelCloud's per-point guard of a point that is not valid. */
+  static constexpr std::int32_t kInvalid = -2;
+  /** labelCloud's disc path: per point of \a cloud, the closest guard that sees it among those
+   * that see its nearest decomposed point (-1: none; kInvalid: not valid, counted in \a check). */
   std::vector<std::int32_t>
-  throughSubsample(const pcl_astar::CloudArrays& full,
+  throughSubsample(const PointCloud& cloud,
+                   const pcl::PointCloud<NormalT>& cloud_normals,
                    const std::function<void(std::size_t, std::size_t)>& progress,
-                   const std::vector<std::uint32_t>* nearest_input) const;
+                   const std::vector<std::uint32_t>* nearest_input,
+                   pcl_astar::CloudCheck& check) const;
+  /** labelCloud's fallback: the points of \a cloud no guard sees (guard -1) take the label of
+   * their nearest labelled input point. Returns how many did. */
   std::size_t
   labelByNearest(const PointCloud& cloud,
-                 const pcl_astar::CloudArrays& arrays,
                  const std::vector<std::int32_t>& guard,
                  std::vector<std::uint32_t>& labels) const;
   /** The components (cloud indices per guard, ascending) from labels_. */

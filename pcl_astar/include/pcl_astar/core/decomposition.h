@@ -531,22 +531,50 @@ assignToGuards(const PointData<D>& data,
                const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /** \brief Indices grouped by a key: for each key s below \a ns, the indices j with
- * nearest[j] == s, ascending, as compressed rows members[row[s] .. row[s + 1]). */
+ * nearest[j] == s, ascending, as compressed rows members[row[s] .. row[s + 1]); indices whose
+ * key is ns or more are left out. */
 PCL_ASTAR_CORE_EXPORTS void
 pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
            std::vector<std::uint32_t>& row, std::vector<std::uint32_t>& members);
 
+/** \brief Points read where they lie, in the records of a point cloud: point j's D coordinates
+ * start at positions + j * position_stride and its normal's at normals + j * normal_stride
+ * (strides in floats: D for plain arrays, sizeof(PointT) / sizeof(float) for a
+ * pcl::PointCloud's points). No copy of a large cloud is needed to label it. */
+struct StridedPoints {
+  const float* positions = nullptr;
+  std::size_t position_stride = 0;
+  const float* normals = nullptr;
+  std::size_t normal_stride = 0;
+  std::size_t size = 0;
+
+  const float*
+  position(std::size_t j) const
+  {
+    return positions + j * position_stride;
+  }
+  const float*
+  normal(std::size_t j) const
+  {
+    return normals + j * normal_stride;
+  }
+};
+
+/** assignThroughSubsample's nearest index of a point not to be labelled (an invalid point). */
+constexpr std::uint32_t kNotLabelled = 0xffffffffu;
+
 /** \brief Label a denser sampling of the same surface through a decomposition of \a sub (its
- * subsample): point j of the \a m points (\a positions and unit \a normals, D floats each) is
- * tested, under the disc model of \a sub (options' disc_scale and disc_touch), only against the
- * guards that see its nearest point of sub, \a nearest[j] (an input index of sub); the label
- * is the closest of those that sees it, -1 when none does.
+ * subsample): each of \a points (its normal of any length above 0) is tested, under the disc
+ * model of \a sub (options' disc_scale and disc_touch), only against the guards that see its
+ * nearest point of sub, \a nearest[j] (an input index of sub; kNotLabelled: leave the point
+ * out; moved in, it is freed once grouped); the label is the closest of those that sees it,
+ * -1 when none does.
  *
  * \a seen_by lists per guard the input indices of sub it sees. One query per guard over sub's
- * points (not over the m points), and a depth test per point and candidate guard: 10M points
- * labelled from a 1M-point subsample in a few seconds, where a query per guard over all of them
- * took 39 s and 2.7 GB. The touch slack of a point is that of its nearest sub point's disc.
- * The same labels for any thread count.
+ * points (not over all the points), and a depth test per point and candidate guard nearer than
+ * the closest that sees it so far: 10M points labelled from a 1M-point subsample in a few
+ * seconds, where a query per guard over all of them took 39 s and 2.7 GB. The touch slack of a
+ * point is that of its nearest sub point's disc. The same labels for any thread count.
  * \throws std::invalid_argument without disc visibility, in dimension 4, or for lists of
  * another size */
 template <int D>
@@ -555,10 +583,8 @@ assignThroughSubsample(const PointData<D>& sub,
                        const DecompositionOptions& options,
                        const std::vector<std::array<double, D>>& guards,
                        const std::vector<std::vector<std::uint32_t>>& seen_by,
-                       const float* positions,
-                       const float* normals,
-                       std::size_t m,
-                       const std::vector<std::uint32_t>& nearest,
+                       const StridedPoints& points,
+                       std::vector<std::uint32_t> nearest,
                        const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /** splitmix64: the one random generator of the decomposition (portable, seedable). */

@@ -486,28 +486,37 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   if (!normals)
     return false;
   LabelReport rep;
-  const pcl_astar::CloudArrays arrays =
-      pcl_astar::toCloudArrays(*cloud, *normals, nullptr, params_.dim);
-  rep.invalid = arrays.check.dropped();
-  labels.assign(cloud->size(), 0);
+  // Per cloud point: its guard, -1 when none sees it, kInvalid when it is not valid.
   std::vector<std::int32_t> g;
   try {
-    g = params_.visibility == pcl_astar::core::VisibilityModel::Disc
-            ? throughSubsample(arrays, progress, nearest_input)
-            : pcl_astar::detail::closestSeeingGuard(arrays, params_.dim,
-                                                    coreOptions(used_epsilon_), guards_, progress);
+    if (params_.visibility == pcl_astar::core::VisibilityModel::Disc) {
+      pcl_astar::CloudCheck check;
+      g = throughSubsample(*cloud, *normals, progress, nearest_input, check);
+      rep.invalid = check.dropped();
+    }
+    else {
+      const pcl_astar::CloudArrays arrays =
+          pcl_astar::toCloudArrays(*cloud, *normals, nullptr, params_.dim);
+      rep.invalid = arrays.check.dropped();
+      const std::vector<std::int32_t> by_valid = pcl_astar::detail::closestSeeingGuard(
+          arrays, params_.dim, coreOptions(used_epsilon_), guards_, progress);
+      g.assign(cloud->size(), kInvalid);
+      for (std::size_t j = 0; j < arrays.size(); ++j)
+        g[static_cast<std::size_t>(arrays.cloud_index[j])] = by_valid[j];
+    }
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] %s\n", e.what());
     labels.clear();
     return false;
   }
-  for (std::size_t j = 0; j < arrays.size(); ++j)
-    if (g[j] >= 0) {
-      labels[static_cast<std::size_t>(arrays.cloud_index[j])] = static_cast<std::uint32_t>(g[j]) + 1;
+  labels.assign(cloud->size(), 0);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g[i] >= 0) {
+      labels[i] = static_cast<std::uint32_t>(g[i]) + 1;
       ++rep.by_guard;
     }
-  rep.fallback = labelByNearest(*cloud, arrays, g, labels);
+  rep.fallback = labelByNearest(*cloud, g, labels);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report)
     *report = rep;
@@ -517,13 +526,18 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
 template <typename PointT, typename NormalT>
 std::vector<std::int32_t>
 pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
-    const pcl_astar::CloudArrays& full,
+    const PointCloud& cloud,
+    const pcl::PointCloud<NormalT>& cloud_normals,
     const std::function<void(std::size_t, std::size_t)>& progress,
-    const std::vector<std::uint32_t>* nearest_input) const
+    const std::vector<std::uint32_t>* nearest_input,
+    pcl_astar::CloudCheck& check) const
 {
   // The decomposed points again, each position once (as extract() had them), their discs,
   // and per guard the ones it saw; each point of the dense cloud is tested against the guards
-  // that see its nearest decomposed point (pcl_astar::core::assignThroughSubsample).
+  // that see its nearest decomposed point (pcl_astar::core::assignThroughSubsample), read where
+  // it lies in the cloud: at 10M points a copy would be 280 MB.
+  static_assert(sizeof(PointT) % sizeof(float) == 0 && sizeof(NormalT) % sizeof(float) == 0,
+                "point types are records of floats");
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
       input_, normals_, "pcl::StarDecomposition::labelCloud");
   if (!normals)
@@ -543,19 +557,24 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     std::sort(seen_by[k].begin(), seen_by[k].end());
     seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
   }
-  // Each point's nearest decomposed position: from nearest_input where it names a decomposed
-  // point, else searched (all of them without nearest_input).
-  std::vector<std::uint32_t> nearest(full.size(), pcl_astar::kNoPoint);
-  std::vector<std::uint32_t> ask;
-  for (std::size_t j = 0; j < full.size(); ++j) {
-    const std::uint32_t at =
-        nearest_input ? (*nearest_input)[static_cast<std::size_t>(full.cloud_index[j])] : pcl_astar::kNoPoint;
-    if (at < unique_of_cloud.size() && unique_of_cloud[at] != pcl_astar::kNoPoint)
-      nearest[j] = unique_of_cloud[at];
-    else
-      ask.push_back(static_cast<std::uint32_t>(j));
-  }
+  // Each valid point's nearest decomposed position: from nearest_input where it names a
+  // decomposed point, else searched (all of them without nearest_input).
   const int dim = params_.dim;
+  const std::size_t n = cloud.size();
+  std::vector<std::uint32_t> nearest(n, pcl_astar::core::kNotLabelled);
+  std::vector<std::uint32_t> ask, invalid;
+  for (std::size_t i = 0; i < n; ++i) {
+    double len = 0.0;
+    if (!pcl_astar::checkPoint(cloud[i], cloud_normals[i], dim, check, len)) {
+      invalid.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    const std::uint32_t at = nearest_input ? (*nearest_input)[i] : pcl_astar::kNoPoint;
+    if (at < unique_of_cloud.size() && unique_of_cloud[at] != pcl_astar::kNoPoint)
+      nearest[i] = unique_of_cloud[at];
+    else
+      ask.push_back(static_cast<std::uint32_t>(i));
+  }
   if (!ask.empty()) {
     pcl::PointCloud<pcl::PointXYZ> fixed;
     fixed.resize(unique.size());
@@ -563,14 +582,22 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
       fixed[u] = pcl::PointXYZ(unique.positions[u * dim], unique.positions[u * dim + 1],
                                dim == 3 ? unique.positions[u * dim + 2] : 0.f);
     std::vector<float> queries(3 * ask.size(), 0.f);
-    for (std::size_t a = 0; a < ask.size(); ++a)
-      for (int c = 0; c < dim; ++c)
-        queries[3 * a + c] = full.positions[ask[a] * dim + c];
+    for (std::size_t a = 0; a < ask.size(); ++a) {
+      const PointT& p = cloud[ask[a]];
+      queries[3 * a] = p.x;
+      queries[3 * a + 1] = p.y;
+      queries[3 * a + 2] = dim == 3 ? p.z : 0.f;
+    }
     const std::vector<std::uint32_t> found =
         pcl_astar::nearestPoints(fixed, queries.data(), ask.size(), params_.threads);
     for (std::size_t a = 0; a < ask.size(); ++a)
       nearest[ask[a]] = found[a];
   }
+  if (n == 0)
+    return {};
+  const pcl_astar::core::StridedPoints points{&cloud[0].x, sizeof(PointT) / sizeof(float),
+                                              &cloud_normals[0].normal_x,
+                                              sizeof(NormalT) / sizeof(float), n};
   const pcl_astar::core::DecompositionOptions opt = coreOptions(used_epsilon_);
   auto run = [&](auto dims) {
     constexpr int D = decltype(dims)::value;
@@ -583,17 +610,19 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
         a[static_cast<std::size_t>(c)] = x[c];
       g.push_back(a);
     }
-    return pcl_astar::core::assignThroughSubsample<D>(sub, opt, g, seen_by, full.positions.data(),
-                                                      full.normals.data(), full.size(), nearest,
-                                                      progress);
+    return pcl_astar::core::assignThroughSubsample<D>(sub, opt, g, seen_by, points,
+                                                      std::move(nearest), progress);
   };
-  return dim == 2 ? run(std::integral_constant<int, 2>{}) : run(std::integral_constant<int, 3>{});
+  std::vector<std::int32_t> guard =
+      dim == 2 ? run(std::integral_constant<int, 2>{}) : run(std::integral_constant<int, 3>{});
+  for (const auto i : invalid)
+    guard[i] = kInvalid;
+  return guard;
 }
 
 template <typename PointT, typename NormalT>
 std::size_t
 pcl::StarDecomposition<PointT, NormalT>::labelByNearest(const PointCloud& cloud,
-                                                        const pcl_astar::CloudArrays& arrays,
                                                         const std::vector<std::int32_t>& guard,
                                                         std::vector<std::uint32_t>& labels) const
 {
@@ -613,13 +642,12 @@ pcl::StarDecomposition<PointT, NormalT>::labelByNearest(const PointCloud& cloud,
   std::size_t fallback = 0;
   pcl::Indices nn(1);
   std::vector<float> d2(1);
-  for (std::size_t j = 0; j < arrays.size(); ++j) {
-    if (guard[j] >= 0)
+  for (std::size_t i = 0; i < guard.size(); ++i) {
+    if (guard[i] != -1)
       continue;
-    const auto idx = static_cast<std::size_t>(arrays.cloud_index[j]);
-    const PointT& p = cloud[idx];
+    const PointT& p = cloud[i];
     if (tree.nearestKSearch(pcl::PointXYZ(p.x, p.y, planar ? 0.f : p.z), 1, nn, d2) > 0) {
-      labels[idx] = labelled_label[static_cast<std::size_t>(nn[0])];
+      labels[i] = labelled_label[static_cast<std::size_t>(nn[0])];
       ++fallback;
     }
   }
