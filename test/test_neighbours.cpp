@@ -179,6 +179,13 @@ TEST(Neighbours, NearestIndicesOfOutsidePointsAreExact)
   }
   for (const int threads : {1, 2})
     EXPECT_EQ(nearestIndices<3>(fixed.data(), nf, queries.data(), nq, threads), want);
+  // The same queries read in place from records of 5 floats (x y z and two others).
+  std::vector<float> records(5 * nq, -7.f);
+  for (std::size_t q = 0; q < nq; ++q)
+    std::copy_n(queries.data() + 3 * q, 3, records.data() + 5 * q);
+  EXPECT_EQ(nearestIndices<3>(fixed.data(), nf, records.data(), nq, 2, 5), want);
+  records[5 * 7 + 1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(nearestIndices<3>(fixed.data(), nf, records.data(), nq, 1, 5), std::invalid_argument);
   EXPECT_EQ(nearestIndices<3>(fixed.data(), 0, queries.data(), 2),
             std::vector<std::uint32_t>(2, 0xffffffffu));
   const float bad[3] = {0.f, std::numeric_limits<float>::quiet_NaN(), 0.f};

@@ -546,20 +546,22 @@ gridNeighbours(const float* positions, std::size_t n, const std::uint32_t* ids, 
 
 template <int D>
 std::vector<std::uint32_t>
-gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads)
+gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads,
+              std::size_t stride)
 {
   std::vector<std::uint32_t> out(nq, 0xffffffffu);
   if (nf == 0 || nq == 0)
     return out;
-  for (std::size_t i = 0; i < nq * D; ++i)
-    if (!std::isfinite(queries[i]))
-      throw std::invalid_argument("nearestIndices: query " + std::to_string(i / D) +
-                                  " has a non-finite coordinate");
+  for (std::size_t i = 0; i < nq; ++i)
+    for (int j = 0; j < D; ++j)
+      if (!std::isfinite(queries[i * stride + j]))
+        throw std::invalid_argument("nearestIndices: query " + std::to_string(i) +
+                                    " has a non-finite coordinate");
   const Grid<D> grid(fixed, nf, nullptr, std::min<std::size_t>(std::max<std::size_t>(nf - 1, 1), 2));
   // Queries cell by cell: each cell's block is gathered once.
   std::vector<std::pair<std::uint64_t, std::uint32_t>> order(nq);
   for (std::size_t i = 0; i < nq; ++i)
-    order[i] = {grid.cellKeyOf(queries + i * D), static_cast<std::uint32_t>(i)};
+    order[i] = {grid.cellKeyOf(queries + i * stride), static_cast<std::uint32_t>(i)};
   std::sort(order.begin(), order.end());
   const auto count = static_cast<std::int64_t>(nq);
   const std::int64_t chunk = 4096;
@@ -574,7 +576,7 @@ gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::siz
       typename Grid<D>::Coords cc{};
       for (std::int64_t k = c0; k < std::min(count, c0 + chunk); ++k) {
         const auto& [kk, i] = order[static_cast<std::size_t>(k)];
-        const float* q = queries + static_cast<std::size_t>(i) * D;
+        const float* q = queries + static_cast<std::size_t>(i) * stride;
         if (kk != key || k == c0) {
           key = kk;
           cc = grid.coordsOfPoint(q);
@@ -588,11 +590,11 @@ gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::siz
 }
 
 template std::vector<std::uint32_t>
-gridNearestOf<2>(const float*, std::size_t, const float*, std::size_t, int);
+gridNearestOf<2>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 template std::vector<std::uint32_t>
-gridNearestOf<3>(const float*, std::size_t, const float*, std::size_t, int);
+gridNearestOf<3>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 template std::vector<std::uint32_t>
-gridNearestOf<4>(const float*, std::size_t, const float*, std::size_t, int);
+gridNearestOf<4>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 
 template Neighbours
 gridNeighbours<2>(const float*, std::size_t, const std::uint32_t*, std::size_t, int);

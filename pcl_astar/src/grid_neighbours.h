@@ -30,13 +30,14 @@ template <int D>
 Neighbours
 gridNeighbours(const float* positions, std::size_t n, const std::uint32_t* ids, std::size_t k, int threads);
 
-/** \brief For each of \a nq points \a queries (D floats each), the index of the nearest of the
+/** \brief For each of \a nq points \a queries (D floats each, query i's at queries + i * stride), the index of the nearest of the
  * \a nf points \a fixed, ties to the lower index; exact, over the same grid (the block of the
  * query's cell, widening where the answer may lie beyond it, also for queries off the grid).
  * \throws std::invalid_argument for a non-finite coordinate */
 template <int D>
 std::vector<std::uint32_t>
-gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads);
+gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads,
+              std::size_t stride);
 
 } // namespace detail
 } // namespace core

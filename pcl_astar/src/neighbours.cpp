@@ -144,17 +144,18 @@ nearestNeighbours(const float* positions, std::size_t n, std::size_t k, int thre
 
 template <int D>
 std::vector<std::uint32_t>
-nearestIndices(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads)
+nearestIndices(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads,
+               std::size_t query_stride)
 {
-  return detail::gridNearestOf<D>(fixed, nf, queries, nq, threads);
+  return detail::gridNearestOf<D>(fixed, nf, queries, nq, threads, query_stride == 0 ? D : query_stride);
 }
 
 template std::vector<std::uint32_t>
-nearestIndices<2>(const float*, std::size_t, const float*, std::size_t, int);
+nearestIndices<2>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 template std::vector<std::uint32_t>
-nearestIndices<3>(const float*, std::size_t, const float*, std::size_t, int);
+nearestIndices<3>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 template std::vector<std::uint32_t>
-nearestIndices<4>(const float*, std::size_t, const float*, std::size_t, int);
+nearestIndices<4>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 
 template <int D>
 void

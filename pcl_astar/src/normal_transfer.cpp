@@ -125,10 +125,11 @@ mortonSortedSubsample(const pcl::PointCloud<pcl::PointNormal>& sub,
 } // namespace
 
 std::vector<std::uint32_t>
-nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads)
+nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads,
+              std::size_t stride)
 {
-  // The core's grid search (exact, queries cell by cell); GridNearest with PCL's kd-tree behind
-  // it took 9 s for 10M queries among 1M points, mostly in hash lookups and the tree's setup.
+  if (stride == 0)
+    stride = 3;
   std::vector<std::uint32_t> out(n, kNoPoint);
   if (fixed.empty() || n == 0)
     return out;
@@ -138,17 +139,23 @@ nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries,
     pts[3 * i + 1] = fixed[i].y;
     pts[3 * i + 2] = fixed[i].z;
   }
-  std::vector<std::uint32_t> finite;
-  finite.reserve(n);
+  auto finiteQuery = [&](std::size_t i) {
+    const float* q = queries + i * stride;
+    return std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
+  };
+  std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(queries[3 * i]) && std::isfinite(queries[3 * i + 1]) &&
-        std::isfinite(queries[3 * i + 2]))
+    count += finiteQuery(i);
+  if (count == n)
+    return core::nearestIndices<3>(pts.data(), fixed.size(), queries, n, threads, stride);
+  std::vector<std::uint32_t> finite;
+  finite.reserve(count);
+  for (std::size_t i = 0; i < n; ++i)
+    if (finiteQuery(i))
       finite.push_back(static_cast<std::uint32_t>(i));
-  if (finite.size() == n)
-    return core::nearestIndices<3>(pts.data(), fixed.size(), queries, n, threads);
   std::vector<float> q(3 * finite.size());
   for (std::size_t f = 0; f < finite.size(); ++f)
-    std::copy_n(queries + 3 * static_cast<std::size_t>(finite[f]), 3, q.data() + 3 * f);
+    std::copy_n(queries + stride * finite[f], 3, q.data() + 3 * f);
   const std::vector<std::uint32_t> near =
       core::nearestIndices<3>(pts.data(), fixed.size(), q.data(), finite.size(), threads);
   for (std::size_t f = 0; f < finite.size(); ++f)
@@ -170,15 +177,11 @@ transferNormals(const pcl::PointCloud<pcl::PointNormal>& sub,
     nearest->assign(full.size(), kNoPoint);
   if (xyz.empty())
     return 0;
-  std::vector<float> full_pos(3 * full.size());
-  for (std::size_t i = 0; i < full.size(); ++i) {
-    full_pos[3 * i] = full[i].x;
-    full_pos[3 * i + 1] = full[i].y;
-    full_pos[3 * i + 2] = full[i].z;
-  }
-  const std::vector<std::uint32_t> near = nearestPoints(xyz, full_pos.data(), full.size(), threads);
-  full_pos.clear();
-  full_pos.shrink_to_fit();
+  // The queries read in place (at 10M points a copy would be 120 MB).
+  const std::vector<std::uint32_t> near =
+      full.empty() ? std::vector<std::uint32_t>()
+                   : nearestPoints(xyz, &full[0].x, full.size(), threads,
+                                   sizeof(pcl::PointNormal) / sizeof(float));
   std::size_t done = 0;
 #pragma omp parallel for schedule(static) num_threads(core::resolveThreads(threads)) reduction(+ : done)
   for (std::int64_t is = 0; is < static_cast<std::int64_t>(full.size()); ++is) {

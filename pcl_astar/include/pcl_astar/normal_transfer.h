@@ -55,13 +55,14 @@ private:
   bool usable_ = false;
 };
 
-/** \brief For each of the \a n points \a queries (x y z floats each; non-finite ones get
- * kNoPoint), the index of the nearest of \a fixed (finite points), ties to the lower index:
- * a hash grid with a kd-tree behind it, the queries in Morton order. The same answer for any
- * \a threads (0: all hardware threads). */
+/** \brief For each of the \a n points \a queries (x y z floats each, query i's at queries + i *
+ * stride; 0: 3, packed; non-finite ones get kNoPoint), the index of the nearest of \a fixed
+ * (finite points), ties to the lower index, by core::nearestIndices's exact grid search. The
+ * same answer for any \a threads (0: all hardware threads). */
 constexpr std::uint32_t kNoPoint = 0xffffffffu;
 PCL_ASTAR_EXPORTS std::vector<std::uint32_t>
-nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads = 0);
+nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads = 0,
+              std::size_t stride = 0);
 
 /** What transferNormals does with the nearest subsample point's normal. */
 enum class NormalTransfer {

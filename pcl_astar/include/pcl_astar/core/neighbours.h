@@ -47,13 +47,16 @@ template <int D>
 PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours(const PointData<D>& data, std::size_t k, int threads = 0);
 
-/** \brief For each of \a nq points \a queries (D floats each), the index of the nearest of the
- * \a nf points \a fixed (ties to the lower index; none: 0xffffffff when \a fixed is empty),
- * by the same grid search: exact, also for queries far from every fixed point.
+/** \brief For each of \a nq points \a queries (D floats each, query i's at queries + i *
+ * query_stride; 0: D, packed), the index of the nearest of the \a nf points \a fixed (ties to
+ * the lower index; none: 0xffffffff when \a fixed is empty), by the same grid search: exact,
+ * also for queries far from every fixed point. A stride reads the queries in place, as the
+ * points of a pcl::PointCloud (sizeof(PointT) / sizeof(float)), without a copy.
  * \throws std::invalid_argument for a non-finite coordinate */
 template <int D>
 PCL_ASTAR_CORE_EXPORTS std::vector<std::uint32_t>
-nearestIndices(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads = 0);
+nearestIndices(const float* fixed, std::size_t nf, const float* queries, std::size_t nq, int threads = 0,
+               std::size_t query_stride = 0);
 
 /** \brief The \a k nearest other points of each of \a n points given as D floats each
  * (\a positions), rows and indices in array order, by the same grid search.
@@ -103,11 +106,11 @@ nearestNeighbours<3>(const PointData<3>&, std::size_t, int);
 extern template PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours<4>(const PointData<4>&, std::size_t, int);
 extern template PCL_ASTAR_CORE_EXPORTS std::vector<std::uint32_t>
-nearestIndices<2>(const float*, std::size_t, const float*, std::size_t, int);
+nearestIndices<2>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 extern template PCL_ASTAR_CORE_EXPORTS std::vector<std::uint32_t>
-nearestIndices<3>(const float*, std::size_t, const float*, std::size_t, int);
+nearestIndices<3>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 extern template PCL_ASTAR_CORE_EXPORTS std::vector<std::uint32_t>
-nearestIndices<4>(const float*, std::size_t, const float*, std::size_t, int);
+nearestIndices<4>(const float*, std::size_t, const float*, std::size_t, int, std::size_t);
 extern template PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours<2>(const float*, std::size_t, std::size_t, int);
 extern template PCL_ASTAR_CORE_EXPORTS Neighbours
