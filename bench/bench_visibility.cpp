@@ -100,8 +100,8 @@ query(benchmark::State& state, QueryMethod method)
     k = (k + 1) % guards.size();
   }
   state.counters["ns_per_point"] = benchmark::Counter(
-      static_cast<double>(n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
-                                          benchmark::Counter::kInvert);
+      static_cast<double>(f.data->size()) * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
   const double total = static_cast<double>(f.data->size() * guards.size());
   state.counters["visible"] = static_cast<double>(visible) / total;
   state.counters["examined"] = static_cast<double>(examined) / total;
@@ -124,8 +124,8 @@ BM_BoxTree(benchmark::State& state)
 void
 BM_StreamingPass(benchmark::State& state)
 {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  const Fixture& f = shape(static_cast<int>(state.range(2)) % 2, n);
+  const Fixture& f = shape(static_cast<int>(state.range(2)) % 2, static_cast<std::size_t>(state.range(0)));
+  const std::size_t n = f.data->size(); // the staircase's sampler keeps fewer than asked for
   const float* pos = f.data->position(0);
   const float* nrm = f.data->normal(0);
   const double x[3] = {0.7, 0.6, 0.5};
