@@ -7,6 +7,7 @@
  */
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -128,6 +129,23 @@ public:
   std::int64_t
   bucketOf(const double* d) const
   {
+    if constexpr (D == 3) {
+      // The same cell as the loop below, without a branch on the dominant axis (which changes
+      // from point to point around a guard and so defeats branch prediction): maxima and
+      // selects, ties to the lower axis as the loop.
+      const double a0 = std::abs(d[0]), a1 = std::abs(d[1]), a2 = std::abs(d[2]);
+      const double m01 = a1 > a0 ? a1 : a0;
+      const int a = a2 > m01 ? 2 : (a1 > a0 ? 1 : 0);
+      const double best = a2 > m01 ? a2 : m01;
+      if (!(best > 0.0))
+        return -1;
+      const double scale = half_m_ / best;
+      const int top = m_ - 1;
+      const int c0 = std::min(std::max(static_cast<int>(d[a == 0 ? 1 : 0] * scale + half_m_), 0), top);
+      const int c1 = std::min(std::max(static_cast<int>(d[a == 2 ? 1 : 2] * scale + half_m_), 0), top);
+      const int face = 2 * a + (d[a] > 0.0 ? 1 : 0);
+      return face * face_stride_ + static_cast<std::int64_t>(c0) * m_ + c1;
+    }
     int a = 0;
     double best = std::abs(d[0]);
     for (int j = 1; j < D; ++j) {

@@ -100,6 +100,12 @@ public:
   {
     return perm_[i];
   }
+  /** Input index of every storage position (size() of them). */
+  const std::uint32_t*
+  originalIndices() const
+  {
+    return perm_.data();
+  }
   /** Storage position of input point k. */
   std::uint32_t
   storageIndex(std::size_t k) const

@@ -45,6 +45,13 @@ struct QueryStats {
   std::size_t back_points_seen = 0;
 };
 
+/** The sample nearest to a guard among those scanned so far. */
+struct ScanNearest {
+  double d2;     ///< its squared distance
+  std::size_t i; ///< its storage position
+  bool back;     ///< whether it is a back point of the guard
+};
+
 /** \brief epsilon-visibility from a guard (Lien 2007, Definitions 3.4 to 3.7, Algorithm 5.1).
  *
  * A point p is epsilon-visible from x when it is not a back point of x and it is strictly closer
@@ -188,14 +195,12 @@ private:
   {
     lowerMinimum(closest_back2_.data(), touched_, b, d2);
   }
-  /** squared distance, bucket, back flag of the point at storage position i */
-  void
-  evaluate(std::size_t i, double& d2, std::int64_t& b, bool& back) const;
   /** Evaluate the points at storage positions [begin, end): key, bucket, nearest, back minima. */
   void
   scanRange(std::size_t begin, std::size_t end);
-  /** Mark the points of [begin, end) that are in front of their bucket's closest back point. */
-  void
+  /** Mark the points of [begin, end) that are in front of their bucket's closest back point;
+   * returns how many. */
+  std::size_t
   classifyRange(std::size_t begin, std::size_t end);
   void
   computeFlat();
@@ -212,7 +217,7 @@ private:
   std::vector<double> closest_back2_;
   std::vector<std::int64_t> touched_;
   // per-point scratch (storage order), for both methods
-  std::vector<std::int64_t> bucket_;
+  std::vector<std::int32_t> bucket_; // a grid has at most 2^25 buckets
   std::vector<double> key_; // squared distance, negated for back points
   // box-tree scratch
   std::vector<Item> items_, sorted_, opened_;

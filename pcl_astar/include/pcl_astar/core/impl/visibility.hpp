@@ -67,17 +67,6 @@ EpsilonVisibilityQuery<D>::resetBuckets()
 }
 
 template <int D>
-inline void
-EpsilonVisibilityQuery<D>::evaluate(std::size_t i, double& d2, std::int64_t& b, bool& back) const
-{
-  double d[D];
-  double nd;
-  pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
-  back = nd < 0.0;
-  b = grid_.bucketOf(d);
-}
-
-template <int D>
 std::size_t
 EpsilonVisibilityQuery<D>::compute(const double* x, QueryMethod method)
 {
@@ -102,39 +91,82 @@ EpsilonVisibilityQuery<D>::compute(const double* x, QueryMethod method)
   return num_visible_;
 }
 
-template <int D>
-void
-EpsilonVisibilityQuery<D>::scanRange(std::size_t begin, std::size_t end)
+/** The scan of points [begin, end) (storage order) from a guard: each point's bucket and key
+ * (its squared distance, negated for a back point), the nearest point (the first of equal
+ * ones), and onBack(bucket, d2) per back point. Everything it reads and writes is held in
+ * locals: the stores would otherwise make the compiler reload the query's members at every
+ * point. One body for the serial scan, the threads' parts and the box tree's loose leaves, so
+ * that all round alike. */
+template <int D, typename OnBack>
+inline void
+scanPoints(const PointData<D>& data, const BucketGrid<D>& grid, const double* x, std::size_t begin,
+           std::size_t end, std::int32_t* bucket, double* key, ScanNearest& near, std::size_t& backs,
+           OnBack&& onBack)
 {
+  const float* const pos = data.position(0);
+  const float* const nrm = data.normal(0);
+  double g[D];
+  std::copy(x, x + D, g);
+  double near_d2 = near.d2;
+  std::size_t near_i = near.i;
+  bool near_back = near.back;
+  std::size_t nb = 0;
   for (std::size_t i = begin; i < end; ++i) {
-    double d2;
-    std::int64_t b;
-    bool back;
-    evaluate(i, d2, b, back);
-    bucket_[i] = b;
-    key_[i] = back ? -d2 : d2;
-    updateNearest(d2, back);
+    double d[D], d2, nd;
+    pointTerms<D>(pos + i * D, nrm + i * D, g, d, d2, nd);
+    const bool back = nd < 0.0;
+    const std::int64_t b = grid.bucketOf(d);
+    bucket[i] = static_cast<std::int32_t>(b);
+    key[i] = back ? -d2 : d2;
+    if (d2 < near_d2) {
+      near_d2 = d2;
+      near_i = i;
+      near_back = back;
+    }
     if (back) {
-      updateBack(b, d2);
-      ++stats_.back_points_seen;
+      ++nb;
+      onBack(b, d2);
     }
   }
+  near = {near_d2, near_i, near_back};
+  backs += nb;
 }
 
 template <int D>
 void
+EpsilonVisibilityQuery<D>::scanRange(std::size_t begin, std::size_t end)
+{
+  ScanNearest near{nearest_d2_, 0, nearest_back_};
+  double* const mins = closest_back2_.data();
+  scanPoints<D>(data_, grid_, guard_, begin, end, bucket_.data(), key_.data(), near,
+                stats_.back_points_seen,
+                [&](std::int64_t b, double d2) { lowerMinimum(mins, touched_, b, d2); });
+  nearest_d2_ = near.d2;
+  nearest_back_ = near.back;
+}
+
+template <int D>
+std::size_t
 EpsilonVisibilityQuery<D>::classifyRange(std::size_t begin, std::size_t end)
 {
+  // (Locals only, as scanPoints: the visibility stores are bytes, which may alias anything.)
+  const double* const key = key_.data();
+  const std::int32_t* const bucket = bucket_.data();
+  const double* const mins = closest_back2_.data();
+  const std::uint32_t* const original = data_.originalIndices();
+  std::uint8_t* const visible = visible_.data();
+  std::size_t count = 0;
   for (std::size_t i = begin; i < end; ++i) {
-    const double k = key_[i];
+    const double k = key[i];
     if (k < 0.0)
       continue;
-    const std::int64_t b = bucket_[i];
-    if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
-      visible_[data_.originalIndex(i)] = 1;
-      ++num_visible_;
+    const std::int32_t b = bucket[i];
+    if (b < 0 || k < mins[static_cast<std::size_t>(b)]) {
+      visible[original[i]] = 1;
+      ++count;
     }
   }
+  return count;
 }
 
 // computeFlat and computeTree are kept whole on purpose: they are the two hot loops of the
@@ -157,7 +189,7 @@ EpsilonVisibilityQuery<D>::computeFlat()
 #endif
   if (!parallel) {
     scanRange(0, n);
-    classifyRange(0, n);
+    num_visible_ += classifyRange(0, n);
     return;
   }
 #ifdef _OPENMP
@@ -182,9 +214,7 @@ EpsilonVisibilityQuery<D>::computeFlat()
         chunk_min_[static_cast<std::size_t>(t)].assign(num_buckets, kInf);
   }
   std::vector<std::size_t> back_count(static_cast<std::size_t>(threads), 0);
-  std::vector<double> near_d2(static_cast<std::size_t>(threads), kInf);
-  std::vector<std::size_t> near_i(static_cast<std::size_t>(threads), n);
-  std::vector<char> near_back(static_cast<std::size_t>(threads), 0);
+  std::vector<ScanNearest> near(static_cast<std::size_t>(threads), ScanNearest{kInf, n, false});
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -192,46 +222,26 @@ EpsilonVisibilityQuery<D>::computeFlat()
     const std::size_t z = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(threads);
     auto& backs = chunk_back_[static_cast<std::size_t>(t)];
     backs.clear();
-    double* mins = dense ? chunk_min_[static_cast<std::size_t>(t)].data() : nullptr;
-    std::vector<std::int64_t>* touched = dense ? &chunk_touched_[static_cast<std::size_t>(t)] : nullptr;
-    if (touched)
-      touched->clear();
-    std::size_t nbacks = 0;
-    double nd2 = kInf;
-    std::size_t ni = n;
-    bool nb = false;
-    for (std::size_t i = a; i < z; ++i) {
-      double d2;
-      std::int64_t b;
-      bool back;
-      evaluate(i, d2, b, back);
-      bucket_[i] = b;
-      key_[i] = back ? -d2 : d2;
-      if (d2 < nd2) {
-        nd2 = d2;
-        ni = i;
-        nb = back;
-      }
-      if (back) {
-        ++nbacks;
-        if (mins)
-          lowerMinimum(mins, *touched, b, d2);
-        else
-          backs.emplace_back(b, d2);
-      }
+    ScanNearest& mine = near[static_cast<std::size_t>(t)];
+    std::size_t& nbacks = back_count[static_cast<std::size_t>(t)];
+    if (dense) {
+      double* const mins = chunk_min_[static_cast<std::size_t>(t)].data();
+      std::vector<std::int64_t>& touched = chunk_touched_[static_cast<std::size_t>(t)];
+      touched.clear();
+      scanPoints<D>(data_, grid_, guard_, a, z, bucket_.data(), key_.data(), mine, nbacks,
+                    [&](std::int64_t b, double d2) { lowerMinimum(mins, touched, b, d2); });
     }
-    back_count[static_cast<std::size_t>(t)] = nbacks;
-    near_d2[static_cast<std::size_t>(t)] = nd2;
-    near_i[static_cast<std::size_t>(t)] = ni;
-    near_back[static_cast<std::size_t>(t)] = nb;
+    else
+      scanPoints<D>(data_, grid_, guard_, a, z, bucket_.data(), key_.data(), mine, nbacks,
+                    [&](std::int64_t b, double d2) { backs.emplace_back(b, d2); });
   }
   std::size_t best_i = n;
   for (int t = 0; t < threads; ++t) {
     const auto u = static_cast<std::size_t>(t);
-    if (near_d2[u] < nearest_d2_ || (near_d2[u] == nearest_d2_ && near_i[u] < best_i)) {
-      nearest_d2_ = near_d2[u];
-      nearest_back_ = near_back[u] != 0;
-      best_i = near_i[u];
+    if (near[u].d2 < nearest_d2_ || (near[u].d2 == nearest_d2_ && near[u].i < best_i)) {
+      nearest_d2_ = near[u].d2;
+      nearest_back_ = near[u].back;
+      best_i = near[u].i;
     }
     if (dense) {
       double* mins = chunk_min_[u].data();
@@ -246,17 +256,12 @@ EpsilonVisibilityQuery<D>::computeFlat()
     stats_.back_points_seen += back_count[u];
   }
   std::size_t visible = 0;
-#pragma omp parallel for num_threads(threads) reduction(+ : visible) schedule(static)
-  for (long li = 0; li < static_cast<long>(n); ++li) {
-    const auto i = static_cast<std::size_t>(li);
-    const double k = key_[i];
-    if (k < 0.0)
-      continue;
-    const std::int64_t b = bucket_[i];
-    if (b < 0 || k < closest_back2_[static_cast<std::size_t>(b)]) {
-      visible_[data_.originalIndex(i)] = 1;
-      ++visible;
-    }
+#pragma omp parallel num_threads(threads) reduction(+ : visible)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t a = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    const std::size_t z = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(threads);
+    visible += classifyRange(a, z);
   }
   num_visible_ = visible;
 #endif
@@ -371,7 +376,7 @@ EpsilonVisibilityQuery<D>::computeTree()
   stats_.boxes_skipped += skipped;
   // 4. Loose points, against the final per-bucket minimum.
   for (const std::uint32_t id : loose_)
-    classifyRange(nodes[id].begin, nodes[id].end);
+    num_visible_ += classifyRange(nodes[id].begin, nodes[id].end);
 }
 
 template <int D>
