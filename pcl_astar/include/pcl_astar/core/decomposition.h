@@ -542,17 +542,19 @@ pointsNear(const std::vector<std::uint32_t>& nearest, std::size_t ns,
  * (strides in floats: D for plain arrays, sizeof(PointT) / sizeof(float) for a
  * pcl::PointCloud's points). No copy of a large cloud is needed to label it. */
 struct StridedPoints {
-  const float* positions = nullptr;
-  std::size_t position_stride = 0;
-  const float* normals = nullptr;
-  std::size_t normal_stride = 0;
-  std::size_t size = 0;
+  const float* positions = nullptr; ///< point 0's first coordinate
+  std::size_t position_stride = 0;  ///< floats from one point's coordinates to the next's
+  const float* normals = nullptr;   ///< point 0's normal's first component
+  std::size_t normal_stride = 0;    ///< floats from one normal to the next
+  std::size_t size = 0;             ///< number of points
 
+  /** Point j's D coordinates. */
   const float*
   position(std::size_t j) const
   {
     return positions + j * position_stride;
   }
+  /** Point j's normal (D components). */
   const float*
   normal(std::size_t j) const
   {
