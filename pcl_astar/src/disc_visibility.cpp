@@ -36,6 +36,61 @@ faceAxis(int a, int m)
   return m < a ? m : m + 1;
 }
 
+/** The face and pixel of direction u (not zero) on a cube map of R pixels a side, face_pixels
+ * a face. */
+template <int D>
+inline std::size_t
+pixelIndex(int R, std::size_t face_pixels, const double* u)
+{
+  int a = 0;
+  for (int j = 1; j < D; ++j)
+    if (std::abs(u[j]) > std::abs(u[a]))
+      a = j;
+  const int f = 2 * a + (u[a] < 0.0 ? 1 : 0);
+  const double ua = std::abs(u[a]);
+  std::size_t index = 0, stride = 1;
+  for (int m = 0; m < D - 1; ++m) {
+    const double c = u[faceAxis(a, m)] / ua;
+    // c in [-1, 1] (a is the largest axis): the product is >= 0, and truncation is its floor.
+    const int k = std::clamp(static_cast<int>((c + 1.0) * 0.5 * R), 0, R - 1);
+    index += static_cast<std::size_t>(k) * stride;
+    stride *= static_cast<std::size_t>(R);
+  }
+  return static_cast<std::size_t>(f) * face_pixels + index;
+}
+
+} // namespace
+
+/** Pass 2's depth test, its maps and rule held in locals: for u = p - x (|u|^2 = u2) of touch
+ * radius \a radius, hidden by a back disc more than touch * radius in front of it, or (with a
+ * front map) by another disc more than (touch + 2) * radius in front. */
+struct DepthTest {
+  const float* back;
+  const float* front; ///< null: no front map
+  int R;
+  std::size_t face_pixels;
+  double touch;
+
+  template <int D>
+  bool
+  seen(const double* u, double u2, double radius) const
+  {
+    const double slack = touch * radius;
+    if (!(u2 > slack * slack))
+      return true;
+    const std::size_t pixel = pixelIndex<D>(R, face_pixels, u);
+    const double d = std::sqrt(u2) - slack;
+    if (!(static_cast<double>(back[pixel]) >= d * d))
+      return false;
+    if (front == nullptr)
+      return true;
+    const double df = std::sqrt(u2) - (slack + 2.0 * radius);
+    return df <= 0 || static_cast<double>(front[pixel]) >= df * df;
+  }
+};
+
+namespace {
+
 /** One row of pixels of a cube-map face: rays w = w0 + c e_b0 through the pixel centres
  * c = (k + 0.5) scale - 1, with n.w = alpha + beta c for the disc's normal n. */
 template <int D>
@@ -285,22 +340,7 @@ template <int D>
 std::size_t
 DiscVisibilityQuery<D>::pixelOf(const Map& map, const double* u) const
 {
-  const int R = map.resolution;
-  int a = 0;
-  for (int j = 1; j < D; ++j)
-    if (std::abs(u[j]) > std::abs(u[a]))
-      a = j;
-  const int f = 2 * a + (u[a] < 0.0 ? 1 : 0);
-  const double ua = std::abs(u[a]);
-  std::size_t index = 0, stride = 1;
-  for (int m = 0; m < F; ++m) {
-    const double c = u[faceAxis(a, m)] / ua;
-    // c in [-1, 1] (a is the largest axis): the product is >= 0, and truncation is its floor.
-    const int k = std::clamp(static_cast<int>((c + 1.0) * 0.5 * R), 0, R - 1);
-    index += static_cast<std::size_t>(k) * stride;
-    stride *= static_cast<std::size_t>(R);
-  }
-  return static_cast<std::size_t>(f) * map.face_pixels + index;
+  return pixelIndex<D>(map.resolution, map.face_pixels, u);
 }
 
 template <int D>
@@ -513,22 +553,31 @@ DiscVisibilityQuery<D>::testRange(std::size_t b, std::size_t e)
 {
   // Pass 2 over points [b, e): each against the depth of its pixel: hidden by a back disc more
   // than touch * r in front of it, or (All) by another disc more than (touch + 2) * r in front.
+  // Everything in locals: the visibility stores are bytes, which may alias any member.
   const PointData<D>& data = model_.data();
+  const float* const pos = data.position(0);
+  const float* const nrm = data.normal(0);
+  const float* const radius = model_.radii();
+  const std::uint32_t* const original = data.originalIndices();
+  std::uint8_t* const mask = visible_.data();
+  const DepthTest test = depthTest();
+  double x[D];
+  std::copy(x_, x_ + D, x);
   std::size_t visible = 0;
   double u[D];
   for (std::size_t i = b; i < e; ++i) {
-    const float* p = data.position(i);
-    const float* nr = data.normal(i);
+    const float* p = pos + i * D;
+    const float* nr = nrm + i * D;
     double nu = 0.0, u2 = 0.0;
     for (int j = 0; j < D; ++j) {
-      u[j] = static_cast<double>(p[j]) - x_[j];
+      u[j] = static_cast<double>(p[j]) - x[j];
       nu += nr[j] * u[j];
       u2 += u[j] * u[j];
     }
     if (!facesViewpoint(nu, u2))
       continue;
-    if (seen(u, u2, model_.radius(i))) {
-      visible_[data.originalIndex(i)] = 1;
+    if (test.template seen<D>(u, u2, radius[i])) {
+      mask[original[i]] = 1;
       ++visible;
     }
   }
@@ -536,19 +585,19 @@ DiscVisibilityQuery<D>::testRange(std::size_t b, std::size_t e)
 }
 
 template <int D>
+DepthTest
+DiscVisibilityQuery<D>::depthTest() const
+{
+  // (The front map, when there is one, has the back map's resolution.)
+  return {back_.depth2.data(), front_.depth2.empty() ? nullptr : front_.depth2.data(),
+          back_.resolution, back_.face_pixels, model_.touch()};
+}
+
+template <int D>
 bool
 DiscVisibilityQuery<D>::seen(const double* u, double u2, double radius) const
 {
-  const double slack = model_.touch() * radius;
-  if (!(u2 > slack * slack))
-    return true;
-  const double d = std::sqrt(u2) - slack;
-  if (!(static_cast<double>(back_.depth2[pixelOf(back_, u)]) >= d * d))
-    return false;
-  if (front_.depth2.empty())
-    return true;
-  const double df = std::sqrt(u2) - (slack + 2.0 * radius);
-  return df <= 0 || static_cast<double>(front_.depth2[pixelOf(front_, u)]) >= df * df;
+  return depthTest().template seen<D>(u, u2, radius);
 }
 
 template <int D>

@@ -16,6 +16,8 @@
 namespace pcl_astar {
 namespace core {
 
+struct DepthTest; // disc_visibility.cpp
+
 /** Which discs hide points. */
 enum class DiscOccluders : std::uint8_t {
   /** The back discs only (their normal faces the viewpoint), as the back points of
@@ -84,6 +86,12 @@ public:
   radius(std::size_t i) const
   {
     return radius_[i];
+  }
+  /** The radii, in storage order (size() of them). */
+  const float*
+  radii() const
+  {
+    return radius_.data();
   }
   /** Median radius. */
   double
@@ -256,6 +264,9 @@ private:
   /** The depth test of pass 2 for u = p - x (nu = n.u >= 0), of touch radius \a radius. */
   bool
   seen(const double* u, double u2, double radius) const;
+  /** The depth maps and touch factor of the last query, for the depth test. */
+  DepthTest
+  depthTest() const;
   /** Pass 2 over storage positions [b, e): marks visible_, returns how many are visible. */
   std::size_t
   testRange(std::size_t b, std::size_t e);
