@@ -451,18 +451,21 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
       a = j;
   const int own = 2 * a + (u[a] < 0.0 ? 1 : 0);
   int lo[F], hi[F];
-  bool inside_one_face = std::abs(u[a]) > r;
+  // Wholly on its own face: its pixel box there (what range(own) gives, computed once).
+  const double ua = std::abs(u[a]);
+  bool inside_one_face = ua > r;
   for (int m = 0; m < F && inside_one_face; ++m) {
-    const double c = u[faceAxis(a, m)] / std::abs(u[a]);
-    const double h = r * std::sqrt(1.0 + c * c) / (std::abs(u[a]) - r);
-    inside_one_face = c - h >= -1.0 && c + h <= 1.0;
+    const double c = u[faceAxis(a, m)] / ua;
+    const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
+    const double c0 = c - h, c1 = c + h;
+    inside_one_face = c0 >= -1.0 && c1 <= 1.0;
+    lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
+    hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
   }
   const double r2 = r * r;
   bool hit = false;
-  if (inside_one_face) {
-    range(own, lo, hi);
+  if (inside_one_face)
     hit = rasteriseFace(map, own, lo, hi, u, n, nu, r2);
-  }
   else {
     for (int f = 0; f < 2 * D; ++f)
       if (range(f, lo, hi))
