@@ -11,6 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <stdexcept>
+#include <limits>
+#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -99,6 +103,46 @@ TEST(CloudIo, MergeFieldsKeepsLayoutAndReplacesInPlace)
   EXPECT_EQ(merged[3].x, 103.f);
   EXPECT_EQ(merged[3].r, 30);
   EXPECT_EQ(merged[3].label, 4u);
+}
+
+TEST(CloudIo, PositionsOnlyAreReadStraightFromTheRecords)
+{
+  // x y z among other fields, in another order, of an organized cloud: the same positions as
+  // PCL's own conversion, zero normals, the layout kept.
+  pcl::PointCloud<pcl::PointXYZRGBL> in(4, 3);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    in[i].x = static_cast<float>(i) + 0.25f;
+    in[i].y = -static_cast<float>(i);
+    in[i].z = 2.f * static_cast<float>(i);
+    in[i].label = 7u;
+  }
+  in[5].x = std::numeric_limits<float>::quiet_NaN();
+  in.is_dense = false;
+  pcl::PCLPointCloud2 blob;
+  pcl::toPCLPointCloud2(in, blob);
+  std::reverse(blob.fields.begin(), blob.fields.end()); // the order of the fields does not matter
+  pcl::PointCloud<pcl::PointNormal> out;
+  pcl_astar::io::fromBlobPositionsOnly(blob, out);
+  ASSERT_EQ(out.size(), in.size());
+  EXPECT_EQ(out.width, 4u);
+  EXPECT_EQ(out.height, 3u);
+  EXPECT_FALSE(out.is_dense);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (i != 5)
+      EXPECT_EQ(out[i].x, in[i].x);
+    EXPECT_EQ(out[i].y, in[i].y);
+    EXPECT_EQ(out[i].z, in[i].z);
+    EXPECT_EQ(out[i].normal_x, 0.f);
+    EXPECT_EQ(out[i].curvature, 0.f);
+  }
+  EXPECT_TRUE(std::isnan(out[5].x));
+  for (auto& f : blob.fields)
+    if (f.name == "y")
+      f.datatype = pcl::PCLPointField::FLOAT64;
+  EXPECT_THROW(pcl_astar::io::fromBlobPositionsOnly(blob, out), std::invalid_argument);
+  pcl::PCLPointCloud2 empty;
+  pcl_astar::io::fromBlobPositionsOnly(empty, out);
+  EXPECT_TRUE(out.empty());
 }
 
 TEST(CloudIo, WriteMergedBinaryWritesWhatPclWritesForTheMergedCloud)

@@ -3,6 +3,8 @@
  */
 #include <pcl_astar/io/cloud_io.h>
 
+#include <pcl_astar/core/huge_pages.h>
+
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -15,6 +17,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
@@ -600,19 +603,37 @@ normalFieldCount(const pcl::PCLPointCloud2& cloud)
 void
 fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointNormal>& cloud)
 {
-  pcl::PointCloud<pcl::PointXYZ> xyz;
-  fromBlob(blob, xyz);
-  cloud.resize(xyz.size());
-  for (std::size_t i = 0; i < xyz.size(); ++i) {
-    auto& p = cloud[i];
-    p.x = xyz[i].x;
-    p.y = xyz[i].y;
-    p.z = xyz[i].z;
-    p.normal_x = p.normal_y = p.normal_z = p.curvature = 0.f;
+  // x y z straight from the records into the cloud: no PointXYZ copy in between (at 10M points
+  // 160 MB and a third of the loading time), the cloud's storage advised for huge pages.
+  const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
+  const char* const names[3] = {"x", "y", "z"};
+  std::uint32_t offset[3] = {0, 0, 0};
+  int found = 0;
+  for (const auto& f : blob.fields)
+    for (int c = 0; c < 3; ++c)
+      if (f.name == names[c] && f.datatype == pcl::PCLPointField::FLOAT32 &&
+          f.offset + 4 <= blob.point_step) {
+        offset[c] = f.offset;
+        found |= 1 << c;
+      }
+  cloud.clear();
+  if (n == 0 || found != 7 || blob.data.size() < n * blob.point_step) {
+    if (n > 0)
+      throw std::invalid_argument("the cloud's x y z are not 4-byte floats within its records");
+    return;
   }
-  cloud.width = xyz.width;
-  cloud.height = xyz.height;
-  cloud.is_dense = xyz.is_dense;
+  core::reserveHuge(cloud.points, n);
+  cloud.points.resize(n); // PointNormal's constructor zeroes the normal and curvature
+  const std::uint8_t* record = blob.data.data();
+  for (std::size_t i = 0; i < n; ++i, record += blob.point_step) {
+    auto& p = cloud.points[i];
+    std::memcpy(&p.x, record + offset[0], 4);
+    std::memcpy(&p.y, record + offset[1], 4);
+    std::memcpy(&p.z, record + offset[2], 4);
+  }
+  cloud.width = blob.width;
+  cloud.height = blob.height;
+  cloud.is_dense = blob.is_dense;
 }
 
 namespace {

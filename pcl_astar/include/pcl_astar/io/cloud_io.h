@@ -102,9 +102,11 @@ fromBlob(const pcl::PCLPointCloud2& blob, pcl::PointCloud<PointT>& cloud)
 PCL_ASTAR_IO_EXPORTS int
 normalFieldCount(const pcl::PCLPointCloud2& cloud);
 
-/** The x y z of a cloud without normal fields, as PointNormal with zero normals (to be
- * estimated). Goes through PointXYZ: converting straight to PointNormal would make PCL warn
- * about every missing normal field. */
+/** \brief The x y z of a cloud without normal fields, as PointNormal with zero normals (to be
+ * estimated), read straight from the records (PCL's conversion to PointNormal would warn about
+ * every missing normal field, and one through PointXYZ costs a copy).
+ * \throws std::invalid_argument when x y z are not 4-byte floats within the records (what
+ * checkFields ensures) */
 PCL_ASTAR_IO_EXPORTS void
 fromBlobPositionsOnly(const pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointNormal>& cloud);
 
