@@ -16,11 +16,26 @@
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 
+#include <pcl/impl/pcl_base.hpp>
+#include <pcl/register_point_struct.h>
+#include <pcl_astar/impl/star_decomposition.hpp>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <limits>
 #include <set>
+
+/** A point type whose coordinates (and normal components) are not side by side. */
+struct ScatteredPoint {
+  float x = 0.f, gap0 = 0.f, y = 0.f, gap1 = 0.f, z = 0.f;
+  float normal_x = 0.f, gap2 = 0.f, normal_y = 0.f, normal_z = 0.f;
+};
+POINT_CLOUD_REGISTER_POINT_STRUCT(ScatteredPoint, (float, x, x)(float, y, y)(float, z, z)(
+                                                      float, normal_x, normal_x)(float, normal_y, normal_y)(float, normal_z, normal_z))
+// Not one of the library's instantiations: as a user of another point type would (README).
+template class pcl::PCLBase<ScatteredPoint>;
+template class pcl::StarDecomposition<ScatteredPoint, ScatteredPoint>;
 
 namespace {
 
@@ -373,6 +388,43 @@ TEST(StarDecomposition, LabelCloudReusesTheNearestPointsOfTheNormalTransfer)
   const std::vector<std::uint32_t> short_list(full->size() - 1, 0);
   std::vector<std::uint32_t> refused;
   EXPECT_FALSE(astar.labelCloud(full, nullptr, refused, nullptr, {}, &short_list));
+}
+
+TEST(StarDecomposition, LabelCloudOfAPointTypeWithScatteredFieldsCopiesItsPoints)
+{
+  // x y z (and the normal's components) not side by side: labelCloud cannot read the points
+  // in place and copies them; the labels are those of pcl::PointNormal.
+  const auto full = toCloud(pcl_astar::test::sampleTorus(6000, 1.0, 0.3, 4));
+  pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t i = 0; i < full->size(); i += 4)
+    sub->push_back((*full)[i]);
+  auto scattered = [](const pcl::PointCloud<pcl::PointNormal>& c) {
+    pcl::PointCloud<ScatteredPoint>::Ptr out(new pcl::PointCloud<ScatteredPoint>);
+    for (const auto& p : c) {
+      ScatteredPoint q;
+      q.x = p.x;
+      q.y = p.y;
+      q.z = p.z;
+      q.normal_x = p.normal_x;
+      q.normal_y = p.normal_y;
+      q.normal_z = p.normal_z;
+      out->push_back(q);
+    }
+    return out;
+  };
+  pcl::StarDecomposition<pcl::PointNormal> plain;
+  pcl::StarDecomposition<ScatteredPoint> odd;
+  plain.setInputCloud(sub);
+  odd.setInputCloud(scattered(*sub));
+  std::vector<pcl::PointIndices> a, b;
+  plain.extract(a);
+  odd.extract(b);
+  ASSERT_GE(a.size(), 2u);
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<std::uint32_t> la, lb;
+  ASSERT_TRUE(plain.labelCloud(full, nullptr, la));
+  ASSERT_TRUE(odd.labelCloud(scattered(*full), nullptr, lb));
+  EXPECT_EQ(la, lb);
 }
 
 TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)

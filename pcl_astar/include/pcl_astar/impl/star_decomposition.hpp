@@ -595,9 +595,31 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
   }
   if (n == 0)
     return {};
-  const pcl_astar::core::StridedPoints points{&cloud[0].x, sizeof(PointT) / sizeof(float),
-                                              &cloud_normals[0].normal_x,
-                                              sizeof(NormalT) / sizeof(float), n};
+  // In place when the point types hold x y z and normal_x normal_y normal_z as consecutive
+  // floats (every PCL type does); else a plain copy.
+  const auto gap = [](const float& a, const float& b) {
+    return reinterpret_cast<const char*>(&b) - reinterpret_cast<const char*>(&a);
+  };
+  const bool in_place = gap(cloud[0].x, cloud[0].y) == 4 && gap(cloud[0].x, cloud[0].z) == 8 &&
+                        gap(cloud_normals[0].normal_x, cloud_normals[0].normal_y) == 4 &&
+                        gap(cloud_normals[0].normal_x, cloud_normals[0].normal_z) == 8;
+  std::vector<float> packed_pos, packed_nrm;
+  if (!in_place) {
+    packed_pos.resize(3 * n);
+    packed_nrm.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float pv[3] = {cloud[i].x, cloud[i].y, cloud[i].z};
+      const float nv[3] = {cloud_normals[i].normal_x, cloud_normals[i].normal_y,
+                           cloud_normals[i].normal_z};
+      std::copy(pv, pv + 3, packed_pos.begin() + 3 * static_cast<std::ptrdiff_t>(i));
+      std::copy(nv, nv + 3, packed_nrm.begin() + 3 * static_cast<std::ptrdiff_t>(i));
+    }
+  }
+  const pcl_astar::core::StridedPoints points =
+      in_place ? pcl_astar::core::StridedPoints{&cloud[0].x, sizeof(PointT) / sizeof(float),
+                                                &cloud_normals[0].normal_x,
+                                                sizeof(NormalT) / sizeof(float), n}
+               : pcl_astar::core::StridedPoints{packed_pos.data(), 3, packed_nrm.data(), 3, n};
   const pcl_astar::core::DecompositionOptions opt = coreOptions(used_epsilon_);
   auto run = [&](auto dims) {
     constexpr int D = decltype(dims)::value;
