@@ -133,7 +133,8 @@ printHelp(const char* prog)
   print_info("    -guards file.pcd   also write the guards (x y z label)\n");
   print_info("    -json file.json    also write a summary\n");
   print_info("    -png file.png      also write a picture: components in colours, guards as\n"
-             "                       ringed markers, four views (software rendering, no display)\n");
+             "                       ringed markers, four views (software rendering, no display;\n"
+             "                       of a cloud above 2M points, every k-th point is drawn)\n");
   print_info("    -quiet             no progress on stderr\n");
 }
 
@@ -1324,8 +1325,9 @@ bool
 writePng(const Prepared& p, const Result& r, const std::string& path, std::string& error)
 {
   std::vector<pcl_astar::tools::RenderPoint> pts;
-  pts.reserve(p.cloud->size());
-  for (std::size_t i = 0; i < p.cloud->size(); ++i) {
+  const std::size_t step = pcl_astar::tools::drawStep(p.cloud->size());
+  pts.reserve(p.cloud->size() / step + 1);
+  for (std::size_t i = 0; i < p.cloud->size(); i += step) {
     const auto& q = (*p.cloud)[i];
     if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
       continue;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -26,6 +27,18 @@ struct RenderPoint {
   float nx, ny, nz; ///< 0,0,0 when unknown
   std::uint8_t r, g, b;
 };
+
+/** At most this many points are drawn. From about 560,000 on a splat is one pixel wide
+ * (splatPoints), and every k-th point of a larger cloud gives nearly the same picture: at 10M
+ * points the full list would be 280 MB. */
+constexpr std::size_t kMaxDrawnPoints = 2000000;
+
+/** The step between drawn points that keeps \a n points to at most kMaxDrawnPoints. */
+inline std::size_t
+drawStep(std::size_t n)
+{
+  return n <= kMaxDrawnPoints ? 1 : (n + kMaxDrawnPoints - 1) / kMaxDrawnPoints;
+}
 
 struct RenderGuard {
   float x, y, z;
