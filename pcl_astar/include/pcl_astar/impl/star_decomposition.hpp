@@ -450,6 +450,88 @@ closestSeeingGuard(const CloudArrays& arrays,
   return core::assignToGuards<3>(data, opt, g3, progress);
 }
 
+/** labelCloud: each valid point's nearest decomposed (unique) position, from \a nearest_input
+ * where it names a decomposed point, else searched (all of them without nearest_input);
+ * core::kNotLabelled for the points that are not valid, which go to \a invalid (and \a check). */
+template <typename PointT, typename NormalT>
+std::vector<std::uint32_t>
+nearestDecomposed(const pcl::PointCloud<PointT>& cloud,
+                  const pcl::PointCloud<NormalT>& normals,
+                  int dim,
+                  const CloudArrays& unique,
+                  const std::vector<std::uint32_t>& unique_of_cloud,
+                  const std::vector<std::uint32_t>* nearest_input,
+                  int threads,
+                  CloudCheck& check,
+                  std::vector<std::uint32_t>& invalid)
+{
+  const std::size_t n = cloud.size();
+  std::vector<std::uint32_t> nearest(n, core::kNotLabelled);
+  std::vector<std::uint32_t> ask;
+  for (std::size_t i = 0; i < n; ++i) {
+    double len = 0.0;
+    if (!checkPoint(cloud[i], normals[i], dim, check, len)) {
+      invalid.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    const std::uint32_t at = nearest_input ? (*nearest_input)[i] : kNoPoint;
+    if (at < unique_of_cloud.size() && unique_of_cloud[at] != kNoPoint)
+      nearest[i] = unique_of_cloud[at];
+    else
+      ask.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (ask.empty())
+    return nearest;
+  pcl::PointCloud<pcl::PointXYZ> fixed;
+  fixed.resize(unique.size());
+  for (std::size_t u = 0; u < unique.size(); ++u)
+    fixed[u] = pcl::PointXYZ(unique.positions[u * dim], unique.positions[u * dim + 1],
+                             dim == 3 ? unique.positions[u * dim + 2] : 0.f);
+  std::vector<float> queries(3 * ask.size(), 0.f);
+  for (std::size_t a = 0; a < ask.size(); ++a) {
+    const PointT& p = cloud[ask[a]];
+    queries[3 * a] = p.x;
+    queries[3 * a + 1] = p.y;
+    queries[3 * a + 2] = dim == 3 ? p.z : 0.f;
+  }
+  const std::vector<std::uint32_t> found = nearestPoints(fixed, queries.data(), ask.size(), threads);
+  for (std::size_t a = 0; a < ask.size(); ++a)
+    nearest[ask[a]] = found[a];
+  return nearest;
+}
+
+/** labelCloud: the points of a (non-empty) cloud and their normals as core::StridedPoints, read
+ * in place when the point types hold x y z and normal_x normal_y normal_z as consecutive floats
+ * (every PCL type does), else copied into \a packed_pos and \a packed_nrm. */
+template <typename PointT, typename NormalT>
+core::StridedPoints
+pointsOf(const pcl::PointCloud<PointT>& cloud,
+         const pcl::PointCloud<NormalT>& normals,
+         std::vector<float>& packed_pos,
+         std::vector<float>& packed_nrm)
+{
+  static_assert(sizeof(PointT) % sizeof(float) == 0 && sizeof(NormalT) % sizeof(float) == 0,
+                "point types are records of floats");
+  const std::size_t n = cloud.size();
+  const auto gap = [](const float& a, const float& b) {
+    return reinterpret_cast<const char*>(&b) - reinterpret_cast<const char*>(&a);
+  };
+  if (gap(cloud[0].x, cloud[0].y) == 4 && gap(cloud[0].x, cloud[0].z) == 8 &&
+      gap(normals[0].normal_x, normals[0].normal_y) == 4 &&
+      gap(normals[0].normal_x, normals[0].normal_z) == 8)
+    return {&cloud[0].x, sizeof(PointT) / sizeof(float), &normals[0].normal_x,
+            sizeof(NormalT) / sizeof(float), n};
+  packed_pos.resize(3 * n);
+  packed_nrm.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float pv[3] = {cloud[i].x, cloud[i].y, cloud[i].z};
+    const float nv[3] = {normals[i].normal_x, normals[i].normal_y, normals[i].normal_z};
+    std::copy(pv, pv + 3, packed_pos.begin() + 3 * static_cast<std::ptrdiff_t>(i));
+    std::copy(nv, nv + 3, packed_nrm.begin() + 3 * static_cast<std::ptrdiff_t>(i));
+  }
+  return {packed_pos.data(), 3, packed_nrm.data(), 3, n};
+}
+
 } // namespace detail
 } // namespace pcl_astar
 
@@ -536,8 +618,6 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
   // and per guard the ones it saw; each point of the dense cloud is tested against the guards
   // that see its nearest decomposed point (pcl_astar::core::assignThroughSubsample), read where
   // it lies in the cloud: at 10M points a copy would be 280 MB.
-  static_assert(sizeof(PointT) % sizeof(float) == 0 && sizeof(NormalT) % sizeof(float) == 0,
-                "point types are records of floats");
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
       input_, normals_, "pcl::StarDecomposition::labelCloud");
   if (!normals)
@@ -557,69 +637,17 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     std::sort(seen_by[k].begin(), seen_by[k].end());
     seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
   }
-  // Each valid point's nearest decomposed position: from nearest_input where it names a
-  // decomposed point, else searched (all of them without nearest_input).
   const int dim = params_.dim;
   const std::size_t n = cloud.size();
-  std::vector<std::uint32_t> nearest(n, pcl_astar::core::kNotLabelled);
-  std::vector<std::uint32_t> ask, invalid;
-  for (std::size_t i = 0; i < n; ++i) {
-    double len = 0.0;
-    if (!pcl_astar::checkPoint(cloud[i], cloud_normals[i], dim, check, len)) {
-      invalid.push_back(static_cast<std::uint32_t>(i));
-      continue;
-    }
-    const std::uint32_t at = nearest_input ? (*nearest_input)[i] : pcl_astar::kNoPoint;
-    if (at < unique_of_cloud.size() && unique_of_cloud[at] != pcl_astar::kNoPoint)
-      nearest[i] = unique_of_cloud[at];
-    else
-      ask.push_back(static_cast<std::uint32_t>(i));
-  }
-  if (!ask.empty()) {
-    pcl::PointCloud<pcl::PointXYZ> fixed;
-    fixed.resize(unique.size());
-    for (std::size_t u = 0; u < unique.size(); ++u)
-      fixed[u] = pcl::PointXYZ(unique.positions[u * dim], unique.positions[u * dim + 1],
-                               dim == 3 ? unique.positions[u * dim + 2] : 0.f);
-    std::vector<float> queries(3 * ask.size(), 0.f);
-    for (std::size_t a = 0; a < ask.size(); ++a) {
-      const PointT& p = cloud[ask[a]];
-      queries[3 * a] = p.x;
-      queries[3 * a + 1] = p.y;
-      queries[3 * a + 2] = dim == 3 ? p.z : 0.f;
-    }
-    const std::vector<std::uint32_t> found =
-        pcl_astar::nearestPoints(fixed, queries.data(), ask.size(), params_.threads);
-    for (std::size_t a = 0; a < ask.size(); ++a)
-      nearest[ask[a]] = found[a];
-  }
+  std::vector<std::uint32_t> invalid;
+  std::vector<std::uint32_t> nearest = pcl_astar::detail::nearestDecomposed(
+      cloud, cloud_normals, dim, unique, unique_of_cloud, nearest_input, params_.threads, check,
+      invalid);
   if (n == 0)
     return {};
-  // In place when the point types hold x y z and normal_x normal_y normal_z as consecutive
-  // floats (every PCL type does); else a plain copy.
-  const auto gap = [](const float& a, const float& b) {
-    return reinterpret_cast<const char*>(&b) - reinterpret_cast<const char*>(&a);
-  };
-  const bool in_place = gap(cloud[0].x, cloud[0].y) == 4 && gap(cloud[0].x, cloud[0].z) == 8 &&
-                        gap(cloud_normals[0].normal_x, cloud_normals[0].normal_y) == 4 &&
-                        gap(cloud_normals[0].normal_x, cloud_normals[0].normal_z) == 8;
   std::vector<float> packed_pos, packed_nrm;
-  if (!in_place) {
-    packed_pos.resize(3 * n);
-    packed_nrm.resize(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const float pv[3] = {cloud[i].x, cloud[i].y, cloud[i].z};
-      const float nv[3] = {cloud_normals[i].normal_x, cloud_normals[i].normal_y,
-                           cloud_normals[i].normal_z};
-      std::copy(pv, pv + 3, packed_pos.begin() + 3 * static_cast<std::ptrdiff_t>(i));
-      std::copy(nv, nv + 3, packed_nrm.begin() + 3 * static_cast<std::ptrdiff_t>(i));
-    }
-  }
   const pcl_astar::core::StridedPoints points =
-      in_place ? pcl_astar::core::StridedPoints{&cloud[0].x, sizeof(PointT) / sizeof(float),
-                                                &cloud_normals[0].normal_x,
-                                                sizeof(NormalT) / sizeof(float), n}
-               : pcl_astar::core::StridedPoints{packed_pos.data(), 3, packed_nrm.data(), 3, n};
+      pcl_astar::detail::pointsOf(cloud, cloud_normals, packed_pos, packed_nrm);
   const pcl_astar::core::DecompositionOptions opt = coreOptions(used_epsilon_);
   auto run = [&](auto dims) {
     constexpr int D = decltype(dims)::value;
