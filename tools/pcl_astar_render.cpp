@@ -82,7 +82,8 @@ loadPoints(const std::string& path, std::vector<pcl_astar::tools::RenderPoint>& 
   pcl_astar::io::fromBlob(blob, xyzl);
   if (normals)
     pcl_astar::io::fromBlob(blob, nrm); // (its missing curvature field is not reported)
-  for (std::size_t i = 0; i < xyzl.size(); i += pcl_astar::tools::drawStep(xyzl.size())) {
+  const std::size_t step = pcl_astar::tools::drawStep(xyzl.size());
+  for (std::size_t i = 0; i < xyzl.size(); i += step) {
     const auto& p = xyzl[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       continue;

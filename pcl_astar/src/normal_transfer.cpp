@@ -128,6 +128,8 @@ std::vector<std::uint32_t>
 nearestPoints(const pcl::PointCloud<pcl::PointXYZ>& fixed, const float* queries, std::size_t n, int threads,
               std::size_t stride)
 {
+  // The core's grid search (exact, queries cell by cell); GridNearest with PCL's kd-tree behind
+  // it took 9 s for 10M queries among 1M points, mostly in hash lookups and the tree's setup.
   if (stride == 0)
     stride = 3;
   std::vector<std::uint32_t> out(n, kNoPoint);
