@@ -10,6 +10,7 @@ option(PCL_ASTAR_BUILD_FUZZERS "Build the libFuzzer targets (needs Clang; implie
 option(PCL_ASTAR_BUILD_IO "Build pcl_astar_io, the validated PCD/PLY/OBJ loaders (needs pcl_io)" ON)
 option(PCL_ASTAR_BUILD_EXAMPLES "Build the programs of examples/ (the tests run them)" ON)
 option(PCL_ASTAR_CORE_ONLY "Build only pcl_astar_core (Eigen and Qhull, no PCL) and its tests" OFF)
+option(PCL_ASTAR_WITH_CBC "Link COIN-OR CBC (Debian coinor-libcbc-dev, EPL-2.0, dynamically) for the exact guard cover" ON)
 option(PCL_ASTAR_BUILD_DOCS "Add a 'doxygen' target for the API documentation (when Doxygen is found)" ON)
 if(PCL_ASTAR_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

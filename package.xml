@@ -16,6 +16,8 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>libqhull</depend>
+  <!-- COIN-OR CBC for the exact guard cover; -DPCL_ASTAR_WITH_CBC=OFF builds without it -->
+  <depend>coinor-libcbc-dev</depend>
   <!-- the tools' pictures -->
   <build_depend>libpng-dev</build_depend>
   <exec_depend>libpng-dev</exec_depend>

@@ -55,6 +55,8 @@ parseVariant(const std::string& text, Variant& v)
     v.refinement = pcl_astar::core::Refinement::Prune;
   else if (r == "cover")
     v.refinement = pcl_astar::core::Refinement::Cover;
+  else if (r == "exact")
+    v.refinement = pcl_astar::core::Refinement::Exact;
   else
     return false;
   return true;
@@ -159,7 +161,7 @@ main(int argc, char** argv)
         astar.extract(comps);
         secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         guards.push_back(static_cast<double>(comps.size()));
-        pool_bound = std::max(pool_bound, astar.getStatistics().pool_bound);
+        pool_bound = std::max({pool_bound, astar.getStatistics().pool_bound, astar.getStatistics().cover_bound});
         lb = std::max(lb, astar.getLowerBound());
         std::fprintf(stderr, "\r%s %s: seed %d/%d, %zu guards   ", name.c_str(), v.name.c_str(), s,
                      seeds, comps.size());

@@ -48,11 +48,28 @@ pcl_astar_library(pcl_astar_core PCL_ASTAR_CORE
   src/neighbours.cpp
   src/grid_neighbours.cpp
   src/guard_cover.cpp
+  src/exact_cover.cpp
   src/disc_visibility.cpp
   src/huge_pages.cpp)
 target_link_libraries(pcl_astar_core PUBLIC Eigen3::Eigen)
 # Qhull (PCL's own dependency, Debian libqhull-dev) computes the kernels; private to the library.
 target_link_libraries(pcl_astar_core PRIVATE Qhull::qhull_r)
+# COIN-OR CBC (EPL-2.0, Debian coinor-libcbc-dev) solves the exact guard cover
+# (Refinement::Exact); linked dynamically and privately, by full paths from pkg-config so that
+# the exported targets need no imported target of it.
+if(PCL_ASTAR_WITH_CBC)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(CBC QUIET cbc)
+  endif()
+  if(NOT CBC_FOUND)
+    message(FATAL_ERROR "COIN-OR CBC not found: install coinor-libcbc-dev (Debian), or configure "
+                        "with -DPCL_ASTAR_WITH_CBC=OFF (then Refinement::Exact is refused)")
+  endif()
+  target_compile_definitions(pcl_astar_core PRIVATE PCL_ASTAR_HAVE_CBC)
+  target_include_directories(pcl_astar_core SYSTEM PRIVATE ${CBC_INCLUDE_DIRS})
+  target_link_libraries(pcl_astar_core PRIVATE ${CBC_LINK_LIBRARIES})
+endif()
 
 if(PCL_ASTAR_CORE_ONLY)
   return()

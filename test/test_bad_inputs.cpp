@@ -433,7 +433,8 @@ TEST_F(BadInput, NumericOptionsAtTheirLimitsAreAccepted)
                       "-lb-samples 0", "-pull 0",     "-pull 0.999",   "-expand full",
                       "-expand none", "-dim 3",       "-epsilon-rule paper",
                       "-pool 0",      "-pool 1000000", "-refine-seconds 0", "-refine none",
-                      "-refine prune", "-start surface", "-start deep", "-coarse off",
+                      "-refine prune", "-refine cover", "-refine exact -exact-nodes 1",
+                      "-exact-nodes 1000000000", "-start surface", "-start deep", "-coarse off",
                       "-undecided keep", "-undecided drop"};
   for (const char* o : ok) {
     const auto r = decomp(kComb, o);
@@ -458,8 +459,10 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-epsilon", "needs a value"},
       {"-pool -1", "-pool must"},               {"-pool 1000001", "-pool must"},
       {"-refine-seconds -1", "-refine-seconds must"}, {"-refine-seconds nan", "-refine-seconds must"},
-      {"-refine all", "-refine must be none, prune or cover"}, {"-start middle", "-start must"},
-      {"-refine none -pool 8", "belong to -refine cover"},
+      {"-refine all", "-refine must be none, prune, cover or exact"}, {"-start middle", "-start must"},
+      {"-refine none -pool 8", "belong to -refine cover and exact"},
+      {"-exact-nodes 0", "-exact-nodes must"}, {"-exact-nodes 1e12", "-exact-nodes must"},
+      {"-refine cover -exact-nodes 9", "-exact-nodes belongs to -refine exact"},
       {"-coarse yes", "-coarse must be on or off"},
       {"-undecided maybe", "-undecided must be drop or keep"}, {"-undecided", "needs a value"},
   };

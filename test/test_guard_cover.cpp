@@ -7,10 +7,13 @@
 #include "shapes.h"
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/core/guard_cover.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -213,6 +216,99 @@ TEST(GreedyCover, PackingBoundIsTightOnDisjointSetsAndRejectsBadInput)
   EXPECT_THROW(packingBound({{0}}, 2, {5}), std::invalid_argument);
 }
 
+namespace {
+
+/** The size of the smallest cover of the needed points some set holds, by trying every subset
+ * (a handful of candidates only). */
+std::size_t
+bruteForceCover(const Sets& sets, std::size_t points, const std::vector<std::uint8_t>& need)
+{
+  std::vector<std::uint8_t> wanted(points, 0);
+  for (const auto& set : sets)
+    for (const std::uint32_t i : set)
+      wanted[i] = need.empty() || need[i];
+  std::size_t best = sets.size();
+  for (std::uint32_t mask = 0; mask < (1u << sets.size()); ++mask) {
+    std::vector<std::uint8_t> seen(points, 0);
+    std::size_t size = 0;
+    for (std::size_t c = 0; c < sets.size(); ++c)
+      if (mask >> c & 1u) {
+        ++size;
+        for (const std::uint32_t i : sets[c])
+          seen[i] = 1;
+      }
+    bool covers = true;
+    for (std::size_t i = 0; i < points && covers; ++i)
+      covers = !wanted[i] || seen[i];
+    if (covers)
+      best = std::min(best, size);
+  }
+  return best;
+}
+
+} // namespace
+
+TEST(ExactCover, FindsTheSmallestCoverWhereGreedyDoesNot)
+{
+  if (!exactCoverAvailable())
+    GTEST_SKIP() << "this build has no COIN-OR CBC (PCL_ASTAR_WITH_CBC=OFF)";
+  // Random instances with a handful of candidates: the exact cover is as small as any subset
+  // that covers, never larger than its start, and covers what the sets cover.
+  std::size_t greedy_larger = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    const std::size_t candidates = 6 + seed % 9, points = 30 + 3 * (seed % 11);
+    const Sets sets = randomSets(candidates, points, seed);
+    std::vector<std::uint8_t> need(points, 1);
+    if (seed % 3 == 0)
+      for (std::size_t i = 0; i < points; i += 4)
+        need[i] = 0;
+    const std::vector<std::size_t> greedy = greedyCover(sets, points, need);
+    const ExactCoverResult exact = exactCover(sets, points, need, greedy);
+    const std::size_t best = bruteForceCover(sets, points, need);
+    EXPECT_EQ(exact.chosen.size(), best) << "seed " << seed;
+    EXPECT_TRUE(exact.optimal) << "seed " << seed;
+    EXPECT_EQ(exact.lower_bound, best) << "seed " << seed;
+    EXPECT_LE(exact.chosen.size(), greedy.size());
+    EXPECT_TRUE(std::is_sorted(exact.chosen.begin(), exact.chosen.end()));
+    const auto count = seersCount(sets, exact.chosen, points);
+    for (const auto& set : sets)
+      for (const std::uint32_t i : set)
+        ASSERT_TRUE(!need[i] || count[i] > 0) << "seed " << seed << ": point " << i << " uncovered";
+    greedy_larger += greedy.size() > best;
+  }
+  std::printf("[ info ] greedy larger than the smallest cover on %zu of 40 instances\n", greedy_larger);
+  // The classic case where the greedy rule takes the big set first: 3 against 2.
+  const Sets tricky = {{0, 1, 2, 6, 7, 8, 9}, {3, 4, 5, 10, 11, 12, 13}, {0, 1, 3, 4, 6, 7, 10, 11}};
+  const auto start = greedyCover(tricky, 14);
+  EXPECT_EQ(start.size(), 3u);
+  const ExactCoverResult two = exactCover(tricky, 14, {}, start);
+  EXPECT_EQ(two.chosen, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(two.lower_bound, 2u);
+}
+
+TEST(ExactCover, RejectsWhatDoesNotFit)
+{
+  if (!exactCoverAvailable()) {
+    EXPECT_THROW(exactCover({{0}}, 1, {}, {0}), std::runtime_error);
+    return;
+  }
+  const Sets sets = {{0, 1}, {1, 2}, {2, 3}};
+  EXPECT_THROW(exactCover(sets, 4, {}, {0}), std::invalid_argument);       // leaves 2 and 3 open
+  EXPECT_THROW(exactCover(sets, 4, {}, {0, 7}), std::invalid_argument);    // no candidate 7
+  EXPECT_THROW(exactCover(sets, 3, {}, {0, 2}), std::invalid_argument);    // point 3 of 3
+  EXPECT_THROW(exactCover(sets, 4, {1, 1}, {0, 2}), std::invalid_argument); // need too short
+  ExactCoverLimits none;
+  none.nodes = 0;
+  EXPECT_THROW(exactCover(sets, 4, {}, {0, 2}, none), std::invalid_argument);
+  ExactCoverLimits nan;
+  nan.seconds = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(exactCover(sets, 4, {}, {0, 2}, nan), std::invalid_argument);
+  // Nothing needed: nothing chosen.
+  const ExactCoverResult empty = exactCover(sets, 4, {0, 0, 0, 0}, {});
+  EXPECT_TRUE(empty.chosen.empty());
+  EXPECT_TRUE(empty.optimal);
+}
+
 TEST(Refinement, ConvexShapeGetsOneGuardAndCombOfKTeethGetsK)
 {
   DecompositionOptions opt;
@@ -245,7 +341,9 @@ TEST(Refinement, NoGuardIsRedundantAndTheUnrefinedCoverIsKept)
     opt.seed = seed;
     opt.refinement = Refinement::None;
     const auto plain = decompose(s, opt);
-    for (const Refinement how : {Refinement::Prune, Refinement::Cover}) {
+    for (const Refinement how : {Refinement::Prune, Refinement::Cover, Refinement::Exact}) {
+      if (how == Refinement::Exact && !exactCoverAvailable())
+        continue;
       opt.refinement = how;
       const auto r = decompose(s, opt);
       EXPECT_EQ(r.guards_placed, plain.guards.size());
@@ -290,6 +388,39 @@ TEST(Refinement, SameSeedSameResultForAnyThreadCount)
   EXPECT_EQ(a.pool, b.pool);
   EXPECT_EQ(a.pool_bound, c.pool_bound);
   EXPECT_EQ(a.lower_bound, c.lower_bound);
+  if (exactCoverAvailable()) {
+    opt.refinement = Refinement::Exact;
+    opt.threads = 1;
+    const auto e1 = decompose(s, opt);
+    opt.threads = 2;
+    const auto e2 = decompose(s, opt);
+    EXPECT_EQ(e1.guards, e2.guards);
+    EXPECT_EQ(e1.label, e2.label);
+    EXPECT_EQ(e1.cover_bound, e2.cover_bound);
+    EXPECT_LE(e1.guards.size(), a.guards.size());
+  }
+}
+
+TEST(Refinement, ExactCoverOnTheCombAndTheBox)
+{
+  if (!exactCoverAvailable())
+    GTEST_SKIP() << "this build has no COIN-OR CBC (PCL_ASTAR_WITH_CBC=OFF)";
+  DecompositionOptions opt;
+  opt.refinement = Refinement::Exact;
+  const Samples box = pcl_astar::test::sampleBoxUnion({Box{{0, 0, 0}, {3, 1, 2}}}, 6000, 2);
+  const auto rb = decompose(box, opt);
+  EXPECT_EQ(rb.guards.size(), 1u);
+  EXPECT_EQ(rb.covered, box.size());
+  const Samples s = pcl_astar::test::sampleBoxUnion(comb(4), 24000, 3);
+  const auto r = decompose(s, opt);
+  EXPECT_EQ(r.guards.size(), 4u);
+  EXPECT_EQ(r.covered, s.size());
+  // Proven optimal here: the pool's smallest cover, and no cover of the pool below it.
+  EXPECT_TRUE(r.cover_optimal);
+  EXPECT_EQ(r.cover_bound, r.guards.size());
+  EXPECT_LE(r.pool_bound, r.cover_bound);
+  opt.exact_nodes = 0;
+  EXPECT_THROW(opt.validate(), std::invalid_argument);
 }
 
 TEST(Refinement, TimeBudgetAndPoolSizeBoundThePool)

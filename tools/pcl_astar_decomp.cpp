@@ -91,12 +91,16 @@ printHelp(const char* prog)
              "                       its seed: just inside, two neighbour distances inside, or\n"
              "                       at the inner medial point (inward shrinking ball); deep\n"
              "                       and medial on closed surfaces only   (default: medial)\n");
-  print_info("    -refine r          none | prune | cover: after the loop keep all guards,\n"
-             "                       drop the redundant ones, or pool them with -pool medial\n"
-             "                       candidates, cover greedily and prune (default: cover)\n");
-  print_info("    -pool n            cover: medial candidates of n sample points, [0, 1e6];\n"
+  print_info("    -refine r          none | prune | cover | exact: after the loop keep all\n"
+             "                       guards, drop the redundant ones, pool them with -pool\n"
+             "                       medial candidates, cover greedily and prune, or solve that\n"
+             "                       cover as an integer program (COIN-OR CBC)  (default: %s)\n",
+             pcl_astar::core::toString(pcl_astar::core::defaultRefinement()));
+  print_info("    -exact-nodes n     exact: branch-and-bound nodes at most, [1, 1e9]\n"
+             "                                                               (default: 2000)\n");
+  print_info("    -pool n            cover, exact: medial candidates of n sample points, [0, 1e6];\n"
              "                       0 = 512 up to 50k points, fewer above (default: 0)\n");
-  print_info("    -refine-seconds s  cover: stop pooling after s seconds; 0 = no limit (a hit\n"
+  print_info("    -refine-seconds s  cover, exact: stop after s seconds; 0 = no limit (a hit\n"
              "                       limit makes the result depend on the machine) (default: 0)\n");
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
@@ -216,8 +220,8 @@ struct Options {
   bool inside = true;
   bool keep_undecided = false;
   bool coarse = true;
-  std::string start = "medial", refine = "cover";
-  long long pool = 0;
+  std::string start = "medial", refine = pcl_astar::core::toString(pcl_astar::core::defaultRefinement());
+  long long pool = 0, exact_nodes = 2000;
   double refine_seconds = 0.0;
   pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
   double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;
@@ -237,7 +241,7 @@ parseFiles(int argc, char** argv, Options& o)
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
            "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
-           "-undecided", "-start", "-refine", "-pool", "-refine-seconds"},
+           "-undecided", "-start", "-refine", "-pool", "-refine-seconds", "-exact-nodes"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -308,9 +312,24 @@ parseRefinement(int argc, char** argv, Options& o)
     print_error("-start must be surface, deep or medial, got '%s'.\n", o.start.c_str());
     return false;
   }
-  o.refine = stringArg(argc, argv, "-refine", "cover");
-  if (o.refine != "none" && o.refine != "prune" && o.refine != "cover") {
-    print_error("-refine must be none, prune or cover, got '%s'.\n", o.refine.c_str());
+  o.refine = stringArg(argc, argv, "-refine", o.refine);
+  if (o.refine != "none" && o.refine != "prune" && o.refine != "cover" && o.refine != "exact") {
+    print_error("-refine must be none, prune, cover or exact, got '%s'.\n", o.refine.c_str());
+    return false;
+  }
+  if (o.refine == "exact" && !pcl_astar::core::exactCoverAvailable()) {
+    print_error("-refine exact needs COIN-OR CBC, and this build of pcl_astar has none "
+                "(rebuild with coinor-libcbc-dev installed, or use -refine cover).\n");
+    return false;
+  }
+  if (!parseInteger(argc, argv, "-exact-nodes", o.exact_nodes) || o.exact_nodes < 1 ||
+      o.exact_nodes > 1000000000) {
+    print_error("-exact-nodes must be a whole number in [1, 1000000000].\n");
+    return false;
+  }
+  if (o.refine != "exact" && find_argument(argc, argv, "-exact-nodes") >= 0) {
+    print_error("-exact-nodes belongs to -refine exact; with -refine %s it would be ignored.\n",
+                o.refine.c_str());
     return false;
   }
   if (!parseInteger(argc, argv, "-pool", o.pool) || o.pool < 0 || o.pool > 1000000) {
@@ -322,10 +341,10 @@ parseRefinement(int argc, char** argv, Options& o)
     print_error("-refine-seconds must be a number of seconds >= 0 (0: no limit).\n");
     return false;
   }
-  if (o.refine != "cover" &&
+  if (o.refine != "cover" && o.refine != "exact" &&
       (find_argument(argc, argv, "-pool") >= 0 || find_argument(argc, argv, "-refine-seconds") >= 0)) {
-    print_error("-pool and -refine-seconds belong to -refine cover; with -refine %s they would "
-                "be ignored.\n",
+    print_error("-pool and -refine-seconds belong to -refine cover and exact; with -refine %s "
+                "they would be ignored.\n",
                 o.refine.c_str());
     return false;
   }
@@ -1006,7 +1025,9 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
                                       : pcl_astar::core::Start::Medial);
   astar.setRefinement(o.refine == "none"    ? pcl_astar::core::Refinement::None
                       : o.refine == "prune" ? pcl_astar::core::Refinement::Prune
+                      : o.refine == "exact" ? pcl_astar::core::Refinement::Exact
                                             : pcl_astar::core::Refinement::Cover);
+  astar.setExactNodes(static_cast<std::size_t>(o.exact_nodes));
   astar.setPoolSize(static_cast<std::size_t>(o.pool));
   astar.setRefineSeconds(o.refine_seconds);
   astar.setExpansionConstant(o.c);
@@ -1063,7 +1084,10 @@ decompose(const Options& o, const Prepared& p, Result& r)
                st.pool_scored == st.pool
                    ? ""
                    : (" picked from " + std::to_string(st.pool_scored) + " scored on coarse discs").c_str(),
-               st.pool_bound, st.seconds_refine);
+               std::max(st.pool_bound, st.cover_bound), st.seconds_refine);
+  if (o.refine == "exact")
+    print_info("the cover %s; ", st.cover_optimal ? "proven the smallest of the pool"
+                                                  : "not proven the smallest of the pool (node or time limit)");
   if (astar.usesEpsilon())
     print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
                r.eps_fallback ? " (fallback: too few points to estimate it)"
@@ -1217,6 +1241,11 @@ jsonGuardsAndBounds(const Result& r)
      << "  \"pool_bound_kind\": \"no cover drawn from the refinement's candidates (the loop's "
         "guards and the pool) has fewer guards, under the visibility model; not a bound over "
         "every location in the shape\",\n"
+     << "  \"cover_bound\": " << stats.cover_bound << ",\n"
+     << "  \"cover_bound_kind\": \"-refine exact only (0 otherwise): the integer program's bound "
+        "(linear relaxation and branching) on any cover drawn from the same pool, at least "
+        "pool_bound; relative to the pool like it, not to every location in the shape\",\n"
+     << "  \"cover_optimal\": " << (stats.cover_optimal ? "true" : "false") << ",\n"
      << "  \"guards\": " << r.components.size() << ",\n"
      << "  \"lower_bound\": " << r.astar.getLowerBound() << ",\n";
   return js.str();
@@ -1233,7 +1262,7 @@ jsonParameters(const Options& o)
      << ", \"undecided\": \"" << (o.keep_undecided ? "keep" : "drop") << "\""
      << ", \"coarse_candidates\": " << (o.coarse ? "true" : "false")
      << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
-     << ", \"refine_seconds\": " << o.refine_seconds << ", \"expand\": \"" << o.expand
+     << ", \"refine_seconds\": " << o.refine_seconds << ", \"exact_nodes\": " << o.exact_nodes << ", \"expand\": \"" << o.expand
      << "\", \"c\": " << o.c << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed
      << ", \"threads\": " << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false")
      << ", \"leaf\": " << o.leaf << ", \"pull\": " << o.pull

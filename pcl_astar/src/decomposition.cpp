@@ -5,6 +5,7 @@
  */
 #include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/core/disc_visibility.h>
+#include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/core/guard_cover.h>
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/threads.h>
@@ -66,8 +67,16 @@ toString(Refinement r)
     return "prune";
   case Refinement::Cover:
     return "cover";
+  case Refinement::Exact:
+    return "exact";
   }
   return "?";
+}
+
+Refinement
+defaultRefinement()
+{
+  return exactCoverAvailable() ? Refinement::Exact : Refinement::Cover;
 }
 
 const char*
@@ -102,6 +111,11 @@ DecompositionOptions::validate() const
   if (!std::isfinite(refine_seconds) || refine_seconds < 0.0)
     fail("refine_seconds must be finite and >= 0 (0: no limit), got " +
          std::to_string(refine_seconds));
+  if (exact_nodes == 0 || exact_nodes > (std::size_t(1) << 30))
+    fail("exact_nodes must be in [1, 1073741824], got " + std::to_string(exact_nodes));
+  if (refinement == Refinement::Exact && !exactCoverAvailable())
+    fail("refinement exact needs COIN-OR CBC, and this build of pcl_astar has none (configure "
+         "with coinor-libcbc-dev installed)");
   if (pool_size > (std::size_t(1) << 24))
     fail("pool_size must be at most 16777216, got " + std::to_string(pool_size));
 }
@@ -1603,7 +1617,9 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   std::vector<std::size_t> chosen(placed);
   for (std::size_t g = 0; g < placed; ++g)
     chosen[g] = g;
-  if (opt_.refinement == Refinement::Cover && models_->closed)
+  const bool pooled =
+    (opt_.refinement == Refinement::Cover || opt_.refinement == Refinement::Exact) && models_->closed;
+  if (pooled)
     r.pool_scored = poolCandidates(where, sets, need, t0);
   r.pool = where.size() - placed;
   std::vector<std::uint8_t> untrusted(where.size(), 0);
@@ -1612,11 +1628,13 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
       for (std::size_t c = 0; c < where.size(); ++c)
         untrusted[c] = inside(where[c].data()) != Inside::Yes;
   }
-  if (opt_.refinement == Refinement::Cover && models_->closed)
-    chosen = coverTrustedFirst(sets, untrusted, need);
+  if (pooled)
+    chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
   // Both bounds take the points the fewest candidates see first.
   witnessOrder(seerCounts(sets, n), witness_order_);
   r.pool_bound = packingBound(sets, n, witness_order_, need).size();
+  if (r.cover_bound > 0) // both bound the same pool's covers
+    r.cover_bound = std::max(r.cover_bound, r.pool_bound);
   chosen = pruneRedundant(sets, std::move(chosen), n, need, untrusted);
   r.guards.clear();
   r.visible.clear();
@@ -1758,13 +1776,38 @@ StarDecomposer<D>::relocate(const std::vector<std::uint32_t>& keep,
 
 template <int D>
 std::vector<std::size_t>
+StarDecomposer<D>::coverOf(const std::vector<std::vector<std::uint32_t>>& sets,
+                           const std::vector<std::uint8_t>& need,
+                           bool whole_pool,
+                           DecompositionResult<D>& r,
+                           Clock::time_point t0) const
+{
+  std::vector<std::size_t> chosen = smallestCover(sets, data_.size(), need);
+  if (opt_.refinement != Refinement::Exact)
+    return chosen;
+  ExactCoverLimits limits;
+  limits.nodes = opt_.exact_nodes;
+  if (opt_.refine_seconds > 0.0)
+    limits.seconds = std::max(1e-3, opt_.refine_seconds - since(t0));
+  ExactCoverResult exact = exactCover(sets, data_.size(), need, chosen, limits);
+  // With candidates set aside (untrusted), the program saw only part of the pool: its bound is
+  // not one on the pool's covers.
+  r.cover_bound = whole_pool ? exact.lower_bound : 0;
+  r.cover_optimal = whole_pool && exact.optimal;
+  return std::move(exact.chosen);
+}
+
+template <int D>
+std::vector<std::size_t>
 StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& sets,
                                      const std::vector<std::uint8_t>& untrusted,
-                                     const std::vector<std::uint8_t>& need) const
+                                     const std::vector<std::uint8_t>& need,
+                                     DecompositionResult<D>& r,
+                                     Clock::time_point t0) const
 {
   const std::size_t n = data_.size();
   if (std::none_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; }))
-    return smallestCover(sets, n, need);
+    return coverOf(sets, need, true, r, t0);
   // The sets of one kind are moved aside while the other is covered from, then moved back.
   std::vector<std::vector<std::uint32_t>> aside(sets.size());
   auto setAside = [&](bool kind) {
@@ -1773,7 +1816,7 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
         std::swap(aside[c], sets[c]);
   };
   setAside(true);
-  std::vector<std::size_t> chosen = smallestCover(sets, n, need);
+  std::vector<std::size_t> chosen = coverOf(sets, need, false, r, t0);
   std::vector<std::uint8_t> rest = need;
   for (const std::size_t c : chosen)
     for (const std::uint32_t i : sets[c])

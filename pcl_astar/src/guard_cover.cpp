@@ -5,6 +5,8 @@
  */
 #include <pcl_astar/core/guard_cover.h>
 
+#include "cover_sets.h"
+
 #include <algorithm>
 #include <queue>
 #include <stdexcept>
@@ -15,61 +17,8 @@ namespace pcl_astar {
 namespace core {
 namespace {
 
-void
-checkSets(const std::vector<std::vector<std::uint32_t>>& sets,
-          std::size_t points,
-          const std::vector<std::uint8_t>& need)
-{
-  if (!need.empty() && need.size() != points)
-    throw std::invalid_argument("set cover: need has " + std::to_string(need.size()) +
-                                " entries for " + std::to_string(points) + " points");
-  for (std::size_t c = 0; c < sets.size(); ++c)
-    for (const std::uint32_t i : sets[c])
-      if (i >= points)
-        throw std::invalid_argument("set cover: candidate " + std::to_string(c) + " sees point " +
-                                    std::to_string(i) + " of " + std::to_string(points));
-}
-
-/** The candidates of each point, as compressed rows (ascending candidate per row). */
-struct Seers {
-  std::vector<std::size_t> start;
-  std::vector<std::uint32_t> seer;
-  Seers(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points)
-  : start(points + 1, 0)
-  {
-    for (const auto& s : sets)
-      for (const std::uint32_t i : s)
-        ++start[i + 1];
-    for (std::size_t i = 0; i < points; ++i)
-      start[i + 1] += start[i];
-    seer.resize(start[points]);
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t c = 0; c < sets.size(); ++c)
-      for (const std::uint32_t i : sets[c])
-        seer[fill[i]++] = static_cast<std::uint32_t>(c);
-  }
-  std::size_t
-  count(std::uint32_t p) const
-  {
-    return start[p + 1] - start[p];
-  }
-  /** The row of point p: the candidates that see it, ascending. */
-  std::vector<std::uint32_t>::const_iterator
-  first(std::uint32_t p) const
-  {
-    return seer.begin() + static_cast<std::ptrdiff_t>(start[p]);
-  }
-  std::vector<std::uint32_t>::const_iterator
-  last(std::uint32_t p) const
-  {
-    return seer.begin() + static_cast<std::ptrdiff_t>(start[p + 1]);
-  }
-  bool
-  sees(std::uint32_t c, std::uint32_t p) const
-  {
-    return std::binary_search(first(p), last(p), c);
-  }
-};
+using detail::checkSets;
+using detail::Seers;
 
 /** Among the needed points seen by at most two chosen guards: per guard (its position in
  * chosen), the points only it sees, and per pair of positions, the points only those two see. */

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/epsilon_estimation.h>
 #include <pcl_astar/pcl_astar_export.h>
 
@@ -50,6 +51,11 @@ struct StarDecompositionStatistics {
   std::size_t pool_scored = 0;
   /** Lower bound on any cover drawn from the refinement's candidates (0: no refinement). */
   std::size_t pool_bound = 0;
+  /** Refinement::Exact: the integer program's lower bound on any cover drawn from the same
+   * candidates (relative to that pool, like pool_bound; 0 otherwise). */
+  std::size_t cover_bound = 0;
+  /** Refinement::Exact: the cover was proven the smallest the pool allows. */
+  bool cover_optimal = false;
   /** Guards the winding number puts outside the shape. */
   std::size_t guards_outside = 0;
   /** Guards too close to the surface for the winding number to decide (each labels only the
@@ -374,14 +380,13 @@ public:
   {
     return params_.start;
   }
-  /** \brief What follows the loop (default Refinement::Cover: the guards pooled with medial
-   * candidates, a greedy cover of what they covered, then pruned; Prune: redundant guards
-   * dropped; None: the paper). */
+  /** \brief What follows the loop (default pcl_astar::core::defaultRefinement(): Exact, or Cover
+   * in a build without COIN-OR CBC). Cover: the guards pooled with medial candidates, a greedy
+   * cover of what they covered, then pruned; Exact: that cover then solved as an integer
+   * program by CBC; Prune: redundant guards dropped; None: the paper.
+   * \throws pcl::PCLException for Exact in a build without CBC */
   void
-  setRefinement(pcl_astar::core::Refinement refinement)
-  {
-    params_.refinement = refinement;
-  }
+  setRefinement(pcl_astar::core::Refinement refinement);
   /** What follows the loop. */
   pcl_astar::core::Refinement
   getRefinement() const
@@ -405,6 +410,17 @@ public:
    * \throws pcl::PCLException when negative or not finite */
   void
   setRefineSeconds(double seconds);
+  /** \brief Refinement::Exact: at most this many branch-and-bound nodes (default 2000; the
+   * deterministic budget, see DecompositionOptions::exact_nodes).
+   * \throws pcl::PCLException outside [1, 2^30] */
+  void
+  setExactNodes(std::size_t nodes);
+  /** The exact cover's node budget. */
+  std::size_t
+  getExactNodes() const
+  {
+    return params_.exact_nodes;
+  }
   /** The refinement's time budget (0: none). */
   double
   getRefineSeconds() const
@@ -568,9 +584,10 @@ private:
     bool epsilon_candidates = false;
     bool coarse_candidates = true;
     pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
-    pcl_astar::core::Refinement refinement = pcl_astar::core::Refinement::Cover;
+    pcl_astar::core::Refinement refinement = pcl_astar::core::defaultRefinement();
     std::size_t pool_size = 0;
     double refine_seconds = 0.0;
+    std::size_t exact_nodes = 2000;
   };
   /** The core's options for one run at \a epsilon. */
   pcl_astar::core::DecompositionOptions

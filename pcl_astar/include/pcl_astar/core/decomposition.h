@@ -71,11 +71,21 @@ enum class Refinement {
   Prune,
   /** Pool them with the medial points of sample points (pool_size), choose a cover of the
    * points they covered greedily, then prune it. */
-  Cover
+  Cover,
+  /** As Cover, then the cover solved as a 0-1 integer program (exactCover: COIN-OR CBC, from
+   * the greedy cover, within exact_nodes branch-and-bound nodes and refine_seconds): the
+   * smallest cover of the pool when proven, never a larger one than Cover's. Needs a build
+   * with CBC (exactCoverAvailable()). */
+  Exact
 };
 
 PCL_ASTAR_CORE_EXPORTS const char*
 toString(Refinement r);
+
+/** \brief The default refinement: Exact in a build with COIN-OR CBC (exactCoverAvailable()),
+ * else Cover. */
+PCL_ASTAR_CORE_EXPORTS Refinement
+defaultRefinement();
 
 /** \brief The parameters of one StarDecomposer run (checked by validate()). */
 struct DecompositionOptions {
@@ -128,8 +138,9 @@ struct DecompositionOptions {
   /** Where new guards start. Deep and Medial need the winding number (inside_test, a closed
    * surface, D = 2 or 3): without it, guards start at the Surface. */
   Start start = Start::Medial;
-  /** After the loop: none, prune, or a pooled cover (then pruned). */
-  Refinement refinement = Refinement::Cover;
+  /** After the loop: none, prune, or a pooled cover (then pruned), greedy or exact (the
+   * default: defaultRefinement()). */
+  Refinement refinement = defaultRefinement();
   /** Cover: extra candidates in the pool, the medial points of this many sample points (those
    * outside the shape, or not seeing their sample, are dropped). 0 (the default): kAutoPool up
    * to 50,000 points, fewer above, so that candidates times points stay within kAutoPoolWork
@@ -153,6 +164,8 @@ struct DecompositionOptions {
    * no limit). A budget that is hit makes the result depend on the machine's speed; the
    * statistics say how many candidates were pooled. */
   double refine_seconds = 0.0;
+  /** Exact: branch-and-bound nodes at most, in [1, 2^30] (the deterministic budget). */
+  std::size_t exact_nodes = 2000;
   /** Guard expansion: none, A*-EXPAND2 (limited) or A*-EXPAND (full). */
   Expansion expansion = Expansion::Limited;
   double c = 1000.0;     ///< A*-EXPAND2 stops when a round gains at most |P| / c points
@@ -213,6 +226,12 @@ struct DecompositionResult {
    * loop's guards, and the cover's pool), under the visibility model (packingBound). A bound
    * relative to that pool, not to every location in the shape; 0 without a refinement. */
   std::size_t pool_bound = 0;
+  /** With Refinement::Exact: the integer program's lower bound on any cover drawn from the same
+   * candidates (its linear relaxation and branching; equal to the guards when proven optimal),
+   * relative to that pool like pool_bound and never below it; 0 otherwise. */
+  std::size_t cover_bound = 0;
+  /** With Refinement::Exact: the cover was proven the smallest the pool allows. */
+  bool cover_optimal = false;
   /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
    * sets (Section 7). 0 when not computed. */
   std::size_t lower_bound = 0;
@@ -465,7 +484,18 @@ private:
   std::vector<std::size_t>
   coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& sets,
                     const std::vector<std::uint8_t>& untrusted,
-                    const std::vector<std::uint8_t>& need) const;
+                    const std::vector<std::uint8_t>& need,
+                    DecompositionResult<D>& r,
+                    std::chrono::steady_clock::time_point t0) const;
+  /** The smallest greedy cover of \a need (smallestCover); with Refinement::Exact, improved by
+   * exactCover within the budget left since \a t0, its bound and optimality in \a r when
+   * \a whole_pool (no candidate set aside). */
+  std::vector<std::size_t>
+  coverOf(const std::vector<std::vector<std::uint32_t>>& sets,
+          const std::vector<std::uint8_t>& need,
+          bool whole_pool,
+          DecompositionResult<D>& r,
+          std::chrono::steady_clock::time_point t0) const;
   struct ThreadBest {
     std::size_t size = 0;
     std::size_t candidate = static_cast<std::size_t>(-1);

@@ -85,6 +85,27 @@ pcl::StarDecomposition<PointT, NormalT>::setPoolSize(std::size_t n)
 
 template <typename PointT, typename NormalT>
 void
+pcl::StarDecomposition<PointT, NormalT>::setRefinement(pcl_astar::core::Refinement refinement)
+{
+  if (refinement == pcl_astar::core::Refinement::Exact && !pcl_astar::core::exactCoverAvailable())
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setRefinement] the exact "
+                                           "cover needs COIN-OR CBC, and this build of pcl_astar "
+                                           "has none");
+  params_.refinement = refinement;
+}
+
+template <typename PointT, typename NormalT>
+void
+pcl::StarDecomposition<PointT, NormalT>::setExactNodes(std::size_t nodes)
+{
+  if (nodes == 0 || nodes > (std::size_t(1) << 30))
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setExactNodes] the node "
+                                           "budget must be in [1, 1073741824], got " << nodes);
+  params_.exact_nodes = nodes;
+}
+
+template <typename PointT, typename NormalT>
+void
 pcl::StarDecomposition<PointT, NormalT>::setRefineSeconds(double seconds)
 {
   if (!std::isfinite(seconds) || seconds < 0.0)
@@ -164,6 +185,7 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.refinement = params_.refinement;
   opt.pool_size = params_.pool_size;
   opt.refine_seconds = params_.refine_seconds;
+  opt.exact_nodes = params_.exact_nodes;
   return opt;
 }
 
@@ -400,6 +422,8 @@ pcl::StarDecomposition<PointT, NormalT>::keepStatistics(const pcl_astar::core::D
   stats_.pool = r.pool;
   stats_.pool_scored = r.pool_scored;
   stats_.pool_bound = r.pool_bound;
+  stats_.cover_bound = r.cover_bound;
+  stats_.cover_optimal = r.cover_optimal;
   stats_.guards_outside = r.guards_outside;
   stats_.guards_undecided = r.guards_undecided;
   stats_.refused_outside = r.refused_outside;
