@@ -86,7 +86,8 @@ main(int argc, char** argv)
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
   int views = 10, randoms = 10;
-  std::string dump, expand = "limited", scales_arg = "0", occluders = "back", visibility = "disc", refine = "cover", start = "medial";
+  std::string dump, expand = "limited", scales_arg = "0", occluders = "back", visibility = "disc",
+              refine = pcl_astar::core::toString(pcl_astar::core::defaultRefinement()), start = "medial";
   double touch = pcl_astar::core::DiscModel<3>::kDefaultTouch;
   int resolution = 0;
   std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
@@ -128,8 +129,8 @@ main(int argc, char** argv)
   std::printf("Exact visibility by vtkOBBTree; viewpoints per model: up to %d guards + %d random "
               "interior points\n\n",
               views, randoms);
-  std::printf("Decomposition: %s visibility, %s expansion, seed 1\n\n", visibility.c_str(),
-              expand.c_str());
+  std::printf("Decomposition: %s visibility, %s expansion, %s refinement, seed 1\n\n", visibility.c_str(),
+              expand.c_str(), refine.c_str());
   std::printf("| model | points | eps (deg) | viewpoints | P / R at 0.5 eps | P / R at eps | "
               "P / R at 2 eps | disc P / R (scale) | ms per disc query | guards | truly seen from "
               "own guard | worst component | guards outside the mesh | coherence | seconds "
@@ -208,6 +209,7 @@ main(int argc, char** argv)
                                                      : pcl_astar::core::VisibilityModel::Disc);
     astar.setRefinement(refine == "none"    ? pcl_astar::core::Refinement::None
                         : refine == "prune" ? pcl_astar::core::Refinement::Prune
+                        : refine == "exact" ? pcl_astar::core::Refinement::Exact
                                             : pcl_astar::core::Refinement::Cover);
     astar.setStart(start == "surface" ? pcl_astar::core::Start::Surface
                    : start == "deep"  ? pcl_astar::core::Start::Deep
