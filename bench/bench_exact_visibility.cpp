@@ -16,14 +16,17 @@
  *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
  *                          [--dump DIR] [--expand none|limited|full] [--visibility disc|epsilon]
  *                          [--sample N] [--disc-scales s,...] [--touch t] [--occluders back|all]
- *                          [--resolution R] [--refine none|prune|cover]
+ *                          [--resolution R] [--refine none|prune|cover|exact]
  *                          [--start surface|deep|medial]
- * --refine, --start: the decomposition's refinement and starts (defaults: cover, medial).
+ * --refine, --start: the decomposition's refinement and starts (defaults: the library's,
+ * exact with CBC, and medial).
  * --visibility: the decomposition's model (default disc). --sample N: N points uniform on the
  * triangles (face normals) instead of the vertices. --disc-scales: the disc radius scales whose
  * precision / recall go to stderr (0, the default: from the sampling; the table shows the
  * first). --touch, --occluders, --resolution: the DiscModel settings. With the environment
- * variable PERVIEW set, precision and recall per viewpoint go to stderr too.
+ * variable PERVIEW set, precision and recall per viewpoint go to stderr too; with FPDIAG set,
+ * the misses per viewpoint by viewing angle and, for false positives, by how far in front of
+ * the point the mesh blocks it.
  * --dump writes, per model, DIR/<model>.pcd (the points, x y z) and DIR/<model>_eval.txt (the
  * viewpoints, the targets, exact visibility and our prediction at the estimated epsilon, and
  * our time per query), for bench/hpr_compare.py to run Open3D's hidden point removal on the
@@ -319,6 +322,41 @@ main(int argc, char** argv)
       eval << "points " << valid.size() << " stride " << stride << " targets " << targets.size()
            << " epsilon_degrees " << eps * 180.0 / M_PI << "\n";
     }
+    // FPDIAG: the misses of one disc query by how squarely the point is seen (the cosine of
+    // its normal with the view direction; below 0 it is a back point), and for the false
+    // positives the distance from the point to the nearest mesh hit in front of it, in 6th
+    // neighbour distances (small: the point's own surface bends in front of it; large: a leak
+    // through a far wall).
+    auto missesByAngle = [&](const std::uint8_t* mask, const double* x) {
+      std::size_t tp[4] = {}, fp[4] = {}, fn[4] = {}, near[3] = {};
+      vtkNew<vtkPoints> hits;
+      for (std::size_t j = 0; j < valid.size(); j += stride) {
+        const auto& pt = (*cloud)[valid[j]];
+        const double pp[3] = {pt.x, pt.y, pt.z}, d[3] = {pp[0] - x[0], pp[1] - x[1], pp[2] - x[2]};
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        const double c = (pt.normal_x * d[0] + pt.normal_y * d[1] + pt.normal_z * d[2]) / len;
+        const int bin = c < 0.0 ? 0 : c < 0.05 ? 1 : c < 0.2 ? 2 : 3;
+        const bool predicted = mask[j] != 0, real = truth[valid[j]] != 0;
+        (predicted ? (real ? tp : fp) : fn)[bin] += predicted || real;
+        if (!predicted || real)
+          continue;
+        const double stop = 1.0 - 1e-6 * diag / len;
+        double xv[3] = {x[0], x[1], x[2]}, qv[3] = {x[0] + stop * d[0], x[1] + stop * d[1], x[2] + stop * d[2]};
+        trees[0]->IntersectWithLine(xv, qv, hits, nullptr);
+        double best = 1e300;
+        for (vtkIdType h = 0; h < hits->GetNumberOfPoints(); ++h) {
+          double hp[3];
+          hits->GetPoint(h, hp);
+          best = std::min(best, std::sqrt((hp[0] - pp[0]) * (hp[0] - pp[0]) + (hp[1] - pp[1]) * (hp[1] - pp[1]) +
+                                          (hp[2] - pp[2]) * (hp[2] - pp[2])));
+        }
+        const double ratio = best / std::max(1e-12, double(nb.kth(j, 6)));
+        near[ratio < 2.0 ? 0 : ratio < 8.0 ? 1 : 2]++;
+      }
+      std::fprintf(stderr, "  cos < 0: fn %zu; [0, 0.05): tp %zu fp %zu fn %zu; [0.05, 0.2): tp %zu fp %zu fn %zu; "
+                   ">= 0.2: tp %zu fp %zu fn %zu; fp blocker within 2 / 2 to 8 / beyond 8 spacings: %zu / %zu / %zu\n",
+                   fn[0], tp[1], fp[1], fn[1], tp[2], fp[2], fn[2], tp[3], fp[3], fn[3], near[0], near[1], near[2]);
+    };
     for (const auto& x : vps) {
       exact(x.data(), truth, &targets);
       if (eval.is_open()) {
@@ -351,6 +389,8 @@ main(int argc, char** argv)
           one.fp += predicted && !real;
           one.fn += !predicted && real;
         }
+        if (getenv("FPDIAG"))
+          missesByAngle(q.visibleMask().data(), x.data());
         if (getenv("PERVIEW"))
           std::fprintf(stderr, "  view %.4f %.4f %.4f scale %.2f: P / R %.3f / %.3f (tp %zu fp %zu fn %zu) nearest %.4f\n", x[0], x[1], x[2], scales[m], one.precision(), one.recall(), one.tp, one.fp, one.fn, q.nearestDistance());
         for (std::size_t j = 0; j < valid.size(); j += stride) {
