@@ -1086,8 +1086,11 @@ decompose(const Options& o, const Prepared& p, Result& r)
                    : (" picked from " + std::to_string(st.pool_scored) + " scored on coarse discs").c_str(),
                std::max(st.pool_bound, st.cover_bound), st.seconds_refine);
   if (o.refine == "exact")
-    print_info("the cover %s; ", st.cover_optimal ? "proven the smallest of the pool"
-                                                  : "not proven the smallest of the pool (node or time limit)");
+    print_info("the cover %s; ", st.cover_optimal      ? "proven the smallest of the pool"
+                                 : st.cover_bound == 0 ? "solved over the candidates decidedly inside "
+                                                         "(the others set aside: no bound from it)"
+                                                       : "not proven the smallest of the pool (node "
+                                                         "or time limit)");
   if (astar.usesEpsilon())
     print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
                r.eps_fallback ? " (fallback: too few points to estimate it)"

@@ -228,7 +228,8 @@ struct DecompositionResult {
   std::size_t pool_bound = 0;
   /** With Refinement::Exact: the integer program's lower bound on any cover drawn from the same
    * candidates (its linear relaxation and branching; equal to the guards when proven optimal),
-   * relative to that pool like pool_bound and never below it; 0 otherwise. */
+   * relative to that pool like pool_bound and never below it; 0 otherwise, and when candidates
+   * not decidedly inside were set aside (then the program saw only part of the pool). */
   std::size_t cover_bound = 0;
   /** With Refinement::Exact: the cover was proven the smallest the pool allows. */
   bool cover_optimal = false;
