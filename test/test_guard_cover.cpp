@@ -286,6 +286,25 @@ TEST(ExactCover, FindsTheSmallestCoverWhereGreedyDoesNot)
   EXPECT_EQ(two.lower_bound, 2u);
 }
 
+TEST(ExactCover, KeepsOnlyTheMinimalConstraints)
+{
+  if (!exactCoverAvailable())
+    GTEST_SKIP() << "this build has no COIN-OR CBC (PCL_ASTAR_WITH_CBC=OFF)";
+  // Seers per point: 0 {0}, 1 {0, 1}, 2 {1}, 3 {1}, 4 {0, 1, 2}, 5 {2, 3}, 6 {3}: the minimal
+  // lists are {0}, {1} and {3} (point 5's {2, 3} holds {3}).
+  const Sets sets = {{0, 1, 4}, {1, 2, 3, 4}, {4, 5}, {5, 6}};
+  const ExactCoverResult r = exactCover(sets, 7, {}, {0, 1, 2, 3});
+  EXPECT_EQ(r.rows, 3u);
+  EXPECT_EQ(r.chosen, (std::vector<std::size_t>{0, 1, 3}));
+  EXPECT_TRUE(r.optimal);
+  // Without point 6 the constraint {3} goes, and {2, 3} is minimal again.
+  std::vector<std::uint8_t> need(7, 1);
+  need[6] = 0;
+  const ExactCoverResult r2 = exactCover(sets, 7, need, {0, 1, 2});
+  EXPECT_EQ(r2.rows, 3u);
+  EXPECT_EQ(r2.chosen.size(), 3u);
+}
+
 TEST(ExactCover, RejectsWhatDoesNotFit)
 {
   if (!exactCoverAvailable()) {

@@ -50,23 +50,29 @@ struct CoverRows {
     order.erase(std::unique(order.begin(), order.end(), same), order.end());
     // A point whose candidates include all of another's is covered whenever that one is: only
     // the minimal lists stay. Shortest first, so every list that could lie inside the current
-    // one is already kept; as bit sets over the candidates.
-    const std::size_t words = (candidates + 63) / 64;
-    std::vector<std::uint64_t> kept_bits, bits(words);
+    // one is already kept. A kept list inside the current one has its smallest candidate in
+    // it: the kept lists are indexed by their smallest candidate, and tested against the
+    // current list's candidates marked in \a in_row.
+    std::vector<std::vector<std::uint32_t>> by_first(candidates); // kept rows by smallest candidate
+    std::vector<std::uint8_t> in_row(candidates, 0);
     for (const std::uint32_t i : order) {
-      std::fill(bits.begin(), bits.end(), 0);
       for (auto c = all.first(i); c != all.last(i); ++c)
-        bits[*c / 64] |= std::uint64_t(1) << (*c % 64);
+        in_row[*c] = 1;
       bool dominated = false;
-      for (std::size_t k = 0; k + words <= kept_bits.size() && !dominated; k += words) {
-        std::size_t w = 0;
-        while (w < words && (kept_bits[k + w] & ~bits[w]) == 0)
-          ++w;
-        dominated = w == words;
-      }
+      for (auto c = all.first(i); c != all.last(i) && !dominated; ++c)
+        for (const std::uint32_t r : by_first[*c]) {
+          const auto b = seer.begin() + static_cast<std::ptrdiff_t>(start[r]);
+          const auto e = seer.begin() + static_cast<std::ptrdiff_t>(start[r + 1]);
+          if (std::all_of(b, e, [&](std::uint32_t k) { return in_row[k] != 0; })) {
+            dominated = true;
+            break;
+          }
+        }
+      for (auto c = all.first(i); c != all.last(i); ++c)
+        in_row[*c] = 0;
       if (dominated)
         continue;
-      kept_bits.insert(kept_bits.end(), bits.begin(), bits.end());
+      by_first[*all.first(i)].push_back(static_cast<std::uint32_t>(size()));
       seer.insert(seer.end(), all.first(i), all.last(i));
       start.push_back(seer.size());
     }
