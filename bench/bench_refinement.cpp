@@ -7,10 +7,11 @@
  * the refinement's candidates is smaller), the largest Section 7 lower bound, and the mean
  * seconds of the whole extract(). Prints a Markdown table.
  *
- *   bench_refinement [--seeds N] [--variants surface:none,medial:none,medial:prune,medial:cover]
+ *   bench_refinement [--seeds N] [--variants surface:none,medial:none,medial:prune,medial:cover,medial:exact]
  *                    [--expand none|limited|full] [--pool N] [--models a.obj,b.ply,...]
  *                    [--data DIR] [--threads N]
  */
+#include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/io/mesh_io.h>
 
 #include <pcl_astar/star_decomposition.h>
@@ -80,7 +81,7 @@ main(int argc, char** argv)
 {
   std::string data = PCL_ASTAR_SHARED_DATA_DIR;
   std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
-  std::string variants = "surface:none,medial:none,medial:prune,medial:cover", expand = "limited";
+  std::string variants = "surface:none,medial:none,medial:prune,medial:cover,medial:exact", expand = "limited";
   int seeds = 10, threads = 0;
   std::size_t pool = 0; // 0: automatic
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -109,8 +110,12 @@ main(int argc, char** argv)
     Variant v;
     if (!parseVariant(t, v)) {
       std::fprintf(stderr, "a variant is start:refinement (surface|deep|medial : "
-                           "none|prune|cover), got '%s'\n", t.c_str());
+                           "none|prune|cover|exact), got '%s'\n", t.c_str());
       return 1;
+    }
+    if (v.refinement == pcl_astar::core::Refinement::Exact && !pcl_astar::core::exactCoverAvailable()) {
+      std::fprintf(stderr, "skipping %s: this build has no COIN-OR CBC\n", t.c_str());
+      continue;
     }
     vs.push_back(v);
   }
