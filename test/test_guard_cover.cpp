@@ -392,31 +392,31 @@ TEST(Refinement, NoGuardIsRedundantAndTheUnrefinedCoverIsKept)
 TEST(Refinement, SameSeedSameResultForAnyThreadCount)
 {
   const Samples s = pcl_astar::test::sampleBoxUnion(comb(4), 20000, 9);
-  DecompositionOptions opt;
-  opt.seed = 7;
-  opt.threads = 1;
-  const auto a = decompose(s, opt);
-  opt.threads = 2;
-  const auto b = decompose(s, opt);
-  opt.threads = 3;
-  const auto c = decompose(s, opt);
-  EXPECT_EQ(a.guards, b.guards);
-  EXPECT_EQ(a.guards, c.guards);
-  EXPECT_EQ(a.label, b.label);
-  EXPECT_EQ(a.label, c.label);
-  EXPECT_EQ(a.pool, b.pool);
-  EXPECT_EQ(a.pool_bound, c.pool_bound);
-  EXPECT_EQ(a.lower_bound, c.lower_bound);
-  if (exactCoverAvailable()) {
-    opt.refinement = Refinement::Exact;
+  std::size_t greedy_guards = 0;
+  for (const Refinement how : {Refinement::Cover, Refinement::Exact}) {
+    if (how == Refinement::Exact && !exactCoverAvailable())
+      continue;
+    DecompositionOptions opt;
+    opt.seed = 7;
+    opt.refinement = how;
     opt.threads = 1;
-    const auto e1 = decompose(s, opt);
+    const auto a = decompose(s, opt);
     opt.threads = 2;
-    const auto e2 = decompose(s, opt);
-    EXPECT_EQ(e1.guards, e2.guards);
-    EXPECT_EQ(e1.label, e2.label);
-    EXPECT_EQ(e1.cover_bound, e2.cover_bound);
-    EXPECT_LE(e1.guards.size(), a.guards.size());
+    const auto b = decompose(s, opt);
+    opt.threads = 3;
+    const auto c = decompose(s, opt);
+    EXPECT_EQ(a.guards, b.guards) << toString(how);
+    EXPECT_EQ(a.guards, c.guards) << toString(how);
+    EXPECT_EQ(a.label, b.label) << toString(how);
+    EXPECT_EQ(a.label, c.label) << toString(how);
+    EXPECT_EQ(a.pool, b.pool) << toString(how);
+    EXPECT_EQ(a.pool_bound, c.pool_bound) << toString(how);
+    EXPECT_EQ(a.cover_bound, c.cover_bound) << toString(how);
+    EXPECT_EQ(a.lower_bound, c.lower_bound) << toString(how);
+    if (how == Refinement::Cover)
+      greedy_guards = a.guards.size();
+    else
+      EXPECT_LE(a.guards.size(), greedy_guards);
   }
 }
 
