@@ -328,7 +328,7 @@ main(int argc, char** argv)
     // neighbour distances (small: the point's own surface bends in front of it; large: a leak
     // through a far wall).
     auto missesByAngle = [&](const std::uint8_t* mask, const double* x) {
-      std::size_t tp[4] = {}, fp[4] = {}, fn[4] = {}, near[3] = {};
+      std::size_t tp[4] = {}, fp[4] = {}, fn[4] = {}, near[3] = {}, from_view[3] = {};
       vtkNew<vtkPoints> hits;
       for (std::size_t j = 0; j < valid.size(); j += stride) {
         const auto& pt = (*cloud)[valid[j]];
@@ -343,19 +343,24 @@ main(int argc, char** argv)
         const double stop = 1.0 - 1e-6 * diag / len;
         double xv[3] = {x[0], x[1], x[2]}, qv[3] = {x[0] + stop * d[0], x[1] + stop * d[1], x[2] + stop * d[2]};
         trees[0]->IntersectWithLine(xv, qv, hits, nullptr);
-        double best = 1e300;
+        double best = 1e300, first = 1e300;
         for (vtkIdType h = 0; h < hits->GetNumberOfPoints(); ++h) {
           double hp[3];
           hits->GetPoint(h, hp);
           best = std::min(best, std::sqrt((hp[0] - pp[0]) * (hp[0] - pp[0]) + (hp[1] - pp[1]) * (hp[1] - pp[1]) +
                                           (hp[2] - pp[2]) * (hp[2] - pp[2])));
+          first = std::min(first, std::sqrt((hp[0] - x[0]) * (hp[0] - x[0]) + (hp[1] - x[1]) * (hp[1] - x[1]) +
+                                            (hp[2] - x[2]) * (hp[2] - x[2])));
         }
-        const double ratio = best / std::max(1e-12, double(nb.kth(j, 6)));
-        near[ratio < 2.0 ? 0 : ratio < 8.0 ? 1 : 2]++;
+        const double spacing = std::max(1e-12, double(nb.kth(j, 6)));
+        near[best < 2.0 * spacing ? 0 : best < 8.0 * spacing ? 1 : 2]++;
+        from_view[first < 4.0 * spacing ? 0 : first < 16.0 * spacing ? 1 : 2]++;
       }
       std::fprintf(stderr, "  cos < 0: fn %zu; [0, 0.05): tp %zu fp %zu fn %zu; [0.05, 0.2): tp %zu fp %zu fn %zu; "
-                   ">= 0.2: tp %zu fp %zu fn %zu; fp blocker within 2 / 2 to 8 / beyond 8 spacings: %zu / %zu / %zu\n",
-                   fn[0], tp[1], fp[1], fn[1], tp[2], fp[2], fn[2], tp[3], fp[3], fn[3], near[0], near[1], near[2]);
+                   ">= 0.2: tp %zu fp %zu fn %zu; fp blocker within 2 / 2 to 8 / beyond 8 spacings: %zu / %zu / %zu; "
+                   "first mesh hit within 4 / 4 to 16 / beyond 16 spacings of the viewpoint: %zu / %zu / %zu\n",
+                   fn[0], tp[1], fp[1], fn[1], tp[2], fp[2], fn[2], tp[3], fp[3], fn[3], near[0], near[1], near[2],
+                   from_view[0], from_view[1], from_view[2]);
     };
     for (const auto& x : vps) {
       exact(x.data(), truth, &targets);
