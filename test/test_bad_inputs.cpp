@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iterator>
+#include <vector>
 #include <csignal>
 #include <fcntl.h>
 #include <fstream>
@@ -433,10 +435,12 @@ TEST_F(BadInput, NumericOptionsAtTheirLimitsAreAccepted)
                       "-lb-samples 0", "-pull 0",     "-pull 0.999",   "-expand full",
                       "-expand none", "-dim 3",       "-epsilon-rule paper",
                       "-pool 0",      "-pool 1000000", "-refine-seconds 0", "-refine none",
-                      "-refine prune", "-refine cover", "-refine exact -exact-nodes 1",
-                      "-exact-nodes 1000000000", "-start surface", "-start deep", "-coarse off",
+                      "-refine prune", "-refine cover", "-start surface", "-start deep", "-coarse off",
                       "-undecided keep", "-undecided drop"};
-  for (const char* o : ok) {
+  std::vector<const char*> all(std::begin(ok), std::end(ok));
+  if (pcl_astar::core::exactCoverAvailable()) // (the exact cover needs a build with CBC)
+    all.insert(all.end(), {"-refine exact -exact-nodes 1", "-refine exact -exact-nodes 1000000000"});
+  for (const char* o : all) {
     const auto r = decomp(kComb, o);
     EXPECT_EQ(r.code, 0) << o << "\n" << r.output;
     EXPECT_NE(r.output.find("coverage"), std::string::npos) << o;

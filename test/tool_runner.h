@@ -54,8 +54,11 @@ protected:
   void
   SetUp() override
   {
+    // The process id keeps two runs of the suite at once (two build folders, or a CI clone
+    // beside a working copy) out of each other's files: SetUp empties the folder.
     dir_ = fs::temp_directory_path() /
-           ("pcl_astar_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("pcl_astar_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
