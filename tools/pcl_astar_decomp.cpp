@@ -51,21 +51,10 @@ namespace {
 /** Whether stderr is a terminal: progress is then redrawn on one line with '\r'. */
 bool kProgressToTerminal = false;
 
+/** The visibility model and the components' shape. */
 void
-printHelp(const char* prog)
+printVisibilityOptions()
 {
-  print_error("Syntax is: %s input.{pcd,ply,obj} [output.pcd] <options>\n", prog);
-  print_info(
-      "  Splits the points into approximately star-shaped components, each seen by one guard\n"
-      "  (Lien, Approximate Star-Shaped Decomposition of Point Set Data, PBG 2007).\n"
-      "  Input: a PCD/PLY cloud, with outward normals (normal_x normal_y normal_z) or without\n"
-      "  (then they are estimated and oriented outward), or a PLY/OBJ mesh whose vertices\n"
-      "  become the points, with area-weighted face normals (outward by the counter-clockwise\n"
-      "  winding).\n"
-      "  Output (default <input stem>_astar.pcd next to the input): binary PCD with label\n"
-      "  (1..K, 0 = not covered) and the normals used: a cloud keeps its layout, VIEWPOINT and\n"
-      "  other fields; a mesh's points are pcl::PointXYZLNormal. View it with pcl_viewer.\n");
-  print_info("  options:\n");
   print_info("    -epsilon deg       bucket size in degrees, (0, 90], of -visibility epsilon\n"
              "                       (disc visibility uses none)         (default: estimated)\n");
   print_info("    -epsilon-rule r    robust | paper, when estimated        (default: robust)\n");
@@ -84,6 +73,12 @@ printHelp(const char* prog)
              "                       only samples whose normals point against most of their\n"
              "                       neighbours' (it is then outside the surface around them);\n"
              "                       drop leaves those points uncovered (label 0) (default: drop)\n");
+}
+
+/** Where guards start and how they are scored. */
+void
+printGuardOptions()
+{
   print_info("    -coarse on|off     score expansion candidates on coarse discs (every 4th\n"
              "                       point, from 8192 points on), query the best on all\n"
              "                                                             (default: on)\n");
@@ -91,6 +86,12 @@ printHelp(const char* prog)
              "                       its seed: just inside, two neighbour distances inside, or\n"
              "                       at the inner medial point (inward shrinking ball); deep\n"
              "                       and medial on closed surfaces only   (default: medial)\n");
+}
+
+/** What happens to the guards after the loop. */
+void
+printRefinementOptions()
+{
   print_info("    -refine r          none | prune | cover | exact: after the loop keep all\n"
              "                       guards, drop the redundant ones, pool them with -pool\n"
              "                       medial candidates, cover greedily and prune, or solve that\n"
@@ -102,11 +103,23 @@ printHelp(const char* prog)
              "                       0 = 512 up to 50k points, fewer above (default: 0)\n");
   print_info("    -refine-seconds s  cover, exact: stop after s seconds; 0 = no limit (a hit\n"
              "                       limit makes the result depend on the machine) (default: 0)\n");
+}
+
+/** The paper's loop: expansion, coverage, seed, threads. */
+void
+printLoopOptions()
+{
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
   print_info("    -seed n            random seed                           (default: 1)\n");
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
+}
+
+/** Where the normals come from. */
+void
+printNormalOptions()
+{
   print_info("    -normals m         keep | flip | orient | estimate | viewpoint\n"
              "                       keep: as given (refused when they look inward); flip: all\n"
              "                       reversed; orient: the given normals' signs made consistent\n"
@@ -121,6 +134,12 @@ printHelp(const char* prog)
   print_info("    -viewpoint x,y,z   the sensor position for -normals viewpoint (default: the\n"
              "                       PCD VIEWPOINT origin, else 0,0,0)\n");
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
+}
+
+/** Subsampling large clouds, and the dimension. */
+void
+printLargeCloudOptions()
+{
   print_info("    -voxel size        decompose one point per voxel of this size, then label\n"
              "                       every input point (closest guard that sees it, else the\n"
              "                       nearest labelled point)                (default: off)\n");
@@ -128,18 +147,55 @@ printHelp(const char* prog)
   print_info("    -dim d             2 | 3 | auto: 2D when all points share one z and the normals\n"
              "                       have normal_z = 0; the guards are written in that plane\n"
              "                                                             (default: auto)\n");
+}
+
+/** The box tree, kernel pull and lower bound. */
+void
+printTuningOptions()
+{
   print_info("    -tree              box-tree queries (same result as the default flat scan)\n");
   print_info("    -leaf n            box-tree leaf size, with -tree       (default: 16)\n");
   print_info("    -pull f            candidates this far from a kernel vertex toward its\n"
              "                       interior point, [0, 1)                (default: 0.2)\n");
   print_info("    -lb-samples n      candidate witnesses of the lower bound, least seen\n"
              "                       first; 0 = skip                        (default: 64)\n");
+}
+
+/** The extra outputs. */
+void
+printOutputOptions()
+{
   print_info("    -guards file.pcd   also write the guards (x y z label)\n");
   print_info("    -json file.json    also write a summary\n");
   print_info("    -png file.png      also write a picture: components in colours, guards as\n"
              "                       ringed markers, four views (software rendering, no display;\n"
              "                       of a cloud above 2M points, every k-th point is drawn)\n");
   print_info("    -quiet             no progress on stderr\n");
+}
+
+void
+printHelp(const char* prog)
+{
+  print_error("Syntax is: %s input.{pcd,ply,obj} [output.pcd] <options>\n", prog);
+  print_info(
+      "  Splits the points into approximately star-shaped components, each seen by one guard\n"
+      "  (Lien, Approximate Star-Shaped Decomposition of Point Set Data, PBG 2007).\n"
+      "  Input: a PCD/PLY cloud, with outward normals (normal_x normal_y normal_z) or without\n"
+      "  (then they are estimated and oriented outward), or a PLY/OBJ mesh whose vertices\n"
+      "  become the points, with area-weighted face normals (outward by the counter-clockwise\n"
+      "  winding).\n"
+      "  Output (default <input stem>_astar.pcd next to the input): binary PCD with label\n"
+      "  (1..K, 0 = not covered) and the normals used: a cloud keeps its layout, VIEWPOINT and\n"
+      "  other fields; a mesh's points are pcl::PointXYZLNormal. View it with pcl_viewer.\n");
+  print_info("  options:\n");
+  printVisibilityOptions();
+  printGuardOptions();
+  printRefinementOptions();
+  printLoopOptions();
+  printNormalOptions();
+  printLargeCloudOptions();
+  printTuningOptions();
+  printOutputOptions();
 }
 
 std::string
