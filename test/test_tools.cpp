@@ -3,6 +3,7 @@
  *
  * The command-line tools end to end: exit codes, messages, outputs written whole or not at all.
  */
+#include "shapes.h"
 #include "tool_runner.h"
 
 #include <png.h>
@@ -455,6 +456,42 @@ TEST_F(ToolTest, DecompEstimatesNormalsAndLabelsEveryPointOfASubsample)
   ASSERT_EQ(r1.code, 0) << r1.output;
   ASSERT_EQ(r2.code, 0) << r2.output;
   EXPECT_EQ(readAll(path("t1.pcd")), readAll(path("t2.pcd")));
+}
+
+TEST_F(ToolTest, DecompSubsamplesLargeCloudsByDefault)
+{
+  // 260,000 points on a sphere: above the default of 250,000 finite points, so a subsample is
+  // decomposed and every point labelled after; with 20,000 of them not finite, the rest are
+  // decomposed whole. Convex either way: one guard sees everything.
+  const auto s = pcl_astar::test::sampleSphere(3, 260000, 1.0, 5);
+  pcl::PointCloud<pcl::PointNormal> cloud;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    pcl::PointNormal q;
+    q.x = s.pos[3 * i], q.y = s.pos[3 * i + 1], q.z = s.pos[3 * i + 2];
+    q.normal_x = s.nrm[3 * i], q.normal_y = s.nrm[3 * i + 1], q.normal_z = s.nrm[3 * i + 2];
+    cloud.push_back(q);
+  }
+  for (const bool holes : {false, true}) {
+    if (holes)
+      for (std::size_t i = 0; i < 20000; ++i)
+        cloud[13 * i].x = std::numeric_limits<float>::quiet_NaN();
+    pcl::io::savePCDFileBinary(path("sphere.pcd"), cloud);
+    const auto r = runTool(kDecomp, "'" + path("sphere.pcd") + "' '" + path("out.pcd") +
+                                        "' -json '" + path("s.json") + "'");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("Decomposing a subsample of 250000 of the 260000 points (-max-points "
+                            "250000 by default") != std::string::npos,
+              !holes)
+        << r.output;
+    pcl::PointCloud<pcl::PointXYZL> labelled;
+    ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), labelled), 0);
+    ASSERT_EQ(labelled.size(), cloud.size());
+    for (std::size_t i = 0; i < labelled.size(); ++i)
+      ASSERT_EQ(labelled[i].label, std::isfinite(cloud[i].x) ? 1u : 0u) << "point " << i;
+    const std::string js = readAll(path("s.json"));
+    EXPECT_NE(js.find("\"guards\": 1,"), std::string::npos) << js;
+    EXPECT_EQ(js.find("\"labelled_by_guard\": 260000") != std::string::npos, !holes) << js;
+  }
 }
 
 

@@ -136,6 +136,11 @@ printNormalOptions()
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
 }
 
+/** Clouds with more finite points are decomposed through a random subsample of this many: on a
+ * 1M-point armadillo without normals, 5.8 s end to end and 30 guards, against 19.5 s and 43
+ * guards on every point (docs/benchmarks.md). */
+constexpr long long kDefaultMaxPoints = 250000;
+
 /** Subsampling large clouds, and the dimension. */
 void
 printLargeCloudOptions()
@@ -143,7 +148,10 @@ printLargeCloudOptions()
   print_info("    -voxel size        decompose one point per voxel of this size, then label\n"
              "                       every input point (closest guard that sees it, else the\n"
              "                       nearest labelled point)                (default: off)\n");
-  print_info("    -max-points n      as -voxel, with a seeded random subset of n points\n");
+  print_info("    -max-points n      as -voxel, with a seeded random subset of n points, when\n"
+             "                       the cloud has more finite points; 0 = every point\n"
+             "                                                             (default: %lld)\n",
+             kDefaultMaxPoints);
   print_info("    -dim d             2 | 3 | auto: 2D when all points share one z and the normals\n"
              "                       have normal_z = 0; the guards are written in that plane\n"
              "                                                             (default: auto)\n");
@@ -281,7 +289,9 @@ struct Options {
   double refine_seconds = 0.0;
   pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
   double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;
-  long long seed = 1, threads = 0, lb = 64, leaf = 16, normal_k = 16, max_points = 0;
+  long long seed = 1, threads = 0, lb = 64, leaf = 16, normal_k = 16;
+  long long max_points = kDefaultMaxPoints;
+  bool max_points_given = false;
   bool given_viewpoint = false;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   bool tree = false, quiet = false;
@@ -520,8 +530,11 @@ parseSubsampleAndOutputs(int argc, char** argv, Options& o)
   else if (!parseInteger(argc, argv, "-max-points", o.max_points) || o.max_points < 0 ||
            (o.max_points > 0 && o.max_points < 100))
     problem = "-max-points must be 0 (off) or a whole number of at least 100.";
-  else if (o.voxel > 0.0 && o.max_points > 0)
+  else if (o.voxel > 0.0 && o.max_points > 0 && find_argument(argc, argv, "-max-points") >= 0)
     problem = "-voxel and -max-points both choose the subsample: give one of them.";
+  o.max_points_given = find_argument(argc, argv, "-max-points") >= 0;
+  if (o.voxel > 0.0)
+    o.max_points = 0; // the voxels choose
   if (problem) {
     print_error("%s\n", problem);
     return false;
@@ -789,7 +802,10 @@ bool
 subsampleInput(const Options& o, Prepared& p)
 {
   p.work = p.cloud;
-  if (!(o.voxel > 0.0 || (o.max_points > 0 && p.cloud->size() > static_cast<std::size_t>(o.max_points))))
+  std::size_t finite = 0;
+  for (const auto& q : *p.cloud)
+    finite += std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+  if (!(o.voxel > 0.0 || (o.max_points > 0 && finite > static_cast<std::size_t>(o.max_points))))
     return true;
   TicToc tt;
   tt.tic();
@@ -811,7 +827,10 @@ subsampleInput(const Options& o, Prepared& p)
              "point is labelled afterwards.\n",
              p.work->size(), p.cloud->size(),
              o.voxel > 0.0 ? ("one per voxel of " + std::to_string(o.voxel)).c_str()
-                           : "-max-points",
+             : o.max_points_given
+                 ? "-max-points"
+                 : ("-max-points " + std::to_string(kDefaultMaxPoints) +
+                    " by default; -max-points 0 decomposes every point").c_str(),
              tt.toc() / 1000.0);
   if (p.work->size() < 10) {
     print_error("The subsample has only %zu points: use a smaller -voxel or a larger "
