@@ -50,15 +50,18 @@ main(int argc, char** argv)
   std::vector<pcl::PointIndices> components;
   astar.extract(components);
   std::vector<std::uint32_t> labels;                           // 5. label every point
-  if (!astar.labelCloud(all, nullptr, labels))
+  pcl::StarDecomposition<pcl::PointNormal>::LabelReport report; // (points no guard sees get
+  if (!astar.labelCloud(all, nullptr, labels, &report))         //  guards of their own)
     return 1;
   // ---- end of the pipeline ----
 
   std::size_t labelled = 0;
   for (const auto l : labels)
     labelled += l > 0;
-  std::printf("%zu points, subsample %zu, %zu components, %zu points labelled\n", cloud->size(),
-              small->size(), components.size(), labelled);
+  std::printf("%zu points, subsample %zu, %zu components, %zu guards added by the labelling, "
+              "%zu points labelled\n",
+              cloud->size(), small->size(), components.size(), report.added_guards.size(),
+              labelled);
   if (argc > 3) {
     pcl::PointCloud<pcl::PointXYZLNormal> out;
     pcl::copyPointCloud(*all, out);

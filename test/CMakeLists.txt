@@ -61,7 +61,7 @@ if(PCL_ASTAR_BUILD_EXAMPLES)
   add_test(NAME Example.large_cloud_pipeline COMMAND large_cloud_pipeline ${sample} 2000)
   # Every one of the 5940 points gets a component.
   set_tests_properties(Example.large_cloud_pipeline PROPERTIES
-    PASS_REGULAR_EXPRESSION "5940 points, subsample 2000, [0-9]+ components, 5940 points labelled")
+    PASS_REGULAR_EXPRESSION "5940 points, subsample 2000, [0-9]+ components, [0-9]+ guards added by the labelling, 5940 points labelled")
   add_test(NAME Example.visibility_filter COMMAND visibility_filter ${sample} 0 0 0)
   set_tests_properties(Example.visibility_filter PROPERTIES
     PASS_REGULAR_EXPRESSION "[1-9][0-9]* of 5940 points are epsilon-visible")

@@ -573,6 +573,62 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
   }
 }
 
+TEST(StarDecomposition, LabelCloudGivesThePointsNoGuardSeesAGuardOfTheirOwn)
+{
+  // A sphere's subsample has one guard. The dense cloud has one more point whose normal faces
+  // that guard (a back point: no guard sees it). Full coverage: it gets a guard of its own,
+  // label 2, which sees it; partial coverage: it takes its nearest labelled point's label.
+  const auto full = toCloud(pcl_astar::test::sampleSphere(3, 8000, 1.0, 3));
+  pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t i = 0; i < full->size(); i += 4)
+    sub->push_back((*full)[i]);
+  pcl::PointNormal odd = (*full)[1];
+  odd.getNormalVector3fMap() *= -1.f;
+  full->push_back(odd);
+  const std::size_t last = full->size() - 1;
+  for (const double coverage : {1.0, 0.99}) {
+    SCOPED_TRACE(coverage);
+    pcl::StarDecomposition<pcl::PointNormal> astar;
+    astar.setInputCloud(sub);
+    astar.setCoverage(coverage);
+    std::vector<pcl::PointIndices> comps;
+    astar.extract(comps);
+    ASSERT_EQ(comps.size(), 1u);
+    std::vector<std::uint32_t> labels;
+    pcl::StarDecomposition<pcl::PointNormal>::LabelReport report;
+    ASSERT_TRUE(astar.labelCloud(full, nullptr, labels, &report));
+    EXPECT_EQ(report.by_guard + report.by_added_guard + report.fallback + report.invalid, full->size());
+    for (std::size_t i = 0; i < last; ++i)
+      ASSERT_EQ(labels[i], 1u) << "point " << i;
+    if (coverage < 1.0) {
+      EXPECT_TRUE(report.added_guards.empty());
+      EXPECT_EQ(report.fallback, 1u);
+      EXPECT_EQ(labels[last], 1u); // its nearest labelled point's
+      continue;
+    }
+    ASSERT_EQ(report.added_guards.size(), 1u);
+    EXPECT_EQ(report.by_added_guard, 1u);
+    EXPECT_EQ(report.fallback, 0u);
+    EXPECT_EQ(labels[last], 2u);
+    // The added guard sees the point under the subsample's discs, and lies one disc radius or
+    // less from it, on the side its normal points away from.
+    std::vector<float> spos, snrm;
+    for (const auto& p : *sub) {
+      spos.insert(spos.end(), {p.x, p.y, p.z});
+      snrm.insert(snrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+    }
+    pcl_astar::core::PointData<3> sdata(spos.data(), snrm.data(), sub->size(), true);
+    const pcl_astar::core::DiscModel<3> sdiscs(sdata, pcl_astar::core::nearestNeighbours(sdata, 8));
+    pcl_astar::core::DiscVisibilityQuery<3> sq(sdiscs);
+    const Eigen::Vector3d x = report.added_guards[0];
+    sq.compute(x.data());
+    EXPECT_TRUE(sq.seesPoint(odd.data, odd.normal, sdiscs.medianRadius()));
+    const Eigen::Vector3d u = odd.getVector3fMap().cast<double>() - x;
+    EXPECT_GT(u.dot(odd.getNormalVector3fMap().cast<double>()), 0.0);
+    EXPECT_LT(u.norm(), 4.0 * sdiscs.medianRadius());
+  }
+}
+
 TEST(StarDecomposition, ResultSurfaceIsInCloudIndicesAndResetByEachRun)
 {
   const auto cloud = toCloud(pcl_astar::test::sampleTorus(8000, 1.0, 0.3, 4));

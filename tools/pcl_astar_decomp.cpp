@@ -146,8 +146,9 @@ void
 printLargeCloudOptions()
 {
   print_info("    -voxel size        decompose one point per voxel of this size, then label\n"
-             "                       every input point (closest guard that sees it, else the\n"
-             "                       nearest labelled point)                (default: off)\n");
+             "                       every input point: the closest guard that sees it, else\n"
+             "                       (-coverage 1) a guard added just below it, else the\n"
+             "                       nearest labelled point                 (default: off)\n");
   print_info("    -max-points n      as -voxel, with a seeded random subset of n points, when\n"
              "                       the cloud has more finite points; 0 = every point\n"
              "                                                             (default: %lld)\n",
@@ -1207,10 +1208,14 @@ labelAll(const Options& o, const Prepared& p, Result& r)
       p.nearest_work.empty() ? nullptr : &p.nearest_work);
   if (!ok)
     return false;
+  const auto& rep = r.label_report;
   print_info("Labelled all %zu points in %.3f s: %zu by the closest guard that sees them, %zu "
-             "by their nearest labelled neighbour, %zu invalid (label 0).\n",
-             p.cloud->size(), r.label_report.seconds, r.label_report.by_guard,
-             r.label_report.fallback, r.label_report.invalid);
+             "by %zu guards added for the points no guard saw, %zu by their nearest labelled "
+             "neighbour, %zu invalid (label 0).\n",
+             p.cloud->size(), rep.seconds, rep.by_guard, rep.by_added_guard,
+             rep.added_guards.size(), rep.fallback, rep.invalid);
+  if (!rep.added_guards.empty())
+    print_info("%zu guards in all.\n", r.components.size() + rep.added_guards.size());
   return true;
 }
 
@@ -1253,17 +1258,29 @@ writeCloud(const Input& in, const Prepared& p, const Result& r, const std::strin
                                           in.file.orientation);
 }
 
+/** Every guard, guard i of label i + 1: the decomposition's, then those the labelling of a
+ * subsampled cloud added. */
+std::vector<Eigen::Vector3f>
+allGuards(const Result& r)
+{
+  std::vector<Eigen::Vector3f> out;
+  const auto guards = r.astar.getGuards(); // (held: a range over *getGuards() would dangle)
+  for (const auto& g : *guards)
+    out.push_back(g.getVector3fMap());
+  for (const auto& g : r.label_report.added_guards)
+    out.push_back(g.cast<float>());
+  return out;
+}
+
 /** The guards, x y z label (label = component). */
 bool
 writeGuards(const Result& r, const std::string& path)
 {
   pcl::PointCloud<pcl::PointXYZL> guards;
-  const auto g = r.astar.getGuards();
-  for (std::size_t i = 0; i < g->size(); ++i) {
+  const std::vector<Eigen::Vector3f> g = allGuards(r);
+  for (std::size_t i = 0; i < g.size(); ++i) {
     pcl::PointXYZL q;
-    q.x = (*g)[i].x;
-    q.y = (*g)[i].y;
-    q.z = (*g)[i].z;
+    q.getVector3fMap() = g[i];
     q.label = static_cast<std::uint32_t>(i + 1);
     guards.push_back(q);
   }
@@ -1324,7 +1341,7 @@ jsonGuardsAndBounds(const Result& r)
         "(linear relaxation and branching) on any cover drawn from the same pool, at least "
         "pool_bound; relative to the pool like it, not to every location in the shape\",\n"
      << "  \"cover_optimal\": " << (stats.cover_optimal ? "true" : "false") << ",\n"
-     << "  \"guards\": " << r.components.size() << ",\n"
+     << "  \"guards\": " << r.components.size() + r.label_report.added_guards.size() << ",\n"
      << "  \"lower_bound\": " << r.astar.getLowerBound() << ",\n";
   return js.str();
 }
@@ -1382,6 +1399,10 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << (p.subsampled() ? "{\"voxel\": " + std::to_string(o.voxel) + ", \"max_points\": " +
                               std::to_string(o.max_points) + ", \"labelled_by_guard\": " +
                               std::to_string(r.label_report.by_guard) +
+                              ", \"guards_added\": " +
+                              std::to_string(r.label_report.added_guards.size()) +
+                              ", \"labelled_by_added_guard\": " +
+                              std::to_string(r.label_report.by_added_guard) +
                               ", \"labelled_by_neighbour\": " +
                               std::to_string(r.label_report.fallback) + "}"
                         : std::string("null"))
@@ -1442,10 +1463,10 @@ writePng(const Prepared& p, const Result& r, const std::string& path, std::strin
     pts.push_back({q.x, q.y, q.z, q.normal_x, q.normal_y, q.normal_z, c[0], c[1], c[2]});
   }
   std::vector<pcl_astar::tools::RenderGuard> gs;
-  const auto g = r.astar.getGuards();
-  for (std::size_t i = 0; i < g->size(); ++i) {
+  const std::vector<Eigen::Vector3f> g = allGuards(r);
+  for (std::size_t i = 0; i < g.size(); ++i) {
     const auto c = pcl_astar::labelColour(static_cast<std::uint32_t>(i + 1));
-    gs.push_back({(*g)[i].x, (*g)[i].y, (*g)[i].z, c[0], c[1], c[2]});
+    gs.push_back({g[i].x(), g[i].y(), g[i].z(), c[0], c[1], c[2]});
   }
   return pcl_astar::tools::renderDecomposition(pts, gs).writePng(path, error);
 }

@@ -2259,6 +2259,78 @@ assignToGuards(const PointData<D>& data,
   return seers.merge();
 }
 
+/** assignThroughSubsample's guards for the points no guard sees (label -1): see its
+ * documentation. \a row and \a members: the points grouped by their nearest sub point. */
+template <int D>
+void
+addGuardsForUnseen(const DiscModel<D>& discs,
+                   DiscVisibilityQuery<D>& q,
+                   const std::vector<std::array<double, D>>& guards,
+                   const std::vector<std::uint32_t>& row,
+                   const std::vector<std::uint32_t>& members,
+                   const StridedPoints& points,
+                   std::vector<std::int32_t>& label,
+                   std::vector<std::array<double, D>>& added,
+                   std::size_t max_added)
+{
+  // The unseen points in index order, each with its touch radius (its nearest sub point's).
+  std::vector<std::pair<std::uint32_t, float>> unseen;
+  for (std::size_t s = 0; s + 1 < row.size(); ++s)
+    for (std::uint32_t k = row[s]; k < row[s + 1]; ++k)
+      if (label[members[k]] < 0)
+        unseen.emplace_back(members[k], discs.radius(discs.data().storageIndex(s)));
+  std::sort(unseen.begin(), unseen.end());
+  if (unseen.empty())
+    return;
+  // Each guard again, for these points against all of them: a guard may see a point although it
+  // does not see the point's nearest sub point.
+  for (std::size_t g = 0; g < guards.size(); ++g) {
+    q.compute(guards[g].data());
+    for (const auto& [i, r] : unseen) {
+      const float* pi = points.position(i);
+      const std::int32_t now = label[i];
+      if (now >= 0 && !(squaredDistance<D>(pi, guards[g]) <
+                        squaredDistance<D>(pi, guards[static_cast<std::size_t>(now)])))
+        continue;
+      if (q.seesPoint(pi, points.normal(i), r))
+        label[i] = static_cast<std::int32_t>(g);
+    }
+  }
+  const std::size_t first = guards.size();
+  for (const auto& [j, radius] : unseen) {
+    if (label[j] >= 0)
+      continue;
+    if (added.size() >= max_added)
+      break;
+    const float* p = points.position(j);
+    const float* n = points.normal(j);
+    double len2 = 0.0;
+    for (int c = 0; c < D; ++c)
+      len2 += static_cast<double>(n[c]) * n[c];
+    const double inv = 1.0 / std::sqrt(len2); // normals are of any length above 0
+    std::array<double, D> x;
+    for (const double depth : {static_cast<double>(radius), 0.25 * discs.touch() * radius}) {
+      for (int c = 0; c < D; ++c)
+        x[static_cast<std::size_t>(c)] = p[c] - depth * n[c] * inv;
+      q.compute(x.data());
+      if (q.seesPoint(p, n, radius))
+        break;
+    }
+    const auto g = static_cast<std::int32_t>(first + added.size());
+    added.push_back(x);
+    for (const auto& [i, r] : unseen) {
+      const std::int32_t now = label[i];
+      const float* pi = points.position(i);
+      if (now >= 0 && (static_cast<std::size_t>(now) < first ||
+                       !(squaredDistance<D>(pi, x) <
+                         squaredDistance<D>(pi, added[static_cast<std::size_t>(now) - first]))))
+        continue;
+      if (q.seesPoint(pi, points.normal(i), r))
+        label[i] = g;
+    }
+  }
+}
+
 template <int D>
 std::vector<std::int32_t>
 assignThroughSubsample(const PointData<D>& sub,
@@ -2267,7 +2339,9 @@ assignThroughSubsample(const PointData<D>& sub,
                        const std::vector<std::vector<std::uint32_t>>& seen_by,
                        const StridedPoints& points,
                        std::vector<std::uint32_t> nearest,
-                       const std::function<void(std::size_t, std::size_t)>& progress)
+                       const std::function<void(std::size_t, std::size_t)>& progress,
+                       std::vector<std::array<double, D>>* added,
+                       std::size_t max_added)
 {
   const std::size_t m = points.size;
   options.validate();
@@ -2325,6 +2399,8 @@ assignThroughSubsample(const PointData<D>& sub,
       if (progress)
         progress(g + 1, guards.size());
     }
+    if (added)
+      addGuardsForUnseen<D>(*geo.disc, q, guards, row, members, points, label, *added, max_added);
   }
   return label;
 }
@@ -2334,19 +2410,22 @@ assignThroughSubsample<2>(const PointData<2>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 2>>&,
                           const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
                           std::vector<std::uint32_t>,
-                          const std::function<void(std::size_t, std::size_t)>&);
+                          const std::function<void(std::size_t, std::size_t)>&,
+                          std::vector<std::array<double, 2>>*, std::size_t);
 template std::vector<std::int32_t>
 assignThroughSubsample<3>(const PointData<3>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 3>>&,
                           const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
                           std::vector<std::uint32_t>,
-                          const std::function<void(std::size_t, std::size_t)>&);
+                          const std::function<void(std::size_t, std::size_t)>&,
+                          std::vector<std::array<double, 3>>*, std::size_t);
 template std::vector<std::int32_t>
 assignThroughSubsample<4>(const PointData<4>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 4>>&,
                           const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
                           std::vector<std::uint32_t>,
-                          const std::function<void(std::size_t, std::size_t)>&);
+                          const std::function<void(std::size_t, std::size_t)>&,
+                          std::vector<std::array<double, 4>>*, std::size_t);
 
 template std::vector<std::int32_t>
 assignToGuards<2>(const PointData<2>&, const DecompositionOptions&,

@@ -24,7 +24,7 @@ cmake -S "$project/examples" -B "$work/examples" -DCMAKE_PREFIX_PATH="$work/pref
 cmake --build "$work/examples" > "$work/examples-build.log" || { cat "$work/examples-build.log"; exit 1; }
 out=$(env -u LD_LIBRARY_PATH "$work/examples/large_cloud_pipeline" "$project/data/box_set.pcd" 2000)
 echo "$out"
-grep -q "5940 points, subsample 2000, [0-9]* components, 5940 points labelled" <<< "$out"
+grep -q "5940 points, subsample 2000, [0-9]* components, [0-9]* guards added by the labelling, 5940 points labelled" <<< "$out"
 # Only relative or imported include directories in the exported targets.
 if grep -n "INTERFACE_INCLUDE_DIRECTORIES" "$work"/prefix/lib*/cmake/pcl_astar/*Targets.cmake | grep -E '"/|;/'; then
   echo "an exported target names an absolute include directory" >&2

@@ -480,13 +480,24 @@ public:
   /** \brief What labelCloud did. */
   struct LabelReport {
     std::size_t by_guard = 0; ///< points labelled by the closest guard that sees them
+    std::size_t by_added_guard = 0; ///< points labelled by one of added_guards
     std::size_t fallback = 0; ///< points no guard sees: label of the nearest labelled input point
+    /** Disc visibility: guards added for points no guard of the decomposition sees, labels
+     * K + 1, K + 2, ... (K: getGuardPositions().size()), in the cloud's frame. */
+    std::vector<Eigen::Vector3d> added_guards;
     std::size_t invalid = 0;  ///< non-finite position or zero normal: label 0
     double seconds = 0.0;     ///< time taken
   };
   /** \brief Label every point of another cloud of the same object (typically the dense
    * original of a subsampled input) by the closest guard that sees it, else the label of the
    * nearest labelled input point. Labels are component + 1; 0 for invalid points.
+   *
+   * Under disc visibility and full coverage (setCoverage(1), the default), the points no guard
+   * sees, tested against every guard, get guards of their own first
+   * (LabelReport::added_guards, labels after the decomposition's): one disc radius below such a
+   * point, labelling every such point it sees (pcl_astar::core::assignThroughSubsample). At most
+   * max(16, K) are added; the points still unseen then take their nearest labelled input point's
+   * label (LabelReport::fallback).
    *
    * Under disc visibility (the default) a point is tested only against the guards that see
    * its nearest input point, under the input's discs (pcl_astar::core::assignThroughSubsample:
@@ -625,16 +636,20 @@ private:
   template <int D>
   void
   keepStatistics(const pcl_astar::core::DecompositionResult<D>& r);
+  /** labelCloud adds at most max(this, K) guards for the points no guard sees. */
+  static constexpr std::size_t kMinAddedGuards = 16;
   /** labelCloud's per-point guard of a point that is not valid. */
   static constexpr std::int32_t kInvalid = -2;
   /** labelCloud's disc path: per point of \a cloud, the closest guard that sees it among those
-   * that see its nearest decomposed point (-1: none; kInvalid: not valid, counted in \a check). */
+   * that see its nearest decomposed point, or one of the guards for the points none of them
+   * sees, appended to \a added (-1: none; kInvalid: not valid, counted in \a check). */
   std::vector<std::int32_t>
   throughSubsample(const PointCloud& cloud,
                    const pcl::PointCloud<NormalT>& cloud_normals,
                    const std::function<void(std::size_t, std::size_t)>& progress,
                    const std::vector<std::uint32_t>* nearest_input,
-                   pcl_astar::CloudCheck& check) const;
+                   pcl_astar::CloudCheck& check,
+                   std::vector<Eigen::Vector3d>& added) const;
   /** labelCloud's fallback: the points of \a cloud no guard sees (guard -1) take the label of
    * their nearest labelled input point. Returns how many did. */
   std::size_t

@@ -608,6 +608,15 @@ constexpr std::uint32_t kNotLabelled = 0xffffffffu;
  * the closest that sees it so far: 10M points labelled from a 1M-point subsample in a few
  * seconds, where a query per guard over all of them took 39 s and 2.7 GB. The touch slack of a
  * point is that of its nearest sub point's disc. The same labels for any thread count.
+ *
+ * With \a added (not null), the points no guard sees are tested against every guard (a guard
+ * may see a point and not its nearest sub point: one more query per guard), then those still
+ * unseen get guards of their own, appended to \a added and labelled guards.size() + k: each
+ * such point in index order, unless one added
+ * before sees it, gets a guard one disc radius below it along its normal (a quarter of the
+ * touch slack below it when that one does not see it, where the point is seen by the rule);
+ * every added guard labels the points no guard of \a guards sees that it sees and is the
+ * closest of the added ones to. At most \a max_added are added (the rest stay -1).
  * \throws std::invalid_argument without disc visibility, in dimension 4, or for lists of
  * another size */
 template <int D>
@@ -618,7 +627,9 @@ assignThroughSubsample(const PointData<D>& sub,
                        const std::vector<std::vector<std::uint32_t>>& seen_by,
                        const StridedPoints& points,
                        std::vector<std::uint32_t> nearest,
-                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+                       const std::function<void(std::size_t, std::size_t)>& progress = {},
+                       std::vector<std::array<double, D>>* added = nullptr,
+                       std::size_t max_added = 0);
 
 /** splitmix64: the one random generator of the decomposition (portable, seedable). */
 inline std::uint64_t

@@ -597,7 +597,7 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   try {
     if (params_.visibility == pcl_astar::core::VisibilityModel::Disc) {
       pcl_astar::CloudCheck check;
-      g = throughSubsample(*cloud, *normals, progress, nearest_input, check);
+      g = throughSubsample(*cloud, *normals, progress, nearest_input, check, rep.added_guards);
       rep.invalid = check.dropped();
     }
     else {
@@ -620,7 +620,7 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   for (std::size_t i = 0; i < g.size(); ++i)
     if (g[i] >= 0) {
       labels[i] = static_cast<std::uint32_t>(g[i]) + 1;
-      ++rep.by_guard;
+      ++(static_cast<std::size_t>(g[i]) < guards_.size() ? rep.by_guard : rep.by_added_guard);
     }
   rep.fallback = labelByNearest(*cloud, g, labels);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -636,7 +636,8 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     const pcl::PointCloud<NormalT>& cloud_normals,
     const std::function<void(std::size_t, std::size_t)>& progress,
     const std::vector<std::uint32_t>* nearest_input,
-    pcl_astar::CloudCheck& check) const
+    pcl_astar::CloudCheck& check,
+    std::vector<Eigen::Vector3d>& added) const
 {
   // The decomposed points again, each position once (as extract() had them), their discs,
   // and per guard the ones it saw; each point of the dense cloud is tested against the guards
@@ -684,8 +685,16 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
         a[static_cast<std::size_t>(c)] = x[c];
       g.push_back(a);
     }
-    return pcl_astar::core::assignThroughSubsample<D>(sub, opt, g, seen_by, points,
-                                                      std::move(nearest), progress);
+    std::vector<std::array<double, D>> more;
+    // Full coverage asked for: the points no guard sees get guards; partial coverage leaves them.
+    const std::size_t max_added =
+        params_.coverage < 1.0 ? 0 : std::max<std::size_t>(kMinAddedGuards, guards_.size());
+    std::vector<std::int32_t> label = pcl_astar::core::assignThroughSubsample<D>(
+        sub, opt, g, seen_by, points, std::move(nearest), progress, &more, max_added);
+    const double plane_z = guards_.front()[2]; // 2D: the guards' plane
+    for (const auto& a : more)
+      added.emplace_back(a[0], a[1], D == 3 ? a[D - 1] : plane_z);
+    return label;
   };
   std::vector<std::int32_t> guard =
       dim == 2 ? run(std::integral_constant<int, 2>{}) : run(std::integral_constant<int, 3>{});
