@@ -341,18 +341,23 @@ TEST_F(ToolTest, OpenMpThreadsWaitPassivelyUnlessTheUserSaysOtherwise)
 {
   // Spinning idle threads made the default two threads slower than one on a machine where
   // another job held a core: the tools set OMP_WAIT_POLICY=passive before libgomp starts, and
-  // keep a value the user gave. (libgomp prints its settings with OMP_DISPLAY_ENV.)
-  ::setenv("OMP_DISPLAY_ENV", "true", 1);
+  // keep a value the user gave. (libgomp prints its settings with OMP_DISPLAY_ENV. libgomp 12
+  // shows an unset policy as PASSIVE too, so what tells them apart is the spin count: 0 only
+  // when the policy was really passive, 300,000 when unset.)
+  ::setenv("OMP_DISPLAY_ENV", "verbose", 1);
   ::unsetenv("OMP_WAIT_POLICY");
+  ::unsetenv("GOMP_SPINCOUNT");
   auto r = runTool(kDecomp, "'" + kSample + "' '" + path("p.pcd") + "' -quiet");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("OMP_WAIT_POLICY = 'PASSIVE'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << r.output;
   ::setenv("OMP_WAIT_POLICY", "active", 1);
   r = runTool(kVisible, "'" + kSample + "' '" + path("v.pcd") + "' -vp 2,2,2");
   ::unsetenv("OMP_WAIT_POLICY");
   ::unsetenv("OMP_DISPLAY_ENV");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << r.output;
 }
 
 TEST_F(ToolTest, OutputsGetTheUsualPermissions)
