@@ -412,12 +412,26 @@ TEST_F(ToolTest, DecompRunsOnTheBundledCloud)
                           "\"guards\"", "\"lower_bound\"", "\"coverage\"", "\"parameters\"",
                           "\"seed\": 3", "\"seconds\""})
     EXPECT_NE(js.find(key), std::string::npos) << key;
-  // Same seed, one or two threads: identical output bytes.
-  const auto r1 = runTool(kDecomp, "'" + kSample + "' '" + path("t1.pcd") + "' -seed 3 -threads 1 -quiet");
-  const auto r2 = runTool(kDecomp, "'" + kSample + "' '" + path("t2.pcd") + "' -seed 3 -threads 2 -quiet");
+  // Same seed, one or two threads: identical output bytes, and the same summary but for the
+  // output's name, the thread count and the seconds (the counters too: queries, kernels).
+  const auto r1 = runTool(kDecomp, "'" + kSample + "' '" + path("t1.pcd") + "' -seed 3 -threads 1 -quiet -json '" + path("t1.json") + "'");
+  const auto r2 = runTool(kDecomp, "'" + kSample + "' '" + path("t2.pcd") + "' -seed 3 -threads 2 -quiet -json '" + path("t2.json") + "'");
   ASSERT_EQ(r1.code, 0) << r1.output;
   ASSERT_EQ(r2.code, 0) << r2.output;
   EXPECT_EQ(readAll(path("t1.pcd")), readAll(path("t2.pcd")));
+  auto summary = [](const std::string& js) {
+    std::istringstream in(js);
+    std::string line, kept;
+    while (std::getline(in, line))
+      if (line.find("\"output\"") == std::string::npos && line.find("\"seconds\"") == std::string::npos &&
+          line.find("\"parameters\"") == std::string::npos)
+        kept += line + "\n";
+    return kept;
+  };
+  const std::string j1 = readAll(path("t1.json")), j2 = readAll(path("t2.json"));
+  EXPECT_NE(j1.find("\"queries\""), std::string::npos) << j1;
+  EXPECT_EQ(summary(j1), summary(j2));
+  EXPECT_NE(j2.find("\"threads\": 2"), std::string::npos) << j2;
 }
 
 TEST_F(ToolTest, DecompEstimatesNormalsAndLabelsEveryPointOfASubsample)

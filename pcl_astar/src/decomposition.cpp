@@ -2018,7 +2018,10 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
     return std::none_of(gs.begin(), gs.end(), [&](std::size_t g) { return guard_used[g] != 0; });
   };
   std::size_t next = 0, budget = opt_.lower_bound_samples;
-  const std::size_t batch = 2 * static_cast<std::size_t>(threads_);
+  // Candidates are chosen a batch at a time, against the witnesses taken before the batch;
+  // its size is fixed, so that which are queried, and the budget they use, is the same for any
+  // thread count.
+  constexpr std::size_t batch = 8;
   std::vector<std::uint32_t> pts;
   std::vector<std::vector<std::uint32_t>> sets;
   std::vector<std::size_t> gs;
