@@ -427,7 +427,7 @@ TEST(StarDecomposition, LabelCloudOfAPointTypeWithScatteredFieldsCopiesItsPoints
   EXPECT_EQ(la, lb);
 }
 
-TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
+TEST(StarDecomposition, LabelCloudKeepsTheSubsampleComponentsWhereTheirGuardsSee)
 {
   for (const auto model : {pcl_astar::core::VisibilityModel::Disc, pcl_astar::core::VisibilityModel::Epsilon}) {
     SCOPED_TRACE(pcl_astar::core::toString(model));
@@ -532,9 +532,12 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
       }
     }
   }
+  // The rule: the guard of the nearest subsample point's component when it sees the point,
+  // else the closest of those that see the nearest subsample point and the point.
   std::vector<double> sbest(of.size(), std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> sexpect(of.size(), 0);
+  std::vector<std::uint32_t> sexpect(of.size(), 0), own_sees(of.size(), 0);
   const auto& sets = astar.getGuardVisibleSets();
+  const auto& sub_labels = astar.getLabels();
   for (std::size_t g = 0; g < guards.size(); ++g) {
     const double* x = guards[g].data();
     sq.compute(x);
@@ -543,6 +546,8 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
       if (!std::binary_search(sets[g].begin(), sets[g].end(), s_idx) ||
           !sq.seesPoint(&pos[3 * k], &nrm[3 * k], sdiscs.radius(sdata.storageIndex(near[k]))))
         continue;
+      if (sub_labels[near[k]] == g + 1)
+        own_sees[k] = static_cast<std::uint32_t>(g + 1);
       double d2 = 0.0;
       for (int j = 0; j < 3; ++j)
         d2 += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
@@ -552,7 +557,14 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
       }
     }
   }
-  std::size_t by_guard = 0, agree = 0, both = 0;
+  std::size_t kept_own = 0;
+  for (std::size_t k = 0; k < of.size(); ++k)
+    if (own_sees[k] > 0) {
+      kept_own += own_sees[k] != sexpect[k];
+      sexpect[k] = own_sees[k];
+    }
+  EXPECT_GT(kept_own, 0u); // the rule differs from the closest guard's somewhere here
+  std::size_t by_guard = 0, agree = 0, both = 0, as_sub = 0;
   for (std::size_t k = 0; k < of.size(); ++k) {
     EXPECT_GE(labels[of[k]], 1u) << "point " << of[k] << " unlabelled";
     if (sexpect[k] > 0) {
@@ -563,13 +575,18 @@ TEST(StarDecomposition, LabelCloudLabelsADenseCloudByTheClosestVisibleGuard)
       ++both;
       agree += sexpect[k] == expect[k];
     }
+    as_sub += labels[of[k]] == sub_labels[near[k]];
   }
   EXPECT_EQ(by_guard, report.by_guard);
   EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
   ASSERT_GT(both, 0u);
-  std::printf("disc labels through the subsample: %.4f agree with the full-cloud rule\n",
-              static_cast<double>(agree) / static_cast<double>(both));
-  EXPECT_GT(static_cast<double>(agree) / static_cast<double>(both), 0.97);
+  // Nearly every point keeps its nearest subsample point's component (the coherent patches of
+  // extract()); the full-cloud closest-guard rule, which scatters, agrees less.
+  const double keep = static_cast<double>(as_sub) / static_cast<double>(of.size());
+  std::printf("disc labels through the subsample: %.4f keep their nearest subsample point's "
+              "component, %.4f agree with the full-cloud closest-guard rule\n",
+              keep, static_cast<double>(agree) / static_cast<double>(both));
+  EXPECT_GT(keep, 0.97);
   }
 }
 

@@ -2344,7 +2344,8 @@ assignThroughSubsample(const PointData<D>& sub,
                        std::vector<std::uint32_t> nearest,
                        const std::function<void(std::size_t, std::size_t)>& progress,
                        std::vector<std::array<double, D>>* added,
-                       std::size_t max_added)
+                       std::size_t max_added,
+                       const std::vector<std::int32_t>* sub_label)
 {
   const std::size_t m = points.size;
   options.validate();
@@ -2363,6 +2364,12 @@ assignThroughSubsample(const PointData<D>& sub,
     for (const auto s : nearest)
       if (s >= ns && s != kNotLabelled)
         throw std::invalid_argument("assignThroughSubsample: a nearest index is not of sub");
+    if (sub_label && (sub_label->size() != ns ||
+                      std::any_of(sub_label->begin(), sub_label->end(), [&](std::int32_t l) {
+                        return l < -1 || l >= static_cast<std::int32_t>(guards.size());
+                      })))
+      throw std::invalid_argument("assignThroughSubsample: one label in [-1, guards) per sub "
+                                  "point is needed");
     if (m == 0 || ns == 0 || guards.empty())
       return label;
     const int threads = resolveThreads(options.threads);
@@ -2375,7 +2382,8 @@ assignThroughSubsample(const PointData<D>& sub,
     // Guard by guard, in order, each query on all threads and its tests split over them: a point
     // is tested once per guard (it has one nearest sub point), so its label so far gives the
     // distance to beat, and taking the guards in order keeps ties with the lower guard, as the
-    // closest-guard rule.
+    // closest-guard rule. With sub labels, the guard of the point's nearest sub point wins
+    // whenever it sees the point, and is never displaced.
     DiscVisibilityQuery<D> q(*geo.disc);
     q.setThreads(threads);
     for (std::size_t g = 0; g < guards.size(); ++g) {
@@ -2387,13 +2395,18 @@ assignThroughSubsample(const PointData<D>& sub,
         if (s >= ns)
           continue;
         const double radius = geo.disc->radius(sub.storageIndex(s));
+        const std::int32_t own = sub_label ? (*sub_label)[s] : -1;
+        const bool preferred = own == static_cast<std::int32_t>(g);
         for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
           const std::uint32_t j = members[k];
           const float* p = points.position(j);
+          if (own >= 0 && label[j] == own)
+            continue; // its sub point's guard sees it
           // The distance first: a guard no closer than one that sees the point already needs
           // no visibility test.
-          const double d2 = squaredDistance<D>(p, guards[g]);
-          if (label[j] >= 0 && !(d2 < squaredDistance<D>(p, guards[static_cast<std::size_t>(label[j])])))
+          if (!preferred && label[j] >= 0 &&
+              !(squaredDistance<D>(p, guards[g]) <
+                squaredDistance<D>(p, guards[static_cast<std::size_t>(label[j])])))
             continue;
           if (q.seesPoint(p, points.normal(j), radius))
             label[j] = static_cast<std::int32_t>(g);
@@ -2414,21 +2427,24 @@ assignThroughSubsample<2>(const PointData<2>&, const DecompositionOptions&,
                           const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
                           std::vector<std::uint32_t>,
                           const std::function<void(std::size_t, std::size_t)>&,
-                          std::vector<std::array<double, 2>>*, std::size_t);
+                          std::vector<std::array<double, 2>>*, std::size_t,
+                          const std::vector<std::int32_t>*);
 template std::vector<std::int32_t>
 assignThroughSubsample<3>(const PointData<3>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 3>>&,
                           const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
                           std::vector<std::uint32_t>,
                           const std::function<void(std::size_t, std::size_t)>&,
-                          std::vector<std::array<double, 3>>*, std::size_t);
+                          std::vector<std::array<double, 3>>*, std::size_t,
+                          const std::vector<std::int32_t>*);
 template std::vector<std::int32_t>
 assignThroughSubsample<4>(const PointData<4>&, const DecompositionOptions&,
                           const std::vector<std::array<double, 4>>&,
                           const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
                           std::vector<std::uint32_t>,
                           const std::function<void(std::size_t, std::size_t)>&,
-                          std::vector<std::array<double, 4>>*, std::size_t);
+                          std::vector<std::array<double, 4>>*, std::size_t,
+                          const std::vector<std::int32_t>*);
 
 template std::vector<std::int32_t>
 assignToGuards<2>(const PointData<2>&, const DecompositionOptions&,

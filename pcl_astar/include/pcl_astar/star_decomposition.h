@@ -499,8 +499,10 @@ public:
    * max(16, K) are added; the points still unseen then take their nearest labelled input point's
    * label (LabelReport::fallback).
    *
-   * Under disc visibility (the default) a point is tested only against the guards that see
-   * its nearest input point, under the input's discs (pcl_astar::core::assignThroughSubsample:
+   * Under disc visibility (the default) a point takes the guard of its nearest input point's
+   * component whenever that guard sees it, so that the components stay the coherent patches of
+   * extract(); else the closest guard that sees it. It is tested only against the guards that
+   * see its nearest input point, under the input's discs (pcl_astar::core::assignThroughSubsample:
    * one query per guard over the input, not over the cloud; 10M points from 1M in about 20 s).
    * Under epsilon-visibility, one query per guard over the whole cloud at the epsilon of the
    * last extract(). The input must be the one extract() decomposed (same normals).

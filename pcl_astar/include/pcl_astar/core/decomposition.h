@@ -617,6 +617,11 @@ constexpr std::uint32_t kNotLabelled = 0xffffffffu;
  * touch slack below it when that one does not see it, where the point is seen by the rule);
  * every added guard labels the points no guard of \a guards sees that it sees and is the
  * closest of the added ones to. At most \a max_added are added (the rest stay -1).
+ *
+ * With \a sub_label (per input index of sub, the guard whose component holds it, -1: none),
+ * a point takes the guard of its nearest sub point whenever that guard sees it, so that the
+ * dense labels keep the subsample's coherent components; the closest rule decides only for
+ * the others.
  * \throws std::invalid_argument without disc visibility, in dimension 4, or for lists of
  * another size */
 template <int D>
@@ -629,7 +634,8 @@ assignThroughSubsample(const PointData<D>& sub,
                        std::vector<std::uint32_t> nearest,
                        const std::function<void(std::size_t, std::size_t)>& progress = {},
                        std::vector<std::array<double, D>>* added = nullptr,
-                       std::size_t max_added = 0);
+                       std::size_t max_added = 0,
+                       const std::vector<std::int32_t>* sub_label = nullptr);
 
 /** splitmix64: the one random generator of the decomposition (portable, seedable). */
 inline std::uint64_t

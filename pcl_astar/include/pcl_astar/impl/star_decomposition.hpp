@@ -662,6 +662,12 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     std::sort(seen_by[k].begin(), seen_by[k].end());
     seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
   }
+  // Per decomposed position, the guard of its component (-1: uncovered): the dense points keep
+  // it where it sees them.
+  std::vector<std::int32_t> sub_label(unique.size(), -1);
+  for (std::size_t i = 0; i < input_->size(); ++i)
+    if (unique_of_cloud[i] != pcl_astar::kNoPoint && labels_[i] > 0)
+      sub_label[unique_of_cloud[i]] = static_cast<std::int32_t>(labels_[i]) - 1;
   const int dim = params_.dim;
   const std::size_t n = cloud.size();
   std::vector<std::uint32_t> invalid;
@@ -690,7 +696,7 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     const std::size_t max_added =
         params_.coverage < 1.0 ? 0 : std::max<std::size_t>(kMinAddedGuards, guards_.size());
     std::vector<std::int32_t> label = pcl_astar::core::assignThroughSubsample<D>(
-        sub, opt, g, seen_by, points, std::move(nearest), progress, &more, max_added);
+        sub, opt, g, seen_by, points, std::move(nearest), progress, &more, max_added, &sub_label);
     const double plane_z = guards_.front()[2]; // 2D: the guards' plane
     for (const auto& a : more)
       added.emplace_back(a[0], a[1], D == 3 ? a[D - 1] : plane_z);
