@@ -1209,7 +1209,8 @@ labelAll(const Options& o, const Prepared& p, Result& r)
   if (!ok)
     return false;
   const auto& rep = r.label_report;
-  print_info("Labelled all %zu points in %.3f s: %zu by the closest guard that sees them, %zu "
+  print_info("Labelled all %zu points in %.3f s: %zu by a guard that sees them (their subsample "
+             "point's where it does, else the closest), %zu "
              "by %zu guards added for the points no guard saw, %zu by their nearest labelled "
              "neighbour, %zu invalid (label 0).\n",
              p.cloud->size(), rep.seconds, rep.by_guard, rep.by_added_guard,
