@@ -49,6 +49,28 @@ lCloud(std::size_t n = 6000)
   return toCloud(pcl_astar::test::sampleBoxUnion(pcl_astar::test::lShape(), n, 31));
 }
 
+/** The x y z or the normals of a cloud as one flat array. */
+std::vector<float>
+flat(const pcl::PointCloud<pcl::PointNormal>& c, bool normals)
+{
+  std::vector<float> out;
+  for (const auto& p : c)
+    out.insert(out.end(), normals ? std::initializer_list<float>{p.normal_x, p.normal_y, p.normal_z}
+                                  : std::initializer_list<float>{p.x, p.y, p.z});
+  return out;
+}
+
+/** A decomposed subsample's discs, as labelCloud tests dense points against them. */
+struct SubsampleDiscs {
+  explicit SubsampleDiscs(const pcl::PointCloud<pcl::PointNormal>& c)
+  : pos(flat(c, false)), nrm(flat(c, true)), data(pos.data(), nrm.data(), c.size(), true),
+    discs(data, pcl_astar::core::nearestNeighbours(data, 8))
+  {}
+  std::vector<float> pos, nrm;
+  pcl_astar::core::PointData<3> data;
+  pcl_astar::core::DiscModel<3> discs;
+};
+
 } // namespace
 
 TEST(StarDecomposition, OutputsAreConsistent)
@@ -510,13 +532,10 @@ TEST(StarDecomposition, LabelCloudKeepsTheSubsampleComponentsWhereTheirGuardsSee
   // Discs: each point is tested, under the subsample's discs, against the guards that see its
   // nearest subsample point; checked by brute force here. The labels mostly agree with the
   // full-cloud rule above (one query per guard over every point).
-  std::vector<float> spos, snrm;
-  for (const auto& p : *sub) {
-    spos.insert(spos.end(), {p.x, p.y, p.z});
-    snrm.insert(snrm.end(), {p.normal_x, p.normal_y, p.normal_z});
-  }
-  pcl_astar::core::PointData<3> sdata(spos.data(), snrm.data(), sub->size(), true);
-  const pcl_astar::core::DiscModel<3> sdiscs(sdata, pcl_astar::core::nearestNeighbours(sdata, 8));
+  const SubsampleDiscs subsample(*sub);
+  const std::vector<float>& spos = subsample.pos;
+  const auto& sdata = subsample.data;
+  const auto& sdiscs = subsample.discs;
   pcl_astar::core::DiscVisibilityQuery<3> sq(sdiscs);
   std::vector<std::size_t> near(of.size());
   for (std::size_t k = 0; k < of.size(); ++k) {
@@ -629,13 +648,8 @@ TEST(StarDecomposition, LabelCloudGivesThePointsNoGuardSeesAGuardOfTheirOwn)
     EXPECT_EQ(labels[last], 2u);
     // The added guard sees the point under the subsample's discs, and lies one disc radius or
     // less from it, on the side its normal points away from.
-    std::vector<float> spos, snrm;
-    for (const auto& p : *sub) {
-      spos.insert(spos.end(), {p.x, p.y, p.z});
-      snrm.insert(snrm.end(), {p.normal_x, p.normal_y, p.normal_z});
-    }
-    pcl_astar::core::PointData<3> sdata(spos.data(), snrm.data(), sub->size(), true);
-    const pcl_astar::core::DiscModel<3> sdiscs(sdata, pcl_astar::core::nearestNeighbours(sdata, 8));
+    const SubsampleDiscs subsample(*sub);
+    const auto& sdiscs = subsample.discs;
     pcl_astar::core::DiscVisibilityQuery<3> sq(sdiscs);
     const Eigen::Vector3d x = report.added_guards[0];
     sq.compute(x.data());
