@@ -1347,6 +1347,22 @@ jsonGuardsAndBounds(const Result& r)
   return js.str();
 }
 
+/** The JSON's "subsample" record: how the subsample was chosen and how each point was
+ * labelled (null when every point was decomposed). */
+std::string
+jsonSubsample(const Options& o, const Prepared& p, const Result& r)
+{
+  if (!p.subsampled())
+    return "null";
+  const auto& rep = r.label_report;
+  std::ostringstream js;
+  js << "{\"voxel\": " << std::to_string(o.voxel) << ", \"max_points\": " << o.max_points
+     << ", \"labelled_by_guard\": " << rep.by_guard << ", \"guards_added\": "
+     << rep.added_guards.size() << ", \"labelled_by_added_guard\": " << rep.by_added_guard
+     << ", \"labelled_by_neighbour\": " << rep.fallback << "}";
+  return js.str();
+}
+
 /** The JSON's "parameters" object: the decomposition's options as given. */
 std::string
 jsonParameters(const Options& o)
@@ -1396,18 +1412,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "\",\n"
      << jsonNormalRecords(p)
      << "  \"decomposed_points\": " << p.work->size() << ",\n"
-     << "  \"subsample\": "
-     << (p.subsampled() ? "{\"voxel\": " + std::to_string(o.voxel) + ", \"max_points\": " +
-                              std::to_string(o.max_points) + ", \"labelled_by_guard\": " +
-                              std::to_string(r.label_report.by_guard) +
-                              ", \"guards_added\": " +
-                              std::to_string(r.label_report.added_guards.size()) +
-                              ", \"labelled_by_added_guard\": " +
-                              std::to_string(r.label_report.by_added_guard) +
-                              ", \"labelled_by_neighbour\": " +
-                              std::to_string(r.label_report.fallback) + "}"
-                        : std::string("null"))
-     << ",\n"
+     << "  \"subsample\": " << jsonSubsample(o, p, r) << ",\n"
      << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
      << "  \"epsilon_used\": " << (eps_used ? "true" : "false") << ",\n"
      << "  \"epsilon_radians\": " << eps_field(eps) << ",\n"

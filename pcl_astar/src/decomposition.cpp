@@ -2018,9 +2018,7 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
     return std::none_of(gs.begin(), gs.end(), [&](std::size_t g) { return guard_used[g] != 0; });
   };
   std::size_t next = 0, budget = opt_.lower_bound_samples;
-  // Candidates are chosen a batch at a time, against the witnesses taken before the batch;
-  // its size is fixed, so that which are queried, and the budget they use, is the same for any
-  // thread count.
+  // Batches of a fixed size: the same candidates queried, the same budget, at any thread count.
   constexpr std::size_t batch = 8;
   std::vector<std::uint32_t> pts;
   std::vector<std::vector<std::uint32_t>> sets;
@@ -2334,6 +2332,38 @@ addGuardsForUnseen(const DiscModel<D>& discs,
   }
 }
 
+/** assignThroughSubsample's arguments, checked (std::invalid_argument). */
+template <int D>
+void
+checkSubsampleArguments(std::size_t ns,
+                        const DecompositionOptions& options,
+                        const std::vector<std::array<double, D>>& guards,
+                        const std::vector<std::vector<std::uint32_t>>& seen_by,
+                        std::size_t m,
+                        const std::vector<std::uint32_t>& nearest,
+                        const std::vector<std::int32_t>* sub_label)
+{
+  options.validate();
+  if (options.visibility != VisibilityModel::Disc || !Geometry<D>::kSupported)
+    throw std::invalid_argument("assignThroughSubsample: disc visibility in 2D or 3D only");
+  if (seen_by.size() != guards.size() || nearest.size() != m)
+    throw std::invalid_argument("assignThroughSubsample: one visible set per guard and one "
+                                "nearest sub point per point are needed");
+  for (const auto& g : guards)
+    for (int j = 0; j < D; ++j)
+      if (!std::isfinite(g[j]))
+        throw std::invalid_argument("assignThroughSubsample: a guard is not finite");
+  for (const auto s : nearest)
+    if (s >= ns && s != kNotLabelled)
+      throw std::invalid_argument("assignThroughSubsample: a nearest index is not of sub");
+  if (sub_label && (sub_label->size() != ns ||
+                    std::any_of(sub_label->begin(), sub_label->end(), [&](std::int32_t l) {
+                      return l < -1 || l >= static_cast<std::int32_t>(guards.size());
+                    })))
+    throw std::invalid_argument("assignThroughSubsample: one label in [-1, guards) per sub "
+                                "point is needed");
+}
+
 template <int D>
 std::vector<std::int32_t>
 assignThroughSubsample(const PointData<D>& sub,
@@ -2348,28 +2378,10 @@ assignThroughSubsample(const PointData<D>& sub,
                        const std::vector<std::int32_t>* sub_label)
 {
   const std::size_t m = points.size;
-  options.validate();
-  if (options.visibility != VisibilityModel::Disc || !Geometry<D>::kSupported)
-    throw std::invalid_argument("assignThroughSubsample: disc visibility in 2D or 3D only");
-  if (seen_by.size() != guards.size() || nearest.size() != m)
-    throw std::invalid_argument("assignThroughSubsample: one visible set per guard and one "
-                                "nearest sub point per point are needed");
-  for (const auto& g : guards)
-    for (int j = 0; j < D; ++j)
-      if (!std::isfinite(g[j]))
-        throw std::invalid_argument("assignThroughSubsample: a guard is not finite");
+  checkSubsampleArguments<D>(sub.size(), options, guards, seen_by, m, nearest, sub_label);
   std::vector<std::int32_t> label(m, -1);
   if constexpr (Geometry<D>::kSupported) {
     const std::size_t ns = sub.size();
-    for (const auto s : nearest)
-      if (s >= ns && s != kNotLabelled)
-        throw std::invalid_argument("assignThroughSubsample: a nearest index is not of sub");
-    if (sub_label && (sub_label->size() != ns ||
-                      std::any_of(sub_label->begin(), sub_label->end(), [&](std::int32_t l) {
-                        return l < -1 || l >= static_cast<std::int32_t>(guards.size());
-                      })))
-      throw std::invalid_argument("assignThroughSubsample: one label in [-1, guards) per sub "
-                                  "point is needed");
     if (m == 0 || ns == 0 || guards.empty())
       return label;
     const int threads = resolveThreads(options.threads);
