@@ -2283,21 +2283,29 @@ addGuardsForUnseen(const DiscModel<D>& discs,
   std::sort(unseen.begin(), unseen.end());
   if (unseen.empty())
     return;
-  // Each guard again, for these points against all of them: a guard may see a point although it
-  // does not see the point's nearest sub point.
-  for (std::size_t g = 0; g < guards.size(); ++g) {
-    q.compute(guards[g].data());
+  const std::size_t first = guards.size();
+  auto at = [&](std::int32_t l) -> const std::array<double, D>& {
+    const auto k = static_cast<std::size_t>(l);
+    return k < first ? guards[k] : added[k - first];
+  };
+  // Guard l, just queried, labels the unseen points it sees and is the closest of to those
+  // labelled so far; a label below \a keep (a guard of the decomposition) is never displaced.
+  auto offer = [&](std::int32_t l, std::int32_t keep) {
     for (const auto& [i, r] : unseen) {
       const float* pi = points.position(i);
       const std::int32_t now = label[i];
-      if (now >= 0 && !(squaredDistance<D>(pi, guards[g]) <
-                        squaredDistance<D>(pi, guards[static_cast<std::size_t>(now)])))
+      if (now >= 0 && (now < keep || !(squaredDistance<D>(pi, at(l)) < squaredDistance<D>(pi, at(now)))))
         continue;
       if (q.seesPoint(pi, points.normal(i), r))
-        label[i] = static_cast<std::int32_t>(g);
+        label[i] = l;
     }
+  };
+  // Each guard again, for these points against all of them: a guard may see a point although it
+  // does not see the point's nearest sub point.
+  for (std::size_t g = 0; g < first; ++g) {
+    q.compute(guards[g].data());
+    offer(static_cast<std::int32_t>(g), 0);
   }
-  const std::size_t first = guards.size();
   for (const auto& [j, radius] : unseen) {
     if (label[j] >= 0)
       continue;
@@ -2317,18 +2325,8 @@ addGuardsForUnseen(const DiscModel<D>& discs,
       if (q.seesPoint(p, n, radius))
         break;
     }
-    const auto g = static_cast<std::int32_t>(first + added.size());
     added.push_back(x);
-    for (const auto& [i, r] : unseen) {
-      const std::int32_t now = label[i];
-      const float* pi = points.position(i);
-      if (now >= 0 && (static_cast<std::size_t>(now) < first ||
-                       !(squaredDistance<D>(pi, x) <
-                         squaredDistance<D>(pi, added[static_cast<std::size_t>(now) - first]))))
-        continue;
-      if (q.seesPoint(pi, points.normal(i), r))
-        label[i] = g;
-    }
+    offer(static_cast<std::int32_t>(first + added.size() - 1), static_cast<std::int32_t>(first));
   }
 }
 
