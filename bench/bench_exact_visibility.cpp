@@ -16,14 +16,18 @@
  *   bench_exact_visibility [--models a.obj,...] [--data DIR] [--views N] [--random N]
  *                          [--dump DIR] [--expand none|limited|full] [--visibility disc|epsilon]
  *                          [--sample N] [--disc-scales s,...] [--touch t] [--occluders back|all]
- *                          [--resolution R] [--refine none|prune|cover|exact]
+ *                          [--resolution R] [--near-front k] [--decomp-near-front k]
+ *                          [--refine none|prune|cover|exact]
  *                          [--start surface|deep|medial]
  * --refine, --start: the decomposition's refinement and starts (defaults: the library's,
  * exact with CBC, and medial).
  * --visibility: the decomposition's model (default disc). --sample N: N points uniform on the
  * triangles (face normals) instead of the vertices. --disc-scales: the disc radius scales whose
  * precision / recall go to stderr (0, the default: from the sampling; the table shows the
- * first). --touch, --occluders, --resolution: the DiscModel settings. With the environment
+ * first). --touch, --occluders, --resolution, --near-front (median radii; 0: back discs only):
+ * the DiscModel settings of the precision / recall columns (the decomposition, whose first
+ * guards are viewpoints, keeps its defaults: the same viewpoints for every setting).
+ * --decomp-near-front: the decomposition's near front reach. With the environment
  * variable PERVIEW set, precision and recall per viewpoint go to stderr too; with FPDIAG set,
  * the misses per viewpoint by viewing angle and, for false positives, by how far in front of
  * the point the mesh blocks it.
@@ -93,6 +97,7 @@ main(int argc, char** argv)
               refine = pcl_astar::core::toString(pcl_astar::core::defaultRefinement()), start = "medial";
   double touch = pcl_astar::core::DiscModel<3>::kDefaultTouch;
   int resolution = 0;
+  double near_front = -1.0, decomp_near_front = -1.0; // the model's default
   std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -120,6 +125,10 @@ main(int argc, char** argv)
       occluders = v;
     else if (a == "--resolution")
       resolution = std::stoi(v);
+    else if (a == "--near-front")
+      near_front = std::stod(v);
+    else if (a == "--decomp-near-front")
+      decomp_near_front = std::stod(v);
     else if (a == "--refine")
       refine = v;
     else if (a == "--start")
@@ -214,6 +223,8 @@ main(int argc, char** argv)
                         : refine == "prune" ? pcl_astar::core::Refinement::Prune
                         : refine == "exact" ? pcl_astar::core::Refinement::Exact
                                             : pcl_astar::core::Refinement::Cover);
+    if (decomp_near_front >= 0.0)
+      astar.setDiscNearFront(decomp_near_front);
     astar.setStart(start == "surface" ? pcl_astar::core::Start::Surface
                    : start == "deep"  ? pcl_astar::core::Start::Deep
                                       : pcl_astar::core::Start::Medial);
@@ -297,6 +308,8 @@ main(int argc, char** argv)
                                                     : pcl_astar::core::DiscOccluders::Back);
       if (resolution > 0)
         discs.back()->setResolution(resolution);
+      if (near_front >= 0.0)
+        discs.back()->setNearFront(near_front);
     }
     std::vector<PR> disc_pr(scales.size());
     std::vector<double> disc_seconds(scales.size(), 0.0);

@@ -10,6 +10,8 @@
  *   bench_refinement [--seeds N] [--variants surface:none,medial:none,medial:prune,medial:cover,medial:exact]
  *                    [--expand none|limited|full] [--pool N] [--models a.obj,b.ply,...]
  *                    [--data DIR] [--threads N]
+ * A variant may end in @k: disc near front reach k median radii (medial:exact@0: back discs
+ * only, as before 2026-12-17).
  */
 #include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/io/mesh_io.h>
@@ -22,6 +24,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,16 +35,27 @@ struct Variant {
   std::string name;
   pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
   pcl_astar::core::Refinement refinement = pcl_astar::core::Refinement::Cover;
+  double near_front = -1.0; ///< "@k": StarDecomposition::setDiscNearFront(k); -1: the default
 };
 
 bool
 parseVariant(const std::string& text, Variant& v)
 {
-  const auto colon = text.find(':');
+  const auto colon = text.find(':'), at = text.find('@');
   if (colon == std::string::npos)
     return false;
-  const std::string s = text.substr(0, colon), r = text.substr(colon + 1);
+  const std::string s = text.substr(0, colon), r = text.substr(colon + 1, at == std::string::npos ? std::string::npos : at - colon - 1);
   v.name = text;
+  if (at != std::string::npos) {
+    try {
+      v.near_front = std::stod(text.substr(at + 1));
+    }
+    catch (const std::exception&) {
+      return false;
+    }
+    if (!(v.near_front >= 0.0))
+      return false;
+  }
   if (s == "surface")
     v.start = pcl_astar::core::Start::Surface;
   else if (s == "deep")
@@ -109,8 +123,8 @@ main(int argc, char** argv)
   for (const auto& t : split(variants)) {
     Variant v;
     if (!parseVariant(t, v)) {
-      std::fprintf(stderr, "a variant is start:refinement (surface|deep|medial : "
-                           "none|prune|cover|exact), got '%s'\n", t.c_str());
+      std::fprintf(stderr, "a variant is start:refinement[@near_front] (surface|deep|medial : "
+                           "none|prune|cover|exact, near front >= 0), got '%s'\n", t.c_str());
       return 1;
     }
     if (v.refinement == pcl_astar::core::Refinement::Exact && !pcl_astar::core::exactCoverAvailable()) {
@@ -158,6 +172,8 @@ main(int argc, char** argv)
         astar.setExpansion(mode);
         astar.setStart(v.start);
         astar.setRefinement(v.refinement);
+        if (v.near_front >= 0.0)
+          astar.setDiscNearFront(v.near_front);
         astar.setPoolSize(pool);
         astar.setSeed(static_cast<std::uint64_t>(s));
         astar.setNumberOfThreads(threads);

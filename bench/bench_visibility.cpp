@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <memory>
 #include <string>
 
@@ -151,15 +152,18 @@ BM_StreamingPass(benchmark::State& state)
  * outside the timing, as the decomposition does. eps_deg is not used (kept so the rows line up
  * with the epsilon queries'). */
 void
-BM_DiscQuery(benchmark::State& state)
+discQuery(benchmark::State& state, bool near_front)
 {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int id = static_cast<int>(state.range(2));
   const Fixture& f = shape(id % 2, n);
-  static std::map<std::pair<int, std::size_t>, std::unique_ptr<DiscModel<3>>> models;
-  auto& model = models[{id % 2, n}];
-  if (!model)
+  static std::map<std::tuple<int, std::size_t, bool>, std::unique_ptr<DiscModel<3>>> models;
+  auto& model = models[{id % 2, n, near_front}];
+  if (!model) {
     model = std::make_unique<DiscModel<3>>(*f.data, nearestNeighbours(*f.data, 8));
+    if (!near_front)
+      model->setNearFront(0.0);
+  }
   DiscVisibilityQuery<3> q(*model);
   const std::vector<std::array<double, 3>> guards = guardsOf(id, f);
   std::size_t visible = 0, k = 0;
@@ -174,6 +178,19 @@ BM_DiscQuery(benchmark::State& state)
                                           benchmark::Counter::kInvert);
   state.counters["visible"] = static_cast<double>(visible) / static_cast<double>(n * guards.size());
   state.counters["resolution"] = model->resolution();
+}
+
+void
+BM_DiscQuery(benchmark::State& state)
+{
+  discQuery(state, true);
+}
+
+/** The same without the near front discs (DiscModel::setNearFront(0)), side by side. */
+void
+BM_DiscQueryBackOnly(benchmark::State& state)
+{
+  discQuery(state, false);
 }
 
 void
@@ -201,6 +218,7 @@ BENCHMARK(BM_FlatScan)->Apply(args);
 BENCHMARK(BM_BoxTree)->Apply(args);
 BENCHMARK(BM_StreamingPass)->Apply(args);
 BENCHMARK(BM_DiscQuery)->Apply(args);
+BENCHMARK(BM_DiscQueryBackOnly)->Apply(args);
 BENCHMARK(BM_BuildTree)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 /** Console output plus a closing table of flat / tree time ratios from this same run. */

@@ -89,6 +89,7 @@ checkVisibleSetsAreTrue(const Samples& s, const DecompositionResult<D>& r, const
   if constexpr (D == 2 || D == 3) {
     DiscModel<D> model(data, nearestNeighbours(data, 8), opt.disc_scale);
     model.setTouch(opt.disc_touch);
+    model.setNearFront(opt.disc_near_front);
     DiscVisibilityQuery<D> q(model);
     for (std::size_t g = 0; g < r.guards.size(); ++g) {
       q.compute(r.guards[g].data());
@@ -404,6 +405,7 @@ TEST(StarDecomposer, RejectsNonsenseOptions)
   bad([](DecompositionOptions& o) { o.disc_scale = -1.0; });
   bad([](DecompositionOptions& o) { o.disc_scale = std::nan(""); });
   bad([](DecompositionOptions& o) { o.disc_touch = -1.0; });
+  bad([](DecompositionOptions& o) { o.disc_near_front = std::nan(""); });
   // Disc visibility on data without its box tree: a clear error, not the weaker model.
   const auto flat = makeData<3>(s, false);
   EXPECT_THROW(StarDecomposer<3>(flat, DecompositionOptions{}), std::invalid_argument);

@@ -272,6 +272,135 @@ TEST(DiscVisibility, AllOccludersNeverSeeMoreThanBackOnly)
   EXPECT_EQ(qb.visibleIndices(), first);
 }
 
+TEST(DiscVisibility, NearFrontDiscsHideWhatIsBehindTheWallNextToTheViewpoint)
+{
+  // Two parallel plates facing up (+z), a viewpoint just under the lower one: no disc is a back
+  // disc, so back discs alone see both plates. The lower plate's discs near the viewpoint hide
+  // the upper plate; the lower plate itself stays visible (its own discs are not in front of it).
+  pcl_astar::test::Samples s;
+  for (const double z : {0.0, 0.3})
+    for (int i = 0; i < 60; ++i)
+      for (int j = 0; j < 60; ++j) {
+        const double p[3] = {i * 0.01, j * 0.01, z}, n[3] = {0.0, 0.0, 1.0};
+        s.add(p, n);
+      }
+  const auto data = makeData<3>(s);
+  const auto nb = nearestNeighbours(data, 8);
+  DiscModel<3> back(data, nb), near(data, nb);
+  back.setNearFront(0.0);
+  near.setNearFront(40.0); // 40 median radii: 0.42, past the far corners of the lower plate
+  DiscVisibilityQuery<3> qb(back), qn(near);
+  const double x[3] = {0.3, 0.3, -0.06}; // far enough that the near discs keep their size
+  EXPECT_EQ(qb.compute(x), s.size());
+  qn.compute(x);
+  std::size_t lower_seen = 0, upper_seen = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    (i < 3600 ? lower_seen : upper_seen) += qn.visibleMask()[i];
+  EXPECT_EQ(lower_seen, 3600u);
+  EXPECT_EQ(upper_seen, 0u);
+}
+
+TEST(DiscVisibility, FrontRadiusIsCutAtAValleyNotAtARidge)
+{
+  // A floor (z = 0) meeting a wall (x = 0.3) at a right angle. Seen from the side of the outward
+  // normals (a valley: floor +z, wall -x) the wall's samples rise above the floor's plane on its
+  // outer side, so the floor's discs next to the wall are cut; with the normals reversed (a
+  // ridge seen from the other side) nothing rises and nothing is cut.
+  for (const double sign : {1.0, -1.0}) {
+    pcl_astar::test::Samples s;
+    for (int i = 0; i < 30; ++i)
+      for (int j = 0; j < 30; ++j) {
+        const double floor_p[3] = {i * 0.01, j * 0.01, 0.0}, floor_n[3] = {0.0, 0.0, sign};
+        s.add(floor_p, floor_n);
+        const double wall_p[3] = {0.3, j * 0.01, 0.01 + i * 0.01}, wall_n[3] = {-sign, 0.0, 0.0};
+        s.add(wall_p, wall_n);
+      }
+    const auto data = makeData<3>(s);
+    const DiscModel<3> model(data, nearestNeighbours(data, 8));
+    std::size_t cut_near_wall = 0, cut_far = 0;
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      const float* p = data.position(i);
+      EXPECT_LE(model.frontRadius(i), model.radius(i));
+      if (p[2] != 0.f || p[1] < 0.05f || p[1] > 0.24f)
+        continue; // floor samples away from the open ends only
+      const bool cut = model.frontRadius(i) < model.radius(i);
+      (p[0] > 0.275f ? cut_near_wall : cut_far) += cut;
+    }
+    if (sign > 0.0)
+      EXPECT_EQ(cut_near_wall, 20u); // the row next to the wall, y from 0.05 to 0.24
+    else
+      EXPECT_EQ(cut_near_wall, 0u);
+    EXPECT_EQ(cut_far, 0u) << "only the floor's row next to the wall rises to a neighbour";
+  }
+}
+
+TEST(DiscVisibility, NearFrontDiscsHideExactlyThePointsTheirDiscsStop)
+{
+  // The near front test is exact: a point is visible with it when it is visible by the back discs
+  // and no front disc within the distance meets its segment more than touch + 2 of its radii in
+  // front of it (brute force over the discs not seen nearly edge-on, each of its front radius, at
+  // most a quarter of its distance).
+  const auto shape = pcl_astar::test::randomBoxUnion(3, 5, 7);
+  const auto s = sampleBoxUnion(shape, 15000, 2);
+  const auto data = makeData<3>(s);
+  const auto nb = nearestNeighbours(data, 8);
+  DiscModel<3> back(data, nb), near(data, nb);
+  back.setNearFront(0.0);
+  const double k = 30.0;
+  near.setNearFront(k);
+  DiscVisibilityQuery<3> qb(back), qn(near);
+  std::size_t hidden_by_near = 0;
+  for (const auto& x : {std::array<double, 3>{0.5, 0.5, 0.5}, std::array<double, 3>{0.2, 0.7, 0.4}}) {
+    qb.compute(x.data());
+    qn.compute(x.data());
+    const double limit = k * near.medianRadius();
+    std::vector<std::size_t> discs;
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      double nu = 0.0, u2 = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const double u = data.position(i)[j] - x[j];
+        nu += data.normal(i)[j] * u;
+        u2 += u * u;
+      }
+      if (nu > DiscModel<3>::kNearFrontMinCos * std::sqrt(u2) && u2 < limit * limit)
+        discs.push_back(i);
+    }
+    ASSERT_FALSE(discs.empty());
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      const std::uint32_t in = data.originalIndex(i);
+      double u[3], len = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        u[j] = data.position(i)[j] - x[j];
+        len += u[j] * u[j];
+      }
+      len = std::sqrt(len);
+      const double front_limit = len - (near.touch() + 2.0) * near.radius(i);
+      bool stopped = false;
+      for (std::size_t d = 0; d < discs.size() && !stopped && front_limit > 0.0; ++d) {
+        const std::size_t o = discs[d];
+        double v[3], nv = 0.0, nw = 0.0, v2 = 0.0;
+        for (int j = 0; j < 3; ++j) {
+          v[j] = data.position(o)[j] - x[j];
+          nv += data.normal(o)[j] * v[j];
+          nw += data.normal(o)[j] * u[j];
+          v2 += v[j] * v[j];
+        }
+        if (!(nw > 0.0))
+          continue;
+        const double lambda = nv / nw, r = std::min<double>(near.frontRadius(o), 0.25 * std::sqrt(v2));
+        double e2 = 0.0;
+        for (int j = 0; j < 3; ++j)
+          e2 += (lambda * u[j] - v[j]) * (lambda * u[j] - v[j]);
+        stopped = lambda * len < front_limit && e2 <= r * r;
+      }
+      const bool expected = qb.visibleMask()[in] && !stopped;
+      EXPECT_EQ(qn.visibleMask()[in] != 0, expected) << "point " << in;
+      hidden_by_near += qb.visibleMask()[in] && stopped;
+    }
+  }
+  EXPECT_GT(hidden_by_near, 0u); // the test would pass with the rule off otherwise
+}
+
 TEST(DiscVisibility, OneQueryOnSeveralThreadsGivesTheSequentialResult)
 {
   // Above 16,384 points a query splits its passes over threads (maps merged by their minimum):
@@ -285,6 +414,7 @@ TEST(DiscVisibility, OneQueryOnSeveralThreadsGivesTheSequentialResult)
   for (const DiscOccluders rule : {DiscOccluders::Back, DiscOccluders::All}) {
     DiscModel<3> model(data, nb);
     model.setOccluders(rule);
+    model.setNearFront(rule == DiscOccluders::Back ? 30.0 : 0.0);
     DiscVisibilityQuery<3> one(model), two(model), three(model);
     two.setThreads(2);
     three.setThreads(3);
@@ -337,6 +467,8 @@ TEST(DiscVisibility, RefusesBadParameters)
   DiscModel<3> model(data, nb);
   EXPECT_THROW(model.setResolution(2), std::invalid_argument);
   EXPECT_THROW(model.setTouch(-1.0), std::invalid_argument);
+  EXPECT_THROW(model.setNearFront(-1.0), std::invalid_argument);
+  EXPECT_THROW(model.setNearFront(std::numeric_limits<double>::infinity()), std::invalid_argument);
   DiscVisibilityQuery<3> q(model);
   const double bad[3] = {0.0, std::numeric_limits<double>::infinity(), 0.0};
   EXPECT_THROW(q.compute(bad), std::invalid_argument);

@@ -340,6 +340,8 @@ TEST(StarDecomposition, NonsenseParametersThrow)
   EXPECT_THROW(a.setLeafSize(0), pcl::PCLException);
   EXPECT_THROW(a.setDimension(4), pcl::PCLException);
   EXPECT_THROW(a.setCandidatePull(1.0), pcl::PCLException);
+  EXPECT_THROW(a.setDiscNearFront(-1.0), pcl::PCLException);
+  EXPECT_THROW(a.setDiscNearFront(std::nan("")), pcl::PCLException);
   EXPECT_THROW(a.setAutomaticEpsilon(pcl_astar::EpsilonRule::Robust, 0.0), pcl::PCLException);
   EXPECT_THROW(a.setRefineSeconds(-1.0), pcl::PCLException);
   EXPECT_THROW(a.setRefineSeconds(std::nan("")), pcl::PCLException);

@@ -108,6 +108,8 @@ DecompositionOptions::validate() const
          std::to_string(disc_scale));
   if (!std::isfinite(disc_touch) || disc_touch < 0.0)
     fail("disc_touch must be finite and >= 0, got " + std::to_string(disc_touch));
+  if (!std::isfinite(disc_near_front) || disc_near_front < 0.0)
+    fail("disc_near_front must be finite and >= 0, got " + std::to_string(disc_near_front));
   if (!std::isfinite(refine_seconds) || refine_seconds < 0.0)
     fail("refine_seconds must be finite and >= 0 (0: no limit), got " +
          std::to_string(refine_seconds));
@@ -733,6 +735,7 @@ buildCoarse(const PointData<D>& data, const DiscModel<D>& full, const Decomposit
     geo.coarse = std::make_unique<DiscModel<D>>(*geo.coarse_data, cnb, full.scale(),
                                                 DiscModel<D>::kDefaultNeighbour);
     geo.coarse->setTouch(opt.disc_touch);
+    geo.coarse->setNearFront(0.0); // scores only: the full model checks every move
   }
   else
     (void)data, (void)full, (void)opt, (void)threads, (void)geo;
@@ -762,6 +765,7 @@ buildGeometry(const PointData<D>& data,
       geo.disc = std::make_unique<DiscModel<D>>(data, nb, opt.disc_scale,
                                                 DiscModel<D>::kDefaultNeighbour);
       geo.disc->setTouch(opt.disc_touch);
+      geo.disc->setNearFront(opt.disc_near_front);
       if (opt.coarse_candidates && opt.expansion != Expansion::None && !opt.epsilon_candidates &&
           data.size() >= kCoarseMinPoints)
         buildCoarse(data, *geo.disc, opt, threads, geo);

@@ -59,6 +59,41 @@ pixelIndex(int R, std::size_t face_pixels, const double* u)
   return static_cast<std::size_t>(f) * face_pixels + index;
 }
 
+/** The pixel box [lo, hi] (per face coordinate) on face f of a cube map of R pixels a side that
+ * the ball of radius r about offset u from the viewpoint may reach; false when it misses the
+ * face. The disc lies in that ball: on a face at distance ua > r along the face's axis, face
+ * coordinate c = u_b / ua moves by at most r sqrt(1 + c^2) / (ua - r). */
+template <int D>
+bool
+pixelBox(int R, const double* u, double r, int f, int* lo, int* hi)
+{
+  const int a = f >> 1;
+  const double ua = ((f & 1) ? -1.0 : 1.0) * u[a];
+  if (ua <= -r)
+    return false; // wholly behind this face
+  // The face sees the cone y_a >= |y_b| (every other axis b): the ball must reach each of its
+  // bounding half-spaces y_a -/+ y_b >= 0.
+  for (int m = 0; m < D - 1; ++m)
+    if (ua - std::abs(u[faceAxis(a, m)]) < -r * M_SQRT2)
+      return false;
+  for (int m = 0; m < D - 1; ++m) {
+    if (ua <= r) { // the ball reaches the face's plane through x: the whole face
+      lo[m] = 0;
+      hi[m] = R - 1;
+      continue;
+    }
+    const double c = u[faceAxis(a, m)] / ua;
+    const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
+    const double c0 = std::max(-1.0, c - h), c1 = std::min(1.0, c + h);
+    if (c0 > c1)
+      return false;
+    // c0 >= -1 and c1 >= c0: both products are >= 0, and truncation is their floor.
+    lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
+    hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
+  }
+  return true;
+}
+
 } // namespace
 
 /** Pass 2's depth test, its maps and rule held in locals: for u = p - x (|u|^2 = u2) of touch
@@ -70,6 +105,41 @@ struct DepthTest {
   int R;
   std::size_t face_pixels;
   double touch;
+  /** The near front discs (null: none): per disc offset (D), normal (D), n.offset, r^2; the
+   * discs of each pixel of a coarse map (near_R a side), entries [start[p], start[p + 1]). */
+  const double* near_disc;
+  const std::uint32_t* near_start;
+  const std::uint32_t* near_entry;
+  int near_R;
+  std::size_t near_face_pixels;
+
+  /** Whether a near front disc meets the segment from the viewpoint to u nearer than \a limit
+   * (|u| = len). */
+  template <int D>
+  bool
+  nearFrontHides(const double* u, double len, double limit) const
+  {
+    const std::size_t pixel = pixelIndex<D>(near_R, near_face_pixels, u);
+    for (std::uint32_t k = near_start[pixel]; k < near_start[pixel + 1]; ++k) {
+      const double* d = near_disc + static_cast<std::size_t>(near_entry[k]) * (2 * D + 2);
+      double nu = 0.0;
+      for (int j = 0; j < D; ++j)
+        nu += d[D + j] * u[j];
+      if (!(nu > 0.0))
+        continue; // the ray meets the disc's plane behind the viewpoint, or never
+      const double lambda = d[2 * D] / nu;
+      if (!(lambda * len < limit))
+        continue;
+      double e2 = 0.0;
+      for (int j = 0; j < D; ++j) {
+        const double e = lambda * u[j] - d[j];
+        e2 += e * e;
+      }
+      if (e2 <= d[2 * D + 1])
+        return true;
+    }
+    return false;
+  }
 
   template <int D>
   bool
@@ -82,10 +152,15 @@ struct DepthTest {
     const double d = std::sqrt(u2) - slack;
     if (!(static_cast<double>(back[pixel]) >= d * d))
       return false;
-    if (front == nullptr)
+    if (front == nullptr && near_disc == nullptr)
       return true;
-    const double df = std::sqrt(u2) - (slack + 2.0 * radius);
-    return df <= 0 || static_cast<double>(front[pixel]) >= df * df;
+    const double len = std::sqrt(u2);
+    const double df = len - (slack + 2.0 * radius);
+    if (df <= 0.0)
+      return true;
+    if (front != nullptr && !(static_cast<double>(front[pixel]) >= df * df))
+      return false;
+    return near_disc == nullptr || !nearFrontHides<D>(u, len, df);
   }
 };
 
@@ -243,6 +318,7 @@ DiscModel<D>::DiscModel(const PointData<D>& data, const Neighbours& nb, double s
   const std::size_t j = std::min(neighbour, nb.count);
   for (std::size_t i = 0; i < n && j > 0; ++i)
     radius_[i] = static_cast<float>(scale * nb.kth(data.originalIndex(i), j));
+  frontRadii(nb);
   init();
 }
 
@@ -265,6 +341,47 @@ DiscModel<D>::scaleFromSampling(const Neighbours& nb)
   const double m = ratio[ratio.size() / 2];
   const double t = std::clamp((m - 0.40) / (0.50 - 0.40), 0.0, 1.0);
   return 1.0 + t * (kDefaultScale - 1.0);
+}
+
+template <int D>
+void
+DiscModel<D>::frontRadii(const Neighbours& nb)
+{
+  // Where the surface bends out of a disc's plane on its outer side (a crease or a valley seen
+  // from outside: two boxes' inner edge, the gap between two fingers), the disc's rim stands
+  // inside the shape, and a ray that passes by the crease inside would be stopped. Measured on
+  // the shared models (bench_exact_visibility --near-front): with whole discs the cubes' recall
+  // fell from 0.972 to 0.949; the disc hits of the points hidden so were all inside the mesh,
+  // 85% of them on the outer third of the disc. So a disc stops, for this test, where it would
+  // pass to the inner side of a neighbour's tangent plane.
+  const std::size_t n = data_.size();
+  front_radius_ = radius_;
+  if (n < 2 || nb.count == 0)
+    return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t in = data_.originalIndex(i);
+    const float* p = data_.position(i);
+    const float* np = data_.normal(i);
+    for (std::size_t k = 0; k < nb.count; ++k) {
+      const std::size_t o = data_.storageIndex(nb.index[in * nb.count + k]);
+      const float* q = data_.position(o);
+      const float* nq = data_.normal(o);
+      // t: how far p lies on the outer side of q's tangent plane; the disc of p meets that
+      // plane t / sin(angle between the planes) from p, and is on its inner side beyond.
+      double t = 0.0, c = 0.0;
+      for (int j = 0; j < D; ++j) {
+        t += nq[j] * (static_cast<double>(p[j]) - q[j]);
+        c += static_cast<double>(np[j]) * nq[j];
+      }
+      const double sin2 = std::max(0.0, 1.0 - c * c);
+      // ... on the side of q (with noisy normals on a flat part the planes meet anywhere)
+      double side = 0.0;
+      for (int j = 0; j < D; ++j)
+        side -= (static_cast<double>(q[j]) - p[j]) * (nq[j] - c * np[j]);
+      if (t >= 0.0 && side > 0.0 && sin2 > kCreaseSin * kCreaseSin)
+        front_radius_[i] = std::min(front_radius_[i], static_cast<float>(t / std::sqrt(sin2)));
+    }
+  }
 }
 
 template <int D>
@@ -330,6 +447,16 @@ DiscModel<D>::setTouch(double factor)
     throw std::invalid_argument("DiscModel: the touch factor must be finite and >= 0, got " +
                                 std::to_string(factor));
   touch_ = factor;
+}
+
+template <int D>
+void
+DiscModel<D>::setNearFront(double median_radii)
+{
+  if (!(median_radii >= 0.0) || !std::isfinite(median_radii))
+    throw std::invalid_argument("DiscModel: the near front distance must be finite and >= 0, got " +
+                                std::to_string(median_radii));
+  near_front_ = median_radii;
 }
 
 template <int D>
@@ -416,35 +543,7 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
     u2 += u[j] * u[j];
   const double r = std::min<double>(model_.radius(i), 0.25 * std::sqrt(u2));
   const float* n = model_.data().normal(i);
-  // The disc lies in the ball of radius r about its centre: on a face at distance ua > r along
-  // the face's axis, face coordinate c = u_b / ua moves by at most r sqrt(1 + c^2) / (ua - r).
-  auto range = [&](int f, int* lo, int* hi) {
-    const int a = f >> 1;
-    const double ua = ((f & 1) ? -1.0 : 1.0) * u[a];
-    if (ua <= -r)
-      return false; // wholly behind this face
-    // The face sees the cone y_a >= |y_b| (every other axis b): the ball must reach each of its
-    // bounding half-spaces y_a -/+ y_b >= 0.
-    for (int m = 0; m < F; ++m)
-      if (ua - std::abs(u[faceAxis(a, m)]) < -r * M_SQRT2)
-        return false;
-    for (int m = 0; m < F; ++m) {
-      if (ua <= r) { // the ball reaches the face's plane through x: the whole face
-        lo[m] = 0;
-        hi[m] = R - 1;
-        continue;
-      }
-      const double c = u[faceAxis(a, m)] / ua;
-      const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
-      const double c0 = std::max(-1.0, c - h), c1 = std::min(1.0, c + h);
-      if (c0 > c1)
-        return false;
-      // c0 >= -1 and c1 >= c0: both products are >= 0, and truncation is their floor.
-      lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
-      hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
-    }
-    return true;
-  };
+  auto range = [&](int f, int* lo, int* hi) { return pixelBox<D>(R, u, r, f, lo, hi); };
   int a = 0;
   for (int j = 1; j < D; ++j)
     if (std::abs(u[j]) > std::abs(u[a]))
@@ -524,11 +623,13 @@ DiscVisibilityQuery<D>::setThreads(int threads)
 
 template <int D>
 void
-DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near)
+DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near, std::vector<std::uint32_t>* near_front)
 {
   // Pass 1 over points [b, e): the back discs (and with DiscOccluders::All the others, into
-  // their own map).
+  // their own map); the front discs near the viewpoint listed in near_front (when not null).
   const PointData<D>& data = model_.data();
+  const double near_limit = model_.nearFront() * model_.medianRadius();
+  const double near_limit2 = near_limit * near_limit;
   double u[D];
   for (std::size_t i = b; i < e; ++i) {
     const float* p = data.position(i);
@@ -545,8 +646,12 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
     }
     if (nu < 0.0 && u2 > 0.0)
       rasterise(back, i, u, nu);
-    else if (front != nullptr && nu > 0.0)
-      rasterise(*front, i, u, nu);
+    else if (nu > 0.0) {
+      if (front != nullptr)
+        rasterise(*front, i, u, nu);
+      if (near_front != nullptr && u2 < near_limit2)
+        near_front->push_back(static_cast<std::uint32_t>(i));
+    }
   }
 }
 
@@ -592,8 +697,11 @@ DepthTest
 DiscVisibilityQuery<D>::depthTest() const
 {
   // (The front map, when there is one, has the back map's resolution.)
+  const bool near = !near_.start.empty();
   return {back_.depth2.data(), front_.depth2.empty() ? nullptr : front_.depth2.data(),
-          back_.resolution, back_.face_pixels, model_.touch()};
+          back_.resolution, back_.face_pixels, model_.touch(),
+          near ? near_.disc.data() : nullptr, near ? near_.start.data() : nullptr,
+          near ? near_.entry.data() : nullptr, near_.resolution, near_.face_pixels};
 }
 
 template <int D>
@@ -619,6 +727,99 @@ DiscVisibilityQuery<D>::seesPoint(const float* p, const float* n, double radius)
 }
 
 template <int D>
+void
+DiscVisibilityQuery<D>::binNearFront()
+{
+  // The near front discs are few (those within nearFront() median radii): each is listed in
+  // every pixel of a coarse map that its ball may reach, so that pass 2 tests a point's ray only
+  // against the discs of its pixel.
+  NearFront& nf = near_;
+  for (const auto& part : extra_near_)
+    nf.found.insert(nf.found.end(), part.begin(), part.end());
+  // A median disc at the reach (k median radii) spans 2 / k radians, a pixel of a face of R
+  // pixels pi / (2 R): pixels that wide hold about one such disc each.
+  nf.resolution = static_cast<int>(std::clamp(std::ceil(M_PI / 4.0 * model_.nearFront()), 4.0, 256.0));
+  nf.face_pixels = 1;
+  for (int m = 0; m < F; ++m)
+    nf.face_pixels *= static_cast<std::size_t>(nf.resolution);
+  const std::size_t pixels = 2 * D * nf.face_pixels;
+  nf.start.assign(pixels + 1, 0);
+  nf.disc.resize(nf.found.size() * (2 * D + 2));
+  std::vector<std::uint64_t>& pairs = nf.pairs; // (pixel << 32) | disc, in disc order
+  pairs.clear();
+  const int R = nf.resolution;
+  std::size_t kept = 0;
+  for (const std::uint32_t i : nf.found) {
+    const float* p = model_.data().position(i);
+    const float* n = model_.data().normal(i);
+    double* d = nf.disc.data() + kept * (2 * D + 2);
+    double nv = 0.0, v2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      d[j] = static_cast<double>(p[j]) - x_[j];
+      d[D + j] = n[j];
+      nv += n[j] * d[j];
+      v2 += d[j] * d[j];
+    }
+    // shrunk near the viewpoint as in rasterise()
+    const double r = std::min<double>(model_.frontRadius(i), 0.25 * std::sqrt(v2));
+    if (!(r > 0.0))
+      continue; // cut away at a crease
+    if (nv < DiscModel<D>::kNearFrontMinCos * std::sqrt(v2))
+      continue; // seen nearly edge-on: many pile up in the pixels of a wall's horizon
+    d[2 * D] = nv;
+    d[2 * D + 1] = r * r;
+    const std::uint64_t disc = kept++;
+    // (a hair wider than the ball: a ray on a pixel's edge may be filed in either pixel)
+    const double reach = r * (1.0 + 1e-9) + 1e-12;
+    int a = 0;
+    for (int j = 1; j < D; ++j)
+      if (std::abs(d[j]) > std::abs(d[a]))
+        a = j;
+    const int own = 2 * a + (d[a] < 0.0 ? 1 : 0);
+    int lo[F], hi[F];
+    for (int f = 0; f < 2 * D; ++f) {
+      const int face = f == 0 ? own : (f == own ? 0 : f);
+      if (!pixelBox<D>(R, d, reach, face, lo, hi))
+        continue;
+      int idx[F];
+      std::copy(lo, lo + F, idx);
+      for (;;) {
+        std::size_t pixel = 0, stride = 1;
+        for (int m = 0; m < F; ++m) {
+          pixel += static_cast<std::size_t>(idx[m]) * stride;
+          stride *= static_cast<std::size_t>(R);
+        }
+        pairs.push_back((static_cast<std::uint64_t>(static_cast<std::size_t>(face) * nf.face_pixels + pixel) << 32) | disc);
+        int m = 0;
+        while (m < F && idx[m] == hi[m]) {
+          idx[m] = lo[m];
+          ++m;
+        }
+        if (m == F)
+          break;
+        ++idx[m];
+      }
+      // The ball wholly within its own face's cone reaches no other face.
+      if (face == own) {
+        bool inside = std::abs(d[a]) > reach;
+        for (int m = 0; m < F && inside; ++m)
+          inside = std::abs(d[a]) - std::abs(d[faceAxis(a, m)]) > reach * M_SQRT2;
+        if (inside)
+          break;
+      }
+    }
+  }
+  for (const std::uint64_t e : pairs)
+    ++nf.start[(e >> 32) + 1];
+  for (std::size_t px = 0; px < pixels; ++px)
+    nf.start[px + 1] += nf.start[px];
+  nf.entry.resize(pairs.size());
+  nf.fill.assign(nf.start.begin(), nf.start.end() - 1);
+  for (const std::uint64_t e : pairs)
+    nf.entry[nf.fill[e >> 32]++] = static_cast<std::uint32_t>(e);
+}
+
+template <int D>
 std::size_t
 DiscVisibilityQuery<D>::compute(const double* x)
 {
@@ -634,10 +835,16 @@ DiscVisibilityQuery<D>::compute(const double* x)
   else
     front_.depth2.clear();
   visible_.assign(n, 0);
+  const bool near_front = model_.nearFront() > 0.0 && model_.medianRadius() > 0.0;
+  near_.found.clear();
+  near_.start.clear();
   const int t = n >= kParallelPoints ? threads_ : 1;
   if (t <= 1) {
     Nearest near;
-    rasteriseRange(0, n, back_, all ? &front_ : nullptr, near);
+    rasteriseRange(0, n, back_, all ? &front_ : nullptr, near, near_front ? &near_.found : nullptr);
+    extra_near_.clear();
+    if (near_front)
+      binNearFront();
     nearest_d2_ = near.d2;
     nearest_back_ = near.back;
     num_visible_ = testRange(0, n);
@@ -649,6 +856,7 @@ DiscVisibilityQuery<D>::compute(const double* x)
   // result is the sequential one.
   extra_back_.resize(static_cast<std::size_t>(t - 1));
   extra_front_.resize(all ? static_cast<std::size_t>(t - 1) : 0);
+  extra_near_.resize(near_front ? static_cast<std::size_t>(t - 1) : 0);
   std::vector<Nearest> near(static_cast<std::size_t>(t));
   std::size_t visible = 0;
   const std::size_t pixels = back_.depth2.size();
@@ -663,7 +871,12 @@ DiscVisibilityQuery<D>::compute(const double* x)
     const std::size_t e = n * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(got);
     Map* back = &back_;
     Map* front = all ? &front_ : nullptr;
+    std::vector<std::uint32_t>* found = near_front ? &near_.found : nullptr;
     if (k > 0) {
+      if (near_front) {
+        found = &extra_near_[static_cast<std::size_t>(k - 1)];
+        found->clear();
+      }
       back = &extra_back_[static_cast<std::size_t>(k - 1)];
       back->reset(model_.resolution());
       if (all) {
@@ -671,8 +884,10 @@ DiscVisibilityQuery<D>::compute(const double* x)
         front->reset(model_.resolution());
       }
     }
-    rasteriseRange(b, e, *back, front, near[static_cast<std::size_t>(k)]);
+    rasteriseRange(b, e, *back, front, near[static_cast<std::size_t>(k)], found);
 #pragma omp barrier
+    if (k == 0 && near_front)
+      binNearFront(); // while the others merge
     const std::size_t p0 = pixels * static_cast<std::size_t>(k) / static_cast<std::size_t>(got);
     const std::size_t p1 = pixels * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(got);
     for (int o = 0; o + 1 < got; ++o) {

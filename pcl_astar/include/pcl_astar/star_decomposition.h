@@ -297,6 +297,19 @@ public:
   {
     return params_.visibility;
   }
+  /** \brief With disc visibility, front discs within this many median radii of a viewpoint
+   * hide the points behind them too (pcl_astar::core::DiscModel::setNearFront; default 0: the
+   * back discs only; 60 is the visibility filter's default, see
+   * pcl_astar::core::DecompositionOptions::disc_near_front for why not here yet).
+   * \throws pcl::PCLException for a negative or non-finite value */
+  void
+  setDiscNearFront(double median_radii);
+  /** The reach of the near front discs, in median radii. */
+  double
+  getDiscNearFront() const
+  {
+    return params_.disc_near_front;
+  }
   /** \brief With disc visibility, score expansion candidates by epsilon-visibility and keep a
    * move only if discs confirm it (default off; about half the time, more coherent components,
    * less truly seen worst components: pcl_astar::core::DecompositionOptions::epsilon_candidates). */
@@ -596,6 +609,7 @@ private:
     std::size_t coherence_sweeps = 8;
     bool epsilon_candidates = false;
     bool coarse_candidates = true;
+    double disc_near_front = 0.0;
     pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
     pcl_astar::core::Refinement refinement = pcl_astar::core::defaultRefinement();
     std::size_t pool_size = 0;

@@ -98,6 +98,14 @@ struct DecompositionOptions {
   double disc_scale = 0.0;
   /** A disc within this many radii in front of a point does not hide it, >= 0. */
   double disc_touch = DiscModel<3>::kDefaultTouch;
+  /** Front discs within this many median radii of a viewpoint hide too (DiscModel::setNearFront),
+   * >= 0; 0 (the default here): the back discs only. Measured (docs/benchmarks.md, 2026-12-17):
+   * at DiscModel::kDefaultNearFront the decomposition took 5 to 35% longer, placed more guards on
+   * the cubes and venus (4.0 against 3.3, 2.7 against 2.0 over 3 seeds) and fewer on the
+   * armadillo (27.7 against 29.7), and left one skull guard too near the surface for the inside
+   * test to decide; so it is not yet the decomposition's default. The expansion candidates'
+   * coarse scores never use it. */
+  double disc_near_front = 0.0;
   /** With disc visibility: score expansion candidates by epsilon-visibility (several times
    * cheaper), then keep a move only if, under discs, the guard still sees its seed and at least
    * as much as from its start. Coverage and assignment stay on discs. Off by default: on the

@@ -47,6 +47,15 @@ public:
   static constexpr std::size_t kDefaultNeighbour = 6;
   /** Default touch factor: discs within this many own radii of a target do not hide it. */
   static constexpr double kDefaultTouch = 0.5;
+  /** Default reach of the near front occluders, in median radii (setNearFront). */
+  static constexpr double kDefaultNearFront = 60.0;
+  /** Neighbours' tangent planes at a smaller angle than this sine to a disc's (10 degrees) do
+   * not cut its front radius (frontRadius). */
+  static constexpr double kCreaseSin = 0.17;
+  /** Near front discs seen more nearly edge-on than this cosine (78.5 degrees from their normal)
+   * do not hide: they pile up in the pixels along a wall's horizon, and hid almost nothing the
+   * others do not (bench_exact_visibility, docs/benchmarks.md). */
+  static constexpr double kNearFrontMinCos = 0.2;
 
   /** \brief Radii from the data: scale times the distance to the neighbour-th nearest point
    * (from \a nb, which must list at least that many, or all other points). Scale 0 (the
@@ -86,6 +95,16 @@ public:
   radius(std::size_t i) const
   {
     return radius_[i];
+  }
+  /** \brief Radius of the point at storage position i as a near front occluder (nearFront()):
+   * its radius, cut where the disc would pass to the inner side of a neighbour's tangent plane
+   * (one at a sine of at least kCreaseSin to its own, meeting it on the neighbour's side): at a
+   * crease or in a valley seen from outside the disc's rim would stand inside the shape. With
+   * radii given: the radius. */
+  float
+  frontRadius(std::size_t i) const
+  {
+    return front_radius_.empty() ? radius_[i] : front_radius_[i];
   }
   /** The radii, in storage order (size() of them). */
   const float*
@@ -130,31 +149,52 @@ public:
   {
     occluders_ = o;
   }
+  /** \brief Front discs within this many median radii of the viewpoint (default
+   * kDefaultNearFront; 0: none) hide the points more than touch() + 2 of their own radii behind
+   * them, besides the back discs: a ray from a viewpoint near the surface (a guard in a leg or
+   * a finger) that leaves through the wall next to it is stopped there. Each such disc has its
+   * frontRadius(), is tested exactly, ray against disc, not rasterised, and is left out when
+   * seen more nearly edge-on than kNearFrontMinCos. */
+  double
+  nearFront() const
+  {
+    return near_front_;
+  }
+  /** \throws std::invalid_argument for a negative or non-finite distance */
+  void
+  setNearFront(double median_radii);
 
 private:
   void
   init();
+  /** front_radius_ from the neighbours (frontRadius). */
+  void
+  frontRadii(const Neighbours& nb);
 
   const PointData<D>& data_;
   std::vector<float> radius_; ///< storage order
+  std::vector<float> front_radius_; ///< storage order; empty: the radii
   double median_radius_ = 0.0;
   double scale_ = 0.0;
   int resolution_ = 64;
   double touch_ = kDefaultTouch;
   DiscOccluders occluders_ = DiscOccluders::Back;
+  double near_front_ = kDefaultNearFront;
 };
 
 /** \brief Disc visibility from a viewpoint: p is visible from x when p is not a back point of x
  * (its normal faces away from x, as in Lien 2007, Definition 3.4) and the segment from x to p
- * crosses no back disc more than touch() * r_p in front of p (DiscOccluders::All: nor any
- * other disc more than (touch() + 2) * r_p in front of it).
+ * crosses no back disc more than touch() * r_p in front of p, nor a front disc within
+ * DiscModel::nearFront() median radii of x more than (touch() + 2) * r_p in front of it
+ * (DiscOccluders::All: nor any other disc, rasterised).
  *
  * This is epsilon-visibility (Definition 3.7) with the epsilon-view buckets replaced by
  * the exact footprints of the back samples' discs: a coarsely sampled far wall still hides
  * what is behind it, and a near back point hides only what its disc covers. One query is two
  * passes over the points: the back discs are rasterised into a cube map (pixel centres cast
  * against each disc's plane, the nearest kept; a disc that covers no pixel centre marks the
- * pixel of its centre), then each other point is tested against the depth of its pixel.
+ * pixel of its centre), then each other point is tested against the depth of its pixel, and
+ * its ray against the few front discs near x listed in its pixel of a coarse map.
  *
  * One object per thread; the DiscModel must outlive it. The result is the same on every
  * platform and for any thread count (setThreads).
@@ -253,6 +293,21 @@ private:
   bool
   rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, const float* n, double nu, double r2);
 
+  /** The front discs near the viewpoint (DiscModel::nearFront()), binned by the pixels of a
+   * coarse cube map their footprints may reach, for an exact ray-disc test in pass 2. */
+  struct NearFront {
+    int resolution = 0;
+    std::size_t face_pixels = 0;
+    std::vector<std::uint32_t> found;  ///< storage positions found by pass 1
+    std::vector<double> disc;          ///< per disc: offset from x (D), normal (D), n.offset, r^2
+    std::vector<std::uint32_t> start;  ///< per pixel: first entry (one more at the end)
+    std::vector<std::uint32_t> entry;  ///< disc numbers, by pixel
+    std::vector<std::uint64_t> pairs;  ///< scratch: (pixel << 32) | disc
+    std::vector<std::uint32_t> fill;   ///< scratch: next entry per pixel
+  };
+  /** Bin the discs of near_.found (and the other threads' finds) on the coarse map. */
+  void
+  binNearFront();
   /** The sample nearest to the viewpoint among some points: squared distance, back point. */
   struct Nearest {
     double d2 = std::numeric_limits<double>::infinity();
@@ -260,7 +315,7 @@ private:
   };
   /** Pass 1 over storage positions [b, e) into \a back (and \a front, when not null). */
   void
-  rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near);
+  rasteriseRange(std::size_t b, std::size_t e, Map& back, Map* front, Nearest& near, std::vector<std::uint32_t>* near_front);
   /** The depth test of pass 2 for u = p - x (nu = n.u >= 0), of touch radius \a radius. */
   bool
   seen(const double* u, double u2, double radius) const;
@@ -278,6 +333,8 @@ private:
   int threads_ = 1;
   Map back_;  ///< the back discs
   Map front_; ///< the other discs
+  NearFront near_;
+  std::vector<std::vector<std::uint32_t>> extra_near_; ///< the other threads' near front discs
   std::vector<Map> extra_back_, extra_front_; ///< the other threads' maps of one query
   std::vector<std::uint8_t> visible_;
   std::size_t num_visible_ = 0;

@@ -148,6 +148,16 @@ pcl::StarDecomposition<PointT, NormalT>::setCandidatePull(double pull)
 
 template <typename PointT, typename NormalT>
 void
+pcl::StarDecomposition<PointT, NormalT>::setDiscNearFront(double median_radii)
+{
+  if (!std::isfinite(median_radii) || median_radii < 0.0)
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setDiscNearFront] the reach "
+                                           "must be finite and >= 0, got " << median_radii);
+  params_.disc_near_front = median_radii;
+}
+
+template <typename PointT, typename NormalT>
+void
 pcl::StarDecomposition<PointT, NormalT>::clearOutputs()
 {
   estimate_ = pcl_astar::EpsilonEstimate{};
@@ -181,6 +191,7 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.coherence_sweeps = params_.coherence_sweeps;
   opt.epsilon_candidates = params_.epsilon_candidates;
   opt.coarse_candidates = params_.coarse_candidates;
+  opt.disc_near_front = params_.disc_near_front;
   opt.start = params_.start;
   opt.refinement = params_.refinement;
   opt.pool_size = params_.pool_size;
