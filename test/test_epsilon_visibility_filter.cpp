@@ -252,6 +252,8 @@ TEST(DiscVisibilityFilter, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContr
   vis.filter(hidden);
   EXPECT_EQ(hidden.size() + kept.size(), cloud->size());
   EXPECT_THROW(vis.setDiscScale(-1.0), pcl::PCLException);
+  EXPECT_THROW(vis.setDiscNearFront(-1.0), pcl::PCLException);
+  EXPECT_THROW(vis.setDiscNearFront(std::numeric_limits<double>::infinity()), pcl::PCLException);
   EXPECT_THROW(vis.setDiscScale(std::nan("")), pcl::PCLException);
   // The epsilon filter can use discs too, and says which model it uses.
   pcl::EpsilonVisibility<pcl::PointNormal> eps;

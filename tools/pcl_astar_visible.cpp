@@ -43,6 +43,9 @@ printHelp(const char* prog)
              "                                   visibility), or the paper's epsilon-visibility\n");
   print_info("                     -disc-scale s = disc radius over the 6th-neighbour distance,\n"
              "                                   > 0 (default: from the sampling, 0.75 to 1)\n");
+  print_info("                     -near-front k = front discs within k median radii of the\n"
+             "                                   viewpoint hide too, >= 0 (default: 60; 0: back\n"
+             "                                   discs only)\n");
   print_info("                     -epsilon d  = bucket size in degrees, in (0, 90], with -model\n"
              "                                   epsilon, which it implies (default: estimated from\n"
              "                                   the sampling density, as pcl_astar_decomp does)\n");
@@ -65,6 +68,7 @@ struct Options {
   double eps_deg = NAN; ///< NAN: estimated from the data
   std::string model = "disc";
   double disc_scale = 0.0; ///< 0: from the sampling
+  double near_front = pcl_astar::core::DiscModel<3>::kDefaultNearFront;
   int leaf = 16;
   bool negative = false, flat = true;
 };
@@ -72,7 +76,7 @@ struct Options {
 bool
 parseSearch(int argc, char** argv, Options& o);
 
-/** -model, -disc-scale, -epsilon, then parseSearch. */
+/** -model, -disc-scale, -near-front, -epsilon, then parseSearch. */
 bool
 parseNumbers(int argc, char** argv, Options& o)
 {
@@ -90,6 +94,16 @@ parseNumbers(int argc, char** argv, Options& o)
       (parse_argument(argc, argv, "-disc-scale", o.disc_scale) < 0 ||
        !std::isfinite(o.disc_scale) || !(o.disc_scale > 0.0))) {
     print_error("-disc-scale needs a positive number.\n");
+    return false;
+  }
+  if (find_argument(argc, argv, "-near-front") >= 0 &&
+      (parse_argument(argc, argv, "-near-front", o.near_front) < 0 ||
+       !std::isfinite(o.near_front) || !(o.near_front >= 0.0))) {
+    print_error("-near-front needs a number >= 0 (median radii).\n");
+    return false;
+  }
+  if (o.model == "epsilon" && find_argument(argc, argv, "-near-front") >= 0) {
+    print_error("-near-front applies to -model disc only.\n");
     return false;
   }
   if (o.model == "disc" && find_argument(argc, argv, "-epsilon") >= 0) {
@@ -146,7 +160,7 @@ bool
 parseOptions(int argc, char** argv, Options& o)
 {
   std::vector<std::string> files;
-  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf", "-model", "-disc-scale"},
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf", "-model", "-disc-scale", "-near-front"},
                                         {"-negative", "-flat", "-tree"}, files))
     return false;
   if (files.size() != 2) {
@@ -252,6 +266,7 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
     if (o.model == "disc") {
       vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
       vis.setDiscScale(o.disc_scale);
+      vis.setDiscNearFront(o.near_front);
       print_highlight("Computing disc visibility from (%g, %g, %g), disc radius %s ", o.vx, o.vy,
                       o.vz, o.disc_scale > 0.0 ? (std::to_string(o.disc_scale) + " x d6").c_str()
                                                : "from the sampling");

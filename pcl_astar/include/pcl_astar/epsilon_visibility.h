@@ -153,6 +153,18 @@ public:
   {
     return disc_scale_;
   }
+  /** \brief Front discs within this many median radii of the viewpoint hide the points behind
+   * them too (default pcl_astar::core::DiscModel::kDefaultNearFront, 60; 0: the back discs only,
+   * as before 2026-12-17; pcl_astar::core::DiscModel::setNearFront).
+   * \throws pcl::PCLException when negative or not finite */
+  void
+  setDiscNearFront(double median_radii);
+  /** The reach of the near front discs, in median radii. */
+  double
+  getDiscNearFront() const
+  {
+    return disc_near_front_;
+  }
 
   /** Points of the last call skipped for a non-finite position or a bad normal. */
   std::size_t
@@ -191,6 +203,7 @@ private:
   float viewpoint_[3] = {0.f, 0.f, 0.f};
   pcl_astar::core::VisibilityModel model_ = pcl_astar::core::VisibilityModel::Epsilon;
   double disc_scale_ = 0.0;
+  double disc_near_front_ = pcl_astar::core::DiscModel<3>::kDefaultNearFront;
   double epsilon_ = 2.0 * M_PI / 180.0;
   bool use_box_tree_ = false;
   std::size_t leaf_size_ = 16;

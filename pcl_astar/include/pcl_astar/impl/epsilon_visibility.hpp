@@ -64,6 +64,17 @@ pcl::EpsilonVisibility<PointT, NormalT>::setDiscScale(double scale)
 
 template <typename PointT, typename NormalT>
 void
+pcl::EpsilonVisibility<PointT, NormalT>::setDiscNearFront(double median_radii)
+{
+  if (!std::isfinite(median_radii) || median_radii < 0.0)
+    PCL_THROW_EXCEPTION(pcl::PCLException,
+                        "[pcl::" << filter_name_ << "::setDiscNearFront] the near front reach must "
+                        "be finite and >= 0, got " << median_radii);
+  disc_near_front_ = median_radii;
+}
+
+template <typename PointT, typename NormalT>
+void
 pcl::EpsilonVisibility<PointT, NormalT>::visibleMask(const std::vector<float>& positions,
                                                      const std::vector<float>& normals,
                                                      std::size_t n,
@@ -72,8 +83,8 @@ pcl::EpsilonVisibility<PointT, NormalT>::visibleMask(const std::vector<float>& p
   const double x[3] = {viewpoint_[0], viewpoint_[1], viewpoint_[2]};
   if (model_ == pcl_astar::core::VisibilityModel::Disc) {
     pcl_astar::core::PointData<3> data(positions.data(), normals.data(), n, true, leaf_size_);
-    const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8),
-                                              disc_scale_);
+    pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8), disc_scale_);
+    discs.setNearFront(disc_near_front_);
     pcl_astar::core::DiscVisibilityQuery<3> query(discs);
     query.compute(x);
     mask = query.visibleMask();
