@@ -350,9 +350,9 @@ DiscModel<D>::frontRadii(const Neighbours& nb)
   // Where the surface bends out of a disc's plane on its outer side (a crease or a valley seen
   // from outside: two boxes' inner edge, the gap between two fingers), the disc's rim stands
   // inside the shape, and a ray that passes by the crease inside would be stopped. Measured on
-  // the shared models (bench_exact_visibility --near-front): with whole discs the cubes' recall
-  // fell from 0.972 to 0.949; the disc hits of the points hidden so were all inside the mesh,
-  // 85% of them on the outer third of the disc. So a disc stops, for this test, where it would
+  // the shared models (bench_exact_visibility --near-front): with discs at 0.7 of their radius the
+  // cubes' recall fell from 0.972 to 0.949; the armadillo's disc hits of the points hidden so
+  // were all inside the mesh, 85% of them on the outer third of the disc. So a disc stops, for this test, where it would
   // pass to the inner side of a neighbour's tangent plane.
   const std::size_t n = data_.size();
   front_radius_ = radius_;
