@@ -439,24 +439,30 @@ DiscModel<D>::setResolution(int pixels)
   resolution_ = pixels;
 }
 
+namespace {
+/** \a value when finite and >= 0; else std::invalid_argument naming \a what. */
+double
+finiteNonNegative(double value, const char* what)
+{
+  if (!(value >= 0.0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string("DiscModel: the ") + what + " must be finite and >= 0, got " +
+                                std::to_string(value));
+  return value;
+}
+} // namespace
+
 template <int D>
 void
 DiscModel<D>::setTouch(double factor)
 {
-  if (!(factor >= 0.0) || !std::isfinite(factor))
-    throw std::invalid_argument("DiscModel: the touch factor must be finite and >= 0, got " +
-                                std::to_string(factor));
-  touch_ = factor;
+  touch_ = finiteNonNegative(factor, "touch factor");
 }
 
 template <int D>
 void
 DiscModel<D>::setNearFront(double median_radii)
 {
-  if (!(median_radii >= 0.0) || !std::isfinite(median_radii))
-    throw std::invalid_argument("DiscModel: the near front distance must be finite and >= 0, got " +
-                                std::to_string(median_radii));
-  near_front_ = median_radii;
+  near_front_ = finiteNonNegative(median_radii, "near front distance");
 }
 
 template <int D>
