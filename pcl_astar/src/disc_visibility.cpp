@@ -94,6 +94,79 @@ pixelBox(int R, const double* u, double r, int f, int* lo, int* hi)
   return true;
 }
 
+/** Calls fn(pixel) for each pixel of the box [lo, hi] (per face coordinate) of a face R pixels
+ * a side; pixel: the index within the face. */
+template <int F, typename Fn>
+void
+forEachPixel(int R, const int* lo, const int* hi, Fn&& fn)
+{
+  int idx[F];
+  std::copy(lo, lo + F, idx);
+  for (;;) {
+    std::size_t pixel = 0, stride = 1;
+    for (int m = 0; m < F; ++m) {
+      pixel += static_cast<std::size_t>(idx[m]) * stride;
+      stride *= static_cast<std::size_t>(R);
+    }
+    fn(pixel);
+    int m = 0;
+    while (m < F && idx[m] == hi[m]) {
+      idx[m] = lo[m];
+      ++m;
+    }
+    if (m == F)
+      break;
+    ++idx[m];
+  }
+}
+
+/** Files disc number \a disc (offset d from the viewpoint, its ball of radius \a reach) as
+ * (pixel << 32) | disc in \a pairs for every pixel of a cube map of R pixels a side, face_pixels
+ * a face, that the ball may reach. */
+template <int D>
+void
+fileBall(int R, std::size_t face_pixels, const double* d, double reach, std::uint64_t disc, std::vector<std::uint64_t>& pairs)
+{
+  int a = 0;
+  for (int j = 1; j < D; ++j)
+    if (std::abs(d[j]) > std::abs(d[a]))
+      a = j;
+  const int own = 2 * a + (d[a] < 0.0 ? 1 : 0);
+  int lo[D - 1], hi[D - 1];
+  for (int f = 0; f < 2 * D; ++f) {
+    const int face = f == 0 ? own : (f == own ? 0 : f); // its own face first
+    if (!pixelBox<D>(R, d, reach, face, lo, hi))
+      continue;
+    const std::uint64_t first = static_cast<std::uint64_t>(face) * face_pixels;
+    forEachPixel<D - 1>(R, lo, hi, [&](std::size_t pixel) { pairs.push_back(((first + pixel) << 32) | disc); });
+    // The ball wholly within its own face's cone reaches no other face.
+    if (face == own) {
+      bool inside = std::abs(d[a]) > reach;
+      for (int m = 0; m < D - 1 && inside; ++m)
+        inside = std::abs(d[a]) - std::abs(d[faceAxis(a, m)]) > reach * M_SQRT2;
+      if (inside)
+        return;
+    }
+  }
+}
+
+/** Counting sort of \a pairs ((pixel << 32) | disc) by pixel: the discs of pixel p are
+ * entry[start[p] .. start[p + 1]), in their order in pairs. */
+inline void
+binByPixel(const std::vector<std::uint64_t>& pairs, std::size_t pixels, std::vector<std::uint32_t>& start,
+           std::vector<std::uint32_t>& entry, std::vector<std::uint32_t>& fill)
+{
+  start.assign(pixels + 1, 0);
+  for (const std::uint64_t e : pairs)
+    ++start[(e >> 32) + 1];
+  for (std::size_t px = 0; px < pixels; ++px)
+    start[px + 1] += start[px];
+  entry.resize(pairs.size());
+  fill.assign(start.begin(), start.end() - 1);
+  for (const std::uint64_t e : pairs)
+    entry[fill[e >> 32]++] = static_cast<std::uint32_t>(e);
+}
+
 } // namespace
 
 /** Pass 2's depth test, its maps and rule held in locals: for u = p - x (|u|^2 = u2) of touch
@@ -598,26 +671,8 @@ DiscVisibilityQuery<D>::markBetweenCentres(Map& map, int face, const int* lo, co
     count *= static_cast<std::size_t>(hi[m] - lo[m] + 1);
   if (count > 4)
     return;
-  int idx[F];
-  for (int m = 0; m < F; ++m)
-    idx[m] = lo[m];
   float* pixels = map.depth2.data() + static_cast<std::size_t>(face) * map.face_pixels;
-  for (;;) {
-    std::size_t pixel = 0, stride = 1;
-    for (int m = 0; m < F; ++m) {
-      pixel += static_cast<std::size_t>(idx[m]) * stride;
-      stride *= static_cast<std::size_t>(R);
-    }
-    pixels[pixel] = std::min(pixels[pixel], d2);
-    int m = 0;
-    while (m < F && idx[m] == hi[m]) {
-      idx[m] = lo[m];
-      ++m;
-    }
-    if (m == F)
-      break;
-    ++idx[m];
-  }
+  forEachPixel<F>(R, lo, hi, [&](std::size_t pixel) { pixels[pixel] = std::min(pixels[pixel], d2); });
 }
 
 template <int D>
@@ -749,80 +804,40 @@ DiscVisibilityQuery<D>::binNearFront()
   for (int m = 0; m < F; ++m)
     nf.face_pixels *= static_cast<std::size_t>(nf.resolution);
   const std::size_t pixels = 2 * D * nf.face_pixels;
-  nf.start.assign(pixels + 1, 0);
   nf.disc.resize(nf.found.size() * (2 * D + 2));
-  std::vector<std::uint64_t>& pairs = nf.pairs; // (pixel << 32) | disc, in disc order
-  pairs.clear();
-  const int R = nf.resolution;
+  nf.pairs.clear();
   std::size_t kept = 0;
   for (const std::uint32_t i : nf.found) {
-    const float* p = model_.data().position(i);
-    const float* n = model_.data().normal(i);
     double* d = nf.disc.data() + kept * (2 * D + 2);
-    double nv = 0.0, v2 = 0.0;
-    for (int j = 0; j < D; ++j) {
-      d[j] = static_cast<double>(p[j]) - x_[j];
-      d[D + j] = n[j];
-      nv += n[j] * d[j];
-      v2 += d[j] * d[j];
-    }
-    // shrunk near the viewpoint as in rasterise()
-    const double r = std::min<double>(model_.frontRadius(i), 0.25 * std::sqrt(v2));
-    if (!(r > 0.0))
-      continue; // cut away at a crease
-    if (nv < DiscModel<D>::kNearFrontMinCos * std::sqrt(v2))
-      continue; // seen nearly edge-on: many pile up in the pixels of a wall's horizon
-    d[2 * D] = nv;
-    d[2 * D + 1] = r * r;
-    const std::uint64_t disc = kept++;
-    // (a hair wider than the ball: a ray on a pixel's edge may be filed in either pixel)
-    const double reach = r * (1.0 + 1e-9) + 1e-12;
-    int a = 0;
-    for (int j = 1; j < D; ++j)
-      if (std::abs(d[j]) > std::abs(d[a]))
-        a = j;
-    const int own = 2 * a + (d[a] < 0.0 ? 1 : 0);
-    int lo[F], hi[F];
-    for (int f = 0; f < 2 * D; ++f) {
-      const int face = f == 0 ? own : (f == own ? 0 : f);
-      if (!pixelBox<D>(R, d, reach, face, lo, hi))
-        continue;
-      int idx[F];
-      std::copy(lo, lo + F, idx);
-      for (;;) {
-        std::size_t pixel = 0, stride = 1;
-        for (int m = 0; m < F; ++m) {
-          pixel += static_cast<std::size_t>(idx[m]) * stride;
-          stride *= static_cast<std::size_t>(R);
-        }
-        pairs.push_back((static_cast<std::uint64_t>(static_cast<std::size_t>(face) * nf.face_pixels + pixel) << 32) | disc);
-        int m = 0;
-        while (m < F && idx[m] == hi[m]) {
-          idx[m] = lo[m];
-          ++m;
-        }
-        if (m == F)
-          break;
-        ++idx[m];
-      }
-      // The ball wholly within its own face's cone reaches no other face.
-      if (face == own) {
-        bool inside = std::abs(d[a]) > reach;
-        for (int m = 0; m < F && inside; ++m)
-          inside = std::abs(d[a]) - std::abs(d[faceAxis(a, m)]) > reach * M_SQRT2;
-        if (inside)
-          break;
-      }
-    }
+    const double r = nearDisc(i, d);
+    if (r > 0.0) // (a hair wider than the ball: a ray on a pixel's edge may be filed in either)
+      fileBall<D>(nf.resolution, nf.face_pixels, d, r * (1.0 + 1e-9) + 1e-12, kept++, nf.pairs);
   }
-  for (const std::uint64_t e : pairs)
-    ++nf.start[(e >> 32) + 1];
-  for (std::size_t px = 0; px < pixels; ++px)
-    nf.start[px + 1] += nf.start[px];
-  nf.entry.resize(pairs.size());
-  nf.fill.assign(nf.start.begin(), nf.start.end() - 1);
-  for (const std::uint64_t e : pairs)
-    nf.entry[nf.fill[e >> 32]++] = static_cast<std::uint32_t>(e);
+  binByPixel(nf.pairs, pixels, nf.start, nf.entry, nf.fill);
+}
+
+template <int D>
+double
+DiscVisibilityQuery<D>::nearDisc(std::size_t i, double* d) const
+{
+  const float* p = model_.data().position(i);
+  const float* n = model_.data().normal(i);
+  double nv = 0.0, v2 = 0.0;
+  for (int j = 0; j < D; ++j) {
+    d[j] = static_cast<double>(p[j]) - x_[j];
+    d[D + j] = n[j];
+    nv += n[j] * d[j];
+    v2 += d[j] * d[j];
+  }
+  // shrunk near the viewpoint as in rasterise()
+  const double r = std::min<double>(model_.frontRadius(i), 0.25 * std::sqrt(v2));
+  if (!(r > 0.0))
+    return 0.0; // cut away at a crease
+  if (nv < DiscModel<D>::kNearFrontMinCos * std::sqrt(v2))
+    return 0.0; // seen nearly edge-on: many pile up in the pixels of a wall's horizon
+  d[2 * D] = nv;
+  d[2 * D + 1] = r * r;
+  return r;
 }
 
 template <int D>

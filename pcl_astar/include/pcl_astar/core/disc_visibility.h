@@ -308,6 +308,10 @@ private:
   /** Bin the discs of near_.found (and the other threads' finds) on the coarse map. */
   void
   binNearFront();
+  /** The record of near front disc i (storage position) into \a d (2 D + 2 doubles); its radius
+   * for the test, 0 when it is left out. */
+  double
+  nearDisc(std::size_t i, double* d) const;
   /** The sample nearest to the viewpoint among some points: squared distance, back point. */
   struct Nearest {
     double d2 = std::numeric_limits<double>::infinity();
