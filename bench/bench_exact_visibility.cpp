@@ -18,9 +18,9 @@
  *                          [--sample N] [--disc-scales s,...] [--touch t] [--occluders back|all]
  *                          [--resolution R] [--near-front k] [--decomp-near-front k]
  *                          [--refine none|prune|cover|exact]
- *                          [--start surface|deep|medial]
- * --refine, --start: the decomposition's refinement and starts (defaults: the library's,
- * exact with CBC, and medial).
+ *                          [--start surface|deep|medial] [--seed-order farthest|random]
+ * --refine, --start, --seed-order: the decomposition's refinement, starts and seed order
+ * (defaults: the library's, exact with CBC, medial and farthest).
  * --visibility: the decomposition's model (default disc). --sample N: N points uniform on the
  * triangles (face normals) instead of the vertices. --disc-scales: the disc radius scales whose
  * precision / recall go to stderr (0, the default: from the sampling; the table shows the
@@ -99,6 +99,11 @@ main(int argc, char** argv)
   int resolution = 0;
   double near_front = -1.0, decomp_near_front = -1.0; // the model's default
   std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
+  std::string seed_order = pcl_astar::core::toString(pcl_astar::core::DecompositionOptions{}.seed_order);
+  if (argc % 2 == 0) {
+    std::fprintf(stderr, "options come in pairs (--name value); see the comment at the top of %s\n", __FILE__);
+    return 1;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--models")
@@ -133,6 +138,8 @@ main(int argc, char** argv)
       refine = v;
     else if (a == "--start")
       start = v;
+    else if (a == "--seed-order")
+      seed_order = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -225,6 +232,8 @@ main(int argc, char** argv)
                                             : pcl_astar::core::Refinement::Cover);
     if (decomp_near_front >= 0.0)
       astar.setDiscNearFront(decomp_near_front);
+    astar.setSeedOrder(seed_order == "random" ? pcl_astar::core::SeedOrder::Random
+                                              : pcl_astar::core::SeedOrder::Farthest);
     astar.setStart(start == "surface" ? pcl_astar::core::Start::Surface
                    : start == "deep"  ? pcl_astar::core::Start::Deep
                                       : pcl_astar::core::Start::Medial);

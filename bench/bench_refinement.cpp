@@ -9,7 +9,7 @@
  *
  *   bench_refinement [--seeds N] [--variants surface:none,medial:none,medial:prune,medial:cover,medial:exact]
  *                    [--expand none|limited|full] [--pool N] [--models a.obj,b.ply,...]
- *                    [--data DIR] [--threads N]
+ *                    [--data DIR] [--threads N] [--seed-order farthest|random]
  * A variant may end in @k: disc near front reach k median radii (medial:exact@0: back discs
  * only, as before 2026-12-17).
  */
@@ -98,6 +98,11 @@ main(int argc, char** argv)
   std::string variants = "surface:none,medial:none,medial:prune,medial:cover,medial:exact", expand = "limited";
   int seeds = 10, threads = 0;
   std::size_t pool = 0; // 0: automatic
+  std::string seed_order = pcl_astar::core::toString(pcl_astar::core::DecompositionOptions{}.seed_order);
+  if (argc % 2 == 0) {
+    std::fprintf(stderr, "options come in pairs (--name value); see the comment at the top of %s\n", __FILE__);
+    return 1;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--seeds")
@@ -114,6 +119,8 @@ main(int argc, char** argv)
       data = v;
     else if (a == "--threads")
       threads = std::stoi(v);
+    else if (a == "--seed-order")
+      seed_order = v;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 1;
@@ -176,6 +183,8 @@ main(int argc, char** argv)
           astar.setDiscNearFront(v.near_front);
         astar.setPoolSize(pool);
         astar.setSeed(static_cast<std::uint64_t>(s));
+        astar.setSeedOrder(seed_order == "random" ? pcl_astar::core::SeedOrder::Random
+                                                  : pcl_astar::core::SeedOrder::Farthest);
         astar.setNumberOfThreads(threads);
         std::vector<pcl::PointIndices> comps;
         const auto t0 = std::chrono::steady_clock::now();

@@ -469,6 +469,9 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-refine cover -exact-nodes 9", "-exact-nodes belongs to -refine exact"},
       {"-coarse yes", "-coarse must be on or off"},
       {"-undecided maybe", "-undecided must be drop or keep"}, {"-undecided", "needs a value"},
+      {"-piece-guards -1", "-piece-guards must be a fraction in [0, 1]"},
+      {"-piece-guards nan", "-piece-guards must"}, {"-piece-guards 1.5", "-piece-guards must"},
+      {"-seed-order sorted", "-seed-order must be farthest or random"},
   };
   expectRefused(kComb, bad);
 }

@@ -334,6 +334,41 @@ TEST(StarDecomposer, SameSeedSameResultForAnyThreadCount)
   // A different seed may differ, but is still a valid decomposition.
   opt.seed = 43;
   checkAssignment<3>(s, decompose<3>(s, opt));
+  // The same with the paper's random seed order, whose guards the seed does change.
+  opt.seed_order = SeedOrder::Random;
+  opt.expansion = Expansion::Limited;
+  opt.threads = 1;
+  const auto r1 = decompose<3>(s, opt);
+  opt.threads = 2;
+  const auto r2 = decompose<3>(s, opt);
+  EXPECT_EQ(r1.guards, r2.guards);
+  EXPECT_EQ(r1.label, r2.label);
+  checkAssignment<3>(s, r1);
+}
+
+TEST(StarDecomposer, FarthestSeedOrderGivesTheSameGuardsForEverySeed)
+{
+  // Farthest-point order draws nothing at random in the loop: seeds 1 to 3 place the same
+  // guards on a random box union, where the paper's random order does not.
+  const auto boxes = pcl_astar::test::randomBoxUnion(3, 6, 21);
+  const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 8000, 21);
+  DecompositionOptions opt;
+  ASSERT_EQ(opt.seed_order, SeedOrder::Farthest); // the default
+  std::vector<std::vector<std::array<double, 3>>> farthest, random;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    opt.seed = seed;
+    opt.seed_order = SeedOrder::Farthest;
+    const auto r = decompose<3>(s, opt);
+    checkAssignment<3>(s, r);
+    farthest.push_back(r.guards);
+    opt.seed_order = SeedOrder::Random;
+    random.push_back(decompose<3>(s, opt).guards);
+  }
+  EXPECT_EQ(farthest[0], farthest[1]);
+  EXPECT_EQ(farthest[0], farthest[2]);
+  EXPECT_TRUE(random[0] != random[1] || random[0] != random[2]);
+  EXPECT_STREQ(toString(SeedOrder::Farthest), "farthest");
+  EXPECT_STREQ(toString(SeedOrder::Random), "random");
 }
 
 TEST(StarDecomposer, FullExpansionIsNotWorseThanNone)
@@ -406,6 +441,9 @@ TEST(StarDecomposer, RejectsNonsenseOptions)
   bad([](DecompositionOptions& o) { o.disc_scale = std::nan(""); });
   bad([](DecompositionOptions& o) { o.disc_touch = -1.0; });
   bad([](DecompositionOptions& o) { o.disc_near_front = std::nan(""); });
+  bad([](DecompositionOptions& o) { o.piece_guards = -0.1; });
+  bad([](DecompositionOptions& o) { o.piece_guards = 1.5; });
+  bad([](DecompositionOptions& o) { o.piece_guards = std::nan(""); });
   // Disc visibility on data without its box tree: a clear error, not the weaker model.
   const auto flat = makeData<3>(s, false);
   EXPECT_THROW(StarDecomposer<3>(flat, DecompositionOptions{}), std::invalid_argument);

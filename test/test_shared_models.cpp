@@ -82,9 +82,9 @@ TEST_P(SharedModel, CoherentComponentsStaySeenByTheirGuards)
   EXPECT_EQ(coherent.stats.guards_outside, 0u);
   EXPECT_EQ(coherent.stats.covered + coherent.stats.uncovered_undecided, cloud->size());
   EXPECT_LE(coherent.stats.uncovered_undecided, cloud->size() / 10000);
-  // The same guards, labelled coherently: at least as coherent as the paper's rule, and most
-  // points in the main piece of their component.
-  EXPECT_EQ(coherent.components.size(), paper.components.size());
+  // The same guards (and those added for stray pieces), labelled coherently: at least as
+  // coherent as the paper's rule, and most points in the main piece of their component.
+  EXPECT_EQ(coherent.components.size(), paper.components.size() + coherent.stats.piece_guards);
   EXPECT_GE(coherent.stats.coherence, paper.stats.coherence);
   EXPECT_GE(coherent.stats.coherence, 0.97);
 }

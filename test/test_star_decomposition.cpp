@@ -65,7 +65,10 @@ struct SubsampleDiscs {
   explicit SubsampleDiscs(const pcl::PointCloud<pcl::PointNormal>& c)
   : pos(flat(c, false)), nrm(flat(c, true)), data(pos.data(), nrm.data(), c.size(), true),
     discs(data, pcl_astar::core::nearestNeighbours(data, 8))
-  {}
+  {
+    // the decomposition's disc model (the filter's default hides more near the viewpoint)
+    discs.setNearFront(pcl_astar::core::DecompositionOptions{}.disc_near_front);
+  }
   std::vector<float> pos, nrm;
   pcl_astar::core::PointData<3> data;
   pcl_astar::core::DiscModel<3> discs;
@@ -342,6 +345,9 @@ TEST(StarDecomposition, NonsenseParametersThrow)
   EXPECT_THROW(a.setCandidatePull(1.0), pcl::PCLException);
   EXPECT_THROW(a.setDiscNearFront(-1.0), pcl::PCLException);
   EXPECT_THROW(a.setDiscNearFront(std::nan("")), pcl::PCLException);
+  EXPECT_THROW(a.setPieceGuards(-0.5), pcl::PCLException);
+  EXPECT_THROW(a.setPieceGuards(2.0), pcl::PCLException);
+  EXPECT_THROW(a.setPieceGuards(std::nan("")), pcl::PCLException);
   EXPECT_THROW(a.setAutomaticEpsilon(pcl_astar::EpsilonRule::Robust, 0.0), pcl::PCLException);
   EXPECT_THROW(a.setRefineSeconds(-1.0), pcl::PCLException);
   EXPECT_THROW(a.setRefineSeconds(std::nan("")), pcl::PCLException);
@@ -554,36 +560,48 @@ TEST(StarDecomposition, LabelCloudKeepsTheSubsampleComponentsWhereTheirGuardsSee
     }
   }
   // The rule: the guard of the nearest subsample point's component when it sees the point,
-  // else the closest of those that see the nearest subsample point and the point.
-  std::vector<double> sbest(of.size(), std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> sexpect(of.size(), 0), own_sees(of.size(), 0);
+  // else the closest of those that see the nearest subsample point and the point; for a point
+  // none of those sees, the closest of all the guards that see it.
+  std::vector<double> sbest(of.size(), std::numeric_limits<double>::infinity()), abest(sbest);
+  std::vector<std::uint32_t> sexpect(of.size(), 0), own_sees(of.size(), 0), aexpect(of.size(), 0);
   const auto& sets = astar.getGuardVisibleSets();
   const auto& sub_labels = astar.getLabels();
   for (std::size_t g = 0; g < guards.size(); ++g) {
     const double* x = guards[g].data();
     sq.compute(x);
     for (std::size_t k = 0; k < of.size(); ++k) {
-      const auto s_idx = static_cast<pcl::index_t>(near[k]);
-      if (!std::binary_search(sets[g].begin(), sets[g].end(), s_idx) ||
-          !sq.seesPoint(&pos[3 * k], &nrm[3 * k], sdiscs.radius(sdata.storageIndex(near[k]))))
+      if (!sq.seesPoint(&pos[3 * k], &nrm[3 * k], sdiscs.radius(sdata.storageIndex(near[k]))))
         continue;
-      if (sub_labels[near[k]] == g + 1)
-        own_sees[k] = static_cast<std::uint32_t>(g + 1);
       double d2 = 0.0;
       for (int j = 0; j < 3; ++j)
         d2 += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
+      if (d2 < abest[k]) {
+        abest[k] = d2;
+        aexpect[k] = static_cast<std::uint32_t>(g + 1);
+      }
+      const auto s_idx = static_cast<pcl::index_t>(near[k]);
+      if (!std::binary_search(sets[g].begin(), sets[g].end(), s_idx))
+        continue;
+      if (sub_labels[near[k]] == g + 1)
+        own_sees[k] = static_cast<std::uint32_t>(g + 1);
       if (d2 < sbest[k]) {
         sbest[k] = d2;
         sexpect[k] = static_cast<std::uint32_t>(g + 1);
       }
     }
   }
-  std::size_t kept_own = 0;
-  for (std::size_t k = 0; k < of.size(); ++k)
+  std::size_t kept_own = 0, by_any = 0;
+  for (std::size_t k = 0; k < of.size(); ++k) {
     if (own_sees[k] > 0) {
       kept_own += own_sees[k] != sexpect[k];
       sexpect[k] = own_sees[k];
     }
+    if (sexpect[k] == 0 && aexpect[k] > 0) {
+      sexpect[k] = aexpect[k];
+      ++by_any;
+    }
+  }
+  std::printf("%zu points seen only by a guard that does not see their nearest subsample point\n", by_any);
   EXPECT_GT(kept_own, 0u); // the rule differs from the closest guard's somewhere here
   std::size_t by_guard = 0, agree = 0, both = 0, as_sub = 0;
   for (std::size_t k = 0; k < of.size(); ++k) {

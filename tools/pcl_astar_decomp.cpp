@@ -66,6 +66,10 @@ printVisibilityOptions()
              "                       stray pieces to a neighbouring component whose guard sees\n"
              "                       them; 0 = the paper's closest guard that sees each point\n"
              "                                                             (default: 8)\n");
+  print_info("    -piece-guards f    with -coherence above 0: a stray piece of at least this\n"
+             "                       fraction of the points that no neighbouring component's\n"
+             "                       guard sees gets a guard of its own, decidedly inside, when\n"
+             "                       one sees all of it; [0, 1], 0 = none  (default: 0.01)\n");
   print_info("    -inside on|off     refuse guards the winding number puts outside a closed\n"
              "                       surface                                (default: on)\n");
   print_info("    -undecided m       drop | keep a guard too near the surface for the inside\n"
@@ -113,6 +117,10 @@ printLoopOptions()
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
   print_info("    -seed n            random seed                           (default: 1)\n");
+  print_info("    -seed-order o      farthest | random: each guard's seed is the point not yet\n"
+             "                       seen farthest from the guards so far, and the expansion's\n"
+             "                       kernel vertices farthest apart (the same guards for every\n"
+             "                       -seed); random: the paper's        (default: farthest)\n");
   print_info("    -threads n         0 = all cores; same result for any n  (default: 0)\n");
 }
 
@@ -282,6 +290,8 @@ struct Options {
   std::string visibility = "disc";
   pcl_astar::core::VisibilityModel model = pcl_astar::core::VisibilityModel::Disc;
   long long coherence = 8;
+  double piece_guards = 0.01;
+  std::string seed_order = "farthest";
   bool inside = true;
   bool keep_undecided = false;
   bool coarse = true;
@@ -308,7 +318,8 @@ parseFiles(int argc, char** argv, Options& o)
           {"-epsilon", "-epsilon-rule", "-expand", "-c", "-coverage", "-seed", "-threads", "-dim",
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
            "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
-           "-undecided", "-start", "-refine", "-pool", "-refine-seconds", "-exact-nodes"},
+           "-undecided", "-start", "-refine", "-pool", "-refine-seconds", "-exact-nodes",
+           "-piece-guards", "-seed-order"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -452,6 +463,16 @@ parseDecomposition(int argc, char** argv, Options& o)
   if (!parseInteger(argc, argv, "-coherence", o.coherence) || o.coherence < 0 ||
       o.coherence > 1000) {
     print_error("-coherence must be a whole number in [0, 1000].\n");
+    return false;
+  }
+  if (!parseDouble(argc, argv, "-piece-guards", o.piece_guards) ||
+      !(o.piece_guards >= 0.0 && o.piece_guards <= 1.0)) {
+    print_error("-piece-guards must be a fraction in [0, 1].\n");
+    return false;
+  }
+  o.seed_order = stringArg(argc, argv, "-seed-order", "farthest");
+  if (o.seed_order != "farthest" && o.seed_order != "random") {
+    print_error("-seed-order must be farthest or random, got '%s'.\n", o.seed_order.c_str());
     return false;
   }
   o.expand = stringArg(argc, argv, "-expand", "limited");
@@ -1093,6 +1114,9 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
   astar.setExpansion(o.expansion);
   astar.setVisibilityModel(o.model);
   astar.setCoherenceSweeps(static_cast<std::size_t>(o.coherence));
+  astar.setPieceGuards(o.piece_guards);
+  astar.setSeedOrder(o.seed_order == "random" ? pcl_astar::core::SeedOrder::Random
+                                              : pcl_astar::core::SeedOrder::Farthest);
   astar.setInsideTest(o.inside);
   astar.setKeepUndecidedGuards(o.keep_undecided);
   astar.setCoarseCandidates(o.coarse);
@@ -1150,9 +1174,12 @@ decompose(const Options& o, const Prepared& p, Result& r)
   const auto& st = astar.getStatistics();
   if (o.model == pcl_astar::core::VisibilityModel::Disc)
     print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
-               "changed by %lld sweeps); ",
+               "changed by %lld sweeps%s); ",
                st.guards_outside, st.guards_outside == 1 ? "" : "s",
-               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.coherence);
+               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.coherence,
+               st.piece_guards == 0 ? ""
+               : st.piece_guards == 1 ? ", 1 guard added for a stray piece"
+                                      : (", " + std::to_string(st.piece_guards) + " guards added for stray pieces").c_str());
   if (o.refine != "none")
     print_info("%s refinement (%zu guards placed, %zu pool candidates%s, no cover from them "
                "below %zu, %.3f s); ",
@@ -1370,7 +1397,8 @@ jsonParameters(const Options& o)
   std::ostringstream js;
   js << std::setprecision(10);
   js << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
-     << o.coherence << ", \"inside_test\": " << (o.inside ? "true" : "false")
+     << o.coherence << ", \"piece_guards\": " << o.piece_guards << ", \"seed_order\": \""
+     << o.seed_order << "\", \"inside_test\": " << (o.inside ? "true" : "false")
      << ", \"undecided\": \"" << (o.keep_undecided ? "keep" : "drop") << "\""
      << ", \"coarse_candidates\": " << (o.coarse ? "true" : "false")
      << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
@@ -1434,6 +1462,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"guards_outside\": " << stats.guards_outside << ",\n"
      << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"
      << "  \"guards_relocated_inside\": " << stats.relocated << ",\n"
+     << "  \"guards_for_pieces\": " << stats.piece_guards << ",\n"
      << "  \"uncovered_undecided\": " << stats.uncovered_undecided << ",\n"
      << "  \"moves_refused_outside\": " << stats.refused_outside << ",\n"
      << "  \"relabelled\": " << stats.relabelled << ",\n"

@@ -58,6 +58,18 @@ toString(Start s)
 }
 
 const char*
+toString(SeedOrder s)
+{
+  switch (s) {
+  case SeedOrder::Random:
+    return "random";
+  case SeedOrder::Farthest:
+    return "farthest";
+  }
+  return "?";
+}
+
+const char*
 toString(Refinement r)
 {
   switch (r) {
@@ -108,6 +120,8 @@ DecompositionOptions::validate() const
          std::to_string(disc_scale));
   if (!std::isfinite(disc_touch) || disc_touch < 0.0)
     fail("disc_touch must be finite and >= 0, got " + std::to_string(disc_touch));
+  if (!(piece_guards >= 0.0 && piece_guards <= 1.0))
+    fail("piece_guards must be in [0, 1], got " + std::to_string(piece_guards));
   if (!std::isfinite(disc_near_front) || disc_near_front < 0.0)
     fail("disc_near_front must be finite and >= 0, got " + std::to_string(disc_near_front));
   if (!std::isfinite(refine_seconds) || refine_seconds < 0.0)
@@ -190,8 +204,10 @@ findRoot(std::vector<std::uint32_t>& parent, std::uint32_t i)
 /** Per point, whether it lies in the largest k-NN-connected piece of its label (pieces: the
  * k-NN graph with the edges between equal labels); returns the fraction of labelled points
  * that do. */
-double
-mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::vector<std::uint8_t>& in_main)
+/** The pieces of the labels: union-find roots over the k-NN graph's edges between equal labels
+ * (each root the lowest index of its piece). */
+std::vector<std::uint32_t>
+pieceRoots(const std::vector<std::int32_t>& label, const Neighbours& nb)
 {
   const std::size_t n = label.size();
   std::vector<std::uint32_t> parent(n);
@@ -206,6 +222,16 @@ mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::ve
           parent[std::max(a, b)] = std::min(a, b);
       }
     }
+  for (std::size_t i = 0; i < n; ++i)
+    parent[i] = findRoot(parent, static_cast<std::uint32_t>(i));
+  return parent;
+}
+
+double
+mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::vector<std::uint8_t>& in_main)
+{
+  const std::size_t n = label.size();
+  std::vector<std::uint32_t> parent = pieceRoots(label, nb);
   std::vector<std::uint32_t> size(n, 0);
   std::int32_t labels = 0;
   std::size_t labelled = 0;
@@ -231,6 +257,31 @@ mainPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, std::ve
       ++count;
     }
   return labelled ? static_cast<double>(count) / static_cast<double>(labelled) : 1.0;
+}
+
+/** The points of each piece of at least \a min_size points outside its label's main piece
+ * (in_main from mainPieces), each ascending, the largest piece first (the lower root on a tie). */
+std::vector<std::vector<std::uint32_t>>
+strayPieces(const std::vector<std::int32_t>& label, const Neighbours& nb, const std::vector<std::uint8_t>& in_main,
+            std::size_t min_size)
+{
+  const std::vector<std::uint32_t> root = pieceRoots(label, nb);
+  std::vector<std::uint32_t> size(label.size(), 0);
+  for (std::size_t i = 0; i < label.size(); ++i)
+    size[root[i]] += label[i] >= 0 && !in_main[i];
+  std::vector<std::uint32_t> roots;
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (root[i] == i && size[i] >= min_size && size[i] > 0)
+      roots.push_back(static_cast<std::uint32_t>(i));
+  std::stable_sort(roots.begin(), roots.end(), [&](std::uint32_t a, std::uint32_t b) { return size[a] > size[b]; });
+  std::vector<std::uint32_t> slot(label.size(), static_cast<std::uint32_t>(-1));
+  std::vector<std::vector<std::uint32_t>> pieces(roots.size());
+  for (std::size_t k = 0; k < roots.size(); ++k)
+    slot[roots[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t i = 0; i < label.size(); ++i)
+    if (label[i] >= 0 && !in_main[i] && slot[root[i]] != static_cast<std::uint32_t>(-1))
+      pieces[slot[root[i]]].push_back(static_cast<std::uint32_t>(i));
+  return pieces;
 }
 
 /** A monotone priority queue of (distance, guard, point), the smallest distance first and the
@@ -1106,8 +1157,9 @@ StarDecomposer<D>::kernelCandidates(const Kernel<D>& k,
                                     std::uint64_t& rng,
                                     std::vector<std::array<double, D>>& candidates) const
 {
-  // Full: every kernel vertex; Limited: log2|K| distinct random ones (a partial Fisher-Yates
-  // on an index list). Each is pulled toward the interior point.
+  // Full: every kernel vertex; Limited: log2|K| distinct ones, random (a partial Fisher-Yates
+  // on an index list) or in farthest-point order from the interior point. Each is pulled
+  // toward the interior point.
   candidates.clear();
   auto candidate = [&](const std::array<double, D>& vert) {
     std::array<double, D> c;
@@ -1123,6 +1175,27 @@ StarDecomposer<D>::kernelCandidates(const Kernel<D>& k,
   const std::size_t nk = k.vertices.size();
   const auto want =
       static_cast<std::size_t>(std::max(1.0, std::floor(std::log2(static_cast<double>(nk)))));
+  if (opt_.seed_order == SeedOrder::Farthest) {
+    std::vector<double> d2(nk, std::numeric_limits<double>::infinity());
+    const double* last = k.interior.data();
+    for (std::size_t i = 0; i < std::min(want, nk); ++i) {
+      std::size_t best = 0;
+      for (std::size_t c = 0; c < nk; ++c) {
+        double e2 = 0.0;
+        for (int j = 0; j < D; ++j) {
+          const double e = k.vertices[c][j] - last[j];
+          e2 += e * e;
+        }
+        d2[c] = std::min(d2[c], e2);
+        if (d2[c] > d2[best])
+          best = c;
+      }
+      candidates.push_back(candidate(k.vertices[best]));
+      last = k.vertices[best].data();
+      d2[best] = -1.0; // taken
+    }
+    return;
+  }
   std::vector<std::size_t> idx(nk);
   for (std::size_t i = 0; i < nk; ++i)
     idx[i] = i;
@@ -1216,6 +1289,16 @@ StarDecomposer<D>::run()
   state.pool.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     state.pool[i] = static_cast<std::uint32_t>(i);
+  if (opt_.seed_order == SeedOrder::Farthest) {
+    std::array<double, D> centroid{};
+    for (std::size_t i = 0; i < n; ++i)
+      for (int j = 0; j < D; ++j)
+        centroid[j] += pos_[i * D + j];
+    for (int j = 0; j < D; ++j)
+      centroid[j] /= static_cast<double>(n);
+    state.guard_d2.assign(n, std::numeric_limits<double>::infinity());
+    farthestFrom(state, centroid.data());
+  }
   const auto target =
       static_cast<std::size_t>(std::ceil(opt_.coverage * static_cast<double>(n) - 1e-9));
   std::vector<std::uint32_t> v;
@@ -1245,6 +1328,8 @@ StarDecomposer<D>::run()
       expand(x, v, state.rng, seed_point);
     accept(x, std::move(v), state, r);
     v.clear();
+    if (opt_.seed_order == SeedOrder::Farthest)
+      farthestFrom(state, r.guards.back().data());
     if (opt_.progress)
       opt_.progress(r.guards.size(), static_cast<double>(r.covered) / static_cast<double>(n));
   }
@@ -1257,6 +1342,7 @@ StarDecomposer<D>::run()
   r.seconds_refine = since(t0);
   t0 = Clock::now();
   coherentLabels(r);
+  guardStrayPieces(r);
   r.seconds_assign = since(t0); // the closest-guard assignment is kept up to date by accept()
   if constexpr (Geometry<D>::kSupported) {
     if (const auto& wn = models_->geo.winding; wn && models_->closed)
@@ -1284,6 +1370,23 @@ template <int D>
 bool
 StarDecomposer<D>::pickSeed(RunState& state, std::uint32_t& seed_point) const
 {
+  if (opt_.seed_order == SeedOrder::Farthest) {
+    // The point not yet seen farthest from the guards; ties to the lower input index, so that
+    // the storage order (flat scan or box tree) does not matter.
+    bool found = false;
+    double best = -1.0;
+    for (std::size_t i = 0; i < state.seen.size(); ++i) {
+      if (state.seen[i] || state.guard_d2[i] < best)
+        continue;
+      const auto p = static_cast<std::uint32_t>(i);
+      if (state.guard_d2[i] > best || data_.originalIndex(p) < data_.originalIndex(seed_point)) {
+        best = state.guard_d2[i];
+        seed_point = p;
+        found = true;
+      }
+    }
+    return found;
+  }
   // A random point not yet seen (lazy removal of seen points from the pool).
   while (!state.pool.empty()) {
     const std::size_t j = randomBelow(state.rng, state.pool.size());
@@ -1294,6 +1397,20 @@ StarDecomposer<D>::pickSeed(RunState& state, std::uint32_t& seed_point) const
       return true;
   }
   return false;
+}
+
+template <int D>
+void
+StarDecomposer<D>::farthestFrom(RunState& state, const double* x) const
+{
+  for (std::size_t i = 0; i < state.guard_d2.size(); ++i) {
+    double d2 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      const double e = pos_[i * D + j] - x[j];
+      d2 += e * e;
+    }
+    state.guard_d2[i] = std::min(state.guard_d2[i], d2);
+  }
 }
 
 template <int D>
@@ -1676,13 +1793,35 @@ StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r)
     // its seed) is dropped.
     std::array<double, D> x;
     std::vector<std::uint32_t> v;
-    for (std::size_t g = 0; g < guards; ++g)
-      if (untrusted[g] && !r.visible[g].empty() && relocate(r.visible[g], x, v)) {
+    for (std::size_t g = 0; g < guards; ++g) {
+      if (!untrusted[g] || r.visible[g].empty())
+        continue;
+      Relocation part;
+      if (relocate(r.visible[g], x, v, &part)) {
         r.guards[g] = x;
         r.visible[g] = std::move(v);
         ++r.relocated;
         untrusted[g] = 0;
+        continue;
       }
+      // No one location: the best one found and a second for what it misses (on the skull a
+      // bone plate too thin to decide, 61 points, of which a start where it meets thicker
+      // bone saw 59), when that second one is found.
+      if (part.seen == 0)
+        continue;
+      std::vector<std::uint32_t> rest;
+      std::set_difference(r.visible[g].begin(), r.visible[g].end(), part.v.begin(), part.v.end(),
+                          std::back_inserter(rest));
+      if (!relocate(rest, x, v, nullptr))
+        continue;
+      r.guards[g] = part.x;
+      r.visible[g] = std::move(part.v);
+      r.guards.push_back(x);
+      r.visible.push_back(std::move(v));
+      untrusted[g] = 0;
+      untrusted.push_back(0);
+      r.relocated += 2;
+    }
     // One that stays undecided for samples whose normals point against their neighbours' has
     // no inside to be in: it sits under a normal that says the shape is where the surface
     // around says it is not (on the shared models each such guard was outside the mesh).
@@ -1696,7 +1835,7 @@ StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r)
           r.visible[g].clear();
         }
     std::size_t kept = 0;
-    for (std::size_t g = 0; g < guards; ++g)
+    for (std::size_t g = 0; g < r.guards.size(); ++g)
       if (!r.visible[g].empty()) {
         if (kept != g) {
           r.guards[kept] = r.guards[g];
@@ -1733,49 +1872,103 @@ template <int D>
 bool
 StarDecomposer<D>::relocate(const std::vector<std::uint32_t>& keep,
                             std::array<double, D>& x,
-                            std::vector<std::uint32_t>& v)
+                            std::vector<std::uint32_t>& v,
+                            Relocation* partial)
 {
   if constexpr (Geometry<D>::kSupported) {
     const Neighbours& nb = models_->nb;
-    if (nb.count == 0)
+    if (nb.count == 0 || keep.empty())
       return false;
-    // The kept points, then their neighbours, each once, in that order.
-    constexpr std::size_t kMaxQueries = 16;
+    const std::size_t k8 = std::min<std::size_t>(8, nb.count);
+    // First the kept points, then their neighbours, each once, in that order.
+    constexpr std::size_t kNear = 16;
     std::vector<std::uint32_t> from;
     auto add = [&](std::uint32_t p) {
       if (std::find(from.begin(), from.end(), p) == from.end())
         from.push_back(p);
     };
-    for (std::size_t k = 0; k < keep.size() && from.size() < kMaxQueries; ++k)
+    for (std::size_t k = 0; k < keep.size() && from.size() < kNear; ++k)
       add(keep[k]);
-    for (std::size_t k = 0; k < keep.size() && from.size() < kMaxQueries; ++k)
-      for (std::size_t j = 0; j < std::min<std::size_t>(8, nb.count) && from.size() < kMaxQueries; ++j)
+    for (std::size_t k = 0; k < keep.size() && from.size() < kNear; ++k)
+      for (std::size_t j = 0; j < k8 && from.size() < kNear; ++j)
         add(nb.index[keep[k] * nb.count + j]);
-    std::size_t queries = 0;
-    for (int attempt = 0; attempt < 2; ++attempt) // medial points first, then deep starts
-      for (const std::uint32_t p : from) {
-        if (queries == kMaxQueries)
-          return false;
-        if (attempt == 0 && !medialPoint(p, x, ball_scratch_))
-          continue;
-        if (attempt == 1) {
-          const double depth = 2.0 * nb.kth(p, std::min<std::size_t>(8, nb.count));
-          for (int j = 0; j < D; ++j)
-            x[j] = pos_[p * D + j] - depth * nrm_[p * D + j];
+    if (relocateFrom(from, keep, kNear, x, v, partial))
+      return true;
+    // Then farther: in a part too thin for the winding number to decide (a skull's bone plate
+    // thinner than two spacings) no start near the points is decidedly inside, but one where
+    // the part meets a thicker one may see them. Sources spread over the first rings of the
+    // 8-NN graph about the kept points (breadth first).
+    constexpr std::size_t kRing = 4096, kFar = 32;
+    std::vector<std::uint32_t> ring(keep.begin(), keep.end());
+    std::vector<std::uint8_t> met(data_.size(), 0);
+    for (const std::uint32_t p : keep)
+      met[p] = 1;
+    for (std::size_t h = 0; h < ring.size() && ring.size() < kRing; ++h)
+      for (std::size_t j = 0; j < k8 && ring.size() < kRing; ++j) {
+        const std::uint32_t q = nb.index[ring[h] * nb.count + j];
+        if (!met[q]) {
+          met[q] = 1;
+          ring.push_back(q);
         }
-        if (inside(x.data()) != Inside::Yes)
-          continue;
-        ++queries;
-        visibleSet(x.data(), v);
-        if (std::includes(v.begin(), v.end(), keep.begin(), keep.end()) && !queries_pool_[0]->nearestIsBackPoint())
-          return true;
       }
-    return false;
+    if (ring.size() <= keep.size())
+      return false;
+    from.clear();
+    const std::size_t span = ring.size() - keep.size();
+    for (std::size_t s = 1; s <= kFar; ++s)
+      add(ring[keep.size() + std::min(span - 1, s * span / kFar)]);
+    return relocateFrom(from, keep, kFar, x, v, partial);
   }
   else {
-    (void)keep, (void)x, (void)v;
+    (void)keep, (void)x, (void)v, (void)partial;
     return false;
   }
+}
+
+template <int D>
+bool
+StarDecomposer<D>::relocateFrom(const std::vector<std::uint32_t>& from,
+                                const std::vector<std::uint32_t>& keep,
+                                std::size_t max_queries,
+                                std::array<double, D>& x,
+                                std::vector<std::uint32_t>& v,
+                                Relocation* partial)
+{
+  // The medial points below the sources first, then their deep starts: the first decidedly
+  // inside that sees every kept point, with no back point nearest.
+  const Neighbours& nb = models_->nb;
+  std::size_t queries = 0;
+  for (int attempt = 0; attempt < 2; ++attempt)
+    for (const std::uint32_t p : from) {
+      if (queries == max_queries)
+        return false;
+      if (attempt == 0 && !medialPoint(p, x, ball_scratch_))
+        continue;
+      if (attempt == 1) {
+        const double depth = 2.0 * nb.kth(p, std::min<std::size_t>(8, nb.count));
+        for (int j = 0; j < D; ++j)
+          x[j] = pos_[p * D + j] - depth * nrm_[p * D + j];
+      }
+      if (inside(x.data()) != Inside::Yes)
+        continue;
+      ++queries;
+      visibleSet(x.data(), v);
+      if (queries_pool_[0]->nearestIsBackPoint())
+        continue;
+      if (std::includes(v.begin(), v.end(), keep.begin(), keep.end()))
+        return true;
+      if (partial != nullptr) {
+        std::size_t seen = 0;
+        for (const std::uint32_t q : keep)
+          seen += std::binary_search(v.begin(), v.end(), q);
+        if (seen > partial->seen) {
+          partial->seen = seen;
+          partial->x = x;
+          partial->v = v;
+        }
+      }
+    }
+  return false;
 }
 
 template <int D>
@@ -1911,6 +2104,46 @@ StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const
   if (opt_.coherence_sweeps > 0)
     growFromGuards(r, start, seers);
   strayPieceSweeps(r, start, seers);
+}
+
+template <int D>
+void
+StarDecomposer<D>::guardStrayPieces(DecompositionResult<D>& r)
+{
+  // A stray piece that no neighbouring main piece's guard sees (the sweeps left it) is a
+  // component's second patch: large ones get a guard of their own where one decidedly inside
+  // sees the whole piece (relocate's search), and are labelled with it.
+  if (opt_.coherence_sweeps == 0 || !(opt_.piece_guards > 0.0) || models_->nb.count == 0)
+    return;
+  const auto min_size = static_cast<std::size_t>(std::max(
+      1.0, std::ceil(opt_.piece_guards * static_cast<double>(r.label.size()))));
+  std::vector<std::uint8_t> in_main;
+  mainPieces(r.label, models_->nb, in_main);
+  // Only a piece in the same connected part of the k-NN graph as its component's main piece:
+  // one on a part of the cloud of its own is no stray.
+  std::vector<std::int32_t> labelled(r.label.size());
+  for (std::size_t i = 0; i < r.label.size(); ++i)
+    labelled[i] = r.label[i] >= 0 ? 0 : -1;
+  const std::vector<std::uint32_t> part = pieceRoots(labelled, models_->nb);
+  std::vector<std::uint32_t> main_part(r.guards.size(), static_cast<std::uint32_t>(-1));
+  for (std::size_t i = 0; i < r.label.size(); ++i)
+    if (r.label[i] >= 0 && in_main[i])
+      main_part[static_cast<std::size_t>(r.label[i])] = part[i];
+  std::array<double, D> x;
+  std::vector<std::uint32_t> v;
+  for (const auto& piece : strayPieces(r.label, models_->nb, in_main, min_size)) {
+    if (part[piece[0]] != main_part[static_cast<std::size_t>(r.label[piece[0]])] ||
+        !relocate(piece, x, v, nullptr))
+      continue;
+    const auto g = static_cast<std::int32_t>(r.guards.size());
+    r.guards.push_back(x);
+    r.visible.push_back(std::move(v));
+    for (const std::uint32_t i : piece)
+      r.label[i] = g;
+    ++r.piece_guards;
+  }
+  if (r.piece_guards > 0)
+    r.coherence = mainPieces(r.label, models_->nb, in_main);
 }
 
 template <int D>

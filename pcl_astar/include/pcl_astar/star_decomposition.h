@@ -63,6 +63,8 @@ struct StarDecompositionStatistics {
   std::size_t guards_undecided = 0;
   /** Such guards moved decidedly inside, still seeing the points they kept. */
   std::size_t relocated = 0;
+  /** Guards added for stray pieces of components (setPieceGuards), not needed for coverage. */
+  std::size_t piece_guards = 0;
   /** Points left uncovered because only an undecided guard saw them, and it was dropped
    * (setKeepUndecidedGuards(false), the default). */
   std::size_t uncovered_undecided = 0;
@@ -380,6 +382,33 @@ public:
   {
     return params_.coherence_sweeps;
   }
+  /** \brief Stray pieces of at least this fraction of the points that no neighbouring
+   * component's guard sees get a guard of their own, decidedly inside and seeing the whole
+   * piece, when one is found (default 0.01; 0: none; with coherent components only;
+   * pcl_astar::core::DecompositionOptions::piece_guards).
+   * \throws pcl::PCLException outside [0, 1] */
+  void
+  setPieceGuards(double fraction);
+  /** The smallest stray piece given a guard of its own, as a fraction of the points. */
+  double
+  getPieceGuards() const
+  {
+    return params_.piece_guards;
+  }
+  /** \brief How the loop picks seed points and expansion candidates (default
+   * SeedOrder::Farthest: farthest-point order, the same guards for every seed; Random: the
+   * paper's; see pcl_astar::core::SeedOrder). */
+  void
+  setSeedOrder(pcl_astar::core::SeedOrder order)
+  {
+    params_.seed_order = order;
+  }
+  /** How the loop picks seed points and expansion candidates. */
+  pcl_astar::core::SeedOrder
+  getSeedOrder() const
+  {
+    return params_.seed_order;
+  }
   /** \brief Where new guards start (default Start::Medial: the inner medial point below the
    * seed, where the winding number puts it inside; see pcl_astar::core::Start). */
   void
@@ -607,6 +636,8 @@ private:
     bool inside_test = true;
     bool keep_undecided_guards = false;
     std::size_t coherence_sweeps = 8;
+    double piece_guards = 0.01;
+    pcl_astar::core::SeedOrder seed_order = pcl_astar::core::SeedOrder::Farthest;
     bool epsilon_candidates = false;
     bool coarse_candidates = true;
     double disc_near_front = 0.0;

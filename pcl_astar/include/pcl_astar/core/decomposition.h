@@ -64,6 +64,21 @@ enum class Start {
 PCL_ASTAR_CORE_EXPORTS const char*
 toString(Start s);
 
+/** How the loop picks its seed points and the limited expansion its kernel vertices. */
+enum class SeedOrder {
+  /** The paper: a random point not yet seen, log2 |K| random kernel vertices; the count of
+   * guards then depends on the seed (docs/benchmarks.md: up to 17% apart over 10 seeds). */
+  Random,
+  /** Farthest-point order: the point not yet seen farthest from the guards placed so far (the
+   * first: the point farthest from the centroid), and the kernel vertices each farthest from
+   * the interior point and those already taken. Ties go to the lower input index. The loop,
+   * and so the guards, no longer depend on the seed (only the lower bound's witnesses do). */
+  Farthest
+};
+
+PCL_ASTAR_CORE_EXPORTS const char*
+toString(SeedOrder s);
+
 /** What is done with the guards once the loop has covered the points. */
 enum class Refinement {
   None,  ///< keep them all (the paper)
@@ -143,6 +158,12 @@ struct DecompositionOptions {
    * to a neighbouring main piece whose guard sees them. 0: every point goes to the closest
    * guard that sees it, as the paper. Needs the box tree; ignored without. */
   std::size_t coherence_sweeps = 8;
+  /** Coherent components (coherence_sweeps above 0): a piece of a component outside its main
+   * piece that the sweeps cannot give to a neighbour (no neighbouring component's guard sees
+   * it), of at least this fraction of the points, gets a guard of its own, decidedly inside
+   * (the winding number) and seeing all of it, when one is found among the medial and deep
+   * starts near it. Such guards are not needed for coverage. 0: none. In [0, 1]. */
+  double piece_guards = 0.01;
   /** Where new guards start. Deep and Medial need the winding number (inside_test, a closed
    * surface, D = 2 or 3): without it, guards start at the Surface. */
   Start start = Start::Medial;
@@ -178,8 +199,12 @@ struct DecompositionOptions {
   Expansion expansion = Expansion::Limited;
   double c = 1000.0;     ///< A*-EXPAND2 stops when a round gains at most |P| / c points
   double coverage = 1.0; ///< stop when this fraction (0, 1] of the points is seen
-  /** Seed of the one random generator (splitmix64). */
+  /** Seed of the one random generator (splitmix64): the seed points and expansion candidates
+   * with SeedOrder::Random, and the order of the lower bound's witnesses among equals. */
   std::uint64_t seed = 1;
+  /** How the loop picks its seed points and expansion candidates (default: farthest-point
+   * order, which does not depend on the seed; Random: the paper's). */
+  SeedOrder seed_order = SeedOrder::Farthest;
   int threads = 0; ///< 0: all hardware threads; results do not depend on it
   /** Flat scan or box tree for the visibility queries (same results). */
   QueryMethod method = QueryMethod::FlatScan;
@@ -260,6 +285,8 @@ struct DecompositionResult {
   std::size_t guards_undecided = 0;
   /** Undecided guards moved to a location decidedly inside that sees the points they kept. */
   std::size_t relocated = 0;
+  /** Guards added for stray pieces of components (DecompositionOptions::piece_guards). */
+  std::size_t piece_guards = 0;
   /** Points left uncovered because only an undecided guard saw them, and it was dropped: samples
    * whose normals point against their neighbours' (DecompositionOptions::keep_undecided_guards
    * false); they lower the coverage. */
@@ -347,10 +374,17 @@ private:
     std::vector<std::uint8_t> seen;     ///< covered, or given up as a seed
     std::vector<double> best_d2;        ///< squared distance to the closest guard that sees it
     std::vector<std::uint32_t> pool;    ///< seed candidates (seen ones removed lazily)
+    /** SeedOrder::Farthest: squared distance to the nearest guard placed (before the first:
+     * to the centroid). */
+    std::vector<double> guard_d2;
   };
-  /** Step 1: a random point not yet seen; false when none is left. */
+  /** Step 1: a point not yet seen (random, or farthest from the guards); false when none is
+   * left. */
   bool
   pickSeed(RunState& state, std::uint32_t& seed_point) const;
+  /** SeedOrder::Farthest: state.guard_d2 at its start (the centroid's), or after guard x. */
+  void
+  farthestFrom(RunState& state, const double* x) const;
   /** Step 2: a start just inside the seed that sees it, and its visible set. */
   bool
   startGuard(std::uint32_t seed_point,
@@ -383,7 +417,8 @@ private:
    * the winding number cannot tell inside from outside: on david one such guard, in a
    * crumpled fold, lay outside the mesh and took 599 points, 0.5% of them truly seen. Such a
    * guard is then moved, when it can be, to a location decidedly inside that sees what it
-   * kept (relocate). */
+   * kept (relocate), or else replaced by two such locations: the one found that sees the most
+   * of it, and one that sees the rest. */
   void
   trimUntrusted(DecompositionResult<D>& r);
   /** Whether sample \a i's normal points against (negative dot product) those of most of its 8
@@ -392,9 +427,30 @@ private:
   againstNeighbours(std::uint32_t i) const;
   /** For trimUntrusted: a location decidedly inside that sees all of \a keep (a guard's trimmed
    * set), from the medial and deep starts of keep's points and of their nearest neighbours (at
-   * most 16 queries); its visible set in \a v. False when none was found. */
+   * most 16 queries), else from 32 sample points spread over the first 4,096 points of the
+   * 8-NN graph's rings about them (at most 32 more); its visible set in \a v. False when none
+   * was found. */
+  struct Relocation;
   bool
-  relocate(const std::vector<std::uint32_t>& keep, std::array<double, D>& x, std::vector<std::uint32_t>& v);
+  relocate(const std::vector<std::uint32_t>& keep,
+           std::array<double, D>& x,
+           std::vector<std::uint32_t>& v,
+           Relocation* partial);
+  /** The location tried by relocate that saw the most of the kept points (when none saw all). */
+  struct Relocation {
+    std::size_t seen = 0;
+    std::array<double, D> x{};
+    std::vector<std::uint32_t> v;
+  };
+  /** relocate's tries from the sample points \a from, at most \a max_queries queries; the best
+   * partial one in \a partial (when not null). */
+  bool
+  relocateFrom(const std::vector<std::uint32_t>& from,
+               const std::vector<std::uint32_t>& keep,
+               std::size_t max_queries,
+               std::array<double, D>& x,
+               std::vector<std::uint32_t>& v,
+               Relocation* partial);
   /** The pool of the cover: medial points of samples spread along the tree and their visible
    * sets, appended to \a where and \a sets (the loop's guards, \a need the points to cover);
    * returns how many candidates were evaluated (with coarse discs, scored before the pick). */
@@ -430,6 +486,10 @@ private:
   /** Step 5: among the guards that see each point, the label of most of its neighbours. */
   void
   coherentLabels(DecompositionResult<D>& r) const;
+  /** After coherentLabels: a stray piece of at least piece_guards of the points gets a guard
+   * of its own, decidedly inside, that sees all of it (relocate), when one is found. */
+  void
+  guardStrayPieces(DecompositionResult<D>& r);
   /** Step 5b: points outside their label's main piece join a neighbouring main piece whose
    * guard sees them; sets the coherence. */
   void

@@ -158,6 +158,16 @@ pcl::StarDecomposition<PointT, NormalT>::setDiscNearFront(double median_radii)
 
 template <typename PointT, typename NormalT>
 void
+pcl::StarDecomposition<PointT, NormalT>::setPieceGuards(double fraction)
+{
+  if (!(fraction >= 0.0 && fraction <= 1.0))
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setPieceGuards] the fraction "
+                                           "must be in [0, 1], got " << fraction);
+  params_.piece_guards = fraction;
+}
+
+template <typename PointT, typename NormalT>
+void
 pcl::StarDecomposition<PointT, NormalT>::clearOutputs()
 {
   estimate_ = pcl_astar::EpsilonEstimate{};
@@ -189,6 +199,8 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.inside_test = params_.inside_test;
   opt.keep_undecided_guards = params_.keep_undecided_guards;
   opt.coherence_sweeps = params_.coherence_sweeps;
+  opt.piece_guards = params_.piece_guards;
+  opt.seed_order = params_.seed_order;
   opt.epsilon_candidates = params_.epsilon_candidates;
   opt.coarse_candidates = params_.coarse_candidates;
   opt.disc_near_front = params_.disc_near_front;
@@ -439,6 +451,7 @@ pcl::StarDecomposition<PointT, NormalT>::keepStatistics(const pcl_astar::core::D
   stats_.guards_undecided = r.guards_undecided;
   stats_.refused_outside = r.refused_outside;
   stats_.relocated = r.relocated;
+  stats_.piece_guards = r.piece_guards;
   stats_.uncovered_undecided = r.uncovered_undecided;
   stats_.relabelled = r.relabelled;
   stats_.coherence = r.coherence;
