@@ -116,7 +116,9 @@ printLoopOptions()
   print_info("    -expand mode       none | limited | full                 (default: limited)\n");
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
-  print_info("    -seed n            random seed                           (default: 1)\n");
+  print_info("    -seed n            seed of the random choices: seeds and candidates with\n"
+             "                       -seed-order random, the subsample of a large cloud, the\n"
+             "                       lower bound's witnesses                 (default: 1)\n");
   print_info("    -seed-order o      farthest | random: each guard's seed is the point not yet\n"
              "                       seen farthest from the guards so far, and the expansion's\n"
              "                       kernel vertices farthest apart (the same guards for every\n"

@@ -223,7 +223,9 @@ public:
   {
     return params_.coverage;
   }
-  /** \brief Seed of the random choices; the same seed gives the same result on any thread count. */
+  /** \brief Seed of the random choices (seed points and expansion candidates with
+   * SeedOrder::Random, the lower bound's witnesses among equals); the same seed gives the same
+   * result on any thread count. */
   void
   setSeed(std::uint64_t seed)
   {
