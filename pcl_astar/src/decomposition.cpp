@@ -1274,66 +1274,15 @@ template <int D>
 DecompositionResult<D>
 StarDecomposer<D>::run()
 {
-  // Algorithm 6.1: seed, start, expand, accept, until the requested coverage; then the bound.
+  // Algorithm 6.1: seed, start, expand, accept, until the requested coverage; then the
+  // refinement, the labels and the bound.
   DecompositionResult<D> r;
-  const std::size_t n = data_.size();
-  r.label.assign(n, -1);
-  if (n == 0)
+  r.label.assign(data_.size(), -1);
+  if (data_.size() == 0)
     return r;
   auto t0 = Clock::now();
-  RunState state;
   witness_order_.clear();
-  state.rng = opt_.seed;
-  state.seen.assign(n, 0);
-  state.best_d2.assign(n, std::numeric_limits<double>::infinity());
-  state.pool.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    state.pool[i] = static_cast<std::uint32_t>(i);
-  if (opt_.seed_order == SeedOrder::Farthest) {
-    std::array<double, D> centroid{};
-    for (std::size_t i = 0; i < n; ++i)
-      for (int j = 0; j < D; ++j)
-        centroid[j] += pos_[i * D + j];
-    for (int j = 0; j < D; ++j)
-      centroid[j] /= static_cast<double>(n);
-    state.guard_d2.assign(n, std::numeric_limits<double>::infinity());
-    farthestFrom(state, centroid.data());
-  }
-  const auto target =
-      static_cast<std::size_t>(std::ceil(opt_.coverage * static_cast<double>(n) - 1e-9));
-  std::vector<std::uint32_t> v;
-  std::uint32_t seed_point = 0;
-  while (r.covered < target && pickSeed(state, seed_point)) {
-    std::array<double, D> x;
-    if (!startGuard(seed_point, x, v, r.unguardable)) {
-      state.seen[seed_point] = 1; // cannot happen (a guard at a point sees it); no loop
-      continue;
-    }
-    if (hybrid_) {
-      // Expansion scored by epsilon-visibility; the guard keeps its move only if, under discs,
-      // it still sees its seed and sees at least what its start saw.
-      const std::array<double, D> x0 = x;
-      std::vector<std::uint32_t> v0 = v;
-      expand(x, v, state.rng, seed_point);
-      if (x != x0) {
-        visibleSet(x.data(), v);
-        if (v.size() < v0.size() || !std::binary_search(v.begin(), v.end(), seed_point)) {
-          x = x0;
-          v.swap(v0);
-          ++hybrid_reverts_;
-        }
-      }
-    }
-    else
-      expand(x, v, state.rng, seed_point);
-    accept(x, std::move(v), state, r);
-    v.clear();
-    if (opt_.seed_order == SeedOrder::Farthest)
-      farthestFrom(state, r.guards.back().data());
-    if (opt_.progress)
-      opt_.progress(r.guards.size(), static_cast<double>(r.covered) / static_cast<double>(n));
-  }
-  r.coverage = static_cast<double>(r.covered) / static_cast<double>(n);
+  placeGuards(r);
   r.seconds_guards = since(t0);
   r.guards_placed = r.guards.size();
   t0 = Clock::now();
@@ -1344,15 +1293,7 @@ StarDecomposer<D>::run()
   coherentLabels(r);
   guardStrayPieces(r);
   r.seconds_assign = since(t0); // the closest-guard assignment is kept up to date by accept()
-  if constexpr (Geometry<D>::kSupported) {
-    if (const auto& wn = models_->geo.winding; wn && models_->closed)
-      for (const auto& g : r.guards) {
-        const Inside w = inside(g.data());
-        r.guards_outside += w == Inside::No;
-        r.guards_undecided += w == Inside::Undecided;
-        r.guard_inside.push_back(w);
-      }
-  }
+  classifyGuards(r);
   r.refused_outside = refused_outside_;
   t0 = Clock::now();
   if (opt_.lower_bound_samples > 0)
@@ -1364,6 +1305,98 @@ StarDecomposer<D>::run()
   r.kernel_failures = kernel_failures_;
   r.expansion_rounds = rounds_;
   return r;
+}
+
+template <int D>
+void
+StarDecomposer<D>::startRun(RunState& state) const
+{
+  const std::size_t n = data_.size();
+  state.rng = opt_.seed;
+  state.seen.assign(n, 0);
+  state.best_d2.assign(n, std::numeric_limits<double>::infinity());
+  state.pool.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    state.pool[i] = static_cast<std::uint32_t>(i);
+  if (opt_.seed_order != SeedOrder::Farthest)
+    return;
+  std::array<double, D> centroid{};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int j = 0; j < D; ++j)
+      centroid[j] += pos_[i * D + j];
+  for (int j = 0; j < D; ++j)
+    centroid[j] /= static_cast<double>(n);
+  state.guard_d2.assign(n, std::numeric_limits<double>::infinity());
+  farthestFrom(state, centroid.data());
+}
+
+template <int D>
+void
+StarDecomposer<D>::placeGuards(DecompositionResult<D>& r)
+{
+  const std::size_t n = data_.size();
+  RunState state;
+  startRun(state);
+  const auto target =
+      static_cast<std::size_t>(std::ceil(opt_.coverage * static_cast<double>(n) - 1e-9));
+  std::vector<std::uint32_t> v;
+  std::uint32_t seed_point = 0;
+  while (r.covered < target && pickSeed(state, seed_point)) {
+    std::array<double, D> x;
+    if (!startGuard(seed_point, x, v, r.unguardable)) {
+      state.seen[seed_point] = 1; // cannot happen (a guard at a point sees it); no loop
+      continue;
+    }
+    expandGuard(x, v, state, seed_point);
+    accept(x, std::move(v), state, r);
+    v.clear();
+    if (opt_.seed_order == SeedOrder::Farthest)
+      farthestFrom(state, r.guards.back().data());
+    if (opt_.progress)
+      opt_.progress(r.guards.size(), static_cast<double>(r.covered) / static_cast<double>(n));
+  }
+  r.coverage = static_cast<double>(r.covered) / static_cast<double>(n);
+}
+
+template <int D>
+void
+StarDecomposer<D>::expandGuard(std::array<double, D>& x, std::vector<std::uint32_t>& v, RunState& state, std::uint32_t seed_point)
+{
+  if (!hybrid_) {
+    expand(x, v, state.rng, seed_point);
+    return;
+  }
+  // Expansion scored by epsilon-visibility; the guard keeps its move only if, under discs, it
+  // still sees its seed and sees at least what its start saw.
+  const std::array<double, D> x0 = x;
+  std::vector<std::uint32_t> v0 = v;
+  expand(x, v, state.rng, seed_point);
+  if (x == x0)
+    return;
+  visibleSet(x.data(), v);
+  if (v.size() < v0.size() || !std::binary_search(v.begin(), v.end(), seed_point)) {
+    x = x0;
+    v.swap(v0);
+    ++hybrid_reverts_;
+  }
+}
+
+template <int D>
+void
+StarDecomposer<D>::classifyGuards(DecompositionResult<D>& r) const
+{
+  // Each guard's place by the winding number (closed surfaces only).
+  if constexpr (Geometry<D>::kSupported) {
+    if (const auto& wn = models_->geo.winding; wn && models_->closed)
+      for (const auto& g : r.guards) {
+        const Inside w = inside(g.data());
+        r.guards_outside += w == Inside::No;
+        r.guards_undecided += w == Inside::Undecided;
+        r.guard_inside.push_back(w);
+      }
+  }
+  else
+    (void)r;
 }
 
 template <int D>
@@ -1791,37 +1824,7 @@ StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r)
       }
     // Moved inside where possible; one left with nothing (without the cover, a later guard saw
     // its seed) is dropped.
-    std::array<double, D> x;
-    std::vector<std::uint32_t> v;
-    for (std::size_t g = 0; g < guards; ++g) {
-      if (!untrusted[g] || r.visible[g].empty())
-        continue;
-      Relocation part;
-      if (relocate(r.visible[g], x, v, &part)) {
-        r.guards[g] = x;
-        r.visible[g] = std::move(v);
-        ++r.relocated;
-        untrusted[g] = 0;
-        continue;
-      }
-      // No one location: the best one found and a second for what it misses (on the skull a
-      // bone plate too thin to decide, 61 points, of which a start where it meets thicker
-      // bone saw 59), when that second one is found.
-      if (part.seen == 0)
-        continue;
-      std::vector<std::uint32_t> rest;
-      std::set_difference(r.visible[g].begin(), r.visible[g].end(), part.v.begin(), part.v.end(),
-                          std::back_inserter(rest));
-      if (!relocate(rest, x, v, nullptr))
-        continue;
-      r.guards[g] = part.x;
-      r.visible[g] = std::move(part.v);
-      r.guards.push_back(x);
-      r.visible.push_back(std::move(v));
-      untrusted[g] = 0;
-      untrusted.push_back(0);
-      r.relocated += 2;
-    }
+    moveInside(r, untrusted);
     // One that stays undecided for samples whose normals point against their neighbours' has
     // no inside to be in: it sits under a normal that says the shape is where the surface
     // around says it is not (on the shared models each such guard was outside the mesh).
@@ -1866,6 +1869,46 @@ StarDecomposer<D>::againstNeighbours(std::uint32_t i) const
     against += dot < 0.0;
   }
   return k > 0 && 2 * against > k;
+}
+
+template <int D>
+void
+StarDecomposer<D>::moveInside(DecompositionResult<D>& r, std::vector<std::uint8_t>& untrusted)
+{
+  // Each undecided guard with points of its own, to one location decidedly inside that sees
+  // them (relocate), or else to two: the one that saw the most and one for the rest.
+  const std::size_t guards = untrusted.size();
+  std::array<double, D> x;
+  std::vector<std::uint32_t> v;
+  for (std::size_t g = 0; g < guards; ++g) {
+    if (!untrusted[g] || r.visible[g].empty())
+      continue;
+    Relocation part;
+    if (relocate(r.visible[g], x, v, &part)) {
+      r.guards[g] = x;
+      r.visible[g] = std::move(v);
+      ++r.relocated;
+      untrusted[g] = 0;
+      continue;
+    }
+    // No one location: the best one found and a second for what it misses (on the skull a
+    // bone plate too thin to decide, 61 points, of which a start where it meets thicker
+    // bone saw 59), when that second one is found.
+    if (part.seen == 0)
+      continue;
+    std::vector<std::uint32_t> rest;
+    std::set_difference(r.visible[g].begin(), r.visible[g].end(), part.v.begin(), part.v.end(),
+                        std::back_inserter(rest));
+    if (!relocate(rest, x, v, nullptr))
+      continue;
+    r.guards[g] = part.x;
+    r.visible[g] = std::move(part.v);
+    r.guards.push_back(x);
+    r.visible.push_back(std::move(v));
+    untrusted[g] = 0;
+    untrusted.push_back(0);
+    r.relocated += 2;
+  }
 }
 
 template <int D>

@@ -871,6 +871,15 @@ DiscVisibilityQuery<D>::compute(const double* x)
     num_visible_ = testRange(0, n);
     return num_visible_;
   }
+  num_visible_ = computeOnThreads(t, all, near_front);
+  return num_visible_;
+}
+
+template <int D>
+std::size_t
+DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
+{
+  const std::size_t n = model_.data().size();
   // One query on t threads: each rasterises a contiguous part of the points into its own maps,
   // the maps are merged by their minimum (exact, in any order), then each tests a part. The
   // nearest sample is the first of the parts' nearest, in point order, as in one pass: the
@@ -931,8 +940,7 @@ DiscVisibilityQuery<D>::compute(const double* x)
       nearest_d2_ = part.d2;
       nearest_back_ = part.back;
     }
-  num_visible_ = visible;
-  return num_visible_;
+  return visible;
 }
 
 template <int D>

@@ -378,6 +378,18 @@ private:
      * to the centroid). */
     std::vector<double> guard_d2;
   };
+  /** The state at the loop's start: nothing seen, every point a seed candidate. */
+  void
+  startRun(RunState& state) const;
+  /** Steps 1 to 3, until the requested coverage: the loop's guards, sets and labels in r. */
+  void
+  placeGuards(DecompositionResult<D>& r);
+  /** Step 3's expansion of a new guard (with hybrid_, scored by epsilon and confirmed). */
+  void
+  expandGuard(std::array<double, D>& x, std::vector<std::uint32_t>& v, RunState& state, std::uint32_t seed_point);
+  /** r.guard_inside, guards_outside and guards_undecided by the winding number. */
+  void
+  classifyGuards(DecompositionResult<D>& r) const;
   /** Step 1: a point not yet seen (random, or farthest from the guards); false when none is
    * left. */
   bool
@@ -430,6 +442,10 @@ private:
    * most 16 queries), else from 32 sample points spread over the first 4,096 points of the
    * 8-NN graph's rings about them (at most 32 more); its visible set in \a v. False when none
    * was found. */
+  /** trimUntrusted's moves: each guard flagged in \a untrusted that kept points is moved inside
+   * (relocate), or replaced by two guards (the second appended); moved ones are unflagged. */
+  void
+  moveInside(DecompositionResult<D>& r, std::vector<std::uint8_t>& untrusted);
   struct Relocation;
   bool
   relocate(const std::vector<std::uint32_t>& keep,

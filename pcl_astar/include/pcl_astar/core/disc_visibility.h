@@ -329,6 +329,11 @@ private:
   /** Pass 2 over storage positions [b, e): marks visible_, returns how many are visible. */
   std::size_t
   testRange(std::size_t b, std::size_t e);
+  /** compute() on \a t threads (the maps reset, x_ set): both passes split over them, the
+   * per-thread maps merged by their minimum; the front map with \a all, the near front discs
+   * with \a near_front. Returns how many are visible. */
+  std::size_t
+  computeOnThreads(int t, bool all, bool near_front);
   /** Fewer points than this: one thread (the threads' maps cost more than they save). */
   static constexpr std::size_t kParallelPoints = 16384;
 
