@@ -472,6 +472,7 @@ TEST_F(BadInput, NumericOptionsBeyondTheirLimitsAreRefused)
       {"-piece-guards -1", "-piece-guards must be a fraction in [0, 1]"},
       {"-piece-guards nan", "-piece-guards must"}, {"-piece-guards 1.5", "-piece-guards must"},
       {"-seed-order sorted", "-seed-order must be farthest or random"},
+      {"-subsample even", "-subsample must be spread or random, got 'even'"},
   };
   expectRefused(kComb, bad);
 }

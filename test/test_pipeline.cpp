@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -51,6 +52,7 @@ TEST(StarSubsample, RandomSubsetIsSeededSortedFiniteAndExact)
   pcl::StarSubsample<pcl::PointXYZ> sub(true);
   sub.setInputCloud(cloud);
   sub.setMaxPoints(700);
+  sub.setRule(pcl::StarSubsampleRule::Random);
   sub.setSeed(11);
   pcl::Indices a, b, c;
   sub.filter(a);
@@ -74,6 +76,82 @@ TEST(StarSubsample, RandomSubsetIsSeededSortedFiniteAndExact)
   sub.setMaxPoints(100000);
   sub.filter(c);
   EXPECT_EQ(c.size(), cloud->size() - (cloud->size() + 11) / 17);
+}
+
+/** The octree cell of side extent / 2^level holding \a p (the cells the Morton curve walks
+ * through one after another), from the bounding cube's corner \a lo and \a scale as
+ * mortonOrder computes them. */
+std::array<long, 3>
+mortonCellOf(const pcl::PointXYZ& p, const double lo[3], double scale, int level)
+{
+  const double v[3] = {p.x, p.y, p.z};
+  std::array<long, 3> c{};
+  for (int j = 0; j < 3; ++j)
+    c[j] = static_cast<long>(static_cast<std::uint64_t>((v[j] - lo[j]) * scale) >> (21 - level));
+  return c;
+}
+
+TEST(StarSubsample, SpreadSubsetIsEvenAlongTheCurveAndTheSameForAnySeedOrStorageOrder)
+{
+  const auto cloud = cubeCloud(20000);
+  pcl::StarSubsample<pcl::PointXYZ> sub;
+  EXPECT_EQ(sub.getRule(), pcl::StarSubsampleRule::Spread); // the default
+  sub.setInputCloud(cloud);
+  const std::size_t m = 1500;
+  sub.setMaxPoints(m);
+  pcl::Indices a, b;
+  sub.filter(a);
+  ASSERT_EQ(a.size(), m);
+  EXPECT_TRUE(std::is_sorted(a.begin(), a.end()));
+  EXPECT_EQ(std::set<pcl::index_t>(a.begin(), a.end()).size(), m);
+  for (const auto i : a)
+    EXPECT_TRUE(std::isfinite((*cloud)[i].x)) << i;
+  sub.setSeed(99);
+  sub.filter(b);
+  EXPECT_EQ(a, b); // the seed does not enter
+
+  // Every octree cell the curve walks through holds its share of the subset, to within one
+  // point: n/m consecutive points along the curve give one.
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  std::size_t n = 0;
+  for (const auto& p : *cloud)
+    if (std::isfinite(p.x)) {
+      ++n;
+      const double v[3] = {p.x, p.y, p.z};
+      for (int j = 0; j < 3; ++j) {
+        lo[j] = std::min(lo[j], v[j]);
+        hi[j] = std::max(hi[j], v[j]);
+      }
+    }
+  const double scale =
+      2097151.0 / std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  for (const int level : {1, 2, 3}) {
+    std::map<std::array<long, 3>, std::pair<double, double>> cells; // all, kept
+    for (const auto& p : *cloud)
+      if (std::isfinite(p.x))
+        cells[mortonCellOf(p, lo, scale, level)].first += 1.0;
+    for (const auto i : a)
+      cells[mortonCellOf((*cloud)[i], lo, scale, level)].second += 1.0;
+    for (const auto& [cell, count] : cells)
+      EXPECT_LE(std::abs(count.second - count.first * m / n), 1.0)
+          << "level " << level << ": " << count.second << " kept of " << count.first;
+  }
+
+  // The same points when the cloud is stored in another order.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr reversed(new pcl::PointCloud<pcl::PointXYZ>);
+  reversed->points.assign(cloud->points.rbegin(), cloud->points.rend());
+  reversed->width = static_cast<std::uint32_t>(reversed->size());
+  reversed->height = 1;
+  sub.setInputCloud(reversed);
+  pcl::Indices c;
+  sub.filter(c);
+  ASSERT_EQ(c.size(), m);
+  std::set<std::array<float, 3>> kept_a, kept_c;
+  for (const auto i : a)
+    kept_a.insert({(*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z});
+  for (const auto i : c)
+    kept_c.insert({(*reversed)[i].x, (*reversed)[i].y, (*reversed)[i].z});
+  EXPECT_EQ(kept_a, kept_c);
 }
 
 TEST(StarSubsample, VoxelModeKeepsTheFirstPointOfEachVoxel)

@@ -117,8 +117,8 @@ printLoopOptions()
   print_info("    -c value           limited expansion stops below |P|/c   (default: 1000)\n");
   print_info("    -coverage f        fraction of points to cover, (0, 1]  (default: 1)\n");
   print_info("    -seed n            seed of the random choices: seeds and candidates with\n"
-             "                       -seed-order random, the subsample of a large cloud, the\n"
-             "                       lower bound's witnesses                 (default: 1)\n");
+             "                       -seed-order random, the subsample with -subsample random,\n"
+             "                       the lower bound's witnesses             (default: 1)\n");
   print_info("    -seed-order o      farthest | random: each guard's seed is the point not yet\n"
              "                       seen farthest from the guards so far, and the expansion's\n"
              "                       kernel vertices farthest apart (the same guards for every\n"
@@ -146,7 +146,7 @@ printNormalOptions()
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
 }
 
-/** Clouds with more finite points are decomposed through a random subsample of this many: on a
+/** Clouds with more finite points are decomposed through a subsample of this many: on a
  * 1M-point armadillo without normals, 5.8 s end to end and 30 guards, against 19.5 s and 43
  * guards on every point (docs/benchmarks.md). */
 constexpr long long kDefaultMaxPoints = 250000;
@@ -159,10 +159,12 @@ printLargeCloudOptions()
              "                       every input point: the closest guard that sees it, else\n"
              "                       (-coverage 1) a guard added just below it, else the\n"
              "                       nearest labelled point                 (default: off)\n");
-  print_info("    -max-points n      as -voxel, with a seeded random subset of n points, when\n"
-             "                       the cloud has more finite points; 0 = every point\n"
-             "                                                             (default: %lld)\n",
+  print_info("    -max-points n      as -voxel, with a subset of n points, when the cloud has\n"
+             "                       more finite points; 0 = every point  (default: %lld)\n",
              kDefaultMaxPoints);
+  print_info("    -subsample r       spread | random: the -max-points subset evenly spaced\n"
+             "                       along a Morton curve (the same for every -seed), or\n"
+             "                       uniform random from -seed           (default: spread)\n");
   print_info("    -dim d             2 | 3 | auto: 2D when all points share one z and the normals\n"
              "                       have normal_z = 0; the guards are written in that plane\n"
              "                                                             (default: auto)\n");
@@ -305,6 +307,7 @@ struct Options {
   long long seed = 1, threads = 0, lb = 64, leaf = 16, normal_k = 16;
   long long max_points = kDefaultMaxPoints;
   bool max_points_given = false;
+  std::string subsample = "spread";
   bool given_viewpoint = false;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   bool tree = false, quiet = false;
@@ -321,7 +324,7 @@ parseFiles(int argc, char** argv, Options& o)
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
            "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
            "-undecided", "-start", "-refine", "-pool", "-refine-seconds", "-exact-nodes",
-           "-piece-guards", "-seed-order"},
+           "-piece-guards", "-seed-order", "-subsample"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -561,6 +564,11 @@ parseSubsampleAndOutputs(int argc, char** argv, Options& o)
     o.max_points = 0; // the voxels choose
   if (problem) {
     print_error("%s\n", problem);
+    return false;
+  }
+  o.subsample = stringArg(argc, argv, "-subsample", "spread");
+  if (o.subsample != "spread" && o.subsample != "random") {
+    print_error("-subsample must be spread or random, got '%s'.\n", o.subsample.c_str());
     return false;
   }
   o.dim = stringArg(argc, argv, "-dim", "auto");
@@ -838,6 +846,8 @@ subsampleInput(const Options& o, Prepared& p)
   sub.setVoxelSize(o.voxel);
   sub.setMaxPoints(static_cast<std::size_t>(o.max_points));
   sub.setSeed(static_cast<std::uint64_t>(o.seed));
+  sub.setRule(o.subsample == "random" ? pcl::StarSubsampleRule::Random
+                                      : pcl::StarSubsampleRule::Spread);
   p.work.reset(new pcl::PointCloud<pcl::PointNormal>);
   const auto level = getVerbosityLevel(); // the reason is printed below, naming the flag
   setVerbosityLevel(L_ALWAYS);
@@ -852,9 +862,9 @@ subsampleInput(const Options& o, Prepared& p)
              p.work->size(), p.cloud->size(),
              o.voxel > 0.0 ? ("one per voxel of " + std::to_string(o.voxel)).c_str()
              : o.max_points_given
-                 ? "-max-points"
-                 : ("-max-points " + std::to_string(kDefaultMaxPoints) +
-                    " by default; -max-points 0 decomposes every point").c_str(),
+                 ? ("-max-points, -subsample " + o.subsample).c_str()
+                 : ("-max-points " + std::to_string(kDefaultMaxPoints) + " by default, -subsample " +
+                    o.subsample + "; -max-points 0 decomposes every point").c_str(),
              tt.toc() / 1000.0);
   if (p.work->size() < 10) {
     print_error("The subsample has only %zu points: use a smaller -voxel or a larger "
@@ -1386,6 +1396,7 @@ jsonSubsample(const Options& o, const Prepared& p, const Result& r)
   const auto& rep = r.label_report;
   std::ostringstream js;
   js << "{\"voxel\": " << std::to_string(o.voxel) << ", \"max_points\": " << o.max_points
+     << ", \"rule\": \"" << (o.voxel > 0.0 ? "voxel" : o.subsample) << "\""
      << ", \"labelled_by_guard\": " << rep.by_guard << ", \"guards_added\": "
      << rep.added_guards.size() << ", \"labelled_by_added_guard\": " << rep.by_added_guard
      << ", \"labelled_by_neighbour\": " << rep.fallback << "}";

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/normal_orientation.h>
 #include <pcl_astar/subsample.h>
 
 #include <pcl/console/print.h>
@@ -53,8 +54,10 @@ pcl::StarSubsample<PointT>::applyFilter(Indices& indices)
       return;
     }
   }
-  else
+  else if (rule_ == StarSubsampleRule::Random)
     randomSubsample(finite, keep);
+  else
+    spreadSubsample(finite, keep);
   // keep is ascending among the input indices; the complement in the order of indices_.
   Indices sorted_keep = keep;
   std::sort(sorted_keep.begin(), sorted_keep.end());
@@ -116,6 +119,42 @@ pcl::StarSubsample<PointT>::randomSubsample(Indices& finite, Indices& keep) cons
     std::swap(finite[k], finite[r]);
   }
   keep.assign(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(max_points_));
+  std::sort(keep.begin(), keep.end());
+}
+
+template <typename PointT>
+void
+pcl::StarSubsample<PointT>::spreadSubsample(const Indices& finite, Indices& keep) const
+{
+  const std::size_t n = finite.size(), m = max_points_;
+  if (m == 0 || n <= m) {
+    keep = finite;
+    return;
+  }
+  std::vector<float> xyz(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& p = (*input_)[static_cast<std::size_t>(finite[k])];
+    xyz[3 * k] = p.x;
+    xyz[3 * k + 1] = p.y;
+    xyz[3 * k + 2] = p.z;
+  }
+  // finite is ascending, so equal Morton codes come in index order.
+  const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), n, 3);
+  // The k-th kept point is the floor((2k + 1) n / 2m)-th along the curve, stepped in whole
+  // numbers (quotient and remainder) so that nothing overflows or rounds: strictly
+  // increasing (n > m), the last below n.
+  keep.resize(m);
+  const std::size_t den = 2 * m, q_step = (2 * n) / den, r_step = (2 * n) % den;
+  std::size_t q = n / den, r = n % den;
+  for (std::size_t k = 0; k < m; ++k) {
+    keep[k] = finite[order[q]];
+    q += q_step;
+    r += r_step;
+    if (r >= den) {
+      r -= den;
+      ++q;
+    }
+  }
   std::sort(keep.begin(), keep.end());
 }
 
