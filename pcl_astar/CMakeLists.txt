@@ -50,7 +50,8 @@ pcl_astar_library(pcl_astar_core PCL_ASTAR_CORE
   src/guard_cover.cpp
   src/exact_cover.cpp
   src/disc_visibility.cpp
-  src/huge_pages.cpp)
+  src/huge_pages.cpp
+  src/sort_keys.cpp)
 target_link_libraries(pcl_astar_core PUBLIC Eigen3::Eigen)
 # Qhull (PCL's own dependency, Debian libqhull-dev) computes the kernels; private to the library.
 target_link_libraries(pcl_astar_core PRIVATE Qhull::qhull_r)

@@ -9,6 +9,7 @@
 #include <pcl_astar/core/huge_pages.h>
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/point_data.h>
+#include <pcl_astar/core/sort_keys.h>
 
 #include <gtest/gtest.h>
 
@@ -224,4 +225,30 @@ TEST(HugePages, ResizeAssignAndReserveBehaveAsTheVectorCallsTheyReplace)
     EXPECT_EQ(a.size(), n / 2);
   }
   pcl_astar::core::adviseHugePages(nullptr, std::size_t(1) << 30); // ignored
+}
+
+TEST(SortKeyed, SortsAsStdSortDoesWhenTheIndicesAscend)
+{
+  // Both paths (std::stable_sort below 65,536 pairs, the radix sort above), many equal keys,
+  // keys that differ only in their low or only in their high digits (skipped passes), and the
+  // largest key.
+  std::mt19937_64 rng(9);
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{5000}, std::size_t{300000}})
+    for (const int kind : {0, 1, 2}) {
+      std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t k = rng();
+        if (kind == 0)
+          k %= 1000; // many ties, high digits all zero
+        else if (kind == 1)
+          k = (k % 7) << 48; // only the top digit varies
+        if (i % 50 == 3)
+          k = ~std::uint64_t{0};
+        keyed[i] = {k, static_cast<std::uint32_t>(i)};
+      }
+      auto want = keyed;
+      std::sort(want.begin(), want.end());
+      pcl_astar::core::sortKeyed(keyed);
+      ASSERT_EQ(keyed, want) << "n " << n << ", kind " << kind;
+    }
 }

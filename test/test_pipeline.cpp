@@ -6,6 +6,7 @@
  */
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/mesh_points.h>
+#include <pcl_astar/normal_orientation.h>
 #include <pcl_astar/normal_transfer.h>
 #include <pcl_astar/subsample.h>
 
@@ -152,6 +153,53 @@ TEST(StarSubsample, SpreadSubsetIsEvenAlongTheCurveAndTheSameForAnySeedOrStorage
   for (const auto i : c)
     kept_c.insert({(*reversed)[i].x, (*reversed)[i].y, (*reversed)[i].z});
   EXPECT_EQ(kept_a, kept_c);
+}
+
+TEST(MortonOrder, SortsByInterleavedBitsThenIndexWithNonFinitePointsLast)
+{
+  // The bucketed sort against the definition, bit by bit, on both of its paths (below and above
+  // 65,536 points), with duplicates, NaNs, and 2D.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-3.f, 7.f);
+  for (const std::size_t n : {std::size_t{1000}, std::size_t{200000}})
+    for (const int dim : {2, 3}) {
+      std::vector<float> pos(n * dim);
+      for (auto& v : pos)
+        v = u(rng);
+      for (std::size_t i = 0; i < n; i += 97)
+        pos[i * dim + 1] = NAN;
+      for (std::size_t i = 5; i < n; i += 101) // exact duplicates of the previous point
+        std::copy_n(pos.data() + (i - 1) * dim, dim, pos.data() + i * dim);
+      double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+      for (std::size_t i = 0; i < n; ++i)
+        if (!std::isnan(pos[i * dim + 1]))
+          for (int j = 0; j < dim; ++j) {
+            lo[j] = std::min<double>(lo[j], pos[i * dim + j]);
+            hi[j] = std::max<double>(hi[j], pos[i * dim + j]);
+          }
+      double ext = 0.0;
+      for (int j = 0; j < dim; ++j)
+        ext = std::max(ext, hi[j] - lo[j]);
+      std::vector<std::pair<std::uint64_t, std::uint32_t>> want(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t key = ~std::uint64_t{0};
+        if (!std::isnan(pos[i * dim + 1])) {
+          std::uint64_t c[3] = {0, 0, 0};
+          for (int j = 0; j < dim; ++j)
+            c[j] = static_cast<std::uint64_t>((pos[i * dim + j] - lo[j]) * (2097151.0 / ext));
+          key = 0;
+          for (int b = 20; b >= 0; --b)
+            for (int j = 0; j < 3; ++j)
+              key = (key << 1) | ((c[j] >> b) & 1u);
+        }
+        want[i] = {key, static_cast<std::uint32_t>(i)};
+      }
+      std::sort(want.begin(), want.end());
+      const auto got = pcl_astar::mortonOrder(pos.data(), n, dim);
+      ASSERT_EQ(got.size(), n);
+      for (std::size_t k = 0; k < n; ++k)
+        ASSERT_EQ(got[k], want[k].second) << "n " << n << ", dim " << dim << ", position " << k;
+    }
 }
 
 TEST(StarSubsample, VoxelModeKeepsTheFirstPointOfEachVoxel)

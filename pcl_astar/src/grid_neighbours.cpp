@@ -8,6 +8,7 @@
 #include "grid_neighbours.h"
 
 #include <pcl_astar/core/huge_pages.h>
+#include <pcl_astar/core/sort_keys.h>
 #include <pcl_astar/core/threads.h>
 
 #include <algorithm>
@@ -359,7 +360,7 @@ private:
     resizeHuge(order, n_);
     for (std::size_t i = 0; i < n_; ++i)
       order[i] = {keyOf(pos_ + i * D, h_, dims_), static_cast<std::uint32_t>(i)};
-    std::sort(order.begin(), order.end());
+    sortKeyed(order);
     resizeHuge(sorted_pos_, n_ * D);
     resizeHuge(sorted_id_, n_);
     for (std::size_t s = 0; s < n_; ++s) {
@@ -562,6 +563,8 @@ gridNearestOf(const float* fixed, std::size_t nf, const float* queries, std::siz
   std::vector<std::pair<std::uint64_t, std::uint32_t>> order(nq);
   for (std::size_t i = 0; i < nq; ++i)
     order[i] = {grid.cellKeyOf(queries + i * stride), static_cast<std::uint32_t>(i)};
+  // (In place: the queries are a dense cloud's, 10M at the peak of the labelling, where the
+  // radix sort's second buffer would add 160 MB.)
   std::sort(order.begin(), order.end());
   const auto count = static_cast<std::int64_t>(nq);
   const std::int64_t chunk = 4096;

@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl_astar/core/huge_pages.h>
+#include <pcl_astar/core/sort_keys.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_orientation.h>
 
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -88,8 +90,27 @@ propagationTest(const Vec3& pi, const Vec3& ni, const Vec3& pj, const Vec3& nj)
 
 } // namespace
 
-std::vector<std::uint32_t>
-mortonOrder(const float* positions, std::size_t n, int dim)
+namespace {
+
+/** The 21 low bits of \a v spread to every third bit (bit b to bit 3b). */
+inline std::uint64_t
+spreadBits(std::uint64_t v)
+{
+  v &= 0x1fffffu;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+
+} // namespace
+
+namespace detail {
+
+std::vector<std::pair<std::uint64_t, std::uint32_t>>
+mortonKeys(const float* positions, std::size_t n, int dim)
 {
   if (n >= kNone)
     throw std::invalid_argument("mortonOrder: more than 4 billion points");
@@ -116,19 +137,24 @@ mortonOrder(const float* positions, std::size_t n, int dim)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t key = ~std::uint64_t{0};
     if (finite(i)) {
+      // Bits interleaved from the top, x first: bit b of axis j goes to bit 3b + 2 - j.
       key = 0;
-      std::uint64_t c[3] = {0, 0, 0};
       for (int j = 0; j < d; ++j)
-        c[j] = static_cast<std::uint64_t>((positions[i * dim + j] - lo[j]) * scale);
-      for (int b = 20; b >= 0; --b)
-        for (int j = 0; j < 3; ++j)
-          key = (key << 1) | ((c[j] >> b) & 1u);
+        key |= spreadBits(static_cast<std::uint64_t>((positions[i * dim + j] - lo[j]) * scale))
+               << (2 - j);
     }
     keyed[i] = {key, static_cast<std::uint32_t>(i)};
   }
-  // (Points already in Morton order, as the normals' are when they are oriented, skip the sort.)
-  if (!std::is_sorted(keyed.begin(), keyed.end()))
-    std::sort(keyed.begin(), keyed.end());
+  return keyed;
+}
+
+} // namespace detail
+
+std::vector<std::uint32_t>
+mortonOrder(const float* positions, std::size_t n, int dim)
+{
+  auto keyed = detail::mortonKeys(positions, n, dim);
+  core::sortKeyed(keyed);
   std::vector<std::uint32_t> order;
   core::resizeHuge(order, n);
   for (std::size_t i = 0; i < n; ++i)

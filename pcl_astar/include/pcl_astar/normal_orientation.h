@@ -15,6 +15,7 @@
 #include <functional>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pcl_astar {
@@ -81,6 +82,14 @@ struct OrientationReport {
  * clouds stored in scan or random order. */
 PCL_ASTAR_EXPORTS std::vector<std::uint32_t>
 mortonOrder(const float* positions, std::size_t n, int dim);
+
+namespace detail {
+/** mortonOrder's first step, for callers that free the positions before the sort: each
+ * point's 63-bit Morton key (~0 for a non-finite one) with its index, in index order; then
+ * core::sortKeyed gives the order. */
+PCL_ASTAR_EXPORTS std::vector<std::pair<std::uint64_t, std::uint32_t>>
+mortonKeys(const float* positions, std::size_t n, int dim);
+} // namespace detail
 
 /** \brief Make the signs of unit normals consistent and outward (Hoppe et al. 1992, with a
  * curvature-aware propagation test), in place.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/core/sort_keys.h>
 #include <pcl_astar/normal_orientation.h>
 #include <pcl_astar/subsample.h>
 
@@ -138,8 +139,11 @@ pcl::StarSubsample<PointT>::spreadSubsample(const Indices& finite, Indices& keep
     xyz[3 * k + 1] = p.y;
     xyz[3 * k + 2] = p.z;
   }
-  // finite is ascending, so equal Morton codes come in index order.
-  const std::vector<std::uint32_t> order = pcl_astar::mortonOrder(xyz.data(), n, 3);
+  // finite is ascending, so equal Morton codes come in index order. (The positions are freed
+  // before the sort, which needs a second buffer: 10M points peak at 0.3 GB here.)
+  auto keyed = pcl_astar::detail::mortonKeys(xyz.data(), n, 3);
+  std::vector<float>().swap(xyz);
+  pcl_astar::core::sortKeyed(keyed);
   // The k-th kept point is the floor((2k + 1) n / 2m)-th along the curve, stepped in whole
   // numbers (quotient and remainder) so that nothing overflows or rounds: strictly
   // increasing (n > m), the last below n.
@@ -147,7 +151,7 @@ pcl::StarSubsample<PointT>::spreadSubsample(const Indices& finite, Indices& keep
   const std::size_t den = 2 * m, q_step = (2 * n) / den, r_step = (2 * n) % den;
   std::size_t q = n / den, r = n % den;
   for (std::size_t k = 0; k < m; ++k) {
-    keep[k] = finite[order[q]];
+    keep[k] = finite[keyed[q].second];
     q += q_step;
     r += r_step;
     if (r >= den) {
