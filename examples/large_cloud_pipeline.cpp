@@ -32,7 +32,7 @@ main(int argc, char** argv)
   const std::size_t max_points = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 200000;
 
   // ---- the pipeline ----
-  pcl::StarSubsample<pcl::PointXYZ> sub;                        // 1. a seeded subsample
+  pcl::StarSubsample<pcl::PointXYZ> sub;                        // 1. a spread subsample
   sub.setInputCloud(cloud);
   sub.setMaxPoints(max_points);
   pcl::IndicesPtr keep(new pcl::Indices);
