@@ -17,6 +17,7 @@
  *                          [--dump DIR] [--expand none|limited|full] [--visibility disc|epsilon]
  *                          [--sample N] [--disc-scales s,...] [--touch t] [--occluders back|all]
  *                          [--resolution R] [--near-front k] [--decomp-near-front k]
+ *                          [--subpixel 0|1]
  *                          [--refine none|prune|cover|exact]
  *                          [--start surface|deep|medial] [--seed-order farthest|random]
  * --refine, --start, --seed-order: the decomposition's refinement, starts and seed order
@@ -24,7 +25,8 @@
  * --visibility: the decomposition's model (default disc). --sample N: N points uniform on the
  * triangles (face normals) instead of the vertices. --disc-scales: the disc radius scales whose
  * precision / recall go to stderr (0, the default: from the sampling; the table shows the
- * first). --touch, --occluders, --resolution, --near-front (median radii; 0: back discs only):
+ * first). --touch, --occluders, --resolution, --near-front (median radii; 0: back discs only),
+ * --subpixel (DiscModel::setSubpixel):
  * the DiscModel settings of the precision / recall columns (the decomposition, whose first
  * guards are viewpoints, keeps its defaults: the same viewpoints for every setting).
  * --decomp-near-front: the decomposition's near front reach. With the environment
@@ -97,6 +99,7 @@ main(int argc, char** argv)
               refine = pcl_astar::core::toString(pcl_astar::core::defaultRefinement()), start = "medial";
   double touch = pcl_astar::core::DiscModel<3>::kDefaultTouch;
   int resolution = 0;
+  int subpixel = -1; // the model's default
   double near_front = -1.0, decomp_near_front = -1.0; // the model's default
   std::size_t sample = 0; // 0: the mesh vertices; else this many points uniform on the triangles
   std::string seed_order = pcl_astar::core::toString(pcl_astar::core::DecompositionOptions{}.seed_order);
@@ -132,6 +135,8 @@ main(int argc, char** argv)
       resolution = std::stoi(v);
     else if (a == "--near-front")
       near_front = std::stod(v);
+    else if (a == "--subpixel")
+      subpixel = std::stoi(v);
     else if (a == "--decomp-near-front")
       decomp_near_front = std::stod(v);
     else if (a == "--refine")
@@ -319,6 +324,8 @@ main(int argc, char** argv)
         discs.back()->setResolution(resolution);
       if (near_front >= 0.0)
         discs.back()->setNearFront(near_front);
+      if (subpixel >= 0)
+        discs.back()->setSubpixel(subpixel != 0);
     }
     std::vector<PR> disc_pr(scales.size());
     std::vector<double> disc_seconds(scales.size(), 0.0);
@@ -485,9 +492,11 @@ main(int argc, char** argv)
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (std::size_t m = 0; m < discs.size(); ++m)
-      std::fprintf(stderr, "[%s] disc scale %.2f (resolution %d, touch %.1f): P / R %.3f / %.3f, "
-                   "%.2f ms per query\n", name.c_str(), scales[m], discs[m]->resolution(), touch,
-                   disc_pr[m].precision(), disc_pr[m].recall(),
+      std::fprintf(stderr, "[%s] disc scale %.2f (resolution %d, touch %.1f, subpixel %d): P / R "
+                   "%.4f / %.4f (tp %zu fp %zu fn %zu), %.2f ms per query\n", name.c_str(),
+                   scales[m], discs[m]->resolution(), touch, discs[m]->subpixel() ? 1 : 0,
+                   disc_pr[m].precision(), disc_pr[m].recall(), disc_pr[m].tp, disc_pr[m].fp,
+                   disc_pr[m].fn,
                    1e3 * disc_seconds[m] / std::max<std::size_t>(1, vps.size()));
     std::printf("| %s | %zu | %.2f | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f "
                 "(%.2f) | %.2f | %zu | %.3f | %.3f | %zu | %.3f | %.2f |\n",

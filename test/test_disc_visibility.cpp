@@ -251,6 +251,64 @@ TEST(DiscVisibility, AgreesWithExactVisibilityOnBoxUnions)
   EXPECT_GE(pr2.recall(), 0.97);
 }
 
+TEST(DiscVisibility, SubpixelDepthTestErrsLessThanThePixelCentre)
+{
+  // Against exact segment tests, the same queries with the bilinear depth test (the default)
+  // and with the pixel centre's alone: fewer wrong answers in 3D (no more in 2D), with
+  // precision and recall both as high.
+  EXPECT_TRUE(DiscModel<3>::kDefaultSubpixel);
+  PrecisionRecall centre[2], subpixel[2];
+  for (unsigned seed = 1; seed <= 4; ++seed)
+    for (const int dim : {2, 3}) {
+      const auto shape = pcl_astar::test::randomBoxUnion(dim, 4, seed + 10);
+      const auto s = sampleBoxUnion(shape, dim == 3 ? 20000 : 4000, 5);
+      auto run = [&](auto dims) {
+        constexpr int D = decltype(dims)::value;
+        const auto data = makeData<D>(s);
+        const auto nb = nearestNeighbours(data, 8);
+        DiscModel<D> on(data, nb), off(data, nb);
+        off.setSubpixel(false);
+        ASSERT_TRUE(on.subpixel());
+        DiscVisibilityQuery<D> q_on(on), q_off(off);
+        std::mt19937 rng(seed);
+        for (int v = 0; v < 6; ++v) {
+          const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
+          double x[D];
+          for (int j = 0; j < D; ++j)
+            x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
+          q_on.compute(x);
+          q_off.compute(x);
+          for (std::size_t i = 0; i < s.size(); ++i) {
+            const bool truth = segmentInBoxUnion(shape, x, &s.pos[D * i]);
+            subpixel[D - 2].add(q_on.visibleMask()[i] != 0, truth);
+            centre[D - 2].add(q_off.visibleMask()[i] != 0, truth);
+            // seesPoint asks the same test.
+            if (i % 97 == 0)
+              EXPECT_EQ(q_on.seesPoint(&s.pos[D * i], &s.nrm[D * i], on.radius(data.storageIndex(i))),
+                        q_on.visibleMask()[i] != 0);
+          }
+        }
+      };
+      if (dim == 3)
+        run(std::integral_constant<int, 3>{});
+      else
+        run(std::integral_constant<int, 2>{});
+    }
+  for (int d = 0; d < 2; ++d) {
+    std::printf("[ info ] %dD: pixel centre P / R %.4f / %.4f (%zu wrong), subpixel %.4f / %.4f "
+                "(%zu wrong)\n", d + 2, centre[d].precision(), centre[d].recall(),
+                centre[d].fp + centre[d].fn, subpixel[d].precision(), subpixel[d].recall(),
+                subpixel[d].fp + subpixel[d].fn);
+    // (2D maps are fine enough that the two seldom differ: no more wrong answers there.)
+    if (d == 1)
+      EXPECT_LT(subpixel[d].fp + subpixel[d].fn, centre[d].fp + centre[d].fn) << "3D";
+    else
+      EXPECT_LE(subpixel[d].fp + subpixel[d].fn, centre[d].fp + centre[d].fn) << "2D";
+    EXPECT_GE(subpixel[d].precision(), centre[d].precision() - 1e-3) << d + 2 << "D";
+    EXPECT_GE(subpixel[d].recall(), centre[d].recall() - 1e-3) << d + 2 << "D";
+  }
+}
+
 TEST(DiscVisibility, AllOccludersNeverSeeMoreThanBackOnly)
 {
   const auto shape = pcl_astar::test::randomBoxUnion(3, 5, 7);

@@ -255,6 +255,21 @@ TEST(DiscVisibilityFilter, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContr
   EXPECT_THROW(vis.setDiscNearFront(-1.0), pcl::PCLException);
   EXPECT_THROW(vis.setDiscNearFront(std::numeric_limits<double>::infinity()), pcl::PCLException);
   EXPECT_THROW(vis.setDiscScale(std::nan("")), pcl::PCLException);
+  // The pixel-centre test, asked of the filter, is the core's with subpixel off; the default
+  // is the core's default (on).
+  EXPECT_TRUE(vis.getDiscSubpixel());
+  vis.setNegative(false);
+  vis.setDiscSubpixel(false);
+  pcl::Indices centre;
+  vis.filter(centre);
+  pcl_astar::core::DiscModel<3> off(data, pcl_astar::core::nearestNeighbours(data, 8));
+  off.setSubpixel(false);
+  pcl_astar::core::DiscVisibilityQuery<3> q_off(off);
+  q_off.compute(x);
+  const auto expect_off = q_off.visibleIndices();
+  ASSERT_EQ(centre.size(), expect_off.size());
+  for (std::size_t i = 0; i < centre.size(); ++i)
+    EXPECT_EQ(static_cast<std::uint32_t>(centre[i]), expect_off[i]);
   // The epsilon filter can use discs too, and says which model it uses.
   pcl::EpsilonVisibility<pcl::PointNormal> eps;
   EXPECT_EQ(eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);

@@ -86,6 +86,8 @@ TEST_F(ToolTest, VisibleRejectsBadArguments)
       {in + out + " -vp 2,2,2 -disc-scale 0", "positive number"},
       {in + out + " -vp 2,2,2 -near-front -3", "-near-front needs a number >= 0"},
       {in + out + " -vp 2,2,2 -epsilon 2 -near-front 10", "-near-front applies to -model disc only"},
+      {in + out + " -vp 2,2,2 -subpixel maybe", "-subpixel must be on or off, got 'maybe'"},
+      {in + out + " -vp 2,2,2 -epsilon 2 -subpixel off", "-subpixel applies to -model disc only"},
       {in + out + " -vp 2,2,2 -epsilon 0.01", "too small"},
       {in + out + " -vp 2,2,2 -leaf 0", "at least 1"},
       {in + out + " -vp 2,2,2 -bogus", "Unknown option"},

@@ -46,6 +46,9 @@ printHelp(const char* prog)
   print_info("                     -near-front k = front discs within k median radii of the\n"
              "                                   viewpoint hide too, >= 0 (default: 60; 0: back\n"
              "                                   discs only)\n");
+  print_info("                     -subpixel s = on | off: the depth test at the four pixel\n"
+             "                                   centres around a point, weighted, or at its\n"
+             "                                   own pixel's centre (default: on)\n");
   print_info("                     -epsilon d  = bucket size in degrees, in (0, 90], with -model\n"
              "                                   epsilon, which it implies (default: estimated from\n"
              "                                   the sampling density, as pcl_astar_decomp does)\n");
@@ -69,6 +72,7 @@ struct Options {
   std::string model = "disc";
   double disc_scale = 0.0; ///< 0: from the sampling
   double near_front = pcl_astar::core::DiscModel<3>::kDefaultNearFront;
+  std::string subpixel = "on";
   int leaf = 16;
   bool negative = false, flat = true;
 };
@@ -105,6 +109,17 @@ parseNumbers(int argc, char** argv, Options& o)
   if (o.model == "epsilon" && find_argument(argc, argv, "-near-front") >= 0) {
     print_error("-near-front applies to -model disc only.\n");
     return false;
+  }
+  if (find_argument(argc, argv, "-subpixel") >= 0) {
+    parse_argument(argc, argv, "-subpixel", o.subpixel);
+    if (o.subpixel != "on" && o.subpixel != "off") {
+      print_error("-subpixel must be on or off, got '%s'.\n", o.subpixel.c_str());
+      return false;
+    }
+    if (o.model == "epsilon") {
+      print_error("-subpixel applies to -model disc only.\n");
+      return false;
+    }
   }
   if (o.model == "disc" && find_argument(argc, argv, "-epsilon") >= 0) {
     print_error("-epsilon is the bucket size of -model epsilon; with -model disc it would be "
@@ -160,7 +175,7 @@ bool
 parseOptions(int argc, char** argv, Options& o)
 {
   std::vector<std::string> files;
-  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf", "-model", "-disc-scale", "-near-front"},
+  if (!pcl_astar::tools::splitArguments(argc, argv, {"-vp", "-epsilon", "-leaf", "-model", "-disc-scale", "-near-front", "-subpixel"},
                                         {"-negative", "-flat", "-tree"}, files))
     return false;
   if (files.size() != 2) {
@@ -267,6 +282,7 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
       vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
       vis.setDiscScale(o.disc_scale);
       vis.setDiscNearFront(o.near_front);
+      vis.setDiscSubpixel(o.subpixel == "on");
       print_highlight("Computing disc visibility from (%g, %g, %g), disc radius %s ", o.vx, o.vy,
                       o.vz, o.disc_scale > 0.0 ? (std::to_string(o.disc_scale) + " x d6").c_str()
                                                : "from the sampling");

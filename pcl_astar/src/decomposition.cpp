@@ -787,6 +787,7 @@ buildCoarse(const PointData<D>& data, const DiscModel<D>& full, const Decomposit
                                                 DiscModel<D>::kDefaultNeighbour);
     geo.coarse->setTouch(opt.disc_touch);
     geo.coarse->setNearFront(0.0); // scores only: the full model checks every move
+    geo.coarse->setSubpixel(opt.disc_subpixel);
   }
   else
     (void)data, (void)full, (void)opt, (void)threads, (void)geo;
@@ -817,6 +818,7 @@ buildGeometry(const PointData<D>& data,
                                                 DiscModel<D>::kDefaultNeighbour);
       geo.disc->setTouch(opt.disc_touch);
       geo.disc->setNearFront(opt.disc_near_front);
+      geo.disc->setSubpixel(opt.disc_subpixel);
       if (opt.coarse_candidates && opt.expansion != Expansion::None && !opt.epsilon_candidates &&
           data.size() >= kCoarseMinPoints)
         buildCoarse(data, *geo.disc, opt, threads, geo);

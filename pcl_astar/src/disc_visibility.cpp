@@ -173,6 +173,7 @@ binByPixel(const std::vector<std::uint64_t>& pairs, std::size_t pixels, std::vec
  * radius \a radius, hidden by a back disc more than touch * radius in front of it, or (with a
  * front map) by another disc more than (touch + 2) * radius in front. */
 struct DepthTest {
+  bool bilinear_flag;
   const float* back;
   const float* front; ///< null: no front map
   int R;
@@ -185,6 +186,46 @@ struct DepthTest {
   const std::uint32_t* near_entry;
   int near_R;
   std::size_t near_face_pixels;
+
+  /** Whether the back discs leave u at squared depth \a d2 seen, the four pixel centres
+   * around its direction weighted bilinearly: seen when the centres that see it weigh at least
+   * one half. At a face's border, its own pixel alone. */
+  template <int D>
+  bool
+  backPassesBilinear(const double* u, double d2, std::size_t pixel) const
+  {
+    int a = 0;
+    for (int j = 1; j < D; ++j)
+      if (std::abs(u[j]) > std::abs(u[a]))
+        a = j;
+    const int f = 2 * a + (u[a] < 0.0 ? 1 : 0);
+    const double ua = std::abs(u[a]);
+    int k0[D];
+    double t[D];
+    for (int m = 0; m < D - 1; ++m) {
+      const double s = (u[faceAxis(a, m)] / ua + 1.0) * 0.5 * R - 0.5;
+      const double fl = std::floor(s);
+      k0[m] = static_cast<int>(fl);
+      t[m] = s - fl;
+      if (k0[m] < 0 || k0[m] + 1 > R - 1)
+        return static_cast<double>(back[pixel]) >= d2;
+    }
+    const float* face = back + static_cast<std::size_t>(f) * face_pixels;
+    double weight = 0.0;
+    for (int corner = 0; corner < (1 << (D - 1)); ++corner) {
+      std::size_t index = 0, stride = 1;
+      double w = 1.0;
+      for (int m = 0; m < D - 1; ++m) {
+        const int bit = (corner >> m) & 1;
+        index += static_cast<std::size_t>(k0[m] + bit) * stride;
+        stride *= static_cast<std::size_t>(R);
+        w *= bit ? t[m] : 1.0 - t[m];
+      }
+      if (static_cast<double>(face[index]) >= d2)
+        weight += w;
+    }
+    return weight >= 0.5;
+  }
 
   /** Whether a near front disc meets the segment from the viewpoint to u nearer than \a limit
    * (|u| = len). */
@@ -223,7 +264,11 @@ struct DepthTest {
       return true;
     const std::size_t pixel = pixelIndex<D>(R, face_pixels, u);
     const double d = std::sqrt(u2) - slack;
-    if (!(static_cast<double>(back[pixel]) >= d * d))
+    if (bilinear_flag) {
+      if (!backPassesBilinear<D>(u, d * d, pixel))
+        return false;
+    }
+    else if (!(static_cast<double>(back[pixel]) >= d * d))
       return false;
     if (front == nullptr && near_disc == nullptr)
       return true;
@@ -759,7 +804,7 @@ DiscVisibilityQuery<D>::depthTest() const
 {
   // (The front map, when there is one, has the back map's resolution.)
   const bool near = !near_.start.empty();
-  return {back_.depth2.data(), front_.depth2.empty() ? nullptr : front_.depth2.data(),
+  return {model_.subpixel(), back_.depth2.data(), front_.depth2.empty() ? nullptr : front_.depth2.data(),
           back_.resolution, back_.face_pixels, model_.touch(),
           near ? near_.disc.data() : nullptr, near ? near_.start.data() : nullptr,
           near ? near_.entry.data() : nullptr, near_.resolution, near_.face_pixels};

@@ -165,6 +165,19 @@ public:
   {
     return disc_near_front_;
   }
+  /** \brief The bilinear depth test of disc visibility (default on: measured closer to exact
+   * visibility; pcl_astar::core::DiscModel::setSubpixel). */
+  void
+  setDiscSubpixel(bool on)
+  {
+    disc_subpixel_ = on;
+  }
+  /** Whether the bilinear depth test is on. */
+  bool
+  getDiscSubpixel() const
+  {
+    return disc_subpixel_;
+  }
 
   /** Points of the last call skipped for a non-finite position or a bad normal. */
   std::size_t
@@ -204,6 +217,7 @@ private:
   pcl_astar::core::VisibilityModel model_ = pcl_astar::core::VisibilityModel::Epsilon;
   double disc_scale_ = 0.0;
   double disc_near_front_ = pcl_astar::core::DiscModel<3>::kDefaultNearFront;
+  bool disc_subpixel_ = pcl_astar::core::DiscModel<3>::kDefaultSubpixel;
   double epsilon_ = 2.0 * M_PI / 180.0;
   bool use_box_tree_ = false;
   std::size_t leaf_size_ = 16;

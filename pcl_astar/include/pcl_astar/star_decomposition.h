@@ -314,6 +314,20 @@ public:
   {
     return params_.disc_near_front;
   }
+  /** \brief With disc visibility, the bilinear depth test (pcl_astar::core::DiscModel::
+   * setSubpixel; default off here, on in pcl::EpsilonVisibility: see
+   * pcl_astar::core::DecompositionOptions::disc_subpixel). */
+  void
+  setDiscSubpixel(bool on)
+  {
+    params_.disc_subpixel = on;
+  }
+  /** Whether the bilinear depth test is on. */
+  bool
+  getDiscSubpixel() const
+  {
+    return params_.disc_subpixel;
+  }
   /** \brief With disc visibility, score expansion candidates by epsilon-visibility and keep a
    * move only if discs confirm it (default off; about half the time, more coherent components,
    * less truly seen worst components: pcl_astar::core::DecompositionOptions::epsilon_candidates). */
@@ -643,6 +657,7 @@ private:
     bool epsilon_candidates = false;
     bool coarse_candidates = true;
     double disc_near_front = 0.0;
+    bool disc_subpixel = false;
     pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
     pcl_astar::core::Refinement refinement = pcl_astar::core::defaultRefinement();
     std::size_t pool_size = 0;

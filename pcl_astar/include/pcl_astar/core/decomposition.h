@@ -121,6 +121,12 @@ struct DecompositionOptions {
    * test to decide; so it is not yet the decomposition's default. The expansion candidates'
    * coarse scores never use it. */
   double disc_near_front = 0.0;
+  /** The bilinear depth test of DiscModel::setSubpixel; off (the default here) keeps the
+   * decomposition's pixel-centre test. Measured (docs/benchmarks.md, tenth session): on, the
+   * cubes got 5 guards instead of 4 and a worst component truly seen 0.825 (issue 12 asks for
+   * 0.90), the horse's worst rose 0.941 to 0.987; so it stays the visibility filter's default
+   * only. */
+  bool disc_subpixel = false;
   /** With disc visibility: score expansion candidates by epsilon-visibility (several times
    * cheaper), then keep a move only if, under discs, the guard still sees its seed and at least
    * as much as from its start. Coverage and assignment stay on discs. Off by default: on the

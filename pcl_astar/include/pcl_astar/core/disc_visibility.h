@@ -49,6 +49,8 @@ public:
   static constexpr double kDefaultTouch = 0.5;
   /** Default reach of the near front occluders, in median radii (setNearFront). */
   static constexpr double kDefaultNearFront = 60.0;
+  /** Default of setSubpixel: the bilinear depth test. */
+  static constexpr bool kDefaultSubpixel = true;
   /** Neighbours' tangent planes at a smaller angle than this sine to a disc's (10 degrees) do
    * not cut its front radius (frontRadius). */
   static constexpr double kCreaseSin = 0.17;
@@ -163,6 +165,23 @@ public:
   /** \throws std::invalid_argument for a negative or non-finite distance */
   void
   setNearFront(double median_radii);
+  /** \brief Whether a point is tested against the back discs' depth at the four pixel
+   * centres around its direction, weighted bilinearly (seen when the centres that see it weigh
+   * at least one half), rather than at its own pixel's centre alone: a shadow's edge then falls
+   * between pixel centres where the depths change, not at a pixel's border. Default on
+   * (kDefaultSubpixel): on the shared models' viewpoints it raised precision and recall alike
+   * (docs/benchmarks.md, tenth session). */
+  bool
+  subpixel() const
+  {
+    return subpixel_;
+  }
+  /** Sets subpixel(). */
+  void
+  setSubpixel(bool on)
+  {
+    subpixel_ = on;
+  }
 
 private:
   void
@@ -180,6 +199,7 @@ private:
   double touch_ = kDefaultTouch;
   DiscOccluders occluders_ = DiscOccluders::Back;
   double near_front_ = kDefaultNearFront;
+  bool subpixel_ = kDefaultSubpixel;
 };
 
 /** \brief Disc visibility from a viewpoint: p is visible from x when p is not a back point of x

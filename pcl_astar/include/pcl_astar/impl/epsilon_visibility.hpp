@@ -85,6 +85,7 @@ pcl::EpsilonVisibility<PointT, NormalT>::visibleMask(const std::vector<float>& p
     pcl_astar::core::PointData<3> data(positions.data(), normals.data(), n, true, leaf_size_);
     pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8), disc_scale_);
     discs.setNearFront(disc_near_front_);
+    discs.setSubpixel(disc_subpixel_);
     pcl_astar::core::DiscVisibilityQuery<3> query(discs);
     query.compute(x);
     mask = query.visibleMask();

@@ -204,6 +204,7 @@ pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
   opt.epsilon_candidates = params_.epsilon_candidates;
   opt.coarse_candidates = params_.coarse_candidates;
   opt.disc_near_front = params_.disc_near_front;
+  opt.disc_subpixel = params_.disc_subpixel;
   opt.start = params_.start;
   opt.refinement = params_.refinement;
   opt.pool_size = params_.pool_size;
