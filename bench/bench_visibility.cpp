@@ -152,17 +152,18 @@ BM_StreamingPass(benchmark::State& state)
  * outside the timing, as the decomposition does. eps_deg is not used (kept so the rows line up
  * with the epsilon queries'). */
 void
-discQuery(benchmark::State& state, bool near_front)
+discQuery(benchmark::State& state, bool near_front, bool subpixel = DiscModel<3>::kDefaultSubpixel)
 {
   const auto n = static_cast<std::size_t>(state.range(0));
   const int id = static_cast<int>(state.range(2));
   const Fixture& f = shape(id % 2, n);
-  static std::map<std::tuple<int, std::size_t, bool>, std::unique_ptr<DiscModel<3>>> models;
-  auto& model = models[{id % 2, n, near_front}];
+  static std::map<std::tuple<int, std::size_t, bool, bool>, std::unique_ptr<DiscModel<3>>> models;
+  auto& model = models[{id % 2, n, near_front, subpixel}];
   if (!model) {
     model = std::make_unique<DiscModel<3>>(*f.data, nearestNeighbours(*f.data, 8));
     if (!near_front)
       model->setNearFront(0.0);
+    model->setSubpixel(subpixel);
   }
   DiscVisibilityQuery<3> q(*model);
   const std::vector<std::array<double, 3>> guards = guardsOf(id, f);
@@ -193,6 +194,13 @@ BM_DiscQueryBackOnly(benchmark::State& state)
   discQuery(state, false);
 }
 
+/** The same with the pixel-centre depth test (DiscModel::setSubpixel(false)), side by side. */
+void
+BM_DiscQueryCentre(benchmark::State& state)
+{
+  discQuery(state, true, false);
+}
+
 void
 BM_BuildTree(benchmark::State& state)
 {
@@ -219,6 +227,7 @@ BENCHMARK(BM_BoxTree)->Apply(args);
 BENCHMARK(BM_StreamingPass)->Apply(args);
 BENCHMARK(BM_DiscQuery)->Apply(args);
 BENCHMARK(BM_DiscQueryBackOnly)->Apply(args);
+BENCHMARK(BM_DiscQueryCentre)->Apply(args);
 BENCHMARK(BM_BuildTree)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 
 /** Console output plus a closing table of flat / tree time ratios from this same run. */
@@ -267,6 +276,13 @@ public:
       if (f != t.end() && d != t.end())
         std::printf("  %-36s disc %10.1f us  flat %10.1f us  disc / flat time %.2fx\n",
                     args.c_str(), d->second, f->second, d->second / f->second);
+    }
+    std::printf("\nDisc query, bilinear depth test against the pixel centre's (same run):\n");
+    for (const auto& [args, t] : times_) {
+      const auto d = t.find("BM_DiscQuery"), c = t.find("BM_DiscQueryCentre");
+      if (d != t.end() && c != t.end())
+        std::printf("  %-36s subpixel %10.1f us  centre %10.1f us  ratio %.2fx\n",
+                    args.c_str(), d->second, c->second, d->second / c->second);
     }
   }
 

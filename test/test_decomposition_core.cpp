@@ -90,6 +90,7 @@ checkVisibleSetsAreTrue(const Samples& s, const DecompositionResult<D>& r, const
     DiscModel<D> model(data, nearestNeighbours(data, 8), opt.disc_scale);
     model.setTouch(opt.disc_touch);
     model.setNearFront(opt.disc_near_front);
+    model.setSubpixel(opt.disc_subpixel);
     DiscVisibilityQuery<D> q(model);
     for (std::size_t g = 0; g < r.guards.size(); ++g) {
       q.compute(r.guards[g].data());

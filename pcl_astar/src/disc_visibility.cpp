@@ -192,39 +192,41 @@ struct DepthTest {
    * one half. At a face's border, its own pixel alone. */
   template <int D>
   bool
-  backPassesBilinear(const double* u, double d2, std::size_t pixel) const
+  backPassesBilinear(const double* u, double d2) const
   {
     int a = 0;
     for (int j = 1; j < D; ++j)
       if (std::abs(u[j]) > std::abs(u[a]))
         a = j;
-    const int f = 2 * a + (u[a] < 0.0 ? 1 : 0);
-    const double ua = std::abs(u[a]);
+    const double half_r_over_ua = 0.5 * R / std::abs(u[a]);
     int k0[D];
     double t[D];
+    bool border = false;
     for (int m = 0; m < D - 1; ++m) {
-      const double s = (u[faceAxis(a, m)] / ua + 1.0) * 0.5 * R - 0.5;
-      const double fl = std::floor(s);
-      k0[m] = static_cast<int>(fl);
-      t[m] = s - fl;
-      if (k0[m] < 0 || k0[m] + 1 > R - 1)
-        return static_cast<double>(back[pixel]) >= d2;
+      // The pixel-centre coordinate, in [-0.5, R - 0.5]: its floor as int arithmetic (s > -1).
+      const double s = (u[faceAxis(a, m)] * half_r_over_ua + 0.5 * R) - 0.5;
+      k0[m] = static_cast<int>(s + 1.0) - 1;
+      t[m] = s - k0[m];
+      border = border || k0[m] < 0 || k0[m] + 1 > R - 1;
     }
+    if (border)
+      return static_cast<double>(back[pixelIndex<D>(R, face_pixels, u)]) >= d2;
+    const int f = 2 * a + (u[a] < 0.0 ? 1 : 0);
     const float* face = back + static_cast<std::size_t>(f) * face_pixels;
-    double weight = 0.0;
-    for (int corner = 0; corner < (1 << (D - 1)); ++corner) {
-      std::size_t index = 0, stride = 1;
-      double w = 1.0;
-      for (int m = 0; m < D - 1; ++m) {
-        const int bit = (corner >> m) & 1;
-        index += static_cast<std::size_t>(k0[m] + bit) * stride;
-        stride *= static_cast<std::size_t>(R);
-        w *= bit ? t[m] : 1.0 - t[m];
-      }
-      if (static_cast<double>(face[index]) >= d2)
-        weight += w;
+    auto sees = [d2](float depth2) { return static_cast<double>(depth2) >= d2; };
+    if constexpr (D == 3) {
+      const float* p0 = face + static_cast<std::size_t>(k0[1]) * static_cast<std::size_t>(R) + k0[0];
+      const float* p1 = p0 + R;
+      const double w00 = (1.0 - t[0]) * (1.0 - t[1]), w10 = t[0] * (1.0 - t[1]),
+                   w01 = (1.0 - t[0]) * t[1], w11 = t[0] * t[1];
+      const double weight = (sees(p0[0]) ? w00 : 0.0) + (sees(p0[1]) ? w10 : 0.0) +
+                            (sees(p1[0]) ? w01 : 0.0) + (sees(p1[1]) ? w11 : 0.0);
+      return weight >= 0.5;
     }
-    return weight >= 0.5;
+    else {
+      const float* p0 = face + k0[0];
+      return (sees(p0[0]) ? 1.0 - t[0] : 0.0) + (sees(p0[1]) ? t[0] : 0.0) >= 0.5;
+    }
   }
 
   /** Whether a near front disc meets the segment from the viewpoint to u nearer than \a limit
@@ -241,9 +243,11 @@ struct DepthTest {
         nu += d[D + j] * u[j];
       if (!(nu > 0.0))
         continue; // the ray meets the disc's plane behind the viewpoint, or never
-      const double lambda = d[2 * D] / nu;
-      if (!(lambda * len < limit))
+      // lambda = d[2D] / nu: the crossing, at lambda * len from the viewpoint, must be nearer
+      // than limit (compared without the division, nu > 0, which most discs fail).
+      if (!(d[2 * D] * len < limit * nu))
         continue;
+      const double lambda = d[2 * D] / nu;
       double e2 = 0.0;
       for (int j = 0; j < D; ++j) {
         const double e = lambda * u[j] - d[j];
@@ -262,13 +266,12 @@ struct DepthTest {
     const double slack = touch * radius;
     if (!(u2 > slack * slack))
       return true;
-    const std::size_t pixel = pixelIndex<D>(R, face_pixels, u);
     const double d = std::sqrt(u2) - slack;
     if (bilinear_flag) {
-      if (!backPassesBilinear<D>(u, d * d, pixel))
+      if (!backPassesBilinear<D>(u, d * d))
         return false;
     }
-    else if (!(static_cast<double>(back[pixel]) >= d * d))
+    else if (!(static_cast<double>(back[pixelIndex<D>(R, face_pixels, u)]) >= d * d))
       return false;
     if (front == nullptr && near_disc == nullptr)
       return true;
@@ -276,7 +279,8 @@ struct DepthTest {
     const double df = len - (slack + 2.0 * radius);
     if (df <= 0.0)
       return true;
-    if (front != nullptr && !(static_cast<double>(front[pixel]) >= df * df))
+    if (front != nullptr &&
+        !(static_cast<double>(front[pixelIndex<D>(R, face_pixels, u)]) >= df * df))
       return false;
     return near_disc == nullptr || !nearFrontHides<D>(u, len, df);
   }
