@@ -202,10 +202,34 @@ private:
    * returns how many. */
   std::size_t
   classifyRange(std::size_t begin, std::size_t end);
+  /** The flat scan, on one thread or (computeFlatOnThreads) several. */
   void
   computeFlat();
   void
+  computeFlatOnThreads();
+  /** Thread \a t's part [a, z) of the flat scan, into its own scratch. */
+  void
+  scanChunk(std::size_t t, std::size_t a, std::size_t z, bool dense, ScanNearest& mine,
+            std::size_t& nbacks);
+  /** The threads' nearest points and back minima, merged. */
+  void
+  mergeChunks(bool dense, const std::vector<ScanNearest>& near,
+              const std::vector<std::size_t>& back_count);
+  /** The box-tree query, in its steps. */
+  void
   computeTree();
+  /** 1. items_ (boxes that fit a bucket) and loose_ (leaves that do not, scanned). */
+  void
+  partitionTree();
+  /** 2a. items_ near to far into sorted_. */
+  void
+  sortItemsNearToFar();
+  /** 2b. The boxes of sorted_ that may hold a closer back point, opened into opened_. */
+  void
+  openItems();
+  /** 3. The opened boxes' visible points. */
+  void
+  classifyOpened();
 
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 

@@ -169,11 +169,10 @@ EpsilonVisibilityQuery<D>::classifyRange(std::size_t begin, std::size_t end)
   return count;
 }
 
-// computeFlat and computeTree are kept whole on purpose: they are the two hot loops of the
-// library (every query of the decomposition runs one), their parallel sections share per-thread
-// scratch declared at their top, and both must round every term exactly alike (the tests
-// compare their results bit for bit). Their phases are marked in place: classify (bucket and
-// back-point minimum per point), reduce the per-thread minima, then the visibility test.
+// computeFlat and computeTree are the two hot loops of the library (every query of the
+// decomposition runs one). Both must round every term exactly alike (the tests compare their
+// results bit for bit), so their steps below are the same operations in the same order as
+// when each was one function; they are members, in this header, and inline as before.
 template <int D>
 void
 EpsilonVisibilityQuery<D>::computeFlat()
@@ -192,11 +191,19 @@ EpsilonVisibilityQuery<D>::computeFlat()
     num_visible_ += classifyRange(0, n);
     return;
   }
+  computeFlatOnThreads();
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::computeFlatOnThreads()
+{
 #ifdef _OPENMP
   // Parallel flat scan: each thread scans a contiguous chunk and keeps its own per-bucket
   // minima (a list of touched buckets) and nearest point; the merge takes minima, which do not
   // depend on the order, and the nearest point by (distance, storage index), like the serial
   // loop. So the result is the same for any thread count.
+  const std::size_t n = data_.size();
   const int threads = threads_;
   if (chunk_back_.size() < static_cast<std::size_t>(threads))
     chunk_back_.resize(static_cast<std::size_t>(threads));
@@ -217,44 +224,11 @@ EpsilonVisibilityQuery<D>::computeFlat()
   std::vector<ScanNearest> near(static_cast<std::size_t>(threads), ScanNearest{kInf, n, false});
 #pragma omp parallel num_threads(threads)
   {
-    const int t = omp_get_thread_num();
-    const std::size_t a = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    const std::size_t z = n * (static_cast<std::size_t>(t) + 1) / static_cast<std::size_t>(threads);
-    auto& backs = chunk_back_[static_cast<std::size_t>(t)];
-    backs.clear();
-    ScanNearest& mine = near[static_cast<std::size_t>(t)];
-    std::size_t& nbacks = back_count[static_cast<std::size_t>(t)];
-    if (dense) {
-      double* const mins = chunk_min_[static_cast<std::size_t>(t)].data();
-      std::vector<std::int64_t>& touched = chunk_touched_[static_cast<std::size_t>(t)];
-      touched.clear();
-      scanPoints<D>(data_, grid_, guard_, a, z, bucket_.data(), key_.data(), mine, nbacks,
-                    [&](std::int64_t b, double d2) { lowerMinimum(mins, touched, b, d2); });
-    }
-    else
-      scanPoints<D>(data_, grid_, guard_, a, z, bucket_.data(), key_.data(), mine, nbacks,
-                    [&](std::int64_t b, double d2) { backs.emplace_back(b, d2); });
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    scanChunk(t, n * t / static_cast<std::size_t>(threads),
+              n * (t + 1) / static_cast<std::size_t>(threads), dense, near[t], back_count[t]);
   }
-  std::size_t best_i = n;
-  for (int t = 0; t < threads; ++t) {
-    const auto u = static_cast<std::size_t>(t);
-    if (near[u].d2 < nearest_d2_ || (near[u].d2 == nearest_d2_ && near[u].i < best_i)) {
-      nearest_d2_ = near[u].d2;
-      nearest_back_ = near[u].back;
-      best_i = near[u].i;
-    }
-    if (dense) {
-      double* mins = chunk_min_[u].data();
-      for (const std::int64_t b : chunk_touched_[u]) {
-        updateBack(b, mins[static_cast<std::size_t>(b)]);
-        mins[static_cast<std::size_t>(b)] = kInf; // ready for the next query
-      }
-    }
-    else
-      for (const auto& [b, d2] : chunk_back_[u])
-        updateBack(b, d2);
-    stats_.back_points_seen += back_count[u];
-  }
+  mergeChunks(dense, near, back_count);
   std::size_t visible = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : visible)
   {
@@ -269,20 +243,84 @@ EpsilonVisibilityQuery<D>::computeFlat()
 
 template <int D>
 void
+EpsilonVisibilityQuery<D>::scanChunk(std::size_t t, std::size_t a, std::size_t z, bool dense,
+                                     ScanNearest& mine, std::size_t& nbacks)
+{
+  // One thread's part of the flat scan: its points [a, z), minima into its own scratch.
+  auto& backs = chunk_back_[t];
+  backs.clear();
+  if (dense) {
+    double* const mins = chunk_min_[t].data();
+    std::vector<std::int64_t>& touched = chunk_touched_[t];
+    touched.clear();
+    scanPoints<D>(data_, grid_, guard_, a, z, bucket_.data(), key_.data(), mine, nbacks,
+                  [&](std::int64_t b, double d2) { lowerMinimum(mins, touched, b, d2); });
+  }
+  else
+    scanPoints<D>(data_, grid_, guard_, a, z, bucket_.data(), key_.data(), mine, nbacks,
+                  [&](std::int64_t b, double d2) { backs.emplace_back(b, d2); });
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::mergeChunks(bool dense, const std::vector<ScanNearest>& near,
+                                       const std::vector<std::size_t>& back_count)
+{
+  // The threads' nearest points by (distance, storage index), and their minima, in thread
+  // order; the dense scratch is reset for the next query as it is read.
+  std::size_t best_i = data_.size();
+  for (std::size_t u = 0; u < near.size(); ++u) {
+    if (near[u].d2 < nearest_d2_ || (near[u].d2 == nearest_d2_ && near[u].i < best_i)) {
+      nearest_d2_ = near[u].d2;
+      nearest_back_ = near[u].back;
+      best_i = near[u].i;
+    }
+    if (dense) {
+      double* mins = chunk_min_[u].data();
+      for (const std::int64_t b : chunk_touched_[u]) {
+        updateBack(b, mins[static_cast<std::size_t>(b)]);
+        mins[static_cast<std::size_t>(b)] = kInf;
+      }
+    }
+    else
+      for (const auto& [b, d2] : chunk_back_[u])
+        updateBack(b, d2);
+    stats_.back_points_seen += back_count[u];
+  }
+}
+
+template <int D>
+void
 EpsilonVisibilityQuery<D>::computeTree()
 {
-  // (Kept whole: see computeFlat.) Box-tree traversal of Section 5.2: prune nodes whose box
-  // cannot hold a back point closer than the bucket minima found so far.
-  const auto& nodes = data_.nodes();
+  // Box-tree traversal of Section 5.2: prune nodes whose box cannot hold a back point closer
+  // than the bucket minima found so far. Per-point scratch in storage order, written only for
+  // the points actually evaluated.
   const std::size_t n = data_.size();
-  // Per-point scratch in storage order, written only for the points actually evaluated.
   bucket_.resize(n);
   key_.resize(n);
+  partitionTree();
+  if (!items_.empty()) {
+    sortItemsNearToFar();
+    openItems();
+    classifyOpened();
+  }
+  // 4. Loose points, against the final per-bucket minimum.
+  const auto& nodes = data_.nodes();
+  for (const std::uint32_t id : loose_)
+    num_visible_ += classifyRange(nodes[id].begin, nodes[id].end);
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::partitionTree()
+{
+  // 1. Radial partition of the tree: boxes that fit a bucket, loose points of leaves that don't.
+  const auto& nodes = data_.nodes();
   items_.clear();
   loose_.clear();
   stack_.clear();
   stack_.push_back(0);
-  // 1. Radial partition of the tree: boxes that fit a bucket, loose points of leaves that don't.
   while (!stack_.empty()) {
     const std::uint32_t id = stack_.back();
     stack_.pop_back();
@@ -313,70 +351,84 @@ EpsilonVisibilityQuery<D>::computeTree()
         stack_.push_back(node.first_child + c);
     }
   }
-  // 2. Fitted boxes near to far: a box is opened only while it may hold a point closer than the
-  // closest back point found so far in its bucket. Any order gives the same (exact) answer,
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::sortItemsNearToFar()
+{
+  // 2a. The fitted boxes near to far into sorted_. Any order gives the same (exact) answer,
   // because a box skipped once stays skippable as the minimum only decreases; the order only
   // decides how much is skipped. A counting sort on the distance (kBins bins) is near enough to
   // near-to-far and costs O(boxes), where a comparison sort dominated the query.
+  constexpr std::size_t kBins = 512;
+  double dmin = kInf, dmax = 0.0;
+  for (const Item& it : items_) {
+    dmin = std::min(dmin, it.near2);
+    dmax = std::max(dmax, it.near2);
+  }
+  const double lo = std::sqrt(dmin), span = std::sqrt(dmax) - lo;
+  const double scale = span > 0.0 ? (kBins - 1) / span : 0.0;
+  bin_count_.assign(kBins + 1, 0);
+  for (const Item& it : items_)
+    ++bin_count_[1 + static_cast<std::size_t>((std::sqrt(it.near2) - lo) * scale)];
+  for (std::size_t k = 1; k <= kBins; ++k)
+    bin_count_[k] += bin_count_[k - 1];
+  sorted_.resize(items_.size());
+  for (const Item& it : items_)
+    sorted_[bin_count_[static_cast<std::size_t>((std::sqrt(it.near2) - lo) * scale)]++] = it;
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::openItems()
+{
+  // 2b. A box is opened only while it may hold a point closer than the closest back point
+  // found so far in its bucket.
   std::size_t examined = 0, back_seen = 0, skipped = 0;
-  if (!items_.empty()) {
-    constexpr std::size_t kBins = 512;
-    double dmin = kInf, dmax = 0.0;
-    for (const Item& it : items_) {
-      dmin = std::min(dmin, it.near2);
-      dmax = std::max(dmax, it.near2);
+  opened_.clear();
+  for (const Item& it : sorted_) {
+    const auto b = static_cast<std::size_t>(it.bucket);
+    if (!(it.near2 < closest_back2_[b])) {
+      ++skipped;
+      continue;
     }
-    const double lo = std::sqrt(dmin), span = std::sqrt(dmax) - lo;
-    const double scale = span > 0.0 ? (kBins - 1) / span : 0.0;
-    bin_count_.assign(kBins + 1, 0);
-    for (const Item& it : items_)
-      ++bin_count_[1 + static_cast<std::size_t>((std::sqrt(it.near2) - lo) * scale)];
-    for (std::size_t k = 1; k <= kBins; ++k)
-      bin_count_[k] += bin_count_[k - 1];
-    sorted_.resize(items_.size());
-    for (const Item& it : items_)
-      sorted_[bin_count_[static_cast<std::size_t>((std::sqrt(it.near2) - lo) * scale)]++] = it;
-    opened_.clear();
-    for (const Item& it : sorted_) {
-      const auto b = static_cast<std::size_t>(it.bucket);
-      if (!(it.near2 < closest_back2_[b])) {
-        ++skipped;
-        continue;
-      }
-      for (std::uint32_t i = it.begin; i < it.end; ++i) {
-        double d[D], d2, nd;
-        pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
-        const bool back = nd < 0.0;
-        key_[i] = back ? -d2 : d2;
-        updateNearest(d2, back);
-        if (back) {
-          ++back_seen;
-          updateBack(it.bucket, d2);
-        }
-      }
-      examined += it.end - it.begin;
-      opened_.push_back(it);
-    }
-    // 3. Classify the points of the opened boxes that may hold visible points.
-    for (const Item& it : opened_) {
-      const double best = closest_back2_[static_cast<std::size_t>(it.bucket)];
-      if (!(it.near2 < best))
-        continue;
-      for (std::uint32_t i = it.begin; i < it.end; ++i) {
-        const double key = key_[i];
-        if (key >= 0.0 && key < best) {
-          visible_[data_.originalIndex(i)] = 1;
-          ++num_visible_;
-        }
+    for (std::uint32_t i = it.begin; i < it.end; ++i) {
+      double d[D], d2, nd;
+      pointTerms<D>(data_.position(i), data_.normal(i), guard_, d, d2, nd);
+      const bool back = nd < 0.0;
+      key_[i] = back ? -d2 : d2;
+      updateNearest(d2, back);
+      if (back) {
+        ++back_seen;
+        updateBack(it.bucket, d2);
       }
     }
+    examined += it.end - it.begin;
+    opened_.push_back(it);
   }
   stats_.points_examined += examined;
   stats_.back_points_seen += back_seen;
   stats_.boxes_skipped += skipped;
-  // 4. Loose points, against the final per-bucket minimum.
-  for (const std::uint32_t id : loose_)
-    num_visible_ += classifyRange(nodes[id].begin, nodes[id].end);
+}
+
+template <int D>
+void
+EpsilonVisibilityQuery<D>::classifyOpened()
+{
+  // 3. Classify the points of the opened boxes that may hold visible points.
+  for (const Item& it : opened_) {
+    const double best = closest_back2_[static_cast<std::size_t>(it.bucket)];
+    if (!(it.near2 < best))
+      continue;
+    for (std::uint32_t i = it.begin; i < it.end; ++i) {
+      const double key = key_[i];
+      if (key >= 0.0 && key < best) {
+        visible_[data_.originalIndex(i)] = 1;
+        ++num_visible_;
+      }
+    }
+  }
 }
 
 template <int D>
