@@ -351,47 +351,255 @@ struct FaceConic {
   }
 };
 
-/** One row of pixels of a cube-map face, the ray w = w0 + c e_b0 through pixel centres
- * c = (k + 0.5) scale - 1: keeps the nearest depth of the disc in pixels [first, last] within
- * its footprint; true if any. \a rc: the row's coordinates after the first, alpha = n.w0. */
+/** Narrows the rows [row_lo, row_hi] of a 3D cube-map face to those the footprint of conic q
+ * (face axis a, sign sigma, disc normal n; per_pixel pixels per unit of face coordinate) may
+ * reach. A row's quadratic has roots where its discriminant, itself a quadratic
+ * E2 rc^2 + 2 E1 rc + E0 in the row's coordinate rc, is >= 0: between the roots of that one when
+ * E2 < 0 (an ellipse; else the rows are kept). The bounding ball's box that the rows come from
+ * has about twice the rows the footprint has. A margin of kRowMargin rows keeps the rows whose
+ * own roots round to a pixel centre. */
+template <int D>
+void
+footprintRows(const FaceConic<D>& q, int a, double sigma, const float* n, double per_pixel, int& row_lo, int& row_hi)
+{
+  static_assert(D == 3, "the rows of a 3D face");
+  constexpr double kRowMargin = 0.05;
+  const double nb = n[faceAxis(a, 1)], alpha0 = n[a] * sigma;
+  double pg = 0.0, qg = 0.0, pp = 0.0, pq = 0.0, qq = 0.0;
+  for (int j = 0; j < D; ++j) {
+    pg += q.P[j] * q.G1[j];
+    qg += q.Q[0][j] * q.G1[j];
+    pp += q.P[j] * q.P[j];
+    pq += q.P[j] * q.Q[0][j];
+    qq += q.Q[0][j] * q.Q[0][j];
+  }
+  // B / 2 = b0 + b1 rc and C = c0 + 2 c1 rc + c2 rc^2 (alpha = alpha0 + nb rc); disc / 4 = (B / 2)^2 - A C.
+  const double b0 = pg - q.r2 * alpha0 * q.beta, b1 = qg - q.r2 * nb * q.beta;
+  const double c0 = pp - q.r2 * alpha0 * alpha0, c1 = pq - q.r2 * alpha0 * nb, c2 = qq - q.r2 * nb * nb;
+  const double E2 = b1 * b1 - q.A * c2, E1 = b0 * b1 - q.A * c1, E0 = b0 * b0 - q.A * c0;
+  const double h = E1 * E1 - E0 * E2;
+  if (!(E2 < 0.0) || !(h >= 0.0) || !std::isfinite(h))
+    return;
+  const double root = std::sqrt(h);
+  const double rc0 = (-E1 + root) / E2, rc1 = (-E1 - root) / E2; // E2 < 0: rc0 <= rc1
+  // rows k with (k + 0.5) / per_pixel - 1 within [rc0, rc1], widened by the margin
+  const double k0 = (rc0 + 1.0) * per_pixel - 0.5 - kRowMargin, k1 = (rc1 + 1.0) * per_pixel - 0.5 + kRowMargin;
+  if (!(k0 <= k1))
+    return;
+  row_lo = std::max(row_lo, ceilInt(std::clamp(k0, row_lo - 2.0, row_hi + 2.0)));
+  row_hi = std::min(row_hi, floorInt(std::clamp(k1, row_lo - 2.0, row_hi + 2.0)));
+}
+
+/** The rows [lo[1], hi[1]] (one row in 2D) of a cube-map face of R pixels a side, on face axis
+ * a (sign sigma), pixels [lo[0], hi[0]] of each: keeps the nearest depth of the disc of conic q
+ * (normal n) in the pixels within its footprint; true if any. The ray of pixel k of a row,
+ * w = w0 + c e_b0 with c = (k + 0.5) scale - 1, meets the disc's plane at lambda = nu / (n.w),
+ * n.w = alpha + beta c (alpha = n.w0).
+ *
+ * In two loops: first each row's span of pixel centres, which holds no branch on the data (rows
+ * whose quadratic has no root get an empty span), so that the rows' square roots and
+ * conversions overlap; then the spans' pixels. One loop per row, each waiting for its root
+ * before its pixels and mispredicting its end, took a fifth longer, with the same results.
+ * \a span, \a rowv: scratch of two per row. */
 template <int D>
 bool
-spanRow(const FaceConic<D>& q, const double* rc, double alpha, double w0w0, double scale, int first, int last, float* pixels)
+spanRows(const FaceConic<D>& q, int a, double sigma, const float* n, int R, const int* lo, const int* hi,
+         float* face, int* span, double* rowv)
 {
+  constexpr int F = D - 1;
+  static_assert(F == 1 || F == 2, "rows of a 2D or 3D cube map");
   if (!(q.A > 0.0))
     return false;
-  double G0[D];
-  for (int j = 0; j < D; ++j) {
-    double g = q.P[j];
-    for (int m = 1; m < D - 1; ++m)
-      g += rc[m - 1] * q.Q[m - 1][j];
-    G0[j] = g;
-  }
-  double g00 = 0.0, g01 = 0.0;
-  for (int j = 0; j < D; ++j) {
-    g00 += G0[j] * G0[j];
-    g01 += G0[j] * q.G1[j];
-  }
-  const double B = 2.0 * (g01 - q.r2 * alpha * q.beta), C = g00 - q.r2 * alpha * alpha;
-  const double disc = B * B - 4.0 * q.A * C;
-  if (!(disc >= 0.0))
-    return false;
-  const double root = std::sqrt(disc);
-  const double c0 = (-B - root) * q.inv_2a, c1 = (-B + root) * q.inv_2a;
-  // pixel centres (k + 0.5) scale - 1 within [c0, c1]
+  const double scale = 2.0 / R;
   const double per_pixel = 1.0 / scale;
-  // (clamped before the conversion: a footprint reaching far past the face stays in range)
-  first = std::max(first, ceilInt(std::clamp((c0 + 1.0) * per_pixel - 0.5, -2.0, last + 2.0)));
-  last = std::min(last, floorInt(std::clamp((c1 + 1.0) * per_pixel - 0.5, first - 2.0, last + 2.0)));
-  for (int k = first; k <= last; ++k) {
-    const double c = (k + 0.5) * scale - 1.0;
-    const double nw = alpha + q.beta * c;
-    const float d2 = static_cast<float>(q.nu2 * (w0w0 + c * c) / (nw * nw));
-    float& z = pixels[k];
-    z = std::min(z, d2);
+  const int b0 = faceAxis(a, 0);
+  int row_lo = F == 2 ? lo[F - 1] : 0, row_hi = F == 2 ? hi[F - 1] : 0;
+  if constexpr (F == 2)
+    footprintRows(q, a, sigma, n, per_pixel, row_lo, row_hi);
+  const int rows = row_hi - row_lo + 1;
+  for (int t = 0; t < rows; ++t) {
+    // w0: the row's ray direction with first face coordinate 0; rc its second coordinate.
+    double w0[D];
+    w0[a] = sigma;
+    w0[b0] = 0.0;
+    double w0w0 = 1.0, rc = 0.0;
+    if constexpr (F == 2) {
+      rc = (row_lo + t + 0.5) * scale - 1.0;
+      w0[faceAxis(a, 1)] = rc;
+      w0w0 += rc * rc;
+    }
+    double alpha = 0.0;
+    for (int j = 0; j < D; ++j)
+      alpha += n[j] * w0[j];
+    double G0[D];
+    for (int j = 0; j < D; ++j)
+      G0[j] = F == 2 ? q.P[j] + rc * q.Q[0][j] : q.P[j];
+    double g00 = 0.0, g01 = 0.0;
+    for (int j = 0; j < D; ++j) {
+      g00 += G0[j] * G0[j];
+      g01 += G0[j] * q.G1[j];
+    }
+    const double B = 2.0 * (g01 - q.r2 * alpha * q.beta), C = g00 - q.r2 * alpha * alpha;
+    const double disc = B * B - 4.0 * q.A * C;
+    const double root = std::sqrt(disc >= 0.0 ? disc : 0.0);
+    const double c0 = (-B - root) * q.inv_2a, c1 = (-B + root) * q.inv_2a;
+    // pixel centres (k + 0.5) scale - 1 within [c0, c1] (clamped before the conversion: a
+    // footprint reaching far past the face stays in range)
+    int first = std::max(lo[0], ceilInt(std::clamp((c0 + 1.0) * per_pixel - 0.5, -2.0, hi[0] + 2.0)));
+    int last = std::min(hi[0], floorInt(std::clamp((c1 + 1.0) * per_pixel - 0.5, first - 2.0, hi[0] + 2.0)));
+    if (!(disc >= 0.0)) {
+      first = 1;
+      last = 0;
+    }
+    span[2 * t] = first;
+    span[2 * t + 1] = last;
+    rowv[2 * t] = alpha;
+    rowv[2 * t + 1] = w0w0;
   }
-  return first <= last;
+  bool hit = false;
+  for (int t = 0; t < rows; ++t) {
+    const int first = span[2 * t], last = span[2 * t + 1];
+    const double alpha = rowv[2 * t], w0w0 = rowv[2 * t + 1];
+    float* pixels = face + (F == 2 ? static_cast<std::size_t>(row_lo + t) * static_cast<std::size_t>(R) : 0);
+    for (int k = first; k <= last; ++k) {
+      const double c = (k + 0.5) * scale - 1.0;
+      const double nw = alpha + q.beta * c;
+      const float d2 = static_cast<float>(q.nu2 * (w0w0 + c * c) / (nw * nw));
+      float& z = pixels[k];
+      z = std::min(z, d2);
+    }
+    hit = hit || first <= last;
+  }
+  return hit;
 }
+
+/** The footprint on face (a, sigma) of a disc wholly in front of it (centre at offset u from
+ * the viewpoint, |u|^2 = u2, normal n, nu = n.u, squared radius r2): the face coordinates
+ * (x, y) (of axes b0, b1) whose ray w = sigma e_a + x e_b0 + y e_b1 meets the disc's plane
+ * within its radius, |nu w - (n.w) u|^2 <= r2 (n.w)^2, i.e. w^T M w <= 0 with
+ * M = nu^2 I - nu (u n^T + n u^T) + (u2 - r2) n n^T. On the face that is the ellipse
+ * A x^2 + 2 H x y + Bq y^2 + 2 G x + 2 F y + C <= 0 (in 2D: A x^2 + 2 G x + C <= 0). Six entries
+ * of M, no division: the conic of the rows (FaceConic) took four square roots and five
+ * divisions a disc, most of a query's time on discs a few pixels wide. */
+template <int D>
+struct FaceEllipse {
+  static constexpr int F = D - 1;
+  int a, b0, b1;
+  double sigma, A = 0.0, H = 0.0, Bq = 0.0, G = 0.0, Fy = 0.0, C = 0.0;
+  double na, nb0, nb1, nu2;
+
+  FaceEllipse(int a_, double sigma_, const double* u, const float* n, double nu, double u2, double r2)
+  : a(a_), b0(faceAxis(a_, 0)), b1(F == 2 ? faceAxis(a_, F - 1) : a_), sigma(sigma_)
+  {
+    na = n[a];
+    nb0 = n[b0];
+    nb1 = F == 2 ? static_cast<double>(n[b1]) : 0.0;
+    nu2 = nu * nu;
+    const double k = u2 - r2;
+    auto m = [&](int i, int j, double ni, double nj) {
+      return (i == j ? nu2 : 0.0) - nu * (u[i] * nj + ni * u[j]) + k * ni * nj;
+    };
+    A = m(b0, b0, nb0, nb0);
+    G = sigma * m(a, b0, na, nb0);
+    C = m(a, a, na, na);
+    if constexpr (F == 2) {
+      H = m(b0, b1, nb0, nb1);
+      Bq = m(b1, b1, nb1, nb1);
+      Fy = sigma * m(a, b1, na, nb1);
+    }
+  }
+
+  /** The range [lo, hi] of pixel centres (per face coordinate; R pixels a side) that the
+   * footprint's bounding box may hold, a hair wider (the rows' own roots decide); false when
+   * the footprint is not a bounded ellipse wholly inside the face. */
+  bool
+  pixelRange(int R, int* lo, int* hi) const
+  {
+    constexpr double kMargin = 0.05; // pixels
+    double x0, x1, y0 = 0.0, y1 = 0.0;
+    if (!(A > 0.0))
+      return false;
+    if constexpr (F == 2) {
+      // The rows y where the row's quadratic in x has roots: (H y + G)^2 - A (Bq y^2 + 2 F y + C)
+      // >= 0, i.e. e2 y^2 + 2 e1 y + e0 >= 0; the columns likewise.
+      const double e2 = H * H - A * Bq;
+      if (!(e2 < 0.0))
+        return false;
+      const double ey1 = H * G - A * Fy, ey0 = G * G - A * C;
+      const double ex1 = H * Fy - Bq * G, ex0 = Fy * Fy - Bq * C;
+      const double hy = ey1 * ey1 - e2 * ey0, hx = ex1 * ex1 - e2 * ex0;
+      if (!(hy >= 0.0) || !(hx >= 0.0) || !std::isfinite(hy) || !std::isfinite(hx))
+        return false;
+      const double ry = std::sqrt(hy), rx = std::sqrt(hx), inv = 1.0 / e2;
+      y0 = (-ey1 + ry) * inv; // e2 < 0: y0 <= y1
+      y1 = (-ey1 - ry) * inv;
+      x0 = (-ex1 + rx) * inv;
+      x1 = (-ex1 - rx) * inv;
+      if (!(y0 > -1.0 && y1 < 1.0))
+        return false;
+    }
+    else {
+      const double h = G * G - A * C;
+      if (!(h >= 0.0) || !std::isfinite(h))
+        return false;
+      const double root = std::sqrt(h);
+      x0 = (-G - root) / A;
+      x1 = (-G + root) / A;
+    }
+    if (!(x0 > -1.0 && x1 < 1.0))
+      return false;
+    const double per_pixel = 0.5 * R;
+    const double b[2][2] = {{x0, x1}, {y0, y1}};
+    for (int m = 0; m < F; ++m) {
+      // pixel centres (k + 0.5) / per_pixel - 1 within the range: inside the face, so in [0, R - 1]
+      lo[m] = std::max(0, ceilInt((b[m][0] + 1.0) * per_pixel - 0.5 - kMargin));
+      hi[m] = std::min(R - 1, floorInt((b[m][1] + 1.0) * per_pixel - 0.5 + kMargin));
+    }
+    return true;
+  }
+
+  /** Keeps the nearest depth of the disc in the pixels of rows [lo[1], hi[1]] (one row in 2D),
+   * columns [lo[0], hi[0]], of \a face (R pixels a side) within the footprint; true if any. As
+   * spanRows: each row's span first (no branch on the data), then the spans' pixels. */
+  bool
+  rasterise(int R, const int* lo, const int* hi, float* face, int* span, double* rowv) const
+  {
+    const double scale = 2.0 / R, per_pixel = 0.5 * R, inv_a = 1.0 / A;
+    const int row_lo = F == 2 ? lo[F - 1] : 0, rows = F == 2 ? hi[F - 1] - lo[F - 1] + 1 : 1;
+    for (int t = 0; t < rows; ++t) {
+      const double y = F == 2 ? (row_lo + t + 0.5) * scale - 1.0 : 0.0;
+      const double hy = H * y + G, cy = (Bq * y + 2.0 * Fy) * y + C;
+      const double disc = hy * hy - A * cy;
+      const double root = std::sqrt(disc >= 0.0 ? disc : 0.0);
+      const double xl = (-hy - root) * inv_a, xr = (-hy + root) * inv_a;
+      int first = std::max(lo[0], ceilInt(std::clamp((xl + 1.0) * per_pixel - 0.5, -2.0, hi[0] + 2.0)));
+      int last = std::min(hi[0], floorInt(std::clamp((xr + 1.0) * per_pixel - 0.5, first - 2.0, hi[0] + 2.0)));
+      if (!(disc >= 0.0)) {
+        first = 1;
+        last = 0;
+      }
+      span[2 * t] = first;
+      span[2 * t + 1] = last;
+      rowv[2 * t] = sigma * na + nb1 * y; // n.w at x = 0
+      rowv[2 * t + 1] = 1.0 + y * y;      // |w|^2 at x = 0
+    }
+    bool hit = false;
+    for (int t = 0; t < rows; ++t) {
+      const int first = span[2 * t], last = span[2 * t + 1];
+      const double alpha = rowv[2 * t], w0w0 = rowv[2 * t + 1];
+      float* pixels = face + (F == 2 ? static_cast<std::size_t>(row_lo + t) * static_cast<std::size_t>(R) : 0);
+      for (int k = first; k <= last; ++k) {
+        const double c = (k + 0.5) * scale - 1.0;
+        const double nw = alpha + nb0 * c;
+        const float d2 = static_cast<float>(nu2 * (w0w0 + c * c) / (nw * nw));
+        float& z = pixels[k];
+        z = std::min(z, d2);
+      }
+      hit = hit || first <= last;
+    }
+    return hit;
+  }
+};
 
 /** Any other disc: each pixel's ray against the disc's plane and radius. */
 template <int D>
@@ -608,10 +816,11 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
   const double scale = 2.0 / R;
   float* face = map.depth2.data() + static_cast<std::size_t>(f) * map.face_pixels;
   // The disc wholly in front of the face (its ball beyond the plane y_a = 0): along each row of
-  // pixels its footprint is one interval (spanRow); else pixel by pixel (pixelRow).
-  const bool in_front = sigma * u[a] > std::sqrt(r2);
+  // pixels its footprint is one interval (spanRows); else pixel by pixel (pixelRow).
   const int b0 = faceAxis(a, 0);
-  const FaceConic<D> conic(a, sigma, b0, u, n, nu, r2);
+  if (sigma * u[a] > std::sqrt(r2))
+    return spanRows<D>(FaceConic<D>(a, sigma, b0, u, n, nu, r2), a, sigma, n, R, lo, hi, face,
+                       map.span.data(), map.row.data());
   bool hit = false;
   // Rows: the face coordinates after the first (none in 2D).
   int idx[F];
@@ -635,16 +844,8 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
     double alpha = 0.0;
     for (int j = 0; j < D; ++j)
       alpha += n[j] * w0[j];
-    if (in_front) {
-      double rc[F];
-      for (int m = 1; m < F; ++m)
-        rc[m - 1] = w0[faceAxis(a, m)];
-      hit = spanRow(conic, rc, alpha, w0w0, scale, lo[0], hi[0], face + row) || hit;
-    }
-    else {
-      const FaceRow<D> line{w0, w0w0, alpha, n[b0], b0, scale, face + row};
-      hit = pixelRow(line, lo[0], hi[0], u, nu, r2) || hit;
-    }
+    const FaceRow<D> line{w0, w0w0, alpha, n[b0], b0, scale, face + row};
+    hit = pixelRow(line, lo[0], hi[0], u, nu, r2) || hit;
     int m = 1;
     while (m < F && idx[m] == hi[m]) {
       idx[m] = lo[m];
@@ -678,8 +879,20 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
       a = j;
   const int own = 2 * a + (u[a] < 0.0 ? 1 : 0);
   int lo[F], hi[F];
-  // Wholly on its own face: its pixel box there (what range(own) gives, computed once).
   const double ua = std::abs(u[a]);
+  const double r2 = r * r;
+  if (ua > r) {
+    // In front of its own face's plane: when its footprint (an ellipse) lies on that face, its
+    // rows there (the other discs, as below).
+    const FaceEllipse<D> ellipse(a, u[a] < 0.0 ? -1.0 : 1.0, u, n, nu, u2, r2);
+    if (ellipse.pixelRange(R, lo, hi)) {
+      float* face = map.depth2.data() + static_cast<std::size_t>(own) * map.face_pixels;
+      if (!ellipse.rasterise(R, lo, hi, face, map.span.data(), map.row.data()))
+        markMissed(map, u, u2, r, a, own);
+      return;
+    }
+  }
+  // Wholly on its own face: its pixel box there (what range(own) gives, computed once).
   bool inside_one_face = ua > r;
   for (int m = 0; m < F && inside_one_face; ++m) {
     const double c = u[faceAxis(a, m)] / ua;
@@ -689,7 +902,6 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
     lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
     hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
   }
-  const double r2 = r * r;
   bool hit = false;
   if (inside_one_face)
     hit = rasteriseFace(map, own, lo, hi, u, n, nu, r2);
@@ -700,6 +912,26 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
   }
   if (!hit)
     markBetweenCentres(map, inside_one_face ? own : -1, lo, hi, u, u2);
+}
+
+template <int D>
+void
+DiscVisibilityQuery<D>::markMissed(Map& map, const double* u, double u2, double r, int a, int own)
+{
+  // The ball's box on its own face, and whether it lies there wholly, as rasterise() finds them.
+  const int R = map.resolution;
+  const double ua = std::abs(u[a]);
+  int lo[F], hi[F];
+  bool inside_one_face = ua > r;
+  for (int m = 0; m < F && inside_one_face; ++m) {
+    const double c = u[faceAxis(a, m)] / ua;
+    const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
+    const double c0 = c - h, c1 = c + h;
+    inside_one_face = c0 >= -1.0 && c1 <= 1.0;
+    lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
+    hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
+  }
+  markBetweenCentres(map, inside_one_face ? own : -1, lo, hi, u, u2);
 }
 
 template <int D>

@@ -288,6 +288,8 @@ private:
     int resolution = 0;
     std::size_t face_pixels = 0;
     std::vector<float> depth2;
+    std::vector<int> span;   ///< scratch of rasteriseFace: per row, its first and last pixel
+    std::vector<double> row; ///< scratch of rasteriseFace: per row, two terms
     void
     reset(int r)
     {
@@ -296,6 +298,8 @@ private:
       for (int m = 0; m < F; ++m)
         face_pixels *= static_cast<std::size_t>(r);
       depth2.assign(2 * D * face_pixels, std::numeric_limits<float>::infinity());
+      span.resize(2 * static_cast<std::size_t>(r));
+      row.resize(2 * static_cast<std::size_t>(r));
     }
   };
   /** The face and pixel of direction u (not zero) in \a map. */
@@ -308,6 +312,10 @@ private:
    * straddles faces) the pixels [lo, hi] when they are at most four. */
   void
   markBetweenCentres(Map& map, int face, const int* lo, const int* hi, const double* u, double u2);
+  /** markBetweenCentres() for a disc of radius r at u (|u|^2 = u2; largest axis a, its face own)
+   * that covered no pixel centre, with the box of its ball (the pixels it may reach). */
+  void
+  markMissed(Map& map, const double* u, double u2, double r, int a, int own);
   /** Rasterise into face f of \a map the pixels [lo, hi] (per face coordinate); true when one
    * was hit. */
   bool
