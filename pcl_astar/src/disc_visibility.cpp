@@ -315,164 +315,6 @@ ceilInt(double x)
   return i + (x > i ? 1 : 0);
 }
 
-/** A disc wholly in front of a face, on that face: along a row, its footprint is one interval of
- * c, the roots of |nu w - (n.w) u|^2 <= r^2 (n.w)^2, i.e. A c^2 + B c + C <= 0 with
- * G0 = nu w0 - alpha u and G1 = nu e_b0 - beta u. G1, and with it A, are the same on every row
- * of the face; G0 is linear in the row's coordinates (G0 = P + sum_m c_m Q_m), so a row costs a
- * few products and one square root. */
-template <int D>
-struct FaceConic {
-  static constexpr int F = D - 1;
-  double P[D] = {};
-  double Q[F > 1 ? F - 1 : 1][D] = {};
-  double G1[D] = {};
-  double A = 0.0, inv_2a = 0.0, r2 = 0.0, beta = 0.0, nu2 = 0.0;
-
-  /** For face axis a (sign sigma), first face axis b0, disc at u with normal n, nu = n.u, of
-   * squared radius r2. */
-  FaceConic(int a, double sigma, int b0, const double* u, const float* n, double nu, double r2_)
-  {
-    r2 = r2_;
-    beta = n[b0];
-    nu2 = nu * nu;
-    double g11 = 0.0;
-    for (int j = 0; j < D; ++j) {
-      P[j] = (j == a ? nu * sigma : 0.0) - sigma * n[a] * u[j];
-      G1[j] = (j == b0 ? nu : 0.0) - beta * u[j];
-      g11 += G1[j] * G1[j];
-    }
-    for (int m = 1; m < F; ++m) {
-      const int b = m < a ? m : m + 1; // faceAxis(a, m)
-      for (int j = 0; j < D; ++j)
-        Q[m - 1][j] = (j == b ? nu : 0.0) - n[b] * u[j];
-    }
-    A = g11 - r2 * beta * beta;
-    inv_2a = A > 0.0 ? 0.5 / A : 0.0;
-  }
-};
-
-/** Narrows the rows [row_lo, row_hi] of a 3D cube-map face to those the footprint of conic q
- * (face axis a, sign sigma, disc normal n; per_pixel pixels per unit of face coordinate) may
- * reach. A row's quadratic has roots where its discriminant, itself a quadratic
- * E2 rc^2 + 2 E1 rc + E0 in the row's coordinate rc, is >= 0: between the roots of that one when
- * E2 < 0 (an ellipse; else the rows are kept). The bounding ball's box that the rows come from
- * has about twice the rows the footprint has. A margin of kRowMargin rows keeps the rows whose
- * own roots round to a pixel centre. */
-template <int D>
-void
-footprintRows(const FaceConic<D>& q, int a, double sigma, const float* n, double per_pixel, int& row_lo, int& row_hi)
-{
-  static_assert(D == 3, "the rows of a 3D face");
-  constexpr double kRowMargin = 0.05;
-  const double nb = n[faceAxis(a, 1)], alpha0 = n[a] * sigma;
-  double pg = 0.0, qg = 0.0, pp = 0.0, pq = 0.0, qq = 0.0;
-  for (int j = 0; j < D; ++j) {
-    pg += q.P[j] * q.G1[j];
-    qg += q.Q[0][j] * q.G1[j];
-    pp += q.P[j] * q.P[j];
-    pq += q.P[j] * q.Q[0][j];
-    qq += q.Q[0][j] * q.Q[0][j];
-  }
-  // B / 2 = b0 + b1 rc and C = c0 + 2 c1 rc + c2 rc^2 (alpha = alpha0 + nb rc); disc / 4 = (B / 2)^2 - A C.
-  const double b0 = pg - q.r2 * alpha0 * q.beta, b1 = qg - q.r2 * nb * q.beta;
-  const double c0 = pp - q.r2 * alpha0 * alpha0, c1 = pq - q.r2 * alpha0 * nb, c2 = qq - q.r2 * nb * nb;
-  const double E2 = b1 * b1 - q.A * c2, E1 = b0 * b1 - q.A * c1, E0 = b0 * b0 - q.A * c0;
-  const double h = E1 * E1 - E0 * E2;
-  if (!(E2 < 0.0) || !(h >= 0.0) || !std::isfinite(h))
-    return;
-  const double root = std::sqrt(h);
-  const double rc0 = (-E1 + root) / E2, rc1 = (-E1 - root) / E2; // E2 < 0: rc0 <= rc1
-  // rows k with (k + 0.5) / per_pixel - 1 within [rc0, rc1], widened by the margin
-  const double k0 = (rc0 + 1.0) * per_pixel - 0.5 - kRowMargin, k1 = (rc1 + 1.0) * per_pixel - 0.5 + kRowMargin;
-  if (!(k0 <= k1))
-    return;
-  row_lo = std::max(row_lo, ceilInt(std::clamp(k0, row_lo - 2.0, row_hi + 2.0)));
-  row_hi = std::min(row_hi, floorInt(std::clamp(k1, row_lo - 2.0, row_hi + 2.0)));
-}
-
-/** The rows [lo[1], hi[1]] (one row in 2D) of a cube-map face of R pixels a side, on face axis
- * a (sign sigma), pixels [lo[0], hi[0]] of each: keeps the nearest depth of the disc of conic q
- * (normal n) in the pixels within its footprint; true if any. The ray of pixel k of a row,
- * w = w0 + c e_b0 with c = (k + 0.5) scale - 1, meets the disc's plane at lambda = nu / (n.w),
- * n.w = alpha + beta c (alpha = n.w0).
- *
- * In two loops: first each row's span of pixel centres, which holds no branch on the data (rows
- * whose quadratic has no root get an empty span), so that the rows' square roots and
- * conversions overlap; then the spans' pixels. One loop per row, each waiting for its root
- * before its pixels and mispredicting its end, took a fifth longer, with the same results.
- * \a span, \a rowv: scratch of two per row. */
-template <int D>
-bool
-spanRows(const FaceConic<D>& q, int a, double sigma, const float* n, int R, const int* lo, const int* hi,
-         float* face, int* span, double* rowv)
-{
-  constexpr int F = D - 1;
-  static_assert(F == 1 || F == 2, "rows of a 2D or 3D cube map");
-  if (!(q.A > 0.0))
-    return false;
-  const double scale = 2.0 / R;
-  const double per_pixel = 1.0 / scale;
-  const int b0 = faceAxis(a, 0);
-  int row_lo = F == 2 ? lo[F - 1] : 0, row_hi = F == 2 ? hi[F - 1] : 0;
-  if constexpr (F == 2)
-    footprintRows(q, a, sigma, n, per_pixel, row_lo, row_hi);
-  const int rows = row_hi - row_lo + 1;
-  for (int t = 0; t < rows; ++t) {
-    // w0: the row's ray direction with first face coordinate 0; rc its second coordinate.
-    double w0[D];
-    w0[a] = sigma;
-    w0[b0] = 0.0;
-    double w0w0 = 1.0, rc = 0.0;
-    if constexpr (F == 2) {
-      rc = (row_lo + t + 0.5) * scale - 1.0;
-      w0[faceAxis(a, 1)] = rc;
-      w0w0 += rc * rc;
-    }
-    double alpha = 0.0;
-    for (int j = 0; j < D; ++j)
-      alpha += n[j] * w0[j];
-    double G0[D];
-    for (int j = 0; j < D; ++j)
-      G0[j] = F == 2 ? q.P[j] + rc * q.Q[0][j] : q.P[j];
-    double g00 = 0.0, g01 = 0.0;
-    for (int j = 0; j < D; ++j) {
-      g00 += G0[j] * G0[j];
-      g01 += G0[j] * q.G1[j];
-    }
-    const double B = 2.0 * (g01 - q.r2 * alpha * q.beta), C = g00 - q.r2 * alpha * alpha;
-    const double disc = B * B - 4.0 * q.A * C;
-    const double root = std::sqrt(disc >= 0.0 ? disc : 0.0);
-    const double c0 = (-B - root) * q.inv_2a, c1 = (-B + root) * q.inv_2a;
-    // pixel centres (k + 0.5) scale - 1 within [c0, c1] (clamped before the conversion: a
-    // footprint reaching far past the face stays in range)
-    int first = std::max(lo[0], ceilInt(std::clamp((c0 + 1.0) * per_pixel - 0.5, -2.0, hi[0] + 2.0)));
-    int last = std::min(hi[0], floorInt(std::clamp((c1 + 1.0) * per_pixel - 0.5, first - 2.0, hi[0] + 2.0)));
-    if (!(disc >= 0.0)) {
-      first = 1;
-      last = 0;
-    }
-    span[2 * t] = first;
-    span[2 * t + 1] = last;
-    rowv[2 * t] = alpha;
-    rowv[2 * t + 1] = w0w0;
-  }
-  bool hit = false;
-  for (int t = 0; t < rows; ++t) {
-    const int first = span[2 * t], last = span[2 * t + 1];
-    const double alpha = rowv[2 * t], w0w0 = rowv[2 * t + 1];
-    float* pixels = face + (F == 2 ? static_cast<std::size_t>(row_lo + t) * static_cast<std::size_t>(R) : 0);
-    for (int k = first; k <= last; ++k) {
-      const double c = (k + 0.5) * scale - 1.0;
-      const double nw = alpha + q.beta * c;
-      const float d2 = static_cast<float>(q.nu2 * (w0w0 + c * c) / (nw * nw));
-      float& z = pixels[k];
-      z = std::min(z, d2);
-    }
-    hit = hit || first <= last;
-  }
-  return hit;
-}
-
 /** The footprint on face (a, sigma) of a disc wholly in front of it (centre at offset u from
  * the viewpoint, |u|^2 = u2, normal n, nu = n.u, squared radius r2): the face coordinates
  * (x, y) (of axes b0, b1) whose ray w = sigma e_a + x e_b0 + y e_b1 meets the disc's plane
@@ -509,14 +351,11 @@ struct FaceEllipse {
     }
   }
 
-  /** The range [lo, hi] of pixel centres (per face coordinate; R pixels a side) that the
-   * footprint's bounding box may hold, a hair wider (the rows' own roots decide); false when
-   * the footprint is not a bounded ellipse wholly inside the face. */
+  /** The footprint's bounding box in face coordinates, [lo[m], hi[m]] per face coordinate m;
+   * false when the footprint is not a bounded ellipse. */
   bool
-  pixelRange(int R, int* lo, int* hi) const
+  bounds(double* lo, double* hi) const
   {
-    constexpr double kMargin = 0.05; // pixels
-    double x0, x1, y0 = 0.0, y1 = 0.0;
     if (!(A > 0.0))
       return false;
     if constexpr (F == 2) {
@@ -531,31 +370,36 @@ struct FaceEllipse {
       if (!(hy >= 0.0) || !(hx >= 0.0) || !std::isfinite(hy) || !std::isfinite(hx))
         return false;
       const double ry = std::sqrt(hy), rx = std::sqrt(hx), inv = 1.0 / e2;
-      y0 = (-ey1 + ry) * inv; // e2 < 0: y0 <= y1
-      y1 = (-ey1 - ry) * inv;
-      x0 = (-ex1 + rx) * inv;
-      x1 = (-ex1 - rx) * inv;
-      if (!(y0 > -1.0 && y1 < 1.0))
-        return false;
+      lo[0] = (-ex1 + rx) * inv; // e2 < 0: lo <= hi
+      hi[0] = (-ex1 - rx) * inv;
+      lo[1] = (-ey1 + ry) * inv;
+      hi[1] = (-ey1 - ry) * inv;
     }
     else {
       const double h = G * G - A * C;
       if (!(h >= 0.0) || !std::isfinite(h))
         return false;
       const double root = std::sqrt(h);
-      x0 = (-G - root) / A;
-      x1 = (-G + root) / A;
-    }
-    if (!(x0 > -1.0 && x1 < 1.0))
-      return false;
-    const double per_pixel = 0.5 * R;
-    const double b[2][2] = {{x0, x1}, {y0, y1}};
-    for (int m = 0; m < F; ++m) {
-      // pixel centres (k + 0.5) / per_pixel - 1 within the range: inside the face, so in [0, R - 1]
-      lo[m] = std::max(0, ceilInt((b[m][0] + 1.0) * per_pixel - 0.5 - kMargin));
-      hi[m] = std::min(R - 1, floorInt((b[m][1] + 1.0) * per_pixel - 0.5 + kMargin));
+      lo[0] = (-G - root) / A;
+      hi[0] = (-G + root) / A;
     }
     return true;
+  }
+
+  /** Narrows the pixels [lo, hi] (per face coordinate; R pixels a side) to those whose centres
+   * the face-coordinate box [blo, bhi] may hold, a hair wider (the rows' own roots decide). */
+  static void
+  narrow(int R, const double* blo, const double* bhi, int* lo, int* hi)
+  {
+    constexpr double kMargin = 0.05; // pixels
+    const double per_pixel = 0.5 * R;
+    for (int m = 0; m < F; ++m) {
+      // pixel centres (k + 0.5) / per_pixel - 1 within the box (clamped before the conversion)
+      const double k0 = std::clamp((blo[m] + 1.0) * per_pixel - 0.5 - kMargin, -2.0, R + 2.0);
+      const double k1 = std::clamp((bhi[m] + 1.0) * per_pixel - 0.5 + kMargin, -2.0, R + 2.0);
+      lo[m] = std::max(lo[m], ceilInt(k0));
+      hi[m] = std::min(hi[m], floorInt(k1));
+    }
   }
 
   /** Keeps the nearest depth of the disc in the pixels of rows [lo[1], hi[1]] (one row in 2D),
@@ -564,6 +408,8 @@ struct FaceEllipse {
   bool
   rasterise(int R, const int* lo, const int* hi, float* face, int* span, double* rowv) const
   {
+    if (!(A > 0.0)) // (no bounded footprint along the rows)
+      return false;
     const double scale = 2.0 / R, per_pixel = 0.5 * R, inv_a = 1.0 / A;
     const int row_lo = F == 2 ? lo[F - 1] : 0, rows = F == 2 ? hi[F - 1] - lo[F - 1] + 1 : 1;
     for (int t = 0; t < rows; ++t) {
@@ -808,19 +654,30 @@ DiscVisibilityQuery<D>::pixelOf(const Map& map, const double* u) const
 
 template <int D>
 bool
-DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, const float* n, double nu, double r2)
+DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, double u2, const float* n, double nu, double r2)
 {
   const int R = map.resolution;
   const int a = f >> 1;
   const double sigma = (f & 1) ? -1.0 : 1.0;
   const double scale = 2.0 / R;
   float* face = map.depth2.data() + static_cast<std::size_t>(f) * map.face_pixels;
-  // The disc wholly in front of the face (its ball beyond the plane y_a = 0): along each row of
-  // pixels its footprint is one interval (spanRows); else pixel by pixel (pixelRow).
+  // The disc wholly in front of the face (its ball beyond the plane y_a = 0): its footprint is an
+  // ellipse (FaceEllipse), rasterised over the rows of its bounding box within [lo, hi]; else
+  // pixel by pixel (pixelRow).
+  if (sigma * u[a] > std::sqrt(r2)) {
+    const FaceEllipse<D> ellipse(a, sigma, u, n, nu, u2, r2);
+    int flo[F], fhi[F];
+    std::copy(lo, lo + F, flo);
+    std::copy(hi, hi + F, fhi);
+    double blo[F], bhi[F];
+    if (ellipse.bounds(blo, bhi))
+      FaceEllipse<D>::narrow(R, blo, bhi, flo, fhi);
+    for (int m = 0; m < F; ++m)
+      if (flo[m] > fhi[m])
+        return false;
+    return ellipse.rasterise(R, flo, fhi, face, map.span.data(), map.row.data());
+  }
   const int b0 = faceAxis(a, 0);
-  if (sigma * u[a] > std::sqrt(r2))
-    return spanRows<D>(FaceConic<D>(a, sigma, b0, u, n, nu, r2), a, sigma, n, R, lo, hi, face,
-                       map.span.data(), map.row.data());
   bool hit = false;
   // Rows: the face coordinates after the first (none in 2D).
   int idx[F];
@@ -885,7 +742,15 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
     // In front of its own face's plane: when its footprint (an ellipse) lies on that face, its
     // rows there (the other discs, as below).
     const FaceEllipse<D> ellipse(a, u[a] < 0.0 ? -1.0 : 1.0, u, n, nu, u2, r2);
-    if (ellipse.pixelRange(R, lo, hi)) {
+    double blo[F], bhi[F];
+    bool on_face = ellipse.bounds(blo, bhi);
+    for (int m = 0; m < F && on_face; ++m) {
+      on_face = blo[m] > -1.0 && bhi[m] < 1.0;
+      lo[m] = 0;
+      hi[m] = R - 1;
+    }
+    if (on_face) {
+      FaceEllipse<D>::narrow(R, blo, bhi, lo, hi);
       float* face = map.depth2.data() + static_cast<std::size_t>(own) * map.face_pixels;
       if (!ellipse.rasterise(R, lo, hi, face, map.span.data(), map.row.data()))
         markMissed(map, u, u2, r, a, own);
@@ -904,11 +769,11 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
   }
   bool hit = false;
   if (inside_one_face)
-    hit = rasteriseFace(map, own, lo, hi, u, n, nu, r2);
+    hit = rasteriseFace(map, own, lo, hi, u, u2, n, nu, r2);
   else {
     for (int f = 0; f < 2 * D; ++f)
       if (range(f, lo, hi))
-        hit = rasteriseFace(map, f, lo, hi, u, n, nu, r2) || hit;
+        hit = rasteriseFace(map, f, lo, hi, u, u2, n, nu, r2) || hit;
   }
   if (!hit)
     markBetweenCentres(map, inside_one_face ? own : -1, lo, hi, u, u2);

@@ -319,7 +319,7 @@ private:
   /** Rasterise into face f of \a map the pixels [lo, hi] (per face coordinate); true when one
    * was hit. */
   bool
-  rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, const float* n, double nu, double r2);
+  rasteriseFace(Map& map, int f, const int* lo, const int* hi, const double* u, double u2, const float* n, double nu, double r2);
 
   /** The front discs near the viewpoint (DiscModel::nearFront()), binned by the pixels of a
    * coarse cube map their footprints may reach, for an exact ray-disc test in pass 2. */
