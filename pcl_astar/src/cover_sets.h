@@ -73,6 +73,23 @@ struct Seers {
   }
 };
 
+/** swapPairs() without its checks, over the candidate lists \a all of \a sets (built once for
+ * several calls; a candidate whose set was emptied since must be \a excluded, 1 per candidate,
+ * or \a excluded empty: none). */
+std::vector<std::size_t>
+swapPairsOver(const Seers& all,
+              const std::vector<std::uint8_t>& excluded,
+              const std::vector<std::vector<std::uint32_t>>& sets,
+              std::vector<std::size_t> chosen,
+              std::size_t points,
+              const std::vector<std::uint8_t>& need);
+
+/** greedyCover() without its checks. */
+std::vector<std::size_t>
+greedyCoverUnchecked(const std::vector<std::vector<std::uint32_t>>& sets,
+                     std::size_t points,
+                     const std::vector<std::uint8_t>& need);
+
 } // namespace detail
 } // namespace core
 } // namespace pcl_astar

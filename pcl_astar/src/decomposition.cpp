@@ -11,6 +11,8 @@
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/core/winding_number.h>
 
+#include "cover_sets.h"
+
 #include <algorithm>
 #include <chrono>
 #include <functional>
@@ -1715,15 +1717,21 @@ StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>&
   // Six covers, each without the candidates the ones before picked, so that the full cover
   // still has a choice (seed 1: one cover's picks alone cost horse 4 and skull 9 more guards,
   // three covers' david 3 and horse 2; six covers' 0 to 1).
+  // The candidates of each coarse point are listed once for the six (those picked are
+  // excluded as their sets are emptied): rebuilt per round they took a tenth of a run on venus.
   std::vector<std::size_t> picked;
   constexpr int kRounds = 6;
+  const detail::Seers all(cs, m);
+  std::vector<std::uint8_t> excluded(cs.size(), 0);
   for (int round = 0; round < kRounds; ++round) {
     std::size_t before = picked.size();
-    for (const std::size_t c : swapPairs(cs, greedyCover(cs, m, cneed), m, cneed))
+    for (const std::size_t c : detail::swapPairsOver(all, excluded, cs, detail::greedyCoverUnchecked(cs, m, cneed), m, cneed))
       if (c >= placed)
         picked.push_back(c - placed);
-    for (std::size_t k = before; k < picked.size(); ++k)
+    for (std::size_t k = before; k < picked.size(); ++k) {
       cs[placed + picked[k]].clear();
+      excluded[placed + picked[k]] = 1;
+    }
     if (picked.size() == before)
       break;
   }

@@ -61,10 +61,11 @@ struct OnlySeen {
   }
 };
 
-/** The lowest candidate other than \a a and \a b that sees every point of \a only (not
- * empty); sets.size() when there is none. */
+/** The lowest candidate other than \a a and \a b, and not \a excluded (when not empty), that
+ * sees every point of \a only (not empty); sets.size() when there is none. */
 std::size_t
 coveringCandidate(const Seers& all,
+                  const std::vector<std::uint8_t>& excluded,
                   const std::vector<std::uint32_t>& only,
                   std::size_t a,
                   std::size_t b,
@@ -76,7 +77,8 @@ coveringCandidate(const Seers& all,
     return all.count(x) < all.count(y);
   });
   cand.assign(all.first(least), all.last(least));
-  cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return c == a || c == b; }),
+  cand.erase(std::remove_if(cand.begin(), cand.end(),
+                            [&](std::uint32_t c) { return c == a || c == b || (!excluded.empty() && excluded[c]); }),
              cand.end());
   for (std::size_t j = 0; j < only.size() && !cand.empty(); ++j)
     cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return !all.sees(c, only[j]); }),
@@ -96,9 +98,19 @@ swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
   for (const std::size_t c : chosen)
     if (c >= sets.size())
       throw std::invalid_argument("swapPairs: no candidate " + std::to_string(c));
+  return detail::swapPairsOver(Seers(sets, points), {}, sets, std::move(chosen), points, need);
+}
+
+std::vector<std::size_t>
+detail::swapPairsOver(const Seers& all,
+                      const std::vector<std::uint8_t>& excluded,
+                      const std::vector<std::vector<std::uint32_t>>& sets,
+                      std::vector<std::size_t> chosen,
+                      std::size_t points,
+                      const std::vector<std::uint8_t>& need)
+{
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
-  const Seers all(sets, points);
   std::vector<std::uint32_t> count(points, 0); // chosen candidates seeing each point
   for (const std::size_t c : chosen)
     for (const std::uint32_t i : sets[c])
@@ -114,7 +126,7 @@ swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
         if (only.empty())
           continue; // together redundant: pruning removes one of them
         const std::size_t a = chosen[ia], b = chosen[ib];
-        const std::size_t c = coveringCandidate(all, only, a, b, sets.size(), cand);
+        const std::size_t c = coveringCandidate(all, excluded, only, a, b, sets.size(), cand);
         if (c == sets.size())
           continue; // (c is never chosen already: it would see the "only" points itself)
         for (const std::uint32_t i : sets[a])
@@ -191,6 +203,14 @@ greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
             const std::vector<std::uint8_t>& need)
 {
   checkSets(sets, points, need);
+  return detail::greedyCoverUnchecked(sets, points, need);
+}
+
+std::vector<std::size_t>
+detail::greedyCoverUnchecked(const std::vector<std::vector<std::uint32_t>>& sets,
+                             std::size_t points,
+                             const std::vector<std::uint8_t>& need)
+{
   return lazyGreedy(sets, points, need, [](std::uint32_t) { return std::size_t(1); });
 }
 
@@ -214,10 +234,12 @@ smallestCover(const std::vector<std::vector<std::uint32_t>>& sets,
               std::size_t points,
               const std::vector<std::uint8_t>& need)
 {
+  checkSets(sets, points, need);
+  const Seers all(sets, points); // (listed once for both)
   std::vector<std::size_t> best;
   for (const bool rarity : {false, true}) {
     std::vector<std::size_t> c = rarity ? rarityGreedyCover(sets, points, need) : greedyCover(sets, points, need);
-    c = pruneRedundant(sets, swapPairs(sets, std::move(c), points, need), points, need);
+    c = pruneRedundant(sets, detail::swapPairsOver(all, {}, sets, std::move(c), points, need), points, need);
     if (!rarity || c.size() < best.size())
       best = std::move(c);
   }
