@@ -847,9 +847,10 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
       nu += nr[j] * u[j];
       u2 += u[j] * u[j];
     }
-    if (u2 < near.d2) {
+    if (u2 < near.d2 || (u2 == near.d2 && i < near.i)) {
       near.d2 = u2;
       near.back = nu < 0.0;
+      near.i = i;
     }
     if (nu < 0.0 && u2 > 0.0)
       rasterise(back, i, u, nu);
@@ -1026,15 +1027,17 @@ std::size_t
 DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
 {
   const std::size_t n = model_.data().size();
-  // One query on t threads: each rasterises a contiguous part of the points into its own maps,
-  // the maps are merged by their minimum (exact, in any order), then each tests a part. The
-  // nearest sample is the first of the parts' nearest, in point order, as in one pass: the
-  // result is the sequential one.
+  // One query on t threads: each rasterises the chunks of points it takes into its own maps, the
+  // maps are merged by their minimum (exact, in any order), then each tests the chunks it takes.
+  // The nearest sample is the first of the least distance over the threads' nearest, as in one
+  // pass; the near front discs' order in their bins does not matter (any one hides): the result
+  // is the sequential one.
   extra_back_.resize(static_cast<std::size_t>(t - 1));
   extra_front_.resize(all ? static_cast<std::size_t>(t - 1) : 0);
   extra_near_.resize(near_front ? static_cast<std::size_t>(t - 1) : 0);
   std::vector<Nearest> near(static_cast<std::size_t>(t));
   std::size_t visible = 0;
+  const auto chunks = static_cast<std::int64_t>((n + kChunkPoints - 1) / kChunkPoints);
   const std::size_t pixels = back_.depth2.size();
 #pragma omp parallel num_threads(t) reduction(+ : visible)
   {
@@ -1043,8 +1046,6 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
 #else
     const int k = 0, got = 1;
 #endif
-    const std::size_t b = n * static_cast<std::size_t>(k) / static_cast<std::size_t>(got);
-    const std::size_t e = n * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(got);
     Map* back = &back_;
     Map* front = all ? &front_ : nullptr;
     std::vector<std::uint32_t>* found = near_front ? &near_.found : nullptr;
@@ -1060,7 +1061,12 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
         front->reset(model_.resolution());
       }
     }
-    rasteriseRange(b, e, *back, front, near[static_cast<std::size_t>(k)], found);
+    Nearest& mine = near[static_cast<std::size_t>(k)];
+#pragma omp for schedule(dynamic, 1) nowait
+    for (std::int64_t c = 0; c < chunks; ++c) {
+      const std::size_t b = static_cast<std::size_t>(c) * kChunkPoints;
+      rasteriseRange(b, std::min(n, b + kChunkPoints), *back, front, mine, found);
+    }
 #pragma omp barrier
     if (k == 0 && near_front)
       binNearFront(); // while the others merge
@@ -1077,15 +1083,19 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
       }
     }
 #pragma omp barrier
-    visible += testRange(b, e);
-  }
-  nearest_d2_ = std::numeric_limits<double>::infinity();
-  nearest_back_ = false;
-  for (const Nearest& part : near)
-    if (part.d2 < nearest_d2_) {
-      nearest_d2_ = part.d2;
-      nearest_back_ = part.back;
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t c = 0; c < chunks; ++c) {
+      const std::size_t b = static_cast<std::size_t>(c) * kChunkPoints;
+      visible += testRange(b, std::min(n, b + kChunkPoints));
     }
+  }
+  // The nearest sample: the first of the least distance, as in one pass.
+  Nearest best;
+  for (const Nearest& part : near)
+    if (part.d2 < best.d2 || (part.d2 == best.d2 && part.i < best.i))
+      best = part;
+  nearest_d2_ = best.d2;
+  nearest_back_ = best.back;
   return visible;
 }
 

@@ -344,6 +344,7 @@ private:
   struct Nearest {
     double d2 = std::numeric_limits<double>::infinity();
     bool back = false;
+    std::size_t i = 0; ///< its storage position (equal distances: the first)
   };
   /** Pass 1 over storage positions [b, e) into \a back (and \a front, when not null). */
   void
@@ -357,13 +358,18 @@ private:
   /** Pass 2 over storage positions [b, e): marks visible_, returns how many are visible. */
   std::size_t
   testRange(std::size_t b, std::size_t e);
-  /** compute() on \a t threads (the maps reset, x_ set): both passes split over them, the
-   * per-thread maps merged by their minimum; the front map with \a all, the near front discs
-   * with \a near_front. Returns how many are visible. */
+  /** compute() on \a t threads (the maps reset, x_ set): both passes over chunks of
+   * kChunkPoints points handed out as the threads ask, the per-thread maps merged by their
+   * minimum (exact, in any order); the front map with \a all, the near front discs with
+   * \a near_front. Returns how many are visible. */
   std::size_t
   computeOnThreads(int t, bool all, bool near_front);
   /** Fewer points than this: one thread (the threads' maps cost more than they save). */
   static constexpr std::size_t kParallelPoints = 16384;
+  /** The points of one chunk of a pass on several threads: the back discs crowd in some parts
+   * of the storage order, so that halves split the work unevenly (1.5 times one thread's speed
+   * on two, on the skull's guards). */
+  static constexpr std::size_t kChunkPoints = 2048;
 
   const DiscModel<D>& model_;
   double x_[D] = {};
