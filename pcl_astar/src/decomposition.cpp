@@ -1222,12 +1222,30 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
   const double min_gain = static_cast<double>(data_.size()) / opt_.c;
   std::vector<std::array<double, D>> candidates;
   std::vector<std::size_t> sizes;
-  // With coarse scores: the guard's own coarse score, and its set's size.
-  std::size_t coarse_now = queries_pool_[0]->scoresCoarse() ? coarseSize(x.data()) : 0;
+  // With coarse scores: the guard's own coarse score (on another thread while the first kernel
+  // is computed: Qhull runs on one), and its set's size.
+  const bool coarse = queries_pool_[0]->scoresCoarse();
+  std::size_t coarse_now = 0;
   std::size_t current_size = v.size();
   for (std::size_t round = 0; round < opt_.max_rounds; ++round) {
-    const Kernel<D> k =
-        computeKernel<D>(pos_, nrm_, v, x.data(), clip_lo_.data(), clip_hi_.data());
+    Kernel<D> k;
+    auto kernel = [&] { k = computeKernel<D>(pos_, nrm_, v, x.data(), clip_lo_.data(), clip_hi_.data()); };
+    // (a coarse query of more points runs on the threads itself)
+    if (round == 0 && coarse && threads_ > 1 &&
+        data_.size() / models_->geo.coarse_step < DiscVisibilityQuery<3>::kParallelPoints) {
+#pragma omp parallel sections num_threads(2)
+      {
+#pragma omp section
+        kernel();
+#pragma omp section
+        coarse_now = coarseSize(x.data());
+      }
+    }
+    else {
+      if (round == 0 && coarse)
+        coarse_now = coarseSize(x.data());
+      kernel();
+    }
     ++kernels_;
     if (!k.ok) {
       ++kernel_failures_;

@@ -225,6 +225,8 @@ class PCL_ASTAR_CORE_EXPORTS DiscVisibilityQuery
 public:
   /** A query over \a model's discs. */
   explicit DiscVisibilityQuery(const DiscModel<D>& model);
+  /** Fewer points than this: one thread (the threads' maps cost more than they save). */
+  static constexpr std::size_t kParallelPoints = 16384;
 
   /** \brief Threads one query may use (default 1; at least 1). From 16,384 points a query
    * splits both passes by points, each thread into its own depth maps, merged by their minimum:
@@ -364,8 +366,6 @@ private:
    * \a near_front. Returns how many are visible. */
   std::size_t
   computeOnThreads(int t, bool all, bool near_front);
-  /** Fewer points than this: one thread (the threads' maps cost more than they save). */
-  static constexpr std::size_t kParallelPoints = 16384;
   /** The points of one chunk of a pass on several threads: the back discs crowd in some parts
    * of the storage order, so that halves split the work unevenly (1.5 times one thread's speed
    * on two, on the skull's guards). */
