@@ -36,15 +36,16 @@ seersCount(const Sets& sets, const std::vector<std::size_t>& chosen, std::size_t
   return c;
 }
 
-/** Random sets over \a points points, each point in at least one. */
+/** Random sets over \a points points, each point in one of \a one_in sets on average, and in at
+ * least one. */
 Sets
-randomSets(std::size_t candidates, std::size_t points, unsigned seed)
+randomSets(std::size_t candidates, std::size_t points, unsigned seed, unsigned one_in = 7)
 {
   std::mt19937 rng(seed);
   Sets sets(candidates);
   for (std::size_t c = 0; c < candidates; ++c)
     for (std::uint32_t i = 0; i < points; ++i)
-      if (rng() % 7 == 0)
+      if (rng() % one_in == 0)
         sets[c].push_back(i);
   for (std::uint32_t i = 0; i < points; ++i) {
     auto& s = sets[rng() % candidates];
@@ -148,6 +149,95 @@ TEST(GreedyCover, RandomSetsAreCoveredAndNoKeptSetIsRedundant)
       for (const std::uint32_t p : w)
         in += std::binary_search(s.begin(), s.end(), p);
       EXPECT_LE(in, 1u) << "one set holds two witnesses";
+    }
+  }
+}
+
+/** The greedy cover by its definition: the most points still open, then the lower index. */
+std::vector<std::size_t>
+greedyByDefinition(const Sets& sets, std::size_t points, const std::vector<std::uint8_t>& need)
+{
+  std::vector<std::uint8_t> open(points, 1);
+  for (std::size_t i = 0; i < points; ++i)
+    open[i] = need.empty() || need[i];
+  std::vector<std::size_t> chosen;
+  for (;;) {
+    std::size_t best = sets.size(), best_gain = 0;
+    for (std::size_t c = 0; c < sets.size(); ++c) {
+      std::size_t g = 0;
+      for (const std::uint32_t i : sets[c])
+        g += open[i];
+      if (g > best_gain) {
+        best_gain = g;
+        best = c;
+      }
+    }
+    if (best == sets.size())
+      return chosen;
+    chosen.push_back(best);
+    for (const std::uint32_t i : sets[best])
+      open[i] = 0;
+  }
+}
+
+/** swapPairs by its definition: in the sorted cover, the first pair (a, b) whose points seen by
+ * no other chosen candidate (needed ones, not none) are all seen by one other candidate c,
+ * the lowest, is replaced by c; again until no pair is. */
+std::vector<std::size_t>
+swapsByDefinition(const Sets& sets, std::vector<std::size_t> chosen, std::size_t points,
+                  const std::vector<std::uint8_t>& need)
+{
+  auto sees = [&](std::size_t c, std::uint32_t i) { return std::binary_search(sets[c].begin(), sets[c].end(), i); };
+  for (bool improved = true; improved;) {
+    improved = false;
+    std::sort(chosen.begin(), chosen.end());
+    for (std::size_t ia = 0; ia < chosen.size() && !improved; ++ia)
+      for (std::size_t ib = ia + 1; ib < chosen.size() && !improved; ++ib) {
+        const std::size_t a = chosen[ia], b = chosen[ib];
+        std::vector<std::uint32_t> only;
+        for (std::uint32_t i = 0; i < points; ++i) {
+          if (!need.empty() && !need[i])
+            continue;
+          std::size_t others = 0;
+          for (const std::size_t g : chosen)
+            others += g != a && g != b && sees(g, i);
+          if (others == 0 && (sees(a, i) || sees(b, i)))
+            only.push_back(i);
+        }
+        if (only.empty())
+          continue;
+        for (std::size_t c = 0; c < sets.size(); ++c)
+          if (c != a && c != b && std::all_of(only.begin(), only.end(), [&](std::uint32_t i) { return sees(c, i); })) {
+            chosen.erase(chosen.begin() + static_cast<std::ptrdiff_t>(ib));
+            chosen.erase(chosen.begin() + static_cast<std::ptrdiff_t>(ia));
+            chosen.push_back(c);
+            improved = true;
+            break;
+          }
+      }
+  }
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
+TEST(GreedyCover, DenseAndSparseSetsGiveTheCoversOfTheDefinition)
+{
+  // Dense sets (at least one entry per 64 points) are covered through rows of bits, sparse ones
+  // through their lists: both must give the definition's covers, with and without a need mask.
+  for (const unsigned one_in : {2u, 7u, 400u}) {
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      const std::size_t points = one_in == 400 ? 4000 : 300;
+      const Sets sets = randomSets(50, points, seed, one_in);
+      std::vector<std::uint8_t> need(points, 1);
+      std::mt19937 rng(seed);
+      for (auto& f : need)
+        f = rng() % 5 != 0;
+      for (const auto& mask : {std::vector<std::uint8_t>{}, need}) {
+        const auto greedy = greedyCover(sets, points, mask);
+        ASSERT_EQ(greedy, greedyByDefinition(sets, points, mask)) << "1 in " << one_in << ", seed " << seed;
+        EXPECT_EQ(swapPairs(sets, greedy, points, mask), swapsByDefinition(sets, greedy, points, mask))
+          << "1 in " << one_in << ", seed " << seed;
+      }
     }
   }
 }

@@ -73,16 +73,46 @@ struct Seers {
   }
 };
 
-/** swapPairs() without its checks, over the candidate lists \a all of \a sets (built once for
- * several calls; a candidate whose set was emptied since must be \a excluded, 1 per candidate,
- * or \a excluded empty: none). */
+struct BitRows;
+
+/** swapPairs() without its checks, over the candidate lists \a all of \a sets, or (\a all null)
+ * their \a rows of bits (built once for several calls; a candidate whose set was emptied since
+ * must be \a excluded, 1 per candidate, or \a excluded empty: none). */
 std::vector<std::size_t>
-swapPairsOver(const Seers& all,
+swapPairsOver(const Seers* all,
+              const BitRows* rows,
               const std::vector<std::uint8_t>& excluded,
               const std::vector<std::vector<std::uint32_t>>& sets,
               std::vector<std::size_t> chosen,
               std::size_t points,
               const std::vector<std::uint8_t>& need);
+
+/** The candidates' sets as rows of bits over the points, for greedy covers over dense sets: a
+ * gain is then a row's popcount against the open points instead of a walk through its
+ * entries. */
+struct BitRows {
+  static constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
+  std::size_t words = 0;           ///< per row
+  std::vector<std::uint64_t> bits; ///< candidate c: words [c * words, (c + 1) * words)
+  BitRows(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points);
+  bool
+  has(std::size_t c, std::uint32_t i) const
+  {
+    return (bits[c * words + (i >> 6)] >> (i & 63)) & 1u;
+  }
+  /** Whether rows pay for \a sets: their entries at least one per word of a row, and the rows
+   * within kMaxBytes. */
+  static bool
+  worthIt(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points);
+};
+
+/** greedyCover() over \a rows (without the candidates \a excluded, 1 per candidate, when not
+ * empty): the same cover as greedyCover() of the sets the rows hold. */
+std::vector<std::size_t>
+greedyCoverBits(const BitRows& rows,
+                const std::vector<std::uint8_t>& excluded,
+                std::size_t points,
+                const std::vector<std::uint8_t>& need);
 
 /** greedyCover() without its checks. */
 std::vector<std::size_t>

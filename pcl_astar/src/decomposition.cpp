@@ -1739,11 +1739,20 @@ StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>&
   // excluded as their sets are emptied): rebuilt per round they took a tenth of a run on venus.
   std::vector<std::size_t> picked;
   constexpr int kRounds = 6;
-  const detail::Seers all(cs, m);
+  // The greedy covers by popcounts over rows of bits when the sets are dense (coarse points seen
+  // from inside a fat shape: most of it).
   std::vector<std::uint8_t> excluded(cs.size(), 0);
+  std::unique_ptr<detail::BitRows> rows;
+  std::unique_ptr<detail::Seers> all;
+  if (detail::BitRows::worthIt(cs, m))
+    rows = std::make_unique<detail::BitRows>(cs, m);
+  else
+    all = std::make_unique<detail::Seers>(cs, m);
   for (int round = 0; round < kRounds; ++round) {
     std::size_t before = picked.size();
-    for (const std::size_t c : detail::swapPairsOver(all, excluded, cs, detail::greedyCoverUnchecked(cs, m, cneed), m, cneed))
+    std::vector<std::size_t> greedy =
+        rows ? detail::greedyCoverBits(*rows, excluded, m, cneed) : detail::greedyCoverUnchecked(cs, m, cneed);
+    for (const std::size_t c : detail::swapPairsOver(all.get(), rows.get(), excluded, cs, std::move(greedy), m, cneed))
       if (c >= placed)
         picked.push_back(c - placed);
     for (std::size_t k = before; k < picked.size(); ++k) {

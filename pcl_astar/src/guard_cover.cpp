@@ -8,6 +8,7 @@
 #include "cover_sets.h"
 
 #include <algorithm>
+#include <memory>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -62,9 +63,12 @@ struct OnlySeen {
 };
 
 /** The lowest candidate other than \a a and \a b, and not \a excluded (when not empty), that
- * sees every point of \a only (not empty); sets.size() when there is none. */
+ * sees every point of \a only (not empty); \a none when there is none. From the candidate
+ * lists \a all (those of the least-seen point, filtered by the others), or with \a rows (not
+ * null) every candidate's bits. */
 std::size_t
-coveringCandidate(const Seers& all,
+coveringCandidate(const Seers* all,
+                  const detail::BitRows* rows,
                   const std::vector<std::uint8_t>& excluded,
                   const std::vector<std::uint32_t>& only,
                   std::size_t a,
@@ -72,16 +76,20 @@ coveringCandidate(const Seers& all,
                   std::size_t none,
                   std::vector<std::uint32_t>& cand)
 {
-  // The candidates of the least-seen point, filtered by the others.
+  auto skip = [&](std::size_t c) { return c == a || c == b || (!excluded.empty() && excluded[c]); };
+  if (rows != nullptr) {
+    for (std::size_t c = 0; c < none; ++c)
+      if (!skip(c) && std::all_of(only.begin(), only.end(), [&](std::uint32_t i) { return rows->has(c, i); }))
+        return c;
+    return none;
+  }
   const auto least = *std::min_element(only.begin(), only.end(), [&](std::uint32_t x, std::uint32_t y) {
-    return all.count(x) < all.count(y);
+    return all->count(x) < all->count(y);
   });
-  cand.assign(all.first(least), all.last(least));
-  cand.erase(std::remove_if(cand.begin(), cand.end(),
-                            [&](std::uint32_t c) { return c == a || c == b || (!excluded.empty() && excluded[c]); }),
-             cand.end());
+  cand.assign(all->first(least), all->last(least));
+  cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return skip(c); }), cand.end());
   for (std::size_t j = 0; j < only.size() && !cand.empty(); ++j)
-    cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return !all.sees(c, only[j]); }),
+    cand.erase(std::remove_if(cand.begin(), cand.end(), [&](std::uint32_t c) { return !all->sees(c, only[j]); }),
                cand.end());
   return cand.empty() ? none : cand.front();
 }
@@ -98,11 +106,17 @@ swapPairs(const std::vector<std::vector<std::uint32_t>>& sets,
   for (const std::size_t c : chosen)
     if (c >= sets.size())
       throw std::invalid_argument("swapPairs: no candidate " + std::to_string(c));
-  return detail::swapPairsOver(Seers(sets, points), {}, sets, std::move(chosen), points, need);
+  if (detail::BitRows::worthIt(sets, points)) {
+    const detail::BitRows rows(sets, points);
+    return detail::swapPairsOver(nullptr, &rows, {}, sets, std::move(chosen), points, need);
+  }
+  const Seers all(sets, points);
+  return detail::swapPairsOver(&all, nullptr, {}, sets, std::move(chosen), points, need);
 }
 
 std::vector<std::size_t>
-detail::swapPairsOver(const Seers& all,
+detail::swapPairsOver(const Seers* all,
+                      const BitRows* rows,
                       const std::vector<std::uint8_t>& excluded,
                       const std::vector<std::vector<std::uint32_t>>& sets,
                       std::vector<std::size_t> chosen,
@@ -126,7 +140,7 @@ detail::swapPairsOver(const Seers& all,
         if (only.empty())
           continue; // together redundant: pruning removes one of them
         const std::size_t a = chosen[ia], b = chosen[ib];
-        const std::size_t c = coveringCandidate(all, excluded, only, a, b, sets.size(), cand);
+        const std::size_t c = coveringCandidate(all, rows, excluded, only, a, b, sets.size(), cand);
         if (c == sets.size())
           continue; // (c is never chosen already: it would see the "only" points itself)
         for (const std::uint32_t i : sets[a])
@@ -203,7 +217,78 @@ greedyCover(const std::vector<std::vector<std::uint32_t>>& sets,
             const std::vector<std::uint8_t>& need)
 {
   checkSets(sets, points, need);
+  if (detail::BitRows::worthIt(sets, points))
+    return detail::greedyCoverBits(detail::BitRows(sets, points), {}, points, need);
   return detail::greedyCoverUnchecked(sets, points, need);
+}
+
+detail::BitRows::BitRows(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points)
+: words((points + 63) / 64), bits(sets.size() * ((points + 63) / 64), 0)
+{
+  for (std::size_t c = 0; c < sets.size(); ++c) {
+    std::uint64_t* row = bits.data() + c * words;
+    for (const std::uint32_t i : sets[c])
+      row[i >> 6] |= std::uint64_t{1} << (i & 63);
+  }
+}
+
+bool
+detail::BitRows::worthIt(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points)
+{
+  // Dense enough that a row's words are fewer than its points, and small enough to hold.
+  const std::size_t words = (points + 63) / 64;
+  std::size_t entries = 0;
+  for (const auto& s : sets)
+    entries += s.size();
+  return entries >= sets.size() * words && sets.size() * words * sizeof(std::uint64_t) <= kMaxBytes;
+}
+
+std::vector<std::size_t>
+detail::greedyCoverBits(const BitRows& rows,
+                        const std::vector<std::uint8_t>& excluded,
+                        std::size_t points,
+                        const std::vector<std::uint8_t>& need)
+{
+  // lazyGreedy's candidates and order (larger gain, then lower index), the gains as popcounts of
+  // a row and the open points: the same cover.
+  const std::size_t words = rows.words, count = words > 0 ? rows.bits.size() / words : 0;
+  std::vector<std::uint64_t> open(words, 0);
+  for (std::size_t i = 0; i < points; ++i)
+    if (need.empty() || need[i])
+      open[i >> 6] |= std::uint64_t{1} << (i & 63);
+  auto gain = [&](std::size_t c) {
+    const std::uint64_t* row = rows.bits.data() + c * words;
+    std::size_t g = 0;
+    for (std::size_t w = 0; w < words; ++w)
+      g += static_cast<std::size_t>(__builtin_popcountll(row[w] & open[w]));
+    return g;
+  };
+  using Item = std::pair<std::size_t, std::size_t>; // gain, candidate
+  auto worse = [](const Item& a, const Item& b) {
+    return a.first != b.first ? a.first < b.first : a.second > b.second;
+  };
+  std::priority_queue<Item, std::vector<Item>, decltype(worse)> heap(worse);
+  for (std::size_t c = 0; c < count; ++c)
+    if (excluded.empty() || !excluded[c])
+      if (const std::size_t g = gain(c); g > 0)
+        heap.emplace(g, c);
+  std::vector<std::size_t> chosen;
+  while (!heap.empty()) {
+    const auto [stale, c] = heap.top();
+    heap.pop();
+    const std::size_t g = gain(c);
+    if (g == 0)
+      continue;
+    if (g < stale && !heap.empty() && worse(Item(g, c), heap.top())) {
+      heap.emplace(g, c);
+      continue;
+    }
+    chosen.push_back(c);
+    const std::uint64_t* row = rows.bits.data() + c * words;
+    for (std::size_t w = 0; w < words; ++w)
+      open[w] &= ~row[w];
+  }
+  return chosen;
 }
 
 std::vector<std::size_t>
@@ -235,11 +320,20 @@ smallestCover(const std::vector<std::vector<std::uint32_t>>& sets,
               const std::vector<std::uint8_t>& need)
 {
   checkSets(sets, points, need);
-  const Seers all(sets, points); // (listed once for both)
+  // The candidates of each point, or the rows of bits of dense sets, once for both rules.
+  std::unique_ptr<detail::BitRows> rows;
+  std::unique_ptr<Seers> all;
+  if (detail::BitRows::worthIt(sets, points))
+    rows = std::make_unique<detail::BitRows>(sets, points);
+  else
+    all = std::make_unique<Seers>(sets, points);
   std::vector<std::size_t> best;
   for (const bool rarity : {false, true}) {
-    std::vector<std::size_t> c = rarity ? rarityGreedyCover(sets, points, need) : greedyCover(sets, points, need);
-    c = pruneRedundant(sets, detail::swapPairsOver(all, {}, sets, std::move(c), points, need), points, need);
+    std::vector<std::size_t> c = rarity ? rarityGreedyCover(sets, points, need)
+                                 : rows ? detail::greedyCoverBits(*rows, {}, points, need)
+                                        : detail::greedyCoverUnchecked(sets, points, need);
+    c = pruneRedundant(sets, detail::swapPairsOver(all.get(), rows.get(), {}, sets, std::move(c), points, need),
+                       points, need);
     if (!rarity || c.size() < best.size())
       best = std::move(c);
   }
