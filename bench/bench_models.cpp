@@ -8,6 +8,8 @@
  *                [--data DIR] [--threads N] [--coverage f] [--tree 0|1]
  */
 #include <pcl_astar/io/cloud_io.h>
+#include "model_list.h"
+
 #include <pcl_astar/io/mesh_io.h>
 
 #include <pcl_astar/star_decomposition.h>
@@ -62,24 +64,7 @@ main(int argc, char** argv)
   std::printf("| model | points | epsilon (deg) | paper's literal epsilon (deg) | guards mean ± sd | "
               "lower bound (max) | guards / lower bound | seconds mean (extract(): epsilon when used, decomposition) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  std::stringstream list(models);
-  std::string name;
-  int missing = 0;
-  while (std::getline(list, name, ',')) {
-    const std::string path = data + "/" + name;
-    if (!std::ifstream(path)) {
-      std::printf("| %s | (not found under %s) |\n", name.c_str(), data.c_str());
-      ++missing;
-      continue;
-    }
-    pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-    pcl_astar::MeshReport report;
-    std::string error;
-    const std::string ext = name.substr(name.find_last_of('.') + 1);
-    if (!pcl_astar::io::loadMeshAsPoints(path, ext, *cloud, report, error)) {
-      std::printf("| %s | %s |\n", name.c_str(), error.c_str());
-      continue;
-    }
+  pcl_astar::bench::forEachModel(data, models, [&](const std::string& name, const pcl::PointCloud<pcl::PointNormal>::Ptr& cloud) {
     // The paper's literal estimate, for the record.
     const auto arrays = pcl_astar::toCloudArrays(*cloud, *cloud, nullptr, 3);
     const auto literal = pcl_astar::estimateEpsilon(arrays, pcl_astar::EpsilonRule::Paper);
@@ -121,8 +106,6 @@ main(int argc, char** argv)
                 cloud->size(), eps_text, literal.epsilon * 180.0 / M_PI, mean, sd, lb,
                 lb ? mean / static_cast<double>(lb) : 0.0, tmean);
     std::fflush(stdout);
-  }
-  if (missing > 0)
-    std::printf("\n%d model(s) not found: set --data or PCL_ASTAR_SHARED_DATA_DIR.\n", missing);
+  });
   return 0;
 }

@@ -151,6 +151,14 @@ s3=$(( seeds < 3 ? seeds : 3 ))
   fi
   echo '```'
   echo
+  echo "## One query from the decomposition's guards: disc and epsilon visibility on the shared models"
+  echo
+  if [ "$smoke" = 1 ]; then
+    "$b/bench_disc_queries" --data "$data" --models "$models" --reps 1 2>/dev/null
+  else
+    "$b/bench_disc_queries" --data "$data" --models "$models" --reps 5 2>/dev/null
+  fi
+  echo
   echo "## Pictures"
   echo
   IFS=, read -ra list <<< "$models"

@@ -94,6 +94,26 @@ pixelBox(int R, const double* u, double r, int f, int* lo, int* hi)
   return true;
 }
 
+/** Whether the ball of radius r about offset u (largest axis a) lies wholly within its own face's
+ * cone, on a cube map of R pixels a side; its pixel box there in [lo, hi] (per face coordinate)
+ * as far as it was found (what pixelBox gives for that face, when true). */
+template <int D>
+bool
+ballOnOwnFace(int R, const double* u, double r, int a, int* lo, int* hi)
+{
+  const double ua = std::abs(u[a]);
+  bool inside_one_face = ua > r;
+  for (int m = 0; m < D - 1 && inside_one_face; ++m) {
+    const double c = u[faceAxis(a, m)] / ua;
+    const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
+    const double c0 = c - h, c1 = c + h;
+    inside_one_face = c0 >= -1.0 && c1 <= 1.0;
+    lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
+    hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
+  }
+  return inside_one_face;
+}
+
 /** Calls fn(pixel) for each pixel of the box [lo, hi] (per face coordinate) of a face R pixels
  * a side; pixel: the index within the face. */
 template <int F, typename Fn>
@@ -758,15 +778,7 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
     }
   }
   // Wholly on its own face: its pixel box there (what range(own) gives, computed once).
-  bool inside_one_face = ua > r;
-  for (int m = 0; m < F && inside_one_face; ++m) {
-    const double c = u[faceAxis(a, m)] / ua;
-    const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
-    const double c0 = c - h, c1 = c + h;
-    inside_one_face = c0 >= -1.0 && c1 <= 1.0;
-    lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
-    hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
-  }
+  const bool inside_one_face = ballOnOwnFace<D>(R, u, r, a, lo, hi);
   bool hit = false;
   if (inside_one_face)
     hit = rasteriseFace(map, own, lo, hi, u, u2, n, nu, r2);
@@ -784,18 +796,8 @@ void
 DiscVisibilityQuery<D>::markMissed(Map& map, const double* u, double u2, double r, int a, int own)
 {
   // The ball's box on its own face, and whether it lies there wholly, as rasterise() finds them.
-  const int R = map.resolution;
-  const double ua = std::abs(u[a]);
   int lo[F], hi[F];
-  bool inside_one_face = ua > r;
-  for (int m = 0; m < F && inside_one_face; ++m) {
-    const double c = u[faceAxis(a, m)] / ua;
-    const double h = r * std::sqrt(1.0 + c * c) / (ua - r);
-    const double c0 = c - h, c1 = c + h;
-    inside_one_face = c0 >= -1.0 && c1 <= 1.0;
-    lo[m] = std::clamp(static_cast<int>((c0 + 1.0) * 0.5 * R), 0, R - 1);
-    hi[m] = std::clamp(static_cast<int>((c1 + 1.0) * 0.5 * R), 0, R - 1);
-  }
+  const bool inside_one_face = ballOnOwnFace<D>(map.resolution, u, r, a, lo, hi);
   markBetweenCentres(map, inside_one_face ? own : -1, lo, hi, u, u2);
 }
 
