@@ -309,6 +309,113 @@ TEST(DiscVisibility, SubpixelDepthTestErrsLessThanThePixelCentre)
   }
 }
 
+TEST(DiscVisibility, ABackDiscHidesExactlyThePixelsWhoseCentreRaysMeetIt)
+{
+  // One back disc at a time (random direction, distance, radius and tilt; every fourth next to a
+  // face's edge, every eighth at a corner of the cube map, so that both the footprint ellipse of
+  // one face and the per-face paths run), and probes far behind it on every pixel centre ray
+  // near it: with the pixel-centre test and no touch slack a probe is hidden exactly when its
+  // pixel's centre ray meets the disc (brute force: ray against plane and radius).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0), unit(0.0, 1.0);
+  const int R = 48;
+  const double x[3] = {0.0, 0.0, 0.0};
+  std::size_t discs = 0, hidden = 0, probes = 0, across = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    double dir[3], len = 0.0;
+    for (double& c : dir)
+      c = uni(rng);
+    if (trial % 4 == 0) // next to the edge between the faces of axes 0 and 1
+      dir[1] = std::copysign(std::abs(dir[0]) * (1.0 + 0.02 * uni(rng)), dir[1]);
+    if (trial % 8 == 0) // and of axis 2: a corner
+      dir[2] = std::copysign(std::abs(dir[0]) * (1.0 + 0.02 * uni(rng)), dir[2]);
+    for (const double c : dir)
+      len += c * c;
+    len = std::sqrt(len);
+    const double dist = 1.0 + 2.0 * unit(rng);
+    std::vector<float> pos(3), nrm(3);
+    double n[3], nlen = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      pos[j] = static_cast<float>(dir[j] / len * dist);
+      n[j] = -dir[j] / len + 0.8 * uni(rng); // facing the viewpoint, tilted
+    }
+    for (const double c : n)
+      nlen += c * c;
+    for (int j = 0; j < 3; ++j)
+      nrm[j] = static_cast<float>(n[j] / std::sqrt(nlen));
+    double nq = 0.0;
+    for (int j = 0; j < 3; ++j)
+      nq += static_cast<double>(nrm[j]) * pos[j];
+    if (!(nq < -0.05 * dist))
+      continue; // nearly edge-on: no footprint to speak of
+    const double r = dist * (0.02 + 0.2 * unit(rng)); // under a quarter of the distance: kept whole
+    const auto data = pcl_astar::core::PointData<3>(pos.data(), nrm.data(), 1, true, 16);
+    DiscModel<3> model(data, std::vector<float>{static_cast<float>(r)});
+    model.setResolution(R);
+    model.setNearFront(0.0);
+    model.setSubpixel(false);
+    DiscVisibilityQuery<3> q(model);
+    q.compute(x);
+    const float* qp = data.position(0);
+    const float* qn = data.normal(0);
+    const double rr = static_cast<double>(model.radius(0)) * model.radius(0);
+    std::size_t hits = 0, faces_hit = 0;
+    std::vector<std::pair<std::array<double, 3>, bool>> found;
+    for (int f = 0; f < 6; ++f) {
+      const int a = f / 2, b0 = a == 0 ? 1 : 0, b1 = a == 2 ? 1 : 2;
+      bool face_hit = false;
+      for (int k1 = 0; k1 < R; ++k1)
+        for (int k0 = 0; k0 < R; ++k0) {
+          double w[3];
+          w[a] = (f & 1) ? -1.0 : 1.0;
+          w[b0] = (k0 + 0.5) * 2.0 / R - 1.0;
+          w[b1] = (k1 + 0.5) * 2.0 / R - 1.0;
+          double nw = 0.0, nv = 0.0, w2 = 0.0;
+          for (int j = 0; j < 3; ++j) {
+            nw += static_cast<double>(qn[j]) * w[j];
+            nv += static_cast<double>(qn[j]) * qp[j];
+            w2 += w[j] * w[j];
+          }
+          // only the rays near the disc's direction
+          double cosang = 0.0, q2 = 0.0;
+          for (int j = 0; j < 3; ++j) {
+            cosang += w[j] * qp[j];
+            q2 += static_cast<double>(qp[j]) * qp[j];
+          }
+          if (cosang < std::cos(std::asin(std::min(1.0, std::sqrt(rr / q2))) + 0.2) * std::sqrt(w2 * q2))
+            continue;
+          const double t = nv / nw;
+          double e2 = 0.0;
+          for (int j = 0; j < 3; ++j)
+            e2 += (t * w[j] - qp[j]) * (t * w[j] - qp[j]);
+          if (std::abs(e2 / rr - 1.0) < 1e-6)
+            continue; // on the rim: either answer rounds right
+          const bool hit = t > 0.0 && e2 <= rr;
+          hits += hit;
+          face_hit = face_hit || hit;
+          found.push_back({{w[0] / std::sqrt(w2), w[1] / std::sqrt(w2), w[2] / std::sqrt(w2)}, hit});
+        }
+      faces_hit += face_hit;
+    }
+    if (hits == 0)
+      continue; // between pixel centres: its own pixel is marked (AWallAFewSpacingsThick...)
+    ++discs;
+    across += faces_hit > 1;
+    for (const auto& [w, hit] : found) {
+      const float p[3] = {static_cast<float>(50.0 * w[0]), static_cast<float>(50.0 * w[1]),
+                          static_cast<float>(50.0 * w[2])};
+      const float pn[3] = {static_cast<float>(w[0]), static_cast<float>(w[1]), static_cast<float>(w[2])};
+      EXPECT_EQ(!q.seesPoint(p, pn, 0.0), hit) << "disc " << trial << " ray " << w[0] << " " << w[1] << " " << w[2];
+      hidden += hit;
+      ++probes;
+    }
+  }
+  EXPECT_GT(discs, 200u);
+  EXPECT_GT(across, 20u); // discs over a face's edge: the per-face path ran
+  EXPECT_GT(hidden, 1000u);
+  EXPECT_GT(probes, 2 * hidden);
+}
+
 TEST(DiscVisibility, AllOccludersNeverSeeMoreThanBackOnly)
 {
   const auto shape = pcl_astar::test::randomBoxUnion(3, 5, 7);
