@@ -1705,6 +1705,50 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
   return scored;
 }
 
+namespace {
+
+/** The pool candidates (numbered from 0, after the \a placed guards of \a cs) that six covers
+ * of the \a m coarse points \a cneed pick (greedy, then the pair swaps), ascending. Each cover
+ * is drawn without the candidates the ones before picked (their sets in \a cs are emptied), so
+ * that the full cover still has a choice (seed 1: one cover's picks alone cost horse 4 and skull
+ * 9 more guards, three covers' david 3 and horse 2; six covers' 0 to 1). */
+std::vector<std::size_t>
+coarsePicks(std::vector<std::vector<std::uint32_t>>& cs, std::size_t placed, std::size_t m,
+            const std::vector<std::uint8_t>& cneed)
+{
+  // The candidates of each coarse point are listed once for the six (those picked are excluded
+  // as their sets are emptied): rebuilt per round they took a tenth of a run on venus. The
+  // greedy covers by popcounts over rows of bits when the sets are dense (coarse points seen
+  // from inside a fat shape: most of it).
+  constexpr int kRounds = 6;
+  std::vector<std::size_t> picked;
+  std::vector<std::uint8_t> excluded(cs.size(), 0);
+  std::unique_ptr<detail::BitRows> rows;
+  std::unique_ptr<detail::Seers> all;
+  if (detail::BitRows::worthIt(cs, m))
+    rows = std::make_unique<detail::BitRows>(cs, m);
+  else
+    all = std::make_unique<detail::Seers>(cs, m);
+  for (int round = 0; round < kRounds; ++round) {
+    const std::size_t before = picked.size();
+    std::vector<std::size_t> greedy =
+        rows ? detail::greedyCoverBits(*rows, excluded, m, cneed) : detail::greedyCoverUnchecked(cs, m, cneed);
+    for (const std::size_t c : detail::swapPairsOver(all.get(), rows.get(), excluded, cs, std::move(greedy), m, cneed))
+      if (c >= placed)
+        picked.push_back(c - placed);
+    for (std::size_t k = before; k < picked.size(); ++k) {
+      cs[placed + picked[k]].clear();
+      excluded[placed + picked[k]] = 1;
+    }
+    if (picked.size() == before)
+      break;
+  }
+  std::sort(picked.begin(), picked.end());
+  return picked;
+}
+
+} // namespace
+
 template <int D>
 void
 StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets,
@@ -1732,37 +1776,7 @@ StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>&
   std::vector<std::uint8_t> cneed(m, 0);
   for (std::size_t k = 0; k < m; ++k)
     cneed[k] = need[data_.originalIndex(k * step)];
-  // Six covers, each without the candidates the ones before picked, so that the full cover
-  // still has a choice (seed 1: one cover's picks alone cost horse 4 and skull 9 more guards,
-  // three covers' david 3 and horse 2; six covers' 0 to 1).
-  // The candidates of each coarse point are listed once for the six (those picked are
-  // excluded as their sets are emptied): rebuilt per round they took a tenth of a run on venus.
-  std::vector<std::size_t> picked;
-  constexpr int kRounds = 6;
-  // The greedy covers by popcounts over rows of bits when the sets are dense (coarse points seen
-  // from inside a fat shape: most of it).
-  std::vector<std::uint8_t> excluded(cs.size(), 0);
-  std::unique_ptr<detail::BitRows> rows;
-  std::unique_ptr<detail::Seers> all;
-  if (detail::BitRows::worthIt(cs, m))
-    rows = std::make_unique<detail::BitRows>(cs, m);
-  else
-    all = std::make_unique<detail::Seers>(cs, m);
-  for (int round = 0; round < kRounds; ++round) {
-    std::size_t before = picked.size();
-    std::vector<std::size_t> greedy =
-        rows ? detail::greedyCoverBits(*rows, excluded, m, cneed) : detail::greedyCoverUnchecked(cs, m, cneed);
-    for (const std::size_t c : detail::swapPairsOver(all.get(), rows.get(), excluded, cs, std::move(greedy), m, cneed))
-      if (c >= placed)
-        picked.push_back(c - placed);
-    for (std::size_t k = before; k < picked.size(); ++k) {
-      cs[placed + picked[k]].clear();
-      excluded[placed + picked[k]] = 1;
-    }
-    if (picked.size() == before)
-      break;
-  }
-  std::sort(picked.begin(), picked.end());
+  const std::vector<std::size_t> picked = coarsePicks(cs, placed, m, cneed);
   // The picked candidates on the full model, in parallel; kept when they see their sample.
   const auto count = static_cast<std::int64_t>(picked.size());
   std::vector<std::vector<std::uint32_t>> full(picked.size());
