@@ -423,8 +423,11 @@ struct FaceEllipse {
   }
 
   /** Keeps the nearest depth of the disc in the pixels of rows [lo[1], hi[1]] (one row in 2D),
-   * columns [lo[0], hi[0]], of \a face (R pixels a side) within the footprint; true if any. As
-   * spanRows: each row's span first (no branch on the data), then the spans' pixels. */
+   * columns [lo[0], hi[0]], of \a face (R pixels a side) within the footprint; true if any. In
+   * two loops: first every row's span, the roots of its quadratic in x (no branch on the data: a
+   * row without roots gets an empty span), so that the rows' square roots overlap; then the
+   * spans' pixels. One loop per row, each waiting for its own root and mispredicting its end,
+   * took a fifth longer. \a span, \a rowv: scratch of two per row. */
   bool
   rasterise(int R, const int* lo, const int* hi, float* face, int* span, double* rowv) const
   {
@@ -759,8 +762,8 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
   const double ua = std::abs(u[a]);
   const double r2 = r * r;
   if (ua > r) {
-    // In front of its own face's plane: when its footprint (an ellipse) lies on that face, its
-    // rows there (the other discs, as below).
+    // In front of its own face's plane: when its footprint (an ellipse) lies wholly on that face,
+    // that face's rows alone (else each face it reaches, below).
     const FaceEllipse<D> ellipse(a, u[a] < 0.0 ? -1.0 : 1.0, u, n, nu, u2, r2);
     double blo[F], bhi[F];
     bool on_face = ellipse.bounds(blo, bhi);

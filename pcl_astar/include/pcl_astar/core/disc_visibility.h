@@ -290,8 +290,8 @@ private:
     int resolution = 0;
     std::size_t face_pixels = 0;
     std::vector<float> depth2;
-    std::vector<int> span;   ///< scratch of rasteriseFace: per row, its first and last pixel
-    std::vector<double> row; ///< scratch of rasteriseFace: per row, two terms
+    std::vector<int> span;   ///< scratch of the rasteriser: per row, its first and last pixel
+    std::vector<double> row; ///< scratch of the rasteriser: per row, n.w and |w|^2 at its start
     void
     reset(int r)
     {
