@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -119,6 +120,28 @@ std::vector<std::size_t>
 greedyCoverUnchecked(const std::vector<std::vector<std::uint32_t>>& sets,
                      std::size_t points,
                      const std::vector<std::uint8_t>& need);
+
+/** The lists the greedy covers and pair swaps of several calls over the same sets share: the
+ * rows of bits of dense sets (BitRows::worthIt), else each point's candidates. Between calls a
+ * candidate's set may be emptied; it must then be \a excluded (1 per candidate; empty: none). */
+struct CoverLists {
+  std::unique_ptr<BitRows> rows;
+  std::unique_ptr<Seers> all;
+  CoverLists(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points);
+  /** greedyCover() of \a sets, without its checks. */
+  std::vector<std::size_t>
+  greedy(const std::vector<std::vector<std::uint32_t>>& sets,
+         const std::vector<std::uint8_t>& excluded,
+         std::size_t points,
+         const std::vector<std::uint8_t>& need) const;
+  /** swapPairs() of \a sets from \a chosen, without its checks. */
+  std::vector<std::size_t>
+  swaps(const std::vector<std::vector<std::uint32_t>>& sets,
+        const std::vector<std::uint8_t>& excluded,
+        std::vector<std::size_t> chosen,
+        std::size_t points,
+        const std::vector<std::uint8_t>& need) const;
+};
 
 } // namespace detail
 } // namespace core

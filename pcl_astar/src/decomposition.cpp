@@ -1723,17 +1723,10 @@ coarsePicks(std::vector<std::vector<std::uint32_t>>& cs, std::size_t placed, std
   constexpr int kRounds = 6;
   std::vector<std::size_t> picked;
   std::vector<std::uint8_t> excluded(cs.size(), 0);
-  std::unique_ptr<detail::BitRows> rows;
-  std::unique_ptr<detail::Seers> all;
-  if (detail::BitRows::worthIt(cs, m))
-    rows = std::make_unique<detail::BitRows>(cs, m);
-  else
-    all = std::make_unique<detail::Seers>(cs, m);
+  const detail::CoverLists lists(cs, m);
   for (int round = 0; round < kRounds; ++round) {
     const std::size_t before = picked.size();
-    std::vector<std::size_t> greedy =
-        rows ? detail::greedyCoverBits(*rows, excluded, m, cneed) : detail::greedyCoverUnchecked(cs, m, cneed);
-    for (const std::size_t c : detail::swapPairsOver(all.get(), rows.get(), excluded, cs, std::move(greedy), m, cneed))
+    for (const std::size_t c : lists.swaps(cs, excluded, lists.greedy(cs, excluded, m, cneed), m, cneed))
       if (c >= placed)
         picked.push_back(c - placed);
     for (std::size_t k = before; k < picked.size(); ++k) {

@@ -160,9 +160,43 @@ detail::swapPairsOver(const Seers* all,
 
 namespace {
 
+/** The lazy greedy loop over candidates [0, count) (the \a excluded ones left out, when not
+ * empty): gain(c) is what candidate c would still cover, take(c) covers it. Gains only fall as
+ * points get covered, so a candidate whose recomputed gain still tops the heap is the best one.
+ * Heap order: larger gain, then lower index. */
+template <typename GainFn, typename TakeFn>
+std::vector<std::size_t>
+lazyHeap(std::size_t count, const std::vector<std::uint8_t>& excluded, GainFn gain, TakeFn take)
+{
+  using Gain = decltype(gain(std::size_t(0)));
+  using Item = std::pair<Gain, std::size_t>; // gain, candidate
+  auto worse = [](const Item& a, const Item& b) {
+    return a.first != b.first ? a.first < b.first : a.second > b.second;
+  };
+  std::priority_queue<Item, std::vector<Item>, decltype(worse)> heap(worse);
+  for (std::size_t c = 0; c < count; ++c)
+    if (excluded.empty() || !excluded[c])
+      if (const Gain g = gain(c); g > 0)
+        heap.emplace(g, c);
+  std::vector<std::size_t> chosen;
+  while (!heap.empty()) {
+    const auto [stale, c] = heap.top();
+    heap.pop();
+    const Gain g = gain(c);
+    if (g <= 0)
+      continue;
+    if (g < stale && !heap.empty() && worse(Item(g, c), heap.top())) {
+      heap.emplace(g, c); // another may be better now
+      continue;
+    }
+    chosen.push_back(c);
+    take(c);
+  }
+  return chosen;
+}
+
 /** Lazy greedy cover, the gain of a candidate being the summed \a weight of its points still
- * open (gains only fall as points get covered, so a candidate whose recomputed gain still tops
- * the heap is the best one). Heap order: larger gain, then lower index. */
+ * open. */
 template <typename Weight>
 std::vector<std::size_t>
 lazyGreedy(const std::vector<std::vector<std::uint32_t>>& sets,
@@ -183,30 +217,11 @@ lazyGreedy(const std::vector<std::vector<std::uint32_t>>& sets,
         g += weight(i);
     return g;
   };
-  using Item = std::pair<Gain, std::size_t>; // gain, candidate
-  auto worse = [](const Item& a, const Item& b) {
-    return a.first != b.first ? a.first < b.first : a.second > b.second;
-  };
-  std::priority_queue<Item, std::vector<Item>, decltype(worse)> heap(worse);
-  for (std::size_t c = 0; c < sets.size(); ++c)
-    if (const Gain g = gain(c); g > 0)
-      heap.emplace(g, c);
-  std::vector<std::size_t> chosen;
-  while (!heap.empty()) {
-    const auto [stale, c] = heap.top();
-    heap.pop();
-    const Gain g = gain(c);
-    if (g <= 0)
-      continue;
-    if (g < stale && !heap.empty() && worse(Item(g, c), heap.top())) {
-      heap.emplace(g, c); // another may be better now
-      continue;
-    }
-    chosen.push_back(c);
+  auto take = [&](std::size_t c) {
     for (const std::uint32_t i : sets[c])
       open[i] = 0;
-  }
-  return chosen;
+  };
+  return lazyHeap(sets.size(), {}, gain, take);
 }
 
 } // namespace
@@ -249,8 +264,7 @@ detail::greedyCoverBits(const BitRows& rows,
                         std::size_t points,
                         const std::vector<std::uint8_t>& need)
 {
-  // lazyGreedy's candidates and order (larger gain, then lower index), the gains as popcounts of
-  // a row and the open points: the same cover.
+  // lazyGreedy's loop, the gains as popcounts of a row and the open points: the same cover.
   const std::size_t words = rows.words, count = words > 0 ? rows.bits.size() / words : 0;
   std::vector<std::uint64_t> open(words, 0);
   for (std::size_t i = 0; i < points; ++i)
@@ -263,32 +277,39 @@ detail::greedyCoverBits(const BitRows& rows,
       g += static_cast<std::size_t>(__builtin_popcountll(row[w] & open[w]));
     return g;
   };
-  using Item = std::pair<std::size_t, std::size_t>; // gain, candidate
-  auto worse = [](const Item& a, const Item& b) {
-    return a.first != b.first ? a.first < b.first : a.second > b.second;
-  };
-  std::priority_queue<Item, std::vector<Item>, decltype(worse)> heap(worse);
-  for (std::size_t c = 0; c < count; ++c)
-    if (excluded.empty() || !excluded[c])
-      if (const std::size_t g = gain(c); g > 0)
-        heap.emplace(g, c);
-  std::vector<std::size_t> chosen;
-  while (!heap.empty()) {
-    const auto [stale, c] = heap.top();
-    heap.pop();
-    const std::size_t g = gain(c);
-    if (g == 0)
-      continue;
-    if (g < stale && !heap.empty() && worse(Item(g, c), heap.top())) {
-      heap.emplace(g, c);
-      continue;
-    }
-    chosen.push_back(c);
+  auto take = [&](std::size_t c) {
     const std::uint64_t* row = rows.bits.data() + c * words;
     for (std::size_t w = 0; w < words; ++w)
       open[w] &= ~row[w];
-  }
-  return chosen;
+  };
+  return lazyHeap(count, excluded, gain, take);
+}
+
+detail::CoverLists::CoverLists(const std::vector<std::vector<std::uint32_t>>& sets, std::size_t points)
+{
+  if (BitRows::worthIt(sets, points))
+    rows = std::make_unique<BitRows>(sets, points);
+  else
+    all = std::make_unique<Seers>(sets, points);
+}
+
+std::vector<std::size_t>
+detail::CoverLists::greedy(const std::vector<std::vector<std::uint32_t>>& sets,
+                           const std::vector<std::uint8_t>& excluded,
+                           std::size_t points,
+                           const std::vector<std::uint8_t>& need) const
+{
+  return rows ? greedyCoverBits(*rows, excluded, points, need) : greedyCoverUnchecked(sets, points, need);
+}
+
+std::vector<std::size_t>
+detail::CoverLists::swaps(const std::vector<std::vector<std::uint32_t>>& sets,
+                          const std::vector<std::uint8_t>& excluded,
+                          std::vector<std::size_t> chosen,
+                          std::size_t points,
+                          const std::vector<std::uint8_t>& need) const
+{
+  return swapPairsOver(all.get(), rows.get(), excluded, sets, std::move(chosen), points, need);
 }
 
 std::vector<std::size_t>
@@ -320,20 +341,12 @@ smallestCover(const std::vector<std::vector<std::uint32_t>>& sets,
               const std::vector<std::uint8_t>& need)
 {
   checkSets(sets, points, need);
-  // The candidates of each point, or the rows of bits of dense sets, once for both rules.
-  std::unique_ptr<detail::BitRows> rows;
-  std::unique_ptr<Seers> all;
-  if (detail::BitRows::worthIt(sets, points))
-    rows = std::make_unique<detail::BitRows>(sets, points);
-  else
-    all = std::make_unique<Seers>(sets, points);
+  const detail::CoverLists lists(sets, points); // once for both rules
   std::vector<std::size_t> best;
   for (const bool rarity : {false, true}) {
-    std::vector<std::size_t> c = rarity ? rarityGreedyCover(sets, points, need)
-                                 : rows ? detail::greedyCoverBits(*rows, {}, points, need)
-                                        : detail::greedyCoverUnchecked(sets, points, need);
-    c = pruneRedundant(sets, detail::swapPairsOver(all.get(), rows.get(), {}, sets, std::move(c), points, need),
-                       points, need);
+    std::vector<std::size_t> c =
+        rarity ? rarityGreedyCover(sets, points, need) : lists.greedy(sets, {}, points, need);
+    c = pruneRedundant(sets, lists.swaps(sets, {}, std::move(c), points, need), points, need);
     if (!rarity || c.size() < best.size())
       best = std::move(c);
   }
