@@ -596,6 +596,34 @@ TEST(DiscVisibility, OneQueryOnSeveralThreadsGivesTheSequentialResult)
   }
 }
 
+TEST(DiscVisibility, ASmallQuerySplitOnRequestGivesTheSequentialResult)
+{
+  // setThreads(t, parallel_points) splits queries below kParallelPoints (the decomposition's
+  // coarse scores do when no other candidate is left for the other threads): the result must be
+  // one thread's, whatever the split.
+  const auto shape = pcl_astar::test::randomBoxUnion(3, 4, 5);
+  const auto s = sampleBoxUnion(shape, 6000, 9);
+  ASSERT_LT(s.size(), DiscVisibilityQuery<3>::kParallelPoints);
+  const auto data = makeData<3>(s);
+  DiscModel<3> model(data, nearestNeighbours(data, 8));
+  DiscVisibilityQuery<3> one(model), two(model), three(model);
+  two.setThreads(2, 0);
+  three.setThreads(3, 4096);
+  std::size_t seen = 0;
+  for (const auto& x : {std::array<double, 3>{0.5, 0.5, 0.5}, std::array<double, 3>{0.3, 0.6, 0.2},
+                        std::array<double, 3>{-4.0, 2.0, 3.0}}) {
+    const std::size_t n1 = one.compute(x.data());
+    seen += n1;
+    EXPECT_EQ(two.compute(x.data()), n1);
+    EXPECT_EQ(three.compute(x.data()), n1);
+    EXPECT_EQ(two.visibleMask(), one.visibleMask());
+    EXPECT_EQ(three.visibleMask(), one.visibleMask());
+    EXPECT_EQ(two.nearestIsBackPoint(), one.nearestIsBackPoint());
+    EXPECT_EQ(three.nearestDistance(), one.nearestDistance());
+  }
+  EXPECT_GT(seen, 0u);
+}
+
 TEST(DiscVisibility, RadiusScaleFollowsTheSampling)
 {
   // Uniform random samples need larger discs than a regular grid of the same spacing.

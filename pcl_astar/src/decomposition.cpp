@@ -700,6 +700,11 @@ struct DiscQueryHolder {
   {
     return 0;
   }
+  std::size_t
+  coarseComputeSplit(const double*, int)
+  {
+    return 0;
+  }
   bool
   coarseSees(const float*, const float*, double) const
   {
@@ -713,6 +718,8 @@ struct DiscQueryHolder {
 };
 template <int D>
 struct DiscQueryHolder<D, true> {
+  /** Points from which coarseComputeSplit splits: one 2,048-point chunk of a query per thread. */
+  static constexpr std::size_t kSplitPoints = 4096;
   explicit DiscQueryHolder(const Geometry<D>& g) : q(*g.disc)
   {
     if (g.coarse)
@@ -729,6 +736,16 @@ struct DiscQueryHolder<D, true> {
   coarseCompute(const double* x)
   {
     return coarse->compute(x);
+  }
+  /** The same, split over \a threads threads (the coarse model is small enough that a query
+   * otherwise stays on one). */
+  std::size_t
+  coarseComputeSplit(const double* x, int threads)
+  {
+    coarse->setThreads(threads, kSplitPoints);
+    const std::size_t size = coarse->compute(x);
+    coarse->setThreads(1);
+    return size;
   }
   bool
   coarseSees(const float* p, const float* n, double radius) const
@@ -1059,27 +1076,24 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
   // the winner need not be queried again; the reduction below is in candidate order.
   for (auto& b : thread_best_)
     b = ThreadBest{};
-  std::size_t refused = 0, ran = 0;
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (count > 1 && threads_ > 1) reduction(+ : refused, ran)
-  for (long c = 0; c < count; ++c) {
-    const int t = threadIndex();
+  // Scores candidate c on thread t's query; false when it was refused unqueried. \a split:
+  // thread 0's query on all threads (no other candidate runs meanwhile).
+  auto score = [&](long c, int t, bool split) {
+    const double* x = candidates[static_cast<std::size_t>(c)].data();
     // A move the winding number puts outside the shape is refused before it is queried.
-    if (outside(candidates[static_cast<std::size_t>(c)].data(), true)) {
-      ++refused;
-      continue;
-    }
-    ++ran;
+    if (outside(x, true))
+      return false;
     Viewer& q = *queries_pool_[static_cast<std::size_t>(t)];
     if (q.scoresCoarse()) {
       // The coarse score: how many coarse points it sees, 0 when it loses the required point
       // (tested as an outside point under the coarse discs, with its own radius).
-      const std::size_t size = q.disc->coarseCompute(candidates[static_cast<std::size_t>(c)].data());
+      const std::size_t size = split ? q.disc->coarseComputeSplit(x, threads_) : q.disc->coarseCompute(x);
       const bool keeps = required == kNone || q.disc->coarseSees(pos_ + required * D, nrm_ + required * D, requiredRadius(required));
       sizes[static_cast<std::size_t>(c)] = keeps ? size : 0;
-      continue;
+      return true;
     }
     q.candidate = true;
-    const std::size_t size = q.compute(candidates[static_cast<std::size_t>(c)].data());
+    const std::size_t size = q.compute(x);
     // A candidate that lost the point the guard must keep, or that is outside the shape (its
     // nearest sample faces it: the kernel of a partial visible set can reach through parts of
     // the surface that are not in the set), counts as no candidate.
@@ -1093,7 +1107,18 @@ StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates
       b.set = q.visibleIndices();
     }
     q.candidate = false;
-  }
+    return true;
+  };
+  // One candidate per thread while there is one for every thread; the last few (fewer than the
+  // threads: most rounds have 3 or 4 candidates) one at a time, each split over all threads, so
+  // that no thread waits while another runs a whole query alone. Any split gives the same sizes.
+  const long alone = threads_ > 1 ? count % threads_ : 0, together = count - alone;
+  std::size_t refused = 0, ran = 0;
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (together > 1 && threads_ > 1) reduction(+ : refused, ran)
+  for (long c = 0; c < together; ++c)
+    (score(c, threadIndex(), false) ? ran : refused) += 1;
+  for (long c = together; c < count; ++c)
+    (score(c, 0, true) ? ran : refused) += 1;
   (queries_pool_[0]->scoresCoarse() ? coarse_queries_ : queries_) += ran;
   refused_outside_ += refused;
 }

@@ -830,7 +830,15 @@ template <int D>
 void
 DiscVisibilityQuery<D>::setThreads(int threads)
 {
+  setThreads(threads, kParallelPoints);
+}
+
+template <int D>
+void
+DiscVisibilityQuery<D>::setThreads(int threads, std::size_t parallel_points)
+{
   threads_ = std::max(1, threads);
+  parallel_points_ = parallel_points;
 }
 
 template <int D>
@@ -1011,7 +1019,7 @@ DiscVisibilityQuery<D>::compute(const double* x)
   const bool near_front = model_.nearFront() > 0.0 && model_.medianRadius() > 0.0;
   near_.found.clear();
   near_.start.clear();
-  const int t = n >= kParallelPoints ? threads_ : 1;
+  const int t = n >= parallel_points_ ? threads_ : 1;
   if (t <= 1) {
     Nearest near;
     rasteriseRange(0, n, back_, all ? &front_ : nullptr, near, near_front ? &near_.found : nullptr);

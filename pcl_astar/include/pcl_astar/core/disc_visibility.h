@@ -234,6 +234,10 @@ public:
    * thread (OpenMP's nested regions are off by default). */
   void
   setThreads(int threads);
+  /** \brief The same, splitting from \a parallel_points points on (kParallelPoints above): a
+   * caller with nothing else for the other threads to do may split a smaller query. */
+  void
+  setThreads(int threads, std::size_t parallel_points);
 
   /** \brief The visible set of viewpoint x (D finite coordinates).
    * \return the number of visible points
@@ -374,6 +378,7 @@ private:
   const DiscModel<D>& model_;
   double x_[D] = {};
   int threads_ = 1;
+  std::size_t parallel_points_ = kParallelPoints;
   Map back_;  ///< the back discs
   Map front_; ///< the other discs
   NearFront near_;
