@@ -346,10 +346,11 @@ ceilInt(double x)
 template <int D>
 struct FaceEllipse {
   static constexpr int F = D - 1;
-  int a, b0, b1;
-  double sigma, A = 0.0, H = 0.0, Bq = 0.0, G = 0.0, Fy = 0.0, C = 0.0;
-  double na, nb0, nb1, nu2;
+  int a = 0, b0 = 0, b1 = 0;
+  double sigma = 1.0, A = 0.0, H = 0.0, Bq = 0.0, G = 0.0, Fy = 0.0, C = 0.0;
+  double na = 0.0, nb0 = 0.0, nb1 = 0.0, nu2 = 0.0;
 
+  FaceEllipse() = default;
   FaceEllipse(int a_, double sigma_, const double* u, const float* n, double nu, double u2, double r2)
   : a(a_), b0(faceAxis(a_, 0)), b1(F == 2 ? faceAxis(a_, F - 1) : a_), sigma(sigma_)
   {
@@ -494,6 +495,67 @@ pixelRow(const FaceRow<D>& row, int first, int last, const double* u, double nu,
     }
   }
   return hit;
+}
+
+/** A disc as rasterise() sees it: offset u from the viewpoint (|u|^2 = u2), radius r (shrunk
+ * near the viewpoint), largest axis a and its face own; and when its footprint is an ellipse
+ * wholly on that face (the common case), the ellipse and the pixels [lo, hi] of its box. */
+template <int D>
+struct ViewedDisc {
+  static constexpr int F = D - 1;
+  double u[D], u2, r;
+  int a, own;
+  FaceEllipse<D> ellipse;
+  int lo[F], hi[F];
+};
+
+/** Fills \a d for the disc at u of model radius \a radius (normal n, nu = n.u) on a cube map of
+ * R pixels a side; true when its footprint is an ellipse wholly on its own face. */
+template <int D>
+bool
+viewDisc(int R, const double* u, double radius, const float* n, double nu, ViewedDisc<D>& d)
+{
+  constexpr int F = D - 1;
+  // A disc nearer to the viewpoint than its radius would span a whole hemisphere, although the
+  // surface it stands for curves away within a radius: it is shrunk to a quarter of its
+  // distance (it then spans at most 29 degrees; a half gave the same precision and recall on
+  // the shared models, at a higher cost near the surface).
+  std::copy(u, u + D, d.u);
+  d.u2 = 0.0;
+  for (int j = 0; j < D; ++j)
+    d.u2 += u[j] * u[j];
+  d.r = std::min(radius, 0.25 * std::sqrt(d.u2));
+  d.a = 0;
+  for (int j = 1; j < D; ++j)
+    if (std::abs(u[j]) > std::abs(u[d.a]))
+      d.a = j;
+  d.own = 2 * d.a + (u[d.a] < 0.0 ? 1 : 0);
+  if (!(std::abs(u[d.a]) > d.r))
+    return false;
+  // In front of its own face's plane: is its footprint (an ellipse) wholly on that face?
+  d.ellipse = FaceEllipse<D>(d.a, u[d.a] < 0.0 ? -1.0 : 1.0, u, n, nu, d.u2, d.r * d.r);
+  double blo[F], bhi[F];
+  if (!d.ellipse.bounds(blo, bhi))
+    return false;
+  for (int m = 0; m < F; ++m) {
+    if (!(blo[m] > -1.0 && bhi[m] < 1.0))
+      return false;
+    d.lo[m] = 0;
+    d.hi[m] = R - 1;
+  }
+  FaceEllipse<D>::narrow(R, blo, bhi, d.lo, d.hi);
+  return true;
+}
+
+/** Draws disc \a d (viewDisc() true) into \a map, its ellipse's rows on its own face; calls
+ * missed() when it covered no pixel centre. */
+template <int D, typename Map, typename Missed>
+void
+drawViewed(Map& map, const ViewedDisc<D>& d, Missed&& missed)
+{
+  float* face = map.depth2.data() + static_cast<std::size_t>(d.own) * map.face_pixels;
+  if (!d.ellipse.rasterise(map.resolution, d.lo, d.hi, face, map.span.data(), map.row.data()))
+    missed();
 }
 
 } // namespace
@@ -742,52 +804,31 @@ template <int D>
 void
 DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, double nu)
 {
-  const int R = map.resolution;
-  // A disc nearer to the viewpoint than its radius would span a whole hemisphere, although the
-  // surface it stands for curves away within a radius: it is shrunk to a quarter of its
-  // distance (it then spans at most 29 degrees; a half gave the same precision and recall on
-  // the shared models, at a higher cost near the surface).
-  double u2 = 0.0;
-  for (int j = 0; j < D; ++j)
-    u2 += u[j] * u[j];
-  const double r = std::min<double>(model_.radius(i), 0.25 * std::sqrt(u2));
+  ViewedDisc<D> d;
   const float* n = model_.data().normal(i);
-  auto range = [&](int f, int* lo, int* hi) { return pixelBox<D>(R, u, r, f, lo, hi); };
-  int a = 0;
-  for (int j = 1; j < D; ++j)
-    if (std::abs(u[j]) > std::abs(u[a]))
-      a = j;
-  const int own = 2 * a + (u[a] < 0.0 ? 1 : 0);
+  if (viewDisc<D>(map.resolution, u, model_.radius(i), n, nu, d))
+    drawViewed(map, d, [&] { markMissed(map, d.u, d.u2, d.r, d.a, d.own); });
+  else
+    rasteriseAcross(map, d.u, d.u2, d.r, d.a, d.own, n, nu);
+}
+
+template <int D>
+void
+DiscVisibilityQuery<D>::rasteriseAcross(Map& map, const double* u, double u2, double r, int a, int own, const float* n, double nu)
+{
+  // Any other disc (its ball reaches past its face, or its footprint is not an ellipse there):
+  // each face it may reach, over the pixels of its ball's box there (on its own face only, when
+  // the ball lies within that face's cone).
+  const int R = map.resolution;
   int lo[F], hi[F];
-  const double ua = std::abs(u[a]);
   const double r2 = r * r;
-  if (ua > r) {
-    // In front of its own face's plane: when its footprint (an ellipse) lies wholly on that face,
-    // that face's rows alone (else each face it reaches, below).
-    const FaceEllipse<D> ellipse(a, u[a] < 0.0 ? -1.0 : 1.0, u, n, nu, u2, r2);
-    double blo[F], bhi[F];
-    bool on_face = ellipse.bounds(blo, bhi);
-    for (int m = 0; m < F && on_face; ++m) {
-      on_face = blo[m] > -1.0 && bhi[m] < 1.0;
-      lo[m] = 0;
-      hi[m] = R - 1;
-    }
-    if (on_face) {
-      FaceEllipse<D>::narrow(R, blo, bhi, lo, hi);
-      float* face = map.depth2.data() + static_cast<std::size_t>(own) * map.face_pixels;
-      if (!ellipse.rasterise(R, lo, hi, face, map.span.data(), map.row.data()))
-        markMissed(map, u, u2, r, a, own);
-      return;
-    }
-  }
-  // Wholly on its own face: its pixel box there (what range(own) gives, computed once).
   const bool inside_one_face = ballOnOwnFace<D>(R, u, r, a, lo, hi);
   bool hit = false;
   if (inside_one_face)
     hit = rasteriseFace(map, own, lo, hi, u, u2, n, nu, r2);
   else {
     for (int f = 0; f < 2 * D; ++f)
-      if (range(f, lo, hi))
+      if (pixelBox<D>(R, u, r, f, lo, hi))
         hit = rasteriseFace(map, f, lo, hi, u, u2, n, nu, r2) || hit;
   }
   if (!hit)
@@ -850,6 +891,20 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
   const PointData<D>& data = model_.data();
   const double near_limit = model_.nearFront() * model_.medianRadius();
   const double near_limit2 = near_limit * near_limit;
+  // The back discs whose footprint is an ellipse on their own face (nearly all) are set up
+  // (viewDisc: its coefficients, box and rows) a few at a time and then drawn: a disc's steps
+  // wait on each other's square roots and divisions, and so, set up in a row, several discs
+  // are in flight at once (a query took 5 to 7% less). Drawing order does not change a map.
+  constexpr int kPending = 8;
+  ViewedDisc<D> pending[kPending];
+  int waiting = 0;
+  auto drawPending = [&] {
+    for (int k = 0; k < waiting; ++k) {
+      const ViewedDisc<D>& d = pending[k];
+      drawViewed(back, d, [&] { markMissed(back, d.u, d.u2, d.r, d.a, d.own); });
+    }
+    waiting = 0;
+  };
   double u[D];
   for (std::size_t i = b; i < e; ++i) {
     const float* p = data.position(i);
@@ -865,8 +920,15 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
       near.back = nu < 0.0;
       near.i = i;
     }
-    if (nu < 0.0 && u2 > 0.0)
-      rasterise(back, i, u, nu);
+    if (nu < 0.0 && u2 > 0.0) {
+      ViewedDisc<D>& d = pending[waiting];
+      if (viewDisc<D>(back.resolution, u, model_.radius(i), nr, nu, d)) {
+        if (++waiting == kPending)
+          drawPending();
+      }
+      else
+        rasteriseAcross(back, d.u, d.u2, d.r, d.a, d.own, nr, nu);
+    }
     else if (nu > 0.0) {
       if (front != nullptr)
         rasterise(*front, i, u, nu);
@@ -874,6 +936,7 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
         near_front->push_back(static_cast<std::uint32_t>(i));
     }
   }
+  drawPending();
 }
 
 template <int D>

@@ -314,6 +314,10 @@ private:
   /** Rasterise the disc at storage position i (u = p_i - x, nu = n_i . u) into \a map. */
   void
   rasterise(Map& map, std::size_t i, const double* u, double nu);
+  /** rasterise() for a disc whose footprint is not an ellipse wholly on its own face: radius r
+   * (as drawn), |u|^2 = u2, largest axis a, its face own, normal n. */
+  void
+  rasteriseAcross(Map& map, const double* u, double u2, double r, int a, int own, const float* n, double nu);
   /** A disc that covered no pixel centre: its own pixel, and on its one \a face (-1: it
    * straddles faces) the pixels [lo, hi] when they are at most four. */
   void
