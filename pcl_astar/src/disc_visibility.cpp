@@ -509,11 +509,11 @@ struct ViewedDisc {
   int lo[F], hi[F];
 };
 
-/** Fills \a d for the disc at u of model radius \a radius (normal n, nu = n.u) on a cube map of
- * R pixels a side; true when its footprint is an ellipse wholly on its own face. */
+/** Fills \a d for the disc at u (|u|^2 = u2) of model radius \a radius (normal n, nu = n.u) on a
+ * cube map of R pixels a side; true when its footprint is an ellipse wholly on its own face. */
 template <int D>
 bool
-viewDisc(int R, const double* u, double radius, const float* n, double nu, ViewedDisc<D>& d)
+viewDisc(int R, const double* u, double u2, double radius, const float* n, double nu, ViewedDisc<D>& d)
 {
   constexpr int F = D - 1;
   // A disc nearer to the viewpoint than its radius would span a whole hemisphere, although the
@@ -521,10 +521,8 @@ viewDisc(int R, const double* u, double radius, const float* n, double nu, Viewe
   // distance (it then spans at most 29 degrees; a half gave the same precision and recall on
   // the shared models, at a higher cost near the surface).
   std::copy(u, u + D, d.u);
-  d.u2 = 0.0;
-  for (int j = 0; j < D; ++j)
-    d.u2 += u[j] * u[j];
-  d.r = std::min(radius, 0.25 * std::sqrt(d.u2));
+  d.u2 = u2;
+  d.r = std::min(radius, 0.25 * std::sqrt(u2));
   d.a = 0;
   for (int j = 1; j < D; ++j)
     if (std::abs(u[j]) > std::abs(u[d.a]))
@@ -806,7 +804,10 @@ DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, doub
 {
   ViewedDisc<D> d;
   const float* n = model_.data().normal(i);
-  if (viewDisc<D>(map.resolution, u, model_.radius(i), n, nu, d))
+  double u2 = 0.0;
+  for (int j = 0; j < D; ++j)
+    u2 += u[j] * u[j];
+  if (viewDisc<D>(map.resolution, u, u2, model_.radius(i), n, nu, d))
     drawViewed(map, d, [&] { markMissed(map, d.u, d.u2, d.r, d.a, d.own); });
   else
     rasteriseAcross(map, d.u, d.u2, d.r, d.a, d.own, n, nu);
@@ -922,7 +923,7 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
     }
     if (nu < 0.0 && u2 > 0.0) {
       ViewedDisc<D>& d = pending[waiting];
-      if (viewDisc<D>(back.resolution, u, model_.radius(i), nr, nu, d)) {
+      if (viewDisc<D>(back.resolution, u, u2, model_.radius(i), nr, nu, d)) {
         if (++waiting == kPending)
           drawPending();
       }
