@@ -299,3 +299,33 @@ TEST(MeshIo, ObjRecordsAreReadWithTheirLineInEveryError)
   EXPECT_FALSE(pcl_astar::io::readObj(testing::TempDir() + "no_such_file.obj", v, f, vn, why));
   EXPECT_NE(why.find("cannot open"), std::string::npos);
 }
+
+TEST(MeshIo, ObjNumbersAreReadInAnyOfTheirWrittenForms)
+{
+  // Signs, exponents, tabs, Windows line ends and trailing fields (a w, vertex colours) as the
+  // streams read them; what is not a finite number is a malformed line, as it was.
+  std::vector<std::array<double, 3>> v, vn;
+  std::vector<std::vector<long>> f;
+  std::string why;
+  const auto good = writeFile("forms.obj", "v +1.5 -2e-1 3E2\r\nv\t0\t\t1  0 0.5 0.5 0.5\r\n"
+                                           "v .25 -0 1e+1 1.0\nvn 0 0 +1\r\nf +1//1\t2//1 -1//1\r\n");
+  ASSERT_TRUE(pcl_astar::io::readObj(good, v, f, vn, why)) << why;
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0], (std::array<double, 3>{1.5, -0.2, 300.0}));
+  EXPECT_EQ(v[1], (std::array<double, 3>{0.0, 1.0, 0.0}));
+  EXPECT_EQ(v[2], (std::array<double, 3>{0.25, -0.0, 10.0}));
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(f[0], (std::vector<long>{0, 1, 2}));
+  ASSERT_EQ(vn.size(), 3u);
+  EXPECT_EQ(vn[2], (std::array<double, 3>{0.0, 0.0, 1.0}));
+  for (const char* text : {"v 0 0 inf\n", "v nan 0 0\n", "v 1e999 0 0\n", "v 0 +-1 0\n", "v 0 0\n", "v 1,2,3\n"}) {
+    why.clear();
+    EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
+    EXPECT_NE(why.find(":1: malformed vertex line"), std::string::npos) << "got '" << why << "' for " << text;
+  }
+  for (const char* text : {"v 0 0 0\nf 1 2 99999999999999999999\n", "v 0 0 0\nf /1 1 1\n"}) {
+    why.clear();
+    EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
+    EXPECT_NE(why.find(":2: malformed face index"), std::string::npos) << "got '" << why << "' for " << text;
+  }
+}

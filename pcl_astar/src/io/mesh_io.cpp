@@ -7,21 +7,59 @@
 #include <pcl/PolygonMesh.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
+#include <string_view>
+#include <type_traits>
 
 namespace pcl_astar {
 namespace io {
 
 namespace {
 
+/** Blanks as the classic locale has them. */
+bool
+blank(char c)
+{
+  return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r';
+}
+
+/** The number at p (after blanks and an optional sign), as operator>> / std::stol read one: the
+ * longest number there, p moved past it. False when there is none, when it is out of range, and
+ * for a double that is not finite (operator>> takes no inf or nan either). std::from_chars,
+ * where a std::istringstream per line made the reading of a mesh cost as much as a tenth of
+ * its decomposition. */
+template <typename T>
+bool
+readNumber(const char*& p, const char* end, T& out)
+{
+  while (p < end && blank(*p))
+    ++p;
+  if (p < end && *p == '+') {
+    ++p;
+    if (p < end && *p == '-')
+      return false;
+  }
+  const auto [q, ec] = std::from_chars(p, end, out);
+  if (ec != std::errc())
+    return false;
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(out))
+      return false;
+  }
+  p = q;
+  return true;
+}
+
 /** The three numbers of a v or vn record, after its first \a skip characters. */
 bool
 readTriple(const std::string& line, std::size_t skip, std::array<double, 3>& out)
 {
-  std::istringstream ss(line.substr(skip));
-  return static_cast<bool>(ss >> out[0] >> out[1] >> out[2]);
+  const char* p = line.data() + std::min(skip, line.size());
+  const char* end = line.data() + line.size();
+  return readNumber(p, end, out[0]) && readNumber(p, end, out[1]) && readNumber(p, end, out[2]);
 }
 
 /** An f record: its vertex indices, 0-based (relative ones counted back from the \a vertices
@@ -34,27 +72,30 @@ readFace(const std::string& line,
          std::vector<long>& f,
          std::vector<std::pair<long, long>>& refs)
 {
-  std::istringstream ss(line.substr(2));
-  std::string tok;
-  while (ss >> tok) {
-    const auto slash = tok.find('/');
+  const char* p = line.data() + std::min<std::size_t>(2, line.size());
+  const char* const end = line.data() + line.size();
+  for (;;) {
+    while (p < end && blank(*p))
+      ++p;
+    if (p == end)
+      break;
+    const char* const tok = p;
+    while (p < end && !blank(*p))
+      ++p;
+    const std::string_view token(tok, static_cast<std::size_t>(p - tok));
+    const auto slash = token.find('/');
+    const char* at = tok;
     long idx = 0;
-    try {
-      idx = std::stol(tok.substr(0, slash));
-    }
-    catch (...) {
-      return "malformed face index '" + tok + "'";
-    }
+    if (!readNumber(at, tok + std::min(slash, token.size()), idx))
+      return "malformed face index '" + std::string(token) + "'";
     f.push_back(idx > 0 ? idx - 1 : static_cast<long>(vertices) + idx);
-    const auto second = slash == std::string::npos ? slash : tok.find('/', slash + 1);
-    if (second != std::string::npos && second + 1 < tok.size()) {
-      try {
-        const long ni = std::stol(tok.substr(second + 1));
-        refs.push_back({f.back(), ni > 0 ? ni - 1 : static_cast<long>(normals) + ni});
-      }
-      catch (...) {
-        return "malformed normal index '" + tok + "'";
-      }
+    const auto second = slash == std::string_view::npos ? slash : token.find('/', slash + 1);
+    if (second != std::string_view::npos && second + 1 < token.size()) {
+      const char* n_at = tok + second + 1;
+      long ni = 0;
+      if (!readNumber(n_at, p, ni))
+        return "malformed normal index '" + std::string(token) + "'";
+      refs.push_back({f.back(), ni > 0 ? ni - 1 : static_cast<long>(normals) + ni});
     }
   }
   return {};
