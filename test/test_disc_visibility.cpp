@@ -566,6 +566,30 @@ TEST(DiscVisibility, NearFrontDiscsHideExactlyThePointsTheirDiscsStop)
   EXPECT_GT(hidden_by_near, 0u); // the test would pass with the rule off otherwise
 }
 
+namespace {
+
+/** Queries each viewpoint with \a one and with \a two and \a three (set to split): the same
+ * counts, masks and nearest sample. Returns what \a one saw over all viewpoints. */
+std::size_t
+expectAsOneThread(DiscVisibilityQuery<3>& one, DiscVisibilityQuery<3>& two, DiscVisibilityQuery<3>& three,
+                  const std::vector<std::array<double, 3>>& viewpoints)
+{
+  std::size_t seen = 0;
+  for (const auto& x : viewpoints) {
+    const std::size_t n1 = one.compute(x.data());
+    seen += n1;
+    EXPECT_EQ(two.compute(x.data()), n1);
+    EXPECT_EQ(three.compute(x.data()), n1);
+    EXPECT_EQ(two.visibleMask(), one.visibleMask());
+    EXPECT_EQ(three.visibleMask(), one.visibleMask());
+    EXPECT_EQ(two.nearestIsBackPoint(), one.nearestIsBackPoint());
+    EXPECT_EQ(three.nearestDistance(), one.nearestDistance());
+  }
+  return seen;
+}
+
+} // namespace
+
 TEST(DiscVisibility, OneQueryOnSeveralThreadsGivesTheSequentialResult)
 {
   // Above 16,384 points a query splits its passes over threads (maps merged by their minimum):
@@ -583,16 +607,7 @@ TEST(DiscVisibility, OneQueryOnSeveralThreadsGivesTheSequentialResult)
     DiscVisibilityQuery<3> one(model), two(model), three(model);
     two.setThreads(2);
     three.setThreads(3);
-    for (const auto& x : {std::array<double, 3>{0.5, 0.5, 0.5}, std::array<double, 3>{0.2, 0.7, 0.4},
-                          std::array<double, 3>{5.0, -3.0, 2.0}}) {
-      const std::size_t n1 = one.compute(x.data());
-      EXPECT_EQ(two.compute(x.data()), n1);
-      EXPECT_EQ(three.compute(x.data()), n1);
-      EXPECT_EQ(two.visibleMask(), one.visibleMask());
-      EXPECT_EQ(three.visibleMask(), one.visibleMask());
-      EXPECT_EQ(two.nearestIsBackPoint(), one.nearestIsBackPoint());
-      EXPECT_EQ(three.nearestDistance(), one.nearestDistance());
-    }
+    expectAsOneThread(one, two, three, {{0.5, 0.5, 0.5}, {0.2, 0.7, 0.4}, {5.0, -3.0, 2.0}});
   }
 }
 
@@ -609,19 +624,7 @@ TEST(DiscVisibility, ASmallQuerySplitOnRequestGivesTheSequentialResult)
   DiscVisibilityQuery<3> one(model), two(model), three(model);
   two.setThreads(2, 0);
   three.setThreads(3, 4096);
-  std::size_t seen = 0;
-  for (const auto& x : {std::array<double, 3>{0.5, 0.5, 0.5}, std::array<double, 3>{0.3, 0.6, 0.2},
-                        std::array<double, 3>{-4.0, 2.0, 3.0}}) {
-    const std::size_t n1 = one.compute(x.data());
-    seen += n1;
-    EXPECT_EQ(two.compute(x.data()), n1);
-    EXPECT_EQ(three.compute(x.data()), n1);
-    EXPECT_EQ(two.visibleMask(), one.visibleMask());
-    EXPECT_EQ(three.visibleMask(), one.visibleMask());
-    EXPECT_EQ(two.nearestIsBackPoint(), one.nearestIsBackPoint());
-    EXPECT_EQ(three.nearestDistance(), one.nearestDistance());
-  }
-  EXPECT_GT(seen, 0u);
+  EXPECT_GT(expectAsOneThread(one, two, three, {{0.5, 0.5, 0.5}, {0.3, 0.6, 0.2}, {-4.0, 2.0, 3.0}}), 0u);
 }
 
 TEST(DiscVisibility, RadiusScaleFollowsTheSampling)

@@ -266,6 +266,21 @@ TEST(MeshIo, PlyHeadersAreCheckedLineByLineWithTheFaultNamed)
   }
 }
 
+namespace {
+
+/** readObj refuses an OBJ file of \a text, with \a message in its error. */
+void
+expectBadObj(const std::string& text, const std::string& message)
+{
+  std::vector<std::array<double, 3>> v, vn;
+  std::vector<std::vector<long>> f;
+  std::string why;
+  EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
+  EXPECT_NE(why.find(message), std::string::npos) << "got '" << why << "' for\n" << text;
+}
+
+} // namespace
+
 TEST(MeshIo, ObjRecordsAreReadWithTheirLineInEveryError)
 {
   std::vector<std::array<double, 3>> v, vn;
@@ -289,13 +304,8 @@ TEST(MeshIo, ObjRecordsAreReadWithTheirLineInEveryError)
       {"v 0 0 0\nvn 0 0 1\nf 1//x 1 1\n", ":3: malformed normal index '1//x'"},
       {"v 0 0 0\nvn 0 0 1\nf 1//4 1 1\n", "a face names normal 4 but the file has 1"},
   };
-  for (const auto& [text, message] : bad) {
-    v.clear();
-    f.clear();
-    why.clear();
-    EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
-    EXPECT_NE(why.find(message), std::string::npos) << "got '" << why << "' for\n" << text;
-  }
+  for (const auto& [text, message] : bad)
+    expectBadObj(text, message);
   EXPECT_FALSE(pcl_astar::io::readObj(testing::TempDir() + "no_such_file.obj", v, f, vn, why));
   EXPECT_NE(why.find("cannot open"), std::string::npos);
 }
@@ -318,14 +328,8 @@ TEST(MeshIo, ObjNumbersAreReadInAnyOfTheirWrittenForms)
   EXPECT_EQ(f[0], (std::vector<long>{0, 1, 2}));
   ASSERT_EQ(vn.size(), 3u);
   EXPECT_EQ(vn[2], (std::array<double, 3>{0.0, 0.0, 1.0}));
-  for (const char* text : {"v 0 0 inf\n", "v nan 0 0\n", "v 1e999 0 0\n", "v 0 +-1 0\n", "v 0 0\n", "v 1,2,3\n"}) {
-    why.clear();
-    EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
-    EXPECT_NE(why.find(":1: malformed vertex line"), std::string::npos) << "got '" << why << "' for " << text;
-  }
-  for (const char* text : {"v 0 0 0\nf 1 2 99999999999999999999\n", "v 0 0 0\nf /1 1 1\n"}) {
-    why.clear();
-    EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
-    EXPECT_NE(why.find(":2: malformed face index"), std::string::npos) << "got '" << why << "' for " << text;
-  }
+  for (const char* text : {"v 0 0 inf\n", "v nan 0 0\n", "v 1e999 0 0\n", "v 0 +-1 0\n", "v 0 0\n", "v 1,2,3\n"})
+    expectBadObj(text, ":1: malformed vertex line");
+  for (const char* text : {"v 0 0 0\nf 1 2 99999999999999999999\n", "v 0 0 0\nf /1 1 1\n"})
+    expectBadObj(text, ":2: malformed face index");
 }
