@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 #include <cstring>
+#include <exception>
 #include <set>
 #include <tuple>
 #include <stdexcept>
@@ -1851,11 +1852,44 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
       for (std::size_t c = 0; c < where.size(); ++c)
         untrusted[c] = inside(where[c].data()) != Inside::Yes;
   }
-  if (pooled)
-    chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
-  // Both bounds take the points the fewest candidates see first.
-  witnessOrder(seerCounts(sets, n), witness_order_);
-  r.pool_bound = packingBound(sets, n, witness_order_, need).size();
+  // The cover (its exact part is serial, in CBC) and, on another thread meanwhile, the order in
+  // which both bounds take the points (the fewest candidates see first) and the pool's bound,
+  // which do not depend on the cover.
+  auto bounds = [&](const std::vector<std::vector<std::uint32_t>>& all) {
+    witnessOrder(seerCounts(all, n), witness_order_);
+    return packingBound(all, n, witness_order_, need).size();
+  };
+  if (pooled) {
+    // (The cover sets the untrusted candidates aside in place for a while: then the bounds read
+    // a copy.)
+    const bool aside = std::any_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; });
+    std::vector<std::vector<std::uint32_t>> copy;
+    if (aside && threads_ > 1)
+      copy = sets;
+    std::exception_ptr failed[2];
+#pragma omp parallel sections num_threads(2) if (threads_ > 1)
+    {
+#pragma omp section
+      try {
+        chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
+      }
+      catch (...) {
+        failed[0] = std::current_exception();
+      }
+#pragma omp section
+      try {
+        r.pool_bound = bounds(aside && threads_ > 1 ? copy : sets);
+      }
+      catch (...) {
+        failed[1] = std::current_exception();
+      }
+    }
+    for (const auto& e : failed)
+      if (e)
+        std::rethrow_exception(e);
+  }
+  else
+    r.pool_bound = bounds(sets);
   if (r.cover_bound > 0) // both bound the same pool's covers
     r.cover_bound = std::max(r.cover_bound, r.pool_bound);
   chosen = pruneRedundant(sets, std::move(chosen), n, need, untrusted);
