@@ -166,6 +166,36 @@ constexpr std::size_t kBridgeWide = 1024;
 constexpr std::size_t kBridgeHops = 3;
 constexpr std::size_t kBridgeRetries = 8;
 
+/** Runs a() and b(), on two threads at once when \a parallel (OpenMP sections), else one after
+ * the other. An exception from either is rethrown once both have ended: one that escaped a
+ * section would end the program. */
+template <typename A, typename B>
+void
+sideBySide(bool parallel, A&& a, B&& b)
+{
+  std::exception_ptr failed[2];
+#pragma omp parallel sections num_threads(2) if (parallel)
+  {
+#pragma omp section
+    try {
+      a();
+    }
+    catch (...) {
+      failed[0] = std::current_exception();
+    }
+#pragma omp section
+    try {
+      b();
+    }
+    catch (...) {
+      failed[1] = std::current_exception();
+    }
+  }
+  for (const auto& e : failed)
+    if (e)
+      std::rethrow_exception(e);
+}
+
 /** This thread's index in the current parallel region (0 outside one, or without OpenMP). */
 int
 threadIndex()
@@ -1258,15 +1288,8 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
     auto kernel = [&] { k = computeKernel<D>(pos_, nrm_, v, x.data(), clip_lo_.data(), clip_hi_.data()); };
     // (a coarse query of more points runs on the threads itself)
     if (round == 0 && coarse && threads_ > 1 &&
-        data_.size() / models_->geo.coarse_step < DiscVisibilityQuery<3>::kParallelPoints) {
-#pragma omp parallel sections num_threads(2)
-      {
-#pragma omp section
-        kernel();
-#pragma omp section
-        coarse_now = coarseSize(x.data());
-      }
-    }
+        data_.size() / models_->geo.coarse_step < DiscVisibilityQuery<3>::kParallelPoints)
+      sideBySide(true, kernel, [&] { coarse_now = coarseSize(x.data()); });
     else {
       if (round == 0 && coarse)
         coarse_now = coarseSize(x.data());
@@ -1862,31 +1885,12 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   if (pooled) {
     // (The cover sets the untrusted candidates aside in place for a while: then the bounds read
     // a copy.)
-    const bool aside = std::any_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; });
+    const bool copied = threads_ > 1 && std::any_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; });
     std::vector<std::vector<std::uint32_t>> copy;
-    if (aside && threads_ > 1)
+    if (copied)
       copy = sets;
-    std::exception_ptr failed[2];
-#pragma omp parallel sections num_threads(2) if (threads_ > 1)
-    {
-#pragma omp section
-      try {
-        chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
-      }
-      catch (...) {
-        failed[0] = std::current_exception();
-      }
-#pragma omp section
-      try {
-        r.pool_bound = bounds(aside && threads_ > 1 ? copy : sets);
-      }
-      catch (...) {
-        failed[1] = std::current_exception();
-      }
-    }
-    for (const auto& e : failed)
-      if (e)
-        std::rethrow_exception(e);
+    sideBySide(threads_ > 1, [&] { chosen = coverTrustedFirst(sets, untrusted, need, r, t0); },
+               [&] { r.pool_bound = bounds(copied ? copy : sets); });
   }
   else
     r.pool_bound = bounds(sets);
