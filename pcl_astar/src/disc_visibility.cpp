@@ -509,6 +509,17 @@ struct ViewedDisc {
   int lo[F], hi[F];
 };
 
+/** The radius a disc of model radius \a radius is drawn with at squared distance u2 from the
+ * viewpoint. A disc nearer to the viewpoint than its radius would span a whole hemisphere,
+ * although the surface it stands for curves away within a radius: it is shrunk to a quarter of
+ * its distance (it then spans at most 29 degrees; a half gave the same precision and recall on
+ * the shared models, at a higher cost near the surface). */
+inline double
+drawnRadius(double radius, double u2)
+{
+  return std::min(radius, 0.25 * std::sqrt(u2));
+}
+
 /** Fills \a d for the disc at u (|u|^2 = u2) of model radius \a radius (normal n, nu = n.u) on a
  * cube map of R pixels a side; true when its footprint is an ellipse wholly on its own face. */
 template <int D>
@@ -516,13 +527,9 @@ bool
 viewDisc(int R, const double* u, double u2, double radius, const float* n, double nu, ViewedDisc<D>& d)
 {
   constexpr int F = D - 1;
-  // A disc nearer to the viewpoint than its radius would span a whole hemisphere, although the
-  // surface it stands for curves away within a radius: it is shrunk to a quarter of its
-  // distance (it then spans at most 29 degrees; a half gave the same precision and recall on
-  // the shared models, at a higher cost near the surface).
   std::copy(u, u + D, d.u);
   d.u2 = u2;
-  d.r = std::min(radius, 0.25 * std::sqrt(u2));
+  d.r = drawnRadius(radius, u2);
   d.a = 0;
   for (int j = 1; j < D; ++j)
     if (std::abs(u[j]) > std::abs(u[d.a]))
@@ -800,13 +807,10 @@ DiscVisibilityQuery<D>::rasteriseFace(Map& map, int f, const int* lo, const int*
 
 template <int D>
 void
-DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, double nu)
+DiscVisibilityQuery<D>::rasterise(Map& map, std::size_t i, const double* u, double u2, double nu)
 {
   ViewedDisc<D> d;
   const float* n = model_.data().normal(i);
-  double u2 = 0.0;
-  for (int j = 0; j < D; ++j)
-    u2 += u[j] * u[j];
   if (viewDisc<D>(map.resolution, u, u2, model_.radius(i), n, nu, d))
     drawViewed(map, d, [&] { markMissed(map, d.u, d.u2, d.r, d.a, d.own); });
   else
@@ -932,7 +936,7 @@ DiscVisibilityQuery<D>::rasteriseRange(std::size_t b, std::size_t e, Map& back, 
     }
     else if (nu > 0.0) {
       if (front != nullptr)
-        rasterise(*front, i, u, nu);
+        rasterise(*front, i, u, u2, nu);
       if (near_front != nullptr && u2 < near_limit2)
         near_front->push_back(static_cast<std::uint32_t>(i));
     }
@@ -1053,8 +1057,7 @@ DiscVisibilityQuery<D>::nearDisc(std::size_t i, double* d) const
     nv += n[j] * d[j];
     v2 += d[j] * d[j];
   }
-  // shrunk near the viewpoint as in rasterise()
-  const double r = std::min<double>(model_.frontRadius(i), 0.25 * std::sqrt(v2));
+  const double r = drawnRadius(model_.frontRadius(i), v2);
   if (!(r > 0.0))
     return 0.0; // cut away at a crease
   if (nv < DiscModel<D>::kNearFrontMinCos * std::sqrt(v2))

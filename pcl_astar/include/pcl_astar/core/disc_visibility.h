@@ -311,9 +311,10 @@ private:
   /** The face and pixel of direction u (not zero) in \a map. */
   std::size_t
   pixelOf(const Map& map, const double* u) const;
-  /** Rasterise the disc at storage position i (u = p_i - x, nu = n_i . u) into \a map. */
+  /** Rasterise the disc at storage position i (u = p_i - x, u2 = |u|^2, nu = n_i . u) into
+   * \a map. */
   void
-  rasterise(Map& map, std::size_t i, const double* u, double nu);
+  rasterise(Map& map, std::size_t i, const double* u, double u2, double nu);
   /** rasterise() for a disc whose footprint is not an ellipse wholly on its own face: radius r
    * (as drawn), |u|^2 = u2, largest axis a, its face own, normal n. */
   void
