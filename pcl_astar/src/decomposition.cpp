@@ -1360,22 +1360,54 @@ StarDecomposer<D>::run()
   refine(r);
   trimUntrusted(r);
   r.seconds_refine = since(t0);
-  t0 = Clock::now();
-  coherentLabels(r);
-  guardStrayPieces(r);
-  r.seconds_assign = since(t0); // the closest-guard assignment is kept up to date by accept()
+  labelsAndBound(r);
   classifyGuards(r);
   r.refused_outside = refused_outside_;
-  t0 = Clock::now();
-  if (opt_.lower_bound_samples > 0)
-    lowerBound(r);
-  r.seconds_lower_bound = since(t0);
   r.queries = queries_;
   r.coarse_queries = coarse_queries_;
   r.kernels = kernels_;
   r.kernel_failures = kernel_failures_;
   r.expansion_rounds = rounds_;
   return r;
+}
+
+template <int D>
+void
+StarDecomposer<D>::labelsAndBound(DecompositionResult<D>& r)
+{
+  // The coherent labels (serial, mostly) and the lower bound (queries) side by side: the bound
+  // reads the guards and their sets, which the labels leave alone. A guard for a stray piece
+  // (after the labels) changes the sets: the bound is then taken again, as it would have been
+  // after it, and only that one's queries count.
+  const bool bound = opt_.lower_bound_samples > 0;
+  const bool ordered = witness_order_.size() == data_.size(); // by the refinement
+  const std::size_t queries_before = queries_, coarse_before = coarse_queries_;
+  sideBySide(threads_ > 1 && bound,
+             [&] {
+               const auto t0 = Clock::now();
+               coherentLabels(r);
+               r.seconds_assign = since(t0);
+             },
+             [&] {
+               const auto t0 = Clock::now();
+               if (bound)
+                 lowerBound(r);
+               r.seconds_lower_bound = since(t0);
+             });
+  const std::size_t queries_bound = queries_ - queries_before, coarse_bound = coarse_queries_ - coarse_before;
+  const auto t0 = Clock::now();
+  guardStrayPieces(r);
+  r.seconds_assign += since(t0); // the closest-guard assignment is kept up to date by accept()
+  if (bound && r.piece_guards > 0) {
+    const auto t1 = Clock::now();
+    r.lower_bound_points.clear();
+    if (!ordered)
+      witness_order_.clear();
+    queries_ -= queries_bound; // (the first bound's queries do not count; the pieces' do)
+    coarse_queries_ -= coarse_bound;
+    lowerBound(r);
+    r.seconds_lower_bound += since(t1);
+  }
 }
 
 template <int D>

@@ -518,6 +518,10 @@ private:
   strayPieceSweeps(DecompositionResult<D>& r,
                    const std::vector<std::uint32_t>& start,
                    const std::vector<std::int32_t>& seers) const;
+  /** Steps 5 and 6: coherentLabels() beside lowerBound(), then guardStrayPieces() (and the
+   * bound again when that added a guard). */
+  void
+  labelsAndBound(DecompositionResult<D>& r);
   /** Step 6: the greedy lower bound (Section 7). */
   void
   lowerBound(DecompositionResult<D>& r);
