@@ -503,6 +503,13 @@ TEST(Refinement, SameSeedSameResultForAnyThreadCount)
     EXPECT_EQ(a.pool_bound, c.pool_bound) << toString(how);
     EXPECT_EQ(a.cover_bound, c.cover_bound) << toString(how);
     EXPECT_EQ(a.lower_bound, c.lower_bound) << toString(how);
+    // (with two threads and more the bound's first queries are made while the cover is solved,
+    // as far as it takes: the same witnesses, and only what the bound uses counts)
+    EXPECT_EQ(a.lower_bound_points, b.lower_bound_points) << toString(how);
+    EXPECT_EQ(a.lower_bound_points, c.lower_bound_points) << toString(how);
+    EXPECT_EQ(a.queries, b.queries) << toString(how);
+    EXPECT_EQ(a.queries, c.queries) << toString(how);
+    EXPECT_EQ(a.coarse_queries, c.coarse_queries) << toString(how);
     if (how == Refinement::Cover)
       greedy_guards = a.guards.size();
     else

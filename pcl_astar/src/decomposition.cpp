@@ -22,6 +22,7 @@
 #include <exception>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 #include <stdexcept>
 #include <string>
 
@@ -1353,6 +1354,7 @@ StarDecomposer<D>::run()
     return r;
   auto t0 = Clock::now();
   witness_order_.clear();
+  ahead_.reset();
   placeGuards(r);
   r.seconds_guards = since(t0);
   r.guards_placed = r.guards.size();
@@ -1408,6 +1410,7 @@ StarDecomposer<D>::labelsAndBound(DecompositionResult<D>& r)
     lowerBound(r);
     r.seconds_lower_bound += since(t1);
   }
+  ahead_.reset();
 }
 
 template <int D>
@@ -1921,8 +1924,22 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     std::vector<std::vector<std::uint32_t>> copy;
     if (copied)
       copy = sets;
-    sideBySide(threads_ > 1, [&] { chosen = coverTrustedFirst(sets, untrusted, need, r, t0); },
-               [&] { r.pool_bound = bounds(copied ? copy : sets); });
+    // Then, until the cover is done, the lower bound's first queries (witnessesAhead).
+    std::atomic<bool> covered{false};
+    struct Done {
+      std::atomic<bool>& flag;
+      ~Done() { flag = true; }
+    };
+    sideBySide(threads_ > 1,
+               [&] {
+                 const Done done{covered};
+                 chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
+               },
+               [&] {
+                 r.pool_bound = bounds(copied ? copy : sets);
+                 if (opt_.lower_bound_samples > 0)
+                   witnessesAhead(covered);
+               });
   }
   else
     r.pool_bound = bounds(sets);
@@ -2399,12 +2416,109 @@ template <int D>
 bool
 StarDecomposer<D>::coarseSeesTaken(Viewer& q, const double* y, const std::vector<std::uint8_t>& taken) const
 {
-  // A coarse point is every kCoarseStep-th point in the tree's order.
   q.disc->coarseCompute(y);
-  const auto& seen = q.disc->coarseIndices();
+  return anyTaken(q.disc->coarseIndices(), taken);
+}
+
+template <int D>
+bool
+StarDecomposer<D>::anyTaken(const std::vector<std::uint32_t>& seen, const std::vector<std::uint8_t>& taken) const
+{
+  // A coarse point is every coarse_step-th point in the tree's order.
   return std::any_of(seen.begin(), seen.end(), [&](std::uint32_t k) {
     return taken[data_.originalIndex(std::size_t(k) * models_->geo.coarse_step)] != 0;
   });
+}
+
+template <int D>
+void
+StarDecomposer<D>::witnessViewpoint(std::uint32_t p, double* y) const
+{
+  const double offset = opt_.guard_offset * diagonal_;
+  for (int j = 0; j < D; ++j)
+    y[j] = pos_[std::size_t(p) * D + j] - offset * nrm_[std::size_t(p) * D + j];
+}
+
+/** Queries of candidate witnesses made ahead of lowerBound(), per sample point: its coarse
+ * visible set (coarse indices) and its full one, each when it was made. A query depends on its
+ * point alone, so the bound takes them as they are, and the result is the same whether they
+ * were made ahead or not. */
+template <int D>
+struct StarDecomposer<D>::WitnessesAhead {
+  struct Sets {
+    bool coarse_made = false, full_made = false;
+    std::vector<std::uint32_t> coarse, full;
+  };
+  std::unordered_map<std::uint32_t, Sets> by_point;
+  const Sets*
+  find(std::uint32_t p) const
+  {
+    const auto it = by_point.find(p);
+    return it == by_point.end() ? nullptr : &it->second;
+  }
+};
+
+template <int D>
+void
+StarDecomposer<D>::witnessesAhead(const std::atomic<bool>& stop)
+{
+  // lowerBound()'s rule without its guards: candidates in witness order, in batches of the
+  // same size, skipping the points of a taken witness's set; a candidate is refused when its
+  // coarse discs see a taken point, else queried in full and taken when its set holds it and
+  // no taken point. The bound also refuses a candidate seen by a guard that sees a taken
+  // witness: which guards those are waits for the cover, so its candidates may part from these
+  // (it then makes the queries it misses itself). One query at a time on this thread, until
+  // \a stop; counted nowhere (the bound counts what it uses).
+  ahead_ = std::make_unique<WitnessesAhead>();
+  const std::size_t n = data_.size();
+  if (witness_order_.size() != n)
+    return;
+  Viewer& q = *queries_pool_[0];
+  const bool coarse = q.scoresCoarse();
+  std::vector<std::uint8_t> taken(n, 0);
+  std::size_t next = 0, budget = opt_.lower_bound_samples;
+  constexpr std::size_t batch = 8; // as lowerBound's
+  std::vector<std::uint32_t> pts;
+  while (budget > 0 && next < n) {
+    pts.clear();
+    while (pts.size() < std::min(batch, budget) && next < n) {
+      const std::uint32_t p = witness_order_[next++];
+      if (!taken[p])
+        pts.push_back(p);
+    }
+    budget -= pts.size();
+    std::vector<const std::vector<std::uint32_t>*> sets(pts.size(), nullptr);
+    for (std::size_t c = 0; c < pts.size(); ++c) {
+      if (stop.load(std::memory_order_relaxed))
+        return;
+      double y[D];
+      witnessViewpoint(pts[c], y);
+      auto& a = ahead_->by_point[pts[c]];
+      if (coarse) {
+        q.disc->coarseCompute(y);
+        a.coarse = q.disc->coarseIndices();
+        a.coarse_made = true;
+        if (anyTaken(a.coarse, taken))
+          continue;
+        if (stop.load(std::memory_order_relaxed))
+          return;
+      }
+      q.compute(y);
+      a.full = q.visibleIndices();
+      a.full_made = true;
+      sets[c] = &a.full;
+    }
+    for (std::size_t c = 0; c < pts.size(); ++c) {
+      if (sets[c] == nullptr)
+        continue;
+      const auto& s = *sets[c];
+      if (!std::binary_search(s.begin(), s.end(), pts[c]) ||
+          std::any_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; }))
+        continue;
+      for (const std::uint32_t i : s)
+        taken[i] = 1;
+    }
+  }
 }
 
 template <int D>
@@ -2425,7 +2539,6 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
   if (witness_order_.size() != n) // no refinement ordered them
     witnessOrder(seerCounts(r.visible, n), witness_order_);
   const std::vector<std::uint32_t>& order = witness_order_;
-  const double offset = opt_.guard_offset * diagonal_;
   std::vector<std::uint8_t> taken(n, 0), guard_used(r.guards.size(), 0);
   auto seersOf = [&](std::uint32_t p, std::vector<std::size_t>& out) {
     out.clear();
@@ -2459,13 +2572,18 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
     for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(pts.size()); ++cs) {
       const auto c = static_cast<std::size_t>(cs);
       double y[D];
-      for (int j = 0; j < D; ++j)
-        y[j] = pos_[pts[c] * D + j] - offset * nrm_[pts[c] * D + j];
+      witnessViewpoint(pts[c], y);
       Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
-      if (q.scoresCoarse() && coarseSeesTaken(q, y, taken))
+      // (a query made ahead while the cover was solved, when there is one: the same sets)
+      const auto* a = ahead_ ? ahead_->find(pts[c]) : nullptr;
+      if (q.scoresCoarse() && (a && a->coarse_made ? anyTaken(a->coarse, taken) : coarseSeesTaken(q, y, taken)))
         continue; // refused without a full query (its empty set is refused below)
-      q.compute(y);
-      sets[c] = q.visibleIndices();
+      if (a && a->full_made)
+        sets[c] = a->full;
+      else {
+        q.compute(y);
+        sets[c] = q.visibleIndices();
+      }
       ++full;
     }
     queries_ += full;

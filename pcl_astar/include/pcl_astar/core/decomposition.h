@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -528,6 +529,17 @@ private:
   /** Whether \a q, from \a y, sees on its coarse discs a point that \a taken marks. */
   bool
   coarseSeesTaken(Viewer& q, const double* y, const std::vector<std::uint8_t>& taken) const;
+  /** Whether coarse points \a seen (coarse indices) hold a point that \a taken marks. */
+  bool
+  anyTaken(const std::vector<std::uint32_t>& seen, const std::vector<std::uint8_t>& taken) const;
+  /** lowerBound()'s viewpoint for candidate witness \a p: just inside it. */
+  void
+  witnessViewpoint(std::uint32_t p, double* y) const;
+  /** The lower bound's candidate witnesses queried ahead of it, while the refinement's cover is
+   * solved on another thread, until \a stop; kept in ahead_ for lowerBound(). */
+  struct WitnessesAhead;
+  void
+  witnessesAhead(const std::atomic<bool>& stop);
   /** Every point, the least seen first (\a seers: per point, how many candidates see it). */
   void
   witnessOrder(const std::vector<std::uint32_t>& seers, std::vector<std::uint32_t>& order) const;
@@ -557,6 +569,7 @@ private:
   /** The bounds' candidate witnesses, the least seen first (witnessOrder), set by the
    * refinement or by lowerBound. */
   std::vector<std::uint32_t> witness_order_;
+  std::unique_ptr<WitnessesAhead> ahead_; ///< witnessesAhead()'s queries (null: none)
   bool hybrid_ = false;            ///< disc visibility with epsilon candidates
   std::size_t hybrid_reverts_ = 0; ///< moves undone because discs saw less
   /** Whether the inside test refuses \a x: outside the shape, or (\a strict, for expansion
