@@ -12,12 +12,14 @@
 #include <pcl_astar/epsilon_visibility.h>
 #include <pcl_astar/star_decomposition.h>
 
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <vector>
 #include <csignal>
@@ -345,6 +347,47 @@ TEST_F(BadInput, LargeCoordinateOffsetGivesTheSameDecomposition)
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_EQ(guardsIn(a.output), guardsIn(b.output)) << a.output << "\n" << b.output;
   EXPECT_NE(b.output.find("coverage 100.00%"), std::string::npos) << b.output;
+}
+
+TEST_F(BadInput, CloudsBeyondTheScalesOfFloatsAreRefusedWithTheReason)
+{
+  // Squared distances are single precision: the comb scaled by 1e-25 (spacing about 1e-27,
+  // squared 1e-54) and by 1e20 (squares past 3.4e38) cannot be decomposed, and each says why
+  // and what to do; with and without normals (the estimate refuses them too). Scaled by 1e-9
+  // and 1e15, both within the range, it decomposes with the guards of the comb itself.
+  const auto c = comb();
+  auto scaled = [&](float s, bool normals) {
+    pcl::PointCloud<pcl::PointNormal> out = c;
+    for (auto& p : out) {
+      p.x *= s;
+      p.y *= s;
+      p.z *= s;
+      if (!normals)
+        p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
+    }
+    return out;
+  };
+  expectCloudRefused("tiny.pcd", scaled(1e-25f, true), "scale the points up");
+  std::remove(path("tiny.pcd").c_str());
+  expectCloudRefused("huge.pcd", scaled(1e20f, true), "scale the points down");
+  std::remove(path("huge.pcd").c_str());
+  {
+    pcl::PointCloud<pcl::PointXYZ> xyz;
+    pcl::copyPointCloud(scaled(1e-25f, true), xyz);
+    pcl::io::savePCDFileBinary(path("tiny_xyz.pcd"), xyz);
+    const auto r = decomp(path("tiny_xyz.pcd"));
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find("the points span only"), std::string::npos) << r.output;
+    expectOnlyFiles({"tiny_xyz.pcd"});
+  }
+  const auto base = decomp(kComb);
+  ASSERT_EQ(base.code, 0) << base.output;
+  for (const float s : {1e-9f, 1e15f}) {
+    save("in_range.pcd", scaled(s, true));
+    const auto r = decomp(path("in_range.pcd"));
+    ASSERT_EQ(r.code, 0) << s << "\n" << r.output;
+    EXPECT_EQ(guardsIn(r.output), guardsIn(base.output)) << s << "\n" << r.output;
+  }
 }
 
 TEST_F(BadInput, TruncatedPcd)

@@ -10,7 +10,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 using namespace pcl_astar::core;
 using pcl_astar::test::Box;
@@ -170,6 +173,41 @@ TEST(BoxTree, CoincidentPointsStayInOneLeaf)
   const auto data = makeData<3>(s);
   ASSERT_EQ(data.nodes().size(), 1u);
   EXPECT_EQ(data.nodes()[0].end, 100u);
+}
+
+TEST(BoxTree, PointsOutsideTheScalesOfFloatsAreRefused)
+{
+  // The bounds of scaleProblem(): a coordinate up to 1e18, a span down to 1e-12, one position
+  // (span 0) at any scale; and a non-finite coordinate, which the PCL adaptors drop first.
+  auto data = [](float scale, float offset) {
+    std::vector<float> pos, nrm;
+    for (int k = 0; k < 8; ++k) {
+      for (int j = 0; j < 3; ++j) {
+        pos.push_back(offset + scale * static_cast<float>((k >> j) & 1));
+        nrm.push_back(j == 2 ? 1.f : 0.f);
+      }
+    }
+    return PointData<3>(pos.data(), nrm.data(), 8);
+  };
+  EXPECT_NO_THROW(data(1e-11f, 0.f));
+  EXPECT_NO_THROW(data(1e17f, 0.f));
+  EXPECT_NO_THROW(data(0.f, 1e-30f));
+  try {
+    data(1e-13f, 0.f);
+    ADD_FAILURE() << "a span of 1.7e-13 was accepted";
+  }
+  catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("span only 1.73e-13"), std::string::npos) << e.what();
+  }
+  try {
+    data(1.f, 2e18f);
+    ADD_FAILURE() << "a coordinate of 2e18 was accepted";
+  }
+  catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("reaches 2e+18"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(data(std::numeric_limits<float>::infinity(), 0.f), std::invalid_argument);
+  EXPECT_EQ(scaleProblem(nullptr, 0, 3), "");
 }
 
 template <int D>

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pcl_astar {
@@ -38,6 +39,22 @@ struct BoxNode {
   }
 };
 
+/** Largest coordinate (absolute value) the method accepts: squared distances, single
+ * precision in the neighbour search, the discs and the winding number, stay below float's
+ * largest (3.4e38) with room to spare (cubes scaled by 1e20 failed deep inside). */
+constexpr double kMaxCoordinate = 1e18;
+/** Smallest span (bounding-box diagonal) the method accepts for points not all at one
+ * position: their spacing, squared, stays far above float's smallest normal number (1.2e-38;
+ * cubes scaled by 1e-25 got 21 guards instead of 4, without a word). */
+constexpr double kMinSpan = 1e-12;
+
+/** \brief Why \a n points of \a dim coordinates each lie outside the scales the method
+ * holds (a coordinate beyond kMaxCoordinate in absolute value, or a span below kMinSpan and
+ * above 0), as a sentence that says what to do; empty when they do not. Non-finite
+ * coordinates are skipped. */
+PCL_ASTAR_CORE_EXPORTS std::string
+scaleProblem(const float* positions, std::size_t n, int dim);
+
 /** \brief Oriented points in dimension D, owned in plain arrays, with an optional box tree
  * (Lien 2007, Section 5.2).
  *
@@ -45,8 +62,10 @@ struct BoxNode {
  * built (so that every node holds a contiguous range), the input order otherwise.
  * originalIndex(i) maps storage position i back to the input index.
  *
- * The caller must give finite positions and finite unit normals; the PCL adaptors check and
- * normalise them (see pcl_adaptor.h). Nothing here knows about PCL point types.
+ * The caller must give finite unit normals; positions that are not finite, or that lie outside
+ * the scales of kMaxCoordinate and kMinSpan, are refused. The PCL adaptors drop non-finite
+ * points and normalise the normals first (see pcl_adaptor.h). Nothing here knows about PCL
+ * point types.
  *
  * The tree: the root is the tight box of all points; a node with more than leaf_size points is
  * split at the centre of its box into up to 2^D children (empty ones are dropped), each again
@@ -62,7 +81,9 @@ public:
    * \param[in] n number of points (at most 2^32 - 1)
    * \param[in] build_tree build the box tree (needed for EpsilonVisibilityQuery::computeTree)
    * \param[in] leaf_size largest number of points in a leaf (at least 1)
-   * \throws std::invalid_argument on n too large or leaf_size 0 */
+   * \throws std::invalid_argument on n too large, leaf_size 0, a non-finite coordinate, or
+   * points outside the scales the method's single-precision squared distances hold
+   * (scaleProblem) */
   PointData(const float* positions,
             const float* normals,
             std::size_t n,
@@ -70,7 +91,7 @@ public:
             std::size_t leaf_size = 16);
   /** \brief The same from arrays given away (moved in): the points are not copied.
    * \throws std::invalid_argument when the arrays' sizes differ or are not a multiple of D,
-   * or on n too large or leaf_size 0 */
+   * or as the constructor above */
   PointData(std::vector<float>&& positions,
             std::vector<float>&& normals,
             bool build_tree = true,
@@ -138,6 +159,9 @@ public:
   }
 
 private:
+  /** Throws when a coordinate is not finite or scaleProblem() finds one. */
+  void
+  checkScale() const;
   /** Checks, the identity permutation, the tree when asked for, the inverse permutation. */
   void
   init(bool build_tree);

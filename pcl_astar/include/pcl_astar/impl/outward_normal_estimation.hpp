@@ -6,6 +6,7 @@
 #include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/core/huge_pages.h>
 #include <pcl_astar/core/neighbours.h>
+#include <pcl_astar/core/point_data.h>
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/outward_normal_estimation.h>
 
@@ -317,6 +318,11 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   if (shared)
     mortonSort(idx, first_of);
   const std::vector<float> pos = positionsOf(idx);
+  if (const std::string problem = pcl_astar::core::scaleProblem(pos.data(), idx.size(), 3); !problem.empty()) {
+    PCL_ERROR("[pcl::OutwardNormalEstimation::compute] No normal can be estimated: %s.\n", problem.c_str());
+    deinitCompute();
+    return false;
+  }
   std::vector<float> nrm(idx.size() * 3);
   // With k neighbours (not a radius) one search serves the plane fits and the orientation's
   // graph.

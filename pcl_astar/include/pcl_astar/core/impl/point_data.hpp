@@ -10,6 +10,7 @@
 #include <pcl_astar/core/point_data.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,7 @@ PointData<D>::init(bool build_tree)
                                 std::to_string(n_));
   if (leaf_size_ == 0)
     throw std::invalid_argument("PointData: the box tree leaf size must be at least 1");
+  checkScale();
   perm_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i)
     perm_[i] = static_cast<std::uint32_t>(i);
@@ -69,6 +71,19 @@ PointData<D>::init(bool build_tree)
   inverse_perm_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i)
     inverse_perm_[perm_[i]] = static_cast<std::uint32_t>(i);
+}
+
+template <int D>
+void
+PointData<D>::checkScale() const
+{
+  for (std::size_t k = 0; k < n_ * D; ++k)
+    if (!std::isfinite(positions_[k]))
+      throw std::invalid_argument("PointData: point " + std::to_string(k / D) +
+                                  " has a non-finite coordinate");
+  const std::string problem = scaleProblem(positions_.data(), n_, D);
+  if (!problem.empty())
+    throw std::invalid_argument("PointData: " + problem);
 }
 
 template <int D>
