@@ -380,6 +380,27 @@ TEST_F(BadInput, CloudsBeyondTheScalesOfFloatsAreRefusedWithTheReason)
     EXPECT_NE(r.output.find("the points span only"), std::string::npos) << r.output;
     expectOnlyFiles({"tiny_xyz.pcd"});
   }
+  // The visibility tool and filter likewise: an error, not "nothing is visible" and an empty
+  // file.
+  save("huge_v.pcd", scaled(1e20f, true));
+  const auto v = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("huge_v.pcd") + "' '" + path("v.pcd") + "' -vp 0,0,0");
+  EXPECT_NE(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("scale the points down"), std::string::npos) << v.output;
+  EXPECT_EQ(v.output.find("No point is visible"), std::string::npos) << v.output;
+  expectOnlyFiles({"tiny_xyz.pcd", "huge_v.pcd"});
+  for (const auto model : {pcl_astar::core::VisibilityModel::Disc, pcl_astar::core::VisibilityModel::Epsilon}) {
+    pcl::EpsilonVisibility<pcl::PointNormal> filter;
+    filter.setVisibilityModel(model);
+    pcl::Indices kept;
+    filter.setInputCloud(scaled(1e20f, true).makeShared());
+    filter.filter(kept);
+    EXPECT_TRUE(kept.empty());
+    EXPECT_NE(filter.getLastError().find("scale the points down"), std::string::npos) << filter.getLastError();
+    filter.setInputCloud(scaled(1.f, true).makeShared());
+    filter.filter(kept);
+    EXPECT_FALSE(kept.empty());
+    EXPECT_EQ(filter.getLastError(), "");
+  }
   const auto base = decomp(kComb);
   ASSERT_EQ(base.code, 0) << base.output;
   for (const float s : {1e-9f, 1e15f}) {

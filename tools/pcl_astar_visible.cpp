@@ -20,6 +20,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
@@ -295,10 +296,15 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
                       o.vx, o.vy, o.vz, eps_deg, std::isnan(o.eps_deg) ? " (estimated)" : "",
                       o.flat ? "flat scan" : "box tree");
     }
+    std::fflush(stdout); // (the line above before any message of the filter's)
     vis.filter(kept);
   }
   catch (const std::exception& e) {
     print_error("\n%s\n", e.what());
+    return false;
+  }
+  if (!vis.getLastError().empty()) { // (its message is printed above)
+    print_error("\nNo visibility computed: nothing written.\n");
     return false;
   }
   print_info("[done, ");

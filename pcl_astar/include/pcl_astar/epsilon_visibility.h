@@ -191,6 +191,16 @@ public:
   {
     return num_renormalised_;
   }
+  /** \brief Why the last filter() gave no result, empty when it ran: normals missing or of the
+   * wrong size, indices outside the cloud, or points the query refuses (say, beyond the scales
+   * of single precision, core::scaleProblem). The same text went to PCL_ERROR. (PCL's own
+   * check before filtering, a missing input cloud, leaves it as it was.) An empty result with
+   * an empty message means that nothing is visible. */
+  const std::string&
+  getLastError() const
+  {
+    return last_error_;
+  }
 
 protected:
   using PCLBase<PointT>::input_;
@@ -223,6 +233,7 @@ private:
   std::size_t leaf_size_ = 16;
   std::size_t num_invalid_ = 0;
   std::size_t num_renormalised_ = 0;
+  std::string last_error_;
 };
 
 /** \brief Keeps the points of a cloud that are visible from a viewpoint under disc visibility:

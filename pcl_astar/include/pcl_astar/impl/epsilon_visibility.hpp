@@ -107,12 +107,19 @@ pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
   removed_indices_->clear();
   num_invalid_ = 0;
   num_renormalised_ = 0;
+  last_error_.clear();
 
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
       input_, normals_, "pcl::" + filter_name_ + "::applyFilter");
-  if (!normals || !pcl_astar::checkIndices(indices_.get(), input_->size(),
-                                           "pcl::" + filter_name_ + "::applyFilter"))
+  if (!normals) {
+    last_error_ = "no normals for the input cloud (see the message above)";
     return;
+  }
+  if (!pcl_astar::checkIndices(indices_.get(), input_->size(),
+                               "pcl::" + filter_name_ + "::applyFilter")) {
+    last_error_ = "indices outside the input cloud (see the message above)";
+    return;
+  }
 
   const pcl_astar::CloudArrays arrays =
       pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), 3);
@@ -135,6 +142,7 @@ pcl::EpsilonVisibility<PointT, NormalT>::applyFilter(Indices& indices)
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::%s::applyFilter] %s\n", filter_name_.c_str(), e.what());
+    last_error_ = e.what();
     return;
   }
 
