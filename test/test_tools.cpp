@@ -471,6 +471,10 @@ TEST_F(ToolTest, DecompEstimatesNormalsAndLabelsEveryPointOfASubsample)
     EXPECT_TRUE(JsonChecker(js).valid()) << js;
     EXPECT_NE(js.find("\"labelled_by_guard\""), std::string::npos) << js;
     EXPECT_NE(js.find("\"trustworthy\": true"), std::string::npos) << js;
+    if (mode == "-voxel 0.05") { // (it was printed as 0.050000)
+      EXPECT_NE(js.find("\"voxel\": 0.05,"), std::string::npos) << js;
+      EXPECT_NE(r.output.find("one per voxel of 0.05)"), std::string::npos) << r.output;
+    }
   }
   // Same seed, one or two threads: identical bytes, with estimation and a subsample.
   const std::string base = "'" + path("xyz.pcd") + "' '";

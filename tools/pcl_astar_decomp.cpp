@@ -860,7 +860,7 @@ subsampleInput(const Options& o, Prepared& p)
   print_info("Decomposing a subsample of %zu of the %zu points (%s), in %.3f s; every "
              "point is labelled afterwards.\n",
              p.work->size(), p.cloud->size(),
-             o.voxel > 0.0 ? ("one per voxel of " + std::to_string(o.voxel)).c_str()
+             o.voxel > 0.0 ? ("one per voxel of " + pcl_astar::tools::shortNumber(o.voxel)).c_str()
              : o.max_points_given
                  ? ("-max-points, -subsample " + o.subsample).c_str()
                  : ("-max-points " + std::to_string(kDefaultMaxPoints) + " by default, -subsample " +
@@ -1395,7 +1395,7 @@ jsonSubsample(const Options& o, const Prepared& p, const Result& r)
     return "null";
   const auto& rep = r.label_report;
   std::ostringstream js;
-  js << "{\"voxel\": " << std::to_string(o.voxel) << ", \"max_points\": " << o.max_points
+  js << "{\"voxel\": " << pcl_astar::tools::exactNumber(o.voxel) << ", \"max_points\": " << o.max_points
      << ", \"rule\": \"" << (o.voxel > 0.0 ? "voxel" : o.subsample) << "\""
      << ", \"labelled_by_guard\": " << rep.by_guard << ", \"guards_added\": "
      << rep.added_guards.size() << ", \"labelled_by_added_guard\": " << rep.by_added_guard

@@ -285,7 +285,7 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
       vis.setDiscNearFront(o.near_front);
       vis.setDiscSubpixel(o.subpixel == "on");
       print_highlight("Computing disc visibility from (%g, %g, %g), disc radius %s ", o.vx, o.vy,
-                      o.vz, o.disc_scale > 0.0 ? (std::to_string(o.disc_scale) + " x d6").c_str()
+                      o.vz, o.disc_scale > 0.0 ? (pcl_astar::tools::shortNumber(o.disc_scale) + " x d6").c_str()
                                                : "from the sampling");
     }
     else {

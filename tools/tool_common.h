@@ -15,6 +15,8 @@
 #include <pcl/console/print.h>
 
 #include <cctype>
+#include <charconv>
+#include <cstdio>
 #include <set>
 #include <string>
 #include <vector>
@@ -24,6 +26,26 @@ namespace tools {
 
 /** The start of every tool's main: with no argument, -h or --help, print the help and return
  * the exit code (1 without arguments, 0 when asked for); else -1, and the tool goes on. */
+/** \a v as printf's %g does it (6 significant digits, an exponent for large and small ones),
+ * for messages: std::to_string's %f shows a voxel of 1e-7 as 0.000000. */
+inline std::string
+shortNumber(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+/** \a v in the fewest digits that read back as the same double (std::to_chars), for the JSON:
+ * -voxel 0.05 is 0.05, 1e-7 is 1e-07. */
+inline std::string
+exactNumber(double v)
+{
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
 inline int
 helpExitCode(int argc, char** argv, void (*print_help)(const char*))
 {
