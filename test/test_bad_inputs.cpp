@@ -744,6 +744,37 @@ TEST_F(BadInput, PcdWithAHeaderLineAfterDataIsRefused)
   expectOnlyFiles({"cols.pcd"});
 }
 
+TEST_F(BadInput, AViewpointThatIsNotSevenFiniteNumbersIsRefused)
+{
+  // PCL reads VIEWPOINT with a stream: "nan" or 1e39 stopped it and left the sensor at
+  // whatever was in memory ((0, 8.4e-45, 0) here), toward which the normals were then turned.
+  // Such a header is refused, and so is a -viewpoint that is not finite as a float; "+1" and
+  // exponents are numbers as PCL reads them.
+  auto pcd = [&](const std::string& name, const std::string& viewpoint) {
+    std::ofstream out(path(name));
+    out << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 400\n"
+           "HEIGHT 1\nVIEWPOINT "
+        << viewpoint << "\nPOINTS 400\nDATA ascii\n";
+    for (int i = 0; i < 20; ++i)
+      for (int j = 0; j < 20; ++j) // a bumpy sheet seen from above
+        out << i * 0.05 << ' ' << j * 0.05 << ' ' << 0.01 * ((i * 7 + j * 3) % 5) << '\n';
+  };
+  for (const std::string bad : {"nan 0 0 1 0 0 0", "1e39 0 0 1 0 0 0", "0 0 0 1 0 0", "0 0 0 1 0 0 0 0", "0 0 x 1 0 0 0"}) {
+    pcd("v.pcd", bad);
+    const auto r = decomp(path("v.pcd"));
+    EXPECT_EQ(r.code, 1) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("VIEWPOINT must be 7 finite numbers"), std::string::npos) << bad << "\n" << r.output;
+  }
+  pcd("v.pcd", "+0 0 5e+0 1 0 0 0");
+  auto r = decomp(path("v.pcd"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("toward the sensor at (0, 0, 5)"), std::string::npos) << r.output;
+  r = decomp(path("v.pcd"), "-viewpoint 1e39,0,0");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("-viewpoint needs three finite numbers"), std::string::npos) << r.output;
+  expectOnlyFiles({"v.pcd", "out.pcd"});
+}
+
 TEST(BadLibraryInput, IndicesOutsideTheCloudAreRefused)
 {
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>(comb()));

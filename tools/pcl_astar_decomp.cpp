@@ -33,6 +33,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -527,9 +528,12 @@ parseNormals(int argc, char** argv, Options& o)
   o.given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
   if (o.given_viewpoint) {
     double vx = NAN, vy = NAN, vz = NAN;
-    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !std::isfinite(vx) ||
-        !std::isfinite(vy) || !std::isfinite(vz)) {
-      print_error("-viewpoint needs three finite numbers separated by commas (x,y,z).\n");
+    // (finite as floats too: 1e39 would become inf)
+    auto inFloat = [](double v) { return std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max(); };
+    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !inFloat(vx) ||
+        !inFloat(vy) || !inFloat(vz)) {
+      print_error("-viewpoint needs three finite numbers (floats: within 3.4e38) separated by "
+                  "commas (x,y,z).\n");
       return false;
     }
     o.viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),

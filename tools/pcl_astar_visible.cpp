@@ -20,6 +20,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -195,8 +196,9 @@ parseOptions(int argc, char** argv, Options& o)
     print_error("Missing or malformed -vp x,y,z (three numbers separated by commas).\n");
     return false;
   }
-  if (!std::isfinite(o.vx) || !std::isfinite(o.vy) || !std::isfinite(o.vz)) {
-    print_error("The viewpoint -vp %g,%g,%g is not finite.\n", o.vx, o.vy, o.vz);
+  auto inFloat = [](double v) { return std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max(); };
+  if (!inFloat(o.vx) || !inFloat(o.vy) || !inFloat(o.vz)) {
+    print_error("The viewpoint -vp %g,%g,%g is not finite (as floats: within 3.4e38).\n", o.vx, o.vy, o.vz);
     return false;
   }
   return parseNumbers(argc, argv, o);

@@ -10,6 +10,9 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -95,6 +98,23 @@ headerInteger(const std::string& w, long long& v)
   return true;
 }
 
+/** Whether \a w holds a VIEWPOINT's 7 numbers, each finite as a float. */
+bool
+viewpointWords(const std::vector<std::string>& w)
+{
+  if (w.size() != 7)
+    return false;
+  for (const std::string& s : w) {
+    double v = 0.0;
+    const char* b = s.data() + (s.size() > 1 && s[0] == '+' && s[1] != '-' ? 1 : 0); // (streams take "+1")
+    const auto r = std::from_chars(b, s.data() + s.size(), v);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v) ||
+        std::abs(v) > std::numeric_limits<float>::max())
+      return false;
+  }
+  return true;
+}
+
 /** What a PCD header declares. */
 struct PcdHeader {
   std::vector<std::string> fields, sizes, types, counts;
@@ -115,8 +135,18 @@ readPcdHeader(std::istream& in, PcdHeader& h, std::string& error)
       continue;
     const std::string& key = w[0];
     const std::vector<std::string> rest(w.begin() + 1, w.end());
-    if (key == "VERSION" || key == "VIEWPOINT")
+    if (key == "VERSION")
       continue;
+    if (key == "VIEWPOINT") {
+      // PCL reads it with a stream: "nan" or 1e39 there stops the stream, and the sensor's
+      // pose comes out as whatever was in memory (a sensor at (0, 8.4e-45, 0) for "nan 0 0").
+      if (!viewpointWords(rest)) {
+        error = "VIEWPOINT must be 7 finite numbers (the sensor's x y z and its orientation's "
+                "quaternion w x y z, as floats: within 3.4e38)";
+        return false;
+      }
+      continue;
+    }
     if (key == "FIELDS" || key == "COLUMNS")
       h.fields = rest;
     else if (key == "SIZE")
