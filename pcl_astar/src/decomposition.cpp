@@ -2439,6 +2439,17 @@ StarDecomposer<D>::witnessViewpoint(std::uint32_t p, double* y) const
     y[j] = pos_[std::size_t(p) * D + j] - offset * nrm_[std::size_t(p) * D + j];
 }
 
+namespace {
+/** Whether the visible set \a s of candidate witness \a p holds p and no point \a taken marks
+ * (no taken witness's set meets it). */
+bool
+disjointWitness(const std::vector<std::uint32_t>& s, std::uint32_t p, const std::vector<std::uint8_t>& taken)
+{
+  return std::binary_search(s.begin(), s.end(), p) &&
+         std::none_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; });
+}
+} // namespace
+
 /** Queries of candidate witnesses made ahead of lowerBound(), per sample point: its coarse
  * visible set (coarse indices) and its full one, each when it was made. A query depends on its
  * point alone, so the bound takes them as they are, and the result is the same whether they
@@ -2457,6 +2468,27 @@ struct StarDecomposer<D>::WitnessesAhead {
     return it == by_point.end() ? nullptr : &it->second;
   }
 };
+
+template <int D>
+bool
+StarDecomposer<D>::witnessQuery(Viewer& q, std::uint32_t p, const std::vector<std::uint8_t>& taken,
+                                std::vector<std::uint32_t>& set) const
+{
+  // With coarse discs, refused (false, no full query) when they already see a taken point. The
+  // sets made ahead while the cover was solved, where there are: the same sets.
+  double y[D];
+  witnessViewpoint(p, y);
+  const auto* a = ahead_ ? ahead_->find(p) : nullptr;
+  if (q.scoresCoarse() && (a && a->coarse_made ? anyTaken(a->coarse, taken) : coarseSeesTaken(q, y, taken)))
+    return false;
+  if (a && a->full_made)
+    set = a->full;
+  else {
+    q.compute(y);
+    set = q.visibleIndices();
+  }
+  return true;
+}
 
 template <int D>
 void
@@ -2508,16 +2540,10 @@ StarDecomposer<D>::witnessesAhead(const std::atomic<bool>& stop)
       a.full_made = true;
       sets[c] = &a.full;
     }
-    for (std::size_t c = 0; c < pts.size(); ++c) {
-      if (sets[c] == nullptr)
-        continue;
-      const auto& s = *sets[c];
-      if (!std::binary_search(s.begin(), s.end(), pts[c]) ||
-          std::any_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; }))
-        continue;
-      for (const std::uint32_t i : s)
-        taken[i] = 1;
-    }
+    for (std::size_t c = 0; c < pts.size(); ++c)
+      if (sets[c] != nullptr && disjointWitness(*sets[c], pts[c], taken))
+        for (const std::uint32_t i : *sets[c])
+          taken[i] = 1;
   }
 }
 
@@ -2571,35 +2597,21 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) reduction(+ : full) if (threads_ > 1)
     for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(pts.size()); ++cs) {
       const auto c = static_cast<std::size_t>(cs);
-      double y[D];
-      witnessViewpoint(pts[c], y);
-      Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
-      // (a query made ahead while the cover was solved, when there is one: the same sets)
-      const auto* a = ahead_ ? ahead_->find(pts[c]) : nullptr;
-      if (q.scoresCoarse() && (a && a->coarse_made ? anyTaken(a->coarse, taken) : coarseSeesTaken(q, y, taken)))
-        continue; // refused without a full query (its empty set is refused below)
-      if (a && a->full_made)
-        sets[c] = a->full;
-      else {
-        q.compute(y);
-        sets[c] = q.visibleIndices();
-      }
-      ++full;
+      // (one refused without a full query keeps an empty set, which is refused below)
+      full += witnessQuery(*queries_pool_[static_cast<std::size_t>(threadIndex())], pts[c], taken, sets[c]);
     }
     queries_ += full;
     if (queries_pool_[0]->scoresCoarse())
       coarse_queries_ += pts.size();
     for (std::size_t c = 0; c < pts.size(); ++c) {
-      const auto& s = sets[c];
-      if (!std::binary_search(s.begin(), s.end(), pts[c]) ||
-          std::any_of(s.begin(), s.end(), [&](std::uint32_t i) { return taken[i] != 0; }))
+      if (!disjointWitness(sets[c], pts[c], taken))
         continue;
       seersOf(pts[c], gs);
       if (!allFree(gs))
         continue;
       for (const std::size_t g : gs)
         guard_used[g] = 1;
-      for (const std::uint32_t i : s)
+      for (const std::uint32_t i : sets[c])
         taken[i] = 1;
       r.lower_bound_points.push_back(pts[c]);
     }

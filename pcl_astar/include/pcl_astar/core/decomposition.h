@@ -532,6 +532,11 @@ private:
   /** Whether coarse points \a seen (coarse indices) hold a point that \a taken marks. */
   bool
   anyTaken(const std::vector<std::uint32_t>& seen, const std::vector<std::uint8_t>& taken) const;
+  /** lowerBound()'s query of candidate witness \a p on \a q: false when refused unqueried,
+   * else its visible set in \a set (made ahead by witnessesAhead(), when it was). */
+  bool
+  witnessQuery(Viewer& q, std::uint32_t p, const std::vector<std::uint8_t>& taken,
+               std::vector<std::uint32_t>& set) const;
   /** lowerBound()'s viewpoint for candidate witness \a p: just inside it. */
   void
   witnessViewpoint(std::uint32_t p, double* y) const;
