@@ -528,10 +528,9 @@ parseNormals(int argc, char** argv, Options& o)
   o.given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
   if (o.given_viewpoint) {
     double vx = NAN, vy = NAN, vz = NAN;
-    // (finite as floats too: 1e39 would become inf)
-    auto inFloat = [](double v) { return std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max(); };
-    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !inFloat(vx) ||
-        !inFloat(vy) || !inFloat(vz)) {
+    using pcl_astar::tools::finiteAsFloat;
+    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !finiteAsFloat(vx) ||
+        !finiteAsFloat(vy) || !finiteAsFloat(vz)) {
       print_error("-viewpoint needs three finite numbers (floats: within 3.4e38) separated by "
                   "commas (x,y,z).\n");
       return false;

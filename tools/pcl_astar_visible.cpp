@@ -196,8 +196,8 @@ parseOptions(int argc, char** argv, Options& o)
     print_error("Missing or malformed -vp x,y,z (three numbers separated by commas).\n");
     return false;
   }
-  auto inFloat = [](double v) { return std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max(); };
-  if (!inFloat(o.vx) || !inFloat(o.vy) || !inFloat(o.vz)) {
+  using pcl_astar::tools::finiteAsFloat;
+  if (!finiteAsFloat(o.vx) || !finiteAsFloat(o.vy) || !finiteAsFloat(o.vz)) {
     print_error("The viewpoint -vp %g,%g,%g is not finite (as floats: within 3.4e38).\n", o.vx, o.vy, o.vz);
     return false;
   }

@@ -15,8 +15,10 @@
 #include <pcl/console/print.h>
 
 #include <cctype>
+#include <cmath>
 #include <charconv>
 #include <cstdio>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -26,6 +28,14 @@ namespace tools {
 
 /** The start of every tool's main: with no argument, -h or --help, print the help and return
  * the exit code (1 without arguments, 0 when asked for); else -1, and the tool goes on. */
+/** Whether \a v is finite and stays finite as a float (1e39 would become inf): the tools'
+ * viewpoints are floats. */
+inline bool
+finiteAsFloat(double v)
+{
+  return std::isfinite(v) && std::abs(v) <= std::numeric_limits<float>::max();
+}
+
 /** \a v as printf's %g does it (6 significant digits, an exponent for large and small ones),
  * for messages: std::to_string's %f shows a voxel of 1e-7 as 0.000000. */
 inline std::string
