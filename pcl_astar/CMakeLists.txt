@@ -43,7 +43,14 @@ pcl_astar_library(pcl_astar_core PCL_ASTAR_CORE
   src/point_data.cpp
   src/visibility.cpp
   src/kernel.cpp
-  src/decomposition.cpp
+  src/decomposition/options.cpp
+  src/decomposition/loop.cpp
+  src/decomposition/starts.cpp
+  src/decomposition/expansion.cpp
+  src/decomposition/refinement.cpp
+  src/decomposition/coherence.cpp
+  src/decomposition/lower_bound.cpp
+  src/decomposition/labelling.cpp
   src/winding_number.cpp
   src/neighbours.cpp
   src/grid_neighbours.cpp

@@ -733,15 +733,19 @@ TEST_F(BadInput, PcdWithAHeaderLineAfterDataIsRefused)
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("a header line 'COLUMNS.975' follows the DATA line"), std::string::npos)
       << r.output;
-  const std::string shared = std::string(PCL_ASTAR_SHARED_DATA_DIR) + "/../bad/columns_line_segfault.pcd";
-  if (fs::exists(shared)) {
-    r = decomp(shared);
-    EXPECT_EQ(r.code, 1) << r.output;
-    EXPECT_NE(r.output.find("follows the DATA line"), std::string::npos) << r.output;
-  }
-  else
-    std::cout << "[ SKIPPED  ] " << shared << " absent\n";
   expectOnlyFiles({"cols.pcd"});
+}
+
+TEST_F(BadInput, PcdFoundByFuzzingIsRefused)
+{
+  // The fuzzer's own file, where the shared data holds it.
+  const std::string shared = std::string(PCL_ASTAR_SHARED_DATA_DIR) + "/../bad/columns_line_segfault.pcd";
+  if (!fs::exists(shared))
+    GTEST_SKIP() << shared << " absent";
+  const auto r = decomp(shared);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("follows the DATA line"), std::string::npos) << r.output;
+  expectOnlyFiles({});
 }
 
 TEST_F(BadInput, AViewpointThatIsNotSevenFiniteNumbersIsRefused)
@@ -830,20 +834,17 @@ TEST(BadLibraryInput, LowerBoundNeverExceedsTheGuards)
 namespace {
 const std::string kScans = std::string(PCL_ASTAR_SHARED_DATA_DIR) + "/../scans/";
 
-bool
-haveScan(const std::string& name)
-{
-  if (fs::exists(kScans + name))
-    return true;
-  std::cout << "[ SKIPPED  ] " << kScans + name << " absent (the shared scans)\n";
-  return false;
-}
 } // namespace
+
+/** Skips the test (GoogleTest counts it as skipped, not passed) when shared scan \a name is
+ * absent. */
+#define REQUIRE_SCAN(name)                                                                     \
+  if (!fs::exists(kScans + (name)))                                                            \
+  GTEST_SKIP() << kScans + (name) << " absent (the shared scans)"
 
 TEST_F(BadInput, MilkCartonScanIsOneViewAndNeedsFewGuards)
 {
-  if (!haveScan("milk.pcd"))
-    return;
+  REQUIRE_SCAN("milk.pcd");
   const auto r = decomp(kScans + "milk.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("a single view from (0, 0, 0)"), std::string::npos) << r.output;
@@ -859,8 +860,7 @@ TEST_F(BadInput, MilkCartonScanIsOneViewAndNeedsFewGuards)
 
 TEST_F(BadInput, InwardBunnyScanIsFlipped)
 {
-  if (!haveScan("bun0.pcd"))
-    return;
+  REQUIRE_SCAN("bun0.pcd");
   const auto r = decomp(kScans + "bun0.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("look inward"), std::string::npos) << r.output;
@@ -876,8 +876,7 @@ TEST_F(BadInput, InwardBunnyScanIsFlipped)
 
 TEST_F(BadInput, OrganizedTableSceneSaysWhatItIsAndKeepsItsLayout)
 {
-  if (!haveScan("table_scene_mug_stereo_textured.pcd"))
-    return;
+  REQUIRE_SCAN("table_scene_mug_stereo_textured.pcd");
   const auto r = decomp(kScans + "table_scene_mug_stereo_textured.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("an organized cloud: one view from its sensor"), std::string::npos)

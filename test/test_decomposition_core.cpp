@@ -185,8 +185,13 @@ TEST(Kernel, DegenerateInputsDoNotCrash)
   const float pr[6] = {0, 0, 0, 0, 0, 0};
   const float nr[6] = {0, 0, 1, 0, 0, -1};
   const Kernel<3> flat = computeKernel<3>(pr, nr, {0, 1}, x, lo, hi);
-  EXPECT_TRUE(flat.ok || !flat.error.empty());
-  EXPECT_GE(flat.dropped, 1u);
+  // Both planes are dropped: nothing is left to cut the clipping box, which is the kernel.
+  ASSERT_TRUE(flat.ok) << flat.error;
+  EXPECT_EQ(flat.dropped, 2u);
+  ASSERT_EQ(flat.vertices.size(), 8u);
+  for (const auto& v : flat.vertices)
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(std::abs(v[j]), 1.0, 1e-9) << "a kernel vertex off the box's corners";
 }
 
 TEST(StarDecomposer, ConvexShapesNeedOneGuard)

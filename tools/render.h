@@ -73,18 +73,6 @@ public:
   {
     return &rgb_[static_cast<std::size_t>(y) * w_ * 3];
   }
-  /** Number of distinct colours (for tests: a picture that is not blank). */
-  std::size_t
-  distinctColours() const
-  {
-    std::vector<std::uint32_t> c;
-    c.reserve(rgb_.size() / 3);
-    for (std::size_t i = 0; i < rgb_.size(); i += 3)
-      c.push_back(std::uint32_t{rgb_[i]} << 16 | std::uint32_t{rgb_[i + 1]} << 8 | rgb_[i + 2]);
-    std::sort(c.begin(), c.end());
-    return static_cast<std::size_t>(std::unique(c.begin(), c.end()) - c.begin());
-  }
-
   /** Write as an 8-bit RGB PNG. Returns false (with a message) on failure. */
   bool
   writePng(const std::string& path, std::string& error) const

@@ -1179,18 +1179,6 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
   return visible;
 }
 
-template <int D>
-std::vector<std::uint32_t>
-DiscVisibilityQuery<D>::visibleIndices() const
-{
-  std::vector<std::uint32_t> out;
-  out.reserve(num_visible_);
-  for (std::size_t k = 0; k < visible_.size(); ++k)
-    if (visible_[k])
-      out.push_back(static_cast<std::uint32_t>(k));
-  return out;
-}
-
 template class DiscModel<2>;
 template class DiscModel<3>;
 template class DiscVisibilityQuery<2>;

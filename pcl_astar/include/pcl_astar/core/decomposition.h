@@ -352,19 +352,6 @@ public:
          std::uint64_t& rng_state,
          std::size_t required = kNone);
 
-  /** Bounding box of the points, and the kernel clipping box (10% larger on every side). */
-  const std::array<double, D>&
-  clipLo() const
-  {
-    return clip_lo_;
-  }
-  /** Upper corner of the kernel clipping box. */
-  const std::array<double, D>&
-  clipHi() const
-  {
-    return clip_hi_;
-  }
-
   /** Visibility queries run so far. */
   std::size_t
   queries() const

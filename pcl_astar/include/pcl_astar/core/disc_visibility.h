@@ -5,6 +5,7 @@
 
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/core/point_data.h>
+#include <pcl_astar/core/visibility.h>
 #include <pcl_astar/pcl_astar_core_export.h>
 
 #include <cmath>
@@ -260,7 +261,10 @@ public:
   }
   /** Input indices of the visible points, ascending. */
   std::vector<std::uint32_t>
-  visibleIndices() const;
+  visibleIndices() const
+  {
+    return maskIndices(visible_, num_visible_);
+  }
   /** Number of points visible in the last query. */
   std::size_t
   numVisible() const

@@ -145,18 +145,6 @@ public:
   {
     return nodes_;
   }
-  /** Largest number of points in a leaf. */
-  std::size_t
-  leafSize() const
-  {
-    return leaf_size_;
-  }
-  /** Depth of the deepest leaf (root = 0), 0 without a tree. */
-  std::size_t
-  treeDepth() const
-  {
-    return depth_;
-  }
 
 private:
   /** Throws when a coordinate is not finite or scaleProblem() finds one. */
@@ -181,7 +169,6 @@ private:
 
   std::size_t n_ = 0;
   std::size_t leaf_size_ = 16;
-  std::size_t depth_ = 0;
   std::vector<float> positions_;
   std::vector<float> normals_;
   std::vector<std::uint32_t> perm_;

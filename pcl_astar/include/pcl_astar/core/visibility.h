@@ -17,16 +17,17 @@
 namespace pcl_astar {
 namespace core {
 
-/** \brief True when p is a back point of guard x (Lien 2007, Definition 3.4): n_p . (p - x) < 0,
- * i.e. p's outward normal faces x, so x lies outside p's tangent plane. */
-template <int D>
-inline bool
-isBackPoint(const float* p, const float* n, const double* x)
+/** \brief The indices k with mask[k] set, ascending; \a count of them are expected (a reserve
+ * hint). The visible sets of both visibility queries, from their per-point masks. */
+inline std::vector<std::uint32_t>
+maskIndices(const std::vector<std::uint8_t>& mask, std::size_t count)
 {
-  double s = 0.0;
-  for (int j = 0; j < D; ++j)
-    s += static_cast<double>(n[j]) * (static_cast<double>(p[j]) - x[j]);
-  return s < 0.0;
+  std::vector<std::uint32_t> out;
+  out.reserve(count);
+  for (std::size_t k = 0; k < mask.size(); ++k)
+    if (mask[k])
+      out.push_back(static_cast<std::uint32_t>(k));
+  return out;
 }
 
 /** How a query finds the closest back point of every bucket. */
@@ -118,7 +119,10 @@ public:
   }
   /** Input indices of the visible points, ascending. */
   std::vector<std::uint32_t>
-  visibleIndices() const;
+  visibleIndices() const
+  {
+    return maskIndices(visible_, num_visible_);
+  }
   /** Number of points visible in the last query. */
   std::size_t
   numVisible() const

@@ -114,15 +114,13 @@ PointData<D>::buildTree()
   root.end = static_cast<std::uint32_t>(n_);
   tightBox(root, order);
   nodes_.push_back(root);
-  std::vector<std::pair<std::uint32_t, std::size_t>> work{{0u, 0u}}; // node, depth
-  depth_ = 0;
+  std::vector<std::uint32_t> work{0u};
   while (!work.empty()) {
-    const auto [id, depth] = work.back();
+    const std::uint32_t id = work.back();
     work.pop_back();
-    depth_ = std::max(depth_, depth);
     const std::uint32_t children = splitNode(id, order, scratch);
     for (std::uint32_t c = 0; c < children; ++c)
-      work.emplace_back(nodes_[id].first_child + c, depth + 1);
+      work.push_back(nodes_[id].first_child + c);
   }
   reorder(order);
 }

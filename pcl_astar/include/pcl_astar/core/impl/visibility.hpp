@@ -432,18 +432,6 @@ EpsilonVisibilityQuery<D>::classifyOpened()
 }
 
 template <int D>
-std::vector<std::uint32_t>
-EpsilonVisibilityQuery<D>::visibleIndices() const
-{
-  std::vector<std::uint32_t> out;
-  out.reserve(num_visible_);
-  for (std::size_t k = 0; k < visible_.size(); ++k)
-    if (visible_[k])
-      out.push_back(static_cast<std::uint32_t>(k));
-  return out;
-}
-
-template <int D>
 double
 EpsilonVisibilityQuery<D>::closestBackDistance(std::int64_t b) const
 {
