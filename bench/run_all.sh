@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Reproduces the published figures: writes docs/benchmarks.md and pictures under docs/img/.
+# Reproduces the published figures as one raw report, build/benchmarks_report.md, and the
+# pictures under docs/img/; docs/benchmarks.md is the curated record they are copied into.
 #   bash bench/run_all.sh           full run (about 15 minutes on 2 cores)
 #   bash bench/run_all.sh --smoke   seconds-long version (CI): cubes only, 1 seed, to build/
 # Needs a build in ./build (bash .ci/setup) and the shared models in ../shared/data/models.
@@ -27,7 +28,7 @@ if [ "$smoke" = 1 ]; then
   out=build/benchmarks_smoke.md; img=build/img; seeds=1; models=cubes.obj; views=2; randoms=2
   scaling_sizes="10000 30000"; normal_points=20000
 else
-  out=docs/benchmarks.md; img=docs/img; seeds=10
+  out=build/benchmarks_report.md; img=docs/img; seeds=10
   models=cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj; views=10; randoms=10
   scaling_sizes="10000 30000 100000 300000 1000000"; normal_points=50000
 fi
