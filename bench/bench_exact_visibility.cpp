@@ -235,8 +235,11 @@ main(int argc, char** argv)
                         : refine == "prune" ? pcl_astar::core::Refinement::Prune
                         : refine == "exact" ? pcl_astar::core::Refinement::Exact
                                             : pcl_astar::core::Refinement::Cover);
-    if (decomp_near_front >= 0.0)
-      astar.setDiscNearFront(decomp_near_front);
+    if (decomp_near_front >= 0.0) {
+      auto options = astar.getOptions();
+      options.disc_near_front = decomp_near_front;
+      astar.setOptions(options);
+    }
     astar.setSeedOrder(seed_order == "random" ? pcl_astar::core::SeedOrder::Random
                                               : pcl_astar::core::SeedOrder::Farthest);
     astar.setStart(start == "surface" ? pcl_astar::core::Start::Surface

@@ -78,7 +78,9 @@ main(int argc, char** argv)
       astar.setSeed(static_cast<std::uint64_t>(s));
       astar.setNumberOfThreads(threads);
       astar.setCoverage(coverage);
-      astar.setUseBoxTree(tree);
+      auto options = astar.getOptions();
+      options.method = tree ? pcl_astar::core::QueryMethod::BoxTree : pcl_astar::core::QueryMethod::FlatScan;
+      astar.setOptions(options);
       std::vector<pcl::PointIndices> comps;
       const auto t0 = std::chrono::steady_clock::now();
       astar.extract(comps);

@@ -76,7 +76,9 @@ meanGuards(const pcl::PointCloud<pcl::PointNormal>::Ptr& cloud, int seeds)
     pcl::StarDecomposition<pcl::PointNormal> astar;
     astar.setInputCloud(cloud);
     astar.setSeed(static_cast<std::uint64_t>(s));
-    astar.setLowerBoundSamples(0);
+    auto options = astar.getOptions();
+    options.lower_bound_samples = 0;
+    astar.setOptions(options);
     std::vector<pcl::PointIndices> comps;
     astar.extract(comps);
     sum += static_cast<double>(comps.size());

@@ -10,8 +10,8 @@
  *   bench_refinement [--seeds N] [--variants surface:none,medial:none,medial:prune,medial:cover,medial:exact]
  *                    [--expand none|limited|full] [--pool N] [--models a.obj,b.ply,...]
  *                    [--data DIR] [--threads N] [--seed-order farthest|random]
- * A variant may end in @k: disc near front reach k median radii (medial:exact@0: back discs
- * only, as before 2026-12-17).
+ * A variant may end in @k: disc near front reach k median radii (medial:exact@0: the back discs
+ * only, the decomposition's default).
  */
 #include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/io/mesh_io.h>
@@ -35,7 +35,7 @@ struct Variant {
   std::string name;
   pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
   pcl_astar::core::Refinement refinement = pcl_astar::core::Refinement::Cover;
-  double near_front = -1.0; ///< "@k": StarDecomposition::setDiscNearFront(k); -1: the default
+  double near_front = -1.0; ///< "@k": DecompositionOptions::disc_near_front = k; -1: the default
 };
 
 bool
@@ -179,9 +179,11 @@ main(int argc, char** argv)
         astar.setExpansion(mode);
         astar.setStart(v.start);
         astar.setRefinement(v.refinement);
+        auto options = astar.getOptions();
         if (v.near_front >= 0.0)
-          astar.setDiscNearFront(v.near_front);
-        astar.setPoolSize(pool);
+          options.disc_near_front = v.near_front;
+        options.pool_size = pool;
+        astar.setOptions(options);
         astar.setSeed(static_cast<std::uint64_t>(s));
         astar.setSeedOrder(seed_order == "random" ? pcl_astar::core::SeedOrder::Random
                                                   : pcl_astar::core::SeedOrder::Farthest);

@@ -88,7 +88,9 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   astar.setInputCloud(cloud);
   astar.setEpsilon(5.0 * M_PI / 180.0);
   astar.setNumberOfThreads(1);
-  astar.setLowerBoundSamples(20);
+  auto options = astar.getOptions();
+  options.lower_bound_samples = 20;
+  astar.setOptions(options);
   std::vector<pcl::PointIndices> comps;
   astar.extract(comps);
   const auto& labels = astar.getLabels();

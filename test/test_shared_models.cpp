@@ -47,7 +47,9 @@ decompose(const Cloud::Ptr& cloud, std::size_t coherence_sweeps)
   pcl::StarDecomposition<pcl::PointNormal> astar;
   astar.setInputCloud(cloud);
   astar.setCoherenceSweeps(coherence_sweeps);
-  astar.setLowerBoundSamples(0);
+  auto options = astar.getOptions();
+  options.lower_bound_samples = 0;
+  astar.setOptions(options);
   Decomposition run;
   astar.extract(run.components);
   run.visible = astar.getGuardVisibleSets();

@@ -236,7 +236,9 @@ TEST(StarDecomposition, AutomaticEpsilonAndSearchMethod)
   EXPECT_FALSE(ca.empty());
   EXPECT_EQ(disc.getStatistics().seconds_epsilon, 0.0);
   EXPECT_EQ(disc.getEpsilonEstimate().epsilon, pcl_astar::EpsilonEstimate{}.epsilon);
-  disc.setEpsilonCandidates(true);
+  auto hybrid = disc.getOptions();
+  hybrid.epsilon_candidates = true;
+  disc.setOptions(hybrid);
   EXPECT_TRUE(disc.usesEpsilon());
   disc.extract(ca);
   EXPECT_DOUBLE_EQ(disc.getEpsilon(), a.getEpsilon());
@@ -340,20 +342,66 @@ TEST(StarDecomposition, NonsenseParametersThrow)
   EXPECT_THROW(a.setExpansionConstant(0.0), pcl::PCLException);
   EXPECT_THROW(a.setExpansionConstant(-1.0), pcl::PCLException);
   EXPECT_THROW(a.setNumberOfThreads(-2), pcl::PCLException);
-  EXPECT_THROW(a.setLeafSize(0), pcl::PCLException);
+  EXPECT_THROW(a.setNumberOfThreads(1025), pcl::PCLException);
   EXPECT_THROW(a.setDimension(4), pcl::PCLException);
-  EXPECT_THROW(a.setCandidatePull(1.0), pcl::PCLException);
-  EXPECT_THROW(a.setDiscNearFront(-1.0), pcl::PCLException);
-  EXPECT_THROW(a.setDiscNearFront(std::nan("")), pcl::PCLException);
   EXPECT_THROW(a.setPieceGuards(-0.5), pcl::PCLException);
   EXPECT_THROW(a.setPieceGuards(2.0), pcl::PCLException);
   EXPECT_THROW(a.setPieceGuards(std::nan("")), pcl::PCLException);
+  EXPECT_THROW(a.setCoherenceSweeps(1001), pcl::PCLException);
   EXPECT_THROW(a.setAutomaticEpsilon(pcl_astar::EpsilonRule::Robust, 0.0), pcl::PCLException);
-  EXPECT_THROW(a.setRefineSeconds(-1.0), pcl::PCLException);
-  EXPECT_THROW(a.setRefineSeconds(std::nan("")), pcl::PCLException);
-  EXPECT_THROW(a.setPoolSize((std::size_t(1) << 24) + 1), pcl::PCLException);
-  EXPECT_EQ(a.getPoolSize(), 0u) << "a rejected value leaves the old one";
   EXPECT_DOUBLE_EQ(a.getCoverage(), 1.0) << "a rejected value leaves the old one";
+  // The options without a setter of their own, through setOptions: the same checks.
+  const auto refused = [&](auto set) {
+    auto o = a.getOptions();
+    set(o);
+    EXPECT_THROW(a.setOptions(o), pcl::PCLException);
+  };
+  refused([](auto& o) { o.leaf_size = 0; });
+  refused([](auto& o) { o.candidate_pull = 1.0; });
+  refused([](auto& o) { o.disc_near_front = -1.0; });
+  refused([](auto& o) { o.disc_near_front = std::nan(""); });
+  refused([](auto& o) { o.refine_seconds = -1.0; });
+  refused([](auto& o) { o.refine_seconds = std::nan(""); });
+  refused([](auto& o) { o.pool_size = (std::size_t(1) << 24) + 1; });
+  refused([](auto& o) { o.exact_nodes = 0; });
+  EXPECT_EQ(a.getOptions().pool_size, 0u) << "a rejected value leaves the old one";
+  // The message names the option and its range.
+  auto o = a.getOptions();
+  o.coverage = 2.0;
+  try {
+    a.setOptions(o);
+    ADD_FAILURE() << "coverage 2 was taken";
+  }
+  catch (const pcl::PCLException& e) {
+    EXPECT_NE(std::string(e.what()).find("coverage must be in (0, 1], got 2"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(DecompositionOptions, EnumNamesRoundTrip)
+{
+  using namespace pcl_astar::core;
+  const auto roundTrip = [](auto e) {
+    decltype(e) back{};
+    return fromString(toString(e), back) && back == e;
+  };
+  for (auto e : {Expansion::None, Expansion::Limited, Expansion::Full})
+    EXPECT_TRUE(roundTrip(e)) << toString(e);
+  for (auto e : {Refinement::None, Refinement::Prune, Refinement::Cover, Refinement::Exact})
+    EXPECT_TRUE(roundTrip(e)) << toString(e);
+  for (auto e : {Start::Surface, Start::Deep, Start::Medial})
+    EXPECT_TRUE(roundTrip(e)) << toString(e);
+  for (auto e : {SeedOrder::Farthest, SeedOrder::Random})
+    EXPECT_TRUE(roundTrip(e)) << toString(e);
+  for (auto e : {VisibilityModel::Disc, VisibilityModel::Epsilon})
+    EXPECT_TRUE(roundTrip(e)) << toString(e);
+  for (auto e : {EpsilonRule::Robust, EpsilonRule::Paper})
+    EXPECT_TRUE(roundTrip(e)) << toString(e);
+  Expansion e = Expansion::Full;
+  EXPECT_FALSE(fromString("most", e));
+  EXPECT_EQ(e, Expansion::Full) << "an unknown name leaves the value";
+  EXPECT_EQ(choices<Refinement>(), "none, prune, cover or exact");
+  EXPECT_EQ(choices<SeedOrder>(), "farthest or random");
 }
 
 TEST(StarDecomposition, SameSeedSameLabelsForOneAndTwoThreads)

@@ -577,7 +577,7 @@ TEST_F(ToolTest, DecompRejectsBadInput)
       {"'" + path("cloud.stl") + "'", "Unknown input extension"},
       {in + " -coverage 0", "-coverage must be in (0, 1]"},
       {in + " -coverage 1.5", "-coverage must be in (0, 1]"},
-      {in + " -coverage abc", "-coverage must be in (0, 1]"},
+      {in + " -coverage abc", "-coverage must be a number, got 'abc'"},
       {in + " -c 0", "-c must be a positive number"},
       {in + " -c -5", "-c must be a positive number"},
       {in + " -epsilon 0", "outside (0, 90]"},

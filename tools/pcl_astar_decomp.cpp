@@ -42,6 +42,7 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <unistd.h>
 #include <vector>
 
@@ -147,9 +148,10 @@ printNormalOptions()
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
 }
 
-/** Clouds with more finite points are decomposed through a subsample of this many: on a
- * 1M-point armadillo without normals, 5.8 s end to end and 30 guards, against 19.5 s and 43
- * guards on every point (docs/benchmarks.md). */
+/** Clouds with more finite points are decomposed through a subsample of this many, and every
+ * point is labelled from it: a 1M-point armadillo without normals takes 7.0 to 7.6 s end to end
+ * and 254 MB, with 29 guards and 7 more for points no subsample guard sees (docs/benchmarks.md,
+ * "Large clouds"). */
 constexpr long long kDefaultMaxPoints = 250000;
 
 /** Subsampling large clouds, and the dimension. */
@@ -289,29 +291,19 @@ stringArg(int argc, char** argv, const char* flag, const std::string& def)
 /** Everything the command line says, checked. */
 struct Options {
   std::string input, output, guards, json, png;
-  bool auto_eps = true;
-  double eps_deg = NAN;
-  std::string rule = "robust", expand = "limited", normals = "auto", dim = "auto";
-  std::string visibility = "disc";
-  pcl_astar::core::VisibilityModel model = pcl_astar::core::VisibilityModel::Disc;
-  long long coherence = 8;
-  double piece_guards = 0.01;
-  std::string seed_order = "farthest";
-  bool inside = true;
-  bool keep_undecided = false;
-  bool coarse = true;
-  std::string start = "medial", refine = pcl_astar::core::toString(pcl_astar::core::defaultRefinement());
-  long long pool = 0, exact_nodes = 2000;
-  double refine_seconds = 0.0;
-  pcl_astar::core::Expansion expansion = pcl_astar::core::Expansion::Limited;
-  double c = 1000.0, coverage = 1.0, pull = 0.2, voxel = 0.0;
-  long long seed = 1, threads = 0, lb = 64, leaf = 16, normal_k = 16;
+  /** The decomposition's options, parsed straight from their flags and checked by the library
+   * (DecompositionOptions::validate()). */
+  pcl_astar::core::DecompositionOptions dec;
+  double eps_deg = NAN; ///< -epsilon as given, in degrees (dec.epsilon holds it in radians)
+  std::string normals = "auto", dim = "auto";
+  double voxel = 0.0;
+  long long normal_k = 16;
   long long max_points = kDefaultMaxPoints;
   bool max_points_given = false;
   std::string subsample = "spread";
   bool given_viewpoint = false;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
-  bool tree = false, quiet = false;
+  bool quiet = false;
 };
 
 /** The input and output files; the output defaults to <input stem>_astar.pcd. */
@@ -348,37 +340,99 @@ parseFiles(int argc, char** argv, Options& o)
     return false;
   }
   o.quiet = find_switch(argc, argv, "-quiet");
-  o.tree = find_switch(argc, argv, "-tree");
   return true;
 }
 
-/** -epsilon and -epsilon-rule. */
+/** Flag \a flag's value, when given, read as a number into \a value (a whole one for an integer
+ * T, not negative for an unsigned one); false, with a message, when it is not such a number. Its
+ * range is the library's to check. */
+template <typename T>
+bool
+numberArg(int argc, char** argv, const char* flag, T& value)
+{
+  const int i = find_argument(argc, argv, flag);
+  if (i < 0)
+    return true;
+  const char* text = i + 1 < argc ? argv[i + 1] : "";
+  char* end = nullptr;
+  bool ok = false;
+  errno = 0;
+  if constexpr (std::is_floating_point_v<T>) {
+    const double v = std::strtod(text, &end);
+    ok = end != text && *end == '\0';
+    if (ok)
+      value = static_cast<T>(v);
+  }
+  else {
+    const long long v = std::strtoll(text, &end, 10);
+    ok = errno == 0 && end != text && *end == '\0' && (std::is_signed_v<T> || v >= 0) &&
+         v >= static_cast<long long>(std::numeric_limits<T>::min()) &&
+         static_cast<unsigned long long>(v) <= static_cast<unsigned long long>(std::numeric_limits<T>::max());
+    if (ok)
+      value = static_cast<T>(v);
+  }
+  if (!ok)
+    print_error("%s must be %s, got '%s'.\n", flag,
+                std::is_floating_point_v<T> ? "a number"
+                : std::is_signed_v<T>       ? "a whole number"
+                                            : "a whole number >= 0",
+                text);
+  return ok;
+}
+
+/** Flag \a flag's value, when given, as one of enum E's names into \a value; false, with a
+ * message listing them, otherwise. */
+template <typename E>
+bool
+choiceArg(int argc, char** argv, const char* flag, E& value)
+{
+  const int i = find_argument(argc, argv, flag);
+  if (i < 0)
+    return true;
+  const std::string text = i + 1 < argc ? argv[i + 1] : "";
+  if (pcl_astar::core::fromString(text, value))
+    return true;
+  print_error("%s must be %s, got '%s'.\n", flag, pcl_astar::core::choices<E>().c_str(), text.c_str());
+  return false;
+}
+
+/** Flag \a flag's value, when given, as one of two words (\a yes sets \a value, \a no clears
+ * it); false, with a message, otherwise. */
+bool
+switchArg(int argc, char** argv, const char* flag, const char* yes, const char* no, bool& value)
+{
+  const std::string text = stringArg(argc, argv, flag, value ? yes : no);
+  if (text != yes && text != no) {
+    print_error("%s must be %s or %s, got '%s'.\n", flag, yes, no, text.c_str());
+    return false;
+  }
+  value = text == yes;
+  return true;
+}
+
+/** -epsilon (degrees, or auto) and -epsilon-rule. */
 bool
 parseEpsilon(int argc, char** argv, Options& o)
 {
   const std::string eps_s = stringArg(argc, argv, "-epsilon", "auto");
-  o.auto_eps = eps_s == "auto";
-  if (!o.auto_eps && !parseDouble(argc, argv, "-epsilon", o.eps_deg)) {
-    print_error("-epsilon needs a number of degrees (or 'auto').\n");
+  o.dec.auto_epsilon = eps_s == "auto";
+  if (o.dec.auto_epsilon)
+    return choiceArg(argc, argv, "-epsilon-rule", o.dec.epsilon_rule);
+  if (!numberArg(argc, argv, "-epsilon", o.eps_deg))
     return false;
-  }
-  if (!o.auto_eps && (!std::isfinite(o.eps_deg) || !(o.eps_deg > 0.0) || !(o.eps_deg <= 90.0))) {
+  if (!std::isfinite(o.eps_deg) || !(o.eps_deg > 0.0) || !(o.eps_deg <= 90.0)) {
     print_error("-epsilon %g is outside (0, 90] degrees.\n", o.eps_deg);
     return false;
   }
-  if (!o.auto_eps && o.eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<2>::minimumEpsilon()) {
+  o.dec.epsilon = o.eps_deg * M_PI / 180.0;
+  if (o.dec.epsilon < pcl_astar::core::BucketGrid<2>::minimumEpsilon()) {
     print_error("-epsilon %g degrees is too small: its bucket grid would not fit in memory "
                 "(at least %g degrees in 2D, %g in 3D).\n",
                 o.eps_deg, pcl_astar::core::BucketGrid<2>::minimumEpsilon() * 180.0 / M_PI,
                 pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
     return false;
   }
-  o.rule = stringArg(argc, argv, "-epsilon-rule", "robust");
-  if (o.rule != "robust" && o.rule != "paper") {
-    print_error("-epsilon-rule must be robust or paper, got '%s'.\n", o.rule.c_str());
-    return false;
-  }
-  if (!o.auto_eps && find_argument(argc, argv, "-epsilon-rule") >= 0) {
+  if (find_argument(argc, argv, "-epsilon-rule") >= 0) {
     print_error("-epsilon-rule chooses how epsilon is estimated; with a fixed -epsilon %s it "
                 "would be ignored: give one of them.\n",
                 eps_s.c_str());
@@ -387,131 +441,79 @@ parseEpsilon(int argc, char** argv, Options& o)
   return true;
 }
 
-/** -start, -refine, -pool, -refine-seconds. */
+/** -start, -refine, -pool, -refine-seconds, -exact-nodes, and the flags that belong to one
+ * refinement given with another. */
 bool
 parseRefinement(int argc, char** argv, Options& o)
 {
-  o.start = stringArg(argc, argv, "-start", "medial");
-  if (o.start != "surface" && o.start != "deep" && o.start != "medial") {
-    print_error("-start must be surface, deep or medial, got '%s'.\n", o.start.c_str());
+  auto& d = o.dec;
+  if (!choiceArg(argc, argv, "-start", d.start) || !choiceArg(argc, argv, "-refine", d.refinement) ||
+      !numberArg(argc, argv, "-exact-nodes", d.exact_nodes) ||
+      !numberArg(argc, argv, "-pool", d.pool_size) ||
+      !numberArg(argc, argv, "-refine-seconds", d.refine_seconds))
     return false;
-  }
-  o.refine = stringArg(argc, argv, "-refine", o.refine);
-  if (o.refine != "none" && o.refine != "prune" && o.refine != "cover" && o.refine != "exact") {
-    print_error("-refine must be none, prune, cover or exact, got '%s'.\n", o.refine.c_str());
-    return false;
-  }
-  if (o.refine == "exact" && !pcl_astar::core::exactCoverAvailable()) {
-    print_error("-refine exact needs COIN-OR CBC, and this build of pcl_astar has none "
-                "(rebuild with coinor-libcbc-dev installed, or use -refine cover).\n");
-    return false;
-  }
-  if (!parseInteger(argc, argv, "-exact-nodes", o.exact_nodes) || o.exact_nodes < 1 ||
-      o.exact_nodes > 1000000000) {
-    print_error("-exact-nodes must be a whole number in [1, 1000000000].\n");
-    return false;
-  }
-  if (o.refine != "exact" && find_argument(argc, argv, "-exact-nodes") >= 0) {
+  using pcl_astar::core::Refinement;
+  const char* refine = pcl_astar::core::toString(d.refinement);
+  if (d.refinement != Refinement::Exact && find_argument(argc, argv, "-exact-nodes") >= 0) {
     print_error("-exact-nodes belongs to -refine exact; with -refine %s it would be ignored.\n",
-                o.refine.c_str());
+                refine);
     return false;
   }
-  if (!parseInteger(argc, argv, "-pool", o.pool) || o.pool < 0 || o.pool > 1000000) {
-    print_error("-pool must be a whole number in [0, 1000000].\n");
-    return false;
-  }
-  if (!parseDouble(argc, argv, "-refine-seconds", o.refine_seconds) ||
-      !std::isfinite(o.refine_seconds) || o.refine_seconds < 0.0) {
-    print_error("-refine-seconds must be a number of seconds >= 0 (0: no limit).\n");
-    return false;
-  }
-  if (o.refine != "cover" && o.refine != "exact" &&
+  if (d.refinement != Refinement::Cover && d.refinement != Refinement::Exact &&
       (find_argument(argc, argv, "-pool") >= 0 || find_argument(argc, argv, "-refine-seconds") >= 0)) {
     print_error("-pool and -refine-seconds belong to -refine cover and exact; with -refine %s "
                 "they would be ignored.\n",
-                o.refine.c_str());
+                refine);
     return false;
   }
   return true;
 }
 
-/** -expand, -c, -coverage, -seed, -threads, -lb-samples, -leaf, -pull, -visibility,
- * -coherence, -inside. */
+/** -visibility, -inside, -undecided, -coarse, -coherence, -piece-guards, -seed-order, -expand,
+ * -c, -coverage, -seed, -threads, -lb-samples, -leaf, -pull, -tree. */
 bool
 parseDecomposition(int argc, char** argv, Options& o)
 {
-  o.visibility = stringArg(argc, argv, "-visibility", "disc");
-  if (o.visibility == "disc" || o.visibility == "epsilon")
-    o.model = o.visibility == "disc" ? pcl_astar::core::VisibilityModel::Disc
-                                     : pcl_astar::core::VisibilityModel::Epsilon;
-  else {
-    print_error("-visibility must be disc or epsilon, got '%s'.\n", o.visibility.c_str());
+  auto& d = o.dec;
+  if (find_switch(argc, argv, "-tree"))
+    d.method = pcl_astar::core::QueryMethod::BoxTree;
+  return choiceArg(argc, argv, "-visibility", d.visibility) &&
+         switchArg(argc, argv, "-inside", "on", "off", d.inside_test) &&
+         switchArg(argc, argv, "-undecided", "keep", "drop", d.keep_undecided_guards) &&
+         switchArg(argc, argv, "-coarse", "on", "off", d.coarse_candidates) &&
+         numberArg(argc, argv, "-coherence", d.coherence_sweeps) &&
+         numberArg(argc, argv, "-piece-guards", d.piece_guards) &&
+         choiceArg(argc, argv, "-seed-order", d.seed_order) &&
+         choiceArg(argc, argv, "-expand", d.expansion) && numberArg(argc, argv, "-c", d.c) &&
+         numberArg(argc, argv, "-coverage", d.coverage) && numberArg(argc, argv, "-seed", d.seed) &&
+         numberArg(argc, argv, "-threads", d.threads) &&
+         numberArg(argc, argv, "-lb-samples", d.lower_bound_samples) &&
+         numberArg(argc, argv, "-leaf", d.leaf_size) &&
+         numberArg(argc, argv, "-pull", d.candidate_pull);
+}
+
+/** The library's check of the decomposition's options, its message naming the flag. */
+bool
+checkDecomposition(const Options& o)
+{
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"candidate_pull", "-pull"},   {"piece_guards", "-piece-guards"},
+      {"coherence_sweeps", "-coherence"}, {"refine_seconds", "-refine-seconds"},
+      {"exact_nodes", "-exact-nodes"},    {"refinement", "-refine"},
+      {"pool_size", "-pool"},             {"leaf_size", "-leaf"},
+      {"lower_bound_samples", "-lb-samples"}};
+  try {
+    o.dec.validate();
+    return true;
+  }
+  catch (const pcl_astar::core::OptionError& e) {
+    std::string flag = "-" + e.option;
+    for (const auto& [field, name] : kFlags)
+      if (e.option == field)
+        flag = name;
+    print_error("%s%s.\n", flag.c_str(), e.what() + e.option.size());
     return false;
   }
-  const std::string inside = stringArg(argc, argv, "-inside", "on");
-  if (inside != "on" && inside != "off") {
-    print_error("-inside must be on or off, got '%s'.\n", inside.c_str());
-    return false;
-  }
-  o.inside = inside == "on";
-  const std::string undecided = stringArg(argc, argv, "-undecided", "drop");
-  if (undecided != "drop" && undecided != "keep") {
-    print_error("-undecided must be drop or keep, got '%s'.\n", undecided.c_str());
-    return false;
-  }
-  o.keep_undecided = undecided == "keep";
-  const std::string coarse = stringArg(argc, argv, "-coarse", "on");
-  if (coarse != "on" && coarse != "off") {
-    print_error("-coarse must be on or off, got '%s'.\n", coarse.c_str());
-    return false;
-  }
-  o.coarse = coarse == "on";
-  if (!parseInteger(argc, argv, "-coherence", o.coherence) || o.coherence < 0 ||
-      o.coherence > 1000) {
-    print_error("-coherence must be a whole number in [0, 1000].\n");
-    return false;
-  }
-  if (!parseDouble(argc, argv, "-piece-guards", o.piece_guards) ||
-      !(o.piece_guards >= 0.0 && o.piece_guards <= 1.0)) {
-    print_error("-piece-guards must be a fraction in [0, 1].\n");
-    return false;
-  }
-  o.seed_order = stringArg(argc, argv, "-seed-order", "farthest");
-  if (o.seed_order != "farthest" && o.seed_order != "random") {
-    print_error("-seed-order must be farthest or random, got '%s'.\n", o.seed_order.c_str());
-    return false;
-  }
-  o.expand = stringArg(argc, argv, "-expand", "limited");
-  if (o.expand == "none")
-    o.expansion = pcl_astar::core::Expansion::None;
-  else if (o.expand == "limited")
-    o.expansion = pcl_astar::core::Expansion::Limited;
-  else if (o.expand == "full")
-    o.expansion = pcl_astar::core::Expansion::Full;
-  else {
-    print_error("-expand must be none, limited or full, got '%s'.\n", o.expand.c_str());
-    return false;
-  }
-  const char* problem = nullptr;
-  if (!parseDouble(argc, argv, "-c", o.c) || !std::isfinite(o.c) || !(o.c > 0.0))
-    problem = "-c must be a positive number.";
-  else if (!parseDouble(argc, argv, "-coverage", o.coverage) || !std::isfinite(o.coverage) ||
-           !(o.coverage > 0.0) || !(o.coverage <= 1.0))
-    problem = "-coverage must be in (0, 1].";
-  else if (!parseInteger(argc, argv, "-seed", o.seed) || o.seed < 0)
-    problem = "-seed must be a non-negative whole number.";
-  else if (!parseInteger(argc, argv, "-threads", o.threads) || o.threads < 0 || o.threads > 256)
-    problem = "-threads must be a whole number in [0, 256] (0 = all cores).";
-  else if (!parseInteger(argc, argv, "-lb-samples", o.lb) || o.lb < 0)
-    problem = "-lb-samples must be a non-negative whole number.";
-  else if (!parseInteger(argc, argv, "-leaf", o.leaf) || o.leaf < 1)
-    problem = "-leaf must be a whole number of at least 1.";
-  else if (!parseDouble(argc, argv, "-pull", o.pull) || !std::isfinite(o.pull) || o.pull < 0.0 ||
-           o.pull >= 1.0)
-    problem = "-pull must be in [0, 1).";
-  if (problem)
-    print_error("%s\n", problem);
-  return problem == nullptr;
 }
 
 /** -normals, -viewpoint, -normal-k. */
@@ -599,9 +601,10 @@ parseOptions(int argc, char** argv, Options& o)
 {
   if (!(parseFiles(argc, argv, o) && parseEpsilon(argc, argv, o) &&
         parseDecomposition(argc, argv, o) && parseRefinement(argc, argv, o) &&
-        parseNormals(argc, argv, o) && parseSubsampleAndOutputs(argc, argv, o)))
+        checkDecomposition(o) && parseNormals(argc, argv, o) &&
+        parseSubsampleAndOutputs(argc, argv, o)))
     return false;
-  if (o.model == pcl_astar::core::VisibilityModel::Disc &&
+  if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc &&
       (find_argument(argc, argv, "-epsilon") >= 0 || find_argument(argc, argv, "-epsilon-rule") >= 0))
     print_warn("-epsilon and -epsilon-rule set the bucket size of epsilon-visibility; disc "
                "visibility (the default) uses no epsilon: add -visibility epsilon to use it.\n");
@@ -784,7 +787,7 @@ chooseDimension(const Options& o, Prepared& p)
                  p.estimating ? "" : " and normals in the xy plane");
     }
   }
-  if (!o.auto_eps && p.dim == 3 &&
+  if (!o.dec.auto_epsilon && p.dim == 3 &&
       o.eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
     const pcl_astar::core::BucketGrid<2> probe(o.eps_deg * M_PI / 180.0);
     print_error("-epsilon %g degrees is too small for a 3D cloud: %.0f MiB of bucket minima per "
@@ -848,7 +851,7 @@ subsampleInput(const Options& o, Prepared& p)
   sub.setInputCloud(p.cloud);
   sub.setVoxelSize(o.voxel);
   sub.setMaxPoints(static_cast<std::size_t>(o.max_points));
-  sub.setSeed(static_cast<std::uint64_t>(o.seed));
+  sub.setSeed(o.dec.seed);
   sub.setRule(o.subsample == "random" ? pcl::StarSubsampleRule::Random
                                       : pcl::StarSubsampleRule::Spread);
   p.work.reset(new pcl::PointCloud<pcl::PointNormal>);
@@ -898,7 +901,7 @@ estimateTowardSensor(const Options& o, Prepared& p)
   pcl::NormalEstimationOMP<pcl::PointNormal, pcl::Normal> ne;
   ne.setInputCloud(p.work);
   ne.setKSearch(static_cast<int>(o.normal_k));
-  ne.setNumberOfThreads(static_cast<unsigned>(pcl_astar::core::resolveThreads(static_cast<int>(o.threads))));
+  ne.setNumberOfThreads(static_cast<unsigned>(pcl_astar::core::resolveThreads(o.dec.threads)));
   ne.setViewPoint(p.viewpoint[0], p.viewpoint[1], p.viewpoint[2]);
   pcl::PointCloud<pcl::Normal> normals;
   ne.compute(normals);
@@ -922,7 +925,7 @@ orientOutward3D(const Options& o, Prepared& p)
   pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
   ne.setInputCloud(p.work);
   ne.setKSearch(static_cast<int>(o.normal_k));
-  ne.setNumberOfThreads(static_cast<int>(o.threads));
+  ne.setNumberOfThreads(o.dec.threads);
   ne.setProgressCallback(normalsProgress(o));
   if (!p.estimating) {
     pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
@@ -953,7 +956,7 @@ orientOutward2D(const Options& o, Prepared& p)
     nrm[2 * i + 1] = (*p.work)[i].normal_y;
   }
   pcl_astar::OrientationOptions options;
-  options.threads = static_cast<int>(o.threads);
+  options.threads = o.dec.threads;
   p.orientation = pcl_astar::orientNormals(pos, nrm, 2, options, normalsProgress(o));
   for (std::size_t i = 0; i < p.work->size(); ++i) {
     (*p.work)[i].normal_x = nrm[2 * i];
@@ -1017,7 +1020,7 @@ estimateNormals(const Options& o, Prepared& p)
     pcl_astar::transferNormals(*p.work, *p.cloud,
                                p.estimating ? pcl_astar::NormalTransfer::Copy
                                             : pcl_astar::NormalTransfer::SignOnly,
-                               static_cast<int>(o.threads), &p.nearest_work);
+                               o.dec.threads, &p.nearest_work);
     print_info("Normals carried to all %zu points from their nearest subsample point in "
                "%.3f s.\n",
                p.cloud->size(), tt.toc() / 1000.0);
@@ -1120,39 +1123,9 @@ void
 configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::PointNormal>& astar)
 {
   astar.setInputCloud(p.work);
-  astar.setDimension(p.dim);
-  if (o.auto_eps)
-    astar.setAutomaticEpsilon(o.rule == "paper" ? pcl_astar::EpsilonRule::Paper
-                                                : pcl_astar::EpsilonRule::Robust);
-  else
-    astar.setEpsilon(o.eps_deg * M_PI / 180.0);
-  astar.setExpansion(o.expansion);
-  astar.setVisibilityModel(o.model);
-  astar.setCoherenceSweeps(static_cast<std::size_t>(o.coherence));
-  astar.setPieceGuards(o.piece_guards);
-  astar.setSeedOrder(o.seed_order == "random" ? pcl_astar::core::SeedOrder::Random
-                                              : pcl_astar::core::SeedOrder::Farthest);
-  astar.setInsideTest(o.inside);
-  astar.setKeepUndecidedGuards(o.keep_undecided);
-  astar.setCoarseCandidates(o.coarse);
-  astar.setStart(o.start == "surface" ? pcl_astar::core::Start::Surface
-                 : o.start == "deep"  ? pcl_astar::core::Start::Deep
-                                      : pcl_astar::core::Start::Medial);
-  astar.setRefinement(o.refine == "none"    ? pcl_astar::core::Refinement::None
-                      : o.refine == "prune" ? pcl_astar::core::Refinement::Prune
-                      : o.refine == "exact" ? pcl_astar::core::Refinement::Exact
-                                            : pcl_astar::core::Refinement::Cover);
-  astar.setExactNodes(static_cast<std::size_t>(o.exact_nodes));
-  astar.setPoolSize(static_cast<std::size_t>(o.pool));
-  astar.setRefineSeconds(o.refine_seconds);
-  astar.setExpansionConstant(o.c);
-  astar.setCoverage(o.coverage);
-  astar.setSeed(static_cast<std::uint64_t>(o.seed));
-  astar.setNumberOfThreads(static_cast<int>(o.threads));
-  astar.setUseBoxTree(o.tree);
-  astar.setLeafSize(static_cast<std::size_t>(o.leaf));
-  astar.setLowerBoundSamples(static_cast<std::size_t>(o.lb));
-  astar.setCandidatePull(o.pull);
+  pcl_astar::core::DecompositionOptions dec = o.dec;
+  dec.dim = p.dim;
+  astar.setOptions(dec);
 }
 
 bool
@@ -1185,25 +1158,25 @@ decompose(const Options& o, const Prepared& p, Result& r)
                     : "");
     return false;
   }
-  r.eps_fallback = o.auto_eps && astar.usesEpsilon() && astar.getNumValidPoints() < 5;
+  r.eps_fallback = o.dec.auto_epsilon && astar.usesEpsilon() && astar.getNumValidPoints() < 5;
   const auto& st = astar.getStatistics();
-  if (o.model == pcl_astar::core::VisibilityModel::Disc)
+  if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc)
     print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
-               "changed by %lld sweeps%s); ",
+               "changed by %zu sweeps%s); ",
                st.guards_outside, st.guards_outside == 1 ? "" : "s",
-               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.coherence,
+               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.dec.coherence_sweeps,
                st.piece_guards == 0 ? ""
                : st.piece_guards == 1 ? ", 1 guard added for a stray piece"
                                       : (", " + std::to_string(st.piece_guards) + " guards added for stray pieces").c_str());
-  if (o.refine != "none")
+  if (o.dec.refinement != pcl_astar::core::Refinement::None)
     print_info("%s refinement (%zu guards placed, %zu pool candidates%s, no cover from them "
                "below %zu, %.3f s); ",
-               o.refine.c_str(), st.guards_placed, st.pool,
+               pcl_astar::core::toString(o.dec.refinement), st.guards_placed, st.pool,
                st.pool_scored == st.pool
                    ? ""
                    : (" picked from " + std::to_string(st.pool_scored) + " scored on coarse discs").c_str(),
                std::max(st.pool_bound, st.cover_bound), st.seconds_refine);
-  if (o.refine == "exact")
+  if (o.dec.refinement == pcl_astar::core::Refinement::Exact)
     print_info("the cover %s; ", st.cover_optimal      ? "proven the smallest of the pool"
                                  : st.cover_bound == 0 ? "solved over the candidates decidedly inside "
                                                          "(the others set aside: no bound from it)"
@@ -1212,11 +1185,11 @@ decompose(const Options& o, const Prepared& p, Result& r)
   if (astar.usesEpsilon())
     print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
                r.eps_fallback ? " (fallback: too few points to estimate it)"
-               : o.auto_eps   ? " (estimated)"
+               : o.dec.auto_epsilon ? " (estimated)"
                               : "");
   print_info("%zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid point%s, %.3f s\n",
              r.components.size(), r.components.size() == 1 ? "" : "s", astar.getLowerBound(),
-             o.coverage < 1.0 ? " (for full coverage)" : "",
+             o.dec.coverage < 1.0 ? " (for full coverage)" : "",
              // Floored, so that a few points left uncovered never read as 100.00%.
              std::floor(1e4 * astar.getCoverageReached()) / 100.0,
              astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s", r.seconds);
@@ -1410,19 +1383,24 @@ jsonSubsample(const Options& o, const Prepared& p, const Result& r)
 std::string
 jsonParameters(const Options& o)
 {
+  using pcl_astar::core::toString;
+  const auto& d = o.dec;
+  const auto yes = [](bool b) { return b ? "true" : "false"; };
   std::ostringstream js;
   js << std::setprecision(10);
-  js << "  \"parameters\": {\"visibility\": \"" << o.visibility << "\", \"coherence_sweeps\": "
-     << o.coherence << ", \"piece_guards\": " << o.piece_guards << ", \"seed_order\": \""
-     << o.seed_order << "\", \"inside_test\": " << (o.inside ? "true" : "false")
-     << ", \"undecided\": \"" << (o.keep_undecided ? "keep" : "drop") << "\""
-     << ", \"coarse_candidates\": " << (o.coarse ? "true" : "false")
-     << ", \"start\": \"" << o.start << "\", \"refine\": \"" << o.refine << "\", \"pool\": " << o.pool
-     << ", \"refine_seconds\": " << o.refine_seconds << ", \"exact_nodes\": " << o.exact_nodes << ", \"expand\": \"" << o.expand
-     << "\", \"c\": " << o.c << ", \"coverage\": " << o.coverage << ", \"seed\": " << o.seed
-     << ", \"threads\": " << o.threads << ", \"box_tree\": " << (o.tree ? "true" : "false")
-     << ", \"leaf\": " << o.leaf << ", \"pull\": " << o.pull
-     << ", \"lower_bound_samples\": " << o.lb << "},\n";
+  js << "  \"parameters\": {\"visibility\": \"" << toString(d.visibility)
+     << "\", \"coherence_sweeps\": " << d.coherence_sweeps << ", \"piece_guards\": " << d.piece_guards
+     << ", \"seed_order\": \"" << toString(d.seed_order) << "\", \"inside_test\": " << yes(d.inside_test)
+     << ", \"undecided\": \"" << (d.keep_undecided_guards ? "keep" : "drop") << "\""
+     << ", \"coarse_candidates\": " << yes(d.coarse_candidates) << ", \"start\": \""
+     << toString(d.start) << "\", \"refine\": \"" << toString(d.refinement)
+     << "\", \"pool\": " << d.pool_size << ", \"refine_seconds\": " << d.refine_seconds
+     << ", \"exact_nodes\": " << d.exact_nodes << ", \"expand\": \"" << toString(d.expansion)
+     << "\", \"c\": " << d.c << ", \"coverage\": " << d.coverage << ", \"seed\": " << d.seed
+     << ", \"threads\": " << d.threads << ", \"box_tree\": "
+     << yes(d.method == pcl_astar::core::QueryMethod::BoxTree) << ", \"leaf\": " << d.leaf_size
+     << ", \"pull\": " << d.candidate_pull << ", \"lower_bound_samples\": " << d.lower_bound_samples
+     << "},\n";
   return js.str();
 }
 
@@ -1461,12 +1439,12 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"epsilon_used\": " << (eps_used ? "true" : "false") << ",\n"
      << "  \"epsilon_radians\": " << eps_field(eps) << ",\n"
      << "  \"epsilon_degrees\": " << eps_field(eps * 180.0 / M_PI) << ",\n"
-     << "  \"epsilon_estimated\": " << (eps_used && o.auto_eps ? "true" : "false") << ",\n"
+     << "  \"epsilon_estimated\": " << (eps_used && o.dec.auto_epsilon ? "true" : "false") << ",\n"
      << "  \"epsilon_rule\": "
-     << (eps_used ? "\"" + (o.auto_eps ? o.rule : std::string("fixed")) + "\"" : std::string("null"))
+     << (eps_used ? "\"" + (o.dec.auto_epsilon ? std::string(pcl_astar::core::toString(o.dec.epsilon_rule)) : std::string("fixed")) + "\"" : std::string("null"))
      << ",\n"
      << "  \"epsilon_paper_literal_degrees\": "
-     << (eps_used && o.auto_eps && o.rule == "paper" && !r.eps_fallback
+     << (eps_used && o.dec.auto_epsilon && o.dec.epsilon_rule == pcl_astar::EpsilonRule::Paper && !r.eps_fallback
              ? std::to_string(astar.getEpsilonEstimate().literal_max * 180.0 / M_PI)
              : std::string("null"))
      << ",\n"
@@ -1474,7 +1452,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
      << "  \"covered_points\": " << stats.covered << ",\n"
      << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
-     << "  \"visibility\": \"" << o.visibility << "\",\n"
+     << "  \"visibility\": \"" << pcl_astar::core::toString(o.dec.visibility) << "\",\n"
      << "  \"guards_outside\": " << stats.guards_outside << ",\n"
      << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"
      << "  \"guards_relocated_inside\": " << stats.relocated << ",\n"
@@ -1484,7 +1462,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"relabelled\": " << stats.relabelled << ",\n"
      << "  \"coherence\": " << (stats.coherence >= 0.0 ? std::to_string(stats.coherence) : std::string("null")) << ",\n"
      << jsonParameters(o)
-     << "  \"seed\": " << o.seed << ",\n"
+     << "  \"seed\": " << o.dec.seed << ",\n"
      << "  \"queries\": " << stats.queries << ",\n"
      << "  \"coarse_queries\": " << stats.coarse_queries << ",\n"
      << "  \"kernels\": " << stats.kernels << ",\n"

@@ -15,12 +15,6 @@
 
 namespace pcl_astar {
 
-const char*
-toString(EpsilonRule rule)
-{
-  return rule == EpsilonRule::Paper ? "paper" : "robust";
-}
-
 namespace {
 
 double

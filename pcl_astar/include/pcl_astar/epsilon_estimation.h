@@ -8,6 +8,7 @@
  * pcl_astar::CloudArrays: neighbours come from a k-NN callback, PCL's kd-tree by default. */
 
 #include <pcl_astar/pcl_adaptor.h>
+#include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <array>
@@ -18,28 +19,11 @@
 
 namespace pcl_astar {
 
-/** How epsilon is estimated from the data (Lien 2007, Section 6.1, Lemma 6.1:
- * epsilon = max_i 2 atan(delta / (4 gamma_i))). */
-enum class EpsilonRule {
-  /** The paper, literally: delta = the largest distance from a point to its 4th nearest
-   * neighbour, gamma_i = half the distance from p_i to its closest back point (among its 64
-   * nearest neighbours), the max over all points. Measured unusable on real scans (see
-   * docs/decomposition.md): in concave regions a point's own neighbours are back points. */
-  Paper,
-  /** delta_i = distance from p_i to its 4th nearest neighbour, gamma_i = the radius of the
-   * largest ball touching p_i from outside that holds no sample farther than 4 delta_i from p_i
-   * (the distance to the external medial axis of the Lemma's proof, by the shrinking-ball
-   * method of Ma et al. 2012, with p_i's own neighbourhood ignored so that sampling noise does
-   * not shrink the ball), epsilon = a quantile (default: the median) of
-   * 2 atan(delta_i / (4 gamma_i)) over the points with a finite ball, clamped to [0.5, 10]
-   * degrees. Near a concave crease the external medial axis touches the surface, so gamma_i
-   * goes to 0 there and a max (or a high quantile) only measures the creases. */
-  Robust
-};
+/** How epsilon is estimated from the cloud (core::EpsilonRule, an option of
+ * core::DecompositionOptions). */
+using EpsilonRule = core::EpsilonRule;
+using core::toString;
 
-/** The rule's name: "paper" or "robust". */
-PCL_ASTAR_EXPORTS const char*
-toString(EpsilonRule rule);
 
 /** \brief What estimateEpsilon found, and the epsilon it chose. */
 struct EpsilonEstimate {

@@ -152,36 +152,64 @@ public:
     return search_;
   }
 
-  /** \brief A fixed epsilon in radians. \throws pcl::PCLException outside (0, pi/2] */
+  /** \brief Every option at once, each in its valid range (pcl_astar::core::DecompositionOptions
+   * holds them with their defaults and ranges: the setters below are shortcuts for the ones
+   * most runs change, the rest, experiments included, are set here).
+   * \throws pcl::PCLException naming the first option out of range; the options are then
+   * unchanged */
   void
-  setEpsilon(double epsilon);
+  setOptions(const pcl_astar::core::DecompositionOptions& options);
+  /** Every option, as the next extract() uses them. */
+  const pcl_astar::core::DecompositionOptions&
+  getOptions() const
+  {
+    return options_;
+  }
+
+  /** \brief A fixed epsilon in radians (epsilon-visibility). \throws pcl::PCLException outside
+   * (0, pi/2] */
+  void
+  setEpsilon(double epsilon)
+  {
+    update("setEpsilon", [&](Options& o) {
+      o.epsilon = epsilon;
+      o.auto_epsilon = false;
+    });
+  }
   /** \brief Estimate epsilon from the data (the default) with the given rule and quantile.
    * \throws pcl::PCLException on a quantile outside (0, 1] */
   void
   setAutomaticEpsilon(pcl_astar::EpsilonRule rule = pcl_astar::EpsilonRule::Robust,
-                      double quantile = 0.5);
+                      double quantile = 0.5)
+  {
+    update("setAutomaticEpsilon", [&](Options& o) {
+      o.epsilon_rule = rule;
+      o.epsilon_quantile = quantile;
+      o.auto_epsilon = true;
+    });
+  }
   /** \brief The epsilon of the last successful extract() (radians), else the one set (2
    * degrees before any, with automatic epsilon). When usesEpsilon() is false nothing is
    * estimated and this is the value set (2 degrees by default), which no query uses. */
   double
   getEpsilon() const
   {
-    return used_epsilon_ > 0.0 ? used_epsilon_ : params_.epsilon;
+    return used_epsilon_ > 0.0 ? used_epsilon_ : options_.epsilon;
   }
   /** \brief Whether the options use epsilon at all: epsilon-visibility, or disc visibility with
-   * expansion candidates scored by epsilon (setEpsilonCandidates). Disc visibility alone (the
-   * default) does not: extract() then skips the estimate (a tenth of a run at 50k points). */
+   * expansion candidates scored by epsilon (DecompositionOptions::epsilon_candidates). Disc
+   * visibility alone (the default) does not: extract() then skips the estimate. */
   bool
   usesEpsilon() const
   {
-    return params_.visibility == pcl_astar::core::VisibilityModel::Epsilon ||
-           params_.epsilon_candidates;
+    return options_.visibility == pcl_astar::core::VisibilityModel::Epsilon ||
+           options_.epsilon_candidates;
   }
   /** Whether epsilon is estimated from the data. */
   bool
   getAutomaticEpsilon() const
   {
-    return params_.auto_epsilon;
+    return options_.auto_epsilon;
   }
   /** \brief The estimate of the last extract() when epsilon was automatic and used (reset by
    * every extract()). */
@@ -195,33 +223,39 @@ public:
   void
   setExpansion(Expansion e)
   {
-    params_.expansion = e;
+    update("setExpansion", [&](Options& o) { o.expansion = e; });
   }
   /** The guard expansion. */
   Expansion
   getExpansion() const
   {
-    return params_.expansion;
+    return options_.expansion;
   }
   /** \brief A*-EXPAND2 stops when a round gains at most |P|/c points (default 1000).
    * \throws pcl::PCLException when c <= 0 or not finite */
   void
-  setExpansionConstant(double c);
+  setExpansionConstant(double c)
+  {
+    update("setExpansionConstant", [&](Options& o) { o.c = c; });
+  }
   /** The A*-EXPAND2 constant c. */
   double
   getExpansionConstant() const
   {
-    return params_.c;
+    return options_.c;
   }
   /** \brief Fraction of the points to cover, in (0, 1] (default 1).
    * \throws pcl::PCLException outside (0, 1] */
   void
-  setCoverage(double coverage);
+  setCoverage(double coverage)
+  {
+    update("setCoverage", [&](Options& o) { o.coverage = coverage; });
+  }
   /** The fraction of the points to cover. */
   double
   getCoverage() const
   {
-    return params_.coverage;
+    return options_.coverage;
   }
   /** \brief Seed of the random choices (seed points and expansion candidates with
    * SeedOrder::Random, the lower bound's witnesses among equals); the same seed gives the same
@@ -229,187 +263,93 @@ public:
   void
   setSeed(std::uint64_t seed)
   {
-    params_.seed = seed;
+    update("setSeed", [&](Options& o) { o.seed = seed; });
   }
   /** The seed. */
   std::uint64_t
   getSeed() const
   {
-    return params_.seed;
+    return options_.seed;
   }
   /** \brief Threads (0: all hardware threads). Results do not depend on it.
-   * \throws pcl::PCLException when negative */
+   * \throws pcl::PCLException outside [0, 1024] */
   void
-  setNumberOfThreads(int threads);
+  setNumberOfThreads(int threads)
+  {
+    update("setNumberOfThreads", [&](Options& o) { o.threads = threads; });
+  }
   /** The thread count (0: all hardware threads). */
   int
   getNumberOfThreads() const
   {
-    return params_.threads;
-  }
-  /** Box-tree queries (paper Section 5.2) instead of the flat scan; same results. */
-  void
-  setUseBoxTree(bool use)
-  {
-    params_.box_tree = use;
-  }
-  /** Whether box-tree queries are used. */
-  bool
-  getUseBoxTree() const
-  {
-    return params_.box_tree;
-  }
-  /** \throws pcl::PCLException when 0 */
-  void
-  setLeafSize(std::size_t leaf_size);
-  /** The box-tree leaf size. */
-  std::size_t
-  getLeafSize() const
-  {
-    return params_.leaf_size;
+    return options_.threads;
   }
   /** \brief Decompose in 2 or 3 dimensions (default 3). \throws pcl::PCLException otherwise */
   void
-  setDimension(int dim);
+  setDimension(int dim)
+  {
+    update("setDimension", [&](Options& o) { o.dim = dim; });
+  }
   /** The dimension, 2 or 3. */
   int
   getDimension() const
   {
-    return params_.dim;
+    return options_.dim;
   }
-  /** Candidate witnesses of the lower bound, each one visibility query, the least-seen points
-   * first (default 64; 0 skips the lower bound). */
-  void
-  setLowerBoundSamples(std::size_t n)
-  {
-    params_.lower_bound_samples = n;
-  }
-  /** \brief Fraction of the way from a kernel vertex to the kernel's interior point where
-   * candidates are placed, in [0, 1) (default 0.2). \throws pcl::PCLException otherwise */
-  void
-  setCandidatePull(double pull);
   /** \brief The visibility of the whole decomposition (default Disc: disc visibility, measured
    * closer to exact visibility on every shared model; Epsilon: the paper's). */
   void
   setVisibilityModel(pcl_astar::core::VisibilityModel m)
   {
-    params_.visibility = m;
+    update("setVisibilityModel", [&](Options& o) { o.visibility = m; });
   }
   /** The visibility model. */
   pcl_astar::core::VisibilityModel
   getVisibilityModel() const
   {
-    return params_.visibility;
-  }
-  /** \brief With disc visibility, front discs within this many median radii of a viewpoint
-   * hide the points behind them too (pcl_astar::core::DiscModel::setNearFront; default 0: the
-   * back discs only; 60 is the visibility filter's default, see
-   * pcl_astar::core::DecompositionOptions::disc_near_front for why not here yet).
-   * \throws pcl::PCLException for a negative or non-finite value */
-  void
-  setDiscNearFront(double median_radii);
-  /** The reach of the near front discs, in median radii. */
-  double
-  getDiscNearFront() const
-  {
-    return params_.disc_near_front;
-  }
-  /** \brief With disc visibility, the bilinear depth test (pcl_astar::core::DiscModel::
-   * setSubpixel; default off here, on in pcl::EpsilonVisibility: see
-   * pcl_astar::core::DecompositionOptions::disc_subpixel). */
-  void
-  setDiscSubpixel(bool on)
-  {
-    params_.disc_subpixel = on;
-  }
-  /** Whether the bilinear depth test is on. */
-  bool
-  getDiscSubpixel() const
-  {
-    return params_.disc_subpixel;
-  }
-  /** \brief With disc visibility, score expansion candidates by epsilon-visibility and keep a
-   * move only if discs confirm it (default off; about half the time, more coherent components,
-   * less truly seen worst components: pcl_astar::core::DecompositionOptions::epsilon_candidates). */
-  void
-  setEpsilonCandidates(bool on)
-  {
-    params_.epsilon_candidates = on;
-  }
-  /** Whether expansion candidates are scored by epsilon-visibility. */
-  bool
-  getEpsilonCandidates() const
-  {
-    return params_.epsilon_candidates;
-  }
-  /** \brief With disc visibility and expansion, from 8192 points on, score expansion candidates
-   * on coarse discs (every 4th point) and query only the best ones on the full model (default
-   * on: pcl_astar::core::DecompositionOptions::coarse_candidates). */
-  void
-  setCoarseCandidates(bool on)
-  {
-    params_.coarse_candidates = on;
-  }
-  /** Whether expansion candidates are scored on coarse discs. */
-  bool
-  getCoarseCandidates() const
-  {
-    return params_.coarse_candidates;
+    return options_.visibility;
   }
   /** \brief Refuse guards the winding number puts outside the shape (default on). */
   void
   setInsideTest(bool on)
   {
-    params_.inside_test = on;
+    update("setInsideTest", [&](Options& o) { o.inside_test = on; });
   }
   /** Whether guards outside the shape are refused. */
   bool
   getInsideTest() const
   {
-    return params_.inside_test;
-  }
-  /** \brief Keep a guard the inside test cannot place decidedly inside and that cannot be moved
-   * there (it may lie outside the shape; it labels only the points no other guard sees).
-   * Default false: it is dropped and those points are left uncovered (label 0), counted in
-   * StarDecompositionStatistics::uncovered_undecided, so that every guard is decidedly inside. */
-  void
-  setKeepUndecidedGuards(bool keep)
-  {
-    params_.keep_undecided_guards = keep;
-  }
-  /** Whether undecided guards are kept. */
-  bool
-  getKeepUndecidedGuards() const
-  {
-    return params_.keep_undecided_guards;
+    return options_.inside_test;
   }
   /** \brief Coherent components: above 0, components grown from their guards through the
    * points they see, unreached pockets bridged, then at most this many sweeps moving stray
    * pieces to a neighbouring main piece whose guard sees them (default 8; 0: the paper's
-   * closest guard that sees each point). */
+   * closest guard that sees each point). \throws pcl::PCLException above 1000 */
   void
   setCoherenceSweeps(std::size_t sweeps)
   {
-    params_.coherence_sweeps = sweeps;
+    update("setCoherenceSweeps", [&](Options& o) { o.coherence_sweeps = sweeps; });
   }
   /** The coherence sweeps. */
   std::size_t
   getCoherenceSweeps() const
   {
-    return params_.coherence_sweeps;
+    return options_.coherence_sweeps;
   }
   /** \brief Stray pieces of at least this fraction of the points that no neighbouring
    * component's guard sees get a guard of their own, decidedly inside and seeing the whole
-   * piece, when one is found (default 0.01; 0: none; with coherent components only;
-   * pcl_astar::core::DecompositionOptions::piece_guards).
+   * piece, when one is found (default 0.01; 0: none; with coherent components only).
    * \throws pcl::PCLException outside [0, 1] */
   void
-  setPieceGuards(double fraction);
+  setPieceGuards(double fraction)
+  {
+    update("setPieceGuards", [&](Options& o) { o.piece_guards = fraction; });
+  }
   /** The smallest stray piece given a guard of its own, as a fraction of the points. */
   double
   getPieceGuards() const
   {
-    return params_.piece_guards;
+    return options_.piece_guards;
   }
   /** \brief How the loop picks seed points and expansion candidates (default
    * SeedOrder::Farthest: farthest-point order, the same guards for every seed; Random: the
@@ -417,26 +357,26 @@ public:
   void
   setSeedOrder(pcl_astar::core::SeedOrder order)
   {
-    params_.seed_order = order;
+    update("setSeedOrder", [&](Options& o) { o.seed_order = order; });
   }
   /** How the loop picks seed points and expansion candidates. */
   pcl_astar::core::SeedOrder
   getSeedOrder() const
   {
-    return params_.seed_order;
+    return options_.seed_order;
   }
   /** \brief Where new guards start (default Start::Medial: the inner medial point below the
    * seed, where the winding number puts it inside; see pcl_astar::core::Start). */
   void
   setStart(pcl_astar::core::Start start)
   {
-    params_.start = start;
+    update("setStart", [&](Options& o) { o.start = start; });
   }
   /** Where new guards start. */
   pcl_astar::core::Start
   getStart() const
   {
-    return params_.start;
+    return options_.start;
   }
   /** \brief What follows the loop (default pcl_astar::core::defaultRefinement(): Exact, or Cover
    * in a build without COIN-OR CBC). Cover: the guards pooled with medial candidates, a greedy
@@ -444,52 +384,21 @@ public:
    * program by CBC; Prune: redundant guards dropped; None: the paper.
    * \throws pcl::PCLException for Exact in a build without CBC */
   void
-  setRefinement(pcl_astar::core::Refinement refinement);
+  setRefinement(pcl_astar::core::Refinement refinement)
+  {
+    update("setRefinement", [&](Options& o) { o.refinement = refinement; });
+  }
   /** What follows the loop. */
   pcl_astar::core::Refinement
   getRefinement() const
   {
-    return params_.refinement;
-  }
-  /** \brief The cover's extra candidates: medial points of this many sample points, spread
-   * over the cloud (default 0: automatic, 512 up to 50,000 points and proportionally fewer
-   * above, 256 at 100,000, at least 16; see DecompositionOptions::pool_size). \throws pcl::PCLException
-   * above 2^24 */
-  void
-  setPoolSize(std::size_t n);
-  /** The cover's pool size. */
-  std::size_t
-  getPoolSize() const
-  {
-    return params_.pool_size;
-  }
-  /** \brief Stop pooling after this many seconds of refinement (default 0: no limit; a budget
-   * that is hit makes the result depend on the machine's speed).
-   * \throws pcl::PCLException when negative or not finite */
-  void
-  setRefineSeconds(double seconds);
-  /** \brief Refinement::Exact: at most this many branch-and-bound nodes (default 2000; the
-   * deterministic budget, see DecompositionOptions::exact_nodes).
-   * \throws pcl::PCLException outside [1, 2^30] */
-  void
-  setExactNodes(std::size_t nodes);
-  /** The exact cover's node budget. */
-  std::size_t
-  getExactNodes() const
-  {
-    return params_.exact_nodes;
-  }
-  /** The refinement's time budget (0: none). */
-  double
-  getRefineSeconds() const
-  {
-    return params_.refine_seconds;
+    return options_.refinement;
   }
   /** \brief Called after every guard with (guards so far, coverage so far). */
   void
   setProgressCallback(ProgressCallback cb)
   {
-    params_.progress = std::move(cb);
+    options_.progress = std::move(cb);
   }
 
   /** \brief Decompose. On failure (no normals, too few points, ...) logs a PCL_ERROR naming the
@@ -631,42 +540,27 @@ protected:
   using PCLBase<PointT>::deinitCompute;
 
 private:
-  /** Every parameter, in one place; extract() turns them into core options. */
-  struct Parameters {
-    Expansion expansion = Expansion::Limited;
-    double c = 1000.0;
-    double coverage = 1.0;
-    std::uint64_t seed = 1;
-    int threads = 0;
-    std::size_t lower_bound_samples = 64;
-    double candidate_pull = 0.2;
-    ProgressCallback progress;
-    double epsilon = 2.0 * M_PI / 180.0;
-    bool auto_epsilon = true;
-    pcl_astar::EpsilonRule rule = pcl_astar::EpsilonRule::Robust;
-    double quantile = 0.5;
-    bool box_tree = false;
-    std::size_t leaf_size = 16;
-    int dim = 3;
-    pcl_astar::core::VisibilityModel visibility = pcl_astar::core::VisibilityModel::Disc;
-    bool inside_test = true;
-    bool keep_undecided_guards = false;
-    std::size_t coherence_sweeps = 8;
-    double piece_guards = 0.01;
-    pcl_astar::core::SeedOrder seed_order = pcl_astar::core::SeedOrder::Farthest;
-    bool epsilon_candidates = false;
-    bool coarse_candidates = true;
-    double disc_near_front = 0.0;
-    bool disc_subpixel = false;
-    pcl_astar::core::Start start = pcl_astar::core::Start::Medial;
-    pcl_astar::core::Refinement refinement = pcl_astar::core::defaultRefinement();
-    std::size_t pool_size = 0;
-    double refine_seconds = 0.0;
-    std::size_t exact_nodes = 2000;
-  };
-  /** The core's options for one run at \a epsilon. */
-  pcl_astar::core::DecompositionOptions
-  coreOptions(double epsilon) const;
+  using Options = pcl_astar::core::DecompositionOptions;
+  /** \a set applied to a copy of the options, which replaces them when it validates; else
+   * PCLException from \a setter (its name) with the option's range. */
+  template <typename Set>
+  void
+  update(const char* setter, Set&& set)
+  {
+    Options o = options_;
+    set(o);
+    commit(setter, std::move(o));
+  }
+  void
+  commit(const char* setter, Options&& o);
+  /** The options with \a epsilon, the one chosen for this run. */
+  Options
+  atEpsilon(double epsilon) const
+  {
+    Options o = options_;
+    o.epsilon = epsilon;
+    return o;
+  }
   /** Epsilon for \a arrays: the fixed one, or the estimate (also kept in estimate_). */
   double
   chooseEpsilon(const pcl_astar::CloudArrays& arrays);
@@ -728,7 +622,7 @@ private:
 
   NormalsConstPtr normals_;
   SearchPtr search_;
-  Parameters params_;
+  Options options_;
 
   // Outputs of the last extract(), all reset by the next one.
   pcl_astar::EpsilonEstimate estimate_;

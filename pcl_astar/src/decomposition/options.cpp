@@ -1,68 +1,70 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * DecompositionOptions: the checks of validate() and the enums' names.
+ * DecompositionOptions: the valid range of every option (validate()) and the enums' names.
  */
 #include "internal.h"
+
+#include <cstdio>
 
 namespace pcl_astar {
 namespace core {
 
+namespace {
+template <typename E>
+const char*
+nameOf(E e)
+{
+  for (const auto& [v, n] : OptionNames<E>::values)
+    if (v == e)
+      return n;
+  return "?";
+}
+
+/** A number as a message shows it: %g, so that 1e-7 is not 0.000000. */
+std::string
+shown(double x)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+} // namespace
 
 const char*
 toString(Expansion e)
 {
-  switch (e) {
-  case Expansion::None:
-    return "none";
-  case Expansion::Limited:
-    return "limited";
-  case Expansion::Full:
-    return "full";
-  }
-  return "?";
+  return nameOf(e);
 }
 
 const char*
 toString(Start s)
 {
-  switch (s) {
-  case Start::Surface:
-    return "surface";
-  case Start::Deep:
-    return "deep";
-  case Start::Medial:
-    return "medial";
-  }
-  return "?";
+  return nameOf(s);
 }
 
 const char*
 toString(SeedOrder s)
 {
-  switch (s) {
-  case SeedOrder::Random:
-    return "random";
-  case SeedOrder::Farthest:
-    return "farthest";
-  }
-  return "?";
+  return nameOf(s);
 }
 
 const char*
 toString(Refinement r)
 {
-  switch (r) {
-  case Refinement::None:
-    return "none";
-  case Refinement::Prune:
-    return "prune";
-  case Refinement::Cover:
-    return "cover";
-  case Refinement::Exact:
-    return "exact";
-  }
-  return "?";
+  return nameOf(r);
+}
+
+const char*
+toString(VisibilityModel m)
+{
+  return nameOf(m);
+}
+
+const char*
+toString(EpsilonRule r)
+{
+  return nameOf(r);
 }
 
 Refinement
@@ -71,49 +73,49 @@ defaultRefinement()
   return exactCoverAvailable() ? Refinement::Exact : Refinement::Cover;
 }
 
-const char*
-toString(VisibilityModel m)
-{
-  return m == VisibilityModel::Disc ? "disc" : "epsilon";
-}
-
 void
 DecompositionOptions::validate() const
 {
-  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (!std::isfinite(epsilon) || !(epsilon > 0.0) || !(epsilon <= M_PI / 2.0 + 1e-12))
-    fail("epsilon must be in (0, pi/2] radians, got " + std::to_string(epsilon));
-  if (!std::isfinite(c) || !(c > 0.0))
-    fail("c must be a positive number, got " + std::to_string(c));
-  if (!std::isfinite(coverage) || !(coverage > 0.0) || !(coverage <= 1.0))
-    fail("coverage must be in (0, 1], got " + std::to_string(coverage));
-  if (threads < 0)
-    fail("threads must be 0 (all) or positive, got " + std::to_string(threads));
-  if (!std::isfinite(candidate_pull) || candidate_pull < 0.0 || candidate_pull >= 1.0)
-    fail("candidate_pull must be in [0, 1), got " + std::to_string(candidate_pull));
-  if (!std::isfinite(guard_offset) || guard_offset < 0.0 || guard_offset > 0.1)
-    fail("guard_offset must be in [0, 0.1], got " + std::to_string(guard_offset));
-  if (max_rounds == 0)
-    fail("max_rounds must be at least 1");
-  if (!std::isfinite(disc_scale) || !(disc_scale >= 0.0))
-    fail("disc_scale must be finite and >= 0 (0: from the sampling), got " +
-         std::to_string(disc_scale));
-  if (!std::isfinite(disc_touch) || disc_touch < 0.0)
-    fail("disc_touch must be finite and >= 0, got " + std::to_string(disc_touch));
-  if (!(piece_guards >= 0.0 && piece_guards <= 1.0))
-    fail("piece_guards must be in [0, 1], got " + std::to_string(piece_guards));
-  if (!std::isfinite(disc_near_front) || disc_near_front < 0.0)
-    fail("disc_near_front must be finite and >= 0, got " + std::to_string(disc_near_front));
-  if (!std::isfinite(refine_seconds) || refine_seconds < 0.0)
-    fail("refine_seconds must be finite and >= 0 (0: no limit), got " +
-         std::to_string(refine_seconds));
-  if (exact_nodes == 0 || exact_nodes > (std::size_t(1) << 30))
-    fail("exact_nodes must be in [1, 1073741824], got " + std::to_string(exact_nodes));
-  if (refinement == Refinement::Exact && !exactCoverAvailable())
-    fail("refinement exact needs COIN-OR CBC, and this build of pcl_astar has none (configure "
-         "with coinor-libcbc-dev installed)");
-  if (pool_size > (std::size_t(1) << 24))
-    fail("pool_size must be at most 16777216, got " + std::to_string(pool_size));
+  const auto check = [](bool ok, const char* field, const std::string& rule) {
+    if (!ok)
+      throw OptionError(field, "must be " + rule);
+  };
+  const auto real = [](double x) { return std::isfinite(x); };
+  check(real(epsilon) && epsilon > 0.0 && epsilon <= M_PI / 2.0 + 1e-12, "epsilon",
+        "in (0, pi/2] radians, got " + shown(epsilon));
+  check(real(c) && c > 0.0, "c", "a positive number, got " + shown(c));
+  check(real(coverage) && coverage > 0.0 && coverage <= 1.0, "coverage",
+        "in (0, 1], got " + shown(coverage));
+  check(threads >= 0 && threads <= kMaxThreads, "threads",
+        "in [0, " + std::to_string(kMaxThreads) + "] (0: all cores), got " + std::to_string(threads));
+  check(real(candidate_pull) && candidate_pull >= 0.0 && candidate_pull < 1.0, "candidate_pull",
+        "in [0, 1), got " + shown(candidate_pull));
+  check(real(guard_offset) && guard_offset >= 0.0 && guard_offset <= 0.1, "guard_offset",
+        "in [0, 0.1], got " + shown(guard_offset));
+  check(max_rounds >= 1, "max_rounds", "at least 1");
+  check(real(disc_scale) && disc_scale >= 0.0, "disc_scale",
+        "finite and >= 0 (0: from the sampling), got " + shown(disc_scale));
+  check(real(disc_touch) && disc_touch >= 0.0, "disc_touch",
+        "finite and >= 0, got " + shown(disc_touch));
+  check(piece_guards >= 0.0 && piece_guards <= 1.0, "piece_guards",
+        "a fraction in [0, 1], got " + shown(piece_guards));
+  check(real(disc_near_front) && disc_near_front >= 0.0, "disc_near_front",
+        "finite and >= 0, got " + shown(disc_near_front));
+  check(coherence_sweeps <= kMaxSweeps, "coherence_sweeps",
+        "in [0, " + std::to_string(kMaxSweeps) + "], got " + std::to_string(coherence_sweeps));
+  check(real(refine_seconds) && refine_seconds >= 0.0, "refine_seconds",
+        "finite and >= 0 (0: no limit), got " + shown(refine_seconds));
+  check(exact_nodes >= 1 && exact_nodes <= kMaxExactNodes, "exact_nodes",
+        "in [1, " + std::to_string(kMaxExactNodes) + "], got " + std::to_string(exact_nodes));
+  check(refinement != Refinement::Exact || exactCoverAvailable(), "refinement",
+        "none, prune or cover in this build: exact needs COIN-OR CBC, and this build of pcl_astar "
+        "has none (configure with coinor-libcbc-dev installed)");
+  check(pool_size <= kMaxPool, "pool_size",
+        "in [0, " + std::to_string(kMaxPool) + "] (0: automatic), got " + std::to_string(pool_size));
+  check(real(epsilon_quantile) && epsilon_quantile > 0.0 && epsilon_quantile <= 1.0,
+        "epsilon_quantile", "in (0, 1], got " + shown(epsilon_quantile));
+  check(leaf_size >= 1, "leaf_size", "at least 1");
+  check(dim == 2 || dim == 3, "dim", "2 or 3, got " + std::to_string(dim));
 }
 
 } // namespace core

@@ -16,7 +16,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,7 +70,7 @@ toString(Start s);
 /** How the loop picks its seed points and the limited expansion its kernel vertices. */
 enum class SeedOrder {
   /** The paper: a random point not yet seen, log2 |K| random kernel vertices; the count of
-   * guards then depends on the seed (docs/benchmarks.md: up to 17% apart over 10 seeds). */
+   * guards then depends on the seed (docs/benchmarks.md: up to 30% apart over 10 seeds). */
   Random,
   /** Farthest-point order: the point not yet seen farthest from the guards placed so far (the
    * first: the point farthest from the centroid), and the kernel vertices each farthest from
@@ -103,7 +105,119 @@ toString(Refinement r);
 PCL_ASTAR_CORE_EXPORTS Refinement
 defaultRefinement();
 
-/** \brief The parameters of one StarDecomposer run (checked by validate()). */
+/** How epsilon is estimated from the data (Lien 2007, Section 6.1, Lemma 6.1:
+ * epsilon = max_i 2 atan(delta / (4 gamma_i))). */
+enum class EpsilonRule {
+  /** The paper, literally: delta = the largest distance from a point to its 4th nearest
+   * neighbour, gamma_i = half the distance from p_i to its closest back point (among its 64
+   * nearest neighbours), the max over all points. Measured unusable on real scans (see
+   * docs/decomposition.md): in concave regions a point's own neighbours are back points. */
+  Paper,
+  /** delta_i = distance from p_i to its 4th nearest neighbour, gamma_i = the radius of the
+   * largest ball touching p_i from outside that holds no sample farther than 4 delta_i from p_i
+   * (the distance to the external medial axis of the Lemma's proof, by the shrinking-ball
+   * method of Ma et al. 2012, with p_i's own neighbourhood ignored so that sampling noise does
+   * not shrink the ball), epsilon = a quantile (default: the median) of
+   * 2 atan(delta_i / (4 gamma_i)) over the points with a finite ball, clamped to [0.5, 10]
+   * degrees. Near a concave crease the external medial axis touches the surface, so gamma_i
+   * goes to 0 there and a max (or a high quantile) only measures the creases. */
+  Robust
+};
+
+PCL_ASTAR_CORE_EXPORTS const char*
+toString(EpsilonRule r);
+
+/** \brief The names of an option enum's values, in the order messages list them: what toString() gives,
+ * fromString() reads, and the tools and the JSON summary write. */
+template <typename E>
+struct OptionNames;
+/** The names of Expansion's values. */
+template <>
+struct OptionNames<Expansion> {
+  /** (value, name), in the order messages list them. */
+  static constexpr std::pair<Expansion, const char*> values[] = {
+      {Expansion::None, "none"}, {Expansion::Limited, "limited"}, {Expansion::Full, "full"}};
+};
+/** The names of VisibilityModel's values. */
+template <>
+struct OptionNames<VisibilityModel> {
+  /** (value, name), in the order messages list them. */
+  static constexpr std::pair<VisibilityModel, const char*> values[] = {
+      {VisibilityModel::Disc, "disc"}, {VisibilityModel::Epsilon, "epsilon"}};
+};
+/** The names of Start's values. */
+template <>
+struct OptionNames<Start> {
+  /** (value, name), in the order messages list them. */
+  static constexpr std::pair<Start, const char*> values[] = {
+      {Start::Surface, "surface"}, {Start::Deep, "deep"}, {Start::Medial, "medial"}};
+};
+/** The names of SeedOrder's values. */
+template <>
+struct OptionNames<SeedOrder> {
+  /** (value, name), in the order messages list them. */
+  static constexpr std::pair<SeedOrder, const char*> values[] = {
+      {SeedOrder::Farthest, "farthest"}, {SeedOrder::Random, "random"}};
+};
+/** The names of Refinement's values. */
+template <>
+struct OptionNames<Refinement> {
+  /** (value, name), in the order messages list them. */
+  static constexpr std::pair<Refinement, const char*> values[] = {{Refinement::None, "none"},
+                                                                  {Refinement::Prune, "prune"},
+                                                                  {Refinement::Cover, "cover"},
+                                                                  {Refinement::Exact, "exact"}};
+};
+/** The names of EpsilonRule's values. */
+template <>
+struct OptionNames<EpsilonRule> {
+  /** (value, name), in the order messages list them. */
+  static constexpr std::pair<EpsilonRule, const char*> values[] = {
+      {EpsilonRule::Robust, "robust"}, {EpsilonRule::Paper, "paper"}};
+};
+
+/** \brief The value of option enum E named \a name into \a value; false (value unchanged) when
+ * no value has that name. */
+template <typename E>
+bool
+fromString(const std::string& name, E& value)
+{
+  for (const auto& [v, n] : OptionNames<E>::values)
+    if (name == n) {
+      value = v;
+      return true;
+    }
+  return false;
+}
+
+/** \brief The names of E's values for a message: "none, limited or full". */
+template <typename E>
+std::string
+choices()
+{
+  std::string s;
+  const std::size_t n = std::size(OptionNames<E>::values);
+  for (std::size_t k = 0; k < n; ++k)
+    s += std::string(k == 0 ? "" : k + 1 == n ? " or " : ", ") + OptionNames<E>::values[k].second;
+  return s;
+}
+
+/** \brief What DecompositionOptions::validate() throws: the message names the option (its field
+ * name, first) and the range it must be in; \a option is that field's name. */
+struct OptionError : std::invalid_argument {
+  /** The error of option \a field: "<field> <message>". */
+  OptionError(std::string field, const std::string& message)
+  : std::invalid_argument(field + " " + message), option(std::move(field))
+  {}
+  std::string option; ///< the field out of range, e.g. "coverage"
+};
+
+/** \brief Every option of a decomposition, its default and (in validate()) its valid range, once:
+ * StarDecomposer reads them, pcl::StarDecomposition stores one (its setters write into it,
+ * setOptions() takes a whole one), and pcl_astar_decomp parses its flags straight into one.
+ * The last group (auto_epsilon to dim) is read by pcl::StarDecomposition, which prepares the
+ * core's input; the fields marked "Tuning" are experiments kept for measurement, not defaults
+ * that a user needs. */
 struct DecompositionOptions {
   double epsilon = 0.0349065850398866; ///< radians, (0, pi/2]; 2 degrees
   /** The visibility of the whole loop: expansion candidates, coverage and assignment. Disc
@@ -114,21 +228,21 @@ struct DecompositionOptions {
   double disc_scale = 0.0;
   /** A disc within this many radii in front of a point does not hide it, >= 0. */
   double disc_touch = DiscModel<3>::kDefaultTouch;
-  /** Front discs within this many median radii of a viewpoint hide too (DiscModel::setNearFront),
-   * >= 0; 0 (the default here): the back discs only. Measured (docs/benchmarks.md, 2026-12-17):
-   * at DiscModel::kDefaultNearFront the decomposition took 5 to 35% longer, placed more guards on
-   * the cubes and venus (4.0 against 3.3, 2.7 against 2.0 over 3 seeds) and fewer on the
-   * armadillo (27.7 against 29.7), and left one skull guard too near the surface for the inside
-   * test to decide; so it is not yet the decomposition's default. The expansion candidates'
-   * coarse scores never use it. */
+  /** Tuning. Front discs within this many median radii of a viewpoint hide too
+   * (DiscModel::setNearFront), >= 0; 0 (the default here): the back discs only. At
+   * DiscModel::kDefaultNearFront (the visibility filter's default) the decomposition takes 5 to
+   * 35% longer, places more guards on the cubes and venus (4.0 against 3.3, 2.7 against 2.0
+   * over 3 seeds) and fewer on the armadillo (27.7 against 29.7), and leaves one skull guard too
+   * near the surface for the inside test to decide (docs/benchmarks.md); so it is not the
+   * decomposition's default. The expansion candidates' coarse scores never use it. */
   double disc_near_front = 0.0;
-  /** The bilinear depth test of DiscModel::setSubpixel; off (the default here) keeps the
-   * decomposition's pixel-centre test. Measured (docs/benchmarks.md, tenth session): on, the
-   * cubes got 5 guards instead of 4 and a worst component truly seen 0.825 (issue 12 asks for
-   * 0.90), the horse's worst rose 0.941 to 0.987; so it stays the visibility filter's default
-   * only. */
+  /** Tuning. The bilinear depth test of DiscModel::setSubpixel; off (the default here) keeps
+   * the decomposition's pixel-centre test. On, the cubes get 5 guards instead of 4 and a worst
+   * component truly seen 0.825 (below the 0.90 the components aim at), while the horse's worst
+   * rises from 0.941 to 0.987 (docs/benchmarks.md); so it is the visibility filter's default
+   * only, where one viewpoint's visible set gains precision and recall alike. */
   bool disc_subpixel = false;
-  /** With disc visibility: score expansion candidates by epsilon-visibility (several times
+  /** Tuning. With disc visibility: score expansion candidates by epsilon-visibility (several times
    * cheaper), then keep a move only if, under discs, the guard still sees its seed and at least
    * as much as from its start. Coverage and assignment stay on discs. Off by default: on the
    * shared models it halved the time and made components more coherent, but their worst
@@ -196,9 +310,9 @@ struct DecompositionOptions {
     const std::size_t scaled = points > 0 ? kAutoPoolWork / points : kAutoPool;
     return std::max<std::size_t>(16, std::min(kAutoPool, scaled));
   }
-  /** Cover: stop adding pool candidates once the refinement has run this long, in seconds (0:
-   * no limit). A budget that is hit makes the result depend on the machine's speed; the
-   * statistics say how many candidates were pooled. */
+  /** Tuning. Cover: stop adding pool candidates once the refinement has run this long, in
+   * seconds (0: no limit). A budget that is hit makes the result depend on the machine's speed;
+   * the statistics say how many candidates were pooled. */
   double refine_seconds = 0.0;
   /** Exact: branch-and-bound nodes at most, in [1, 2^30] (the deterministic budget). */
   std::size_t exact_nodes = 2000;
@@ -230,7 +344,21 @@ struct DecompositionOptions {
   /** Called after every guard with (guards so far, coverage so far). */
   std::function<void(std::size_t, double)> progress;
 
-  /** \throws std::invalid_argument naming the first option out of range */
+  // Read by pcl::StarDecomposition (the PCL layer), not by StarDecomposer:
+  /** Epsilon-visibility: estimate epsilon from the cloud (epsilon_rule, epsilon_quantile)
+   * instead of taking \a epsilon. Disc visibility needs no epsilon. */
+  bool auto_epsilon = true;
+  EpsilonRule epsilon_rule = EpsilonRule::Robust; ///< how epsilon is estimated
+  double epsilon_quantile = 0.5;                  ///< the robust rule's quantile, (0, 1]
+  std::size_t leaf_size = 16;                     ///< box-tree leaves hold at most this, >= 1
+  int dim = 3;                                    ///< decompose in 2D (x, y) or 3D
+
+  static constexpr int kMaxThreads = 1024;                    ///< threads at most
+  static constexpr std::size_t kMaxSweeps = 1000;             ///< coherence_sweeps at most
+  static constexpr std::size_t kMaxExactNodes = std::size_t(1) << 30; ///< exact_nodes at most
+  static constexpr std::size_t kMaxPool = std::size_t(1) << 24;       ///< pool_size at most
+
+  /** \throws OptionError (a std::invalid_argument) naming the first option out of range */
   PCL_ASTAR_CORE_EXPORTS void
   validate() const;
 };

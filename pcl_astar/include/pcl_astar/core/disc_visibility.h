@@ -170,8 +170,8 @@ public:
    * centres around its direction, weighted bilinearly (seen when the centres that see it weigh
    * at least one half), rather than at its own pixel's centre alone: a shadow's edge then falls
    * between pixel centres where the depths change, not at a pixel's border. Default on
-   * (kDefaultSubpixel): on the shared models' viewpoints it raised precision and recall alike
-   * (docs/benchmarks.md, tenth session). */
+   * (kDefaultSubpixel): on the shared models' viewpoints it raises precision and recall alike
+   * (docs/benchmarks.md). */
   bool
   subpixel() const
   {

@@ -21,149 +21,23 @@
 
 template <typename PointT, typename NormalT>
 void
-pcl::StarDecomposition<PointT, NormalT>::setEpsilon(double epsilon)
+pcl::StarDecomposition<PointT, NormalT>::setOptions(const pcl_astar::core::DecompositionOptions& options)
 {
-  if (!std::isfinite(epsilon) || !(epsilon > 0.0) || !(epsilon <= M_PI / 2.0 + 1e-12))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setEpsilon] epsilon must be "
-                                           "in (0, pi/2] radians, got " << epsilon);
-  params_.epsilon = epsilon;
-  params_.auto_epsilon = false;
+  commit("setOptions", Options(options));
 }
 
 template <typename PointT, typename NormalT>
 void
-pcl::StarDecomposition<PointT, NormalT>::setAutomaticEpsilon(pcl_astar::EpsilonRule rule,
-                                                            double quantile)
+pcl::StarDecomposition<PointT, NormalT>::commit(const char* setter, Options&& o)
 {
-  if (!std::isfinite(quantile) || !(quantile > 0.0) || !(quantile <= 1.0))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setAutomaticEpsilon] the "
-                                           "quantile must be in (0, 1], got " << quantile);
-  params_.rule = rule;
-  params_.quantile = quantile;
-  params_.auto_epsilon = true;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setExpansionConstant(double c)
-{
-  if (!std::isfinite(c) || !(c > 0.0))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setExpansionConstant] c "
-                                           "must be a positive number, got " << c);
-  params_.c = c;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setCoverage(double coverage)
-{
-  if (!std::isfinite(coverage) || !(coverage > 0.0) || !(coverage <= 1.0))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setCoverage] coverage must "
-                                           "be in (0, 1], got " << coverage);
-  params_.coverage = coverage;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setNumberOfThreads(int threads)
-{
-  if (threads < 0)
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setNumberOfThreads] threads "
-                                           "must be 0 (all) or positive, got " << threads);
-  params_.threads = threads;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setPoolSize(std::size_t n)
-{
-  if (n > (std::size_t(1) << 24))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setPoolSize] the pool "
-                                           "size must be at most 16777216, got " << n);
-  params_.pool_size = n;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setRefinement(pcl_astar::core::Refinement refinement)
-{
-  if (refinement == pcl_astar::core::Refinement::Exact && !pcl_astar::core::exactCoverAvailable())
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setRefinement] the exact "
-                                           "cover needs COIN-OR CBC, and this build of pcl_astar "
-                                           "has none");
-  params_.refinement = refinement;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setExactNodes(std::size_t nodes)
-{
-  if (nodes == 0 || nodes > (std::size_t(1) << 30))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setExactNodes] the node "
-                                           "budget must be in [1, 1073741824], got " << nodes);
-  params_.exact_nodes = nodes;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setRefineSeconds(double seconds)
-{
-  if (!std::isfinite(seconds) || seconds < 0.0)
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setRefineSeconds] the "
-                                           "budget must be finite and >= 0 seconds (0: no "
-                                           "limit), got " << seconds);
-  params_.refine_seconds = seconds;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setLeafSize(std::size_t leaf_size)
-{
-  if (leaf_size == 0)
-    PCL_THROW_EXCEPTION(pcl::PCLException,
-                        "[pcl::StarDecomposition::setLeafSize] the leaf size must be at least 1");
-  params_.leaf_size = leaf_size;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setDimension(int dim)
-{
-  if (dim != 2 && dim != 3)
-    PCL_THROW_EXCEPTION(pcl::PCLException,
-                        "[pcl::StarDecomposition::setDimension] the dimension must be 2 or 3, got "
-                            << dim);
-  params_.dim = dim;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setCandidatePull(double pull)
-{
-  if (!std::isfinite(pull) || pull < 0.0 || pull >= 1.0)
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setCandidatePull] the pull "
-                                           "must be in [0, 1), got " << pull);
-  params_.candidate_pull = pull;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setDiscNearFront(double median_radii)
-{
-  if (!std::isfinite(median_radii) || median_radii < 0.0)
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setDiscNearFront] the reach "
-                                           "must be finite and >= 0, got " << median_radii);
-  params_.disc_near_front = median_radii;
-}
-
-template <typename PointT, typename NormalT>
-void
-pcl::StarDecomposition<PointT, NormalT>::setPieceGuards(double fraction)
-{
-  if (!(fraction >= 0.0 && fraction <= 1.0))
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::setPieceGuards] the fraction "
-                                           "must be in [0, 1], got " << fraction);
-  params_.piece_guards = fraction;
+  try {
+    o.validate();
+  }
+  catch (const std::invalid_argument& e) {
+    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::StarDecomposition::" << setter << "] "
+                                                                        << e.what());
+  }
+  options_ = std::move(o);
 }
 
 template <typename PointT, typename NormalT>
@@ -177,40 +51,6 @@ pcl::StarDecomposition<PointT, NormalT>::clearOutputs()
   visible_sets_.clear();
   labels_.clear();
   witnesses_.clear();
-}
-
-template <typename PointT, typename NormalT>
-pcl_astar::core::DecompositionOptions
-pcl::StarDecomposition<PointT, NormalT>::coreOptions(double epsilon) const
-{
-  pcl_astar::core::DecompositionOptions opt;
-  opt.epsilon = epsilon;
-  opt.expansion = params_.expansion;
-  opt.c = params_.c;
-  opt.coverage = params_.coverage;
-  opt.seed = params_.seed;
-  opt.threads = params_.threads;
-  opt.method = params_.box_tree ? pcl_astar::core::QueryMethod::BoxTree
-                                : pcl_astar::core::QueryMethod::FlatScan;
-  opt.candidate_pull = params_.candidate_pull;
-  opt.lower_bound_samples = params_.lower_bound_samples;
-  opt.progress = params_.progress;
-  opt.visibility = params_.visibility;
-  opt.inside_test = params_.inside_test;
-  opt.keep_undecided_guards = params_.keep_undecided_guards;
-  opt.coherence_sweeps = params_.coherence_sweeps;
-  opt.piece_guards = params_.piece_guards;
-  opt.seed_order = params_.seed_order;
-  opt.epsilon_candidates = params_.epsilon_candidates;
-  opt.coarse_candidates = params_.coarse_candidates;
-  opt.disc_near_front = params_.disc_near_front;
-  opt.disc_subpixel = params_.disc_subpixel;
-  opt.start = params_.start;
-  opt.refinement = params_.refinement;
-  opt.pool_size = params_.pool_size;
-  opt.refine_seconds = params_.refine_seconds;
-  opt.exact_nodes = params_.exact_nodes;
-  return opt;
 }
 
 template <typename PointT, typename NormalT>
@@ -232,7 +72,7 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
     return;
   }
   pcl_astar::CloudArrays arrays =
-      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), params_.dim);
+      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), options_.dim);
   stats_.invalid_points = arrays.check.dropped();
   stats_.valid_points = arrays.size();
   if (stats_.invalid_points > 0)
@@ -257,7 +97,7 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
   }
   try {
     const double epsilon = chooseEpsilon(arrays);
-    if (params_.dim == 2)
+    if (options_.dim == 2)
       run<2>(arrays, epsilon);
     else
       run<3>(arrays, epsilon);
@@ -286,11 +126,11 @@ pcl::StarDecomposition<PointT, NormalT>::searchCallback(const pcl_astar::CloudAr
   std::vector<std::size_t> array_of(input_->size(), 0);
   for (std::size_t j = 0; j < arrays.size(); ++j)
     array_of[static_cast<std::size_t>(arrays.cloud_index[j])] = j;
-  if (params_.dim == 2)
+  if (options_.dim == 2)
     PCL_WARN("[pcl::StarDecomposition::extract] In 2D mode the search method sees the "
              "points' z too; set z = 0 for a planar estimate.\n");
   const SearchPtr search = search_;
-  const bool planar = params_.dim == 2;
+  const bool planar = options_.dim == 2;
   return [search, planar, array_of](const std::array<float, 3>& q, int k,
                                      std::vector<std::size_t>& idx, std::vector<float>& d2) {
     PointT p;
@@ -310,8 +150,8 @@ template <typename PointT, typename NormalT>
 double
 pcl::StarDecomposition<PointT, NormalT>::chooseEpsilon(const pcl_astar::CloudArrays& arrays)
 {
-  if (!params_.auto_epsilon || !usesEpsilon())
-    return params_.epsilon;
+  if (!options_.auto_epsilon || !usesEpsilon())
+    return options_.epsilon;
   const auto t0 = std::chrono::steady_clock::now();
   const pcl_astar::KnnSearch knn = search_ ? searchCallback(arrays) : pcl_astar::KnnSearch{};
   double epsilon = 2.0 * M_PI / 180.0;
@@ -321,11 +161,11 @@ pcl::StarDecomposition<PointT, NormalT>::chooseEpsilon(const pcl_astar::CloudArr
   else {
     // Exact repeats of a point would make the sample spacing zero: the estimate sees each
     // position once (with a search method of the caller's, its indices are kept as given).
-    estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, params_.rule, params_.quantile, knn,
-                                                 params_.threads)
+    estimate_ = knn ? pcl_astar::estimateEpsilon(arrays, options_.epsilon_rule, options_.epsilon_quantile, knn,
+                                                 options_.threads)
                     : pcl_astar::estimateEpsilon(pcl_astar::uniquePositions(arrays),
-                                                 params_.rule, params_.quantile, knn,
-                                                 params_.threads);
+                                                 options_.epsilon_rule, options_.epsilon_quantile, knn,
+                                                 options_.threads);
     epsilon = estimate_.epsilon;
   }
   stats_.seconds_epsilon =
@@ -348,8 +188,8 @@ pcl::StarDecomposition<PointT, NormalT>::run(pcl_astar::CloudArrays& arrays, dou
   arrays.normals.clear();
   arrays.normals.shrink_to_fit();
   pcl_astar::core::PointData<D> data(std::move(unique.positions), std::move(unique.normals),
-                                     true, params_.leaf_size);
-  pcl_astar::core::StarDecomposer<D> dec(data, coreOptions(epsilon));
+                                     true, options_.leaf_size);
+  pcl_astar::core::StarDecomposer<D> dec(data, atEpsilon(epsilon));
   const pcl_astar::core::DecompositionResult<D> r = dec.run();
   keepGuards<D>(r, arrays);
   const std::size_t covered = keepLabels<D>(r, arrays, unique_of);
@@ -620,17 +460,17 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   // Per cloud point: its guard, -1 when none sees it, kInvalid when it is not valid.
   std::vector<std::int32_t> g;
   try {
-    if (params_.visibility == pcl_astar::core::VisibilityModel::Disc) {
+    if (options_.visibility == pcl_astar::core::VisibilityModel::Disc) {
       pcl_astar::CloudCheck check;
       g = throughSubsample(*cloud, *normals, progress, nearest_input, check, rep.added_guards);
       rep.invalid = check.dropped();
     }
     else {
       const pcl_astar::CloudArrays arrays =
-          pcl_astar::toCloudArrays(*cloud, *normals, nullptr, params_.dim);
+          pcl_astar::toCloudArrays(*cloud, *normals, nullptr, options_.dim);
       rep.invalid = arrays.check.dropped();
       const std::vector<std::int32_t> by_valid = pcl_astar::detail::closestSeeingGuard(
-          arrays, params_.dim, coreOptions(used_epsilon_), guards_, progress);
+          arrays, options_.dim, atEpsilon(used_epsilon_), guards_, progress);
       g.assign(cloud->size(), kInvalid);
       for (std::size_t j = 0; j < arrays.size(); ++j)
         g[static_cast<std::size_t>(arrays.cloud_index[j])] = by_valid[j];
@@ -673,7 +513,7 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
   if (!normals)
     throw std::invalid_argument("the decomposed cloud's normals are gone");
   const pcl_astar::CloudArrays arrays =
-      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), params_.dim);
+      pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), options_.dim);
   std::vector<std::uint32_t> unique_of;
   pcl_astar::CloudArrays unique = pcl_astar::uniquePositions(arrays, &unique_of);
   std::vector<std::uint32_t> unique_of_cloud(input_->size(), pcl_astar::kNoPoint);
@@ -693,22 +533,22 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
   for (std::size_t i = 0; i < input_->size(); ++i)
     if (unique_of_cloud[i] != pcl_astar::kNoPoint && labels_[i] > 0)
       sub_label[unique_of_cloud[i]] = static_cast<std::int32_t>(labels_[i]) - 1;
-  const int dim = params_.dim;
+  const int dim = options_.dim;
   const std::size_t n = cloud.size();
   std::vector<std::uint32_t> invalid;
   std::vector<std::uint32_t> nearest = pcl_astar::detail::nearestDecomposed(
-      cloud, cloud_normals, dim, unique, unique_of_cloud, nearest_input, params_.threads, check,
+      cloud, cloud_normals, dim, unique, unique_of_cloud, nearest_input, options_.threads, check,
       invalid);
   if (n == 0)
     return {};
   std::vector<float> packed_pos, packed_nrm;
   const pcl_astar::core::StridedPoints points =
       pcl_astar::detail::pointsOf(cloud, cloud_normals, packed_pos, packed_nrm);
-  const pcl_astar::core::DecompositionOptions opt = coreOptions(used_epsilon_);
+  const pcl_astar::core::DecompositionOptions opt = atEpsilon(used_epsilon_);
   auto run = [&](auto dims) {
     constexpr int D = decltype(dims)::value;
     const pcl_astar::core::PointData<D> sub(std::move(unique.positions), std::move(unique.normals),
-                                            true, params_.leaf_size);
+                                            true, options_.leaf_size);
     std::vector<std::array<double, D>> g;
     for (const auto& x : guards_) {
       std::array<double, D> a;
@@ -719,7 +559,7 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
     std::vector<std::array<double, D>> more;
     // Full coverage asked for: the points no guard sees get guards; partial coverage leaves them.
     const std::size_t max_added =
-        params_.coverage < 1.0 ? 0 : std::max<std::size_t>(kMinAddedGuards, guards_.size());
+        options_.coverage < 1.0 ? 0 : std::max<std::size_t>(kMinAddedGuards, guards_.size());
     std::vector<std::int32_t> label = pcl_astar::core::assignThroughSubsample<D>(
         sub, opt, g, seen_by, points, std::move(nearest), progress, &more, max_added, &sub_label);
     const double plane_z = guards_.front()[2]; // 2D: the guards' plane
@@ -742,7 +582,7 @@ pcl::StarDecomposition<PointT, NormalT>::labelByNearest(const PointCloud& cloud,
 {
   pcl::PointCloud<pcl::PointXYZ>::Ptr labelled(new pcl::PointCloud<pcl::PointXYZ>);
   std::vector<std::uint32_t> labelled_label;
-  const bool planar = params_.dim == 2;
+  const bool planar = options_.dim == 2;
   for (std::size_t i = 0; i < input_->size(); ++i)
     if (labels_[i] > 0) {
       const PointT& p = (*input_)[i];
