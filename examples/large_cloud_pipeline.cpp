@@ -1,23 +1,23 @@
 // SPDX-License-Identifier: BSD-3-Clause
 //
-// The large-cloud pipeline of pcl_astar_decomp -max-points, in C++ with installed headers:
-// subsample, estimate and orient normals on the subsample, carry them to every point,
-// decompose the subsample, label every point.
+// The large-cloud pipeline of pcl_astar_decomp, in C++ with installed headers: the tool's input
+// policy (pcl_astar::prepareInput: a spread subsample, normals estimated and oriented outward on
+// it and carried to every point), then the decomposition of the subsample and the labels of
+// every point.
 //
 //   large_cloud_pipeline cloud.pcd [max_points] [labelled.pcd]
 //
-// cloud.pcd needs x y z only (its normals, if any, are not used). On 10M points, with
-// max_points 200000, this is what docs/benchmarks.md measures for the tool.
-#include <pcl_astar/normal_transfer.h>
-#include <pcl_astar/outward_normal_estimation.h>
+// cloud.pcd needs x y z only (its normals, if any, are not used). max_points defaults to the
+// tool's (pcl_astar::InputOptions::kDefaultMaxPoints, 250,000).
+#include <pcl_astar/prepare_input.h>
 #include <pcl_astar/star_decomposition.h>
-#include <pcl_astar/subsample.h>
 
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 
 int
 main(int argc, char** argv)
@@ -26,41 +26,47 @@ main(int argc, char** argv)
     std::fprintf(stderr, "usage: %s cloud.pcd [max_points] [labelled.pcd]\n", argv[0]);
     return 2;
   }
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  if (pcl::io::loadPCDFile(argv[1], *cloud) < 0)
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  if (pcl::io::loadPCDFile(argv[1], xyz) < 0)
     return 1;
-  const std::size_t max_points = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 200000;
 
   // ---- the pipeline ----
-  pcl::StarSubsample<pcl::PointXYZ> sub;                        // 1. a spread subsample
-  sub.setInputCloud(cloud);
-  sub.setMaxPoints(max_points);
-  pcl::IndicesPtr keep(new pcl::Indices);
-  sub.filter(*keep);
-  pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::PointNormal> ne; // 2. outward normals
-  ne.setInputCloud(cloud);
-  ne.setIndices(keep);
-  pcl::PointCloud<pcl::PointNormal>::Ptr small(new pcl::PointCloud<pcl::PointNormal>);
-  ne.compute(*small);
-  pcl::PointCloud<pcl::PointNormal>::Ptr all(new pcl::PointCloud<pcl::PointNormal>);
-  pcl::copyPointCloud(*cloud, *all);                           // 3. normals for every point
-  pcl_astar::transferNormals(*small, *all);
-  pcl::StarDecomposition<pcl::PointNormal> astar;              // 4. decompose the subsample
-  astar.setInputCloud(small);
+  pcl_astar::InputCloud in;                                    // 1. the input, without normals
+  in.points.reset(new pcl::PointCloud<pcl::PointNormal>);
+  pcl::copyPointCloud(xyz, *in.points);
+  in.name = argv[1];
+  pcl_astar::InputOptions options;                             // 2. the tool's input policy
+  options.normals = pcl_astar::NormalRule::Estimate;
+  if (argc > 2)
+    options.max_points = std::strtoul(argv[2], nullptr, 10);
+  pcl_astar::PreparedInput prepared;
+  try {
+    prepared = pcl_astar::prepareInput(in, options);
+  }
+  catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  pcl::StarDecomposition<pcl::PointNormal> astar;              // 3. decompose the subsample
+  astar.setInputCloud(prepared.work);
+  astar.setDimension(prepared.dim);
   std::vector<pcl::PointIndices> components;
   astar.extract(components);
-  std::vector<std::uint32_t> labels;                           // 5. label every point
+  std::vector<std::uint32_t> labels;                           // 4. label every point
   pcl::StarDecomposition<pcl::PointNormal>::LabelReport report; // (points no guard sees get
-  if (!astar.labelCloud(all, nullptr, labels, &report))         //  guards of their own)
+  if (!astar.labelCloud(prepared.cloud, nullptr, labels, &report, {}, //  guards of their own)
+                        prepared.nearest_work.empty() ? nullptr : &prepared.nearest_work))
     return 1;
   // ---- end of the pipeline ----
+  const auto& all = prepared.cloud;
+  const auto& small = prepared.work;
 
   std::size_t labelled = 0;
   for (const auto l : labels)
     labelled += l > 0;
   std::printf("%zu points, subsample %zu, %zu components, %zu guards added by the labelling, "
               "%zu points labelled\n",
-              cloud->size(), small->size(), components.size(), report.added_guards.size(),
+              all->size(), small->size(), components.size(), report.added_guards.size(),
               labelled);
   if (argc > 3) {
     pcl::PointCloud<pcl::PointXYZLNormal> out;

@@ -4,14 +4,15 @@
  * libFuzzer target: arbitrary bytes through pcl_astar_decomp's loading and decomposition path.
  * The first byte picks the format (PCD, PLY or OBJ); the rest is the file. A loaded cloud of at
  * most 4000 points is then decomposed (fixed epsilon, small lower-bound sample, one thread) and
- * its outputs checked for consistency. A cloud without normal fields first gets them from
- * pcl::OutwardNormalEstimation (as the tool's -normals estimate); a cloud with normals has
- * them re-oriented on every other input (-normals orient). Any crash, sanitizer report or
- * failed check is a finding.
+ * its outputs checked for consistency. The points and normals go through the tool's input
+ * policy first (pcl_astar::prepareInput): a cloud without normal fields gets them estimated
+ * and oriented; a cloud with normals has them re-oriented on every other input (-normals
+ * orient), else the automatic rule decides. An input the policy refuses (InputError) is a clean
+ * refusal; any crash, sanitizer report or failed check is a finding.
  */
 #include <pcl_astar/io/input.h>
 
-#include <pcl_astar/outward_normal_estimation.h>
+#include <pcl_astar/prepare_input.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/console/print.h>
@@ -64,28 +65,38 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
   std::remove(path.c_str());
   if (!loaded || cloud->empty() || cloud->size() > 4000)
     return 0;
-  if (estimate || orient) {
-    pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
-    ne.setInputCloud(cloud);
-    ne.setNumberOfThreads(1);
-    if (orient) {
-      pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
-      for (const auto& p : *cloud)
-        given->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
-      ne.setInputNormals(given);
-    }
-    pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
-    check(ne.compute(*out), "normal estimation accepts a loaded cloud");
-    const auto& r = ne.getReport();
-    check(out->size() == cloud->size(), "one normal per point");
+  pcl_astar::InputCloud in;
+  in.points = cloud;
+  in.has_normals = input.has_normals;
+  in.organized = input.organized;
+  in.origin = input.origin;
+  in.orientation = input.orientation;
+  pcl_astar::InputOptions policy;
+  policy.normals = estimate ? pcl_astar::NormalRule::Estimate
+                    : orient ? pcl_astar::NormalRule::Orient
+                             : pcl_astar::NormalRule::Auto;
+  policy.threads = 1;
+  pcl_astar::PreparedInput prepared;
+  try {
+    prepared = pcl_astar::prepareInput(in, policy);
+  }
+  catch (const pcl_astar::InputError&) {
+    return 0; // refused with a message: not a finding
+  }
+  check(prepared.normals != pcl_astar::NormalRule::Auto, "a rule in effect");
+  check(prepared.cloud && prepared.cloud->size() == cloud->size(), "every point kept");
+  check(!prepared.subsampled(), "no subsample below max_points");
+  if (prepared.mst_ran && prepared.dim == 3) {
+    const auto& r = prepared.orientation;
     check(r.points + r.skipped + r.duplicates == cloud->size(),
           "every point oriented, skipped or a duplicate of one");
     check(r.flipped <= r.points && r.disagreeing_edges <= r.edges, "report counts");
     check(r.confidence() >= 0.0 && r.confidence() <= 1.0, "confidence in [0, 1]");
-    cloud = out;
   }
+  cloud = prepared.cloud;
   pcl::StarDecomposition<pcl::PointNormal> astar;
   astar.setInputCloud(cloud);
+  astar.setDimension(prepared.dim);
   astar.setEpsilon(5.0 * M_PI / 180.0);
   astar.setNumberOfThreads(1);
   auto options = astar.getOptions();

@@ -17,9 +17,7 @@
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/io/input.h>
 #include <pcl_astar/label_colours.h>
-#include <pcl_astar/normal_transfer.h>
-#include <pcl_astar/outward_normal_estimation.h>
-#include <pcl_astar/single_view.h>
+#include <pcl_astar/prepare_input.h>
 #include <pcl_astar/star_decomposition.h>
 #include <pcl_astar/subsample.h>
 
@@ -27,7 +25,6 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
-#include <pcl/features/normal_3d_omp.h>
 #include <pcl/io/pcd_io.h>
 
 #include <cerrno>
@@ -148,12 +145,6 @@ printNormalOptions()
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
 }
 
-/** Clouds with more finite points are decomposed through a subsample of this many, and every
- * point is labelled from it: a 1M-point armadillo without normals takes 7.0 to 7.6 s end to end
- * and 254 MB, with 29 guards and 7 more for points no subsample guard sees (docs/benchmarks.md,
- * "Large clouds"). */
-constexpr long long kDefaultMaxPoints = 250000;
-
 /** Subsampling large clouds, and the dimension. */
 void
 printLargeCloudOptions()
@@ -163,8 +154,8 @@ printLargeCloudOptions()
              "                       (-coverage 1) a guard added just below it, else the\n"
              "                       nearest labelled point                 (default: off)\n");
   print_info("    -max-points n      as -voxel, with a subset of n points, when the cloud has\n"
-             "                       more finite points; 0 = every point  (default: %lld)\n",
-             kDefaultMaxPoints);
+             "                       more finite points; 0 = every point  (default: %zu)\n",
+             pcl_astar::InputOptions::kDefaultMaxPoints);
   print_info("    -subsample r       spread | random: the -max-points subset evenly spaced\n"
              "                       along a Morton curve (the same for every -seed), or\n"
              "                       uniform random from -seed           (default: spread)\n");
@@ -295,14 +286,8 @@ struct Options {
    * (DecompositionOptions::validate()). */
   pcl_astar::core::DecompositionOptions dec;
   double eps_deg = NAN; ///< -epsilon as given, in degrees (dec.epsilon holds it in radians)
-  std::string normals = "auto", dim = "auto";
-  double voxel = 0.0;
-  long long normal_k = 16;
-  long long max_points = kDefaultMaxPoints;
-  bool max_points_given = false;
-  std::string subsample = "spread";
-  bool given_viewpoint = false;
-  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+  /** The input policy's options (normals, dimension, subsample), for pcl_astar::prepareInput. */
+  pcl_astar::InputOptions prep;
   bool quiet = false;
 };
 
@@ -520,15 +505,15 @@ checkDecomposition(const Options& o)
 bool
 parseNormals(int argc, char** argv, Options& o)
 {
-  o.normals = stringArg(argc, argv, "-normals", "auto");
-  if (o.normals != "auto" && o.normals != "keep" && o.normals != "flip" &&
-      o.normals != "orient" && o.normals != "estimate" && o.normals != "viewpoint") {
+  auto& in = o.prep;
+  const std::string normals = stringArg(argc, argv, "-normals", "auto");
+  if (!pcl_astar::fromString(normals, in.normals)) {
     print_error("-normals must be keep, flip, orient, estimate or viewpoint, got '%s'.\n",
-                o.normals.c_str());
+                normals.c_str());
     return false;
   }
-  o.given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
-  if (o.given_viewpoint) {
+  in.given_viewpoint = find_argument(argc, argv, "-viewpoint") >= 0;
+  if (in.given_viewpoint) {
     double vx = NAN, vy = NAN, vz = NAN;
     using pcl_astar::tools::finiteAsFloat;
     if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !finiteAsFloat(vx) ||
@@ -537,50 +522,57 @@ parseNormals(int argc, char** argv, Options& o)
                   "commas (x,y,z).\n");
       return false;
     }
-    o.viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),
-                                  static_cast<float>(vz));
-    if (o.normals != "viewpoint" && o.normals != "auto") {
+    in.viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),
+                                   static_cast<float>(vz));
+    if (in.normals != pcl_astar::NormalRule::Viewpoint && in.normals != pcl_astar::NormalRule::Auto) {
       print_error("-viewpoint applies to -normals viewpoint only, not to -normals %s.\n",
-                  o.normals.c_str());
+                  normals.c_str());
       return false;
     }
   }
-  if (!parseInteger(argc, argv, "-normal-k", o.normal_k) || o.normal_k < 3 || o.normal_k > 1000) {
+  if (!numberArg(argc, argv, "-normal-k", in.normal_k))
+    return false;
+  if (in.normal_k < 3 || in.normal_k > 1000) {
     print_error("-normal-k must be a whole number in [3, 1000].\n");
     return false;
   }
   return true;
 }
 
-/** -voxel, -max-points, -dim, -guards, -json, -png. */
+/** -voxel, -max-points, -subsample, -dim, -guards, -json, -png. */
 bool
 parseSubsampleAndOutputs(int argc, char** argv, Options& o)
 {
+  auto& in = o.prep;
+  if (!numberArg(argc, argv, "-voxel", in.voxel) || !numberArg(argc, argv, "-max-points", in.max_points))
+    return false;
   const char* problem = nullptr;
-  if (!parseDouble(argc, argv, "-voxel", o.voxel) || !std::isfinite(o.voxel) || !(o.voxel >= 0.0))
+  if (!std::isfinite(in.voxel) || !(in.voxel >= 0.0))
     problem = "-voxel must be a finite size >= 0 (0 = off).";
-  else if (!parseInteger(argc, argv, "-max-points", o.max_points) || o.max_points < 0 ||
-           (o.max_points > 0 && o.max_points < 100))
+  else if (in.max_points > 0 && in.max_points < 100)
     problem = "-max-points must be 0 (off) or a whole number of at least 100.";
-  else if (o.voxel > 0.0 && o.max_points > 0 && find_argument(argc, argv, "-max-points") >= 0)
+  else if (in.voxel > 0.0 && in.max_points > 0 && find_argument(argc, argv, "-max-points") >= 0)
     problem = "-voxel and -max-points both choose the subsample: give one of them.";
-  o.max_points_given = find_argument(argc, argv, "-max-points") >= 0;
-  if (o.voxel > 0.0)
-    o.max_points = 0; // the voxels choose
+  if (in.voxel > 0.0)
+    in.max_points = 0; // the voxels choose
   if (problem) {
     print_error("%s\n", problem);
     return false;
   }
-  o.subsample = stringArg(argc, argv, "-subsample", "spread");
-  if (o.subsample != "spread" && o.subsample != "random") {
-    print_error("-subsample must be spread or random, got '%s'.\n", o.subsample.c_str());
+  in.seed = o.dec.seed;
+  in.threads = o.dec.threads;
+  const std::string subsample = stringArg(argc, argv, "-subsample", "spread");
+  if (subsample != "spread" && subsample != "random") {
+    print_error("-subsample must be spread or random, got '%s'.\n", subsample.c_str());
     return false;
   }
-  o.dim = stringArg(argc, argv, "-dim", "auto");
-  if (o.dim != "auto" && o.dim != "2" && o.dim != "3") {
-    print_error("-dim must be 2, 3 or auto, got '%s'.\n", o.dim.c_str());
+  in.subsample = subsample == "random" ? pcl::StarSubsampleRule::Random : pcl::StarSubsampleRule::Spread;
+  const std::string dim = stringArg(argc, argv, "-dim", "auto");
+  if (dim != "auto" && dim != "2" && dim != "3") {
+    print_error("-dim must be 2, 3 or auto, got '%s'.\n", dim.c_str());
     return false;
   }
+  in.dim = dim == "auto" ? 0 : std::stoi(dim);
   o.guards = stringArg(argc, argv, "-guards", "");
   o.json = stringArg(argc, argv, "-json", "");
   o.png = stringArg(argc, argv, "-png", "");
@@ -655,141 +647,37 @@ loadInput(const Options& o, Input& in)
 }
 
 /** The points and normals as they go into the decomposition, and how they came to be. */
-struct Prepared {
-  std::string normals;   ///< the rule in effect: keep, flip, orient, estimate or viewpoint
-  std::string reason;    ///< why that rule (for the log and the JSON)
-  bool has_normals = false; ///< the input came with normals
-  bool auto_normals = false, estimating = false;
-  int dim = 3;
-  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
-  pcl::PointCloud<pcl::PointNormal>::Ptr cloud; ///< every input point
-  pcl::PointCloud<pcl::PointNormal>::Ptr work;  ///< the decomposed points (cloud, or a subsample)
-  /** Per point of cloud, its nearest point of work, when the normals were carried (else empty):
-   * the labelling reuses it. */
-  std::vector<std::uint32_t> nearest_work;
-  pcl_astar::OrientationReport orientation;
-  bool mst_ran = false; ///< the spanning-tree orientation ran (its report goes to the JSON)
-  pcl_astar::SingleViewEvidence view;
-  bool view_checked = false;
-  bool
-  subsampled() const
-  {
-    return work != cloud;
-  }
-};
+using Prepared = pcl_astar::PreparedInput;
 
-void
-flipAll(pcl::PointCloud<pcl::PointNormal>& cloud)
-{
-  for (auto& p : cloud) {
-    p.normal_x = -p.normal_x;
-    p.normal_y = -p.normal_y;
-    p.normal_z = -p.normal_z;
-  }
-}
-
-/** -normals auto becomes a rule: keep given normals; without normals, viewpoint for organized
- * clouds and clouds with a VIEWPOINT, else estimate. */
+/** From the loaded points to the points and normals the decomposition takes: the library's
+ * input policy (pcl_astar::prepareInput), then the epsilon check that needs the dimension. */
 bool
-chooseNormalRule(const Options& o, const Input& in, Prepared& p)
+prepareNormals(const Options& o, const Input& in, Prepared& p)
 {
-  const auto& f = in.file;
-  p.normals = o.normals;
-  if (!f.has_normals && p.normals != "auto" && p.normals != "estimate" && p.normals != "viewpoint") {
-    print_error("Input %s has no normals (normal_x normal_y normal_z), so -normals %s cannot "
-                "apply: use -normals estimate (the default without normals) or viewpoint.\n",
-                o.input.c_str(), p.normals.c_str());
+  pcl_astar::InputCloud cloud;
+  cloud.points = in.file.points;
+  cloud.has_normals = in.file.has_normals;
+  cloud.organized = in.file.organized;
+  cloud.origin = in.file.origin;
+  cloud.orientation = in.file.orientation;
+  cloud.name = o.input;
+  pcl_astar::InputOptions options = o.prep;
+  const auto start = std::chrono::steady_clock::now();
+  options.progress = [quiet = o.quiet, start](const char* name) {
+    if (!quiet)
+      std::fprintf(stderr, "[pcl_astar_decomp] normals: %s (at %.1f s)\n", name,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
+  try {
+    p = pcl_astar::prepareInput(cloud, options);
+  }
+  catch (const std::exception& e) {
+    print_error("%s\n", e.what());
     return false;
-  }
-  p.auto_normals = p.normals == "auto";
-  const bool pose_given = !pcl_astar::isDefaultSensorPose(f.origin, f.orientation);
-  p.viewpoint = o.given_viewpoint ? o.viewpoint : Eigen::Vector3f(f.origin.head<3>());
-  p.reason = p.auto_normals ? "default" : "-normals " + p.normals;
-  if (p.auto_normals) {
-    if (o.given_viewpoint) {
-      p.normals = "viewpoint";
-      p.reason = "-viewpoint given";
-    }
-    else if (f.has_normals)
-      p.normals = "keep";
-    else if (f.organized || pose_given) {
-      p.normals = "viewpoint";
-      p.reason = f.organized ? "an organized cloud: one view from its sensor"
-                             : "the cloud's VIEWPOINT is set: one view from there";
-    }
-    else
-      p.normals = "estimate";
-    if (!f.has_normals)
-      print_info("%s has no normals: estimating them (PCA over %lld neighbours) and %s.\n",
-                 o.input.c_str(), o.normal_k,
-                 p.normals == "viewpoint"
-                     ? ("turning them toward the sensor at " + pointText(p.viewpoint) + " (" +
-                        p.reason + ")")
-                           .c_str()
-                     : "orienting them outward");
-  }
-  if (p.normals == "flip") {
-    flipAll(*p.cloud);
-    print_info("Normals flipped (-normals flip).\n");
-  }
-  p.estimating = p.normals == "estimate" || (p.normals == "viewpoint" && !f.has_normals);
-  return true;
-}
-
-/** Estimation needs distinct points. */
-bool
-checkEstimable(const Options& o, const Prepared& p)
-{
-  if (!p.estimating)
-    return true;
-  const pcl::PointNormal* first = nullptr;
-  bool distinct = false;
-  std::size_t finite = 0;
-  for (const auto& q : *p.cloud) {
-    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
-      continue;
-    ++finite;
-    if (!first)
-      first = &q;
-    else if (q.x != first->x || q.y != first->y || q.z != first->z)
-      distinct = true;
-  }
-  if (!distinct && finite > 0) {
-    print_error("All %zu finite points of %s are at one position: no normal can be estimated "
-                "(a normal needs at least 3 distinct, non-collinear neighbours).\n",
-                finite, o.input.c_str());
-    return false;
-  }
-  return true;
-}
-
-/** -dim auto: 2D when every point has one z (and the given normals lie in the xy plane). */
-bool
-chooseDimension(const Options& o, Prepared& p)
-{
-  p.dim = o.dim == "2" ? 2 : 3;
-  if (o.dim == "auto") {
-    bool planar = true;
-    float z0 = 0.f;
-    for (const auto& q : *p.cloud)
-      if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) {
-        z0 = q.z;
-        break;
-      }
-    for (const auto& q : *p.cloud)
-      if (std::isfinite(q.z) && (q.z != z0 || (!p.estimating && std::abs(q.normal_z) > 1e-6f))) {
-        planar = false;
-        break;
-      }
-    if (planar) {
-      p.dim = 2;
-      print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n", z0,
-                 p.estimating ? "" : " and normals in the xy plane");
-    }
   }
   if (!o.dec.auto_epsilon && p.dim == 3 &&
-      o.eps_deg * M_PI / 180.0 < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
-    const pcl_astar::core::BucketGrid<2> probe(o.eps_deg * M_PI / 180.0);
+      o.dec.epsilon < pcl_astar::core::BucketGrid<3>::minimumEpsilon()) {
+    const pcl_astar::core::BucketGrid<2> probe(o.dec.epsilon);
     print_error("-epsilon %g degrees is too small for a 3D cloud: %.0f MiB of bucket minima per "
                 "query, more than the limit of 256 MiB; use at least %g degrees.\n",
                 o.eps_deg,
@@ -797,277 +685,6 @@ chooseDimension(const Options& o, Prepared& p)
                 pcl_astar::core::BucketGrid<3>::minimumEpsilon() * 180.0 / M_PI);
     return false;
   }
-  if (p.estimating && p.dim == 2) {
-    print_error("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward normals "
-                "(normal_x normal_y), or use -dim 3 for a curved 3D surface.\n");
-    return false;
-  }
-  return true;
-}
-
-/** Given normals that look inward are never decomposed as they are: refused with -normals
- * keep, flipped (with a note) by default. */
-bool
-checkInward(const Options& o, Prepared& p)
-{
-  if (p.normals != "keep")
-    return true;
-  const pcl_astar::CloudArrays arrays = pcl_astar::toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim);
-  const double score = pcl_astar::orientationScore(arrays);
-  if (score >= pcl_astar::kInwardScore)
-    return true;
-  if (!p.auto_normals) {
-    print_error("The normals of %s look inward (orientation score %.2f; outward normals of "
-                "closed shapes score +0.3 to +0.85): the method needs outward normals. Use "
-                "-normals flip (all reversed), orient (made consistent and outward) or "
-                "viewpoint (toward the sensor, for a single view).\n",
-                o.input.c_str(), score);
-    return false;
-  }
-  flipAll(*p.cloud);
-  p.normals = "flip";
-  p.reason = "the given normals looked inward (orientation score " +
-             std::to_string(score).substr(0, 5) + ")";
-  print_info("The given normals look inward (orientation score %.2f): all flipped. Give "
-             "-normals keep to refuse such normals, or -normals orient to have their signs "
-             "recomputed.\n",
-             score);
-  return true;
-}
-
-/** -voxel / -max-points: the points to decompose (every point is labelled afterwards). */
-bool
-subsampleInput(const Options& o, Prepared& p)
-{
-  p.work = p.cloud;
-  std::size_t finite = 0;
-  for (const auto& q : *p.cloud)
-    finite += std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
-  if (!(o.voxel > 0.0 || (o.max_points > 0 && finite > static_cast<std::size_t>(o.max_points))))
-    return true;
-  TicToc tt;
-  tt.tic();
-  pcl::StarSubsample<pcl::PointNormal> sub;
-  sub.setInputCloud(p.cloud);
-  sub.setVoxelSize(o.voxel);
-  sub.setMaxPoints(static_cast<std::size_t>(o.max_points));
-  sub.setSeed(o.dec.seed);
-  sub.setRule(o.subsample == "random" ? pcl::StarSubsampleRule::Random
-                                      : pcl::StarSubsampleRule::Spread);
-  p.work.reset(new pcl::PointCloud<pcl::PointNormal>);
-  const auto level = getVerbosityLevel(); // the reason is printed below, naming the flag
-  setVerbosityLevel(L_ALWAYS);
-  sub.filter(*p.work);
-  setVerbosityLevel(level);
-  if (!sub.getError().empty()) {
-    print_error("-%s\n", sub.getError().c_str());
-    return false;
-  }
-  print_info("Decomposing a subsample of %zu of the %zu points (%s), in %.3f s; every "
-             "point is labelled afterwards.\n",
-             p.work->size(), p.cloud->size(),
-             o.voxel > 0.0 ? ("one per voxel of " + pcl_astar::tools::shortNumber(o.voxel)).c_str()
-             : o.max_points_given
-                 ? ("-max-points, -subsample " + o.subsample).c_str()
-                 : ("-max-points " + std::to_string(kDefaultMaxPoints) + " by default, -subsample " +
-                    o.subsample + "; -max-points 0 decomposes every point").c_str(),
-             tt.toc() / 1000.0);
-  if (p.work->size() < 10) {
-    print_error("The subsample has only %zu points: use a smaller -voxel or a larger "
-                "-max-points.\n",
-                p.work->size());
-    return false;
-  }
-  return true;
-}
-
-/** A progress line on stderr per phase of the normal estimation (unless -quiet). */
-std::function<void(const char*)>
-normalsProgress(const Options& o)
-{
-  const auto start = std::chrono::steady_clock::now();
-  return [quiet = o.quiet, start](const char* name) {
-    if (!quiet)
-      std::fprintf(stderr, "[pcl_astar_decomp] normals: %s (at %.1f s)\n", name,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  };
-}
-
-/** PCL's own rule for single views: PCA normals turned toward the sensor, no orientation. */
-void
-estimateTowardSensor(const Options& o, Prepared& p)
-{
-  normalsProgress(o)("estimating (PCA, toward the sensor)");
-  pcl::NormalEstimationOMP<pcl::PointNormal, pcl::Normal> ne;
-  ne.setInputCloud(p.work);
-  ne.setKSearch(static_cast<int>(o.normal_k));
-  ne.setNumberOfThreads(static_cast<unsigned>(pcl_astar::core::resolveThreads(o.dec.threads)));
-  ne.setViewPoint(p.viewpoint[0], p.viewpoint[1], p.viewpoint[2]);
-  pcl::PointCloud<pcl::Normal> normals;
-  ne.compute(normals);
-  p.orientation = pcl_astar::OrientationReport{};
-  for (std::size_t i = 0; i < p.work->size(); ++i) {
-    auto& q = (*p.work)[i];
-    q.normal_x = normals[i].normal_x;
-    q.normal_y = normals[i].normal_y;
-    q.normal_z = normals[i].normal_z;
-    if (std::isfinite(q.normal_x) && std::isfinite(q.normal_y) && std::isfinite(q.normal_z))
-      ++p.orientation.points;
-    else
-      ++p.orientation.skipped;
-  }
-}
-
-/** 3D: estimated (or the given) normals made consistent and outward. */
-bool
-orientOutward3D(const Options& o, Prepared& p)
-{
-  pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
-  ne.setInputCloud(p.work);
-  ne.setKSearch(static_cast<int>(o.normal_k));
-  ne.setNumberOfThreads(o.dec.threads);
-  ne.setProgressCallback(normalsProgress(o));
-  if (!p.estimating) {
-    pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
-    given->resize(p.work->size());
-    for (std::size_t i = 0; i < p.work->size(); ++i)
-      (*given)[i] = pcl::Normal((*p.work)[i].normal_x, (*p.work)[i].normal_y, (*p.work)[i].normal_z);
-    ne.setInputNormals(given);
-  }
-  pcl::PointCloud<pcl::PointNormal>::Ptr oriented(new pcl::PointCloud<pcl::PointNormal>);
-  if (!ne.compute(*oriented))
-    return false;
-  if (!p.subsampled())
-    p.cloud = oriented;
-  p.work = oriented;
-  p.orientation = ne.getReport();
-  return true;
-}
-
-/** 2D: the given normals' signs made consistent and outward. */
-void
-orientOutward2D(const Options& o, Prepared& p)
-{
-  std::vector<float> pos(2 * p.work->size()), nrm(2 * p.work->size());
-  for (std::size_t i = 0; i < p.work->size(); ++i) {
-    pos[2 * i] = (*p.work)[i].x;
-    pos[2 * i + 1] = (*p.work)[i].y;
-    nrm[2 * i] = (*p.work)[i].normal_x;
-    nrm[2 * i + 1] = (*p.work)[i].normal_y;
-  }
-  pcl_astar::OrientationOptions options;
-  options.threads = o.dec.threads;
-  p.orientation = pcl_astar::orientNormals(pos, nrm, 2, options, normalsProgress(o));
-  for (std::size_t i = 0; i < p.work->size(); ++i) {
-    (*p.work)[i].normal_x = nrm[2 * i];
-    (*p.work)[i].normal_y = nrm[2 * i + 1];
-  }
-}
-
-/** What the estimation or orientation gave, on stdout; false when no normal came out. */
-bool
-reportNormals(const Options& o, const Prepared& p, double seconds)
-{
-  if (p.orientation.points == 0) {
-    print_error("No normal could be %s for the %zu points of %s: a normal needs finite "
-                "points with at least 3 distinct, non-collinear neighbours (a single point, "
-                "duplicates of one point or points on a line have none).\n",
-                p.estimating ? "estimated" : "oriented", p.work->size(), o.input.c_str());
-    return false;
-  }
-  if (p.normals == "viewpoint")
-    print_info("Normals estimated in %.3f s (PCA over %lld neighbours) for %zu points.\n",
-               seconds, o.normal_k, p.orientation.points);
-  else
-    print_info("Normals %s in %.3f s: %s\n", p.estimating ? "estimated and oriented" : "oriented",
-               seconds, p.orientation.summary().c_str());
-  std::size_t non_finite = 0;
-  for (const auto& q : *p.work)
-    non_finite += !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z);
-  if (p.orientation.skipped > non_finite) // non-finite points are reported by the decomposition
-    print_warn("%zu points got no normal (too few distinct neighbours): they get label 0.\n",
-               p.orientation.skipped - non_finite);
-  // (With the default rule on a 3D cloud, the warning waits for the single-view check.)
-  const bool view_check_follows = p.auto_normals && p.normals == "estimate" && p.dim == 3;
-  if (!p.orientation.trustworthy() && p.normals != "viewpoint" && !view_check_follows)
-    print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
-               "sparse sampling); check the result, or try a larger -normal-k.\n");
-  return true;
-}
-
-/** Estimate or orient the normals of the decomposed points (-normals estimate, orient,
- * viewpoint without normals), then carry them to every point of a subsampled cloud. */
-bool
-estimateNormals(const Options& o, Prepared& p)
-{
-  if (!p.estimating && p.normals != "orient")
-    return true;
-  TicToc tt;
-  tt.tic();
-  p.mst_ran = !(p.dim == 3 && p.normals == "viewpoint");
-  if (!p.mst_ran)
-    estimateTowardSensor(o, p);
-  else if (p.dim == 3) {
-    if (!orientOutward3D(o, p))
-      return false;
-  }
-  else
-    orientOutward2D(o, p);
-  if (!reportNormals(o, p, tt.toc() / 1000.0))
-    return false;
-  if (p.subsampled()) {
-    tt.tic();
-    pcl_astar::transferNormals(*p.work, *p.cloud,
-                               p.estimating ? pcl_astar::NormalTransfer::Copy
-                                            : pcl_astar::NormalTransfer::SignOnly,
-                               o.dec.threads, &p.nearest_work);
-    print_info("Normals carried to all %zu points from their nearest subsample point in "
-               "%.3f s.\n",
-               p.cloud->size(), tt.toc() / 1000.0);
-  }
-  return true;
-}
-
-/** Single views: consistent normals that nearly all face the sensor, one surface per
- * direction (PCL's scans without a VIEWPOINT) are turned toward it; the few normals the
- * orientation got wrong (noise, edges) would otherwise occlude the rest. */
-void
-orientSingleView(Prepared& p)
-{
-  if (p.auto_normals && p.normals == "estimate" && p.dim == 3) {
-    p.view = pcl_astar::singleViewEvidence(*p.cloud, p.viewpoint);
-    p.view_checked = true;
-    if (p.view.singleView()) {
-      p.normals = "viewpoint";
-      p.reason = "a single view from " + pointText(p.viewpoint) + ": " + p.view.summary();
-    }
-    else if (!p.orientation.trustworthy())
-      print_warn("The normal orientation is doubtful (see docs/normals.md: thin parts and "
-                 "sparse sampling); check the result, or try a larger -normal-k.\n");
-  }
-  if (p.normals != "viewpoint")
-    return;
-  const std::size_t flipped = pcl_astar::orientTowardViewpoint(*p.cloud, p.viewpoint);
-  if (p.subsampled())
-    pcl_astar::orientTowardViewpoint(*p.work, p.viewpoint);
-  print_info("Normals turned toward the sensor at (%g, %g, %g), %zu flipped (%s).\n",
-             p.viewpoint[0], p.viewpoint[1], p.viewpoint[2], flipped, p.reason.c_str());
-  print_info("A single view is an open surface seen from one place: its components are the "
-             "parts that one guard on the sensor's side sees whole, not parts of a closed "
-             "shape. For a shape, register views from all sides first; for a large scene, "
-             "-voxel makes it faster.\n");
-}
-
-/** From the loaded points to the points and normals the decomposition takes. */
-bool
-prepareNormals(const Options& o, const Input& in, Prepared& p)
-{
-  p.cloud = in.file.points;
-  p.has_normals = in.file.has_normals;
-  if (!chooseNormalRule(o, in, p) || !checkEstimable(o, p) || !chooseDimension(o, p) ||
-      !checkInward(o, p) || !subsampleInput(o, p) || !estimateNormals(o, p))
-    return false;
-  orientSingleView(p);
   return true;
 }
 
@@ -1310,7 +927,7 @@ jsonNormalRecords(const Prepared& p)
   const auto& n = p.orientation;
   std::ostringstream js;
   js << "  \"viewpoint\": "
-     << (p.normals == "viewpoint" || p.view_checked
+     << (p.normals == pcl_astar::NormalRule::Viewpoint || p.view_checked
              ? "[" + std::to_string(p.viewpoint[0]) + ", " + std::to_string(p.viewpoint[1]) +
                    ", " + std::to_string(p.viewpoint[2]) + "]"
              : std::string("null"))
@@ -1371,8 +988,10 @@ jsonSubsample(const Options& o, const Prepared& p, const Result& r)
     return "null";
   const auto& rep = r.label_report;
   std::ostringstream js;
-  js << "{\"voxel\": " << pcl_astar::tools::exactNumber(o.voxel) << ", \"max_points\": " << o.max_points
-     << ", \"rule\": \"" << (o.voxel > 0.0 ? "voxel" : o.subsample) << "\""
+  const auto& in = o.prep;
+  js << "{\"voxel\": " << pcl_astar::tools::exactNumber(in.voxel) << ", \"max_points\": " << in.max_points
+     << ", \"rule\": \""
+     << (in.voxel > 0.0 ? "voxel" : in.subsample == pcl::StarSubsampleRule::Random ? "random" : "spread") << "\""
      << ", \"labelled_by_guard\": " << rep.by_guard << ", \"guards_added\": "
      << rep.added_guards.size() << ", \"labelled_by_added_guard\": " << rep.by_added_guard
      << ", \"labelled_by_neighbour\": " << rep.fallback << "}";
@@ -1428,8 +1047,8 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"valid_points\": " << astar.getNumValidPoints() << ",\n"
      << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
      << "  \"dimension\": " << p.dim << ",\n"
-     << "  \"normals\": \"" << p.normals << "\",\n"
-     << "  \"normal_rule_reason\": \"" << jsonEscape(p.reason) << "\",\n"
+     << "  \"normals\": \"" << pcl_astar::toString(p.normals) << "\",\n"
+     << "  \"normal_rule_reason\": \"" << jsonEscape(p.reason_text) << "\",\n"
      << "  \"normal_source\": \"" << jsonEscape(p.estimating ? "estimated" : in.file.normal_source)
      << "\",\n"
      << jsonNormalRecords(p)

@@ -1,0 +1,483 @@
+/*
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * prepareInput(): the normal rule, the checks of what can be estimated, the dimension, the
+ * subsample, the estimation or orientation of the normals, their transfer to every point, and
+ * the single view, in that order (docs/normals.md).
+ */
+#include <pcl_astar/prepare_input.h>
+
+#include <pcl_astar/core/threads.h>
+#include <pcl_astar/normal_transfer.h>
+#include <pcl_astar/outward_normal_estimation.h>
+#include <pcl_astar/pcl_adaptor.h>
+
+#include <pcl/console/print.h>
+#include <pcl/features/normal_3d_omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace pcl_astar {
+
+namespace {
+constexpr const char* kNormalRuleNames[] = {"auto",     "keep",    "flip",
+                                            "orient",   "estimate", "viewpoint"};
+
+using Clock = std::chrono::steady_clock;
+using Cloud = pcl::PointCloud<pcl::PointNormal>;
+
+double
+since(Clock::time_point t)
+{
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/** printf into a string, for InputError. */
+std::string
+format(const char* fmt, ...)
+{
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+std::string
+pointText(const Eigen::Vector3f& v)
+{
+  return format("(%g, %g, %g)", v[0], v[1], v[2]);
+}
+
+bool
+finite(const pcl::PointNormal& q)
+{
+  return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+}
+
+void
+flipAll(Cloud& cloud)
+{
+  for (auto& p : cloud) {
+    p.normal_x = -p.normal_x;
+    p.normal_y = -p.normal_y;
+    p.normal_z = -p.normal_z;
+  }
+}
+
+/** NormalRule::Auto becomes a rule: keep given normals; without normals, viewpoint for
+ * organized clouds and clouds with a VIEWPOINT, else estimate. */
+void
+chooseNormalRule(const InputCloud& in, const InputOptions& o, PreparedInput& p)
+{
+  p.normals = o.normals;
+  if (!in.has_normals && p.normals != NormalRule::Auto && p.normals != NormalRule::Estimate &&
+      p.normals != NormalRule::Viewpoint)
+    throw InputError(format("Input %s has no normals (normal_x normal_y normal_z), so -normals "
+                            "%s cannot apply: use -normals estimate (the default without "
+                            "normals) or viewpoint.",
+                            in.name.c_str(), toString(p.normals)));
+  p.auto_normals = p.normals == NormalRule::Auto;
+  const bool pose_given = !isDefaultSensorPose(in.origin, in.orientation);
+  p.viewpoint = o.given_viewpoint ? o.viewpoint : Eigen::Vector3f(in.origin.head<3>());
+  p.reason = p.auto_normals ? NormalReason::Default : NormalReason::Requested;
+  p.reason_text = p.auto_normals ? "default" : std::string("-normals ") + toString(p.normals);
+  if (p.auto_normals) {
+    if (o.given_viewpoint) {
+      p.normals = NormalRule::Viewpoint;
+      p.reason = NormalReason::ViewpointGiven;
+      p.reason_text = "-viewpoint given";
+    }
+    else if (in.has_normals)
+      p.normals = NormalRule::Keep;
+    else if (in.organized || pose_given) {
+      p.normals = NormalRule::Viewpoint;
+      p.reason = in.organized ? NormalReason::Organized : NormalReason::SensorPose;
+      p.reason_text = in.organized ? "an organized cloud: one view from its sensor"
+                                   : "the cloud's VIEWPOINT is set: one view from there";
+    }
+    else {
+      p.normals = NormalRule::Estimate;
+      p.reason = NormalReason::NoNormals;
+    }
+    if (!in.has_normals)
+      pcl::console::print_info(
+          "%s has no normals: estimating them (PCA over %d neighbours) and %s.\n", in.name.c_str(),
+          o.normal_k,
+          p.normals == NormalRule::Viewpoint
+              ? ("turning them toward the sensor at " + pointText(p.viewpoint) + " (" +
+                 p.reason_text + ")")
+                    .c_str()
+              : "orienting them outward");
+  }
+  if (p.normals == NormalRule::Flip) {
+    flipAll(*p.cloud);
+    pcl::console::print_info("Normals flipped (-normals flip).\n");
+  }
+  p.estimating = p.normals == NormalRule::Estimate ||
+                 (p.normals == NormalRule::Viewpoint && !in.has_normals);
+}
+
+/** Estimation needs distinct points. */
+void
+checkEstimable(const InputCloud& in, const PreparedInput& p)
+{
+  if (!p.estimating)
+    return;
+  const pcl::PointNormal* first = nullptr;
+  bool distinct = false;
+  std::size_t finite_points = 0;
+  for (const auto& q : *p.cloud) {
+    if (!finite(q))
+      continue;
+    ++finite_points;
+    if (!first)
+      first = &q;
+    else if (q.x != first->x || q.y != first->y || q.z != first->z)
+      distinct = true;
+  }
+  if (!distinct && finite_points > 0)
+    throw InputError(format("All %zu finite points of %s are at one position: no normal can be "
+                            "estimated (a normal needs at least 3 distinct, non-collinear "
+                            "neighbours).",
+                            finite_points, in.name.c_str()));
+}
+
+/** Dimension 0 (auto): 2 when every point has one z (and the given normals lie in the xy
+ * plane). */
+void
+chooseDimension(const InputOptions& o, PreparedInput& p)
+{
+  p.dim = o.dim == 2 ? 2 : 3;
+  if (o.dim == 0) {
+    bool planar = true;
+    float z0 = 0.f;
+    for (const auto& q : *p.cloud)
+      if (finite(q)) {
+        z0 = q.z;
+        break;
+      }
+    for (const auto& q : *p.cloud)
+      if (std::isfinite(q.z) && (q.z != z0 || (!p.estimating && std::abs(q.normal_z) > 1e-6f))) {
+        planar = false;
+        break;
+      }
+    if (planar) {
+      p.dim = 2;
+      pcl::console::print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n",
+                               z0, p.estimating ? "" : " and normals in the xy plane");
+    }
+  }
+  if (p.estimating && p.dim == 2)
+    throw InputError("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward "
+                     "normals (normal_x normal_y), or use -dim 3 for a curved 3D surface.");
+}
+
+/** Given normals that look inward are never decomposed as they are: refused with
+ * NormalRule::Keep, flipped (with a note) by NormalRule::Auto. */
+void
+checkInward(const InputCloud& in, PreparedInput& p)
+{
+  if (p.normals != NormalRule::Keep)
+    return;
+  const CloudArrays arrays = toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim);
+  const double score = orientationScore(arrays);
+  if (score >= kInwardScore)
+    return;
+  if (!p.auto_normals)
+    throw InputError(format("The normals of %s look inward (orientation score %.2f; outward "
+                            "normals of closed shapes score +0.3 to +0.85): the method needs "
+                            "outward normals. Use -normals flip (all reversed), orient (made "
+                            "consistent and outward) or viewpoint (toward the sensor, for a "
+                            "single view).",
+                            in.name.c_str(), score));
+  flipAll(*p.cloud);
+  p.normals = NormalRule::Flip;
+  p.reason = NormalReason::LookedInward;
+  p.reason_text = "the given normals looked inward (orientation score " +
+                  std::to_string(score).substr(0, 5) + ")";
+  pcl::console::print_info("The given normals look inward (orientation score %.2f): all "
+                           "flipped. Give -normals keep to refuse such normals, or -normals "
+                           "orient to have their signs recomputed.\n",
+                           score);
+}
+
+/** A voxel or max_points: the points to decompose (every point is labelled afterwards). */
+void
+subsampleInput(const InputOptions& o, PreparedInput& p)
+{
+  p.work = p.cloud;
+  std::size_t finite_points = 0;
+  for (const auto& q : *p.cloud)
+    finite_points += finite(q);
+  const std::size_t max_points = o.voxel > 0.0 ? 0 : o.max_points; // the voxels choose
+  if (!(o.voxel > 0.0 || (max_points > 0 && finite_points > max_points)))
+    return;
+  const auto t0 = Clock::now();
+  pcl::StarSubsample<pcl::PointNormal> sub;
+  sub.setInputCloud(p.cloud);
+  sub.setVoxelSize(o.voxel);
+  sub.setMaxPoints(max_points);
+  sub.setSeed(o.seed);
+  sub.setRule(o.subsample);
+  p.work.reset(new Cloud);
+  const auto level = pcl::console::getVerbosityLevel(); // the reason is thrown, naming the flag
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  sub.filter(*p.work);
+  pcl::console::setVerbosityLevel(level);
+  if (!sub.getError().empty())
+    throw InputError("-" + sub.getError());
+  p.subsample_seconds = since(t0);
+  const char* rule = o.subsample == pcl::StarSubsampleRule::Random ? "random" : "spread";
+  pcl::console::print_info(
+      "Decomposing a subsample of %zu of the %zu points (%s), in %.3f s; every point is "
+      "labelled afterwards.\n",
+      p.work->size(), p.cloud->size(),
+      o.voxel > 0.0 ? format("one per voxel of %g", o.voxel).c_str()
+      : max_points == InputOptions::kDefaultMaxPoints
+          ? format("-max-points %zu by default, -subsample %s; -max-points 0 decomposes every "
+                   "point",
+                   max_points, rule)
+                .c_str()
+          : format("-max-points %zu, -subsample %s", max_points, rule).c_str(),
+      p.subsample_seconds);
+  if (p.work->size() < 10)
+    throw InputError(format("The subsample has only %zu points: use a smaller -voxel or a "
+                            "larger -max-points.",
+                            p.work->size()));
+}
+
+void
+progress(const InputOptions& o, const char* phase)
+{
+  if (o.progress)
+    o.progress(phase);
+}
+
+/** PCL's own rule for single views: PCA normals turned toward the sensor, no orientation. */
+void
+estimateTowardSensor(const InputOptions& o, PreparedInput& p)
+{
+  progress(o, "estimating (PCA, toward the sensor)");
+  pcl::NormalEstimationOMP<pcl::PointNormal, pcl::Normal> ne;
+  ne.setInputCloud(p.work);
+  ne.setKSearch(o.normal_k);
+  ne.setNumberOfThreads(static_cast<unsigned>(core::resolveThreads(o.threads)));
+  ne.setViewPoint(p.viewpoint[0], p.viewpoint[1], p.viewpoint[2]);
+  pcl::PointCloud<pcl::Normal> normals;
+  ne.compute(normals);
+  p.orientation = OrientationReport{};
+  for (std::size_t i = 0; i < p.work->size(); ++i) {
+    auto& q = (*p.work)[i];
+    q.normal_x = normals[i].normal_x;
+    q.normal_y = normals[i].normal_y;
+    q.normal_z = normals[i].normal_z;
+    if (std::isfinite(q.normal_x) && std::isfinite(q.normal_y) && std::isfinite(q.normal_z))
+      ++p.orientation.points;
+    else
+      ++p.orientation.skipped;
+  }
+}
+
+/** 3D: estimated (or the given) normals made consistent and outward. */
+void
+orientOutward3D(const InputOptions& o, PreparedInput& p)
+{
+  pcl::OutwardNormalEstimation<pcl::PointNormal, pcl::PointNormal> ne;
+  ne.setInputCloud(p.work);
+  ne.setKSearch(o.normal_k);
+  ne.setNumberOfThreads(o.threads);
+  ne.setProgressCallback(o.progress);
+  if (!p.estimating) {
+    pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
+    given->resize(p.work->size());
+    for (std::size_t i = 0; i < p.work->size(); ++i)
+      (*given)[i] = pcl::Normal((*p.work)[i].normal_x, (*p.work)[i].normal_y, (*p.work)[i].normal_z);
+    ne.setInputNormals(given);
+  }
+  Cloud::Ptr oriented(new Cloud);
+  if (!ne.compute(*oriented)) // its PCL_ERROR has said why
+    throw InputError(std::string("The normals could not be ") +
+                     (p.estimating ? "estimated" : "oriented") + " (see the error above).");
+  if (!p.subsampled())
+    p.cloud = oriented;
+  p.work = oriented;
+  p.orientation = ne.getReport();
+}
+
+/** 2D: the given normals' signs made consistent and outward. */
+void
+orientOutward2D(const InputOptions& o, PreparedInput& p)
+{
+  std::vector<float> pos(2 * p.work->size()), nrm(2 * p.work->size());
+  for (std::size_t i = 0; i < p.work->size(); ++i) {
+    pos[2 * i] = (*p.work)[i].x;
+    pos[2 * i + 1] = (*p.work)[i].y;
+    nrm[2 * i] = (*p.work)[i].normal_x;
+    nrm[2 * i + 1] = (*p.work)[i].normal_y;
+  }
+  OrientationOptions options;
+  options.threads = o.threads;
+  p.orientation = orientNormals(pos, nrm, 2, options, o.progress);
+  for (std::size_t i = 0; i < p.work->size(); ++i) {
+    (*p.work)[i].normal_x = nrm[2 * i];
+    (*p.work)[i].normal_y = nrm[2 * i + 1];
+  }
+}
+
+/** What the estimation or orientation gave, on PCL's console; throws when no normal came out. */
+void
+reportNormals(const InputCloud& in, const InputOptions& o, const PreparedInput& p)
+{
+  if (p.orientation.points == 0)
+    throw InputError(format("No normal could be %s for the %zu points of %s: a normal needs "
+                            "finite points with at least 3 distinct, non-collinear neighbours "
+                            "(a single point, duplicates of one point or points on a line have "
+                            "none).",
+                            p.estimating ? "estimated" : "oriented", p.work->size(),
+                            in.name.c_str()));
+  if (p.normals == NormalRule::Viewpoint)
+    pcl::console::print_info("Normals estimated in %.3f s (PCA over %d neighbours) for %zu "
+                             "points.\n",
+                             p.normals_seconds, o.normal_k, p.orientation.points);
+  else
+    pcl::console::print_info("Normals %s in %.3f s: %s\n",
+                             p.estimating ? "estimated and oriented" : "oriented",
+                             p.normals_seconds, p.orientation.summary().c_str());
+  std::size_t non_finite = 0;
+  for (const auto& q : *p.work)
+    non_finite += !finite(q);
+  if (p.orientation.skipped > non_finite) // non-finite points are reported by the decomposition
+    pcl::console::print_warn("%zu points got no normal (too few distinct neighbours): they get "
+                             "label 0.\n",
+                             p.orientation.skipped - non_finite);
+  // (With the automatic rule on a 3D cloud, the warning waits for the single-view check.)
+  const bool view_check_follows =
+      p.auto_normals && p.normals == NormalRule::Estimate && p.dim == 3;
+  if (!p.orientation.trustworthy() && p.normals != NormalRule::Viewpoint && !view_check_follows)
+    pcl::console::print_warn("The normal orientation is doubtful (see docs/normals.md: thin "
+                             "parts and sparse sampling); check the result, or try a larger "
+                             "-normal-k.\n");
+}
+
+/** Estimate or orient the normals of the decomposed points (NormalRule::Estimate, Orient,
+ * Viewpoint without normals), then carry them to every point of a subsampled cloud. */
+void
+estimateNormals(const InputCloud& in, const InputOptions& o, PreparedInput& p)
+{
+  if (!p.estimating && p.normals != NormalRule::Orient)
+    return;
+  auto t0 = Clock::now();
+  p.mst_ran = !(p.dim == 3 && p.normals == NormalRule::Viewpoint);
+  if (!p.mst_ran)
+    estimateTowardSensor(o, p);
+  else if (p.dim == 3)
+    orientOutward3D(o, p);
+  else
+    orientOutward2D(o, p);
+  p.normals_seconds = since(t0);
+  reportNormals(in, o, p);
+  if (p.subsampled()) {
+    t0 = Clock::now();
+    transferNormals(*p.work, *p.cloud,
+                    p.estimating ? NormalTransfer::Copy : NormalTransfer::SignOnly, o.threads,
+                    &p.nearest_work);
+    p.transfer_seconds = since(t0);
+    pcl::console::print_info("Normals carried to all %zu points from their nearest subsample "
+                             "point in %.3f s.\n",
+                             p.cloud->size(), p.transfer_seconds);
+  }
+}
+
+/** Single views: consistent normals that nearly all face the sensor, one surface per
+ * direction (PCL's scans without a VIEWPOINT) are turned toward it; the few normals the
+ * orientation got wrong (noise, edges) would otherwise occlude the rest. */
+void
+orientSingleView(PreparedInput& p)
+{
+  if (p.auto_normals && p.normals == NormalRule::Estimate && p.dim == 3) {
+    p.view = singleViewEvidence(*p.cloud, p.viewpoint);
+    p.view_checked = true;
+    if (p.view.singleView()) {
+      p.normals = NormalRule::Viewpoint;
+      p.reason = NormalReason::SingleView;
+      p.reason_text = "a single view from " + pointText(p.viewpoint) + ": " + p.view.summary();
+    }
+    else if (!p.orientation.trustworthy())
+      pcl::console::print_warn("The normal orientation is doubtful (see docs/normals.md: thin "
+                               "parts and sparse sampling); check the result, or try a larger "
+                               "-normal-k.\n");
+  }
+  if (p.normals != NormalRule::Viewpoint)
+    return;
+  const std::size_t flipped = orientTowardViewpoint(*p.cloud, p.viewpoint);
+  if (p.subsampled())
+    orientTowardViewpoint(*p.work, p.viewpoint);
+  pcl::console::print_info("Normals turned toward the sensor at (%g, %g, %g), %zu flipped (%s).\n",
+                           p.viewpoint[0], p.viewpoint[1], p.viewpoint[2], flipped,
+                           p.reason_text.c_str());
+  pcl::console::print_info("A single view is an open surface seen from one place: its "
+                           "components are the parts that one guard on the sensor's side sees "
+                           "whole, not parts of a closed shape. For a shape, register views "
+                           "from all sides first; for a large scene, -voxel makes it faster.\n");
+}
+} // namespace
+
+const char*
+toString(NormalRule rule)
+{
+  return kNormalRuleNames[static_cast<int>(rule)];
+}
+
+bool
+fromString(const std::string& name, NormalRule& rule)
+{
+  for (int k = 0; k < 6; ++k)
+    if (name == kNormalRuleNames[k]) {
+      rule = static_cast<NormalRule>(k);
+      return true;
+    }
+  return false;
+}
+
+void
+InputOptions::validate() const
+{
+  const auto check = [](bool ok, const std::string& what) {
+    if (!ok)
+      throw std::invalid_argument(what);
+  };
+  check(dim == 0 || dim == 2 || dim == 3, "dim must be 2, 3 or 0 (auto), got " + std::to_string(dim));
+  check(normal_k >= 3 && normal_k <= 1000,
+        "normal_k must be in [3, 1000], got " + std::to_string(normal_k));
+  check(threads >= 0, "threads must be 0 (all cores) or positive, got " + std::to_string(threads));
+  check(std::isfinite(voxel) && voxel >= 0.0, format("voxel must be finite and >= 0 (0: off), got %g", voxel));
+  check(max_points == 0 || max_points >= 100,
+        "max_points must be 0 (off) or at least 100, got " + std::to_string(max_points));
+  check(!given_viewpoint || viewpoint.allFinite(), "the viewpoint must be finite");
+}
+
+PreparedInput
+prepareInput(const InputCloud& in, const InputOptions& options)
+{
+  options.validate();
+  if (!in.points)
+    throw InputError("No points were given.");
+  PreparedInput p;
+  p.cloud = in.points; // no copy: a 10M-point cloud is 480 MB
+  p.has_normals = in.has_normals;
+  chooseNormalRule(in, options, p);
+  checkEstimable(in, p);
+  chooseDimension(options, p);
+  checkInward(in, p);
+  subsampleInput(options, p);
+  estimateNormals(in, options, p);
+  orientSingleView(p);
+  return p;
+}
+
+} // namespace pcl_astar
