@@ -86,7 +86,7 @@ endif()
 pcl_astar_library(pcl_astar PCL_ASTAR
   src/epsilon_estimation.cpp
   src/star_decomposition.cpp
-  src/epsilon_visibility.cpp
+  src/visibility_filter.cpp
   src/normal_orientation.cpp
   src/outward_normal_estimation.cpp
   src/subsample.cpp
