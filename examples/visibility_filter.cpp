@@ -4,7 +4,7 @@
 // (Lien 2007, Section 4): a pcl::FilterIndices, like pcl::CropBox.
 //
 //   visibility_filter cloud_with_normals.pcd x y z [epsilon_degrees]
-#include <pcl_astar/epsilon_visibility.h>
+#include <pcl_astar/visibility_filter.h>
 
 #include <pcl/io/pcd_io.h>
 
@@ -22,10 +22,11 @@ main(int argc, char** argv)
   if (pcl::io::loadPCDFile(argv[1], *cloud) < 0)
     return 1;
 
-  pcl::EpsilonVisibility<pcl::PointNormal> visibility;
+  pcl::VisibilityFilter<pcl::PointNormal> visibility;
   visibility.setInputCloud(cloud);
   visibility.setViewPoint(std::strtof(argv[2], nullptr), std::strtof(argv[3], nullptr),
                           std::strtof(argv[4], nullptr));
+  visibility.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon); // the default
   visibility.setEpsilon((argc > 5 ? std::strtod(argv[5], nullptr) : 2.0) * M_PI / 180.0);
   pcl::Indices visible;
   visibility.filter(visible);

@@ -33,8 +33,8 @@ endif()
 pcl_astar_add_test(test_star_decomposition pcl_astar::pcl_astar test_star_decomposition.cpp)
 pcl_astar_add_test(test_normal_orientation pcl_astar::pcl_astar test_normal_orientation.cpp)
 pcl_astar_add_test(test_pipeline pcl_astar::pcl_astar test_pipeline.cpp)
-pcl_astar_add_test(test_epsilon_visibility_filter pcl_astar::pcl_astar_io
-  test_epsilon_visibility_filter.cpp)
+pcl_astar_add_test(test_visibility_filter pcl_astar::pcl_astar_io
+  test_visibility_filter.cpp)
 pcl_astar_add_test(test_io pcl_astar::pcl_astar_io test_io.cpp)
 pcl_astar_add_test(test_shared_models pcl_astar::pcl_astar_io test_shared_models.cpp)
 

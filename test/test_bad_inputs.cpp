@@ -9,7 +9,7 @@
 #include "tool_runner.h"
 
 #include <pcl_astar/core/bucket_grid.h>
-#include <pcl_astar/epsilon_visibility.h>
+#include <pcl_astar/visibility_filter.h>
 #include <pcl_astar/star_decomposition.h>
 
 #include <pcl/common/io.h>
@@ -389,7 +389,7 @@ TEST_F(BadInput, CloudsBeyondTheScalesOfFloatsAreRefusedWithTheReason)
   EXPECT_EQ(v.output.find("No point is visible"), std::string::npos) << v.output;
   expectOnlyFiles({"tiny_xyz.pcd", "huge_v.pcd"});
   for (const auto model : {pcl_astar::core::VisibilityModel::Disc, pcl_astar::core::VisibilityModel::Epsilon}) {
-    pcl::EpsilonVisibility<pcl::PointNormal> filter;
+    pcl::VisibilityFilter<pcl::PointNormal> filter;
     filter.setVisibilityModel(model);
     pcl::Indices kept;
     filter.setInputCloud(scaled(1e20f, true).makeShared());
@@ -790,7 +790,7 @@ TEST(BadLibraryInput, IndicesOutsideTheCloudAreRefused)
   std::vector<pcl::PointIndices> components;
   astar.extract(components);
   EXPECT_TRUE(components.empty());
-  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  pcl::VisibilityFilter<pcl::PointNormal> vis;
   vis.setInputCloud(cloud);
   vis.setIndices(bad);
   vis.setViewPoint(0.f, 0.f, 0.f);
@@ -1219,7 +1219,7 @@ TEST_F(BadInput, VisibleToolSaysWhenNothingIsVisible)
   EXPECT_NE(r.output.find("0 of 7999 valid points visible, 7999 hidden"), std::string::npos)
       << r.output;
   // The library stays silent about the NaN point (PCL's filters do), the tool counts it.
-  EXPECT_EQ(r.output.find("[pcl::EpsilonVisibility"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("[pcl::VisibilityFilter"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1 point had a non-finite position"), std::string::npos) << r.output;
   r = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("c.pcd") + "' '" + path("v.pcd") +
                                            "' -vp 1000,1000,1000 -negative");

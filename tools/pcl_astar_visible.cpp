@@ -1,8 +1,9 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl_astar_visible: keep the points of a cloud that are epsilon-visible from a viewpoint
- * (Lien 2007, Section 3 and Algorithm 5.1, with the box tree of Section 5.2).
+ * pcl_astar_visible: keep the points of a cloud that are visible from a viewpoint, under disc
+ * visibility (the default) or the paper's epsilon-visibility (Lien 2007, Section 3 and
+ * Algorithm 5.1, with the box tree of Section 5.2): pcl::VisibilityFilter.
  */
 #include "passive_openmp.h"
 #include "safe_output.h"
@@ -10,8 +11,8 @@
 
 #include <pcl_astar/core/bucket_grid.h>
 #include <pcl_astar/epsilon_estimation.h>
-#include <pcl_astar/epsilon_visibility.h>
 #include <pcl_astar/pcl_adaptor.h>
+#include <pcl_astar/visibility_filter.h>
 
 #include <pcl/console/time.h>
 #include <pcl/console/parse.h>
@@ -206,7 +207,7 @@ parseOptions(int argc, char** argv, Options& o)
 
 /** Invalid points, the visible count, and a hint when nothing is visible. */
 void
-reportVisibility(const Options& o, const pcl::EpsilonVisibility<pcl::PointNormal>& vis,
+reportVisibility(const Options& o, const pcl::VisibilityFilter<pcl::PointNormal>& vis,
                  std::size_t points, std::size_t kept)
 {
   const std::size_t invalid = vis.getNumInvalidPoints();
@@ -273,7 +274,7 @@ bool
 filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cloud,
               pcl::Indices& kept)
 {
-  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  pcl::VisibilityFilter<pcl::PointNormal> vis;
   TicToc tt;
   try {
     vis.setInputCloud(cloud);
@@ -292,6 +293,7 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
     }
     else {
       const double eps_deg = std::isnan(o.eps_deg) ? estimatedEpsilonDegrees(*cloud) : o.eps_deg;
+      vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
       vis.setEpsilon(eps_deg * M_PI / 180.0);
       vis.setUseBoxTree(!o.flat);
       print_highlight("Computing epsilon-visibility from (%g, %g, %g), epsilon %g deg%s, %s ",

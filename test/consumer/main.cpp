@@ -3,9 +3,9 @@
 // every point must be visible from its centre.
 #include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/epsilon_estimation.h>
-#include <pcl_astar/epsilon_visibility.h>
 #include <pcl_astar/outward_normal_estimation.h>
 #include <pcl_astar/star_decomposition.h>
+#include <pcl_astar/visibility_filter.h>
 
 #include <cmath>
 #include <cstdio>
@@ -39,7 +39,7 @@ main()
   astar.setInputCloud(cloud);
   std::vector<pcl::PointIndices> components;
   astar.extract(components);
-  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  pcl::VisibilityFilter<pcl::PointNormal> vis;
   vis.setInputCloud(cloud);
   vis.setViewPoint(0.5f, 0.5f, 0.5f);
   pcl::Indices visible;

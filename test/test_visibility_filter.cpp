@@ -1,14 +1,16 @@
 /*
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * The PCL contract of pcl::EpsilonVisibility: negative mode, removed indices, indices honoured,
- * empty cloud, bad input, separate normals, agreement with the core.
+ * The PCL contract of pcl::VisibilityFilter: negative mode, removed indices, indices honoured,
+ * empty cloud, bad input, separate normals, agreement with the core, under both models; and its
+ * former names, pcl::EpsilonVisibility and pcl::DiscVisibility, still the same filter.
  */
 #include "pcl_shapes.h"
 
 #include <pcl_astar/core/disc_visibility.h>
 #include <pcl_astar/core/neighbours.h>
 #include <pcl_astar/epsilon_visibility.h>
+#include <pcl_astar/visibility_filter.h>
 
 #include <pcl/exceptions.h>
 #include <pcl/point_types.h>
@@ -18,6 +20,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <type_traits>
 
 namespace {
 
@@ -37,7 +41,7 @@ run(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud,
     bool tree = false,
     const pcl::IndicesPtr& indices = nullptr)
 {
-  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  pcl::VisibilityFilter<pcl::PointNormal> vis;
   vis.setInputCloud(cloud);
   if (indices)
     vis.setIndices(indices);
@@ -52,7 +56,7 @@ run(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud,
 
 } // namespace
 
-TEST(EpsilonVisibilityFilter, KeepsWhatTheCoreSees)
+TEST(VisibilityFilter, KeepsWhatTheCoreSees)
 {
   const auto cloud = lCloud();
   const pcl::Indices kept = run(cloud);
@@ -68,7 +72,7 @@ TEST(EpsilonVisibilityFilter, KeepsWhatTheCoreSees)
   EXPECT_EQ(run(cloud, false, true), kept) << "flat scan and box tree must agree";
 }
 
-TEST(EpsilonVisibilityFilter, NegativeIsTheComplement)
+TEST(VisibilityFilter, NegativeIsTheComplement)
 {
   const auto cloud = lCloud();
   const pcl::Indices kept = run(cloud), removed = run(cloud, true);
@@ -82,10 +86,10 @@ TEST(EpsilonVisibilityFilter, NegativeIsTheComplement)
     EXPECT_EQ(v, 1);
 }
 
-TEST(EpsilonVisibilityFilter, RemovedIndicesAndCloudOutput)
+TEST(VisibilityFilter, RemovedIndicesAndCloudOutput)
 {
   const auto cloud = lCloud();
-  pcl::EpsilonVisibility<pcl::PointNormal> vis(true);
+  pcl::VisibilityFilter<pcl::PointNormal> vis(true);
   vis.setInputCloud(cloud);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
   pcl::Indices kept;
@@ -103,7 +107,7 @@ TEST(EpsilonVisibilityFilter, RemovedIndicesAndCloudOutput)
   EXPECT_EQ(out[kept[0]].x, (*cloud)[kept[0]].x);
 }
 
-TEST(EpsilonVisibilityFilter, IndicesAreHonoured)
+TEST(VisibilityFilter, IndicesAreHonoured)
 {
   const auto cloud = lCloud();
   const pcl::Indices all = run(cloud);
@@ -122,14 +126,14 @@ TEST(EpsilonVisibilityFilter, IndicesAreHonoured)
   EXPECT_EQ(sub.size() + sub_neg.size(), even->size());
 }
 
-TEST(EpsilonVisibilityFilter, EmptyCloudGivesEmptyOutput)
+TEST(VisibilityFilter, EmptyCloudGivesEmptyOutput)
 {
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   EXPECT_TRUE(run(cloud).empty());
   EXPECT_TRUE(run(cloud, true).empty());
 }
 
-TEST(EpsilonVisibilityFilter, InvalidPointsAreNeverKeptAndCounted)
+TEST(VisibilityFilter, InvalidPointsAreNeverKeptAndCounted)
 {
   auto cloud = lCloud(2000);
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -142,7 +146,7 @@ TEST(EpsilonVisibilityFilter, InvalidPointsAreNeverKeptAndCounted)
   (*cloud)[4].normal_y *= 5.f;
   (*cloud)[4].normal_z *= 5.f;
   for (bool negative : {false, true}) {
-    pcl::EpsilonVisibility<pcl::PointNormal> vis(true);
+    pcl::VisibilityFilter<pcl::PointNormal> vis(true);
     vis.setInputCloud(cloud);
     vis.setViewPoint(0.5f, 0.5f, 0.5f); // sees every valid point of the L
     vis.setNegative(negative);
@@ -162,7 +166,7 @@ TEST(EpsilonVisibilityFilter, InvalidPointsAreNeverKeptAndCounted)
   }
 }
 
-TEST(EpsilonVisibilityFilter, SeparateNormals)
+TEST(VisibilityFilter, SeparateNormals)
 {
   const auto with = lCloud(3000);
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
@@ -171,7 +175,7 @@ TEST(EpsilonVisibilityFilter, SeparateNormals)
     xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
     normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
   }
-  pcl::EpsilonVisibility<pcl::PointXYZ, pcl::Normal> vis;
+  pcl::VisibilityFilter<pcl::PointXYZ, pcl::Normal> vis;
   vis.setInputCloud(xyz);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
   pcl::Indices out;
@@ -188,9 +192,9 @@ TEST(EpsilonVisibilityFilter, SeparateNormals)
   EXPECT_TRUE(out.empty());
 }
 
-TEST(EpsilonVisibilityFilter, NonsenseParametersThrow)
+TEST(VisibilityFilter, NonsenseParametersThrow)
 {
-  pcl::EpsilonVisibility<pcl::PointNormal> vis;
+  pcl::VisibilityFilter<pcl::PointNormal> vis;
   EXPECT_THROW(vis.setEpsilon(0.0), pcl::PCLException);
   EXPECT_THROW(vis.setEpsilon(-1.0), pcl::PCLException);
   EXPECT_THROW(vis.setEpsilon(2.0), pcl::PCLException);
@@ -205,12 +209,12 @@ TEST(EpsilonVisibilityFilter, NonsenseParametersThrow)
   EXPECT_DOUBLE_EQ(vis.getEpsilon(), M_PI / 2.0);
 }
 
-TEST(EpsilonVisibilityFilter, OtherPointTypes)
+TEST(VisibilityFilter, OtherPointTypes)
 {
   const auto base = lCloud(3000);
   pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr rgb(new pcl::PointCloud<pcl::PointXYZRGBNormal>);
   pcl::copyPointCloud(*base, *rgb);
-  pcl::EpsilonVisibility<pcl::PointXYZRGBNormal> vis;
+  pcl::VisibilityFilter<pcl::PointXYZRGBNormal> vis;
   vis.setInputCloud(rgb);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
   vis.setEpsilon(2.0 * kDeg);
@@ -219,10 +223,11 @@ TEST(EpsilonVisibilityFilter, OtherPointTypes)
   EXPECT_EQ(out, run(base));
 }
 
-TEST(DiscVisibilityFilter, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContract)
+TEST(VisibilityFilterDisc, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContract)
 {
   const auto cloud = lCloud();
-  pcl::DiscVisibility<pcl::PointNormal> vis(true);
+  pcl::VisibilityFilter<pcl::PointNormal> vis(true);
+  vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
   EXPECT_EQ(vis.getVisibilityModel(), pcl_astar::core::VisibilityModel::Disc);
   vis.setInputCloud(cloud);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
@@ -270,7 +275,90 @@ TEST(DiscVisibilityFilter, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContr
   ASSERT_EQ(centre.size(), expect_off.size());
   for (std::size_t i = 0; i < centre.size(); ++i)
     EXPECT_EQ(static_cast<std::uint32_t>(centre[i]), expect_off[i]);
-  // The epsilon filter can use discs too, and says which model it uses.
-  pcl::EpsilonVisibility<pcl::PointNormal> eps;
+  // The default model is epsilon-visibility.
+  pcl::VisibilityFilter<pcl::PointNormal> eps;
   EXPECT_EQ(eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
 }
+
+// The former names, deprecated for one release, must still compile and give what they gave:
+// EpsilonVisibility is VisibilityFilter itself (epsilon-visibility by default), DiscVisibility a
+// VisibilityFilter that starts on discs. Their deprecation warnings are what users see; here
+// they are silenced.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
+{
+  static_assert(std::is_same_v<pcl::EpsilonVisibility<pcl::PointNormal>,
+                               pcl::VisibilityFilter<pcl::PointNormal>>);
+  static_assert(std::is_same_v<pcl::EpsilonVisibility<pcl::PointXYZ, pcl::Normal>,
+                               pcl::VisibilityFilter<pcl::PointXYZ, pcl::Normal>>);
+  static_assert(std::is_base_of_v<pcl::VisibilityFilter<pcl::PointNormal>,
+                                  pcl::DiscVisibility<pcl::PointNormal>>);
+  const auto cloud = lCloud();
+  const auto filtered = [&](pcl::VisibilityFilter<pcl::PointNormal>& vis, bool negative) {
+    vis.setInputCloud(cloud);
+    vis.setViewPoint(1.8f, 0.5f, 0.5f);
+    vis.setNegative(negative);
+    pcl::Indices out;
+    vis.filter(out);
+    return out;
+  };
+  for (const bool negative : {false, true}) {
+    // Defaults alone: the old epsilon name and the new one.
+    pcl::EpsilonVisibility<pcl::PointNormal> old_eps(true);
+    pcl::VisibilityFilter<pcl::PointNormal> new_eps(true);
+    EXPECT_EQ(old_eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
+    const pcl::Indices eps_kept = filtered(old_eps, negative);
+    EXPECT_FALSE(eps_kept.empty());
+    EXPECT_EQ(eps_kept, filtered(new_eps, negative));
+    EXPECT_EQ(*old_eps.getRemovedIndices(), *new_eps.getRemovedIndices());
+    // The old disc name and the new filter on discs, every other setting its default.
+    pcl::DiscVisibility<pcl::PointNormal> old_disc(true);
+    pcl::VisibilityFilter<pcl::PointNormal> new_disc(true);
+    new_disc.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
+    EXPECT_EQ(old_disc.getVisibilityModel(), pcl_astar::core::VisibilityModel::Disc);
+    EXPECT_EQ(old_disc.getDiscNearFront(), new_disc.getDiscNearFront());
+    EXPECT_EQ(old_disc.getDiscSubpixel(), new_disc.getDiscSubpixel());
+    EXPECT_EQ(old_disc.getDiscScale(), new_disc.getDiscScale());
+    const pcl::Indices disc_kept = filtered(old_disc, negative);
+    EXPECT_FALSE(disc_kept.empty());
+    EXPECT_EQ(disc_kept, filtered(new_disc, negative));
+    EXPECT_EQ(*old_disc.getRemovedIndices(), *new_disc.getRemovedIndices());
+    EXPECT_NE(disc_kept, eps_kept) << "the two models differ on the L: the test tells them apart";
+  }
+  // The names in messages: the alias is the new class, the subclass keeps its own.
+  const auto message = [](auto&& vis) {
+    try {
+      vis.setDiscScale(-1.0);
+    }
+    catch (const pcl::PCLException& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(pcl::EpsilonVisibility<pcl::PointNormal>()).find("[pcl::VisibilityFilter::"),
+            std::string::npos);
+  EXPECT_NE(message(pcl::DiscVisibility<pcl::PointNormal>()).find("[pcl::DiscVisibility::"),
+            std::string::npos);
+  // Separate normals through the old names.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
+  for (const auto& p : *cloud) {
+    xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
+  }
+  pcl::DiscVisibility<pcl::PointXYZ, pcl::Normal> old_split;
+  old_split.setInputCloud(xyz);
+  old_split.setInputNormals(normals);
+  old_split.setViewPoint(1.8f, 0.5f, 0.5f);
+  pcl::Indices split_kept;
+  old_split.filter(split_kept);
+  pcl::VisibilityFilter<pcl::PointNormal> whole;
+  whole.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
+  EXPECT_EQ(split_kept, filtered(whole, false));
+  // The former instantiation of the library still links: a pointer of the old type.
+  pcl::EpsilonVisibility<pcl::PointXYZRGBNormal>::Ptr ptr(
+      new pcl::EpsilonVisibility<pcl::PointXYZRGBNormal>);
+  EXPECT_EQ(ptr->getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
+}
+#pragma GCC diagnostic pop
