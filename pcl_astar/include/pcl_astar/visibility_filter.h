@@ -25,10 +25,20 @@ namespace pcl {
  *   Decomposition of Point Set Data", PBG 2007, Section 3 and Algorithm 5.1; the box tree of
  *   Section 5.2 makes it output-sensitive).
  * - pcl_astar::core::VisibilityModel::Disc: disc visibility. Each sample is an oriented disc of
- *   a radius that follows its local spacing, a point visible when no back disc lies between it
- *   and the viewpoint (pcl_astar::core::DiscVisibilityQuery). Measured closer to exact
- *   visibility (docs/visibility.md); the default of pcl_astar_visible and of
- *   pcl::StarDecomposition.
+ *   a radius that follows its local spacing, a point visible when no back disc (nor, by
+ *   default, a front disc near the viewpoint) lies between it and the viewpoint
+ *   (pcl_astar::core::DiscVisibilityQuery). Measured closer to exact visibility
+ *   (docs/visibility.md); the default of pcl_astar_visible and of pcl::StarDecomposition.
+ *
+ * Two refinements of the disc model are on by default here and off in pcl::StarDecomposition
+ * (pcl_astar::core::DecompositionOptions::disc_near_front and disc_subpixel): the near front
+ * discs (setDiscNearFront, 60 median radii) and the bilinear depth test (setDiscSubpixel). For
+ * one viewpoint's visible set, what this filter returns, both bring it closer to exact
+ * visibility: on the shared models the near front discs raised precision with recall
+ * unchanged, at 1.6 to 6 times the time of a query, and the bilinear test raised precision and
+ * recall for at most 15% more time (docs/visibility.md). In the decomposition they cost guards
+ * and time instead: with the near front discs it took 5 to 35% longer and placed more guards
+ * on the cubes and venus, with the bilinear test the cubes got a fifth guard.
  *
  * The viewpoint is meant to be inside the shape: from outside a closed surface, nothing is
  * visible.
@@ -162,9 +172,10 @@ public:
   {
     return disc_scale_;
   }
-  /** \brief Front discs within this many median radii of the viewpoint hide the points behind
-   * them too (default pcl_astar::core::DiscModel::kDefaultNearFront, 60; 0: the back discs only,
-   * as before 2026-12-17; pcl_astar::core::DiscModel::setNearFront).
+  /** \brief With disc visibility, front discs within this many median radii of the viewpoint
+   * hide the points behind them too (default pcl_astar::core::DiscModel::kDefaultNearFront, 60;
+   * 0: the back discs only, pcl::StarDecomposition's default, for the reasons in the class
+   * documentation; pcl_astar::core::DiscModel::setNearFront).
    * \throws pcl::PCLException when negative or not finite */
   void
   setDiscNearFront(double median_radii);
@@ -174,8 +185,9 @@ public:
   {
     return disc_near_front_;
   }
-  /** \brief The bilinear depth test of disc visibility (default on: measured closer to exact
-   * visibility; pcl_astar::core::DiscModel::setSubpixel). */
+  /** \brief The bilinear depth test of disc visibility (default on, closer to exact
+   * visibility; off in pcl::StarDecomposition, for the reasons in the class documentation;
+   * pcl_astar::core::DiscModel::setSubpixel). */
   void
   setDiscSubpixel(bool on)
   {
