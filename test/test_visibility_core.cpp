@@ -230,11 +230,11 @@ checkSphere(std::size_t n, double eps_deg, unsigned seed)
   }
 }
 
-TEST(EpsilonVisibility, SphereCentreSeesAllOutsideSeesNone2D) { checkSphere<2>(2000, 2.0, 7); }
-TEST(EpsilonVisibility, SphereCentreSeesAllOutsideSeesNone3D) { checkSphere<3>(20000, 2.0, 8); }
-TEST(EpsilonVisibility, SphereCentreSeesAllOutsideSeesNone4D) { checkSphere<4>(20000, 5.0, 9); }
+TEST(EpsilonVisibilityQuery, SphereCentreSeesAllOutsideSeesNone2D) { checkSphere<2>(2000, 2.0, 7); }
+TEST(EpsilonVisibilityQuery, SphereCentreSeesAllOutsideSeesNone3D) { checkSphere<3>(20000, 2.0, 8); }
+TEST(EpsilonVisibilityQuery, SphereCentreSeesAllOutsideSeesNone4D) { checkSphere<4>(20000, 5.0, 9); }
 
-TEST(EpsilonVisibility, NonFiniteGuardThrows)
+TEST(EpsilonVisibilityQuery, NonFiniteGuardThrows)
 {
   const Samples s = pcl_astar::test::sampleSphere(3, 100, 1.0, 1);
   const auto data = makeData<3>(s);
@@ -248,7 +248,7 @@ TEST(EpsilonVisibility, NonFiniteGuardThrows)
   EXPECT_EQ(q2.compute(x, QueryMethod::FlatScan), 100u);
 }
 
-TEST(EpsilonVisibility, EmptyDataSeesNothing)
+TEST(EpsilonVisibilityQuery, EmptyDataSeesNothing)
 {
   const PointData<3> data(nullptr, nullptr, 0);
   EpsilonVisibilityQuery<3> q(data, 2.0 * kDeg);
@@ -296,11 +296,11 @@ checkFlatAndTreeAgree(unsigned seed, int shapes, int guards_per_shape)
               D, compared, visible_total, skipped);
 }
 
-TEST(EpsilonVisibility, FlatScanAndBoxTreeAgree2D) { checkFlatAndTreeAgree<2>(11, 12, 20); }
-TEST(EpsilonVisibility, FlatScanAndBoxTreeAgree3D) { checkFlatAndTreeAgree<3>(12, 12, 15); }
-TEST(EpsilonVisibility, FlatScanAndBoxTreeAgree4D) { checkFlatAndTreeAgree<4>(13, 6, 8); }
+TEST(EpsilonVisibilityQuery, FlatScanAndBoxTreeAgree2D) { checkFlatAndTreeAgree<2>(11, 12, 20); }
+TEST(EpsilonVisibilityQuery, FlatScanAndBoxTreeAgree3D) { checkFlatAndTreeAgree<3>(12, 12, 15); }
+TEST(EpsilonVisibilityQuery, FlatScanAndBoxTreeAgree4D) { checkFlatAndTreeAgree<4>(13, 6, 8); }
 
-TEST(EpsilonVisibility, QueryObjectIsReusableAcrossEpsilons)
+TEST(EpsilonVisibilityQuery, QueryObjectIsReusableAcrossEpsilons)
 {
   const auto boxes = pcl_astar::test::lShape();
   const Samples s = pcl_astar::test::sampleBoxUnion(boxes, 5000, 3);
@@ -331,7 +331,7 @@ compareWithExact(const std::vector<Box>& boxes, const Samples& s, const double* 
   return pr;
 }
 
-TEST(EpsilonVisibility, LShapeKernelPointSeesEverything)
+TEST(EpsilonVisibilityQuery, LShapeKernelPointSeesEverything)
 {
   // (0.5, 0.5, 0.5) lies in both arms' common column, so the L is star-shaped from it: no
   // sample is a back point and all are visible, exactly.
@@ -343,7 +343,7 @@ TEST(EpsilonVisibility, LShapeKernelPointSeesEverything)
   EXPECT_EQ(pr.tp, s.size());
 }
 
-TEST(EpsilonVisibility, LShapeFromTheFarEndOfAnArm)
+TEST(EpsilonVisibilityQuery, LShapeFromTheFarEndOfAnArm)
 {
   // From the far end of the x arm, the y arm is mostly hidden behind the inner corner. The
   // exact answer comes from clipping segments against the two boxes.
@@ -387,7 +387,7 @@ TEST(EpsilonVisibility, LShapeFromTheFarEndOfAnArm)
   EXPECT_EQ(far_wall_seen, 0u);
 }
 
-TEST(EpsilonVisibility, StarShapedBoxUnionsIn4D)
+TEST(EpsilonVisibilityQuery, StarShapedBoxUnionsIn4D)
 {
   // randomBoxUnion's boxes all contain the centre box, so the union is star-shaped from the
   // centre: everything is visible from there, in 4D as in 3D.
