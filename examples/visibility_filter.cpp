@@ -26,7 +26,7 @@ main(int argc, char** argv)
   visibility.setInputCloud(cloud);
   visibility.setViewPoint(std::strtof(argv[2], nullptr), std::strtof(argv[3], nullptr),
                           std::strtof(argv[4], nullptr));
-  visibility.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon); // the default
+  visibility.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon); // the paper's (disc: the default)
   visibility.setEpsilon((argc > 5 ? std::strtod(argv[5], nullptr) : 2.0) * M_PI / 180.0);
   pcl::Indices visible;
   visibility.filter(visible);

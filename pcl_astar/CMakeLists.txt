@@ -2,7 +2,7 @@
 #  - pcl_astar_core: the method on plain arrays (visibility, box tree, kernels, decomposition
 #    loop). Needs Eigen, Qhull and (optionally) OpenMP, not PCL: built alone with
 #    -DPCL_ASTAR_CORE_ONLY=ON.
-#  - pcl_astar: the PCL classes and pipeline pieces (StarDecomposition, EpsilonVisibility,
+#  - pcl_astar: the PCL classes and pipeline pieces (StarDecomposition, VisibilityFilter,
 #    OutwardNormalEstimation, StarSubsample, transferNormals, meshToPointNormals).
 #  - pcl_astar_io: validated PCD/PLY/OBJ loading (needs pcl_io, and with it VTK).
 # SHARED or STATIC follows BUILD_SHARED_LIBS (shared when unset, as PCL is).

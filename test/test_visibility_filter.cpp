@@ -35,6 +35,7 @@ lCloud(std::size_t n = 8000)
   return toCloud(pcl_astar::test::sampleBoxUnion(pcl_astar::test::lShape(), n, 77));
 }
 
+/** The filter on epsilon-visibility (the model whose epsilon and box tree these tests set). */
 pcl::Indices
 run(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud,
     bool negative = false,
@@ -42,6 +43,7 @@ run(const pcl::PointCloud<pcl::PointNormal>::ConstPtr& cloud,
     const pcl::IndicesPtr& indices = nullptr)
 {
   pcl::VisibilityFilter<pcl::PointNormal> vis;
+  vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
   vis.setInputCloud(cloud);
   if (indices)
     vis.setIndices(indices);
@@ -176,6 +178,7 @@ TEST(VisibilityFilter, SeparateNormals)
     normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
   }
   pcl::VisibilityFilter<pcl::PointXYZ, pcl::Normal> vis;
+  vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon); // as run()
   vis.setInputCloud(xyz);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
   pcl::Indices out;
@@ -215,6 +218,7 @@ TEST(VisibilityFilter, OtherPointTypes)
   pcl::PointCloud<pcl::PointXYZRGBNormal>::Ptr rgb(new pcl::PointCloud<pcl::PointXYZRGBNormal>);
   pcl::copyPointCloud(*base, *rgb);
   pcl::VisibilityFilter<pcl::PointXYZRGBNormal> vis;
+  vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon); // as run()
   vis.setInputCloud(rgb);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
   vis.setEpsilon(2.0 * kDeg);
@@ -275,23 +279,23 @@ TEST(VisibilityFilterDisc, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContr
   ASSERT_EQ(centre.size(), expect_off.size());
   for (std::size_t i = 0; i < centre.size(); ++i)
     EXPECT_EQ(static_cast<std::uint32_t>(centre[i]), expect_off[i]);
-  // The default model is epsilon-visibility.
-  pcl::VisibilityFilter<pcl::PointNormal> eps;
-  EXPECT_EQ(eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
+  // The default model is disc visibility.
+  pcl::VisibilityFilter<pcl::PointNormal> disc;
+  EXPECT_EQ(disc.getVisibilityModel(), pcl_astar::core::VisibilityModel::Disc);
 }
 
 // The former names, deprecated for one release, must still compile and give what they gave:
-// EpsilonVisibility is VisibilityFilter itself (epsilon-visibility by default), DiscVisibility a
-// VisibilityFilter that starts on discs. Their deprecation warnings are what users see; here
+// EpsilonVisibility a VisibilityFilter that starts on epsilon-visibility (as that name always
+// did; VisibilityFilter starts on discs), DiscVisibility one that starts on discs. Their deprecation warnings are what users see; here
 // they are silenced.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
 TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
 {
-  static_assert(std::is_same_v<pcl::EpsilonVisibility<pcl::PointNormal>,
-                               pcl::VisibilityFilter<pcl::PointNormal>>);
-  static_assert(std::is_same_v<pcl::EpsilonVisibility<pcl::PointXYZ, pcl::Normal>,
-                               pcl::VisibilityFilter<pcl::PointXYZ, pcl::Normal>>);
+  static_assert(std::is_base_of_v<pcl::VisibilityFilter<pcl::PointNormal>,
+                                  pcl::EpsilonVisibility<pcl::PointNormal>>);
+  static_assert(std::is_base_of_v<pcl::VisibilityFilter<pcl::PointXYZ, pcl::Normal>,
+                                  pcl::EpsilonVisibility<pcl::PointXYZ, pcl::Normal>>);
   static_assert(std::is_base_of_v<pcl::VisibilityFilter<pcl::PointNormal>,
                                   pcl::DiscVisibility<pcl::PointNormal>>);
   const auto cloud = lCloud();
@@ -304,18 +308,19 @@ TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
     return out;
   };
   for (const bool negative : {false, true}) {
-    // Defaults alone: the old epsilon name and the new one.
+    // The old epsilon name and the new filter on epsilon-visibility.
     pcl::EpsilonVisibility<pcl::PointNormal> old_eps(true);
     pcl::VisibilityFilter<pcl::PointNormal> new_eps(true);
+    new_eps.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
     EXPECT_EQ(old_eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
     const pcl::Indices eps_kept = filtered(old_eps, negative);
     EXPECT_FALSE(eps_kept.empty());
     EXPECT_EQ(eps_kept, filtered(new_eps, negative));
     EXPECT_EQ(*old_eps.getRemovedIndices(), *new_eps.getRemovedIndices());
-    // The old disc name and the new filter on discs, every other setting its default.
+    // The old disc name and the new filter with its defaults (discs).
     pcl::DiscVisibility<pcl::PointNormal> old_disc(true);
     pcl::VisibilityFilter<pcl::PointNormal> new_disc(true);
-    new_disc.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
+    EXPECT_EQ(new_disc.getVisibilityModel(), pcl_astar::core::VisibilityModel::Disc);
     EXPECT_EQ(old_disc.getVisibilityModel(), pcl_astar::core::VisibilityModel::Disc);
     EXPECT_EQ(old_disc.getDiscNearFront(), new_disc.getDiscNearFront());
     EXPECT_EQ(old_disc.getDiscSubpixel(), new_disc.getDiscSubpixel());
@@ -326,7 +331,7 @@ TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
     EXPECT_EQ(*old_disc.getRemovedIndices(), *new_disc.getRemovedIndices());
     EXPECT_NE(disc_kept, eps_kept) << "the two models differ on the L: the test tells them apart";
   }
-  // The names in messages: the alias is the new class, the subclass keeps its own.
+  // The names in messages: each former name keeps its own.
   const auto message = [](auto&& vis) {
     try {
       vis.setDiscScale(-1.0);
@@ -336,7 +341,7 @@ TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
     }
     return std::string();
   };
-  EXPECT_NE(message(pcl::EpsilonVisibility<pcl::PointNormal>()).find("[pcl::VisibilityFilter::"),
+  EXPECT_NE(message(pcl::EpsilonVisibility<pcl::PointNormal>()).find("[pcl::EpsilonVisibility::"),
             std::string::npos);
   EXPECT_NE(message(pcl::DiscVisibility<pcl::PointNormal>()).find("[pcl::DiscVisibility::"),
             std::string::npos);

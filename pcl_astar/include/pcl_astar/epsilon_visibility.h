@@ -11,11 +11,22 @@
 
 namespace pcl {
 
-/** \brief Deprecated: pcl::VisibilityFilter, whose default model is epsilon-visibility, as this
- * name's always was. */
+/** \brief Deprecated: a pcl::VisibilityFilter that starts on epsilon-visibility, as this name
+ * always did (pcl::VisibilityFilter starts on disc visibility); its messages and
+ * getClassName() say "EpsilonVisibility". */
 template <typename PointT, typename NormalT = PointT>
-using EpsilonVisibility [[deprecated("use pcl::VisibilityFilter")]] =
-    VisibilityFilter<PointT, NormalT>;
+class [[deprecated("use pcl::VisibilityFilter with setVisibilityModel("
+                   "pcl_astar::core::VisibilityModel::Epsilon)")]] EpsilonVisibility
+: public VisibilityFilter<PointT, NormalT> {
+public:
+  /** \param[in] extract_removed_indices keep the removed indices (getRemovedIndices) */
+  explicit EpsilonVisibility(bool extract_removed_indices = false)
+  : VisibilityFilter<PointT, NormalT>(extract_removed_indices)
+  {
+    this->filter_name_ = "EpsilonVisibility";
+    this->setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
+  }
+};
 
 /** \brief Deprecated: a pcl::VisibilityFilter that starts on disc visibility; the same as
  * pcl::VisibilityFilter with setVisibilityModel(pcl_astar::core::VisibilityModel::Disc), except

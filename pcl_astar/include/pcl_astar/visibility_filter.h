@@ -18,17 +18,17 @@ namespace pcl {
 /** \brief Keeps the points of a cloud that are visible from a viewpoint, under one of two
  * visibility models (setVisibilityModel):
  *
- * - pcl_astar::core::VisibilityModel::Epsilon (the default here): the paper's
- *   epsilon-visibility. A point p with outward normal n is epsilon-visible from the viewpoint x
+ * - pcl_astar::core::VisibilityModel::Disc (the default): disc visibility. Each sample is an
+ *   oriented disc of a radius that follows its local spacing, a point visible when no back disc
+ *   (nor, by default, a front disc near the viewpoint) lies between it and the viewpoint
+ *   (pcl_astar::core::DiscVisibilityQuery). Measured closer to exact visibility than
+ *   epsilon-visibility on every shared model (docs/visibility.md); also the default of
+ *   pcl_astar_visible and of pcl::StarDecomposition.
+ * - pcl_astar::core::VisibilityModel::Epsilon: the paper's epsilon-visibility. A point p with outward normal n is epsilon-visible from the viewpoint x
  *   when it is not a back point (n . (p - x) >= 0: x is on the inner side of p's tangent plane)
  *   and no back point in p's epsilon-view bucket is closer to x (Lien, "Approximate Star-Shaped
  *   Decomposition of Point Set Data", PBG 2007, Section 3 and Algorithm 5.1; the box tree of
  *   Section 5.2 makes it output-sensitive).
- * - pcl_astar::core::VisibilityModel::Disc: disc visibility. Each sample is an oriented disc of
- *   a radius that follows its local spacing, a point visible when no back disc (nor, by
- *   default, a front disc near the viewpoint) lies between it and the viewpoint
- *   (pcl_astar::core::DiscVisibilityQuery). Measured closer to exact visibility
- *   (docs/visibility.md); the default of pcl_astar_visible and of pcl::StarDecomposition.
  *
  * Two refinements of the disc model are on by default here and off in pcl::StarDecomposition
  * (pcl_astar::core::DecompositionOptions::disc_near_front and disc_subpixel): the near front
@@ -147,8 +147,8 @@ public:
     return leaf_size_;
   }
 
-  /** \brief The visibility model: the paper's epsilon-visibility (the default here) or disc
-   * visibility (measured closer to exact visibility, docs/visibility.md). With discs, epsilon
+  /** \brief The visibility model: disc visibility (the default, measured closer to exact
+   * visibility, docs/visibility.md) or the paper's epsilon-visibility. With discs, epsilon
    * and the box-tree switch do not apply; with epsilon, the disc settings do not. */
   void
   setVisibilityModel(pcl_astar::core::VisibilityModel m)
@@ -245,7 +245,7 @@ private:
 
   NormalsConstPtr normals_;
   float viewpoint_[3] = {0.f, 0.f, 0.f};
-  pcl_astar::core::VisibilityModel model_ = pcl_astar::core::VisibilityModel::Epsilon;
+  pcl_astar::core::VisibilityModel model_ = pcl_astar::core::VisibilityModel::Disc;
   double disc_scale_ = 0.0;
   double disc_near_front_ = pcl_astar::core::DiscModel<3>::kDefaultNearFront;
   bool disc_subpixel_ = pcl_astar::core::DiscModel<3>::kDefaultSubpixel;
