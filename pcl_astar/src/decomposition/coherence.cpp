@@ -650,15 +650,12 @@ StarDecomposer<D>::strayPieceSweeps(DecompositionResult<D>& r,
   }
 }
 
-// The members defined here, for the dimensions the library compiles.
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template void StarDecomposer<D>::growFromGuards(DecompositionResult<D>& r, const std::vector<std::uint32_t>& start, const std::vector<std::int32_t>& seers) const; \
   template void StarDecomposer<D>::coherentLabels(DecompositionResult<D>& r) const; \
   template void StarDecomposer<D>::guardStrayPieces(DecompositionResult<D>& r); \
   template void StarDecomposer<D>::strayPieceSweeps(DecompositionResult<D>& r, const std::vector<std::uint32_t>& start, const std::vector<std::int32_t>& seers) const;
-PCL_ASTAR_INSTANTIATE_HERE(2)
-PCL_ASTAR_INSTANTIATE_HERE(3)
-PCL_ASTAR_INSTANTIATE_HERE(4)
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core

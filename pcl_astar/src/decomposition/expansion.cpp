@@ -279,7 +279,6 @@ StarDecomposer<D>::expandGuard(std::array<double, D>& x, std::vector<std::uint32
   }
 }
 
-// The members defined here, for the dimensions the library compiles.
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template void StarDecomposer<D>::evaluate(const std::vector<std::array<double, D>>& candidates, std::size_t required, std::vector<std::size_t>& sizes); \
   template bool StarDecomposer<D>::coarseMove(const std::vector<std::array<double, D>>& candidates, const std::vector<std::size_t>& sizes, std::size_t required, std::array<double, D>& x, std::vector<std::uint32_t>& v, std::size_t& coarse_now); \
@@ -288,9 +287,7 @@ StarDecomposer<D>::expandGuard(std::array<double, D>& x, std::vector<std::uint32
   template void StarDecomposer<D>::kernelCandidates(const Kernel<D>& k, std::uint64_t& rng, std::vector<std::array<double, D>>& candidates) const; \
   template void StarDecomposer<D>::expand(std::array<double, D>& x, std::vector<std::uint32_t>& v, std::uint64_t& rng, std::size_t required); \
   template void StarDecomposer<D>::expandGuard(std::array<double, D>& x, std::vector<std::uint32_t>& v, RunState& state, std::uint32_t seed_point);
-PCL_ASTAR_INSTANTIATE_HERE(2)
-PCL_ASTAR_INSTANTIATE_HERE(3)
-PCL_ASTAR_INSTANTIATE_HERE(4)
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core

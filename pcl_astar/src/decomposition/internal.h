@@ -35,6 +35,10 @@
 #include <omp.h>
 #endif
 
+/** Applies \a M to each dimension the library compiles StarDecomposer for: each stage's file
+ * defines its members' list as M and instantiates them so. */
+#define PCL_ASTAR_FOR_EACH_DIMENSION(M) M(2) M(3) M(4)
+
 namespace pcl_astar {
 namespace core {
 

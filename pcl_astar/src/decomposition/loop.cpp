@@ -418,7 +418,6 @@ StarDecomposer<D>::closestLabels(DecompositionResult<D>& r) const
   r.coverage = n ? static_cast<double>(r.covered) / static_cast<double>(n) : 0.0;
 }
 
-// The members defined here, for the dimensions the library compiles.
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionOptions& options); \
   template StarDecomposer<D>::~StarDecomposer(); \
@@ -434,9 +433,7 @@ StarDecomposer<D>::closestLabels(DecompositionResult<D>& r) const
   template void StarDecomposer<D>::farthestFrom(RunState& state, const double* x) const; \
   template void StarDecomposer<D>::accept(const std::array<double, D>& x, std::vector<std::uint32_t>&& v, RunState& state, DecompositionResult<D>& r) const; \
   template void StarDecomposer<D>::closestLabels(DecompositionResult<D>& r) const;
-PCL_ASTAR_INSTANTIATE_HERE(2)
-PCL_ASTAR_INSTANTIATE_HERE(3)
-PCL_ASTAR_INSTANTIATE_HERE(4)
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core

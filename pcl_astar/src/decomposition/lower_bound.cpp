@@ -219,7 +219,6 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
   r.lower_bound = r.lower_bound_points.size();
 }
 
-// The members defined here, for the dimensions the library compiles.
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template void StarDecomposer<D>::witnessOrder(const std::vector<std::uint32_t>& seers, std::vector<std::uint32_t>& order) const; \
   template bool StarDecomposer<D>::coarseSeesTaken(Viewer& q, const double* y, const std::vector<std::uint8_t>& taken) const; \
@@ -228,9 +227,7 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
   template bool StarDecomposer<D>::witnessQuery(Viewer& q, std::uint32_t p, const std::vector<std::uint8_t>& taken, std::vector<std::uint32_t>& set) const; \
   template void StarDecomposer<D>::witnessesAhead(const std::atomic<bool>& stop); \
   template void StarDecomposer<D>::lowerBound(DecompositionResult<D>& r);
-PCL_ASTAR_INSTANTIATE_HERE(2)
-PCL_ASTAR_INSTANTIATE_HERE(3)
-PCL_ASTAR_INSTANTIATE_HERE(4)
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core

@@ -11,16 +11,6 @@ namespace pcl_astar {
 namespace core {
 
 namespace {
-template <typename E>
-const char*
-nameOf(E e)
-{
-  for (const auto& [v, n] : OptionNames<E>::values)
-    if (v == e)
-      return n;
-  return "?";
-}
-
 /** A number as a message shows it: %g, so that 1e-7 is not 0.000000. */
 std::string
 shown(double x)
@@ -30,42 +20,6 @@ shown(double x)
   return buf;
 }
 } // namespace
-
-const char*
-toString(Expansion e)
-{
-  return nameOf(e);
-}
-
-const char*
-toString(Start s)
-{
-  return nameOf(s);
-}
-
-const char*
-toString(SeedOrder s)
-{
-  return nameOf(s);
-}
-
-const char*
-toString(Refinement r)
-{
-  return nameOf(r);
-}
-
-const char*
-toString(VisibilityModel m)
-{
-  return nameOf(m);
-}
-
-const char*
-toString(EpsilonRule r)
-{
-  return nameOf(r);
-}
 
 Refinement
 defaultRefinement()

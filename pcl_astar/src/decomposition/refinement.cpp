@@ -517,7 +517,6 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
   return chosen;
 }
 
-// The members defined here, for the dimensions the library compiles.
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template std::size_t StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where, std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& need, Clock::time_point t0); \
   template void StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets, const std::vector<std::uint8_t>& need, std::vector<std::array<double, D>>& px, std::vector<std::vector<std::uint32_t>>& pv, std::vector<std::uint32_t>& pp); \
@@ -529,9 +528,7 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
   template bool StarDecomposer<D>::relocateFrom(const std::vector<std::uint32_t>& from, const std::vector<std::uint32_t>& keep, std::size_t max_queries, std::array<double, D>& x, std::vector<std::uint32_t>& v, Relocation* partial); \
   template std::vector<std::size_t> StarDecomposer<D>::coverOf(const std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& need, bool whole_pool, DecompositionResult<D>& r, Clock::time_point t0) const; \
   template std::vector<std::size_t> StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& untrusted, const std::vector<std::uint8_t>& need, DecompositionResult<D>& r, Clock::time_point t0) const;
-PCL_ASTAR_INSTANTIATE_HERE(2)
-PCL_ASTAR_INSTANTIATE_HERE(3)
-PCL_ASTAR_INSTANTIATE_HERE(4)
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core

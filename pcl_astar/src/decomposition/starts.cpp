@@ -124,16 +124,13 @@ StarDecomposer<D>::startGuard(std::uint32_t seed_point,
   return false;
 }
 
-// The members defined here, for the dimensions the library compiles.
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template bool StarDecomposer<D>::seesSeed(const Viewer& q, std::uint32_t seed, const std::vector<std::uint32_t>& v) const; \
   template bool StarDecomposer<D>::deepStart(std::uint32_t seed_point, std::array<double, D>& x, std::vector<std::uint32_t>& v); \
   template bool StarDecomposer<D>::medialPoint(std::uint32_t i, std::array<double, D>& x, std::vector<std::pair<float, std::uint32_t>>& scratch) const; \
   template bool StarDecomposer<D>::medialStart(std::uint32_t seed_point, std::array<double, D>& x, std::vector<std::uint32_t>& v); \
   template bool StarDecomposer<D>::startGuard(std::uint32_t seed_point, std::array<double, D>& x, std::vector<std::uint32_t>& v, std::size_t& unguardable);
-PCL_ASTAR_INSTANTIATE_HERE(2)
-PCL_ASTAR_INSTANTIATE_HERE(3)
-PCL_ASTAR_INSTANTIATE_HERE(4)
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core

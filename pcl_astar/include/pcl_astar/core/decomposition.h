@@ -33,9 +33,6 @@ enum class Expansion {
   Full     ///< A*-EXPAND (Algorithm 5.2): every kernel vertex, while the visible set grows
 };
 
-PCL_ASTAR_CORE_EXPORTS const char*
-toString(Expansion e);
-
 /** Which visibility a decomposition (and its assignment) uses. */
 enum class VisibilityModel {
   /** Disc (splat) visibility (DiscVisibilityQuery): each sample an oriented disc sized from
@@ -45,9 +42,6 @@ enum class VisibilityModel {
   /** The paper's epsilon-visibility (EpsilonVisibilityQuery, Lien 2007, Definition 3.7). */
   Epsilon
 };
-
-PCL_ASTAR_CORE_EXPORTS const char*
-toString(VisibilityModel m);
 
 /** Where a new guard starts, below its random seed point p (the paper: "inside", no more). */
 enum class Start {
@@ -64,9 +58,6 @@ enum class Start {
   Medial
 };
 
-PCL_ASTAR_CORE_EXPORTS const char*
-toString(Start s);
-
 /** How the loop picks its seed points and the limited expansion its kernel vertices. */
 enum class SeedOrder {
   /** The paper: a random point not yet seen, log2 |K| random kernel vertices; the count of
@@ -78,9 +69,6 @@ enum class SeedOrder {
    * and so the guards, no longer depend on the seed (only the lower bound's witnesses do). */
   Farthest
 };
-
-PCL_ASTAR_CORE_EXPORTS const char*
-toString(SeedOrder s);
 
 /** What is done with the guards once the loop has covered the points. */
 enum class Refinement {
@@ -96,9 +84,6 @@ enum class Refinement {
    * with CBC (exactCoverAvailable()). */
   Exact
 };
-
-PCL_ASTAR_CORE_EXPORTS const char*
-toString(Refinement r);
 
 /** \brief The default refinement: Exact in a build with COIN-OR CBC (exactCoverAvailable()),
  * else Cover. */
@@ -123,9 +108,6 @@ enum class EpsilonRule {
    * goes to 0 there and a max (or a high quantile) only measures the creases. */
   Robust
 };
-
-PCL_ASTAR_CORE_EXPORTS const char*
-toString(EpsilonRule r);
 
 /** \brief The names of an option enum's values, in the order messages list them: what toString() gives,
  * fromString() reads, and the tools and the JSON summary write. */
@@ -175,6 +157,18 @@ struct OptionNames<EpsilonRule> {
   static constexpr std::pair<EpsilonRule, const char*> values[] = {
       {EpsilonRule::Robust, "robust"}, {EpsilonRule::Paper, "paper"}};
 };
+
+/** \brief The name of option enum value \a e ("limited", "disc", ...; "?" for a value outside
+ * the enum). */
+template <typename E, typename = decltype(OptionNames<E>::values)>
+const char*
+toString(E e)
+{
+  for (const auto& [v, n] : OptionNames<E>::values)
+    if (v == e)
+      return n;
+  return "?";
+}
 
 /** \brief The value of option enum E named \a name into \a value; false (value unchanged) when
  * no value has that name. */
