@@ -56,6 +56,7 @@ pcl_astar_library(pcl_astar_core PCL_ASTAR_CORE
   src/grid_neighbours.cpp
   src/guard_cover.cpp
   src/exact_cover.cpp
+  src/disc_model.cpp
   src/disc_visibility.cpp
   src/huge_pages.cpp
   src/sort_keys.cpp)

@@ -47,11 +47,13 @@ if(PCL_ASTAR_BUILD_TOOLS)
     PCL_ASTAR_RENDER_TOOL="$<TARGET_FILE:pcl_astar_render>")
   target_link_libraries(test_tools PRIVATE PNG::PNG)
   add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp pcl_astar_render)
-  pcl_astar_add_test(test_bad_inputs pcl_astar::pcl_astar_io test_bad_inputs.cpp)
-  target_compile_definitions(test_bad_inputs PRIVATE
-    PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
-    PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
-  add_dependencies(test_bad_inputs pcl_astar_decomp pcl_astar_visible)
+  foreach(t test_bad_inputs test_bad_scans_and_formats)
+    pcl_astar_add_test(${t} pcl_astar::pcl_astar_io ${t}.cpp)
+    target_compile_definitions(${t} PRIVATE
+      PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"
+      PCL_ASTAR_VISIBLE_TOOL="$<TARGET_FILE:pcl_astar_visible>")
+    add_dependencies(${t} pcl_astar_decomp pcl_astar_visible)
+  endforeach()
 endif()
 
 # The examples, run on the bundled sample (box_set.pcd: three boxes with outward normals).
