@@ -191,6 +191,36 @@ jsonSubsample(const Options& o, const Prepared& p, const Result& r)
   return js.str();
 }
 
+/** The JSON's epsilon fields (null where disc visibility, which uses no epsilon, ran alone). */
+std::string
+jsonEpsilon(const Options& o, const Result& r)
+{
+  const auto& astar = r.astar;
+  const bool eps_used = astar.usesEpsilon();
+  const double eps = astar.getEpsilon();
+  const auto eps_field = [eps_used](double v) {
+    std::ostringstream f;
+    f << std::setprecision(10) << v;
+    return eps_used ? f.str() : std::string("null");
+  };
+  const bool paper = o.dec.epsilon_rule == pcl_astar::EpsilonRule::Paper;
+  std::ostringstream js;
+  js << "  \"epsilon_used\": " << (eps_used ? "true" : "false") << ",\n"
+     << "  \"epsilon_radians\": " << eps_field(eps) << ",\n"
+     << "  \"epsilon_degrees\": " << eps_field(eps * 180.0 / M_PI) << ",\n"
+     << "  \"epsilon_estimated\": " << (eps_used && o.dec.auto_epsilon ? "true" : "false") << ",\n"
+     << "  \"epsilon_rule\": "
+     << (eps_used ? "\"" + std::string(o.dec.auto_epsilon ? pcl_astar::core::toString(o.dec.epsilon_rule) : "fixed") + "\""
+                  : std::string("null"))
+     << ",\n"
+     << "  \"epsilon_paper_literal_degrees\": "
+     << (eps_used && o.dec.auto_epsilon && paper && !r.eps_fallback
+             ? std::to_string(astar.getEpsilonEstimate().literal_max * 180.0 / M_PI)
+             : std::string("null"))
+     << ",\n";
+  return js.str();
+}
+
 /** The JSON's "parameters" object: the decomposition's options as given. */
 std::string
 jsonParameters(const Options& o)
@@ -222,14 +252,6 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
 {
   const auto& astar = r.astar;
   const auto& stats = astar.getStatistics();
-  // Disc visibility uses no epsilon: it is neither estimated nor reported.
-  const bool eps_used = astar.usesEpsilon();
-  const double eps = astar.getEpsilon();
-  const auto eps_field = [eps_used](double v) {
-    std::ostringstream f;
-    f << std::setprecision(10) << v;
-    return eps_used ? f.str() : std::string("null");
-  };
   std::ofstream js(path);
   js << std::setprecision(10);
   js << "{\n"
@@ -248,18 +270,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"decomposed_points\": " << p.work->size() << ",\n"
      << "  \"subsample\": " << jsonSubsample(o, p, r) << ",\n"
      << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
-     << "  \"epsilon_used\": " << (eps_used ? "true" : "false") << ",\n"
-     << "  \"epsilon_radians\": " << eps_field(eps) << ",\n"
-     << "  \"epsilon_degrees\": " << eps_field(eps * 180.0 / M_PI) << ",\n"
-     << "  \"epsilon_estimated\": " << (eps_used && o.dec.auto_epsilon ? "true" : "false") << ",\n"
-     << "  \"epsilon_rule\": "
-     << (eps_used ? "\"" + (o.dec.auto_epsilon ? std::string(pcl_astar::core::toString(o.dec.epsilon_rule)) : std::string("fixed")) + "\"" : std::string("null"))
-     << ",\n"
-     << "  \"epsilon_paper_literal_degrees\": "
-     << (eps_used && o.dec.auto_epsilon && o.dec.epsilon_rule == pcl_astar::EpsilonRule::Paper && !r.eps_fallback
-             ? std::to_string(astar.getEpsilonEstimate().literal_max * 180.0 / M_PI)
-             : std::string("null"))
-     << ",\n"
+     << jsonEpsilon(o, r)
      << jsonGuardsAndBounds(r)
      << "  \"coverage\": " << astar.getCoverageReached() << ",\n"
      << "  \"covered_points\": " << stats.covered << ",\n"

@@ -121,6 +121,41 @@ configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::Point
   astar.setOptions(dec);
 }
 
+/** The summary's first part: what the visibility model, the refinement and epsilon did. */
+void
+printModelSummary(const Options& o, const Result& r)
+{
+  const auto& astar = r.astar;
+  const auto& st = astar.getStatistics();
+  if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc)
+    print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
+               "changed by %zu sweeps%s); ",
+               st.guards_outside, st.guards_outside == 1 ? "" : "s",
+               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.dec.coherence_sweeps,
+               st.piece_guards == 0 ? ""
+               : st.piece_guards == 1 ? ", 1 guard added for a stray piece"
+                                      : (", " + std::to_string(st.piece_guards) + " guards added for stray pieces").c_str());
+  if (o.dec.refinement != pcl_astar::core::Refinement::None)
+    print_info("%s refinement (%zu guards placed, %zu pool candidates%s, no cover from them "
+               "below %zu, %.3f s); ",
+               pcl_astar::core::toString(o.dec.refinement), st.guards_placed, st.pool,
+               st.pool_scored == st.pool
+                   ? ""
+                   : (" picked from " + std::to_string(st.pool_scored) + " scored on coarse discs").c_str(),
+               std::max(st.pool_bound, st.cover_bound), st.seconds_refine);
+  if (o.dec.refinement == pcl_astar::core::Refinement::Exact)
+    print_info("the cover %s; ", st.cover_optimal      ? "proven the smallest of the pool"
+                                 : st.cover_bound == 0 ? "solved over the candidates decidedly inside "
+                                                         "(the others set aside: no bound from it)"
+                                                       : "not proven the smallest of the pool (node "
+                                                         "or time limit)");
+  if (astar.usesEpsilon())
+    print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
+               r.eps_fallback ? " (fallback: too few points to estimate it)"
+               : o.dec.auto_epsilon ? " (estimated)"
+                              : "");
+}
+
 bool
 decompose(const Options& o, const Prepared& p, Result& r)
 {
@@ -153,33 +188,7 @@ decompose(const Options& o, const Prepared& p, Result& r)
   }
   r.eps_fallback = o.dec.auto_epsilon && astar.usesEpsilon() && astar.getNumValidPoints() < 5;
   const auto& st = astar.getStatistics();
-  if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc)
-    print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
-               "changed by %zu sweeps%s); ",
-               st.guards_outside, st.guards_outside == 1 ? "" : "s",
-               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.dec.coherence_sweeps,
-               st.piece_guards == 0 ? ""
-               : st.piece_guards == 1 ? ", 1 guard added for a stray piece"
-                                      : (", " + std::to_string(st.piece_guards) + " guards added for stray pieces").c_str());
-  if (o.dec.refinement != pcl_astar::core::Refinement::None)
-    print_info("%s refinement (%zu guards placed, %zu pool candidates%s, no cover from them "
-               "below %zu, %.3f s); ",
-               pcl_astar::core::toString(o.dec.refinement), st.guards_placed, st.pool,
-               st.pool_scored == st.pool
-                   ? ""
-                   : (" picked from " + std::to_string(st.pool_scored) + " scored on coarse discs").c_str(),
-               std::max(st.pool_bound, st.cover_bound), st.seconds_refine);
-  if (o.dec.refinement == pcl_astar::core::Refinement::Exact)
-    print_info("the cover %s; ", st.cover_optimal      ? "proven the smallest of the pool"
-                                 : st.cover_bound == 0 ? "solved over the candidates decidedly inside "
-                                                         "(the others set aside: no bound from it)"
-                                                       : "not proven the smallest of the pool (node "
-                                                         "or time limit)");
-  if (astar.usesEpsilon())
-    print_info("epsilon %.4f deg%s, ", astar.getEpsilon() * 180.0 / M_PI,
-               r.eps_fallback ? " (fallback: too few points to estimate it)"
-               : o.dec.auto_epsilon ? " (estimated)"
-                              : "");
+  printModelSummary(o, r);
   print_info("%zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid point%s, %.3f s\n",
              r.components.size(), r.components.size() == 1 ? "" : "s", astar.getLowerBound(),
              o.dec.coverage < 1.0 ? " (for full coverage)" : "",
