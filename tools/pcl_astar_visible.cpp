@@ -219,8 +219,8 @@ reportVisibility(const Options& o, const pcl::VisibilityFilter<pcl::PointNormal>
   const std::size_t visible = o.negative ? valid - kept : kept;
   print_info("%zu of %zu valid points visible, %zu hidden.\n", visible, valid, valid - visible);
   if (valid > 0 && visible == 0)
-    print_warn("No point is visible from (%g, %g, %g). Epsilon-visibility looks from inside a "
-               "shape with outward normals: from outside, every point facing the viewpoint is a "
+    print_warn("No point is visible from (%g, %g, %g). Visibility looks from inside a shape "
+               "with outward normals: from outside, every point facing the viewpoint is a "
                "back point. Is the viewpoint outside the shape, or are the normals inward?\n",
                o.vx, o.vy, o.vz);
   if (vis.getNumRenormalised() > 0)
@@ -357,7 +357,7 @@ int
 main(int argc, char** argv)
 {
   std::setvbuf(stdout, nullptr, _IOLBF, 0); // messages in order, also into a file
-  print_info("Keep the epsilon-visible points of a cloud (pcl_astar). For more information, use: "
+  print_info("Keep the points of a cloud visible from a viewpoint (pcl_astar). For more information, use: "
              "%s -h\n",
              argv[0]);
   if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
