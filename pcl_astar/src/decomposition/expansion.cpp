@@ -182,6 +182,37 @@ StarDecomposer<D>::kernelCandidates(const Kernel<D>& k,
 }
 
 template <int D>
+bool
+StarDecomposer<D>::moveToBest(const std::vector<std::array<double, D>>& candidates,
+                              const std::vector<std::size_t>& sizes,
+                              std::array<double, D>& x,
+                              std::vector<std::uint32_t>& v)
+{
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < candidates.size(); ++c)
+    if (sizes[c] > sizes[best])
+      best = c;
+  if (sizes[best] <= v.size())
+    return false;
+  // Move to the best candidate (its set is larger, so the set never shrinks). Its set was
+  // kept by the thread that computed it.
+  x = candidates[best];
+  bool taken = false;
+  for (auto& b : thread_best_)
+    if (b.candidate == best && b.size == sizes[best]) {
+      v.swap(b.set);
+      taken = true;
+      break;
+    }
+  if (!taken) {
+    queries_pool_[0]->candidate = true;
+    visibleSet(x.data(), v);
+    queries_pool_[0]->candidate = false;
+  }
+  return true;
+}
+
+template <int D>
 void
 StarDecomposer<D>::expand(std::array<double, D>& x,
                           std::vector<std::uint32_t>& v,
@@ -227,28 +258,9 @@ StarDecomposer<D>::expand(std::array<double, D>& x,
         return;
       continue;
     }
-    std::size_t best = 0;
-    for (std::size_t c = 1; c < candidates.size(); ++c)
-      if (sizes[c] > sizes[best])
-        best = c;
     const std::size_t current = v.size();
-    if (sizes[best] <= current)
+    if (!moveToBest(candidates, sizes, x, v))
       return; // no candidate sees more: keep (x, v)
-    // Move to the best candidate (its set is larger, so the set never shrinks). Its set was
-    // kept by the thread that computed it.
-    x = candidates[best];
-    bool taken = false;
-    for (auto& b : thread_best_)
-      if (b.candidate == best && b.size == sizes[best]) {
-        v.swap(b.set);
-        taken = true;
-        break;
-      }
-    if (!taken) {
-      queries_pool_[0]->candidate = true;
-      visibleSet(x.data(), v);
-      queries_pool_[0]->candidate = false;
-    }
     ++rounds_;
     const double gain = static_cast<double>(v.size()) - static_cast<double>(current);
     if (opt_.expansion == Expansion::Limited && !(gain > min_gain))
@@ -285,6 +297,7 @@ StarDecomposer<D>::expandGuard(std::array<double, D>& x, std::vector<std::uint32
   template double StarDecomposer<D>::requiredRadius(std::size_t i) const; \
   template std::size_t StarDecomposer<D>::coarseSize(const double* x); \
   template void StarDecomposer<D>::kernelCandidates(const Kernel<D>& k, std::uint64_t& rng, std::vector<std::array<double, D>>& candidates) const; \
+  template bool StarDecomposer<D>::moveToBest(const std::vector<std::array<double, D>>& candidates, const std::vector<std::size_t>& sizes, std::array<double, D>& x, std::vector<std::uint32_t>& v); \
   template void StarDecomposer<D>::expand(std::array<double, D>& x, std::vector<std::uint32_t>& v, std::uint64_t& rng, std::size_t required); \
   template void StarDecomposer<D>::expandGuard(std::array<double, D>& x, std::vector<std::uint32_t>& v, RunState& state, std::uint32_t seed_point);
 PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)

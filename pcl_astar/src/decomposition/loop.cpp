@@ -53,6 +53,14 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
   models_ = std::make_unique<Models>();
   buildGeometry(data_, opt_, threads_, models_->nb, models_->geo);
   models_->closed = closedSurface(data_, models_->nb, models_->geo);
+  makeQueries();
+  measureBox();
+}
+
+template <int D>
+void
+StarDecomposer<D>::makeQueries()
+{
   const bool disc = opt_.visibility == VisibilityModel::Disc;
   hybrid_ = disc && opt_.epsilon_candidates && data_.size() > 0;
   if (!disc || hybrid_) {
@@ -80,6 +88,12 @@ StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionO
     queries_pool_[0]->eps->setThreads(threads_);
   if (queries_pool_[0]->disc)
     queries_pool_[0]->disc->setThreads(threads_);
+}
+
+template <int D>
+void
+StarDecomposer<D>::measureBox()
+{
   const std::size_t n = data_.size();
   lo_.fill(std::numeric_limits<double>::infinity());
   hi_.fill(-std::numeric_limits<double>::infinity());
@@ -421,6 +435,8 @@ StarDecomposer<D>::closestLabels(DecompositionResult<D>& r) const
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template StarDecomposer<D>::StarDecomposer(const PointData<D>& data, const DecompositionOptions& options); \
   template StarDecomposer<D>::~StarDecomposer(); \
+  template void StarDecomposer<D>::makeQueries(); \
+  template void StarDecomposer<D>::measureBox(); \
   template bool StarDecomposer<D>::outside(const double* x, bool strict) const; \
   template Inside StarDecomposer<D>::inside(const double* x) const; \
   template std::size_t StarDecomposer<D>::visibleSet(const double* x, std::vector<std::uint32_t>& out); \

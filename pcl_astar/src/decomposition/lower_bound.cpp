@@ -149,6 +149,25 @@ StarDecomposer<D>::witnessesAhead(const std::atomic<bool>& stop)
 
 template <int D>
 void
+StarDecomposer<D>::witnessBatch(const std::vector<std::uint32_t>& pts,
+                                const std::vector<std::uint8_t>& taken,
+                                std::vector<std::vector<std::uint32_t>>& sets)
+{
+  sets.assign(pts.size(), {});
+  std::size_t full = 0;
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) reduction(+ : full) if (threads_ > 1)
+  for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(pts.size()); ++cs) {
+    const auto c = static_cast<std::size_t>(cs);
+    // (one refused without a full query keeps an empty set, which lowerBound() refuses)
+    full += witnessQuery(*queries_pool_[static_cast<std::size_t>(threadIndex())], pts[c], taken, sets[c]);
+  }
+  queries_ += full;
+  if (queries_pool_[0]->scoresCoarse())
+    coarse_queries_ += pts.size();
+}
+
+template <int D>
+void
 StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
 {
   // Section 7: witness points whose visible sets (seen from just inside each) are pairwise
@@ -192,17 +211,7 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
         pts.push_back(p);
     }
     budget -= pts.size();
-    sets.assign(pts.size(), {});
-    std::size_t full = 0;
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) reduction(+ : full) if (threads_ > 1)
-    for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(pts.size()); ++cs) {
-      const auto c = static_cast<std::size_t>(cs);
-      // (one refused without a full query keeps an empty set, which is refused below)
-      full += witnessQuery(*queries_pool_[static_cast<std::size_t>(threadIndex())], pts[c], taken, sets[c]);
-    }
-    queries_ += full;
-    if (queries_pool_[0]->scoresCoarse())
-      coarse_queries_ += pts.size();
+    witnessBatch(pts, taken, sets);
     for (std::size_t c = 0; c < pts.size(); ++c) {
       if (!disjointWitness(sets[c], pts[c], taken))
         continue;
@@ -226,6 +235,7 @@ StarDecomposer<D>::lowerBound(DecompositionResult<D>& r)
   template void StarDecomposer<D>::witnessViewpoint(std::uint32_t p, double* y) const; \
   template bool StarDecomposer<D>::witnessQuery(Viewer& q, std::uint32_t p, const std::vector<std::uint8_t>& taken, std::vector<std::uint32_t>& set) const; \
   template void StarDecomposer<D>::witnessesAhead(const std::atomic<bool>& stop); \
+  template void StarDecomposer<D>::witnessBatch(const std::vector<std::uint32_t>& pts, const std::vector<std::uint8_t>& taken, std::vector<std::vector<std::uint32_t>>& sets); \
   template void StarDecomposer<D>::lowerBound(DecompositionResult<D>& r);
 PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
 #undef PCL_ASTAR_INSTANTIATE_HERE

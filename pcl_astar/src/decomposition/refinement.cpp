@@ -196,12 +196,7 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
   if (pooled)
     r.pool_scored = poolCandidates(where, sets, need, t0);
   r.pool = where.size() - placed;
-  std::vector<std::uint8_t> untrusted(where.size(), 0);
-  if constexpr (Geometry<D>::kSupported) {
-    if (models_->closed && models_->geo.winding)
-      for (std::size_t c = 0; c < where.size(); ++c)
-        untrusted[c] = inside(where[c].data()) != Inside::Yes;
-  }
+  const std::vector<std::uint8_t> untrusted = untrustedOf(where);
   // The cover (its exact part is serial, in CBC) and, on another thread meanwhile, the order in
   // which both bounds take the points (the fewest candidates see first) and the pool's bound,
   // which do not depend on the cover.
@@ -245,6 +240,19 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     r.visible.push_back(std::move(sets[c]));
   }
   closestLabels(r);
+}
+
+template <int D>
+std::vector<std::uint8_t>
+StarDecomposer<D>::untrustedOf(const std::vector<std::array<double, D>>& where) const
+{
+  std::vector<std::uint8_t> untrusted(where.size(), 0);
+  if constexpr (Geometry<D>::kSupported) {
+    if (models_->closed && models_->geo.winding)
+      for (std::size_t c = 0; c < where.size(); ++c)
+        untrusted[c] = inside(where[c].data()) != Inside::Yes;
+  }
+  return untrusted;
 }
 
 template <int D>
@@ -521,6 +529,7 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
   template std::size_t StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where, std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& need, Clock::time_point t0); \
   template void StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets, const std::vector<std::uint8_t>& need, std::vector<std::array<double, D>>& px, std::vector<std::vector<std::uint32_t>>& pv, std::vector<std::uint32_t>& pp); \
   template void StarDecomposer<D>::refine(DecompositionResult<D>& r); \
+  template std::vector<std::uint8_t> StarDecomposer<D>::untrustedOf(const std::vector<std::array<double, D>>& where) const; \
   template void StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r); \
   template bool StarDecomposer<D>::againstNeighbours(std::uint32_t i) const; \
   template void StarDecomposer<D>::moveInside(DecompositionResult<D>& r, std::vector<std::uint8_t>& untrusted); \

@@ -212,6 +212,10 @@ private:
    * recomputed as the closest guard that sees each point. */
   void
   refine(DecompositionResult<D>& r);
+  /** Per candidate location of the refinement, whether the inside test cannot place it
+   * decidedly inside (closed surfaces with the winding number only; else none is). */
+  std::vector<std::uint8_t>
+  untrustedOf(const std::vector<std::array<double, D>>& where) const;
   /** Step 4c: a guard not decidedly inside (inside() not Yes) keeps, of its visible set, only
    * the points no guard decidedly inside sees, so that it labels only what nothing else can;
    * the labels are then recomputed (closed surfaces with the winding number only). Such a
@@ -309,6 +313,12 @@ private:
   /** Step 6: the greedy lower bound (Section 7). */
   void
   lowerBound(DecompositionResult<D>& r);
+  /** lowerBound()'s queries of the candidate witnesses \a pts, in parallel, into \a sets (an
+   * empty set for one refused unqueried), counted. */
+  void
+  witnessBatch(const std::vector<std::uint32_t>& pts,
+               const std::vector<std::uint8_t>& taken,
+               std::vector<std::vector<std::uint32_t>>& sets);
   /** Whether \a q, from \a y, sees on its coarse discs a point that \a taken marks. */
   bool
   coarseSeesTaken(Viewer& q, const double* y, const std::vector<std::uint8_t>& taken) const;
@@ -339,11 +349,28 @@ private:
   /** The visible set of \a x from the main thread's query. */
   std::size_t
   visibleSet(const double* x, std::vector<std::uint32_t>& out);
+  /** Without coarse scores: after evaluate() sized \a candidates, the move of (x, v) to the
+   * one that sees the most (its set taken from the thread that computed it); false, and no
+   * move, when none sees more than v. */
+  bool
+  moveToBest(const std::vector<std::array<double, D>>& candidates,
+             const std::vector<std::size_t>& sizes,
+             std::array<double, D>& x,
+             std::vector<std::uint32_t>& v);
   /** Sizes of the visible sets of the candidates, computed in parallel. */
   void
   evaluate(const std::vector<std::array<double, D>>& candidates,
            std::size_t required,
            std::vector<std::size_t>& sizes);
+
+  /** The constructor's queries: one per thread of the chosen model (fewer with a tiny epsilon,
+   * so that their bucket minima stay within budget). */
+  void
+  makeQueries();
+  /** The constructor's bounding box, kernel clipping box and diagonal, and the positions and
+   * normals in input order. */
+  void
+  measureBox();
 
   const PointData<D>& data_;
   DecompositionOptions opt_;
