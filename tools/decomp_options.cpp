@@ -372,18 +372,21 @@ parseDecomposition(int argc, char** argv, Options& o)
          numberArg(argc, argv, "-pull", d.candidate_pull);
 }
 
-/** The library's check of the decomposition's options, its message naming the flag. */
+/** The library's check of \a options (DecompositionOptions or InputOptions), its message
+ * under the flag's name: the field's name with a dash, or the flag this table gives it. */
+template <typename Checked>
 bool
-checkDecomposition(const Options& o)
+checkWithLibrary(const Checked& options)
 {
   static const std::pair<const char*, const char*> kFlags[] = {
       {"candidate_pull", "-pull"},   {"piece_guards", "-piece-guards"},
       {"coherence_sweeps", "-coherence"}, {"refine_seconds", "-refine-seconds"},
       {"exact_nodes", "-exact-nodes"},    {"refinement", "-refine"},
       {"pool_size", "-pool"},             {"leaf_size", "-leaf"},
-      {"lower_bound_samples", "-lb-samples"}};
+      {"lower_bound_samples", "-lb-samples"}, {"normal_k", "-normal-k"},
+      {"max_points", "-max-points"}};
   try {
-    o.dec.validate();
+    options.validate();
     return true;
   }
   catch (const pcl_astar::core::OptionError& e) {
@@ -425,13 +428,7 @@ parseNormals(int argc, char** argv, Options& o)
       return false;
     }
   }
-  if (!numberArg(argc, argv, "-normal-k", in.normal_k))
-    return false;
-  if (in.normal_k < 3 || in.normal_k > 1000) {
-    print_error("-normal-k must be a whole number in [3, 1000].\n");
-    return false;
-  }
-  return true;
+  return numberArg(argc, argv, "-normal-k", in.normal_k);
 }
 
 /** -voxel, -max-points, -subsample, -dim, -guards, -json, -png. */
@@ -441,21 +438,16 @@ parseSubsampleAndOutputs(int argc, char** argv, Options& o)
   auto& in = o.prep;
   if (!numberArg(argc, argv, "-voxel", in.voxel) || !numberArg(argc, argv, "-max-points", in.max_points))
     return false;
-  const char* problem = nullptr;
-  if (!std::isfinite(in.voxel) || !(in.voxel >= 0.0))
-    problem = "-voxel must be a finite size >= 0 (0 = off).";
-  else if (in.max_points > 0 && in.max_points < 100)
-    problem = "-max-points must be 0 (off) or a whole number of at least 100.";
-  else if (in.voxel > 0.0 && in.max_points > 0 && find_argument(argc, argv, "-max-points") >= 0)
-    problem = "-voxel and -max-points both choose the subsample: give one of them.";
-  if (in.voxel > 0.0)
-    in.max_points = 0; // the voxels choose
-  if (problem) {
-    print_error("%s\n", problem);
+  in.threads = o.dec.threads;
+  if (!checkWithLibrary(in)) // -normal-k, -voxel, -max-points
+    return false;
+  if (in.voxel > 0.0 && in.max_points > 0 && find_argument(argc, argv, "-max-points") >= 0) {
+    print_error("-voxel and -max-points both choose the subsample: give one of them.\n");
     return false;
   }
+  if (in.voxel > 0.0)
+    in.max_points = 0; // the voxels choose
   in.seed = o.dec.seed;
-  in.threads = o.dec.threads;
   const std::string subsample = stringArg(argc, argv, "-subsample", "spread");
   if (subsample != "spread" && subsample != "random") {
     print_error("-subsample must be spread or random, got '%s'.\n", subsample.c_str());
@@ -489,7 +481,7 @@ parseOptions(int argc, char** argv, Options& o)
 {
   if (!(parseFiles(argc, argv, o) && parseEpsilon(argc, argv, o) &&
         parseDecomposition(argc, argv, o) && parseRefinement(argc, argv, o) &&
-        checkDecomposition(o) && parseNormals(argc, argv, o) &&
+        checkWithLibrary(o.dec) && parseNormals(argc, argv, o) &&
         parseSubsampleAndOutputs(argc, argv, o)))
     return false;
   if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc &&

@@ -447,18 +447,19 @@ fromString(const std::string& name, NormalRule& rule)
 void
 InputOptions::validate() const
 {
-  const auto check = [](bool ok, const std::string& what) {
+  const auto check = [](bool ok, const char* field, const std::string& rule) {
     if (!ok)
-      throw std::invalid_argument(what);
+      throw core::OptionError(field, "must be " + rule);
   };
-  check(dim == 0 || dim == 2 || dim == 3, "dim must be 2, 3 or 0 (auto), got " + std::to_string(dim));
-  check(normal_k >= 3 && normal_k <= 1000,
-        "normal_k must be in [3, 1000], got " + std::to_string(normal_k));
-  check(threads >= 0, "threads must be 0 (all cores) or positive, got " + std::to_string(threads));
-  check(std::isfinite(voxel) && voxel >= 0.0, format("voxel must be finite and >= 0 (0: off), got %g", voxel));
-  check(max_points == 0 || max_points >= 100,
-        "max_points must be 0 (off) or at least 100, got " + std::to_string(max_points));
-  check(!given_viewpoint || viewpoint.allFinite(), "the viewpoint must be finite");
+  check(dim == 0 || dim == 2 || dim == 3, "dim", "2, 3 or 0 (auto), got " + std::to_string(dim));
+  check(normal_k >= 3 && normal_k <= 1000, "normal_k",
+        "a whole number in [3, 1000], got " + std::to_string(normal_k));
+  check(threads >= 0, "threads", "0 (all cores) or positive, got " + std::to_string(threads));
+  check(std::isfinite(voxel) && voxel >= 0.0, "voxel",
+        format("a finite size >= 0 (0 = off), got %g", voxel));
+  check(max_points == 0 || max_points >= 100, "max_points",
+        "0 (off) or a whole number of at least 100, got " + std::to_string(max_points));
+  check(!given_viewpoint || viewpoint.allFinite(), "viewpoint", "finite");
 }
 
 PreparedInput

@@ -6,6 +6,7 @@
  */
 #pragma once
 
+#include <pcl_astar/core/decomposition_options.h>
 #include <pcl_astar/normal_orientation.h>
 #include <pcl_astar/pcl_astar_export.h>
 #include <pcl_astar/single_view.h>
@@ -89,7 +90,8 @@ struct PCL_ASTAR_EXPORTS InputOptions {
   /** Called at the start of each phase of the normal estimation, with its name. */
   std::function<void(const char*)> progress;
 
-  /** \throws std::invalid_argument naming the first option out of range */
+  /** \throws core::OptionError (a std::invalid_argument) naming the first option out of
+   * range */
   void
   validate() const;
 };
