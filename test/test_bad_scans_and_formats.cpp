@@ -34,12 +34,14 @@ TEST_F(BadInput, MilkCartonScanIsOneViewAndNeedsFewGuards)
   EXPECT_EQ(mst.output.find("single view"), std::string::npos) << mst.output;
 }
 
-TEST_F(BadInput, InwardBunnyScanIsFlipped)
+TEST_F(BadInput, InwardBunnyScanIsOriented)
 {
+  // Its normals point mostly inward, but their signs also disagree with each other (6.7% of
+  // neighbour pairs, 0.2% once oriented): oriented, not all flipped.
   REQUIRE_SCAN("bun0.pcd");
   const auto r = decomp(kScans + "bun0.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("look inward"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("signs of the given normals disagree"), std::string::npos) << r.output;
   EXPECT_GE(guardsIn(r.output), 1) << r.output;
   // One sparse view (397 points): 1 to 2 guards under epsilon-visibility, 3 under the default
   // disc visibility, whose discs at this sparsity hide a little more.

@@ -276,6 +276,8 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"covered_points\": " << stats.covered << ",\n"
      << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
      << "  \"visibility\": \"" << pcl_astar::core::toString(o.dec.visibility) << "\",\n"
+     << "  \"inside_test\": " << (stats.inside_test_ran ? "true" : "false") << ",\n"
+     << "  \"guards_inside\": " << stats.guards_inside << ",\n"
      << "  \"guards_outside\": " << stats.guards_outside << ",\n"
      << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"
      << "  \"guards_relocated_inside\": " << stats.relocated << ",\n"

@@ -112,6 +112,18 @@ undecidedNote(const pcl_astar::StarDecompositionStatistics& st)
   return note;
 }
 
+/** Where the inside test put the guards; nothing is said to be inside that it did not place
+ * there. */
+std::string
+insideNote(const pcl_astar::StarDecompositionStatistics& st, std::size_t guards)
+{
+  if (!st.inside_test_ran)
+    return "no inside test: the surface is not closed, so no guard is known to be inside";
+  return std::to_string(st.guards_inside) + " of " + std::to_string(guards) +
+         " guards inside by the winding number, " + std::to_string(st.guards_outside) +
+         " outside";
+}
+
 void
 configure(const Options& o, const Prepared& p, pcl::StarDecomposition<pcl::PointNormal>& astar)
 {
@@ -128,10 +140,8 @@ printModelSummary(const Options& o, const Result& r)
   const auto& astar = r.astar;
   const auto& st = astar.getStatistics();
   if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc)
-    print_info("disc visibility (%zu guard%s outside the shape%s, coherence %.3f, %zu labels "
-               "changed by %zu sweeps%s); ",
-               st.guards_outside, st.guards_outside == 1 ? "" : "s",
-               undecidedNote(st).c_str(), st.coherence, st.relabelled, o.dec.coherence_sweeps,
+    print_info("disc visibility (%s%s, coherence %.3f, %zu labels changed by %zu sweeps%s); ",
+               insideNote(st, astar.getGuards()->size()).c_str(), undecidedNote(st).c_str(), st.coherence, st.relabelled, o.dec.coherence_sweeps,
                st.piece_guards == 0 ? ""
                : st.piece_guards == 1 ? ", 1 guard added for a stray piece"
                                       : (", " + std::to_string(st.piece_guards) + " guards added for stray pieces").c_str());

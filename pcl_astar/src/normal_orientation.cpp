@@ -491,7 +491,8 @@ private:
     }
   }
 
-  /** The disagreement left on confident edges, and the flipped normals written back. */
+  /** The disagreement left on confident edges (and that of the signs as given), and the
+   * flipped normals written back. */
   void
   writeBack()
   {
@@ -500,6 +501,7 @@ private:
       if (std::abs(s) >= 0.5f) {
         ++report_.edges;
         report_.disagreeing_edges += s < 0.f;
+        report_.input_disagreeing_edges += test_[e] < 0.f;
       }
     }
     for (std::size_t k = 0; k < ids_.size(); ++k)

@@ -29,6 +29,10 @@ constexpr const char* kNormalRuleNames[] = {"auto",     "keep",    "flip",
 using Clock = std::chrono::steady_clock;
 using Cloud = pcl::PointCloud<pcl::PointNormal>;
 
+/** Given signs are mixed when orienting them removes at least this fraction of all neighbour
+ * pairs' disagreement (and most of it). */
+constexpr double kMixedSignMargin = 0.001;
+
 double
 since(Clock::time_point t)
 {
@@ -69,8 +73,9 @@ flipAll(Cloud& cloud)
   }
 }
 
-/** NormalRule::Auto becomes a rule: keep given normals; without normals, viewpoint for
- * organized clouds and clouds with a VIEWPOINT, else estimate. */
+/** NormalRule::Auto becomes a rule: keep given normals (checkGivenSigns may still orient or
+ * flip them); without normals, viewpoint when a sensor is given, for organized clouds and for
+ * clouds with a VIEWPOINT, else estimate. */
 void
 chooseNormalRule(const InputCloud& in, const InputOptions& o, PreparedInput& p)
 {
@@ -87,13 +92,19 @@ chooseNormalRule(const InputCloud& in, const InputOptions& o, PreparedInput& p)
   p.reason = p.auto_normals ? NormalReason::Default : NormalReason::Requested;
   p.reason_text = p.auto_normals ? "default" : std::string("-normals ") + toString(p.normals);
   if (p.auto_normals) {
-    if (o.given_viewpoint) {
+    if (in.has_normals) {
+      p.normals = NormalRule::Keep;
+      if (o.given_viewpoint)
+        pcl::console::print_info("%s has normals: they are kept (their signs checked), not "
+                                 "turned toward -viewpoint %s; give -normals viewpoint for "
+                                 "that.\n",
+                                 in.name.c_str(), pointText(o.viewpoint).c_str());
+    }
+    else if (o.given_viewpoint) {
       p.normals = NormalRule::Viewpoint;
       p.reason = NormalReason::ViewpointGiven;
       p.reason_text = "-viewpoint given";
     }
-    else if (in.has_normals)
-      p.normals = NormalRule::Keep;
     else if (in.organized || pose_given) {
       p.normals = NormalRule::Viewpoint;
       p.reason = in.organized ? NormalReason::Organized : NormalReason::SensorPose;
@@ -178,32 +189,99 @@ chooseDimension(const InputOptions& o, PreparedInput& p)
 }
 
 /** Given normals that look inward are never decomposed as they are: refused with
- * NormalRule::Keep, flipped (with a note) by NormalRule::Auto. */
+ * NormalRule::Keep (NormalRule::Auto decides after the subsample, checkGivenSigns). */
 void
 checkInward(const InputCloud& in, PreparedInput& p)
 {
-  if (p.normals != NormalRule::Keep)
+  if (p.normals != NormalRule::Keep || p.auto_normals)
     return;
   const CloudArrays arrays = toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim);
   const double score = orientationScore(arrays);
-  if (score >= kInwardScore)
-    return;
-  if (!p.auto_normals)
+  if (score < kInwardScore)
     throw InputError(format("The normals of %s look inward (orientation score %.2f; outward "
                             "normals of closed shapes score +0.3 to +0.85): the method needs "
                             "outward normals. Use -normals flip (all reversed), orient (made "
                             "consistent and outward) or viewpoint (toward the sensor, for a "
                             "single view).",
                             in.name.c_str(), score));
+}
+
+/** The sign check of given normals under NormalRule::Auto, on the points to decompose: the
+ * neighbour pairs whose normals disagree as given and after orienting them (orientNormals on
+ * a copy). */
+OrientationReport
+signCheck(const InputOptions& o, const PreparedInput& p)
+{
+  const std::size_t n = p.work->size();
+  const int d = p.dim;
+  std::vector<float> pos(d * n), nrm(d * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& q = (*p.work)[i];
+    const float a[3] = {q.x, q.y, q.z}, b[3] = {q.normal_x, q.normal_y, q.normal_z};
+    for (int j = 0; j < d; ++j) {
+      pos[d * i + j] = a[j];
+      nrm[d * i + j] = b[j];
+    }
+  }
+  OrientationOptions options;
+  options.threads = o.threads;
+  return orientNormals(pos, nrm, d, options);
+}
+
+/** Whether the given signs were mixed: orienting them removes most of their neighbour pairs'
+ * disagreement, and at least 0.1% of all pairs (clean meshes' normals disagree on under 0.05%
+ * of their pairs, and orienting them changes nothing). */
+bool
+signsMixed(const OrientationReport& check)
+{
+  const double given = check.inputDisagreement(), oriented = check.disagreement();
+  return given >= oriented + kMixedSignMargin && given >= 2.0 * oriented;
+}
+
+/** NormalRule::Auto with given normals: signs that disagree with each other (PCA normals left
+ * unoriented, as MLS writes them, or turned toward one point, as pcl_normal_estimation does
+ * toward the origin) are oriented; signs that agree are kept, or all flipped when they look
+ * inward both to the orientation's outward vote and by the orientation score. */
+void
+checkGivenSigns(PreparedInput& p, const InputOptions& o)
+{
+  if (p.normals != NormalRule::Keep || !p.auto_normals)
+    return;
+  const auto t0 = Clock::now();
+  p.sign_check = signCheck(o, p);
+  p.sign_checked = true;
+  p.sign_check_seconds = since(t0);
+  const OrientationReport& c = p.sign_check;
+  if (signsMixed(c)) {
+    p.normals = NormalRule::Orient;
+    p.reason = NormalReason::MixedSigns;
+    p.reason_text = format("the given normals' signs disagreed on %.1f%% of neighbour pairs, "
+                           "%.1f%% once oriented",
+                           100.0 * c.inputDisagreement(), 100.0 * c.disagreement());
+    pcl::console::print_info(
+        "The signs of the given normals disagree with each other on %.1f%% of neighbour pairs "
+        "(%.1f%% once oriented), as PCA normals have when left unoriented or turned toward one "
+        "point (pcl_normal_estimation turns them toward the origin): orienting them, as "
+        "-normals orient does. Give -normals keep to decompose them as they are.\n",
+        100.0 * c.inputDisagreement(), 100.0 * c.disagreement());
+    return;
+  }
+  const double score = orientationScore(toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim));
+  const double outward_votes_against =
+      c.points ? static_cast<double>(c.flipped) / static_cast<double>(c.points) : 0.0;
+  if (score >= kInwardScore || outward_votes_against < 0.5)
+    return;
   flipAll(*p.cloud);
+  if (p.subsampled())
+    flipAll(*p.work);
   p.normals = NormalRule::Flip;
   p.reason = NormalReason::LookedInward;
   p.reason_text = "the given normals looked inward (orientation score " +
                   std::to_string(score).substr(0, 5) + ")";
-  pcl::console::print_info("The given normals look inward (orientation score %.2f): all "
-                           "flipped. Give -normals keep to refuse such normals, or -normals "
-                           "orient to have their signs recomputed.\n",
-                           score);
+  pcl::console::print_info("The given normals look inward (orientation score %.2f, and the "
+                           "orientation's outward vote reverses %.0f%% of them): all flipped. "
+                           "Give -normals keep to refuse such normals.\n",
+                           score, 100.0 * outward_votes_against);
 }
 
 /** A voxel or max_points: the points to decompose (every point is labelled afterwards). */
@@ -329,6 +407,16 @@ orientOutward2D(const InputOptions& o, PreparedInput& p)
   }
 }
 
+/** Whether the single-view check follows the normals: chosen rules that made the signs
+ * themselves (estimated, or mixed given signs oriented) on a 3D cloud. */
+bool
+viewCheckApplies(const PreparedInput& p)
+{
+  return p.auto_normals && p.dim == 3 &&
+         (p.normals == NormalRule::Estimate ||
+          (p.normals == NormalRule::Orient && p.reason == NormalReason::MixedSigns));
+}
+
 /** What the estimation or orientation gave, on PCL's console; throws when no normal came out. */
 void
 reportNormals(const InputCloud& in, const InputOptions& o, const PreparedInput& p)
@@ -356,8 +444,7 @@ reportNormals(const InputCloud& in, const InputOptions& o, const PreparedInput& 
                              "label 0.\n",
                              p.orientation.skipped - non_finite);
   // (With the automatic rule on a 3D cloud, the warning waits for the single-view check.)
-  const bool view_check_follows =
-      p.auto_normals && p.normals == NormalRule::Estimate && p.dim == 3;
+  const bool view_check_follows = viewCheckApplies(p);
   if (!p.orientation.trustworthy() && p.normals != NormalRule::Viewpoint && !view_check_follows)
     pcl::console::print_warn("The normal orientation is doubtful (see docs/normals.md: thin "
                              "parts and sparse sampling); check the result, or try a larger "
@@ -399,7 +486,7 @@ estimateNormals(const InputCloud& in, const InputOptions& o, PreparedInput& p)
 void
 orientSingleView(PreparedInput& p)
 {
-  if (p.auto_normals && p.normals == NormalRule::Estimate && p.dim == 3) {
+  if (viewCheckApplies(p)) {
     p.view = singleViewEvidence(*p.cloud, p.viewpoint);
     p.view_checked = true;
     if (p.view.singleView()) {
@@ -476,6 +563,7 @@ prepareInput(const InputCloud& in, const InputOptions& options)
   chooseDimension(options, p);
   checkInward(in, p);
   subsampleInput(options, p);
+  checkGivenSigns(p, options);
   estimateNormals(in, options, p);
   orientSingleView(p);
   return p;

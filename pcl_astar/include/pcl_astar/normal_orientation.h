@@ -38,6 +38,10 @@ struct OrientationReport {
   std::size_t small_components = 0; ///< parts of fewer than 10 points (sign barely supported)
   std::size_t edges = 0;           ///< neighbour pairs whose propagation test is reliable
   std::size_t disagreeing_edges = 0; ///< of those, pairs still inconsistent after orienting
+  /// Of those, pairs inconsistent with the signs as given (before orienting): well above
+  /// disagreeing_edges, the given signs were mixed (unoriented PCA normals, or normals turned
+  /// toward a point such as PCL's default viewpoint, the origin).
+  std::size_t input_disagreeing_edges = 0;
   std::size_t flipped = 0;         ///< normals whose sign was changed
   /// Points at exactly the position of an earlier point (pcl::OutwardNormalEstimation
   /// estimates and orients once per distinct position and copies the result to the others).
@@ -53,6 +57,12 @@ struct OrientationReport {
   disagreement() const
   {
     return edges ? static_cast<double>(disagreeing_edges) / static_cast<double>(edges) : 0.0;
+  }
+  /** Fraction of reliable neighbour pairs whose normals disagreed as given. */
+  double
+  inputDisagreement() const
+  {
+    return edges ? static_cast<double>(input_disagreeing_edges) / static_cast<double>(edges) : 0.0;
   }
   /** 1 - disagreement, scaled down by a weak sign vote: a single figure for "trust me"; 0 when
    * no point could be oriented. */

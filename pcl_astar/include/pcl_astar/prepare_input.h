@@ -46,12 +46,13 @@ fromString(const std::string& name, NormalRule& rule);
 
 /** \brief Why the rule in effect was chosen. */
 enum class NormalReason {
-  Default,        ///< NormalRule::Auto with given normals that look outward: kept
+  Default,        ///< NormalRule::Auto with given normals whose signs agree and look outward: kept
   Requested,      ///< the rule was asked for
-  ViewpointGiven, ///< NormalRule::Auto with a sensor position given
+  ViewpointGiven, ///< NormalRule::Auto, no normals, a sensor position given
   Organized,      ///< NormalRule::Auto, no normals, an organized cloud: one view from its sensor
   SensorPose,     ///< NormalRule::Auto, no normals, the cloud's VIEWPOINT is set
   LookedInward,   ///< NormalRule::Auto with given normals that look inward: flipped
+  MixedSigns,     ///< NormalRule::Auto with given normals whose signs disagree: oriented
   SingleView,     ///< NormalRule::Auto, estimated normals that nearly all face the sensor
   NoNormals       ///< NormalRule::Auto without normals and without a sensor: estimated, oriented
 };
@@ -112,6 +113,11 @@ struct PreparedInput {
    * subsample (else empty): StarDecomposition::labelCloud reuses it. */
   std::vector<std::uint32_t> nearest_work;
   OrientationReport orientation; ///< what the estimation or orientation did
+  /** NormalRule::Auto with given normals: the orientation run on a copy of them to see
+   * whether their signs agree (OrientationReport::inputDisagreement against disagreement). */
+  OrientationReport sign_check;
+  bool sign_checked = false;      ///< sign_check ran
+  double sign_check_seconds = 0.0; ///< its time
   bool mst_ran = false;          ///< the spanning-tree orientation ran
   SingleViewEvidence view;       ///< the single-view check (when view_checked)
   bool view_checked = false;     ///< NormalRule::Auto on estimated 3D normals: checked

@@ -56,6 +56,11 @@ struct StarDecompositionStatistics {
   std::size_t cover_bound = 0;
   /** Refinement::Exact: the cover was proven the smallest the pool allows. */
   bool cover_optimal = false;
+  /** The inside test (the winding number) placed the guards: it runs on closed surfaces only
+   * (setInsideTest). When it did not, no guard is known to be inside or outside. */
+  bool inside_test_ran = false;
+  /** Guards the winding number puts inside the shape. */
+  std::size_t guards_inside = 0;
   /** Guards the winding number puts outside the shape. */
   std::size_t guards_outside = 0;
   /** Guards too close to the surface for the winding number to decide (each labels only the

@@ -288,6 +288,9 @@ pcl::StarDecomposition<PointT, NormalT>::keepStatistics(const pcl_astar::core::D
   stats_.pool_bound = r.pool_bound;
   stats_.cover_bound = r.cover_bound;
   stats_.cover_optimal = r.cover_optimal;
+  stats_.inside_test_ran = !r.guard_inside.empty();
+  stats_.guards_inside = static_cast<std::size_t>(
+      std::count(r.guard_inside.begin(), r.guard_inside.end(), pcl_astar::core::Inside::Yes));
   stats_.guards_outside = r.guards_outside;
   stats_.guards_undecided = r.guards_undecided;
   stats_.refused_outside = r.refused_outside;
