@@ -558,7 +558,8 @@ TEST_F(BadInput, ASignalLeavesNoTemporaryFile)
   for (std::size_t i = 0; i < s.size(); ++i)
     big.push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
   pcl::io::savePCDFileBinary(path("big.pcd"), big);
-  for (const int sig : {SIGINT, SIGTERM}) {
+  // Any signal that ends the process and can be caught, not only the terminal's.
+  for (const int sig : {SIGINT, SIGTERM, SIGUSR1, SIGALRM}) {
     const std::string out = path("out.pcd"), guards = path("g.pcd");
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);

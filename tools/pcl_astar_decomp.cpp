@@ -255,8 +255,7 @@ labelAll(const Options& o, const Prepared& p, Result& r)
 int
 main(int argc, char** argv)
 {
-  // Messages in the order they happen, also when stdout is a file or a pipe.
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  pcl_astar::tools::startTool();
   kProgressToTerminal = ::isatty(2) == 1;
   if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
     return code;

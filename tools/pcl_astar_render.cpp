@@ -122,6 +122,7 @@ loadGuards(const std::string& path, std::vector<pcl_astar::tools::RenderGuard>& 
 int
 main(int argc, char** argv)
 {
+  pcl_astar::tools::startTool();
   if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
     return code;
   Options o;

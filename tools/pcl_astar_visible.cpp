@@ -356,10 +356,7 @@ writeOutput(const Options& o, const pcl::PCLPointCloud2& blob, const pcl::Indice
 int
 main(int argc, char** argv)
 {
-  std::setvbuf(stdout, nullptr, _IOLBF, 0); // messages in order, also into a file
-  print_info("Keep the points of a cloud visible from a viewpoint (pcl_astar). For more information, use: "
-             "%s -h\n",
-             argv[0]);
+  pcl_astar::tools::startTool();
   if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
     return code;
   Options o;

@@ -4,7 +4,8 @@
  * The tools' outputs, all checked before any work and committed together: no output may be an
  * input or another output (by path, through symlinks, "./", or a hard link), none may be a
  * directory or a special file, each is written to a uniquely named temporary file next to its
- * target, and the temporary files are removed on failure and on SIGINT, SIGTERM or SIGHUP.
+ * target, and the temporary files are removed on failure and on every signal that ends the
+ * process and can be caught (SIGPIPE is ignored: a closed stdout costs no output).
  */
 #pragma once
 
@@ -41,6 +42,40 @@ tempRegistry()
   return r;
 }
 
+/** The signals whose default action ends the process and that a process can catch: each one
+ * removes the temporaries first. SIGPIPE is not among them: it is ignored (a closed stdout,
+ * as in `| head`, must not cost the outputs; writes to it then fail, and are not checked). */
+constexpr int kAsyncSignals[] = {SIGHUP,  SIGINT,  SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM,
+                                 SIGTERM, SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF, SIGIO,
+                                 SIGPWR,  SIGSTKFLT};
+/** Faults: the temporaries are removed, then the handler that was there before (a sanitizer's
+ * report, or the core dump) takes the signal. They cannot be held back. */
+constexpr int kFaultSignals[] = {SIGILL, SIGTRAP, SIGABRT, SIGBUS, SIGFPE, SIGSEGV, SIGSYS};
+
+/** The actions in place before installSignalCleanup(), restored before a signal is raised
+ * again. */
+inline struct sigaction*
+previousActions()
+{
+  static struct sigaction previous[NSIG];
+  return previous;
+}
+
+/** Calls \a f with every signal the cleanup handles: kAsyncSignals, the real-time signals
+ * (their default ends the process) and, with \a faults, kFaultSignals. */
+template <typename F>
+void
+forEachCleanupSignal(bool faults, F&& f)
+{
+  for (const int sig : kAsyncSignals)
+    f(sig);
+  for (int sig = SIGRTMIN; sig <= SIGRTMAX; ++sig)
+    f(sig);
+  if (faults)
+    for (const int sig : kFaultSignals)
+      f(sig);
+}
+
 extern "C" inline void
 removeTempsAndReraise(int sig)
 {
@@ -48,7 +83,9 @@ removeTempsAndReraise(int sig)
   for (int i = 0; i < TempRegistry::kMax; ++i)
     if (r.used[i])
       ::unlink(r.paths[i]);
-  std::signal(sig, SIG_DFL);
+  // The signal is blocked while this runs: raised now, it reaches the restored action as soon
+  // as this returns (a fault repeats on return as well).
+  sigaction(sig, &previousActions()[sig], nullptr);
   std::raise(sig);
 }
 
@@ -59,13 +96,17 @@ installSignalCleanup()
   if (installed)
     return;
   installed = true;
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+  std::signal(SIGPIPE, SIG_IGN);
+  forEachCleanupSignal(true, [](int sig) {
     struct sigaction sa;
     std::memset(&sa, 0, sizeof sa);
     sa.sa_handler = removeTempsAndReraise;
     sigemptyset(&sa.sa_mask);
+    if (sigaction(sig, nullptr, &previousActions()[sig]) != 0 ||
+        previousActions()[sig].sa_handler == SIG_IGN) // ignored by the caller (nohup): stays so
+      return;
     sigaction(sig, &sa, nullptr);
-  }
+  });
 }
 
 inline int
@@ -91,6 +132,16 @@ unregisterTemp(int slot)
 }
 
 } // namespace detail
+
+/** The first call of a tool's main(): SIGPIPE ignored and the cleanup signals handled before
+ * anything is printed, and stdout line-buffered, so that its messages stay in order with
+ * stderr's also in a file or a pipe. */
+inline void
+startTool()
+{
+  detail::installSignalCleanup();
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+}
 
 /** True when \a a and \a b name the same file: the same inode when both exist (hard links,
  * symlinks), else the same path once "." , ".." and symlinked folders are resolved. */
@@ -230,14 +281,13 @@ public:
   }
 
 private:
-  /** SIGINT, SIGTERM and SIGHUP held back while alive (delivered when it ends). */
+  /** The cleanup's asynchronous signals held back while alive (delivered when it ends). */
   struct SignalBlock {
     SignalBlock()
     {
       sigset_t block;
       sigemptyset(&block);
-      for (const int sig : {SIGINT, SIGTERM, SIGHUP})
-        sigaddset(&block, sig);
+      detail::forEachCleanupSignal(false, [&block](int sig) { sigaddset(&block, sig); });
       sigprocmask(SIG_BLOCK, &block, &previous);
     }
     ~SignalBlock() { sigprocmask(SIG_SETMASK, &previous, nullptr); }
