@@ -64,3 +64,63 @@ TEST_F(BadInput, AClosedStdoutCostsNoOutput)
   ASSERT_TRUE(WIFEXITED(v) && WEXITSTATUS(v) == 0) << describe(v);
   expectOnlyFiles({"out.pcd", "g.pcd", "s.json", "v.pcd"});
 }
+
+TEST_F(BadInput, MalformedViewpointsAreRefused)
+{
+  // PCL's parse_3x_arguments reads "a" as 0 and "1x" as 1: both ran, from the wrong place.
+  for (const char* vp : {"a,b,c", "1x,2,3", "1,2", "1,2,3,4", "1,,3", "1,2,3,", " 1,2,3"}) {
+    const auto v = runTool(PCL_ASTAR_VISIBLE_TOOL,
+                           "'" + kComb + "' '" + path("v.pcd") + "' -vp '" + vp + "'");
+    EXPECT_EQ(v.code, 1) << vp << "\n" << v.output;
+    EXPECT_NE(v.output.find("malformed -vp"), std::string::npos) << v.output;
+    const auto d = decomp(kComb, std::string("-normals viewpoint -viewpoint '") + vp + "'");
+    EXPECT_EQ(d.code, 1) << vp << "\n" << d.output;
+    EXPECT_NE(d.output.find("-viewpoint needs three finite numbers"), std::string::npos)
+        << d.output;
+  }
+  const auto ok = runTool(PCL_ASTAR_VISIBLE_TOOL,
+                          "'" + kComb + "' '" + path("v.pcd") + "' -vp +1e-3,-2,3.5");
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  expectOnlyFiles({"v.pcd"});
+}
+
+TEST_F(BadInput, DimTwoOnASolidIsRefused)
+{
+  // Its projection was decomposed without a word; 3845 of 8000 points got label 0.
+  const auto r = decomp(kComb, "-dim 2");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("-dim 2 decomposes a planar outline"), std::string::npos) << r.output;
+  expectOnlyFiles({});
+}
+
+TEST_F(BadInput, AnOutlineOffItsPlaneByRoundingIsTwoDimensional)
+{
+  // A square outline at z = 0 with outward normals, one point at z = 1e-6: 2D, one guard, in
+  // the plane.
+  pcl::PointCloud<pcl::PointNormal> square;
+  for (int side = 0; side < 4; ++side)
+    for (int i = 0; i < 100; ++i) {
+      const float t = -1.f + 2.f * (static_cast<float>(i) + 0.5f) / 100.f;
+      pcl::PointNormal p;
+      const float pos[4][2] = {{t, -1.f}, {1.f, t}, {-t, 1.f}, {-1.f, -t}};
+      const float nrm[4][2] = {{0.f, -1.f}, {1.f, 0.f}, {0.f, 1.f}, {-1.f, 0.f}};
+      p.x = pos[side][0];
+      p.y = pos[side][1];
+      p.z = 0.f;
+      p.normal_x = nrm[side][0];
+      p.normal_y = nrm[side][1];
+      p.normal_z = 0.f;
+      square.push_back(p);
+    }
+  square[17].z = 1e-6f;
+  save("square.pcd", square);
+  const auto r = runTool(kDecomp, "'" + path("square.pcd") + "' '" + path("out.pcd") +
+                                      "' -guards '" + path("g.pcd") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("decomposing in 2D"), std::string::npos) << r.output;
+  EXPECT_EQ(guardsIn(r.output), 1) << r.output;
+  pcl::PointCloud<pcl::PointXYZ> g;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("g.pcd"), g), 0);
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_LT(std::abs(g[0].z), 1e-6f);
+}

@@ -414,10 +414,12 @@ parseNormals(int argc, char** argv, Options& o)
   if (in.given_viewpoint) {
     double vx = NAN, vy = NAN, vz = NAN;
     using pcl_astar::tools::finiteAsFloat;
-    if (parse_3x_arguments(argc, argv, "-viewpoint", vx, vy, vz) < 0 || !finiteAsFloat(vx) ||
+    if (!pcl_astar::tools::parseTriple(argc, argv, "-viewpoint", vx, vy, vz) || !finiteAsFloat(vx) ||
         !finiteAsFloat(vy) || !finiteAsFloat(vz)) {
+      const int at = find_argument(argc, argv, "-viewpoint");
       print_error("-viewpoint needs three finite numbers (floats: within 3.4e38) separated by "
-                  "commas (x,y,z).\n");
+                  "commas (x,y,z)%s.\n",
+                  at + 1 < argc ? (std::string(", got '") + argv[at + 1] + "'").c_str() : "");
       return false;
     }
     in.viewpoint = Eigen::Vector3f(static_cast<float>(vx), static_cast<float>(vy),

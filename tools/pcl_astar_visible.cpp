@@ -193,8 +193,11 @@ parseOptions(int argc, char** argv, Options& o)
     print_error("The output %s must be a .pcd file.\n", o.output.c_str());
     return false;
   }
-  if (parse_3x_arguments(argc, argv, "-vp", o.vx, o.vy, o.vz) < 0) {
-    print_error("Missing or malformed -vp x,y,z (three numbers separated by commas).\n");
+  if (!pcl_astar::tools::parseTriple(argc, argv, "-vp", o.vx, o.vy, o.vz)) {
+    const int at = find_argument(argc, argv, "-vp");
+    print_error("Missing or malformed -vp x,y,z (three numbers separated by commas)%s.\n",
+                at >= 0 && at + 1 < argc ? (std::string(", got '") + argv[at + 1] + "'").c_str()
+                                         : "");
     return false;
   }
   using pcl_astar::tools::finiteAsFloat;

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <string>
@@ -25,6 +26,35 @@
 
 namespace pcl_astar {
 namespace tools {
+
+/** The value of flag \a name (its first occurrence) as three numbers "x,y,z", each read whole
+ * by strtod: false for a missing value and for anything else ("a,b,c", "1x,2,3", two or four
+ * numbers), which PCL's parse_3x_arguments would read as zeros or prefixes. */
+inline bool
+parseTriple(int argc, char** argv, const char* name, double& x, double& y, double& z)
+{
+  const int at = pcl::console::find_argument(argc, argv, name);
+  if (at < 0 || at + 1 >= argc)
+    return false;
+  const std::string text = argv[at + 1];
+  double v[3];
+  std::size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? text.find(',', start) : text.size();
+    if (end == std::string::npos || end == start)
+      return false;
+    const std::string field = text.substr(start, end - start);
+    char* stop = nullptr;
+    v[k] = std::strtod(field.c_str(), &stop);
+    if (stop != field.c_str() + field.size() || std::isspace(static_cast<unsigned char>(field[0])))
+      return false;
+    start = end + 1;
+  }
+  x = v[0];
+  y = v[1];
+  z = v[2];
+  return true;
+}
 
 /** The start of every tool's main: with no argument, -h or --help, print the help and return
  * the exit code (1 without arguments, 0 when asked for); else -1, and the tool goes on. */

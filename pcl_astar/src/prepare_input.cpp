@@ -15,6 +15,7 @@
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d_omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -158,30 +159,72 @@ checkEstimable(const InputCloud& in, const PreparedInput& p)
                             finite_points, in.name.c_str()));
 }
 
-/** Dimension 0 (auto): 2 when every point has one z (and the given normals lie in the xy
- * plane). */
+/** How far the cloud is from a plane z = const: the spread of z against the extent in x and
+ * y, and the largest |normal_z| of the given normals. */
+struct Flatness {
+  float z_min = HUGE_VALF, z_max = -HUGE_VALF, extent = 0.f, normal_z = 0.f;
+
+  /** Within float rounding of one plane: z spreads over at most 1e-5 of the extent in x and y
+   * (an outline at z = 0 with one point at z = 1e-6 is planar), and the given normals lie in
+   * it (|normal_z| at most 1e-4). */
+  bool
+  planar(bool normals_given) const
+  {
+    return z_max - z_min <= kPlanarTolerance * extent &&
+           (!normals_given || normal_z <= kPlanarNormalZ);
+  }
+  static constexpr float kPlanarTolerance = 1e-5f;
+  static constexpr float kPlanarNormalZ = 1e-4f;
+};
+
+Flatness
+flatnessOf(const Cloud& cloud)
+{
+  Flatness f;
+  float x0 = HUGE_VALF, x1 = -HUGE_VALF, y0 = HUGE_VALF, y1 = -HUGE_VALF;
+  for (const auto& q : cloud)
+    if (finite(q)) {
+      x0 = std::min(x0, q.x);
+      x1 = std::max(x1, q.x);
+      y0 = std::min(y0, q.y);
+      y1 = std::max(y1, q.y);
+      f.z_min = std::min(f.z_min, q.z);
+      f.z_max = std::max(f.z_max, q.z);
+      if (std::isfinite(q.normal_z))
+        f.normal_z = std::max(f.normal_z, std::abs(q.normal_z));
+    }
+  if (x1 >= x0)
+    f.extent = std::hypot(x1 - x0, y1 - y0);
+  return f;
+}
+
+/** Dimension 0 (auto): 2 when the points lie in one plane z = const (and the given normals in
+ * it), within float rounding relative to the extent; -dim 2 refuses a cloud that does not. */
 void
-chooseDimension(const InputOptions& o, PreparedInput& p)
+chooseDimension(const InputCloud& in, const InputOptions& o, PreparedInput& p)
 {
   p.dim = o.dim == 2 ? 2 : 3;
-  if (o.dim == 0) {
-    bool planar = true;
-    float z0 = 0.f;
-    for (const auto& q : *p.cloud)
-      if (finite(q)) {
-        z0 = q.z;
-        break;
-      }
-    for (const auto& q : *p.cloud)
-      if (std::isfinite(q.z) && (q.z != z0 || (!p.estimating && std::abs(q.normal_z) > 1e-6f))) {
-        planar = false;
-        break;
-      }
-    if (planar) {
-      p.dim = 2;
-      pcl::console::print_info("All points have z = %g%s: decomposing in 2D (-dim 3 to override).\n",
-                               z0, p.estimating ? "" : " and normals in the xy plane");
-    }
+  if (o.dim == 3)
+    return;
+  const Flatness f = flatnessOf(*p.cloud);
+  const bool planar = f.z_max >= f.z_min && f.planar(!p.estimating);
+  if (o.dim == 2 && !planar)
+    throw InputError(format(
+        "-dim 2 decomposes a planar outline, but %s is not one: its z spans [%g, %g] over an "
+        "extent of %g in x and y%s. Its projection on the xy plane would be decomposed instead. "
+        "Leave -dim out (auto) or use -dim 3.",
+        in.name.c_str(), f.z_min, f.z_max, f.extent,
+        !p.estimating && f.normal_z > Flatness::kPlanarNormalZ
+            ? format(", and its normals leave the plane (|normal_z| up to %g)", f.normal_z).c_str()
+            : ""));
+  if (o.dim == 0 && planar) {
+    p.dim = 2;
+    const std::string within =
+        f.z_max == f.z_min ? "" : format(" within %g", 0.5 * (f.z_max - f.z_min));
+    pcl::console::print_info("All points have z = %g%s%s: decomposing in 2D (-dim 3 to "
+                             "override).\n",
+                             0.5 * (f.z_min + f.z_max), within.c_str(),
+                             p.estimating ? "" : " and normals in the xy plane");
   }
   if (p.estimating && p.dim == 2)
     throw InputError("Normals cannot be estimated for a 2D (planar) cloud: give 2D outward "
@@ -560,7 +603,7 @@ prepareInput(const InputCloud& in, const InputOptions& options)
   p.has_normals = in.has_normals;
   chooseNormalRule(in, options, p);
   checkEstimable(in, p);
-  chooseDimension(options, p);
+  chooseDimension(in, options, p);
   checkInward(in, p);
   subsampleInput(options, p);
   checkGivenSigns(p, options);
