@@ -53,6 +53,35 @@ pcl::StarDecomposition<PointT, NormalT>::clearOutputs()
   witnesses_.clear();
 }
 
+namespace pcl_astar {
+namespace detail {
+
+/** extract(): the warning naming the points left out and why, when there are any. */
+inline void
+warnLeftOut(const CloudCheck& check)
+{
+  if (check.dropped() > 0)
+    PCL_WARN("[pcl::StarDecomposition::extract] %zu of %zu points left out (label 0): %zu with a "
+             "non-finite position, %zu with a zero or non-finite normal.\n",
+             check.dropped(), check.considered, check.invalid_position, check.invalid_normal);
+}
+
+/** extract(): the warning that the normals look inward, when the orientation \a score says so. */
+inline void
+warnInward(double score)
+{
+  if (score < kInwardScore)
+    PCL_WARN("[pcl::StarDecomposition::extract] The normals look inward (orientation score "
+             "%.2f; outward normals of closed shapes scored +0.3 to +0.85 in our tests). The "
+             "method needs outward normals: negate them, or make them consistent and outward "
+             "with pcl::OutwardNormalEstimation (setInputNormals), or turn them toward the "
+             "sensor for a single view (pcl_astar::orientTowardViewpoint).\n",
+             score);
+}
+
+} // namespace detail
+} // namespace pcl_astar
+
 template <typename PointT, typename NormalT>
 void
 pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>& components)
@@ -75,19 +104,9 @@ pcl::StarDecomposition<PointT, NormalT>::extract(std::vector<pcl::PointIndices>&
       pcl_astar::toCloudArrays(*input_, *normals, indices_.get(), options_.dim);
   stats_.invalid_points = arrays.check.dropped();
   stats_.valid_points = arrays.size();
-  if (stats_.invalid_points > 0)
-    PCL_WARN("[pcl::StarDecomposition::extract] %zu of %zu points left out (label 0): %zu with a "
-             "non-finite position, %zu with a zero or non-finite normal.\n",
-             stats_.invalid_points, arrays.check.considered, arrays.check.invalid_position,
-             arrays.check.invalid_normal);
+  pcl_astar::detail::warnLeftOut(arrays.check);
   stats_.orientation_score = pcl_astar::orientationScore(arrays);
-  if (stats_.orientation_score < pcl_astar::kInwardScore)
-    PCL_WARN("[pcl::StarDecomposition::extract] The normals look inward (orientation score "
-             "%.2f; outward normals of closed shapes scored +0.3 to +0.85 in our tests). The "
-             "method needs outward normals: negate them, or make them consistent and outward "
-             "with pcl::OutwardNormalEstimation (setInputNormals), or turn them toward the "
-             "sensor for a single view (pcl_astar::orientTowardViewpoint).\n",
-             stats_.orientation_score);
+  pcl_astar::detail::warnInward(stats_.orientation_score);
   if (arrays.size() == 0) {
     PCL_ERROR("[pcl::StarDecomposition::extract] No valid point (finite position and non-zero "
               "normal) to decompose.\n");
