@@ -440,6 +440,53 @@ pointsOf(const pcl::PointCloud<PointT>& cloud,
   return {packed_pos.data(), 3, packed_nrm.data(), 3, n};
 }
 
+/** labelCloud's checks of its arguments, each failure logged: extract() succeeded
+ * (\a decomposed), there is a \a cloud, and \a nearest_input, when given, has one entry per
+ * point of it. */
+template <typename CloudT>
+bool
+canLabel(bool decomposed, const CloudT* cloud, const std::vector<std::uint32_t>* nearest_input)
+{
+  if (!decomposed) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] Call extract() successfully first.\n");
+    return false;
+  }
+  if (!cloud) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] No cloud to label.\n");
+    return false;
+  }
+  if (nearest_input && nearest_input->size() != cloud->size()) {
+    PCL_ERROR("[pcl::StarDecomposition::labelCloud] %zu nearest input points for a cloud of %zu "
+              "points; they must match one to one.\n",
+              nearest_input->size(), static_cast<std::size_t>(cloud->size()));
+    return false;
+  }
+  return true;
+}
+
+/** labelCloud's path without discs: per point of \a cloud, the closest of \a guards that sees
+ * it (closestSeeingGuard; -1: none), \a invalid_guard for the points that are not valid, whose
+ * number goes to \a invalid. */
+template <typename PointT, typename NormalT>
+std::vector<std::int32_t>
+closestSeeingGuardPerPoint(const pcl::PointCloud<PointT>& cloud,
+                           const pcl::PointCloud<NormalT>& normals,
+                           int dim,
+                           const core::DecompositionOptions& opt,
+                           const std::vector<Eigen::Vector3d>& guards,
+                           const std::function<void(std::size_t, std::size_t)>& progress,
+                           std::int32_t invalid_guard,
+                           std::size_t& invalid)
+{
+  const CloudArrays arrays = toCloudArrays(cloud, normals, nullptr, dim);
+  invalid = arrays.check.dropped();
+  const std::vector<std::int32_t> by_valid = closestSeeingGuard(arrays, dim, opt, guards, progress);
+  std::vector<std::int32_t> g(cloud.size(), invalid_guard);
+  for (std::size_t j = 0; j < arrays.size(); ++j)
+    g[static_cast<std::size_t>(arrays.cloud_index[j])] = by_valid[j];
+  return g;
+}
+
 } // namespace detail
 } // namespace pcl_astar
 
@@ -457,20 +504,9 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
   // input point's label.
   const auto t0 = std::chrono::steady_clock::now();
   labels.clear();
-  if (guards_.empty() || !input_ || labels_.size() != input_->size()) {
-    PCL_ERROR("[pcl::StarDecomposition::labelCloud] Call extract() successfully first.\n");
+  const bool decomposed = !guards_.empty() && input_ && labels_.size() == input_->size();
+  if (!pcl_astar::detail::canLabel(decomposed, cloud.get(), nearest_input))
     return false;
-  }
-  if (!cloud) {
-    PCL_ERROR("[pcl::StarDecomposition::labelCloud] No cloud to label.\n");
-    return false;
-  }
-  if (nearest_input && nearest_input->size() != cloud->size()) {
-    PCL_ERROR("[pcl::StarDecomposition::labelCloud] %zu nearest input points for a cloud of %zu "
-              "points; they must match one to one.\n",
-              nearest_input->size(), static_cast<std::size_t>(cloud->size()));
-    return false;
-  }
   const NormalsConstPtr normals = pcl_astar::resolveNormals<PointT, NormalT>(
       cloud, cloud_normals, "pcl::StarDecomposition::labelCloud");
   if (!normals)
@@ -484,16 +520,10 @@ pcl::StarDecomposition<PointT, NormalT>::labelCloud(
       g = throughSubsample(*cloud, *normals, progress, nearest_input, check, rep.added_guards);
       rep.invalid = check.dropped();
     }
-    else {
-      const pcl_astar::CloudArrays arrays =
-          pcl_astar::toCloudArrays(*cloud, *normals, nullptr, options_.dim);
-      rep.invalid = arrays.check.dropped();
-      const std::vector<std::int32_t> by_valid = pcl_astar::detail::closestSeeingGuard(
-          arrays, options_.dim, atEpsilon(used_epsilon_), guards_, progress);
-      g.assign(cloud->size(), kInvalid);
-      for (std::size_t j = 0; j < arrays.size(); ++j)
-        g[static_cast<std::size_t>(arrays.cloud_index[j])] = by_valid[j];
-    }
+    else
+      g = pcl_astar::detail::closestSeeingGuardPerPoint(*cloud, *normals, options_.dim,
+                                                        atEpsilon(used_epsilon_), guards_,
+                                                        progress, kInvalid, rep.invalid);
   }
   catch (const std::exception& e) {
     PCL_ERROR("[pcl::StarDecomposition::labelCloud] %s\n", e.what());
