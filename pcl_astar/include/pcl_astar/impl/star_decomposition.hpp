@@ -487,6 +487,72 @@ closestSeeingGuardPerPoint(const pcl::PointCloud<PointT>& cloud,
   return g;
 }
 
+/** throughSubsample: per guard, the unique positions (ascending, each once) of the cloud
+ * indices in its \a visible_sets, through \a unique_of_cloud (kNoPoint: not decomposed). */
+inline std::vector<std::vector<std::uint32_t>>
+seenByUnique(const std::vector<pcl::Indices>& visible_sets,
+             const std::vector<std::uint32_t>& unique_of_cloud)
+{
+  std::vector<std::vector<std::uint32_t>> seen_by(visible_sets.size());
+  for (std::size_t k = 0; k < visible_sets.size(); ++k) {
+    for (const auto idx : visible_sets[k])
+      if (unique_of_cloud[static_cast<std::size_t>(idx)] != kNoPoint)
+        seen_by[k].push_back(unique_of_cloud[static_cast<std::size_t>(idx)]);
+    std::sort(seen_by[k].begin(), seen_by[k].end());
+    seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
+  }
+  return seen_by;
+}
+
+/** throughSubsample: per unique position (of \a unique), the guard of its component from the
+ * decomposed cloud's \a labels (component + 1 per cloud index; -1: uncovered). */
+inline std::vector<std::int32_t>
+subsampleLabels(const std::vector<std::uint32_t>& labels,
+                const std::vector<std::uint32_t>& unique_of_cloud,
+                std::size_t unique)
+{
+  std::vector<std::int32_t> sub_label(unique, -1);
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (unique_of_cloud[i] != kNoPoint && labels[i] > 0)
+      sub_label[unique_of_cloud[i]] = static_cast<std::int32_t>(labels[i]) - 1;
+  return sub_label;
+}
+
+/** throughSubsample's assignment in dimension D (core::assignThroughSubsample): the subsample's
+ * discs on \a unique's positions and normals (moved out of it), the \a guards, and at most
+ * \a max_added guards more for the points none sees, appended to \a added (in 2D in the
+ * guards' plane). */
+template <int D>
+std::vector<std::int32_t>
+assignInDimension(CloudArrays& unique,
+                  const core::DecompositionOptions& opt,
+                  const std::vector<Eigen::Vector3d>& guards,
+                  const std::vector<std::vector<std::uint32_t>>& seen_by,
+                  const core::StridedPoints& points,
+                  std::vector<std::uint32_t> nearest,
+                  const std::function<void(std::size_t, std::size_t)>& progress,
+                  std::size_t max_added,
+                  const std::vector<std::int32_t>& sub_label,
+                  std::vector<Eigen::Vector3d>& added)
+{
+  const core::PointData<D> sub(std::move(unique.positions), std::move(unique.normals), true,
+                               opt.leaf_size);
+  std::vector<std::array<double, D>> g;
+  for (const auto& x : guards) {
+    std::array<double, D> a;
+    for (int c = 0; c < D; ++c)
+      a[static_cast<std::size_t>(c)] = x[c];
+    g.push_back(a);
+  }
+  std::vector<std::array<double, D>> more;
+  std::vector<std::int32_t> label = core::assignThroughSubsample<D>(
+      sub, opt, g, seen_by, points, std::move(nearest), progress, &more, max_added, &sub_label);
+  const double plane_z = guards.front()[2]; // 2D: the guards' plane
+  for (const auto& a : more)
+    added.emplace_back(a[0], a[1], D == 3 ? a[D - 1] : plane_z);
+  return label;
+}
+
 } // namespace detail
 } // namespace pcl_astar
 
@@ -568,20 +634,12 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
   std::vector<std::uint32_t> unique_of_cloud(input_->size(), pcl_astar::kNoPoint);
   for (std::size_t j = 0; j < arrays.size(); ++j)
     unique_of_cloud[static_cast<std::size_t>(arrays.cloud_index[j])] = unique_of[j];
-  std::vector<std::vector<std::uint32_t>> seen_by(visible_sets_.size());
-  for (std::size_t k = 0; k < visible_sets_.size(); ++k) {
-    for (const auto idx : visible_sets_[k])
-      if (unique_of_cloud[static_cast<std::size_t>(idx)] != pcl_astar::kNoPoint)
-        seen_by[k].push_back(unique_of_cloud[static_cast<std::size_t>(idx)]);
-    std::sort(seen_by[k].begin(), seen_by[k].end());
-    seen_by[k].erase(std::unique(seen_by[k].begin(), seen_by[k].end()), seen_by[k].end());
-  }
+  const std::vector<std::vector<std::uint32_t>> seen_by =
+      pcl_astar::detail::seenByUnique(visible_sets_, unique_of_cloud);
   // Per decomposed position, the guard of its component (-1: uncovered): the dense points keep
   // it where it sees them.
-  std::vector<std::int32_t> sub_label(unique.size(), -1);
-  for (std::size_t i = 0; i < input_->size(); ++i)
-    if (unique_of_cloud[i] != pcl_astar::kNoPoint && labels_[i] > 0)
-      sub_label[unique_of_cloud[i]] = static_cast<std::int32_t>(labels_[i]) - 1;
+  const std::vector<std::int32_t> sub_label =
+      pcl_astar::detail::subsampleLabels(labels_, unique_of_cloud, unique.size());
   const int dim = options_.dim;
   const std::size_t n = cloud.size();
   std::vector<std::uint32_t> invalid;
@@ -594,30 +652,16 @@ pcl::StarDecomposition<PointT, NormalT>::throughSubsample(
   const pcl_astar::core::StridedPoints points =
       pcl_astar::detail::pointsOf(cloud, cloud_normals, packed_pos, packed_nrm);
   const pcl_astar::core::DecompositionOptions opt = atEpsilon(used_epsilon_);
-  auto run = [&](auto dims) {
-    constexpr int D = decltype(dims)::value;
-    const pcl_astar::core::PointData<D> sub(std::move(unique.positions), std::move(unique.normals),
-                                            true, options_.leaf_size);
-    std::vector<std::array<double, D>> g;
-    for (const auto& x : guards_) {
-      std::array<double, D> a;
-      for (int c = 0; c < D; ++c)
-        a[static_cast<std::size_t>(c)] = x[c];
-      g.push_back(a);
-    }
-    std::vector<std::array<double, D>> more;
-    // Full coverage asked for: the points no guard sees get guards; partial coverage leaves them.
-    const std::size_t max_added =
-        options_.coverage < 1.0 ? 0 : std::max<std::size_t>(kMinAddedGuards, guards_.size());
-    std::vector<std::int32_t> label = pcl_astar::core::assignThroughSubsample<D>(
-        sub, opt, g, seen_by, points, std::move(nearest), progress, &more, max_added, &sub_label);
-    const double plane_z = guards_.front()[2]; // 2D: the guards' plane
-    for (const auto& a : more)
-      added.emplace_back(a[0], a[1], D == 3 ? a[D - 1] : plane_z);
-    return label;
-  };
+  // Full coverage asked for: the points no guard sees get guards; partial coverage leaves them.
+  const std::size_t max_added =
+      options_.coverage < 1.0 ? 0 : std::max<std::size_t>(kMinAddedGuards, guards_.size());
   std::vector<std::int32_t> guard =
-      dim == 2 ? run(std::integral_constant<int, 2>{}) : run(std::integral_constant<int, 3>{});
+      dim == 2 ? pcl_astar::detail::assignInDimension<2>(unique, opt, guards_, seen_by, points,
+                                                         std::move(nearest), progress, max_added,
+                                                         sub_label, added)
+               : pcl_astar::detail::assignInDimension<3>(unique, opt, guards_, seen_by, points,
+                                                         std::move(nearest), progress, max_added,
+                                                         sub_label, added);
   for (const auto i : invalid)
     guard[i] = kInvalid;
   return guard;
