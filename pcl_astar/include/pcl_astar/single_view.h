@@ -87,20 +87,18 @@ struct SingleViewEvidence {
   }
 };
 
-/** Measures SingleViewEvidence on up to 20,000 points of \a cloud (an even stride). "Behind":
- * directions from the viewpoint are put in buckets of three times the median angular sample
- * spacing, and a point counts when it is farther than the bucket's nearest point by four bucket
- * widths plus three spacings (slanted surfaces stay within that). */
+namespace detail {
+
+/** singleViewEvidence's sample: every stride-th point with a finite position and normal_x, so
+ * that up to 20,000 are taken, except those at \a viewpoint, into \a pts; per sample in
+ * \a faces, whether its normal faces the viewpoint. */
 template <typename PointT>
-SingleViewEvidence
-singleViewEvidence(const pcl::PointCloud<PointT>& cloud, const Eigen::Vector3f& viewpoint)
+void
+sampleFromViewpoint(const pcl::PointCloud<PointT>& cloud,
+                    const Eigen::Vector3f& viewpoint,
+                    pcl::PointCloud<pcl::PointXYZ>& pts,
+                    std::vector<char>& faces)
 {
-  // Three measures over one sample, in the order they are reported: facing, the bucket grid of
-  // directions, behind; concentration. Kept in one function as they share the sample and its
-  // spacing (a header-only template, instantiated for any point type).
-  SingleViewEvidence ev;
-  typename pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
-  std::vector<char> faces;
   std::size_t finite = 0;
   for (const auto& p : cloud.points)
     finite += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
@@ -116,53 +114,83 @@ singleViewEvidence(const pcl::PointCloud<PointT>& cloud, const Eigen::Vector3f& 
     const Eigen::Vector3f d(p.x - viewpoint[0], p.y - viewpoint[1], p.z - viewpoint[2]);
     if (!(d.squaredNorm() > 0.f))
       continue;
-    pts->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+    pts.push_back(pcl::PointXYZ(p.x, p.y, p.z));
     faces.push_back(d[0] * p.normal_x + d[1] * p.normal_y + d[2] * p.normal_z < 0.f);
   }
-  const std::size_t n = pts->size();
-  ev.points = n;
-  if (n < 10)
-    return ev;
+}
+
+/** singleViewEvidence: each sample's distance from \a viewpoint into \a r, and \a ev's facing
+ * and concentration. */
+inline void
+facingAndConcentration(const pcl::PointCloud<pcl::PointXYZ>& pts,
+                       const std::vector<char>& faces,
+                       const Eigen::Vector3f& viewpoint,
+                       std::vector<double>& r,
+                       SingleViewEvidence& ev)
+{
+  const std::size_t n = pts.size();
   Eigen::Vector3d mean_dir = Eigen::Vector3d::Zero();
-  std::vector<double> r(n);
+  r.resize(n);
   std::size_t facing = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d d = ((*pts)[i].getVector3fMap() - viewpoint).cast<double>();
+    const Eigen::Vector3d d = (pts[i].getVector3fMap() - viewpoint).cast<double>();
     r[i] = d.norm();
     mean_dir += d / r[i];
     facing += faces[i];
   }
   ev.facing = static_cast<double>(facing) / static_cast<double>(n);
   ev.concentration = mean_dir.norm() / static_cast<double>(n);
+}
 
+/** singleViewEvidence's sample spacing: over up to 2,000 of the samples (an even stride), the
+ * medians of the distance to the nearest other sample (\a spacing) and of that distance over
+ * the sample's distance \a r from the viewpoint (\a ratio, an angle). False when no sample has
+ * another at a distance above 0. */
+inline bool
+medianSpacing(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& pts,
+              const std::vector<double>& r,
+              double& ratio,
+              double& spacing)
+{
+  const std::size_t n = pts->size();
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(pts);
-  std::vector<double> ratio, spacing;
+  std::vector<double> ratios, spacings;
   pcl::Indices nn(2);
   std::vector<float> d2(2);
   const std::size_t probe_stride = std::max<std::size_t>(1, n / 2000);
   for (std::size_t i = 0; i < n; i += probe_stride)
     if (tree.nearestKSearch((*pts)[i], 2, nn, d2) == 2 && d2[1] > 0.f) {
-      spacing.push_back(std::sqrt(static_cast<double>(d2[1])));
-      ratio.push_back(spacing.back() / r[i]);
+      spacings.push_back(std::sqrt(static_cast<double>(d2[1])));
+      ratios.push_back(spacings.back() / r[i]);
     }
-  if (ratio.empty()) {
-    ev.behind = 1.0;
-    return ev;
-  }
-  std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
-  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-  const double alpha = std::min(10.0 * M_PI / 180.0,
-                                std::max(core::BucketGrid<3>::minimumEpsilon(),
-                                         3.0 * ratio[ratio.size() / 2]));
-  const double s = spacing[spacing.size() / 2];
+  if (ratios.empty())
+    return false;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  std::nth_element(spacings.begin(), spacings.begin() + spacings.size() / 2, spacings.end());
+  ratio = ratios[ratios.size() / 2];
+  spacing = spacings[spacings.size() / 2];
+  return true;
+}
+
+/** singleViewEvidence's "behind": the fraction of the samples farther from \a viewpoint than
+ * the nearest one in their direction bucket (buckets \a alpha wide) by more than
+ * 4 alpha r + 3 \a s. */
+inline double
+behindFraction(const pcl::PointCloud<pcl::PointXYZ>& pts,
+               const std::vector<double>& r,
+               const Eigen::Vector3f& viewpoint,
+               double alpha,
+               double s)
+{
+  const std::size_t n = pts.size();
   const core::BucketGrid<3> grid(alpha);
   std::unordered_map<std::int64_t, double> nearest;
   std::vector<std::int64_t> bucket(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double d[3] = {(*pts)[i].x - static_cast<double>(viewpoint[0]),
-                         (*pts)[i].y - static_cast<double>(viewpoint[1]),
-                         (*pts)[i].z - static_cast<double>(viewpoint[2])};
+    const double d[3] = {pts[i].x - static_cast<double>(viewpoint[0]),
+                         pts[i].y - static_cast<double>(viewpoint[1]),
+                         pts[i].z - static_cast<double>(viewpoint[2])};
     bucket[i] = grid.bucketOf(d);
     auto it = nearest.emplace(bucket[i], r[i]).first;
     it->second = std::min(it->second, r[i]);
@@ -170,7 +198,39 @@ singleViewEvidence(const pcl::PointCloud<PointT>& cloud, const Eigen::Vector3f& 
   std::size_t behind = 0;
   for (std::size_t i = 0; i < n; ++i)
     behind += r[i] - nearest[bucket[i]] > 4.0 * alpha * r[i] + 3.0 * s;
-  ev.behind = static_cast<double>(behind) / static_cast<double>(n);
+  return static_cast<double>(behind) / static_cast<double>(n);
+}
+
+} // namespace detail
+
+/** Measures SingleViewEvidence on up to 20,000 points of \a cloud (an even stride). "Behind":
+ * directions from the viewpoint are put in buckets of three times the median angular sample
+ * spacing, and a point counts when it is farther than the bucket's nearest point by four bucket
+ * widths plus three spacings (slanted surfaces stay within that). */
+template <typename PointT>
+SingleViewEvidence
+singleViewEvidence(const pcl::PointCloud<PointT>& cloud, const Eigen::Vector3f& viewpoint)
+{
+  // The sample, then the measures in the order they are reported: facing and concentration,
+  // the sample spacing, behind.
+  SingleViewEvidence ev;
+  typename pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<char> faces;
+  detail::sampleFromViewpoint(cloud, viewpoint, *pts, faces);
+  const std::size_t n = pts->size();
+  ev.points = n;
+  if (n < 10)
+    return ev;
+  std::vector<double> r;
+  detail::facingAndConcentration(*pts, faces, viewpoint, r, ev);
+  double ratio = 0.0, s = 0.0;
+  if (!detail::medianSpacing(pts, r, ratio, s)) {
+    ev.behind = 1.0;
+    return ev;
+  }
+  const double alpha = std::min(10.0 * M_PI / 180.0,
+                                std::max(core::BucketGrid<3>::minimumEpsilon(), 3.0 * ratio));
+  ev.behind = detail::behindFraction(*pts, r, viewpoint, alpha, s);
   return ev;
 }
 
