@@ -110,6 +110,66 @@ distinctPositions(const pcl::PointCloud<PointT>& cloud,
   for (std::size_t k = 0; k < all.size(); ++k)
     slot_of[k] = slot_of[first_of[k]];
 }
+
+/** compute()'s one search for the plane fits (\a k - 1 neighbours each) and the orientation's
+ * graph (\a neighbours each), announced to \a progress. */
+template <typename ProgressT>
+core::Neighbours
+sharedNeighbours(const std::vector<float>& pos, int k, int neighbours, int threads,
+                 const ProgressT& progress)
+{
+  if (progress)
+    progress("neighbours");
+  return finiteNeighbours(pos, std::max<std::size_t>(static_cast<std::size_t>(k - 1),
+                                                     static_cast<std::size_t>(neighbours)),
+                          threads);
+}
+
+/** compute(): the \a given normals of the points \a idx names, in that order. */
+template <typename NormalsT>
+void
+givenAt(const NormalsT& given, const pcl::Indices& idx, NormalsT& normals)
+{
+  normals.resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    normals[k] = given[idx[k]];
+}
+
+/** compute(): the first \a m of \a normals as 3 floats each into \a nrm (sized already). */
+template <typename NormalsT>
+void
+normalComponents(const NormalsT& normals, std::size_t m, std::vector<float>& nrm)
+{
+  for (std::size_t k = 0; k < m; ++k) {
+    nrm[3 * k] = normals[k].normal_x;
+    nrm[3 * k + 1] = normals[k].normal_y;
+    nrm[3 * k + 2] = normals[k].normal_z;
+  }
+}
+
+/** compute(): the warning that many of the \a points coincide, when the \a distinct positions
+ * are at most nine tenths of them. */
+inline void
+warnDuplicates(std::size_t distinct, std::size_t points)
+{
+  if (10 * (points - distinct) >= points)
+    PCL_WARN("[pcl::OutwardNormalEstimation::compute] Only %zu distinct positions among %zu "
+             "points: many points coincide (repeated points, or coordinates so far from the "
+             "origin that float32 rounds them together; subtract an offset before storing them "
+             "as floats). Normals were computed once per distinct position.\n",
+             distinct, points);
+}
+
+/** compute(): the warning that the orientation \a report is not to be trusted, when it is not. */
+inline void
+warnDoubtful(const OrientationReport& report)
+{
+  if (!report.trustworthy())
+    PCL_WARN("[pcl::OutwardNormalEstimation] The orientation is doubtful: %s. Thin parts or "
+             "sparse sampling are the usual causes; try more neighbours (setKSearch) or check "
+             "the result.\n",
+             report.summary().c_str());
+}
 } // namespace detail
 } // namespace pcl_astar
 
@@ -327,19 +387,11 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   // With k neighbours (not a radius) one search serves the plane fits and the orientation's
   // graph.
   pcl_astar::core::Neighbours nb;
-  if (shared) {
-    if (progress_)
-      progress_("neighbours");
-    nb = pcl_astar::detail::finiteNeighbours(pos, std::max<std::size_t>(static_cast<std::size_t>(k_ - 1),
-                                                             static_cast<std::size_t>(options_.neighbours)),
-                                  threads_);
-  }
+  if (shared)
+    nb = pcl_astar::detail::sharedNeighbours(pos, k_, options_.neighbours, threads_, progress_);
   Normals normals;
-  if (given_) {
-    normals.resize(idx.size());
-    for (std::size_t k = 0; k < idx.size(); ++k)
-      normals[k] = (*given_)[idx[k]];
-  }
+  if (given_)
+    pcl_astar::detail::givenAt(*given_, idx, normals);
   else {
     if (progress_)
       progress_("estimating");
@@ -348,25 +400,12 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
     else
       estimate(idx, normals);
   }
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    nrm[3 * k] = normals[k].normal_x;
-    nrm[3 * k + 1] = normals[k].normal_y;
-    nrm[3 * k + 2] = normals[k].normal_z;
-  }
+  pcl_astar::detail::normalComponents(normals, idx.size(), nrm);
   report_ = pcl_astar::orientNormals(pos, nrm, 3, options_, progress_, shared ? &nb : nullptr);
   report_.duplicates = all.size() - idx.size();
-  if (10 * report_.duplicates >= all.size())
-    PCL_WARN("[pcl::OutwardNormalEstimation::compute] Only %zu distinct positions among %zu "
-             "points: many points coincide (repeated points, or coordinates so far from the "
-             "origin that float32 rounds them together; subtract an offset before storing them "
-             "as floats). Normals were computed once per distinct position.\n",
-             idx.size(), all.size());
+  pcl_astar::detail::warnDuplicates(idx.size(), all.size());
   writeOutput(first_of, pos, nrm, normals, output);
-  if (!report_.trustworthy())
-    PCL_WARN("[pcl::OutwardNormalEstimation] The orientation is doubtful: %s. Thin parts or "
-             "sparse sampling are the usual causes; try more neighbours (setKSearch) or check "
-             "the result.\n",
-             report_.summary().c_str());
+  pcl_astar::detail::warnDoubtful(report_);
   deinitCompute();
   return true;
 }
