@@ -10,6 +10,45 @@
 namespace pcl_astar {
 namespace core {
 
+namespace {
+
+/** computeOnThreads: thread \a k's part, the query's \a own for thread 0, else entry k - 1 of
+ * \a others, made ready for the query by \a ready. */
+template <typename T, typename Ready>
+T*
+threadPart(int k, T& own, std::vector<T>& others, Ready ready)
+{
+  if (k == 0)
+    return &own;
+  T* part = &others[static_cast<std::size_t>(k - 1)];
+  ready(*part);
+  return part;
+}
+
+/** computeOnThreads' merge of the maps: pixels [p0, p1) of \a depth2 lowered to those of
+ * \a other where they are nearer. */
+inline void
+lowerTo(std::vector<float>& depth2, const std::vector<float>& other, std::size_t p0, std::size_t p1)
+{
+  for (std::size_t p = p0; p < p1; ++p)
+    depth2[p] = std::min(depth2[p], other[p]);
+}
+
+/** computeOnThreads: of the threads' nearest samples, the first of the least distance, as in one
+ * pass. */
+template <typename NearestT>
+NearestT
+firstOfLeast(const std::vector<NearestT>& parts)
+{
+  NearestT best;
+  for (const NearestT& part : parts)
+    if (part.d2 < best.d2 || (part.d2 == best.d2 && part.i < best.i))
+      best = part;
+  return best;
+}
+
+} // namespace
+
 template <int D>
 DiscVisibilityQuery<D>::DiscVisibilityQuery(const DiscModel<D>& model) : model_(model)
 {}
@@ -405,21 +444,12 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
 #else
     const int k = 0, got = 1;
 #endif
-    Map* back = &back_;
-    Map* front = all ? &front_ : nullptr;
-    std::vector<std::uint32_t>* found = near_front ? &near_.found : nullptr;
-    if (k > 0) {
-      if (near_front) {
-        found = &extra_near_[static_cast<std::size_t>(k - 1)];
-        found->clear();
-      }
-      back = &extra_back_[static_cast<std::size_t>(k - 1)];
-      back->reset(model_.resolution());
-      if (all) {
-        front = &extra_front_[static_cast<std::size_t>(k - 1)];
-        front->reset(model_.resolution());
-      }
-    }
+    const int resolution = model_.resolution();
+    std::vector<std::uint32_t>* found =
+        near_front ? threadPart(k, near_.found, extra_near_, [](auto& f) { f.clear(); }) : nullptr;
+    const auto reset = [resolution](Map& m) { m.reset(resolution); };
+    Map* back = threadPart(k, back_, extra_back_, reset);
+    Map* front = all ? threadPart(k, front_, extra_front_, reset) : nullptr;
     Nearest& mine = near[static_cast<std::size_t>(k)];
 #pragma omp for schedule(dynamic, 1) nowait
     for (std::int64_t c = 0; c < chunks; ++c) {
@@ -432,14 +462,9 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
     const std::size_t p0 = pixels * static_cast<std::size_t>(k) / static_cast<std::size_t>(got);
     const std::size_t p1 = pixels * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(got);
     for (int o = 0; o + 1 < got; ++o) {
-      const auto& other = extra_back_[static_cast<std::size_t>(o)].depth2;
-      for (std::size_t p = p0; p < p1; ++p)
-        back_.depth2[p] = std::min(back_.depth2[p], other[p]);
-      if (all) {
-        const auto& other_front = extra_front_[static_cast<std::size_t>(o)].depth2;
-        for (std::size_t p = p0; p < p1; ++p)
-          front_.depth2[p] = std::min(front_.depth2[p], other_front[p]);
-      }
+      lowerTo(back_.depth2, extra_back_[static_cast<std::size_t>(o)].depth2, p0, p1);
+      if (all)
+        lowerTo(front_.depth2, extra_front_[static_cast<std::size_t>(o)].depth2, p0, p1);
     }
 #pragma omp barrier
 #pragma omp for schedule(dynamic, 1)
@@ -448,11 +473,7 @@ DiscVisibilityQuery<D>::computeOnThreads(int t, bool all, bool near_front)
       visible += testRange(b, std::min(n, b + kChunkPoints));
     }
   }
-  // The nearest sample: the first of the least distance, as in one pass.
-  Nearest best;
-  for (const Nearest& part : near)
-    if (part.d2 < best.d2 || (part.d2 == best.d2 && part.i < best.i))
-      best = part;
+  const Nearest best = firstOfLeast(near);
   nearest_d2_ = best.d2;
   nearest_back_ = best.back;
   return visible;
