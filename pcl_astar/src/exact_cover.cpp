@@ -104,6 +104,19 @@ checkStart(const std::vector<std::vector<std::uint32_t>>& sets,
                                   " candidates see");
 }
 
+/** exactCover's limits, checked (std::invalid_argument), for \a candidates candidates. */
+void
+checkLimits(std::size_t candidates, const ExactCoverLimits& limits)
+{
+  if (limits.nodes == 0 || limits.nodes > std::size_t(1) << 30)
+    throw std::invalid_argument("exactCover: nodes must be in [1, 2^30], got " + std::to_string(limits.nodes));
+  if (!std::isfinite(limits.seconds) || limits.seconds < 0.0)
+    throw std::invalid_argument("exactCover: seconds must be finite and >= 0, got " +
+                                std::to_string(limits.seconds));
+  if (candidates > std::size_t(1) << 30)
+    throw std::invalid_argument("exactCover: more than 2^30 candidates");
+}
+
 #ifdef PCL_ASTAR_HAVE_CBC
 /** Owns one CBC model. */
 struct CbcModel {
@@ -138,6 +151,56 @@ load(CbcModel& model, std::size_t candidates, const CoverRows& rows)
   for (std::size_t c = 0; c < candidates; ++c)
     Cbc_setInteger(model.m, static_cast<int>(c));
 }
+
+/** Solves the loaded \a model within \a limits, silently, from the cover \a chosen (the start). */
+void
+solveFrom(CbcModel& model, const ExactCoverLimits& limits, const std::vector<std::size_t>& chosen)
+{
+  Cbc_setLogLevel(model.m, 0);
+  Cbc_setMaximumNodes(model.m, static_cast<int>(limits.nodes));
+  if (limits.seconds > 0.0)
+    Cbc_setMaximumSeconds(model.m, limits.seconds);
+  // (ones made before on: the other order draws a false -Wfree-nonheap-object from GCC 12.)
+  const std::vector<double> ones(chosen.size(), 1.0);
+  std::vector<int> on(chosen.begin(), chosen.end());
+  Cbc_setMIPStartI(model.m, static_cast<int>(on.size()), on.data(), ones.data());
+  // No cut generation: on the shared models' covers (up to 600 constraints and 150 candidates
+  // after the merging) the root's cuts took 0.7 s where branching alone proved the optimum in
+  // 0.06 to 0.3 s.
+  Cbc_setParameter(model.m, "cuts", "off");
+  Cbc_solve(model.m);
+}
+
+/** After solveFrom(): the solver's best solution replaces out.chosen (the start) when it covers
+ * every row with fewer candidates; then out.optimal and out.lower_bound. */
+void
+takeSolution(CbcModel& model,
+             const std::vector<std::vector<std::uint32_t>>& sets,
+             const CoverRows& rows,
+             ExactCoverResult& out)
+{
+  const double* x = Cbc_bestSolution(model.m);
+  if (x) {
+    std::vector<std::size_t> found;
+    for (std::size_t c = 0; c < sets.size(); ++c)
+      if (x[c] > 0.5)
+        found.push_back(c);
+    bool covers = true;
+    try {
+      checkStart(sets, rows, found);
+    }
+    catch (const std::invalid_argument&) {
+      covers = false; // never expected; the start stands
+    }
+    if (covers && found.size() < out.chosen.size())
+      out.chosen = std::move(found);
+  }
+  out.optimal = Cbc_isProvenOptimal(model.m) != 0;
+  const double bound = Cbc_getBestPossibleObjValue(model.m);
+  out.lower_bound = out.optimal ? out.chosen.size()
+                                : static_cast<std::size_t>(std::max(0.0, std::ceil(bound - 1e-6)));
+  out.lower_bound = std::min(out.lower_bound, out.chosen.size());
+}
 #endif
 
 } // namespace
@@ -160,13 +223,7 @@ exactCover(const std::vector<std::vector<std::uint32_t>>& sets,
            const ExactCoverLimits& limits)
 {
   detail::checkSets(sets, points, need);
-  if (limits.nodes == 0 || limits.nodes > std::size_t(1) << 30)
-    throw std::invalid_argument("exactCover: nodes must be in [1, 2^30], got " + std::to_string(limits.nodes));
-  if (!std::isfinite(limits.seconds) || limits.seconds < 0.0)
-    throw std::invalid_argument("exactCover: seconds must be finite and >= 0, got " +
-                                std::to_string(limits.seconds));
-  if (sets.size() > std::size_t(1) << 30)
-    throw std::invalid_argument("exactCover: more than 2^30 candidates");
+  checkLimits(sets.size(), limits);
   const detail::Seers all(sets, points);
   const CoverRows rows(all, sets.size(), points, need);
   checkStart(sets, rows, start);
@@ -183,39 +240,8 @@ exactCover(const std::vector<std::vector<std::uint32_t>>& sets,
 #ifdef PCL_ASTAR_HAVE_CBC
   CbcModel model;
   load(model, sets.size(), rows);
-  Cbc_setLogLevel(model.m, 0);
-  Cbc_setMaximumNodes(model.m, static_cast<int>(limits.nodes));
-  if (limits.seconds > 0.0)
-    Cbc_setMaximumSeconds(model.m, limits.seconds);
-  std::vector<int> on(out.chosen.begin(), out.chosen.end());
-  const std::vector<double> ones(on.size(), 1.0);
-  Cbc_setMIPStartI(model.m, static_cast<int>(on.size()), on.data(), ones.data());
-  // No cut generation: on the shared models' covers (up to 600 constraints and 150 candidates
-  // after the merging) the root's cuts took 0.7 s where branching alone proved the optimum in
-  // 0.06 to 0.3 s.
-  Cbc_setParameter(model.m, "cuts", "off");
-  Cbc_solve(model.m);
-  const double* x = Cbc_bestSolution(model.m);
-  if (x) {
-    std::vector<std::size_t> found;
-    for (std::size_t c = 0; c < sets.size(); ++c)
-      if (x[c] > 0.5)
-        found.push_back(c);
-    bool covers = true;
-    try {
-      checkStart(sets, rows, found);
-    }
-    catch (const std::invalid_argument&) {
-      covers = false; // never expected; the start stands
-    }
-    if (covers && found.size() < out.chosen.size())
-      out.chosen = std::move(found);
-  }
-  out.optimal = Cbc_isProvenOptimal(model.m) != 0;
-  const double bound = Cbc_getBestPossibleObjValue(model.m);
-  out.lower_bound = out.optimal ? out.chosen.size()
-                                : static_cast<std::size_t>(std::max(0.0, std::ceil(bound - 1e-6)));
-  out.lower_bound = std::min(out.lower_bound, out.chosen.size());
+  solveFrom(model, limits, out.chosen);
+  takeSolution(model, sets, rows, out);
   return out;
 #else
   throw std::runtime_error("exactCover: this build of pcl_astar has no COIN-OR CBC (configure with "
