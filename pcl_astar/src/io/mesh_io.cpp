@@ -183,6 +183,74 @@ readObj(const std::string& path,
   return fileVertexNormals(path, v.size(), vn, refs, vertex_normals, error);
 }
 
+namespace {
+
+/** readPly: the vertex records of \a c must be whole and hold float x, y, z (a malformed header
+ * can make PCL's reader return success with less; found by fuzz/fuzz_load_decompose); double
+ * fields are converted to float first. False, with \a error naming \a path, when they do not. */
+bool
+checkVertexRecords(pcl::PCLPointCloud2& c, const std::string& path, std::string& error)
+{
+  if (static_cast<std::size_t>(c.width) * c.height * c.point_step > c.data.size()) {
+    error = path + " declares more vertices than it holds";
+    return false;
+  }
+  convertDoubleFields(c, path);
+  for (const char* name : {"x", "y", "z"}) {
+    bool ok = false;
+    for (const auto& f : c.fields)
+      ok = ok || (f.name == name && f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1 &&
+                  f.offset + 4 <= c.point_step);
+    if (!ok && c.width * c.height > 0) {
+      error = path + " has no vertex field '" + name + "' stored as one float or double";
+      return false;
+    }
+  }
+  return true;
+}
+
+/** readMesh's PLY: PCL's reader after validatePlyHeader, then the vertex records checked
+ * (checkVertexRecords) before they are trusted; the vertex normals when the file has them. */
+bool
+readPly(const std::string& path,
+        std::vector<std::array<double, 3>>& v,
+        std::vector<std::vector<long>>& faces,
+        std::vector<std::array<double, 3>>& vertex_normals,
+        std::string& error)
+{
+  std::string why;
+  if (!validatePlyHeader(path, why)) {
+    error = "cannot parse " + path + " as a PLY mesh: " + why;
+    return false;
+  }
+  pcl::PolygonMesh mesh;
+  pcl::PLYReader reader;
+  if (reader.read(path, mesh) < 0) {
+    error = "cannot parse " + path + " as a PLY mesh";
+    return false;
+  }
+  if (!checkVertexRecords(mesh.cloud, path, error))
+    return false;
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  fromBlob(mesh.cloud, xyz);
+  for (const auto& p : xyz)
+    v.push_back({p.x, p.y, p.z});
+  // PCL's PLY reader names nx ny nz normal_x normal_y normal_z.
+  if (normalFieldCount(mesh.cloud) == 3 && checkFields(mesh.cloud, path, true)) {
+    pcl::PointCloud<pcl::PointNormal> pn;
+    fromBlob(mesh.cloud, pn);
+    for (const auto& p : pn)
+      vertex_normals.push_back({p.normal_x, p.normal_y, p.normal_z});
+  }
+  for (const auto& poly : mesh.polygons) {
+    std::vector<long> f(poly.vertices.begin(), poly.vertices.end());
+    faces.push_back(f);
+  }
+  return true;
+}
+
+} // namespace
+
 bool
 readMesh(const std::string& path,
          const std::string& ext,
@@ -191,64 +259,14 @@ readMesh(const std::string& path,
          std::string& error,
          std::vector<std::array<double, 3>>* file_normals)
 {
-  // OBJ through readObj; PLY through PCL's reader after validatePlyHeader, then the vertex
-  // records checked (whole, float x y z) before they are trusted: each check names the file.
+  // OBJ through readObj, PLY through readPly: each check names the file.
   std::vector<std::array<double, 3>> ignored;
   std::vector<std::array<double, 3>>& vertex_normals = file_normals ? *file_normals : ignored;
   vertex_normals.clear();
-  if (ext == "obj") {
-    if (!readObj(path, v, faces, vertex_normals, error))
-      return false;
-  }
-  else {
-    std::string why;
-    if (!validatePlyHeader(path, why)) {
-      error = "cannot parse " + path + " as a PLY mesh: " + why;
-      return false;
-    }
-    pcl::PolygonMesh mesh;
-    pcl::PLYReader reader;
-    if (reader.read(path, mesh) < 0) {
-      error = "cannot parse " + path + " as a PLY mesh";
-      return false;
-    }
-    // The vertex records must be whole and hold float x, y, z (a malformed header can make
-    // PCL's reader return success with less; found by fuzz/fuzz_load_decompose).
-    auto& c = mesh.cloud;
-    if (static_cast<std::size_t>(c.width) * c.height * c.point_step > c.data.size()) {
-      error = path + " declares more vertices than it holds";
-      return false;
-    }
-    convertDoubleFields(c, path);
-    for (const char* name : {"x", "y", "z"}) {
-      bool ok = false;
-      for (const auto& f : c.fields)
-        ok = ok || (f.name == name && f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1 &&
-                    f.offset + 4 <= c.point_step);
-      if (!ok && c.width * c.height > 0) {
-        error = path + " has no vertex field '" + name + "' stored as one float or double";
-        return false;
-      }
-    }
-    pcl::PointCloud<pcl::PointXYZ> xyz;
-    fromBlob(mesh.cloud, xyz);
-    for (const auto& p : xyz)
-      v.push_back({p.x, p.y, p.z});
-    // PCL's PLY reader names nx ny nz normal_x normal_y normal_z.
-    if (normalFieldCount(mesh.cloud) == 3 && checkFields(mesh.cloud, path, true)) {
-      pcl::PointCloud<pcl::PointNormal> pn;
-      fromBlob(mesh.cloud, pn);
-      for (const auto& p : pn)
-        vertex_normals.push_back({p.normal_x, p.normal_y, p.normal_z});
-    }
-    for (const auto& poly : mesh.polygons) {
-      std::vector<long> f(poly.vertices.begin(), poly.vertices.end());
-      faces.push_back(f);
-    }
-  }
-  return true;
+  if (ext == "obj")
+    return readObj(path, v, faces, vertex_normals, error);
+  return readPly(path, v, faces, vertex_normals, error);
 }
-
 
 bool
 loadMeshAsPoints(const std::string& path,
