@@ -196,6 +196,103 @@ assignToGuards(const PointData<D>& data,
   return seers.merge();
 }
 
+namespace {
+
+/** addGuardsForUnseen: the points no guard sees (label -1), in index order, each with its touch
+ * radius (its nearest sub point's; \a row and \a members group the points by it). */
+template <int D>
+std::vector<std::pair<std::uint32_t, float>>
+unseenPoints(const DiscModel<D>& discs,
+             const std::vector<std::uint32_t>& row,
+             const std::vector<std::uint32_t>& members,
+             const std::vector<std::int32_t>& label)
+{
+  std::vector<std::pair<std::uint32_t, float>> unseen;
+  for (std::size_t s = 0; s + 1 < row.size(); ++s)
+    for (std::uint32_t k = row[s]; k < row[s + 1]; ++k)
+      if (label[members[k]] < 0)
+        unseen.emplace_back(members[k], discs.radius(discs.data().storageIndex(s)));
+  std::sort(unseen.begin(), unseen.end());
+  return unseen;
+}
+
+/** addGuardsForUnseen's guards by label: \a guards first, then those \a added. */
+template <int D>
+class GuardsByLabel
+{
+public:
+  /** Labels below guards.size() name \a guards, the others \a added. */
+  GuardsByLabel(const std::vector<std::array<double, D>>& guards,
+                const std::vector<std::array<double, D>>& added)
+    : guards_(guards), added_(added)
+  {}
+  /** The guard of label \a l. */
+  const std::array<double, D>&
+  at(std::int32_t l) const
+  {
+    const auto k = static_cast<std::size_t>(l);
+    return k < guards_.size() ? guards_[k] : added_[k - guards_.size()];
+  }
+
+private:
+  const std::vector<std::array<double, D>>& guards_;
+  const std::vector<std::array<double, D>>& added_;
+};
+
+/** addGuardsForUnseen: guard \a l, just queried by \a q, labels the \a unseen points it sees
+ * and is the closest of to those labelled so far; a label below \a keep (a guard of the
+ * decomposition) is never displaced. */
+template <int D>
+void
+offerUnseen(const DiscVisibilityQuery<D>& q,
+            const std::vector<std::pair<std::uint32_t, float>>& unseen,
+            const StridedPoints& points,
+            const GuardsByLabel<D>& guard,
+            std::int32_t l,
+            std::int32_t keep,
+            std::vector<std::int32_t>& label)
+{
+  for (const auto& [i, r] : unseen) {
+    const float* pi = points.position(i);
+    const std::int32_t now = label[i];
+    if (now >= 0 && (now < keep || !(squaredDistance<D>(pi, guard.at(l)) <
+                                     squaredDistance<D>(pi, guard.at(now)))))
+      continue;
+    if (q.seesPoint(pi, points.normal(i), r))
+      label[i] = l;
+  }
+}
+
+/** addGuardsForUnseen's new guard for point \a j of \a points (touch radius \a radius): below
+ * it along its normal, a radius deep, or a quarter of the touch factor's radius when the first
+ * does not see it; \a q holds the query of the one returned. */
+template <int D>
+std::array<double, D>
+guardBelow(const DiscModel<D>& discs,
+           DiscVisibilityQuery<D>& q,
+           const StridedPoints& points,
+           std::uint32_t j,
+           float radius)
+{
+  const float* p = points.position(j);
+  const float* n = points.normal(j);
+  double len2 = 0.0;
+  for (int c = 0; c < D; ++c)
+    len2 += static_cast<double>(n[c]) * n[c];
+  const double inv = 1.0 / std::sqrt(len2); // normals are of any length above 0
+  std::array<double, D> x;
+  for (const double depth : {static_cast<double>(radius), 0.25 * discs.touch() * radius}) {
+    for (int c = 0; c < D; ++c)
+      x[static_cast<std::size_t>(c)] = p[c] - depth * n[c] * inv;
+    q.compute(x.data());
+    if (q.seesPoint(p, n, radius))
+      break;
+  }
+  return x;
+}
+
+} // namespace
+
 /** assignThroughSubsample's guards for the points no guard sees (label -1): see its
  * documentation. \a row and \a members: the points grouped by their nearest sub point. */
 template <int D>
@@ -210,59 +307,27 @@ addGuardsForUnseen(const DiscModel<D>& discs,
                    std::vector<std::array<double, D>>& added,
                    std::size_t max_added)
 {
-  // The unseen points in index order, each with its touch radius (its nearest sub point's).
-  std::vector<std::pair<std::uint32_t, float>> unseen;
-  for (std::size_t s = 0; s + 1 < row.size(); ++s)
-    for (std::uint32_t k = row[s]; k < row[s + 1]; ++k)
-      if (label[members[k]] < 0)
-        unseen.emplace_back(members[k], discs.radius(discs.data().storageIndex(s)));
-  std::sort(unseen.begin(), unseen.end());
+  const std::vector<std::pair<std::uint32_t, float>> unseen =
+      unseenPoints<D>(discs, row, members, label);
   if (unseen.empty())
     return;
   const std::size_t first = guards.size();
-  auto at = [&](std::int32_t l) -> const std::array<double, D>& {
-    const auto k = static_cast<std::size_t>(l);
-    return k < first ? guards[k] : added[k - first];
-  };
-  // Guard l, just queried, labels the unseen points it sees and is the closest of to those
-  // labelled so far; a label below \a keep (a guard of the decomposition) is never displaced.
-  auto offer = [&](std::int32_t l, std::int32_t keep) {
-    for (const auto& [i, r] : unseen) {
-      const float* pi = points.position(i);
-      const std::int32_t now = label[i];
-      if (now >= 0 && (now < keep || !(squaredDistance<D>(pi, at(l)) < squaredDistance<D>(pi, at(now)))))
-        continue;
-      if (q.seesPoint(pi, points.normal(i), r))
-        label[i] = l;
-    }
-  };
+  const GuardsByLabel<D> by_label(guards, added);
   // Each guard again, for these points against all of them: a guard may see a point although it
   // does not see the point's nearest sub point.
   for (std::size_t g = 0; g < first; ++g) {
     q.compute(guards[g].data());
-    offer(static_cast<std::int32_t>(g), 0);
+    offerUnseen<D>(q, unseen, points, by_label, static_cast<std::int32_t>(g), 0, label);
   }
   for (const auto& [j, radius] : unseen) {
     if (label[j] >= 0)
       continue;
     if (added.size() >= max_added)
       break;
-    const float* p = points.position(j);
-    const float* n = points.normal(j);
-    double len2 = 0.0;
-    for (int c = 0; c < D; ++c)
-      len2 += static_cast<double>(n[c]) * n[c];
-    const double inv = 1.0 / std::sqrt(len2); // normals are of any length above 0
-    std::array<double, D> x;
-    for (const double depth : {static_cast<double>(radius), 0.25 * discs.touch() * radius}) {
-      for (int c = 0; c < D; ++c)
-        x[static_cast<std::size_t>(c)] = p[c] - depth * n[c] * inv;
-      q.compute(x.data());
-      if (q.seesPoint(p, n, radius))
-        break;
-    }
-    added.push_back(x);
-    offer(static_cast<std::int32_t>(first + added.size() - 1), static_cast<std::int32_t>(first));
+    added.push_back(guardBelow<D>(discs, q, points, j, radius));
+    offerUnseen<D>(q, unseen, points, by_label,
+                   static_cast<std::int32_t>(first + added.size() - 1),
+                   static_cast<std::int32_t>(first), label);
   }
 }
 
