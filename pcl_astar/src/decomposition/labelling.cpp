@@ -291,6 +291,50 @@ guardBelow(const DiscModel<D>& discs,
   return x;
 }
 
+/** assignThroughSubsample's tests of guard \a g, just queried by \a q, on \a threads threads:
+ * the points whose nearest sub point it saw (\a seen; \a row and \a members group the points
+ * by it) take g where it sees them and is the closest so far, or their sub point's guard. */
+template <int D>
+void
+labelSeenBy(const DiscVisibilityQuery<D>& q,
+            const DiscModel<D>& discs,
+            const PointData<D>& sub,
+            const std::vector<std::array<double, D>>& guards,
+            std::size_t g,
+            const std::vector<std::uint32_t>& seen,
+            const std::vector<std::uint32_t>& row,
+            const std::vector<std::uint32_t>& members,
+            const StridedPoints& points,
+            const std::vector<std::int32_t>* sub_label,
+            int threads,
+            std::vector<std::int32_t>& label)
+{
+  const std::size_t ns = sub.size();
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1)
+  for (std::int64_t ks = 0; ks < static_cast<std::int64_t>(seen.size()); ++ks) {
+    const std::uint32_t s = seen[static_cast<std::size_t>(ks)];
+    if (s >= ns)
+      continue;
+    const double radius = discs.radius(sub.storageIndex(s));
+    const std::int32_t own = sub_label ? (*sub_label)[s] : -1;
+    const bool preferred = own == static_cast<std::int32_t>(g);
+    for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
+      const std::uint32_t j = members[k];
+      const float* p = points.position(j);
+      if (own >= 0 && label[j] == own)
+        continue; // its sub point's guard sees it
+      // The distance first: a guard no closer than one that sees the point already needs no
+      // visibility test.
+      if (!preferred && label[j] >= 0 &&
+          !(squaredDistance<D>(p, guards[g]) <
+            squaredDistance<D>(p, guards[static_cast<std::size_t>(label[j])])))
+        continue;
+      if (q.seesPoint(p, points.normal(j), radius))
+        label[j] = static_cast<std::int32_t>(g);
+    }
+  }
+}
+
 } // namespace
 
 /** assignThroughSubsample's guards for the points no guard sees (label -1): see its
@@ -399,30 +443,8 @@ assignThroughSubsample(const PointData<D>& sub,
     q.setThreads(threads);
     for (std::size_t g = 0; g < guards.size(); ++g) {
       q.compute(guards[g].data());
-      const auto& seen = seen_by[g];
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1)
-      for (std::int64_t ks = 0; ks < static_cast<std::int64_t>(seen.size()); ++ks) {
-        const std::uint32_t s = seen[static_cast<std::size_t>(ks)];
-        if (s >= ns)
-          continue;
-        const double radius = geo.disc->radius(sub.storageIndex(s));
-        const std::int32_t own = sub_label ? (*sub_label)[s] : -1;
-        const bool preferred = own == static_cast<std::int32_t>(g);
-        for (std::uint32_t k = row[s]; k < row[s + 1]; ++k) {
-          const std::uint32_t j = members[k];
-          const float* p = points.position(j);
-          if (own >= 0 && label[j] == own)
-            continue; // its sub point's guard sees it
-          // The distance first: a guard no closer than one that sees the point already needs
-          // no visibility test.
-          if (!preferred && label[j] >= 0 &&
-              !(squaredDistance<D>(p, guards[g]) <
-                squaredDistance<D>(p, guards[static_cast<std::size_t>(label[j])])))
-            continue;
-          if (q.seesPoint(p, points.normal(j), radius))
-            label[j] = static_cast<std::int32_t>(g);
-        }
-      }
+      labelSeenBy<D>(q, *geo.disc, sub, guards, g, seen_by[g], row, members, points, sub_label,
+                     threads, label);
       if (progress)
         progress(g + 1, guards.size());
     }
