@@ -45,6 +45,22 @@ coarsePicks(std::vector<std::vector<std::uint32_t>>& cs, std::size_t placed, std
   return picked;
 }
 
+/** The pool's sample points: \a m of \a data's points spread evenly along its storage order (the
+ * box tree's, which keeps near points together), the middle of each of m stretches, as input
+ * indices. */
+template <int D>
+std::vector<std::uint32_t>
+spreadSamples(const PointData<D>& data, std::size_t m)
+{
+  const std::size_t n = data.size();
+  std::vector<std::uint32_t> pts(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t at = (2 * k + 1) * n / (2 * m); // the middle of the k-th stretch
+    pts[k] = static_cast<std::uint32_t>(data.hasTree() ? data.originalIndex(at) : at);
+  }
+  return pts;
+}
+
 } // namespace
 
 template <int D>
@@ -60,11 +76,7 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
   // between them. With coarse discs the pool is scored on them first (pickFromCoarse).
   const std::size_t n = data_.size(), m = std::min(n, opt_.poolSizeFor(n));
   const bool coarse = queries_pool_[0]->scoresCoarse();
-  std::vector<std::uint32_t> pts(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t at = (2 * k + 1) * n / (2 * m); // the middle of the k-th stretch
-    pts[k] = static_cast<std::uint32_t>(data_.hasTree() ? data_.originalIndex(at) : at);
-  }
+  const std::vector<std::uint32_t> pts = spreadSamples(data_, m);
   std::vector<std::array<double, D>> px;
   std::vector<std::vector<std::uint32_t>> pv;
   std::vector<std::uint32_t> pp; // each candidate's sample point
@@ -76,31 +88,7 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
     std::vector<std::array<double, D>> x(b1 - b0);
     std::vector<std::vector<std::uint32_t>> v(b1 - b0);
     std::vector<std::uint8_t> ok(b1 - b0, 0);
-    std::size_t ran = 0;
-#pragma omp parallel num_threads(threads_) if (threads_ > 1) reduction(+ : ran)
-    {
-      std::vector<std::pair<float, std::uint32_t>> scratch;
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(b1 - b0); ++cs) {
-        const auto c = static_cast<std::size_t>(cs);
-        const std::uint32_t p = pts[b0 + c];
-        if (!medialPoint(p, x[c], scratch) || outside(x[c].data(), true))
-          continue; // (medialPoint needs a closed surface: outside() then asks the winding number)
-        Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
-        ++ran;
-        if (coarse) {
-          q.disc->coarseCompute(x[c].data());
-          v[c] = q.disc->coarseIndices();
-          ok[c] = q.disc->coarseSees(pos_ + std::size_t(p) * D, nrm_ + std::size_t(p) * D, requiredRadius(p));
-        }
-        else {
-          q.compute(x[c].data());
-          v[c] = q.visibleIndices();
-          ok[c] = seesSeed(q, p, v[c]);
-        }
-      }
-    }
-    (coarse ? coarse_queries_ : queries_) += ran;
+    (coarse ? coarse_queries_ : queries_) += queryPoolBatch(pts, b0, coarse, x, v, ok);
     for (std::size_t c = 0; c < b1 - b0; ++c)
       if (ok[c]) {
         px.push_back(x[c]);
@@ -116,6 +104,42 @@ StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where,
     sets.push_back(std::move(pv[c]));
   }
   return scored;
+}
+
+template <int D>
+std::size_t
+StarDecomposer<D>::queryPoolBatch(const std::vector<std::uint32_t>& pts,
+                                  std::size_t b0,
+                                  bool coarse,
+                                  std::vector<std::array<double, D>>& x,
+                                  std::vector<std::vector<std::uint32_t>>& v,
+                                  std::vector<std::uint8_t>& ok)
+{
+  std::size_t ran = 0;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1) reduction(+ : ran)
+  {
+    std::vector<std::pair<float, std::uint32_t>> scratch;
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t cs = 0; cs < static_cast<std::int64_t>(x.size()); ++cs) {
+      const auto c = static_cast<std::size_t>(cs);
+      const std::uint32_t p = pts[b0 + c];
+      if (!medialPoint(p, x[c], scratch) || outside(x[c].data(), true))
+        continue; // (medialPoint needs a closed surface: outside() then asks the winding number)
+      Viewer& q = *queries_pool_[static_cast<std::size_t>(threadIndex())];
+      ++ran;
+      if (coarse) {
+        q.disc->coarseCompute(x[c].data());
+        v[c] = q.disc->coarseIndices();
+        ok[c] = q.disc->coarseSees(pos_ + std::size_t(p) * D, nrm_ + std::size_t(p) * D, requiredRadius(p));
+      }
+      else {
+        q.compute(x[c].data());
+        v[c] = q.visibleIndices();
+        ok[c] = seesSeed(q, p, v[c]);
+      }
+    }
+  }
+  return ran;
 }
 
 template <int D>
@@ -527,6 +551,7 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
 
 #define PCL_ASTAR_INSTANTIATE_HERE(D) \
   template std::size_t StarDecomposer<D>::poolCandidates(std::vector<std::array<double, D>>& where, std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& need, Clock::time_point t0); \
+  template std::size_t StarDecomposer<D>::queryPoolBatch(const std::vector<std::uint32_t>& pts, std::size_t b0, bool coarse, std::vector<std::array<double, D>>& x, std::vector<std::vector<std::uint32_t>>& v, std::vector<std::uint8_t>& ok); \
   template void StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets, const std::vector<std::uint8_t>& need, std::vector<std::array<double, D>>& px, std::vector<std::vector<std::uint32_t>>& pv, std::vector<std::uint32_t>& pp); \
   template void StarDecomposer<D>::refine(DecompositionResult<D>& r); \
   template std::vector<std::uint8_t> StarDecomposer<D>::untrustedOf(const std::vector<std::array<double, D>>& where) const; \

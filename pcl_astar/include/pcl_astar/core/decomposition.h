@@ -269,6 +269,14 @@ private:
                  std::vector<std::vector<std::uint32_t>>& sets,
                  const std::vector<std::uint8_t>& need,
                  std::chrono::steady_clock::time_point t0);
+  /** poolCandidates' batch pts[b0 + c], in parallel: medial points, sets, oks; the queries run. */
+  std::size_t
+  queryPoolBatch(const std::vector<std::uint32_t>& pts,
+                 std::size_t b0,
+                 bool coarse,
+                 std::vector<std::array<double, D>>& x,
+                 std::vector<std::vector<std::uint32_t>>& v,
+                 std::vector<std::uint8_t>& ok);
   /** With coarse discs: of the pool candidates \a px (coarse sets \a pv, sample points \a pp),
    * keeps only those a cover of the coarse points chooses beside the loop's guards
    * (\a guard_sets), with their sets recomputed on the full model (and seeing their sample). */
