@@ -221,39 +221,10 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     r.pool_scored = poolCandidates(where, sets, need, t0);
   r.pool = where.size() - placed;
   const std::vector<std::uint8_t> untrusted = untrustedOf(where);
-  // The cover (its exact part is serial, in CBC) and, on another thread meanwhile, the order in
-  // which both bounds take the points (the fewest candidates see first) and the pool's bound,
-  // which do not depend on the cover.
-  auto bounds = [&](const std::vector<std::vector<std::uint32_t>>& all) {
-    witnessOrder(seerCounts(all, n), witness_order_);
-    return packingBound(all, n, witness_order_, need).size();
-  };
-  if (pooled) {
-    // (The cover sets the untrusted candidates aside in place for a while: then the bounds read
-    // a copy.)
-    const bool copied = threads_ > 1 && std::any_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; });
-    std::vector<std::vector<std::uint32_t>> copy;
-    if (copied)
-      copy = sets;
-    // Then, until the cover is done, the lower bound's first queries (witnessesAhead).
-    std::atomic<bool> covered{false};
-    struct Done {
-      std::atomic<bool>& flag;
-      ~Done() { flag = true; }
-    };
-    sideBySide(threads_ > 1,
-               [&] {
-                 const Done done{covered};
-                 chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
-               },
-               [&] {
-                 r.pool_bound = bounds(copied ? copy : sets);
-                 if (opt_.lower_bound_samples > 0)
-                   witnessesAhead(covered);
-               });
-  }
+  if (pooled)
+    chosen = coverBesideBounds(sets, untrusted, need, r, t0);
   else
-    r.pool_bound = bounds(sets);
+    r.pool_bound = poolBound(sets, need);
   if (r.cover_bound > 0) // both bound the same pool's covers
     r.cover_bound = std::max(r.cover_bound, r.pool_bound);
   chosen = pruneRedundant(sets, std::move(chosen), n, need, untrusted);
@@ -264,6 +235,52 @@ StarDecomposer<D>::refine(DecompositionResult<D>& r)
     r.visible.push_back(std::move(sets[c]));
   }
   closestLabels(r);
+}
+
+template <int D>
+std::size_t
+StarDecomposer<D>::poolBound(const std::vector<std::vector<std::uint32_t>>& sets,
+                             const std::vector<std::uint8_t>& need)
+{
+  const std::size_t n = data_.size();
+  witnessOrder(seerCounts(sets, n), witness_order_);
+  return packingBound(sets, n, witness_order_, need).size();
+}
+
+template <int D>
+std::vector<std::size_t>
+StarDecomposer<D>::coverBesideBounds(std::vector<std::vector<std::uint32_t>>& sets,
+                                     const std::vector<std::uint8_t>& untrusted,
+                                     const std::vector<std::uint8_t>& need,
+                                     DecompositionResult<D>& r,
+                                     Clock::time_point t0)
+{
+  // The cover (its exact part is serial, in CBC) and, on another thread meanwhile, the order in
+  // which both bounds take the points (the fewest candidates see first) and the pool's bound,
+  // which do not depend on the cover. (The cover sets the untrusted candidates aside in place
+  // for a while: then the bounds read a copy.)
+  const bool copied = threads_ > 1 && std::any_of(untrusted.begin(), untrusted.end(), [](std::uint8_t u) { return u != 0; });
+  std::vector<std::vector<std::uint32_t>> copy;
+  if (copied)
+    copy = sets;
+  // Then, until the cover is done, the lower bound's first queries (witnessesAhead).
+  std::atomic<bool> covered{false};
+  struct Done {
+    std::atomic<bool>& flag;
+    ~Done() { flag = true; }
+  };
+  std::vector<std::size_t> chosen;
+  sideBySide(threads_ > 1,
+             [&] {
+               const Done done{covered};
+               chosen = coverTrustedFirst(sets, untrusted, need, r, t0);
+             },
+             [&] {
+               r.pool_bound = poolBound(copied ? copy : sets, need);
+               if (opt_.lower_bound_samples > 0)
+                 witnessesAhead(covered);
+             });
+  return chosen;
 }
 
 template <int D>
@@ -554,6 +571,8 @@ StarDecomposer<D>::coverTrustedFirst(std::vector<std::vector<std::uint32_t>>& se
   template std::size_t StarDecomposer<D>::queryPoolBatch(const std::vector<std::uint32_t>& pts, std::size_t b0, bool coarse, std::vector<std::array<double, D>>& x, std::vector<std::vector<std::uint32_t>>& v, std::vector<std::uint8_t>& ok); \
   template void StarDecomposer<D>::pickFromCoarse(const std::vector<std::vector<std::uint32_t>>& guard_sets, const std::vector<std::uint8_t>& need, std::vector<std::array<double, D>>& px, std::vector<std::vector<std::uint32_t>>& pv, std::vector<std::uint32_t>& pp); \
   template void StarDecomposer<D>::refine(DecompositionResult<D>& r); \
+  template std::size_t StarDecomposer<D>::poolBound(const std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& need); \
+  template std::vector<std::size_t> StarDecomposer<D>::coverBesideBounds(std::vector<std::vector<std::uint32_t>>& sets, const std::vector<std::uint8_t>& untrusted, const std::vector<std::uint8_t>& need, DecompositionResult<D>& r, Clock::time_point t0); \
   template std::vector<std::uint8_t> StarDecomposer<D>::untrustedOf(const std::vector<std::array<double, D>>& where) const; \
   template void StarDecomposer<D>::trimUntrusted(DecompositionResult<D>& r); \
   template bool StarDecomposer<D>::againstNeighbours(std::uint32_t i) const; \

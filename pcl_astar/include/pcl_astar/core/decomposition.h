@@ -418,6 +418,17 @@ private:
                     const std::vector<std::uint8_t>& need,
                     DecompositionResult<D>& r,
                     std::chrono::steady_clock::time_point t0) const;
+  /** refine(): the bounds' witness_order_ and the packing bound of \a sets over \a need. */
+  std::size_t
+  poolBound(const std::vector<std::vector<std::uint32_t>>& sets,
+            const std::vector<std::uint8_t>& need);
+  /** refine(): coverTrustedFirst() beside poolBound() and witnessesAhead(); returns the cover. */
+  std::vector<std::size_t>
+  coverBesideBounds(std::vector<std::vector<std::uint32_t>>& sets,
+                    const std::vector<std::uint8_t>& untrusted,
+                    const std::vector<std::uint8_t>& need,
+                    DecompositionResult<D>& r,
+                    std::chrono::steady_clock::time_point t0);
   /** The smallest greedy cover of \a need (smallestCover); with Refinement::Exact, improved by
    * exactCover within the budget left since \a t0, its bound and optimality in \a r when
    * \a whole_pool (no candidate set aside). */
