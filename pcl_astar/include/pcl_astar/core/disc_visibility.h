@@ -221,7 +221,7 @@ private:
  * platform and for any thread count (setThreads).
  */
 template <int D>
-class PCL_ASTAR_CORE_EXPORTS DiscVisibilityQuery
+class PCL_ASTAR_CORE_EXPORTS DiscVisibilityQuery : public VisibilityResult
 {
 public:
   /** A query over \a model's discs. */
@@ -253,37 +253,6 @@ public:
   bool
   seesPoint(const float* p, const float* n, double radius) const;
 
-  /** Visibility of each input point (input order): 1 visible, 0 not. */
-  const std::vector<std::uint8_t>&
-  visibleMask() const
-  {
-    return visible_;
-  }
-  /** Input indices of the visible points, ascending. */
-  std::vector<std::uint32_t>
-  visibleIndices() const
-  {
-    return maskIndices(visible_, num_visible_);
-  }
-  /** Number of points visible in the last query. */
-  std::size_t
-  numVisible() const
-  {
-    return num_visible_;
-  }
-  /** Whether the sample nearest to the last viewpoint is one of its back points (the
-   * viewpoint is then on the outer side of the surface nearest to it). */
-  bool
-  nearestIsBackPoint() const
-  {
-    return nearest_back_;
-  }
-  /** Distance from the last viewpoint to the nearest sample. */
-  double
-  nearestDistance() const
-  {
-    return std::sqrt(nearest_d2_);
-  }
   /** The disc model. */
   const DiscModel<D>&
   model() const
@@ -393,10 +362,6 @@ private:
   NearFront near_;
   std::vector<std::vector<std::uint32_t>> extra_near_; ///< the other threads' near front discs
   std::vector<Map> extra_back_, extra_front_; ///< the other threads' maps of one query
-  std::vector<std::uint8_t> visible_;
-  std::size_t num_visible_ = 0;
-  double nearest_d2_ = std::numeric_limits<double>::infinity();
-  bool nearest_back_ = false;
 };
 
 extern template class DiscModel<2>;

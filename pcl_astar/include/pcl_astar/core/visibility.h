@@ -30,6 +30,53 @@ maskIndices(const std::vector<std::uint8_t>& mask, std::size_t count)
   return out;
 }
 
+/** \brief What the last query found, the results both visibility queries (EpsilonVisibilityQuery,
+ * DiscVisibilityQuery) give: which points are visible from the viewpoint (the guard), and
+ * whether the sample nearest to it is one of its back points. */
+class PCL_ASTAR_CORE_EXPORTS VisibilityResult
+{
+public:
+  /** Visibility of each input point (input order, as given to PointData): 1 visible, 0 not. */
+  const std::vector<std::uint8_t>&
+  visibleMask() const
+  {
+    return visible_;
+  }
+  /** Input indices of the visible points, ascending. */
+  std::vector<std::uint32_t>
+  visibleIndices() const
+  {
+    return maskIndices(visible_, num_visible_);
+  }
+  /** Number of points visible in the last query. */
+  std::size_t
+  numVisible() const
+  {
+    return num_visible_;
+  }
+  /** \brief Whether the sample nearest to the last viewpoint is one of its back points: the
+   * viewpoint is then on the outer side of the surface nearest to it, i.e. outside the shape
+   * (the sign test of an oriented point cloud). */
+  bool
+  nearestIsBackPoint() const
+  {
+    return nearest_back_;
+  }
+  /** Distance from the last viewpoint to the nearest sample. */
+  double
+  nearestDistance() const
+  {
+    return std::sqrt(nearest_d2_);
+  }
+
+protected:
+  std::vector<std::uint8_t> visible_; ///< per input point, 1 when visible
+  std::size_t num_visible_ = 0;       ///< the points set in visible_
+  /** Squared distance from the viewpoint to the nearest sample. */
+  double nearest_d2_ = std::numeric_limits<double>::infinity();
+  bool nearest_back_ = false; ///< whether that sample is a back point
+};
+
 /** How a query finds the closest back point of every bucket. */
 enum class QueryMethod {
   FlatScan, ///< Algorithm 5.1 over all points: the reference
@@ -60,14 +107,17 @@ struct ScanNearest {
  * at exactly the position of x is visible (it lies in no bucket and is no back point).
  *
  * The flat scan and the box-tree query give exactly the same visible set and the same per-bucket
- * closest back distances (the tests check it over many shapes, guards and epsilons).
+ * closest back distances (the tests check it over many shapes, guards and epsilons). They also
+ * agree on nearestIsBackPoint() and nearestDistance(), except for exact distance ties: the box
+ * tree sees only the points it examines, but a point it skips lies behind a back point at least
+ * as near.
  *
  * The object holds the per-query scratch and results, reused across queries without
  * allocation once warm; it reads the PointData, which must outlive it. Use one object per
  * thread: queries on different objects over the same PointData may run concurrently.
  */
 template <int D>
-class PCL_ASTAR_CORE_EXPORTS EpsilonVisibilityQuery
+class PCL_ASTAR_CORE_EXPORTS EpsilonVisibilityQuery : public VisibilityResult
 {
 public:
   /** \throws std::invalid_argument for an epsilon outside (0, pi/2] */
@@ -111,24 +161,6 @@ public:
   std::size_t
   compute(const double* x, QueryMethod method = QueryMethod::FlatScan);
 
-  /** Visibility of each input point (input order, as given to PointData): 1 visible, 0 not. */
-  const std::vector<std::uint8_t>&
-  visibleMask() const
-  {
-    return visible_;
-  }
-  /** Input indices of the visible points, ascending. */
-  std::vector<std::uint32_t>
-  visibleIndices() const
-  {
-    return maskIndices(visible_, num_visible_);
-  }
-  /** Number of points visible in the last query. */
-  std::size_t
-  numVisible() const
-  {
-    return num_visible_;
-  }
   /** Distance from the guard to the closest back point of bucket b, +infinity when none. */
   double
   closestBackDistance(std::int64_t b) const;
@@ -140,22 +172,6 @@ public:
   stats() const
   {
     return stats_;
-  }
-  /** \brief Whether the sample nearest to the last guard is one of its back points: the
-   * guard is then on the outer side of the surface closest to it, i.e. outside the shape (the
-   * sign test of an oriented point cloud). Both methods agree except for exact distance ties.
-   * The box tree sees only the points it examines, but a point it skips lies behind a back
-   * point at least as near, so the answer is the same. */
-  bool
-  nearestIsBackPoint() const
-  {
-    return nearest_back_;
-  }
-  /** Distance from the last guard to the nearest sample (as above). */
-  double
-  nearestDistance() const
-  {
-    return std::sqrt(nearest_d2_);
   }
   /** The guard of the last query. */
   const double*
@@ -240,8 +256,6 @@ private:
   const PointData<D>& data_;
   BucketGrid<D> grid_;
   double guard_[D] = {};
-  std::vector<std::uint8_t> visible_;
-  std::size_t num_visible_ = 0;
   std::vector<double> closest_back2_;
   std::vector<std::int64_t> touched_;
   // per-point scratch (storage order), for both methods
@@ -253,8 +267,6 @@ private:
   std::vector<std::uint32_t> stack_;
   std::vector<std::uint32_t> loose_; // leaves whose points were evaluated one by one
   QueryStats stats_;
-  double nearest_d2_ = kInf;
-  bool nearest_back_ = false;
   int threads_ = 1;
   std::vector<std::vector<std::pair<std::int64_t, double>>> chunk_back_;
   // Per-thread dense per-bucket minima and their touched buckets (when the grid is small
