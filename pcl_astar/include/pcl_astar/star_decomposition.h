@@ -23,57 +23,16 @@
 
 namespace pcl_astar {
 
-/** \brief Counters and timings of one pcl::StarDecomposition::extract(). */
-struct StarDecompositionStatistics {
+/** \brief Counters and timings of one pcl::StarDecomposition::extract(): the decomposition's
+ * own (core::DecompositionCounters, as it found them), and what extract() adds in cloud
+ * indices. */
+struct StarDecompositionStatistics : core::DecompositionCounters {
   std::size_t valid_points = 0;     ///< points decomposed (finite position, non-zero normal)
   std::size_t invalid_points = 0;   ///< points left out (label 0)
   std::size_t covered = 0;          ///< valid points seen by some guard
   double coverage = 0.0;            ///< covered / valid_points
-  std::size_t unguardable = 0;      ///< seeds not seen from their usual start just inside them
-  std::size_t lower_bound = 0;      ///< greedy lower bound on the guards (0: not computed)
-  std::size_t queries = 0;          ///< visibility queries run
-  std::size_t coarse_queries = 0;   ///< expansion candidates scored on the coarse discs
-  std::size_t kernels = 0;          ///< kernels computed
-  std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
-  std::size_t expansion_rounds = 0; ///< rounds that moved a guard
   double orientation_score = 0.0;   ///< pcl_astar::orientationScore of the input
   double seconds_epsilon = 0.0;     ///< estimating epsilon (0 when fixed or not used)
-  double seconds_guards = 0.0;      ///< placing and expanding the guards
-  double seconds_lower_bound = 0.0; ///< the lower bound
-  double seconds_assign = 0.0;      ///< the coherence sweeps
-  double seconds_refine = 0.0;      ///< the refinement (pool, cover, prune)
-  /** Guards the loop placed, before the refinement removed any. */
-  std::size_t guards_placed = 0;
-  /** Pool candidates the cover refinement evaluated on the full model (besides the loop's
-   * guards): with coarse discs, those their covers picked. */
-  std::size_t pool = 0;
-  /** Pool candidates evaluated at all (with coarse discs, scored on them). */
-  std::size_t pool_scored = 0;
-  /** Lower bound on any cover drawn from the refinement's candidates (0: no refinement). */
-  std::size_t pool_bound = 0;
-  /** Refinement::Exact: the integer program's lower bound on any cover drawn from the same
-   * candidates (relative to that pool, like pool_bound; 0 otherwise). */
-  std::size_t cover_bound = 0;
-  /** Refinement::Exact: the cover was proven the smallest the pool allows. */
-  bool cover_optimal = false;
-  /** Guards the winding number puts outside the shape. */
-  std::size_t guards_outside = 0;
-  /** Guards too close to the surface for the winding number to decide (each labels only the
-   * points no other guard sees). */
-  std::size_t guards_undecided = 0;
-  /** Such guards moved decidedly inside, still seeing the points they kept. */
-  std::size_t relocated = 0;
-  /** Guards added for stray pieces of components (setPieceGuards), not needed for coverage. */
-  std::size_t piece_guards = 0;
-  /** Points left uncovered because only an undecided guard saw them, and it was dropped
-   * (setKeepUndecidedGuards(false), the default). */
-  std::size_t uncovered_undecided = 0;
-  /** Starts and expansion moves refused as outside the shape. */
-  std::size_t refused_outside = 0;
-  /** Labels the coherence sweeps changed. */
-  std::size_t relabelled = 0;
-  /** Fraction of labelled points in the largest k-NN-connected piece of their component. */
-  double coherence = -1.0;
 };
 
 } // namespace pcl_astar

@@ -31,29 +31,18 @@
 namespace pcl_astar {
 namespace core {
 
-/** \brief What StarDecomposer::run() found, in the indices of its PointData input. */
-template <int D>
-struct DecompositionResult {
-  /** The guards, one per component. */
-  std::vector<std::array<double, D>> guards;
-  /** Per guard, the input indices (ascending) of the points visible from it under the
-   * visibility model. On closed surfaces, a guard the inside test cannot place decidedly inside
-   * (within half a spacing of the surface) keeps only the points no decidedly inside guard
-   * sees: it labels only what nothing else can. */
-  std::vector<std::vector<std::uint32_t>> visible;
-  /** Per input point, its component (the closest guard that sees it), -1 when none does. */
-  std::vector<std::int32_t> label;
-  /** Points seen by some guard. */
-  std::size_t covered = 0;
-  /** covered / points. */
-  double coverage = 0.0;
+/** \brief The counters and timings of a decomposition: what the loop, the refinement, the
+ * coherent labels and the lower bound did. Part of what StarDecomposer::run() finds
+ * (DecompositionResult), and passed on as they are by pcl::StarDecomposition
+ * (pcl_astar::StarDecompositionStatistics). */
+struct DecompositionCounters {
   /** Seed points not seen from their usual start just inside them, for which a closer start
    * or the point itself was used. */
   std::size_t unguardable = 0;
-  /** Guards the loop placed, before the refinement. */
+  /** Guards the loop placed, before the refinement removed any. */
   std::size_t guards_placed = 0;
   /** Pool candidates whose visible sets the cover refinement computed on the full model (besides
-   * the guards): with coarse discs, those the coarse covers picked. */
+   * the loop's guards): with coarse discs, those the coarse covers picked. */
   std::size_t pool = 0;
   /** Pool candidates evaluated at all (with coarse discs, scored on them), at most the pool
    * size. */
@@ -72,8 +61,6 @@ struct DecompositionResult {
   /** Greedy lower bound on the number of guards: sample points with pairwise disjoint visible
    * sets (Section 7). 0 when not computed. */
   std::size_t lower_bound = 0;
-  /** The lower bound's witnesses: points no two of which one guard sees. */
-  std::vector<std::uint32_t> lower_bound_points;
   std::size_t queries = 0;          ///< visibility queries run (on the full model)
   std::size_t coarse_queries = 0;   ///< expansion scores on the coarse discs (coarse_candidates)
   std::size_t kernels = 0;          ///< kernels computed
@@ -88,15 +75,13 @@ struct DecompositionResult {
   std::size_t guards_undecided = 0;
   /** Undecided guards moved to a location decidedly inside that sees the points they kept. */
   std::size_t relocated = 0;
-  /** Guards added for stray pieces of components (DecompositionOptions::piece_guards). */
+  /** Guards added for stray pieces of components (DecompositionOptions::piece_guards), not
+   * needed for coverage. */
   std::size_t piece_guards = 0;
   /** Points left uncovered because only an undecided guard saw them, and it was dropped: samples
    * whose normals point against their neighbours' (DecompositionOptions::keep_undecided_guards
-   * false); they lower the coverage. */
+   * false, the default); they lower the coverage. */
   std::size_t uncovered_undecided = 0;
-  /** Per guard, where the inside test places it (empty when it did not run: inside_test off,
-   * or not a closed surface). */
-  std::vector<Inside> guard_inside;
   /** Candidate guards (starts or expansion moves) refused as outside the shape. */
   std::size_t refused_outside = 0;
   /** Labels changed by the coherence sweeps. */
@@ -105,10 +90,36 @@ struct DecompositionResult {
    * component (pieces: the k-nearest-neighbour graph restricted to one label); 1 is perfectly
    * coherent. -1 when not measured (no box tree). */
   double coherence = -1.0;
-  double seconds_guards = 0.0;      ///< placing and expanding the guards
-  double seconds_refine = 0.0;      ///< the refinement (pool, cover, prune)
-  double seconds_assign = 0.0;      ///< the assignment (kept up to date while placing: 0)
+  double seconds_guards = 0.0; ///< placing and expanding the guards
+  double seconds_refine = 0.0; ///< the refinement (pool, cover, prune)
+  /** The coherent labels: the coherence sweeps and the stray pieces' guards (the closest-guard
+   * assignment itself is kept up to date while the guards are placed). */
+  double seconds_assign = 0.0;
   double seconds_lower_bound = 0.0; ///< the lower bound
+};
+
+/** \brief What StarDecomposer::run() found, in the indices of its PointData input: the
+ * components and their guards, and the counters and timings (DecompositionCounters). */
+template <int D>
+struct DecompositionResult : DecompositionCounters {
+  /** The guards, one per component. */
+  std::vector<std::array<double, D>> guards;
+  /** Per guard, the input indices (ascending) of the points visible from it under the
+   * visibility model. On closed surfaces, a guard the inside test cannot place decidedly inside
+   * (within half a spacing of the surface) keeps only the points no decidedly inside guard
+   * sees: it labels only what nothing else can. */
+  std::vector<std::vector<std::uint32_t>> visible;
+  /** Per input point, its component (the closest guard that sees it), -1 when none does. */
+  std::vector<std::int32_t> label;
+  /** Points seen by some guard. */
+  std::size_t covered = 0;
+  /** covered / points. */
+  double coverage = 0.0;
+  /** The lower bound's witnesses: points no two of which one guard sees. */
+  std::vector<std::uint32_t> lower_bound_points;
+  /** Per guard, where the inside test places it (empty when it did not run: inside_test off,
+   * or not a closed surface). */
+  std::vector<Inside> guard_inside;
 };
 
 /** \brief The A* decomposition (Lien 2007, Algorithm 6.1) on PCL-free arrays, in dimension D.
