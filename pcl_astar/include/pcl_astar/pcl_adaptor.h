@@ -60,6 +60,36 @@ struct CloudArrays {
   }
 };
 
+/** \brief The normals a class takes besides its input cloud of PointT, for a point type without
+ * normal fields: the part pcl::StarDecomposition and pcl::VisibilityFilter share. Without them
+ * the class uses the cloud's own normals when PointT == NormalT (resolveNormals). */
+template <typename NormalT>
+class InputNormals {
+public:
+  /** The normals' cloud type. */
+  using Normals = pcl::PointCloud<NormalT>;
+  /** Shared pointer to const normals. */
+  using NormalsConstPtr = typename Normals::ConstPtr;
+
+  /** \brief Normals of the input cloud, one per point (needed when PointT has no normal fields,
+   * NormalT differs). */
+  void
+  setInputNormals(const NormalsConstPtr& normals)
+  {
+    normals_ = normals;
+  }
+  /** The normals set with setInputNormals (null: the cloud's own). */
+  NormalsConstPtr
+  getInputNormals() const
+  {
+    return normals_;
+  }
+
+protected:
+  /** The normals set with setInputNormals, or null. */
+  NormalsConstPtr normals_;
+};
+
 /** \brief The normals to use for an input cloud: the ones given, else the cloud itself when
  * its type has normals (PointT == NormalT). Logs a PCL_ERROR naming \a who and returns null
  * when there are none or when their count differs from the cloud's. */

@@ -6,6 +6,7 @@
 #include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/epsilon_estimation.h>
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <pcl/PointIndices.h>
@@ -62,7 +63,7 @@ namespace pcl {
  * \endcode
  */
 template <typename PointT, typename NormalT = PointT>
-class StarDecomposition : public PCLBase<PointT> {
+class StarDecomposition : public PCLBase<PointT>, public pcl_astar::InputNormals<NormalT> {
 public:
   /** Shared pointer. */
   using Ptr = shared_ptr<StarDecomposition<PointT, NormalT>>;
@@ -84,19 +85,6 @@ public:
   using ProgressCallback = std::function<void(std::size_t guards, double coverage)>;
 
   StarDecomposition() = default;
-
-  /** \brief Normals of the input, one per point, when PointT has none (NormalT differs). */
-  void
-  setInputNormals(const NormalsConstPtr& normals)
-  {
-    normals_ = normals;
-  }
-  /** The normals set with setInputNormals (null: the cloud's own). */
-  NormalsConstPtr
-  getInputNormals() const
-  {
-    return normals_;
-  }
 
   /** Search method used to estimate epsilon (a pcl::search::KdTree is made when none is set). */
   void
@@ -497,6 +485,7 @@ protected:
   using PCLBase<PointT>::indices_;
   using PCLBase<PointT>::initCompute;
   using PCLBase<PointT>::deinitCompute;
+  using pcl_astar::InputNormals<NormalT>::normals_;
 
 private:
   using Options = pcl_astar::core::DecompositionOptions;
@@ -579,7 +568,6 @@ private:
   void
   clearOutputs();
 
-  NormalsConstPtr normals_;
   SearchPtr search_;
   Options options_;
 

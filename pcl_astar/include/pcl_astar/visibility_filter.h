@@ -4,6 +4,7 @@
 #pragma once
 
 #include <pcl_astar/core/decomposition.h>
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <pcl/filters/filter_indices.h>
@@ -64,7 +65,7 @@ namespace pcl {
  * \endcode
  */
 template <typename PointT, typename NormalT = PointT>
-class VisibilityFilter : public FilterIndices<PointT> {
+class VisibilityFilter : public FilterIndices<PointT>, public pcl_astar::InputNormals<NormalT> {
 public:
   /** Shared pointer. */
   using Ptr = shared_ptr<VisibilityFilter<PointT, NormalT>>;
@@ -82,19 +83,6 @@ public:
   : FilterIndices<PointT>(extract_removed_indices)
   {
     this->filter_name_ = "VisibilityFilter";
-  }
-
-  /** Normals for the input cloud, one per point (needed when PointT has no normal fields). */
-  void
-  setInputNormals(const NormalsConstPtr& normals)
-  {
-    normals_ = normals;
-  }
-  /** The normals set with setInputNormals (null: the cloud's own). */
-  NormalsConstPtr
-  getInputNormals() const
-  {
-    return normals_;
   }
 
   /** \brief The viewpoint (the guard). \throws pcl::PCLException on a non-finite coordinate */
@@ -230,6 +218,7 @@ protected:
   using Filter<PointT>::removed_indices_;
   using Filter<PointT>::extract_removed_indices_;
   using FilterIndices<PointT>::negative_;
+  using pcl_astar::InputNormals<NormalT>::normals_;
 
   /** \brief The indices of the visible points (or, with setNegative(true), the others). */
   void
@@ -243,7 +232,6 @@ private:
               std::size_t n,
               std::vector<std::uint8_t>& mask) const;
 
-  NormalsConstPtr normals_;
   float viewpoint_[3] = {0.f, 0.f, 0.f};
   pcl_astar::core::VisibilityModel model_ = pcl_astar::core::VisibilityModel::Disc;
   double disc_scale_ = 0.0;
