@@ -4,14 +4,9 @@
 #include <pcl_astar/visibility_filter.h>
 #ifndef PCL_NO_PRECOMPILE
 #include <pcl_astar/impl/visibility_filter.hpp>
+#include <pcl_astar/pcl_adaptor.h>
 
 #include <pcl/filters/impl/filter_indices.hpp>
 
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointNormal, pcl::PointNormal)
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointXYZRGBNormal, pcl::PointXYZRGBNormal)
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointXYZINormal, pcl::PointXYZINormal)
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointXYZ, pcl::Normal)
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointXYZRGB, pcl::Normal)
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointXYZRGBA, pcl::Normal)
-PCL_INSTANTIATE_VisibilityFilter(pcl::PointXYZI, pcl::Normal)
+PCL_ASTAR_FOR_EACH_CLOUD_AND_NORMALS(PCL_INSTANTIATE_VisibilityFilter)
 #endif

@@ -299,3 +299,16 @@ orientationScore(const CloudArrays& a)
 }
 
 } // namespace pcl_astar
+
+/** \brief Expands \a M(PointT, NormalT) for each pair of cloud and normal types that
+ * pcl::StarDecomposition and pcl::VisibilityFilter are precompiled for: the point types with
+ * normals, as their own normals, and those without, with a pcl::Normal cloud. Other pairs need
+ * PCL_NO_PRECOMPILE and the headers under impl/. */
+#define PCL_ASTAR_FOR_EACH_CLOUD_AND_NORMALS(M)                                                  \
+  M(pcl::PointNormal, pcl::PointNormal)                                                          \
+  M(pcl::PointXYZRGBNormal, pcl::PointXYZRGBNormal)                                              \
+  M(pcl::PointXYZINormal, pcl::PointXYZINormal)                                                  \
+  M(pcl::PointXYZ, pcl::Normal)                                                                  \
+  M(pcl::PointXYZRGB, pcl::Normal)                                                               \
+  M(pcl::PointXYZRGBA, pcl::Normal)                                                              \
+  M(pcl::PointXYZI, pcl::Normal)
