@@ -268,10 +268,10 @@ public:
   {
     return options_.inside_test;
   }
-  /** \brief Coherent components: above 0, components grown from their guards through the
-   * points they see, unreached pockets bridged, then at most this many sweeps moving stray
-   * pieces to a neighbouring main piece whose guard sees them (default 8; 0: the paper's
-   * closest guard that sees each point). \throws pcl::PCLException above 1000 */
+  /** \brief Coherent components, with at most this many sweeps moving stray pieces to a
+   * neighbouring component (default 8; 0: the paper's closest guard that sees each point; how,
+   * in pcl_astar::core::DecompositionOptions::coherence_sweeps).
+   * \throws pcl::PCLException above 1000 */
   void
   setCoherenceSweeps(std::size_t sweeps)
   {
@@ -284,8 +284,8 @@ public:
     return options_.coherence_sweeps;
   }
   /** \brief Stray pieces of at least this fraction of the points that no neighbouring
-   * component's guard sees get a guard of their own, decidedly inside and seeing the whole
-   * piece, when one is found (default 0.01; 0: none; with coherent components only).
+   * component's guard sees get a guard of their own (default 0.01; 0: none; with coherent
+   * components only; pcl_astar::core::DecompositionOptions::piece_guards).
    * \throws pcl::PCLException outside [0, 1] */
   void
   setPieceGuards(double fraction)
@@ -325,10 +325,8 @@ public:
   {
     return options_.start;
   }
-  /** \brief What follows the loop (default pcl_astar::core::defaultRefinement(): Exact, or Cover
-   * in a build without COIN-OR CBC). Cover: the guards pooled with medial candidates, a greedy
-   * cover of what they covered, then pruned; Exact: that cover then solved as an integer
-   * program by CBC; Prune: redundant guards dropped; None: the paper.
+  /** \brief What follows the loop, one of pcl_astar::core::Refinement (default
+   * pcl_astar::core::defaultRefinement(): Exact, or Cover in a build without COIN-OR CBC).
    * \throws pcl::PCLException for Exact in a build without CBC */
   void
   setRefinement(pcl_astar::core::Refinement refinement)
