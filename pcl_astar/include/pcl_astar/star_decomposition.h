@@ -6,6 +6,7 @@
 #include <pcl_astar/core/decomposition.h>
 #include <pcl_astar/core/exact_cover.h>
 #include <pcl_astar/epsilon_estimation.h>
+#include <pcl_astar/pcl_adaptor.h>
 #include <pcl_astar/pcl_astar_export.h>
 
 #include <pcl/PointIndices.h>
@@ -23,62 +24,21 @@
 
 namespace pcl_astar {
 
-/** \brief Counters and timings of one pcl::StarDecomposition::extract(). */
-struct StarDecompositionStatistics {
+/** \brief Counters and timings of one pcl::StarDecomposition::extract(): the decomposition's
+ * own (core::DecompositionCounters, as it found them), and what extract() adds in cloud
+ * indices. */
+struct StarDecompositionStatistics : core::DecompositionCounters {
   std::size_t valid_points = 0;     ///< points decomposed (finite position, non-zero normal)
   std::size_t invalid_points = 0;   ///< points left out (label 0)
   std::size_t covered = 0;          ///< valid points seen by some guard
   double coverage = 0.0;            ///< covered / valid_points
-  std::size_t unguardable = 0;      ///< seeds not seen from their usual start just inside them
-  std::size_t lower_bound = 0;      ///< greedy lower bound on the guards (0: not computed)
-  std::size_t queries = 0;          ///< visibility queries run
-  std::size_t coarse_queries = 0;   ///< expansion candidates scored on the coarse discs
-  std::size_t kernels = 0;          ///< kernels computed
-  std::size_t kernel_failures = 0;  ///< kernels Qhull could not compute (expansion stopped)
-  std::size_t expansion_rounds = 0; ///< rounds that moved a guard
   double orientation_score = 0.0;   ///< pcl_astar::orientationScore of the input
   double seconds_epsilon = 0.0;     ///< estimating epsilon (0 when fixed or not used)
-  double seconds_guards = 0.0;      ///< placing and expanding the guards
-  double seconds_lower_bound = 0.0; ///< the lower bound
-  double seconds_assign = 0.0;      ///< the coherence sweeps
-  double seconds_refine = 0.0;      ///< the refinement (pool, cover, prune)
-  /** Guards the loop placed, before the refinement removed any. */
-  std::size_t guards_placed = 0;
-  /** Pool candidates the cover refinement evaluated on the full model (besides the loop's
-   * guards): with coarse discs, those their covers picked. */
-  std::size_t pool = 0;
-  /** Pool candidates evaluated at all (with coarse discs, scored on them). */
-  std::size_t pool_scored = 0;
-  /** Lower bound on any cover drawn from the refinement's candidates (0: no refinement). */
-  std::size_t pool_bound = 0;
-  /** Refinement::Exact: the integer program's lower bound on any cover drawn from the same
-   * candidates (relative to that pool, like pool_bound; 0 otherwise). */
-  std::size_t cover_bound = 0;
-  /** Refinement::Exact: the cover was proven the smallest the pool allows. */
-  bool cover_optimal = false;
   /** The inside test (the winding number) placed the guards: it runs on closed surfaces only
    * (setInsideTest). When it did not, no guard is known to be inside or outside. */
   bool inside_test_ran = false;
   /** Guards the winding number puts inside the shape. */
   std::size_t guards_inside = 0;
-  /** Guards the winding number puts outside the shape. */
-  std::size_t guards_outside = 0;
-  /** Guards too close to the surface for the winding number to decide (each labels only the
-   * points no other guard sees). */
-  std::size_t guards_undecided = 0;
-  /** Such guards moved decidedly inside, still seeing the points they kept. */
-  std::size_t relocated = 0;
-  /** Guards added for stray pieces of components (setPieceGuards), not needed for coverage. */
-  std::size_t piece_guards = 0;
-  /** Points left uncovered because only an undecided guard saw them, and it was dropped
-   * (setKeepUndecidedGuards(false), the default). */
-  std::size_t uncovered_undecided = 0;
-  /** Starts and expansion moves refused as outside the shape. */
-  std::size_t refused_outside = 0;
-  /** Labels the coherence sweeps changed. */
-  std::size_t relabelled = 0;
-  /** Fraction of labelled points in the largest k-NN-connected piece of their component. */
-  double coherence = -1.0;
 };
 
 } // namespace pcl_astar
@@ -108,7 +68,7 @@ namespace pcl {
  * \endcode
  */
 template <typename PointT, typename NormalT = PointT>
-class StarDecomposition : public PCLBase<PointT> {
+class StarDecomposition : public PCLBase<PointT>, public pcl_astar::InputNormals<NormalT> {
 public:
   /** Shared pointer. */
   using Ptr = shared_ptr<StarDecomposition<PointT, NormalT>>;
@@ -130,19 +90,6 @@ public:
   using ProgressCallback = std::function<void(std::size_t guards, double coverage)>;
 
   StarDecomposition() = default;
-
-  /** \brief Normals of the input, one per point, when PointT has none (NormalT differs). */
-  void
-  setInputNormals(const NormalsConstPtr& normals)
-  {
-    normals_ = normals;
-  }
-  /** The normals set with setInputNormals (null: the cloud's own). */
-  NormalsConstPtr
-  getInputNormals() const
-  {
-    return normals_;
-  }
 
   /** Search method used to estimate epsilon (a pcl::search::KdTree is made when none is set). */
   void
@@ -326,10 +273,10 @@ public:
   {
     return options_.inside_test;
   }
-  /** \brief Coherent components: above 0, components grown from their guards through the
-   * points they see, unreached pockets bridged, then at most this many sweeps moving stray
-   * pieces to a neighbouring main piece whose guard sees them (default 8; 0: the paper's
-   * closest guard that sees each point). \throws pcl::PCLException above 1000 */
+  /** \brief Coherent components, with at most this many sweeps moving stray pieces to a
+   * neighbouring component (default 8; 0: the paper's closest guard that sees each point; how,
+   * in pcl_astar::core::DecompositionOptions::coherence_sweeps).
+   * \throws pcl::PCLException above 1000 */
   void
   setCoherenceSweeps(std::size_t sweeps)
   {
@@ -342,8 +289,8 @@ public:
     return options_.coherence_sweeps;
   }
   /** \brief Stray pieces of at least this fraction of the points that no neighbouring
-   * component's guard sees get a guard of their own, decidedly inside and seeing the whole
-   * piece, when one is found (default 0.01; 0: none; with coherent components only).
+   * component's guard sees get a guard of their own (default 0.01; 0: none; with coherent
+   * components only; pcl_astar::core::DecompositionOptions::piece_guards).
    * \throws pcl::PCLException outside [0, 1] */
   void
   setPieceGuards(double fraction)
@@ -383,10 +330,8 @@ public:
   {
     return options_.start;
   }
-  /** \brief What follows the loop (default pcl_astar::core::defaultRefinement(): Exact, or Cover
-   * in a build without COIN-OR CBC). Cover: the guards pooled with medial candidates, a greedy
-   * cover of what they covered, then pruned; Exact: that cover then solved as an integer
-   * program by CBC; Prune: redundant guards dropped; None: the paper.
+  /** \brief What follows the loop, one of pcl_astar::core::Refinement (default
+   * pcl_astar::core::defaultRefinement(): Exact, or Cover in a build without COIN-OR CBC).
    * \throws pcl::PCLException for Exact in a build without CBC */
   void
   setRefinement(pcl_astar::core::Refinement refinement)
@@ -543,6 +488,7 @@ protected:
   using PCLBase<PointT>::indices_;
   using PCLBase<PointT>::initCompute;
   using PCLBase<PointT>::deinitCompute;
+  using pcl_astar::InputNormals<NormalT>::normals_;
 
 private:
   using Options = pcl_astar::core::DecompositionOptions;
@@ -625,7 +571,6 @@ private:
   void
   clearOutputs();
 
-  NormalsConstPtr normals_;
   SearchPtr search_;
   Options options_;
 

@@ -290,34 +290,10 @@ template <int D>
 void
 pcl::StarDecomposition<PointT, NormalT>::keepStatistics(const pcl_astar::core::DecompositionResult<D>& r)
 {
-  stats_.unguardable = r.unguardable;
-  stats_.lower_bound = r.lower_bound;
-  stats_.queries = r.queries;
-  stats_.coarse_queries = r.coarse_queries;
-  stats_.kernels = r.kernels;
-  stats_.kernel_failures = r.kernel_failures;
-  stats_.expansion_rounds = r.expansion_rounds;
-  stats_.seconds_guards = r.seconds_guards;
-  stats_.seconds_lower_bound = r.seconds_lower_bound;
-  stats_.seconds_assign = r.seconds_assign;
-  stats_.seconds_refine = r.seconds_refine;
-  stats_.guards_placed = r.guards_placed;
-  stats_.pool = r.pool;
-  stats_.pool_scored = r.pool_scored;
-  stats_.pool_bound = r.pool_bound;
-  stats_.cover_bound = r.cover_bound;
-  stats_.cover_optimal = r.cover_optimal;
+  static_cast<pcl_astar::core::DecompositionCounters&>(stats_) = r; // the core's own counters
   stats_.inside_test_ran = !r.guard_inside.empty();
   stats_.guards_inside = static_cast<std::size_t>(
       std::count(r.guard_inside.begin(), r.guard_inside.end(), pcl_astar::core::Inside::Yes));
-  stats_.guards_outside = r.guards_outside;
-  stats_.guards_undecided = r.guards_undecided;
-  stats_.refused_outside = r.refused_outside;
-  stats_.relocated = r.relocated;
-  stats_.piece_guards = r.piece_guards;
-  stats_.uncovered_undecided = r.uncovered_undecided;
-  stats_.relabelled = r.relabelled;
-  stats_.coherence = r.coherence;
 }
 
 template <typename PointT, typename NormalT>
