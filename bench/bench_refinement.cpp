@@ -13,23 +13,21 @@
  * A variant may end in @k: disc near front reach k median radii (medial:exact@0: the back discs
  * only, the decomposition's default).
  */
-#include <pcl_astar/core/exact_cover.h>
-#include <pcl_astar/io/mesh_io.h>
+#include "bench_common.h"
 
-#include <pcl_astar/star_decomposition.h>
+#include <pcl_astar/core/exact_cover.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 namespace {
+
+using pcl_astar::bench::Cloud;
+using pcl_astar::bench::Decomposition;
 
 struct Variant {
   std::string name;
@@ -56,83 +54,35 @@ parseVariant(const std::string& text, Variant& v)
     if (!(v.near_front >= 0.0))
       return false;
   }
-  if (s == "surface")
-    v.start = pcl_astar::core::Start::Surface;
-  else if (s == "deep")
-    v.start = pcl_astar::core::Start::Deep;
-  else if (s == "medial")
-    v.start = pcl_astar::core::Start::Medial;
-  else
-    return false;
-  if (r == "none")
-    v.refinement = pcl_astar::core::Refinement::None;
-  else if (r == "prune")
-    v.refinement = pcl_astar::core::Refinement::Prune;
-  else if (r == "cover")
-    v.refinement = pcl_astar::core::Refinement::Cover;
-  else if (r == "exact")
-    v.refinement = pcl_astar::core::Refinement::Exact;
-  else
-    return false;
-  return true;
+  return pcl_astar::core::fromString(s, v.start) && pcl_astar::core::fromString(r, v.refinement);
 }
 
-std::vector<std::string>
-split(const std::string& s)
-{
-  std::vector<std::string> out;
-  std::stringstream list(s);
-  std::string item;
-  while (std::getline(list, item, ','))
-    out.push_back(item);
-  return out;
-}
-
-} // namespace
-
-int
-main(int argc, char** argv)
-{
-  std::string data = PCL_ASTAR_SHARED_DATA_DIR;
-  std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
-  std::string variants = "surface:none,medial:none,medial:prune,medial:cover,medial:exact", expand = "limited";
-  int seeds = 10, threads = 0;
+struct Settings : pcl_astar::bench::SeedSettings {
+  std::string variants = "surface:none,medial:none,medial:prune,medial:cover,medial:exact";
   std::size_t pool = 0; // 0: automatic
   std::string seed_order = pcl_astar::core::toString(pcl_astar::core::DecompositionOptions{}.seed_order);
-  if (argc % 2 == 0) {
-    std::fprintf(stderr, "options come in pairs (--name value); see the comment at the top of %s\n", __FILE__);
-    return 1;
+
+  bool
+  parse(int argc, char** argv)
+  {
+    pcl_astar::bench::Options o;
+    bind(o);
+    o.add("--variants", variants).add("--pool", pool).add("--seed-order", seed_order);
+    return o.parse(argc, argv, __FILE__);
   }
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--seeds")
-      seeds = std::stoi(v);
-    else if (a == "--variants")
-      variants = v;
-    else if (a == "--expand")
-      expand = v;
-    else if (a == "--pool")
-      pool = static_cast<std::size_t>(std::stoul(v));
-    else if (a == "--models")
-      models = v;
-    else if (a == "--data")
-      data = v;
-    else if (a == "--threads")
-      threads = std::stoi(v);
-    else if (a == "--seed-order")
-      seed_order = v;
-    else {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
-      return 1;
-    }
-  }
-  std::vector<Variant> vs;
-  for (const auto& t : split(variants)) {
+};
+
+/** The variants of --variants, less those this build cannot run; false for one that does not
+ * parse. */
+bool
+parseVariants(const std::string& list, std::vector<Variant>& vs)
+{
+  for (const auto& t : pcl_astar::bench::split(list)) {
     Variant v;
     if (!parseVariant(t, v)) {
       std::fprintf(stderr, "a variant is start:refinement[@near_front] (surface|deep|medial : "
                            "none|prune|cover|exact, near front >= 0), got '%s'\n", t.c_str());
-      return 1;
+      return false;
     }
     if (v.refinement == pcl_astar::core::Refinement::Exact && !pcl_astar::core::exactCoverAvailable()) {
       std::fprintf(stderr, "skipping %s: this build has no COIN-OR CBC\n", t.c_str());
@@ -140,14 +90,17 @@ main(int argc, char** argv)
     }
     vs.push_back(v);
   }
-  const auto mode = expand == "none"   ? pcl_astar::core::Expansion::None
-                    : expand == "full" ? pcl_astar::core::Expansion::Full
-                                       : pcl_astar::core::Expansion::Limited;
-  const std::string pool_text = pool > 0 ? std::to_string(pool) : std::string("automatic");
+  return true;
+}
+
+void
+printHeader(const Settings& s, const std::vector<Variant>& vs)
+{
+  const std::string pool_text = s.pool > 0 ? std::to_string(s.pool) : std::string("automatic");
   std::printf("Machine: %u hardware threads; threads used: %d (0 = all); expansion %s; pool %s; "
               "disc visibility; %d seeds. Per variant: guards mean (min to max, largest "
               "deviation from the mean) / pool bound (max) / Section 7 bound (max) / seconds mean\n\n",
-              std::thread::hardware_concurrency(), threads, expand.c_str(), pool_text.c_str(), seeds);
+              std::thread::hardware_concurrency(), s.threads, s.expand.c_str(), pool_text.c_str(), s.seeds);
   std::printf("| model | points |");
   for (const auto& v : vs)
     std::printf(" %s |", v.name.c_str());
@@ -155,63 +108,52 @@ main(int argc, char** argv)
   for (std::size_t k = 0; k < vs.size(); ++k)
     std::printf("---|");
   std::printf("\n");
-  int missing = 0;
-  for (const auto& name : split(models)) {
-    const std::string path = data + "/" + name;
-    pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
-    pcl_astar::MeshReport report;
-    std::string error;
-    const std::string ext = name.substr(name.find_last_of('.') + 1);
-    if (!std::ifstream(path) || !pcl_astar::io::loadMeshAsPoints(path, ext, *cloud, report, error)) {
-      std::printf("| %s | (not read from %s%s%s) |\n", name.c_str(), data.c_str(),
-                  error.empty() ? "" : ": ", error.c_str());
-      ++missing;
-      continue;
-    }
-    std::printf("| %s | %zu |", name.c_str(), cloud->size());
-    for (const auto& v : vs) {
-      std::vector<double> guards;
-      double secs = 0.0;
-      std::size_t pool_bound = 0, lb = 0;
-      for (int s = 1; s <= seeds; ++s) {
-        pcl::StarDecomposition<pcl::PointNormal> astar;
-        astar.setInputCloud(cloud);
-        astar.setExpansion(mode);
+}
+
+/** One variant's cell of a model's row: the decomposition over the seeds. */
+void
+variantCell(const Settings& s, const Variant& v, const std::string& name, const Cloud::Ptr& cloud)
+{
+  std::size_t pool_bound = 0;
+  const auto runs = pcl_astar::bench::decomposeOverSeeds(
+      cloud, s.seeds, name + " " + v.name,
+      [&](Decomposition& astar) {
+        astar.setExpansion(s.expansion());
         astar.setStart(v.start);
         astar.setRefinement(v.refinement);
         auto options = astar.getOptions();
         if (v.near_front >= 0.0)
           options.disc_near_front = v.near_front;
-        options.pool_size = pool;
+        options.pool_size = s.pool;
         astar.setOptions(options);
-        astar.setSeed(static_cast<std::uint64_t>(s));
-        astar.setSeedOrder(seed_order == "random" ? pcl_astar::core::SeedOrder::Random
-                                                  : pcl_astar::core::SeedOrder::Farthest);
-        astar.setNumberOfThreads(threads);
-        std::vector<pcl::PointIndices> comps;
-        const auto t0 = std::chrono::steady_clock::now();
-        astar.extract(comps);
-        secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        guards.push_back(static_cast<double>(comps.size()));
+        astar.setSeedOrder(pcl_astar::bench::enumOr(s.seed_order, pcl_astar::core::SeedOrder::Farthest));
+        astar.setNumberOfThreads(s.threads);
+      },
+      [&](const Decomposition& astar) {
         pool_bound = std::max({pool_bound, astar.getStatistics().pool_bound, astar.getStatistics().cover_bound});
-        lb = std::max(lb, astar.getLowerBound());
-        std::fprintf(stderr, "\r%s %s: seed %d/%d, %zu guards   ", name.c_str(), v.name.c_str(), s,
-                     seeds, comps.size());
-      }
-      double mean = 0.0, dev = 0.0;
-      for (const double g : guards)
-        mean += g / static_cast<double>(guards.size());
-      for (const double g : guards)
-        dev = std::max(dev, std::abs(g - mean) / mean);
-      const auto [lo, hi] = std::minmax_element(guards.begin(), guards.end());
-      std::printf(" %.1f (%.0f to %.0f, ±%.0f%%) / %zu / %zu / %.2f |", mean, *lo, *hi, 100.0 * dev,
-                  pool_bound, lb, secs / seeds);
-      std::fflush(stdout);
-    }
+      });
+  const auto [lo, hi] = std::minmax_element(runs.guards.begin(), runs.guards.end());
+  std::printf(" %.1f (%.0f to %.0f, ±%.0f%%) / %zu / %zu / %.2f |", runs.meanGuards(), *lo, *hi,
+              100.0 * runs.largestDeviation(), pool_bound, runs.lower_bound, runs.meanSeconds());
+  std::fflush(stdout);
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+  Settings s;
+  std::vector<Variant> vs;
+  if (!s.parse(argc, argv) || !parseVariants(s.variants, vs))
+    return 1;
+  printHeader(s, vs);
+  pcl_astar::bench::forEachModel(s.data, s.models, [&](const std::string& name, const Cloud::Ptr& cloud) {
+    std::printf("| %s | %zu |", name.c_str(), cloud->size());
+    for (const auto& v : vs)
+      variantCell(s, v, name, cloud);
     std::fprintf(stderr, "\n");
     std::printf("\n");
-  }
-  if (missing > 0)
-    std::printf("\n%d model(s) not read: set --data or PCL_ASTAR_SHARED_DATA_DIR.\n", missing);
+  });
   return 0;
 }
