@@ -13,23 +13,19 @@
  *
  *   bench_winding_number [--data dir] [--models a.obj,b.ply,...]
  */
+#include "bench_common.h"
+#include "vtk_mesh.h"
+
 #include <pcl_astar/core/winding_number.h>
 #include <pcl_astar/io/mesh_io.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
-
-#include <vtkCellArray.h>
-#include <vtkNew.h>
-#include <vtkOBBTree.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -59,6 +55,57 @@ vertexAreas(const pcl::PointCloud<pcl::PointXYZ>::Ptr& xyz, double& spacing)
   return areas;
 }
 
+/** The vertices with a normal (those in no face have none), as points and as the core's
+ * arrays. */
+struct Vertices {
+  explicit Vertices(const pcl::PointCloud<pcl::PointNormal>& cloud) : xyz(new pcl::PointCloud<pcl::PointXYZ>)
+  {
+    for (const auto& p : cloud)
+      if (p.normal_x != 0.f || p.normal_y != 0.f || p.normal_z != 0.f) {
+        xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+        pos.insert(pos.end(), {p.x, p.y, p.z});
+        nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+      }
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz;
+  std::vector<float> pos, nrm;
+};
+
+/** 4000 random points of the box \a b, each classified by the winding number \a wn and by the
+ * exact inside test \a obb, in the band of its distance to the nearest vertex; \a seconds gets
+ * the time of the winding number's queries. */
+void
+classifyRandomPoints(const pcl_astar::core::WindingNumber<3>& wn, vtkOBBTree* obb,
+                     const pcl_astar::bench::Bounds& b, const Vertices& vertices, double spacing,
+                     Band (&bands)[3], double& seconds)
+{
+  pcl::KdTreeFLANN<pcl::PointXYZ> near;
+  near.setInputCloud(vertices.xyz);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  pcl::Indices nn;
+  std::vector<float> d2;
+  for (int q = 0; q < 4000; ++q) {
+    double x[3];
+    for (int j = 0; j < 3; ++j)
+      x[j] = b.lo[j] + u(rng) * (b.hi[j] - b.lo[j]);
+    near.nearestKSearch(pcl::PointXYZ(static_cast<float>(x[0]), static_cast<float>(x[1]),
+                                      static_cast<float>(x[2])),
+                        1, nn, d2);
+    const double d = std::sqrt(d2[0]) / spacing;
+    Band& band = bands[d < 1.0 ? 0 : d < 2.0 ? 1 : 2];
+    const bool inside = obb->InsideOrOutside(x) == -1;
+    const auto t0 = std::chrono::steady_clock::now();
+    const pcl_astar::core::Inside got = wn.classify(x);
+    seconds += pcl_astar::bench::secondsSince(t0);
+    ++band.points;
+    if (got == pcl_astar::core::Inside::Undecided)
+      continue;
+    ++band.decided;
+    band.right += (got == pcl_astar::core::Inside::Yes) == inside;
+  }
+}
+
 void
 benchModel(const std::string& dir, const std::string& name)
 {
@@ -73,71 +120,18 @@ benchModel(const std::string& dir, const std::string& name)
     std::printf("| %s | (not available: %s) |\n", name.c_str(), error.c_str());
     return;
   }
-  vtkNew<vtkPoints> points;
-  for (const auto& p : v)
-    points->InsertNextPoint(p[0], p[1], p[2]);
-  vtkNew<vtkCellArray> cells;
-  for (const auto& f : faces) {
-    cells->InsertNextCell(static_cast<vtkIdType>(f.size()));
-    for (long id : f)
-      cells->InsertCellPoint(static_cast<vtkIdType>(id));
-  }
-  vtkNew<vtkPolyData> mesh;
-  mesh->SetPoints(points);
-  mesh->SetPolys(cells);
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (const auto& p : v)
-    for (int j = 0; j < 3; ++j) {
-      lo[j] = std::min(lo[j], p[j]);
-      hi[j] = std::max(hi[j], p[j]);
-    }
-  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
-  vtkNew<vtkOBBTree> obb;
-  obb->SetDataSet(mesh);
-  obb->SetTolerance(1e-7 * diag);
-  obb->BuildLocator();
-  // The vertices with zero normals (in no face) are left out.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  std::vector<float> pos, nrm;
-  for (const auto& p : cloud)
-    if (p.normal_x != 0.f || p.normal_y != 0.f || p.normal_z != 0.f) {
-      xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-      pos.insert(pos.end(), {p.x, p.y, p.z});
-      nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
-    }
+  const pcl_astar::bench::Bounds bounds = pcl_astar::bench::boundsOf(v);
+  const auto mesh = pcl_astar::bench::polyData(v, faces);
+  const auto obb = pcl_astar::bench::obbTree(mesh, bounds.diag);
+  const Vertices vertices(cloud);
   double spacing = 0.0;
-  const std::vector<float> areas = vertexAreas(xyz, spacing);
-  const pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), xyz->size(), true, 16);
+  const std::vector<float> areas = vertexAreas(vertices.xyz, spacing);
+  const pcl_astar::core::PointData<3> data(vertices.pos.data(), vertices.nrm.data(), vertices.xyz->size(), true, 16);
   const pcl_astar::core::WindingNumber<3> wn(data, areas);
-  pcl::KdTreeFLANN<pcl::PointXYZ> near;
-  near.setInputCloud(xyz);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   Band bands[3];
   double seconds = 0.0;
-  pcl::Indices nn;
-  std::vector<float> d2;
-  for (int q = 0; q < 4000; ++q) {
-    double x[3];
-    for (int j = 0; j < 3; ++j)
-      x[j] = lo[j] + u(rng) * (hi[j] - lo[j]);
-    near.nearestKSearch(pcl::PointXYZ(static_cast<float>(x[0]), static_cast<float>(x[1]),
-                                      static_cast<float>(x[2])),
-                        1, nn, d2);
-    const double d = std::sqrt(d2[0]) / spacing;
-    Band& b = bands[d < 1.0 ? 0 : d < 2.0 ? 1 : 2];
-    const bool inside = obb->InsideOrOutside(x) == -1;
-    const auto t0 = std::chrono::steady_clock::now();
-    const pcl_astar::core::Inside got = wn.classify(x);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++b.points;
-    if (got == pcl_astar::core::Inside::Undecided)
-      continue;
-    ++b.decided;
-    b.right += (got == pcl_astar::core::Inside::Yes) == inside;
-  }
-  std::printf("| %s | %zu |", name.c_str(), xyz->size());
+  classifyRandomPoints(wn, obb, bounds, vertices, spacing, bands, seconds);
+  std::printf("| %s | %zu |", name.c_str(), vertices.xyz->size());
   for (const Band& b : bands)
     std::printf(" %zu: %.1f%% decided, %.2f%% right |", b.points,
                 b.points ? 100.0 * b.decided / b.points : 0.0,
@@ -151,20 +145,14 @@ benchModel(const std::string& dir, const std::string& name)
 int
 main(int argc, char** argv)
 {
-  std::string data = PCL_ASTAR_SHARED_DATA_DIR;
-  std::string models = "cubes.obj,horse.obj,bunny.ply,venus.ply,david.obj,skull.obj,armadillo.obj";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--models")
-      models = argv[i + 1];
-    else if (a == "--data")
-      data = argv[i + 1];
-  }
+  std::string data = PCL_ASTAR_SHARED_DATA_DIR, models = pcl_astar::bench::kModels;
+  pcl_astar::bench::Options options;
+  options.add("--models", models).add("--data", data);
+  if (!options.parse(argc, argv, __FILE__))
+    return 1;
   std::printf("| model | points | nearer than 1 spacing | 1 to 2 spacings | 2 or more spacings | "
               "us per query |\n|---|---|---|---|---|---|\n");
-  std::stringstream list(models);
-  std::string name;
-  while (std::getline(list, name, ','))
+  for (const std::string& name : pcl_astar::bench::split(models))
     benchModel(data, name);
   return 0;
 }
