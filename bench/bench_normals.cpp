@@ -12,7 +12,7 @@
  * Prints Markdown tables.
  */
 #include "mesh_sampling.h"
-#include "shapes.h"
+#include "pcl_shapes.h"
 
 #include <pcl_astar/normal_orientation.h>
 #include <pcl_astar/outward_normal_estimation.h>
@@ -100,18 +100,7 @@ plates(int k)
   for (const double ratio : {8.0, 4.0, 2.0, 1.0, 0.5, 0.25}) {
     const double t = ratio * h;
     const Samples s = sampleBoxUnion({Box{{0, 0, 0}, {1, 1, t}}}, 40000, 12);
-    pcl::PointCloud<pcl::PointNormal> truth;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      pcl::PointNormal p;
-      p.x = s.pos[3 * i];
-      p.y = s.pos[3 * i + 1];
-      p.z = s.pos[3 * i + 2];
-      p.normal_x = s.nrm[3 * i];
-      p.normal_y = s.nrm[3 * i + 1];
-      p.normal_z = s.nrm[3 * i + 2];
-      truth.push_back(p);
-    }
-    const Oriented o = estimate(truth, k);
+    const Oriented o = estimate(*toCloud(s), k);
     std::vector<float> n = s.nrm;
     std::mt19937 rng(3);
     for (std::size_t i = 0; i < s.size(); ++i)
@@ -125,6 +114,42 @@ plates(int k)
                   n[3 * i + 2] * s.nrm[3 * i + 2] > 0.f;
     std::printf("| %.2f | %.4f | %.4f | %.4f | %.2f%% |\n", ratio, t, o.outward,
                 static_cast<double>(good) / s.size(), 100.0 * o.report.disagreement());
+    std::fflush(stdout);
+  }
+}
+
+/** The table of the shared meshes: normals estimated on \a points samples of each, against its
+ * face normals, and the guards on either (with \a write, the samples go to DIR/<model>.pcd). */
+void
+modelsTable(const std::string& data, const std::string& models, std::size_t points, int k, int seeds,
+            const std::string& write)
+{
+  std::printf("### Normals estimated and oriented on the shared meshes\n\n%zu points sampled "
+              "uniformly on each mesh; k = %d for the normals, 10 for the orientation graph; "
+              "guards: mean over %d seeds, limited expansion.\n\n",
+              points, k, seeds);
+  std::printf("| model | points | outward (vs face normals) | disagreeing pairs | parts | "
+              "estimate s | orient s | guards, true normals | guards, estimated |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
+  std::stringstream list(models);
+  std::string m;
+  while (std::getline(list, m, ',')) {
+    pcl::PointCloud<pcl::PointNormal>::Ptr truth(new pcl::PointCloud<pcl::PointNormal>);
+    std::string error;
+    if (!pcl_astar::bench::sampleMeshFile(data + "/" + m, points, 1, *truth, error)) {
+      std::printf("| %s | skipped: %s |\n", m.c_str(), error.c_str());
+      continue;
+    }
+    const std::string name = m.substr(0, m.find('.'));
+    if (!write.empty())
+      pcl::io::savePCDFileBinary(write + "/" + name + ".pcd", *truth);
+    const Oriented o = estimate(*truth, k);
+    const double g_true = meanGuards(truth, seeds);
+    const double g_est = meanGuards(o.cloud, seeds);
+    std::printf("| %s | %zu | %.4f | %.2f%% | %zu | %.2f | %.2f | %.1f | %.1f |\n",
+                name.c_str(), truth->size(), o.outward, 100.0 * o.report.disagreement(),
+                o.report.components, o.seconds - o.report.seconds, o.report.seconds, g_true,
+                g_est);
     std::fflush(stdout);
   }
 }
@@ -161,36 +186,8 @@ main(int argc, char** argv)
       return 1;
     }
   }
-  if (!plates_only) {
-    std::printf("### Normals estimated and oriented on the shared meshes\n\n%zu points sampled "
-                "uniformly on each mesh; k = %d for the normals, 10 for the orientation graph; "
-                "guards: mean over %d seeds, limited expansion.\n\n",
-                points, k, seeds);
-    std::printf("| model | points | outward (vs face normals) | disagreeing pairs | parts | "
-                "estimate s | orient s | guards, true normals | guards, estimated |\n"
-                "|---|---|---|---|---|---|---|---|---|\n");
-    std::stringstream list(models);
-    std::string m;
-    while (std::getline(list, m, ',')) {
-      pcl::PointCloud<pcl::PointNormal>::Ptr truth(new pcl::PointCloud<pcl::PointNormal>);
-      std::string error;
-      if (!pcl_astar::bench::sampleMeshFile(data + "/" + m, points, 1, *truth, error)) {
-        std::printf("| %s | skipped: %s |\n", m.c_str(), error.c_str());
-        continue;
-      }
-      const std::string name = m.substr(0, m.find('.'));
-      if (!write.empty())
-        pcl::io::savePCDFileBinary(write + "/" + name + ".pcd", *truth);
-      const Oriented o = estimate(*truth, k);
-      const double g_true = meanGuards(truth, seeds);
-      const double g_est = meanGuards(o.cloud, seeds);
-      std::printf("| %s | %zu | %.4f | %.2f%% | %zu | %.2f | %.2f | %.1f | %.1f |\n",
-                  name.c_str(), truth->size(), o.outward, 100.0 * o.report.disagreement(),
-                  o.report.components, o.seconds - o.report.seconds, o.report.seconds, g_true,
-                  g_est);
-      std::fflush(stdout);
-    }
-  }
+  if (!plates_only)
+    modelsTable(data, models, points, k, seeds, write);
   plates(k);
   return 0;
 }

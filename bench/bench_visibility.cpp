@@ -252,41 +252,44 @@ public:
   {
     ConsoleReporter::Finalize();
     std::printf("\nBox tree speedup over the flat scan (same run, same guard):\n");
-    for (const auto& [args, t] : times_) {
-      const auto f = t.find("BM_FlatScan"), b = t.find("BM_BoxTree");
-      if (f != t.end() && b != t.end())
-        std::printf("  %-36s flat %10.1f us  tree %10.1f us  speedup %.2fx\n", args.c_str(),
-                    f->second, b->second, f->second / b->second);
-    }
+    forBoth("BM_FlatScan", "BM_BoxTree", [](const std::string& args, double f, double b) {
+      std::printf("  %-36s flat %10.1f us  tree %10.1f us  speedup %.2fx\n", args.c_str(), f, b, f / b);
+    });
     std::printf("\nThroughput, one thread (points per second per core), against a plain "
                 "streaming pass over the same arrays:\n");
-    for (const auto& [args, t] : times_) {
-      const auto f = t.find("BM_FlatScan"), st = t.find("BM_StreamingPass");
+    forBoth("BM_FlatScan", "BM_StreamingPass", [](const std::string& args, double f, double st) {
       const auto at = args.find("points:");
-      if (f == t.end() || st == t.end() || at == std::string::npos)
-        continue;
+      if (at == std::string::npos)
+        return;
       const double n = std::stod(args.substr(at + 7));
       std::printf("  %-36s flat scan %7.1f M/s  streaming %7.1f M/s  flat / streaming time "
                   "%.1fx\n",
-                  args.c_str(), n / f->second, n / st->second, f->second / st->second);
-    }
+                  args.c_str(), n / f, n / st, f / st);
+    });
     std::printf("\nDisc query against the epsilon flat scan (same run, same guards):\n");
-    for (const auto& [args, t] : times_) {
-      const auto f = t.find("BM_FlatScan"), d = t.find("BM_DiscQuery");
-      if (f != t.end() && d != t.end())
-        std::printf("  %-36s disc %10.1f us  flat %10.1f us  disc / flat time %.2fx\n",
-                    args.c_str(), d->second, f->second, d->second / f->second);
-    }
+    forBoth("BM_FlatScan", "BM_DiscQuery", [](const std::string& args, double f, double d) {
+      std::printf("  %-36s disc %10.1f us  flat %10.1f us  disc / flat time %.2fx\n", args.c_str(), d, f, d / f);
+    });
     std::printf("\nDisc query, bilinear depth test against the pixel centre's (same run):\n");
-    for (const auto& [args, t] : times_) {
-      const auto d = t.find("BM_DiscQuery"), c = t.find("BM_DiscQueryCentre");
-      if (d != t.end() && c != t.end())
-        std::printf("  %-36s subpixel %10.1f us  centre %10.1f us  ratio %.2fx\n",
-                    args.c_str(), d->second, c->second, d->second / c->second);
-    }
+    forBoth("BM_DiscQuery", "BM_DiscQueryCentre", [](const std::string& args, double d, double c) {
+      std::printf("  %-36s subpixel %10.1f us  centre %10.1f us  ratio %.2fx\n", args.c_str(), d, c, d / c);
+    });
   }
 
 private:
+  /** Calls print(arguments, time of \a first, time of \a second) for every set of arguments
+   * both benchmarks ran with. */
+  template <typename Print>
+  void
+  forBoth(const char* first, const char* second, Print print) const
+  {
+    for (const auto& [args, t] : times_) {
+      const auto a = t.find(first), b = t.find(second);
+      if (a != t.end() && b != t.end())
+        print(args, a->second, b->second);
+    }
+  }
+
   std::map<std::string, std::map<std::string, double>> times_;
 };
 
