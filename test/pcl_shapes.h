@@ -7,8 +7,12 @@
 
 #include "shapes.h"
 
+#include <pcl/PointIndices.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+
+#include <initializer_list>
+#include <vector>
 
 namespace pcl_astar {
 namespace test {
@@ -30,6 +34,70 @@ toCloud(const Samples& s)
     cloud->push_back(p);
   }
   return cloud;
+}
+
+/** The positions of 3D samples as a cloud without normals. */
+inline pcl::PointCloud<pcl::PointXYZ>::Ptr
+positionsCloud(const Samples& s)
+{
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    cloud->push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
+  return cloud;
+}
+
+/** A cloud of the normals of 3D samples, every \a flip_every-th from the second reversed (0: none). */
+inline pcl::PointCloud<pcl::Normal>::Ptr
+normalsCloud(const Samples& s, std::size_t flip_every = 0)
+{
+  pcl::PointCloud<pcl::Normal>::Ptr cloud(new pcl::PointCloud<pcl::Normal>);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const float f = flip_every > 0 && i % flip_every == 1 ? -1.f : 1.f;
+    cloud->push_back(pcl::Normal(f * s.nrm[3 * i], f * s.nrm[3 * i + 1], f * s.nrm[3 * i + 2]));
+  }
+  return cloud;
+}
+
+/** The L of lShape() sampled with \a n points (seed \a seed), as a cloud. */
+inline pcl::PointCloud<pcl::PointNormal>::Ptr
+lShapeCloud(std::size_t n, unsigned seed)
+{
+  return toCloud(sampleBoxUnion(lShape(), n, seed));
+}
+
+/** The x y z or the normals of a cloud as one flat array, as the core takes them. */
+inline std::vector<float>
+flat(const pcl::PointCloud<pcl::PointNormal>& c, bool normals)
+{
+  std::vector<float> out;
+  for (const auto& p : c)
+    out.insert(out.end(), normals ? std::initializer_list<float>{p.normal_x, p.normal_y, p.normal_z}
+                                  : std::initializer_list<float>{p.x, p.y, p.z});
+  return out;
+}
+
+/** A cloud's points and normals as two clouds, for the classes that take them apart. */
+struct SplitCloud {
+  explicit SplitCloud(const pcl::PointCloud<pcl::PointNormal>& c)
+  : xyz(new pcl::PointCloud<pcl::PointXYZ>), normals(new pcl::PointCloud<pcl::Normal>)
+  {
+    for (const auto& p : c) {
+      xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
+      normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
+    }
+  }
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz;
+  pcl::PointCloud<pcl::Normal>::Ptr normals;
+};
+
+/** The components of \a astar's extract() (a pcl::StarDecomposition of any point types). */
+template <typename Decomposition>
+std::vector<pcl::PointIndices>
+extracted(Decomposition& astar)
+{
+  std::vector<pcl::PointIndices> components;
+  astar.extract(components);
+  return components;
 }
 
 } // namespace test

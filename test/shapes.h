@@ -19,6 +19,9 @@
 namespace pcl_astar {
 namespace test {
 
+/** One degree in radians. */
+constexpr double kDeg = M_PI / 180.0;
+
 struct Samples {
   int dim = 3;
   std::vector<float> pos;

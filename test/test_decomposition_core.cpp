@@ -15,13 +15,9 @@
 #include <random>
 
 using namespace pcl_astar::core;
-using pcl_astar::test::Box;
-using pcl_astar::test::Samples;
-using pcl_astar::test::makeData;
+using namespace pcl_astar::test;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 template <int D>
 DecompositionResult<D>

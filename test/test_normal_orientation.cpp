@@ -81,11 +81,8 @@ orientScrambled(const Samples& s, OrientationReport* report = nullptr, unsigned 
 double
 estimateAndOrient(const Samples& s, OrientationReport* report = nullptr, int k = 16)
 {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  for (std::size_t i = 0; i < s.size(); ++i)
-    cloud->push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
   pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-  ne.setInputCloud(cloud);
+  ne.setInputCloud(positionsCloud(s));
   ne.setKSearch(k);
   pcl::PointCloud<pcl::Normal> out;
   EXPECT_TRUE(ne.compute(out));
@@ -245,16 +242,10 @@ TEST(OutwardNormalEstimation, RejectsBadSettingsAndInputs)
 TEST(OutwardNormalEstimation, OrientsGivenNormalsAndCopiesCoordinates)
 {
   const Samples s = sampleSphere(3, 3000, 1.0, 15);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::PointCloud<pcl::Normal>::Ptr given(new pcl::PointCloud<pcl::Normal>);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    cloud->push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
-    const float f = (i % 2) ? -1.f : 1.f;
-    given->push_back(pcl::Normal(f * s.nrm[3 * i], f * s.nrm[3 * i + 1], f * s.nrm[3 * i + 2]));
-  }
+  const auto cloud = positionsCloud(s);
   pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::PointNormal> ne;
   ne.setInputCloud(cloud);
-  ne.setInputNormals(given);
+  ne.setInputNormals(normalsCloud(s, 2)); // every odd one inward
   pcl::PointCloud<pcl::PointNormal> out;
   ASSERT_TRUE(ne.compute(out));
   ASSERT_EQ(out.size(), s.size());
@@ -270,9 +261,7 @@ TEST(OutwardNormalEstimation, OrientsGivenNormalsAndCopiesCoordinates)
 TEST(OutwardNormalEstimation, IndicesAndRadiusSearch)
 {
   const Samples s = sampleSphere(3, 6000, 1.0, 16);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  for (std::size_t i = 0; i < s.size(); ++i)
-    cloud->push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
+  const auto cloud = positionsCloud(s);
   // Every other point, by indices: one output normal per index, in index order.
   pcl::IndicesPtr half(new pcl::Indices);
   for (std::size_t i = 0; i < s.size(); i += 2)

@@ -16,13 +16,9 @@
 #include <string>
 
 using namespace pcl_astar::core;
-using pcl_astar::test::Box;
-using pcl_astar::test::Samples;
-using pcl_astar::test::makeData;
+using namespace pcl_astar::test;
 
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 /** A random point inside one of the boxes, away from its faces. */
 std::vector<double>
