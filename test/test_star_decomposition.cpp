@@ -37,27 +37,17 @@ POINT_CLOUD_REGISTER_POINT_STRUCT(ScatteredPoint, (float, x, x)(float, y, y)(flo
 template class pcl::PCLBase<ScatteredPoint>;
 template class pcl::StarDecomposition<ScatteredPoint, ScatteredPoint>;
 
-namespace {
-
-constexpr double kDeg = M_PI / 180.0;
-
+using pcl_astar::test::flat;
+using pcl_astar::test::kDeg;
 using pcl_astar::test::toCloud;
 
+namespace {
+
+/** The L, 6000 points unless asked for more or fewer. */
 pcl::PointCloud<pcl::PointNormal>::Ptr
 lCloud(std::size_t n = 6000)
 {
-  return toCloud(pcl_astar::test::sampleBoxUnion(pcl_astar::test::lShape(), n, 31));
-}
-
-/** The x y z or the normals of a cloud as one flat array. */
-std::vector<float>
-flat(const pcl::PointCloud<pcl::PointNormal>& c, bool normals)
-{
-  std::vector<float> out;
-  for (const auto& p : c)
-    out.insert(out.end(), normals ? std::initializer_list<float>{p.normal_x, p.normal_y, p.normal_z}
-                                  : std::initializer_list<float>{p.x, p.y, p.z});
-  return out;
+  return pcl_astar::test::lShapeCloud(n, 31);
 }
 
 /** A decomposed subsample's discs, as labelCloud tests dense points against them. */
@@ -104,11 +94,7 @@ TEST(StarDecomposition, OutputsAreConsistent)
   for (int o : owner)
     EXPECT_GE(o, 0);
   // Each guard really sees its visible set (an independent query from the guard).
-  std::vector<float> pos, nrm;
-  for (const auto& p : *cloud) {
-    pos.insert(pos.end(), {p.x, p.y, p.z});
-    nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
-  }
+  const std::vector<float> pos = flat(*cloud, false), nrm = flat(*cloud, true);
   pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), cloud->size(), false);
   pcl_astar::core::EpsilonVisibilityQuery<3> q(data, 2.0 * kDeg);
   for (std::size_t c = 0; c < comps.size(); ++c) {
@@ -176,14 +162,10 @@ TEST(StarDecomposition, IndicesAreHonouredAndInvalidPointsGetLabelZero)
 TEST(StarDecomposition, SeparateNormalsAndOtherTypes)
 {
   const auto with = lCloud(4000);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
-  for (const auto& p : *with) {
-    xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-    normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
-  }
+  const pcl_astar::test::SplitCloud split(*with);
+  const auto& normals = split.normals;
   pcl::StarDecomposition<pcl::PointXYZ, pcl::Normal> sep;
-  sep.setInputCloud(xyz);
+  sep.setInputCloud(split.xyz);
   sep.setEpsilon(3.0 * kDeg);
   std::vector<pcl::PointIndices> comps;
   sep.extract(comps);
@@ -505,150 +487,187 @@ TEST(StarDecomposition, LabelCloudOfAPointTypeWithScatteredFieldsCopiesItsPoints
   EXPECT_EQ(la, lb);
 }
 
-TEST(StarDecomposition, LabelCloudKeepsTheSubsampleComponentsWhereTheirGuardsSee)
-{
-  for (const auto model : {pcl_astar::core::VisibilityModel::Disc, pcl_astar::core::VisibilityModel::Epsilon}) {
-    SCOPED_TRACE(pcl_astar::core::toString(model));
-  // Decompose every 8th point of a torus, then label all of it.
-  const auto full = toCloud(pcl_astar::test::sampleTorus(24000, 1.0, 0.3, 9));
-  pcl::PointCloud<pcl::PointNormal>::Ptr sub(new pcl::PointCloud<pcl::PointNormal>);
-  for (std::size_t i = 0; i < full->size(); i += 8)
-    sub->push_back((*full)[i]);
-  (*full)[5].x = std::numeric_limits<float>::quiet_NaN(); // an invalid position,
-  (*full)[11].normal_x = (*full)[11].normal_y = (*full)[11].normal_z = 0.f; // an invalid normal,
-  (*full)[13].getNormalVector3fMap() *= 3.f; // and one not of unit length (valid)
+namespace {
+
+/** Every 8th point of a torus decomposed, then all of it labelled (labelCloud): the torus has
+ * an invalid position, an invalid normal and a normal not of unit length (valid). The valid
+ * points are kept as the core's arrays, to check the labels with queries of their own. */
+class LabelCloudOfASubsample : public ::testing::Test {
+protected:
+  /** Decomposes the subsample under \a model and labels the torus: its invalid points get 0. */
+  void
+  decomposeAndLabel(pcl_astar::core::VisibilityModel model)
+  {
+    full = toCloud(pcl_astar::test::sampleTorus(24000, 1.0, 0.3, 9));
+    for (std::size_t i = 0; i < full->size(); i += 8)
+      sub->push_back((*full)[i]);
+    (*full)[5].x = std::numeric_limits<float>::quiet_NaN(); // an invalid position,
+    (*full)[11].normal_x = (*full)[11].normal_y = (*full)[11].normal_z = 0.f; // an invalid normal,
+    (*full)[13].getNormalVector3fMap() *= 3.f; // and one not of unit length (valid)
+    std::vector<std::uint32_t> none;
+    EXPECT_FALSE(astar.labelCloud(full, nullptr, none)); // before extract()
+    astar.setInputCloud(sub);
+    astar.setEpsilon(3.0 * kDeg);
+    astar.setVisibilityModel(model);
+    ASSERT_GE(pcl_astar::test::extracted(astar).size(), 3u);
+    ASSERT_TRUE(astar.labelCloud(full, nullptr, labels, &report));
+    ASSERT_EQ(labels.size(), full->size());
+    EXPECT_EQ(report.invalid, 2u);
+    EXPECT_EQ(labels[5], 0u);
+    EXPECT_EQ(labels[11], 0u);
+    EXPECT_GE(labels[13], 1u);
+    EXPECT_EQ(report.by_guard + report.fallback + report.invalid, full->size());
+    for (std::size_t i = 0; i < full->size(); ++i) {
+      if (i == 5 || i == 11)
+        continue;
+      const auto& p = (*full)[i];
+      pos.insert(pos.end(), {p.x, p.y, p.z});
+      nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
+      of.push_back(i);
+    }
+  }
+  /** The squared distance from valid point \a k to \a x. */
+  double
+  d2(std::size_t k, const double* x) const
+  {
+    double d = 0.0;
+    for (int j = 0; j < 3; ++j)
+      d += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
+    return d;
+  }
+  /** Per valid point, the closest guard (from 1; 0: none) that sees it by a query of the model
+   * (\a disc or epsilon) on the valid points of the torus. */
+  std::vector<std::uint32_t>
+  closestSeeingGuard(bool disc) const
+  {
+    pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), of.size(), true);
+    pcl_astar::core::EpsilonVisibilityQuery<3> eq(data, 3.0 * kDeg);
+    const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8));
+    pcl_astar::core::DiscVisibilityQuery<3> dq(discs);
+    const auto& guards = astar.getGuardPositions(); // double precision, as labelCloud uses
+    std::vector<double> best(of.size(), std::numeric_limits<double>::infinity());
+    std::vector<std::uint32_t> expect(of.size(), 0);
+    for (std::size_t g = 0; g < guards.size(); ++g) {
+      const double* x = guards[g].data();
+      if (disc)
+        dq.compute(x);
+      else
+        eq.compute(x);
+      const auto& mask = disc ? dq.visibleMask() : eq.visibleMask();
+      for (std::size_t k = 0; k < of.size(); ++k)
+        if (mask[k] && d2(k, x) < best[k]) {
+          best[k] = d2(k, x);
+          expect[k] = static_cast<std::uint32_t>(g + 1);
+        }
+    }
+    return expect;
+  }
+  /** Per valid point, the nearest point of the subsample whose coordinates are \a spos. */
+  std::vector<std::size_t>
+  nearestSubsamplePoints(const std::vector<float>& spos) const
+  {
+    std::vector<std::size_t> near(of.size());
+    for (std::size_t k = 0; k < of.size(); ++k) {
+      double bd = std::numeric_limits<double>::infinity();
+      for (std::size_t t = 0; t < sub->size(); ++t) {
+        double d = 0.0;
+        for (int j = 0; j < 3; ++j)
+          d += (static_cast<double>(spos[3 * t + j]) - pos[3 * k + j]) *
+               (static_cast<double>(spos[3 * t + j]) - pos[3 * k + j]);
+        if (d < bd) {
+          bd = d;
+          near[k] = t;
+        }
+      }
+    }
+    return near;
+  }
+  /** The disc labelling rule, by brute force: the guard of the nearest subsample point's
+   * component when it sees the point (under the subsample's discs), else the closest of those
+   * that see the nearest subsample point and the point; for a point none of those sees, the
+   * closest of all the guards that see it. \a kept_own: the points where the first part differs
+   * from the closest guard's; \a by_any: those only the last part labels. */
+  std::vector<std::uint32_t>
+  subsampleRule(const SubsampleDiscs& subsample, const std::vector<std::size_t>& near, std::size_t& kept_own,
+                std::size_t& by_any) const
+  {
+    pcl_astar::core::DiscVisibilityQuery<3> sq(subsample.discs);
+    std::vector<double> sbest(of.size(), std::numeric_limits<double>::infinity()), abest(sbest);
+    std::vector<std::uint32_t> sexpect(of.size(), 0), own_sees(of.size(), 0), aexpect(of.size(), 0);
+    const auto& guards = astar.getGuardPositions();
+    const auto& sets = astar.getGuardVisibleSets();
+    for (std::size_t g = 0; g < guards.size(); ++g) {
+      const double* x = guards[g].data();
+      sq.compute(x);
+      for (std::size_t k = 0; k < of.size(); ++k) {
+        if (!sq.seesPoint(&pos[3 * k], &nrm[3 * k], subsample.discs.radius(subsample.data.storageIndex(near[k]))))
+          continue;
+        const double d = d2(k, x);
+        if (d < abest[k]) {
+          abest[k] = d;
+          aexpect[k] = static_cast<std::uint32_t>(g + 1);
+        }
+        if (!std::binary_search(sets[g].begin(), sets[g].end(), static_cast<pcl::index_t>(near[k])))
+          continue;
+        if (astar.getLabels()[near[k]] == g + 1)
+          own_sees[k] = static_cast<std::uint32_t>(g + 1);
+        if (d < sbest[k]) {
+          sbest[k] = d;
+          sexpect[k] = static_cast<std::uint32_t>(g + 1);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < of.size(); ++k) {
+      if (own_sees[k] > 0) {
+        kept_own += own_sees[k] != sexpect[k];
+        sexpect[k] = own_sees[k];
+      }
+      if (sexpect[k] == 0 && aexpect[k] > 0) {
+        sexpect[k] = aexpect[k];
+        ++by_any;
+      }
+    }
+    return sexpect;
+  }
+
+  pcl::PointCloud<pcl::PointNormal>::Ptr full, sub{new pcl::PointCloud<pcl::PointNormal>};
   pcl::StarDecomposition<pcl::PointNormal> astar;
   std::vector<std::uint32_t> labels;
-  EXPECT_FALSE(astar.labelCloud(full, nullptr, labels)); // before extract()
-  astar.setInputCloud(sub);
-  astar.setEpsilon(3.0 * kDeg);
-  astar.setVisibilityModel(model);
-  std::vector<pcl::PointIndices> comps;
-  astar.extract(comps);
-  ASSERT_GE(comps.size(), 3u);
   pcl::StarDecomposition<pcl::PointNormal>::LabelReport report;
-  ASSERT_TRUE(astar.labelCloud(full, nullptr, labels, &report));
-  ASSERT_EQ(labels.size(), full->size());
-  EXPECT_EQ(report.invalid, 2u);
-  EXPECT_EQ(labels[5], 0u);
-  EXPECT_EQ(labels[11], 0u);
-  EXPECT_GE(labels[13], 1u);
-  EXPECT_EQ(report.by_guard + report.fallback + report.invalid, full->size());
+  std::vector<float> pos, nrm; ///< the valid points of the torus
+  std::vector<std::size_t> of; ///< the torus index of each valid point
+};
+
+} // namespace
+
+TEST_F(LabelCloudOfASubsample, EpsilonLabelsAreTheClosestGuardsThatSeeEachPoint)
+{
+  ASSERT_NO_FATAL_FAILURE(decomposeAndLabel(pcl_astar::core::VisibilityModel::Epsilon));
   // The rule, checked independently: per guard, a query of the model on the full cloud.
-  std::vector<float> pos, nrm;
-  std::vector<std::size_t> of;
-  for (std::size_t i = 0; i < full->size(); ++i) {
-    if (i == 5 || i == 11)
-      continue;
-    const auto& p = (*full)[i];
-    pos.insert(pos.end(), {p.x, p.y, p.z});
-    nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
-    of.push_back(i);
-  }
-  pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), of.size(), true);
-  pcl_astar::core::EpsilonVisibilityQuery<3> eq(data, 3.0 * kDeg);
-  const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8));
-  pcl_astar::core::DiscVisibilityQuery<3> dq(discs);
-  const bool disc = model == pcl_astar::core::VisibilityModel::Disc;
-  const auto& guards = astar.getGuardPositions(); // double precision, as labelCloud uses
-  std::vector<double> best(of.size(), std::numeric_limits<double>::infinity());
-  std::vector<std::uint32_t> expect(of.size(), 0);
-  for (std::size_t g = 0; g < guards.size(); ++g) {
-    const double* x = guards[g].data();
-    if (disc)
-      dq.compute(x);
-    else
-      eq.compute(x);
-    const auto& mask = disc ? dq.visibleMask() : eq.visibleMask();
-    for (std::size_t k = 0; k < of.size(); ++k) {
-      if (!mask[k])
-        continue;
-      double d2 = 0.0;
-      for (int j = 0; j < 3; ++j)
-        d2 += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
-      if (d2 < best[k]) {
-        best[k] = d2;
-        expect[k] = static_cast<std::uint32_t>(g + 1);
-      }
+  const auto expect = closestSeeingGuard(false);
+  std::size_t by_guard = 0;
+  for (std::size_t k = 0; k < of.size(); ++k) {
+    EXPECT_GE(labels[of[k]], 1u) << "point " << of[k] << " unlabelled";
+    if (expect[k] > 0) {
+      EXPECT_EQ(labels[of[k]], expect[k]) << "point " << of[k];
+      ++by_guard;
     }
   }
-  if (!disc) {
-    std::size_t by_guard = 0;
-    for (std::size_t k = 0; k < of.size(); ++k) {
-      EXPECT_GE(labels[of[k]], 1u) << "point " << of[k] << " unlabelled";
-      if (expect[k] > 0) {
-        EXPECT_EQ(labels[of[k]], expect[k]) << "point " << of[k];
-        ++by_guard;
-      }
-    }
-    EXPECT_EQ(by_guard, report.by_guard);
-    EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
-    continue;
-  }
-  // Discs: each point is tested, under the subsample's discs, against the guards that see its
-  // nearest subsample point; checked by brute force here. The labels mostly agree with the
-  // full-cloud rule above (one query per guard over every point).
+  EXPECT_EQ(by_guard, report.by_guard);
+  EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
+}
+
+TEST_F(LabelCloudOfASubsample, DiscLabelsKeepTheSubsampleComponentsWhereTheirGuardsSee)
+{
+  ASSERT_NO_FATAL_FAILURE(decomposeAndLabel(pcl_astar::core::VisibilityModel::Disc));
+  // Each point is tested, under the subsample's discs, against the guards that see its nearest
+  // subsample point; checked by brute force here. The labels mostly agree with the full-cloud
+  // rule (one query per guard over every point).
+  const auto expect = closestSeeingGuard(true);
   const SubsampleDiscs subsample(*sub);
-  const std::vector<float>& spos = subsample.pos;
-  const auto& sdata = subsample.data;
-  const auto& sdiscs = subsample.discs;
-  pcl_astar::core::DiscVisibilityQuery<3> sq(sdiscs);
-  std::vector<std::size_t> near(of.size());
-  for (std::size_t k = 0; k < of.size(); ++k) {
-    double bd = std::numeric_limits<double>::infinity();
-    for (std::size_t t = 0; t < sub->size(); ++t) {
-      double d2 = 0.0;
-      for (int j = 0; j < 3; ++j)
-        d2 += (static_cast<double>(spos[3 * t + j]) - pos[3 * k + j]) *
-              (static_cast<double>(spos[3 * t + j]) - pos[3 * k + j]);
-      if (d2 < bd) {
-        bd = d2;
-        near[k] = t;
-      }
-    }
-  }
-  // The rule: the guard of the nearest subsample point's component when it sees the point,
-  // else the closest of those that see the nearest subsample point and the point; for a point
-  // none of those sees, the closest of all the guards that see it.
-  std::vector<double> sbest(of.size(), std::numeric_limits<double>::infinity()), abest(sbest);
-  std::vector<std::uint32_t> sexpect(of.size(), 0), own_sees(of.size(), 0), aexpect(of.size(), 0);
-  const auto& sets = astar.getGuardVisibleSets();
-  const auto& sub_labels = astar.getLabels();
-  for (std::size_t g = 0; g < guards.size(); ++g) {
-    const double* x = guards[g].data();
-    sq.compute(x);
-    for (std::size_t k = 0; k < of.size(); ++k) {
-      if (!sq.seesPoint(&pos[3 * k], &nrm[3 * k], sdiscs.radius(sdata.storageIndex(near[k]))))
-        continue;
-      double d2 = 0.0;
-      for (int j = 0; j < 3; ++j)
-        d2 += (pos[3 * k + j] - x[j]) * (pos[3 * k + j] - x[j]);
-      if (d2 < abest[k]) {
-        abest[k] = d2;
-        aexpect[k] = static_cast<std::uint32_t>(g + 1);
-      }
-      const auto s_idx = static_cast<pcl::index_t>(near[k]);
-      if (!std::binary_search(sets[g].begin(), sets[g].end(), s_idx))
-        continue;
-      if (sub_labels[near[k]] == g + 1)
-        own_sees[k] = static_cast<std::uint32_t>(g + 1);
-      if (d2 < sbest[k]) {
-        sbest[k] = d2;
-        sexpect[k] = static_cast<std::uint32_t>(g + 1);
-      }
-    }
-  }
+  const auto near = nearestSubsamplePoints(subsample.pos);
   std::size_t kept_own = 0, by_any = 0;
-  for (std::size_t k = 0; k < of.size(); ++k) {
-    if (own_sees[k] > 0) {
-      kept_own += own_sees[k] != sexpect[k];
-      sexpect[k] = own_sees[k];
-    }
-    if (sexpect[k] == 0 && aexpect[k] > 0) {
-      sexpect[k] = aexpect[k];
-      ++by_any;
-    }
-  }
+  const auto sexpect = subsampleRule(subsample, near, kept_own, by_any);
   std::printf("%zu points seen only by a guard that does not see their nearest subsample point\n", by_any);
   EXPECT_GT(kept_own, 0u); // the rule differs from the closest guard's somewhere here
   std::size_t by_guard = 0, agree = 0, both = 0, as_sub = 0;
@@ -662,7 +681,7 @@ TEST(StarDecomposition, LabelCloudKeepsTheSubsampleComponentsWhereTheirGuardsSee
       ++both;
       agree += sexpect[k] == expect[k];
     }
-    as_sub += labels[of[k]] == sub_labels[near[k]];
+    as_sub += labels[of[k]] == astar.getLabels()[near[k]];
   }
   EXPECT_EQ(by_guard, report.by_guard);
   EXPECT_GT(static_cast<double>(report.by_guard) / of.size(), 0.95);
@@ -674,7 +693,6 @@ TEST(StarDecomposition, LabelCloudKeepsTheSubsampleComponentsWhereTheirGuardsSee
               "component, %.4f agree with the full-cloud closest-guard rule\n",
               keep, static_cast<double>(agree) / static_cast<double>(both));
   EXPECT_GT(keep, 0.97);
-  }
 }
 
 TEST(StarDecomposition, LabelCloudGivesThePointsNoGuardSeesAGuardOfTheirOwn)
@@ -695,9 +713,7 @@ TEST(StarDecomposition, LabelCloudGivesThePointsNoGuardSeesAGuardOfTheirOwn)
     pcl::StarDecomposition<pcl::PointNormal> astar;
     astar.setInputCloud(sub);
     astar.setCoverage(coverage);
-    std::vector<pcl::PointIndices> comps;
-    astar.extract(comps);
-    ASSERT_EQ(comps.size(), 1u);
+    ASSERT_EQ(pcl_astar::test::extracted(astar).size(), 1u);
     std::vector<std::uint32_t> labels;
     pcl::StarDecomposition<pcl::PointNormal>::LabelReport report;
     ASSERT_TRUE(astar.labelCloud(full, nullptr, labels, &report));
@@ -738,8 +754,7 @@ TEST(StarDecomposition, ResultSurfaceIsInCloudIndicesAndResetByEachRun)
   pcl::StarDecomposition<pcl::PointNormal> astar;
   astar.setInputCloud(cloud);
   astar.setIndices(half);
-  std::vector<pcl::PointIndices> comps;
-  astar.extract(comps);
+  auto comps = pcl_astar::test::extracted(astar);
   ASSERT_GE(comps.size(), 2u);
   const auto& stats = astar.getStatistics();
   EXPECT_EQ(stats.valid_points, half->size());

@@ -23,16 +23,15 @@
 #include <string>
 #include <type_traits>
 
+using pcl_astar::test::kDeg;
+
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-using pcl_astar::test::toCloud;
-
+/** The L, 8000 points unless asked for more or fewer. */
 pcl::PointCloud<pcl::PointNormal>::Ptr
 lCloud(std::size_t n = 8000)
 {
-  return toCloud(pcl_astar::test::sampleBoxUnion(pcl_astar::test::lShape(), n, 77));
+  return pcl_astar::test::lShapeCloud(n, 77);
 }
 
 /** The filter on epsilon-visibility (the model whose epsilon and box tree these tests set). */
@@ -171,15 +170,11 @@ TEST(VisibilityFilter, InvalidPointsAreNeverKeptAndCounted)
 TEST(VisibilityFilter, SeparateNormals)
 {
   const auto with = lCloud(3000);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
-  for (const auto& p : *with) {
-    xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-    normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
-  }
+  const pcl_astar::test::SplitCloud split(*with);
+  const auto& normals = split.normals;
   pcl::VisibilityFilter<pcl::PointXYZ, pcl::Normal> vis;
   vis.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon); // as run()
-  vis.setInputCloud(xyz);
+  vis.setInputCloud(split.xyz);
   vis.setViewPoint(1.8f, 0.5f, 0.5f);
   pcl::Indices out;
   vis.filter(out);
@@ -238,11 +233,7 @@ TEST(VisibilityFilterDisc, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContr
   pcl::Indices kept;
   vis.filter(kept);
   // The same set as the core's disc query on the same points.
-  std::vector<float> pos, nrm;
-  for (const auto& p : *cloud) {
-    pos.insert(pos.end(), {p.x, p.y, p.z});
-    nrm.insert(nrm.end(), {p.normal_x, p.normal_y, p.normal_z});
-  }
+  const std::vector<float> pos = pcl_astar::test::flat(*cloud, false), nrm = pcl_astar::test::flat(*cloud, true);
   const pcl_astar::core::PointData<3> data(pos.data(), nrm.data(), cloud->size(), true);
   const pcl_astar::core::DiscModel<3> discs(data, pcl_astar::core::nearestNeighbours(data, 8));
   pcl_astar::core::DiscVisibilityQuery<3> q(discs);
@@ -290,6 +281,23 @@ TEST(VisibilityFilterDisc, KeepsWhatTheCoreDiscQuerySeesAndHonoursTheFilterContr
 // they are silenced.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+namespace {
+
+/** The L of lCloud() filtered by \a vis from (1.8, 0.5, 0.5). */
+pcl::Indices
+filteredL(pcl::VisibilityFilter<pcl::PointNormal>& vis, bool negative)
+{
+  static const auto cloud = lCloud();
+  vis.setInputCloud(cloud);
+  vis.setViewPoint(1.8f, 0.5f, 0.5f);
+  vis.setNegative(negative);
+  pcl::Indices out;
+  vis.filter(out);
+  return out;
+}
+
+} // namespace
+
 TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
 {
   static_assert(std::is_base_of_v<pcl::VisibilityFilter<pcl::PointNormal>,
@@ -298,24 +306,15 @@ TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
                                   pcl::EpsilonVisibility<pcl::PointXYZ, pcl::Normal>>);
   static_assert(std::is_base_of_v<pcl::VisibilityFilter<pcl::PointNormal>,
                                   pcl::DiscVisibility<pcl::PointNormal>>);
-  const auto cloud = lCloud();
-  const auto filtered = [&](pcl::VisibilityFilter<pcl::PointNormal>& vis, bool negative) {
-    vis.setInputCloud(cloud);
-    vis.setViewPoint(1.8f, 0.5f, 0.5f);
-    vis.setNegative(negative);
-    pcl::Indices out;
-    vis.filter(out);
-    return out;
-  };
   for (const bool negative : {false, true}) {
     // The old epsilon name and the new filter on epsilon-visibility.
     pcl::EpsilonVisibility<pcl::PointNormal> old_eps(true);
     pcl::VisibilityFilter<pcl::PointNormal> new_eps(true);
     new_eps.setVisibilityModel(pcl_astar::core::VisibilityModel::Epsilon);
     EXPECT_EQ(old_eps.getVisibilityModel(), pcl_astar::core::VisibilityModel::Epsilon);
-    const pcl::Indices eps_kept = filtered(old_eps, negative);
+    const pcl::Indices eps_kept = filteredL(old_eps, negative);
     EXPECT_FALSE(eps_kept.empty());
-    EXPECT_EQ(eps_kept, filtered(new_eps, negative));
+    EXPECT_EQ(eps_kept, filteredL(new_eps, negative));
     EXPECT_EQ(*old_eps.getRemovedIndices(), *new_eps.getRemovedIndices());
     // The old disc name and the new filter with its defaults (discs).
     pcl::DiscVisibility<pcl::PointNormal> old_disc(true);
@@ -325,13 +324,16 @@ TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
     EXPECT_EQ(old_disc.getDiscNearFront(), new_disc.getDiscNearFront());
     EXPECT_EQ(old_disc.getDiscSubpixel(), new_disc.getDiscSubpixel());
     EXPECT_EQ(old_disc.getDiscScale(), new_disc.getDiscScale());
-    const pcl::Indices disc_kept = filtered(old_disc, negative);
+    const pcl::Indices disc_kept = filteredL(old_disc, negative);
     EXPECT_FALSE(disc_kept.empty());
-    EXPECT_EQ(disc_kept, filtered(new_disc, negative));
+    EXPECT_EQ(disc_kept, filteredL(new_disc, negative));
     EXPECT_EQ(*old_disc.getRemovedIndices(), *new_disc.getRemovedIndices());
     EXPECT_NE(disc_kept, eps_kept) << "the two models differ on the L: the test tells them apart";
   }
-  // The names in messages: each former name keeps its own.
+}
+
+TEST(VisibilityFilterFormerNames, KeepTheirOwnNamesInMessages)
+{
   const auto message = [](auto&& vis) {
     try {
       vis.setDiscScale(-1.0);
@@ -345,22 +347,20 @@ TEST(VisibilityFilterFormerNames, CompileAndGiveTheSameResults)
             std::string::npos);
   EXPECT_NE(message(pcl::DiscVisibility<pcl::PointNormal>()).find("[pcl::DiscVisibility::"),
             std::string::npos);
-  // Separate normals through the old names.
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-  pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
-  for (const auto& p : *cloud) {
-    xyz->push_back(pcl::PointXYZ(p.x, p.y, p.z));
-    normals->push_back(pcl::Normal(p.normal_x, p.normal_y, p.normal_z));
-  }
+}
+
+TEST(VisibilityFilterFormerNames, TakeSeparateNormalsAndKeepTheirInstantiation)
+{
+  const pcl_astar::test::SplitCloud split(*lCloud());
   pcl::DiscVisibility<pcl::PointXYZ, pcl::Normal> old_split;
-  old_split.setInputCloud(xyz);
-  old_split.setInputNormals(normals);
+  old_split.setInputCloud(split.xyz);
+  old_split.setInputNormals(split.normals);
   old_split.setViewPoint(1.8f, 0.5f, 0.5f);
   pcl::Indices split_kept;
   old_split.filter(split_kept);
   pcl::VisibilityFilter<pcl::PointNormal> whole;
   whole.setVisibilityModel(pcl_astar::core::VisibilityModel::Disc);
-  EXPECT_EQ(split_kept, filtered(whole, false));
+  EXPECT_EQ(split_kept, filteredL(whole, false));
   // The former instantiation of the library still links: a pointer of the old type.
   pcl::EpsilonVisibility<pcl::PointXYZRGBNormal>::Ptr ptr(
       new pcl::EpsilonVisibility<pcl::PointXYZRGBNormal>);
