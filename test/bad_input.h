@@ -6,7 +6,7 @@
  */
 #pragma once
 
-#include "shapes.h"
+#include "pcl_shapes.h"
 #include "tool_runner.h"
 
 #include <pcl_astar/core/bucket_grid.h>
@@ -32,6 +32,7 @@
 #include <string>
 
 using namespace pcl_astar_test;
+using pcl_astar::test::extracted;
 
 namespace {
 
@@ -59,6 +60,23 @@ guardsIn(const std::string& out)
   return std::stoi(out.substr(start + 1, at - start - 1));
 }
 
+/** Reverses the normal of every \a step-th point of \a c, from the first. */
+inline void
+flipNormals(pcl::PointCloud<pcl::PointNormal>& c, std::size_t step = 1)
+{
+  for (std::size_t i = 0; i < c.size(); i += step)
+    c[i].getNormalVector3fMap() *= -1.f;
+}
+
+/** The x y z of \a c without its normals. */
+inline pcl::PointCloud<pcl::PointXYZ>
+positionsOf(const pcl::PointCloud<pcl::PointNormal>& c)
+{
+  pcl::PointCloud<pcl::PointXYZ> xyz;
+  pcl::copyPointCloud(c, xyz);
+  return xyz;
+}
+
 class BadInput : public ToolTest {
 protected:
   RunResult
@@ -66,10 +84,18 @@ protected:
   {
     return runTool(kDecomp, "'" + input + "' '" + path("out.pcd") + "' -quiet " + extra);
   }
+  template <typename PointT>
   void
-  save(const std::string& name, const pcl::PointCloud<pcl::PointNormal>& c)
+  save(const std::string& name, const pcl::PointCloud<PointT>& c)
   {
     pcl::io::savePCDFileBinary(path(name), c);
+  }
+  /** The tool on a file \a name of \a text (with \a extra options). */
+  RunResult
+  decompText(const std::string& name, const std::string& text, const std::string& extra = "")
+  {
+    std::ofstream(path(name), std::ios::binary) << text;
+    return decomp(path(name), extra);
   }
   /** \a cloud saved as \a name makes the tool fail with \a message, leaving no other file. */
   void

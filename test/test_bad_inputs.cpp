@@ -56,9 +56,7 @@ TEST_F(BadInput, SomeNaNAndZeroNormalsGetLabelZero)
   save("some.pcd", c);
   const auto r = decomp(path("some.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("1600 points had a non-finite position or a zero normal"),
-            std::string::npos)
-      << r.output;
+  expectSays(r, "1600 points had a non-finite position or a zero normal");
   pcl::PointCloud<pcl::PointXYZL> out;
   ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out), 0);
   ASSERT_EQ(out.size(), c.size());
@@ -73,114 +71,87 @@ TEST_F(BadInput, SomeNaNAndZeroNormalsGetLabelZero)
 TEST_F(BadInput, InwardNormalsAreReportedAndCanBeFlipped)
 {
   auto c = comb();
-  for (auto& p : c) {
-    p.normal_x = -p.normal_x;
-    p.normal_y = -p.normal_y;
-    p.normal_z = -p.normal_z;
-  }
+  flipNormals(c);
   save("inward.pcd", c);
   // By default they are flipped, said so, and the comb gets its 3 guards.
   const auto r = decomp(path("inward.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("The given normals look inward (orientation score"), std::string::npos)
-      << r.output;
-  EXPECT_NE(r.output.find("all flipped"), std::string::npos) << r.output;
+  expectSays(r, {"The given normals look inward (orientation score", "all flipped"});
   EXPECT_EQ(guardsIn(r.output), 3) << r.output;
   // Asked to keep them, the tool stops rather than decompose with inward normals.
   const auto kept = decomp(path("inward.pcd"), "-normals keep");
-  EXPECT_EQ(kept.code, 1) << kept.output;
-  EXPECT_NE(kept.output.find("look inward"), std::string::npos) << kept.output;
-  EXPECT_EQ(kept.output.find("guards"), std::string::npos) << kept.output;
+  expectError(kept, "look inward");
+  expectNotSaid(kept, "guards");
   const auto flipped = decomp(path("inward.pcd"), "-normals flip");
   ASSERT_EQ(flipped.code, 0) << flipped.output;
-  EXPECT_EQ(flipped.output.find("look inward"), std::string::npos) << flipped.output;
+  expectNotSaid(flipped, "look inward");
   EXPECT_EQ(guardsIn(flipped.output), 3) << flipped.output;
   const auto bad = decomp(path("inward.pcd"), "-normals sideways");
-  EXPECT_NE(bad.code, 0);
-  EXPECT_NE(bad.output.find("-normals must be keep, flip, orient, estimate or viewpoint"),
-            std::string::npos);
+  expectFailed(bad, "-normals must be keep, flip, orient, estimate or viewpoint");
   // orient detects that every normal points inward and flips them all.
   const auto oriented = decomp(path("inward.pcd"), "-normals orient");
   ASSERT_EQ(oriented.code, 0) << oriented.output;
-  EXPECT_NE(oriented.output.find(std::to_string(c.size()) + " flipped"), std::string::npos)
-      << oriented.output;
-  EXPECT_EQ(oriented.output.find("look inward"), std::string::npos) << oriented.output;
+  expectSays(oriented, std::to_string(c.size()) + " flipped");
+  expectNotSaid(oriented, "look inward");
   EXPECT_EQ(guardsIn(oriented.output), 3) << oriented.output;
 }
 
 TEST_F(BadInput, MixedNormalsAreOriented)
 {
   auto c = comb();
-  for (std::size_t i = 0; i < c.size(); i += 3) {
-    c[i].normal_x = -c[i].normal_x;
-    c[i].normal_y = -c[i].normal_y;
-    c[i].normal_z = -c[i].normal_z;
-  }
+  flipNormals(c, 3);
   save("mixed.pcd", c);
   const auto r = decomp(path("mixed.pcd"), "-normals orient");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find(std::to_string((c.size() + 2) / 3) + " flipped"), std::string::npos)
-      << r.output;
+  expectSays(r, std::to_string((c.size() + 2) / 3) + " flipped");
   EXPECT_EQ(guardsIn(r.output), 3) << r.output;
 }
 
 TEST_F(BadInput, MissingOrPartialNormals)
 {
-  const auto full = comb();
-  pcl::PointCloud<pcl::PointXYZ> xyz;
-  for (const auto& p : full)
-    xyz.push_back(pcl::PointXYZ(p.x, p.y, p.z));
-  pcl::io::savePCDFileBinary(path("xyz.pcd"), xyz);
+  save("xyz.pcd", positionsOf(comb()));
   // Without normals they are estimated (the default) ...
   const auto est = decomp(path("xyz.pcd"));
   ASSERT_EQ(est.code, 0) << est.output;
-  EXPECT_NE(est.output.find("has no normals: estimating them"), std::string::npos) << est.output;
+  expectSays(est, "has no normals: estimating them");
   EXPECT_GE(guardsIn(est.output), 3) << est.output;
   EXPECT_LE(guardsIn(est.output), 8) << est.output;
   // ... unless the user asked to keep or flip normals that are not there.
   for (const char* m : {"keep", "flip", "orient"}) {
     const auto r = decomp(path("xyz.pcd"), std::string("-normals ") + m);
     EXPECT_NE(r.code, 0) << m;
-    EXPECT_NE(r.output.find("has no normals"), std::string::npos) << r.output;
+    expectSays(r, "has no normals");
   }
   // Two of the three normal fields.
   const std::string head =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z normal_x normal_y\nSIZE 4 4 4 4 4\nTYPE F F F F F\n"
       "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
       "0 0 0 1 0\n1 0 0 1 0\n";
-  std::ofstream(path("partial.pcd")) << head;
-  const auto r = decomp(path("partial.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("has only 2 of the fields normal_x normal_y normal_z"), std::string::npos)
-      << r.output;
+  const auto r = decompText("partial.pcd", head);
+  expectFailed(r, "has only 2 of the fields normal_x normal_y normal_z");
   // A planar cloud without normals cannot be estimated in 2D.
   pcl::PointCloud<pcl::PointXYZ> flat;
   for (int i = 0; i < 200; ++i)
     flat.push_back(pcl::PointXYZ(std::cos(i * 0.0314f), std::sin(i * 0.0314f), 0.f));
-  pcl::io::savePCDFileBinary(path("flat.pcd"), flat);
+  save("flat.pcd", flat);
   const auto f = decomp(path("flat.pcd"));
-  EXPECT_NE(f.code, 0);
-  EXPECT_NE(f.output.find("cannot be estimated for a 2D"), std::string::npos) << f.output;
+  expectFailed(f, "cannot be estimated for a 2D");
   // Points with no neighbourhood to estimate from: duplicates of one point, in 3D.
   pcl::PointCloud<pcl::PointXYZ> dup;
   for (int i = 0; i < 50; ++i)
     dup.push_back(pcl::PointXYZ(1.f, 2.f, 3.f));
-  pcl::io::savePCDFileBinary(path("dup.pcd"), dup);
+  save("dup.pcd", dup);
   auto d = decomp(path("dup.pcd"), "-dim 3");
-  EXPECT_NE(d.code, 0);
-  EXPECT_NE(d.output.find("All 50 finite points"), std::string::npos) << d.output;
+  expectFailed(d, "All 50 finite points");
   // The same without -dim: said the same way, not "decomposing in 2D" first (and one point).
   d = decomp(path("dup.pcd"));
-  EXPECT_EQ(d.code, 1);
-  EXPECT_NE(d.output.find("are at one position: no normal can be estimated"), std::string::npos)
-      << d.output;
-  EXPECT_EQ(d.output.find("2D"), std::string::npos) << d.output;
+  expectError(d, "are at one position: no normal can be estimated");
+  expectNotSaid(d, "2D");
   pcl::PointCloud<pcl::PointXYZ> one;
   one.push_back(pcl::PointXYZ(1.f, 2.f, 3.f));
-  pcl::io::savePCDFileBinary(path("one.pcd"), one);
+  save("one.pcd", one);
   d = decomp(path("one.pcd"));
-  EXPECT_EQ(d.code, 1);
-  EXPECT_NE(d.output.find("All 1 finite points"), std::string::npos) << d.output;
+  expectError(d, "All 1 finite points");
   fs::remove(path("one.pcd"));
   expectOnlyFiles({"xyz.pcd", "partial.pcd", "flat.pcd", "out.pcd", "dup.pcd"});
 }
@@ -209,7 +180,7 @@ TEST_F(BadInput, DuplicatePointsAreCovered)
   save("dup.pcd", c);
   const auto r = decomp(path("dup.pcd"), "-json '" + path("s.json") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("coverage 100.00%"), std::string::npos) << r.output;
+  expectSays(r, "coverage 100.00%");
   EXPECT_EQ(guardsIn(r.output), 3) << r.output;
 }
 
@@ -229,7 +200,7 @@ TEST_F(BadInput, CoplanarPointsIn3D)
   save("plane.pcd", plane);
   const auto r = decomp(path("plane.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("coverage 100.00%"), std::string::npos) << r.output;
+  expectSays(r, "coverage 100.00%");
   EXPECT_EQ(guardsIn(r.output), 1) << "a plane seen from its inner side\n" << r.output;
 }
 
@@ -255,8 +226,25 @@ TEST_F(BadInput, LargeCoordinateOffsetGivesTheSameDecomposition)
   ASSERT_EQ(a.code, 0) << a.output;
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_EQ(guardsIn(a.output), guardsIn(b.output)) << a.output << "\n" << b.output;
-  EXPECT_NE(b.output.find("coverage 100.00%"), std::string::npos) << b.output;
+  expectSays(b, "coverage 100.00%");
 }
+
+namespace {
+
+/** The comb with its positions scaled by \a s. */
+pcl::PointCloud<pcl::PointNormal>
+scaledComb(float s)
+{
+  pcl::PointCloud<pcl::PointNormal> out = comb();
+  for (auto& p : out) {
+    p.x *= s;
+    p.y *= s;
+    p.z *= s;
+  }
+  return out;
+}
+
+} // namespace
 
 TEST_F(BadInput, CloudsBeyondTheScalesOfFloatsAreRefusedWithTheReason)
 {
@@ -264,59 +252,43 @@ TEST_F(BadInput, CloudsBeyondTheScalesOfFloatsAreRefusedWithTheReason)
   // squared 1e-54) and by 1e20 (squares past 3.4e38) cannot be decomposed, and each says why
   // and what to do; with and without normals (the estimate refuses them too). Scaled by 1e-9
   // and 1e15, both within the range, it decomposes with the guards of the comb itself.
-  const auto c = comb();
-  auto scaled = [&](float s, bool normals) {
-    pcl::PointCloud<pcl::PointNormal> out = c;
-    for (auto& p : out) {
-      p.x *= s;
-      p.y *= s;
-      p.z *= s;
-      if (!normals)
-        p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
-    }
-    return out;
-  };
-  expectCloudRefused("tiny.pcd", scaled(1e-25f, true), "scale the points up");
+  expectCloudRefused("tiny.pcd", scaledComb(1e-25f), "scale the points up");
   std::remove(path("tiny.pcd").c_str());
-  expectCloudRefused("huge.pcd", scaled(1e20f, true), "scale the points down");
+  expectCloudRefused("huge.pcd", scaledComb(1e20f), "scale the points down");
   std::remove(path("huge.pcd").c_str());
-  {
-    pcl::PointCloud<pcl::PointXYZ> xyz;
-    pcl::copyPointCloud(scaled(1e-25f, true), xyz);
-    pcl::io::savePCDFileBinary(path("tiny_xyz.pcd"), xyz);
-    const auto r = decomp(path("tiny_xyz.pcd"));
-    EXPECT_NE(r.code, 0);
-    EXPECT_NE(r.output.find("the points span only"), std::string::npos) << r.output;
-    expectOnlyFiles({"tiny_xyz.pcd"});
+  save("tiny_xyz.pcd", positionsOf(scaledComb(1e-25f)));
+  expectFailed(decomp(path("tiny_xyz.pcd")), "the points span only");
+  expectOnlyFiles({"tiny_xyz.pcd"});
+  const auto base = decomp(kComb);
+  ASSERT_EQ(base.code, 0) << base.output;
+  for (const float s : {1e-9f, 1e15f}) {
+    save("in_range.pcd", scaledComb(s));
+    const auto r = decomp(path("in_range.pcd"));
+    ASSERT_EQ(r.code, 0) << s << "\n" << r.output;
+    EXPECT_EQ(guardsIn(r.output), guardsIn(base.output)) << s << "\n" << r.output;
   }
-  // The visibility tool and filter likewise: an error, not "nothing is visible" and an empty
-  // file.
-  save("huge_v.pcd", scaled(1e20f, true));
+}
+
+TEST_F(BadInput, VisibilityToolAndFilterRefuseCloudsBeyondTheScalesOfFloats)
+{
+  // The comb scaled by 1e20, as above: an error, not "nothing is visible" and an empty file.
+  save("huge_v.pcd", scaledComb(1e20f));
   const auto v = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("huge_v.pcd") + "' '" + path("v.pcd") + "' -vp 0,0,0");
-  EXPECT_NE(v.code, 0) << v.output;
-  EXPECT_NE(v.output.find("scale the points down"), std::string::npos) << v.output;
-  EXPECT_EQ(v.output.find("No point is visible"), std::string::npos) << v.output;
-  expectOnlyFiles({"tiny_xyz.pcd", "huge_v.pcd"});
+  expectFailed(v, "scale the points down");
+  expectNotSaid(v, "No point is visible");
+  expectOnlyFiles({"huge_v.pcd"});
   for (const auto model : {pcl_astar::core::VisibilityModel::Disc, pcl_astar::core::VisibilityModel::Epsilon}) {
     pcl::VisibilityFilter<pcl::PointNormal> filter;
     filter.setVisibilityModel(model);
     pcl::Indices kept;
-    filter.setInputCloud(scaled(1e20f, true).makeShared());
+    filter.setInputCloud(scaledComb(1e20f).makeShared());
     filter.filter(kept);
     EXPECT_TRUE(kept.empty());
     EXPECT_NE(filter.getLastError().find("scale the points down"), std::string::npos) << filter.getLastError();
-    filter.setInputCloud(scaled(1.f, true).makeShared());
+    filter.setInputCloud(scaledComb(1.f).makeShared());
     filter.filter(kept);
     EXPECT_FALSE(kept.empty());
     EXPECT_EQ(filter.getLastError(), "");
-  }
-  const auto base = decomp(kComb);
-  ASSERT_EQ(base.code, 0) << base.output;
-  for (const float s : {1e-9f, 1e15f}) {
-    save("in_range.pcd", scaled(s, true));
-    const auto r = decomp(path("in_range.pcd"));
-    ASSERT_EQ(r.code, 0) << s << "\n" << r.output;
-    EXPECT_EQ(guardsIn(r.output), guardsIn(base.output)) << s << "\n" << r.output;
   }
 }
 
@@ -326,8 +298,7 @@ TEST_F(BadInput, TruncatedPcd)
   std::string bytes((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
   std::ofstream(path("cut.pcd"), std::ios::binary) << bytes.substr(0, bytes.size() / 3);
   const auto r = decomp(path("cut.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("Cannot parse"), std::string::npos) << r.output;
+  expectFailed(r, "Cannot parse");
   expectOnlyFiles({"cut.pcd"});
 }
 
@@ -340,31 +311,26 @@ TEST_F(BadInput, PcdWithWrongFieldSizes)
   std::ofstream(path("three.pcd")) << head << "SIZE 4 4 4 4 4 3\nTYPE F F F F F F\n" << tail;
   std::ofstream(path("double.pcd")) << head << "SIZE 8 8 8 8 8 8\nTYPE F F F F F F\n" << tail;
   auto r = decomp(path("short.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("Cannot parse"), std::string::npos) << r.output;
+  expectFailed(r, "Cannot parse");
   r = decomp(path("three.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("SIZE of field 'normal_z' must be 1, 2, 4 or 8"), std::string::npos)
-      << r.output;
+  expectFailed(r, "SIZE of field 'normal_z' must be 1, 2, 4 or 8");
   // Doubles (as Open3D writes them) are converted to float; these values are exact floats.
   r = decomp(path("double.pcd"));
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("converted to float without loss"), std::string::npos) << r.output;
+  expectSays(r, "converted to float without loss");
   // A coordinate that is neither float nor double is still refused.
   std::ofstream(path("int16.pcd")) << head << "SIZE 2 4 4 4 4 4\nTYPE I F F F F F\n" << tail;
   r = decomp(path("int16.pcd"));
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("field 'x' is not one 4-byte float"), std::string::npos) << r.output;
+  expectError(r, "field 'x' is not one 4-byte float");
   expectOnlyFiles({"short.pcd", "three.pcd", "double.pcd", "int16.pcd", "out.pcd"});
 }
 
 TEST_F(BadInput, PlyWithFacesButNoVertices)
 {
-  std::ofstream(path("novert.ply"))
-      << "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-         "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-         "3 0 1 2\n";
-  const auto r = decomp(path("novert.ply"));
+  const auto r = decompText("novert.ply",
+                            "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                            "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                            "end_header\n3 0 1 2\n");
   EXPECT_NE(r.code, 0);
   EXPECT_TRUE(r.output.find("faces but no vertices") != std::string::npos ||
               r.output.find("Cannot use") != std::string::npos)
@@ -375,15 +341,11 @@ TEST_F(BadInput, PlyWithFacesButNoVertices)
 TEST_F(BadInput, FileProblems)
 {
   auto r = decomp(path("missing.pcd"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("Cannot open"), std::string::npos) << r.output;
-  std::ofstream(path("cloud.xyz")) << "0 0 0\n";
-  r = decomp(path("cloud.xyz"));
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("Unknown input extension"), std::string::npos) << r.output;
+  expectFailed(r, "Cannot open");
+  r = decompText("cloud.xyz", "0 0 0\n");
+  expectFailed(r, "Unknown input extension");
   r = runTool(kDecomp, "'" + kComb + "' '" + path("no/such/dir/out.pcd") + "' -quiet");
-  EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("Cannot write output"), std::string::npos) << r.output;
+  expectFailed(r, "Cannot write output");
   // An output folder without write permission (root ignores permissions: then skipped).
   fs::create_directories(path("ro"));
   fs::permissions(path("ro"), fs::perms::owner_read | fs::perms::owner_exec);
@@ -392,8 +354,7 @@ TEST_F(BadInput, FileProblems)
   }
   else {
     r = runTool(kDecomp, "'" + kComb + "' '" + path("ro/out.pcd") + "' -quiet");
-    EXPECT_NE(r.code, 0);
-    EXPECT_NE(r.output.find("Cannot write output"), std::string::npos) << r.output;
+    expectFailed(r, "Cannot write output");
   }
   fs::permissions(path("ro"), fs::perms::owner_all);
   fs::remove_all(path("ro"));
@@ -507,8 +468,7 @@ TEST_F(BadInput, OutputEqualToAnInputIsRefusedBeforeAnyWork)
   }
   // pcl_astar_visible and pcl_astar_render follow the same rule.
   auto r = runTool(PCL_ASTAR_VISIBLE_TOOL, c + c + " -vp 0,0,0");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("Refusing to write"), std::string::npos) << r.output;
+  expectError(r, "Refusing to write");
   EXPECT_EQ(slurpFile(path("c.pcd")), before);
   expectOnlyFiles({"c.pcd", "link.pcd", "hard.pcd", "link.png"});
 }
@@ -535,14 +495,12 @@ TEST_F(BadInput, OutputThatIsADirectoryIsCaughtUpFrontAndNothingIsWritten)
   fs::create_directories(path("adir.pcd"));
   fs::create_directories(path("dir.png"));
   auto r = runTool(kDecomp, "'" + kComb + "' '" + path("adir.pcd") + "' -quiet");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("Loaded"), std::string::npos) << r.output;
+  expectError(r, "is a directory");
+  expectNotSaid(r, "Loaded");
   r = runTool(kDecomp, "'" + kComb + "' '" + path("o.pcd") + "' -guards '" + path("g.pcd") +
                            "' -json '" + path("s.json") + "' -png '" + path("dir.png") +
                            "' -quiet");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  expectError(r, "is a directory");
   // Nothing of the other outputs may have been written.
   expectOnlyFiles({"adir.pcd", "dir.png"});
   EXPECT_TRUE(fs::is_empty(path("adir.pcd")));
@@ -553,11 +511,7 @@ TEST_F(BadInput, ASignalLeavesNoTemporaryFile)
 {
   // A cloud without normals, large enough that estimating them takes a while; the outputs'
   // temporary files exist from the start of the run, so the signal is sent once one is seen.
-  pcl::PointCloud<pcl::PointXYZ> big;
-  const auto s = pcl_astar::test::sampleSphere(3, 400000, 1.0, 7);
-  for (std::size_t i = 0; i < s.size(); ++i)
-    big.push_back(pcl::PointXYZ(s.pos[3 * i], s.pos[3 * i + 1], s.pos[3 * i + 2]));
-  pcl::io::savePCDFileBinary(path("big.pcd"), big);
+  save("big.pcd", *pcl_astar::test::positionsCloud(pcl_astar::test::sampleSphere(3, 400000, 1.0, 7)));
   for (const int sig : {SIGINT, SIGTERM}) {
     const std::string out = path("out.pcd"), guards = path("g.pcd");
     const pid_t pid = ::fork();
@@ -598,13 +552,11 @@ TEST_F(BadInput, TinyEpsilonIsRefusedWhileParsing)
 {
   // Before the input is even opened (it does not exist here): the option alone is wrong.
   auto r = decomp(path("missing.pcd"), "-epsilon 1e-300");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("-epsilon 1e-300 degrees is too small"), std::string::npos) << r.output;
+  expectError(r, "-epsilon 1e-300 degrees is too small");
   // 0.02 degrees in 3D would need 0.97 GB of bucket minima per query: refused with the figure.
   r = decomp(kComb, "-epsilon 0.02");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("927 MiB"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("use at least 0.038"), std::string::npos) << r.output;
+  expectError(r, "927 MiB");
+  expectSays(r, "use at least 0.038");
   // The smallest accepted epsilon runs (fewer concurrent queries when threads x grid would
   // exceed the budget; the result is the same as with one thread).
   r = decomp(kComb, "-epsilon 0.04 -threads 8");
@@ -628,9 +580,7 @@ TEST_F(BadInput, PcdWithAHeaderLineAfterDataIsRefused)
                                      "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
                                      "COLUMNS.975\n0 0 0\n1 1 1\n";
   auto r = decomp(path("cols.pcd"));
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("a header line 'COLUMNS.975' follows the DATA line"), std::string::npos)
-      << r.output;
+  expectError(r, "a header line 'COLUMNS.975' follows the DATA line");
   expectOnlyFiles({"cols.pcd"});
 }
 
@@ -641,8 +591,7 @@ TEST_F(BadInput, PcdFoundByFuzzingIsRefused)
   if (!fs::exists(shared))
     GTEST_SKIP() << shared << " absent";
   const auto r = decomp(shared);
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("follows the DATA line"), std::string::npos) << r.output;
+  expectError(r, "follows the DATA line");
   expectOnlyFiles({});
 }
 
@@ -670,10 +619,9 @@ TEST_F(BadInput, AViewpointThatIsNotSevenFiniteNumbersIsRefused)
   pcd("v.pcd", "+0 0 5e+0 1 0 0 0");
   auto r = decomp(path("v.pcd"));
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("toward the sensor at (0, 0, 5)"), std::string::npos) << r.output;
+  expectSays(r, "toward the sensor at (0, 0, 5)");
   r = decomp(path("v.pcd"), "-viewpoint 1e39,0,0");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("-viewpoint needs three finite numbers"), std::string::npos) << r.output;
+  expectError(r, "-viewpoint needs three finite numbers");
   expectOnlyFiles({"v.pcd", "out.pcd"});
 }
 
@@ -685,9 +633,7 @@ TEST(BadLibraryInput, IndicesOutsideTheCloudAreRefused)
   pcl::StarDecomposition<pcl::PointNormal> astar;
   astar.setInputCloud(cloud);
   astar.setIndices(bad);
-  std::vector<pcl::PointIndices> components;
-  astar.extract(components);
-  EXPECT_TRUE(components.empty());
+  EXPECT_TRUE(extracted(astar).empty());
   pcl::VisibilityFilter<pcl::PointNormal> vis;
   vis.setInputCloud(cloud);
   vis.setIndices(bad);
@@ -720,8 +666,7 @@ TEST(BadLibraryInput, LowerBoundNeverExceedsTheGuards)
     pcl::StarDecomposition<pcl::PointNormal> astar;
     astar.setInputCloud(line);
     astar.setSeed(seed);
-    std::vector<pcl::PointIndices> components;
-    astar.extract(components);
+    const auto components = extracted(astar);
     ASSERT_FALSE(components.empty());
     EXPECT_LE(astar.getLowerBound(), components.size()) << "seed " << seed;
   }

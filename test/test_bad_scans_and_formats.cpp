@@ -23,15 +23,14 @@ TEST_F(BadInput, MilkCartonScanIsOneViewAndNeedsFewGuards)
   REQUIRE_SCAN("milk.pcd");
   const auto r = decomp(kScans + "milk.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("a single view from (0, 0, 0)"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("A single view is an open surface"), std::string::npos) << r.output;
+  expectSays(r, {"a single view from (0, 0, 0)", "A single view is an open surface"});
   EXPECT_GE(guardsIn(r.output), 1) << r.output;
   EXPECT_LE(guardsIn(r.output), 3) << r.output;
   // The rule can be overridden: the spanning-tree orientation alone leaves a few normals
   // pointing away from the sensor, and they cost guards.
   const auto mst = decomp(kScans + "milk.pcd", "-normals estimate");
   ASSERT_EQ(mst.code, 0) << mst.output;
-  EXPECT_EQ(mst.output.find("single view"), std::string::npos) << mst.output;
+  expectNotSaid(mst, "single view");
 }
 
 TEST_F(BadInput, InwardBunnyScanIsFlipped)
@@ -39,7 +38,7 @@ TEST_F(BadInput, InwardBunnyScanIsFlipped)
   REQUIRE_SCAN("bun0.pcd");
   const auto r = decomp(kScans + "bun0.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("look inward"), std::string::npos) << r.output;
+  expectSays(r, "look inward");
   EXPECT_GE(guardsIn(r.output), 1) << r.output;
   // One sparse view (397 points): 1 to 2 guards under epsilon-visibility, 3 under the default
   // disc visibility, whose discs at this sparsity hide a little more.
@@ -55,9 +54,7 @@ TEST_F(BadInput, OrganizedTableSceneSaysWhatItIsAndKeepsItsLayout)
   REQUIRE_SCAN("table_scene_mug_stereo_textured.pcd");
   const auto r = decomp(kScans + "table_scene_mug_stereo_textured.pcd");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("an organized cloud: one view from its sensor"), std::string::npos)
-      << r.output;
-  EXPECT_NE(r.output.find("A single view is an open surface"), std::string::npos) << r.output;
+  expectSays(r, {"an organized cloud: one view from its sensor", "A single view is an open surface"});
   pcl::PCLPointCloud2 out;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -99,7 +96,7 @@ TEST_F(BadInput, OrganizedCloudsKeepLayoutPoseAndFields)
       if (u == 3 && v == 4)
         p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
     }
-  pcl::io::savePCDFileBinary(path("org.pcd"), c);
+  save("org.pcd", c);
   const auto r = decomp(path("org.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
   pcl::PointCloud<pcl::PointXYZRGBL> out;
@@ -148,7 +145,7 @@ TEST_F(BadInput, PlanarCloudOffTheOriginKeepsItsGuardsInItsPlane)
   save("disc.pcd", c);
   const auto r = decomp(path("disc.pcd"), "-guards '" + path("g.pcd") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("decomposing in 2D"), std::string::npos) << r.output;
+  expectSays(r, "decomposing in 2D");
   pcl::PointCloud<pcl::PointXYZL> guards;
   ASSERT_EQ(pcl::io::loadPCDFile(path("g.pcd"), guards), 0);
   ASSERT_EQ(guards.size(), 1u); // a circle is convex
@@ -184,10 +181,8 @@ TEST_F(BadInput, Open3DDoublePrecisionFilesAreConverted)
   writeDoublePly(path("o3d.ply"), c, 0.0, true);
   auto r = decomp(path("o3d.ply"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("stores coordinates or normals as doubles: converted to float"),
-            std::string::npos)
-      << r.output;
-  EXPECT_NE(r.output.find("were rounded"), std::string::npos) << r.output; // the 1e-9
+  expectSays(r, "stores coordinates or normals as doubles: converted to float");
+  expectSays(r, "were rounded"); // the 1e-9
   EXPECT_EQ(guardsIn(r.output), 3) << r.output;
   // A mesh whose vertices are doubles (PCL's reader once made this "no float vertex field").
   std::ofstream mesh(path("tetra.ply"), std::ios::binary);
@@ -213,18 +208,17 @@ TEST_F(BadInput, NormalsStoredInMeshFilesAreUsed)
          "3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
   auto r = decomp(path("t.ply"), "-json '" + path("t.json") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("Using the vertex normals stored in"), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("look inward"), std::string::npos) << r.output;
+  expectSays(r, "Using the vertex normals stored in");
+  expectNotSaid(r, "look inward");
   EXPECT_NE(slurpFile(path("t.json")).find("\"normal_source\": \"the file's vertex normals\""),
             std::string::npos);
   // OBJ: normals named by the faces (v//n), and an OBJ of v and vn lines only (a cloud).
-  std::ofstream(path("t.obj")) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
-                                  "vn -1 -1 -1\nvn 1 -0.3 -0.3\nvn -0.3 1 -0.3\nvn -0.3 -0.3 1\n"
-                                  "f 1//1 2//2 3//3\nf 1//1 4//4 2//2\nf 1//1 3//3 4//4\n"
-                                  "f 2//2 4//4 3//3\n";
-  r = decomp(path("t.obj"));
+  r = decompText("t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                          "vn -1 -1 -1\nvn 1 -0.3 -0.3\nvn -0.3 1 -0.3\nvn -0.3 -0.3 1\n"
+                          "f 1//1 2//2 3//3\nf 1//1 4//4 2//2\nf 1//1 3//3 4//4\n"
+                          "f 2//2 4//4 3//3\n");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("Using the vertex normals stored in"), std::string::npos) << r.output;
+  expectSays(r, "Using the vertex normals stored in");
   EXPECT_EQ(guardsIn(r.output), 1) << r.output;
   std::ofstream cloud_obj(path("cloud.obj"));
   for (const auto& p : comb())
@@ -241,8 +235,7 @@ TEST_F(BadInput, NormalsStoredInMeshFilesAreUsed)
   bare.close();
   r = decomp(path("bare.obj"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("has no faces and no normals"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("estimating them"), std::string::npos) << r.output;
+  expectSays(r, {"has no faces and no normals", "estimating them"});
 }
 
 TEST_F(BadInput, DuplicatedPointsDoNotSpoilTheNormals)
@@ -253,8 +246,8 @@ TEST_F(BadInput, DuplicatedPointsDoNotSpoilTheNormals)
     for (int k = 0; k < 3; ++k)
       thrice.push_back(pcl::PointXYZ(p.x, p.y, p.z));
   }
-  pcl::io::savePCDFileBinary(path("once.pcd"), once);
-  pcl::io::savePCDFileBinary(path("thrice.pcd"), thrice);
+  save("once.pcd", once);
+  save("thrice.pcd", thrice);
   const auto a = decomp(path("once.pcd"), "-visibility epsilon -json '" + path("a.json") + "'");
   const auto b = decomp(path("thrice.pcd"), "-visibility epsilon -json '" + path("b.json") + "'");
   ASSERT_EQ(a.code, 0) << a.output;
@@ -275,33 +268,30 @@ TEST_F(BadInput, DuplicatedPointsDoNotSpoilTheNormals)
   pcl::PointCloud<pcl::PointXYZ> far;
   for (const auto& p : once)
     far.push_back(pcl::PointXYZ(p.x + 4e6f, p.y + 4e6f, p.z));
-  pcl::io::savePCDFileBinary(path("far.pcd"), far);
+  save("far.pcd", far);
   const auto f = decomp(path("far.pcd"));
-  EXPECT_NE(f.output.find("distinct positions among 8000 points"), std::string::npos) << f.output;
+  expectSays(f, "distinct positions among 8000 points");
 }
 
 TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
 {
   // -h lists every option the tool takes.
   auto r = runTool(kDecomp, "-h");
-  EXPECT_NE(r.output.find("-leaf n"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("-viewpoint x,y,z"), std::string::npos) << r.output;
+  expectSays(r, {"-leaf n", "-viewpoint x,y,z"});
   // A fixed epsilon with disc visibility (the default): accepted with a warning that no query
   // uses it; the JSON says so.
   r = decomp(kComb, "-epsilon 3 -json '" + path("e.json") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("disc visibility (the default) uses no epsilon"), std::string::npos)
-      << r.output;
+  expectSays(r, "disc visibility (the default) uses no epsilon");
   EXPECT_NE(slurpFile(path("e.json")).find("\"epsilon_used\": false"), std::string::npos);
   EXPECT_NE(slurpFile(path("e.json")).find("\"epsilon_degrees\": null"), std::string::npos);
   // A fixed epsilon with an estimation rule: refused, not silently ignored.
   r = decomp(kComb, "-epsilon 3 -epsilon-rule paper");
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("would be ignored"), std::string::npos) << r.output;
+  expectError(r, "would be ignored");
   // The paper's literal epsilon is null unless the paper rule ran; the bound is labelled.
   r = decomp(kComb, "-coverage 0.9 -json '" + path("s.json") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("(for full coverage)"), std::string::npos) << r.output;
+  expectSays(r, "(for full coverage)");
   const std::string js = slurpFile(path("s.json"));
   EXPECT_NE(js.find("\"epsilon_paper_literal_degrees\": null"), std::string::npos) << js;
   EXPECT_NE(js.find("\"lower_bound_is_for\": \"full coverage\""), std::string::npos) << js;
@@ -309,17 +299,17 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(slurpFile(path("p.json")).find("\"epsilon_paper_literal_degrees\": null"),
             std::string::npos);
+}
+
+TEST_F(BadInput, MessagesComeInOrderAndWithoutPclNoise)
+{
   // Messages in order when stdout and stderr go to one file, and no '\r' progress there.
-  r = runTool(kDecomp, "'" + kComb + "' '" + path("out.pcd") + "'");
+  auto r = runTool(kDecomp, "'" + kComb + "' '" + path("out.pcd") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("[pcl_astar_decomp] guards"), std::string::npos) << r.output;
+  expectNotSaid(r, "\r");
+  expectSays(r, "[pcl_astar_decomp] guards");
   auto c = comb();
-  for (auto& p : c) {
-    p.normal_x = -p.normal_x;
-    p.normal_y = -p.normal_y;
-    p.normal_z = -p.normal_z;
-  }
+  flipNormals(c);
   save("inward.pcd", c);
   r = decomp(path("inward.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
@@ -340,17 +330,20 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
                        Eigen::Quaternionf::Identity(), true);
   r = decomp(path("nocurv.pcd"));
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(r.output.find("Failed to find match"), std::string::npos) << r.output;
+  expectNotSaid(r, "Failed to find match");
   // A point-cloud PLY with an empty face element (as some writers emit): no PCL notes about it.
-  std::ofstream(path("faces0.ply"))
-      << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-         "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
-         "element face 0\nproperty list uchar int vertex_indices\nend_header\n"
-         "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0 0 0 1\n";
-  r = decomp(path("faces0.ply"));
+  r = decompText("faces0.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                 "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+                 "element face 0\nproperty list uchar int vertex_indices\nend_header\n"
+                 "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n1 1 0 0 0 1\n");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(r.output.find("is not handled"), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("no fitting callbacks"), std::string::npos) << r.output;
+  expectNotSaid(r, "is not handled");
+  expectNotSaid(r, "no fitting callbacks");
+}
+
+TEST_F(BadInput, TinyCloudsDirectoriesAndNaNNormalsSaySo)
+{
   // One guard is "1 guard"; too few points for an estimate say so.
   pcl::PointCloud<pcl::PointNormal> three;
   for (int i = 0; i < 3; ++i) {
@@ -363,23 +356,19 @@ TEST_F(BadInput, SmallThingsACarefulUserTripsOn)
     three.push_back(p);
   }
   save("three.pcd", three);
-  r = decomp(path("three.pcd"), "-dim 3 -visibility epsilon");
+  auto r = decomp(path("three.pcd"), "-dim 3 -visibility epsilon");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find(", 1 guard, "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("(fallback: too few points to estimate it)"), std::string::npos)
-      << r.output;
+  expectSays(r, {", 1 guard, ", "(fallback: too few points to estimate it)"});
   // A directory as input; all-NaN normals point to -normals estimate.
   fs::create_directories(path("indir.pcd"));
   r = decomp(path("indir.pcd"));
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("is a directory"), std::string::npos) << r.output;
+  expectError(r, "is a directory");
   auto nan_normals = comb();
   for (auto& p : nan_normals)
     p.normal_x = p.normal_y = p.normal_z = std::numeric_limits<float>::quiet_NaN();
   save("nan_normals.pcd", nan_normals);
   r = decomp(path("nan_normals.pcd"));
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("-normals estimate computes new ones"), std::string::npos) << r.output;
+  expectError(r, "-normals estimate computes new ones");
 }
 
 TEST_F(BadInput, VisibleToolSaysWhenNothingIsVisible)
@@ -391,17 +380,14 @@ TEST_F(BadInput, VisibleToolSaysWhenNothingIsVisible)
   auto r = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("c.pcd") + "' '" + path("v.pcd") +
                                                 "' -vp 1000,1000,1000");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("No point is visible"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("0 of 7999 valid points visible, 7999 hidden"), std::string::npos)
-      << r.output;
+  expectSays(r, {"No point is visible", "0 of 7999 valid points visible, 7999 hidden"});
   // The library stays silent about the NaN point (PCL's filters do), the tool counts it.
-  EXPECT_EQ(r.output.find("[pcl::VisibilityFilter"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("1 point had a non-finite position"), std::string::npos) << r.output;
+  expectNotSaid(r, "[pcl::VisibilityFilter");
+  expectSays(r, "1 point had a non-finite position");
   r = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("c.pcd") + "' '" + path("v.pcd") +
                                            "' -vp 1000,1000,1000 -negative");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("0 of 7999 valid points visible, 7999 hidden"), std::string::npos)
-      << r.output;
+  expectSays(r, "0 of 7999 valid points visible, 7999 hidden");
 }
 
 TEST_F(BadInput, OutputFieldsKeepTheirPlaceAndARerunReplacesTheLabel)

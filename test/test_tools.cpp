@@ -568,31 +568,36 @@ TEST_F(ToolTest, DecompRejectsBadInput)
   struct Case {
     std::string args, message;
   };
-  const Case cases[] = {
+  std::vector<Case> cases = {
       {"'" + path("xyz.pcd") + "' -normals keep", "has no normals"},
       {"'" + path("faces_only.obj") + "'", "faces but no vertices"},
       {"'" + path("bad_index.obj") + "'", "refers to vertex"},
       {"'" + path("empty.pcd") + "'", "is empty"},
       {"'" + path("missing.ply") + "'", "Cannot open"},
       {"'" + path("cloud.stl") + "'", "Unknown input extension"},
-      {in + " -coverage 0", "-coverage must be in (0, 1]"},
-      {in + " -coverage 1.5", "-coverage must be in (0, 1]"},
-      {in + " -coverage abc", "-coverage must be a number, got 'abc'"},
-      {in + " -c 0", "-c must be a positive number"},
-      {in + " -c -5", "-c must be a positive number"},
-      {in + " -epsilon 0", "outside (0, 90]"},
-      {in + " -epsilon 100", "outside (0, 90]"},
-      {in + " -expand most", "-expand must be none, limited or full"},
-      {in + " -epsilon-rule max", "-epsilon-rule must be robust or paper"},
-      {in + " -threads -1", "-threads must be"},
-      {in + " -seed 1.5", "-seed must be"},
-      {in + " -dim 4", "-dim must be 2, 3 or auto"},
-      {in + " -leaf 0", "-leaf must be"},
       {in + " -guards '" + path("g.txt") + "'", "must be a .pcd file"},
       {"'" + kSample + "' '" + path("nodir/out.pcd") + "'", "Cannot write output"},
       {in + " -json '" + path("nodir/s.json") + "'", "Cannot write output"},
-      {in + " -whatever", "Unknown option"},
   };
+  // Options out of their range, on the bundled sample.
+  const std::pair<const char*, const char*> options[] = {
+      {"-coverage 0", "-coverage must be in (0, 1]"},
+      {"-coverage 1.5", "-coverage must be in (0, 1]"},
+      {"-coverage abc", "-coverage must be a number, got 'abc'"},
+      {"-c 0", "-c must be a positive number"},
+      {"-c -5", "-c must be a positive number"},
+      {"-epsilon 0", "outside (0, 90]"},
+      {"-epsilon 100", "outside (0, 90]"},
+      {"-expand most", "-expand must be none, limited or full"},
+      {"-epsilon-rule max", "-epsilon-rule must be robust or paper"},
+      {"-threads -1", "-threads must be"},
+      {"-seed 1.5", "-seed must be"},
+      {"-dim 4", "-dim must be 2, 3 or auto"},
+      {"-leaf 0", "-leaf must be"},
+      {"-whatever", "Unknown option"},
+  };
+  for (const auto& [option, message] : options)
+    cases.push_back({in + " " + option, message});
   for (const auto& c : cases) {
     const auto r = runTool(kDecomp, c.args + " -quiet");
     EXPECT_NE(r.code, 0) << c.args;

@@ -49,6 +49,45 @@ runTool(const std::string& tool, const std::string& args)
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
 }
 
+/** \a r's output holds \a text. */
+inline void
+expectSays(const RunResult& r, const std::string& text)
+{
+  EXPECT_NE(r.output.find(text), std::string::npos) << "expected: " << text << "\ngot: " << r.output;
+}
+
+/** \a r's output holds each of \a texts. */
+inline void
+expectSays(const RunResult& r, std::initializer_list<std::string> texts)
+{
+  for (const auto& t : texts)
+    expectSays(r, t);
+}
+
+/** \a r's output does not hold \a text. */
+inline void
+expectNotSaid(const RunResult& r, const std::string& text)
+{
+  EXPECT_EQ(r.output.find(text), std::string::npos) << "not expected: " << text << "\ngot: " << r.output;
+}
+
+/** \a r failed (any non-zero exit status) and said \a message. */
+inline void
+expectFailed(const RunResult& r, const std::string& message)
+{
+  EXPECT_NE(r.code, 0) << r.output;
+  expectSays(r, message);
+}
+
+/** \a r exited with status 1, the tools' own refusal (not a crash or a usage error), and said
+ * \a message. */
+inline void
+expectError(const RunResult& r, const std::string& message)
+{
+  EXPECT_EQ(r.code, 1) << r.output;
+  expectSays(r, message);
+}
+
 class ToolTest : public ::testing::Test {
 protected:
   void
