@@ -202,47 +202,50 @@ TEST(DiscVisibility, AWallAFewSpacingsThickIsNotSeenThrough)
   }
 }
 
+namespace {
+
+/** A random viewpoint inside box \a v (modulo their count) of \a shape, at least 0.05 inside it. */
+template <int D>
+std::array<double, D>
+interiorViewpoint(const std::vector<Box>& shape, int v, std::mt19937& rng)
+{
+  const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
+  std::array<double, D> x;
+  for (int j = 0; j < D; ++j)
+    x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
+  return x;
+}
+
+/** Adds to \a pr the disc queries from six viewpoints inside \a shape (\a n samples) against
+ * exact segment tests. */
+template <int D>
+void
+addAgainstExact(const std::vector<Box>& shape, std::size_t n, PrecisionRecall& pr)
+{
+  const auto s = sampleBoxUnion(shape, n, 9);
+  const auto data = makeData<D>(s);
+  const DiscModel<D> model(data, nearestNeighbours(data, 8));
+  DiscVisibilityQuery<D> q(model);
+  std::mt19937 rng(4);
+  for (int v = 0; v < 6; ++v) {
+    const auto x = interiorViewpoint<D>(shape, v, rng);
+    q.compute(x.data());
+    for (std::size_t i = 0; i < s.size(); ++i)
+      pr.add(q.visibleMask()[i] != 0, segmentInBoxUnion(shape, x.data(), &s.pos[D * i]));
+  }
+}
+
+} // namespace
+
 TEST(DiscVisibility, AgreesWithExactVisibilityOnBoxUnions)
 {
   // Precision and recall against exact segment tests, over the L and random unions, 2D and 3D.
   PrecisionRecall pr3, pr2;
-  std::vector<std::vector<Box>> shapes3 = {pcl_astar::test::lShape()};
+  addAgainstExact<3>(pcl_astar::test::lShape(), 20000, pr3);
   for (unsigned seed = 1; seed <= 3; ++seed)
-    shapes3.push_back(pcl_astar::test::randomBoxUnion(3, 4, seed));
-  for (const auto& shape : shapes3) {
-    const auto s = sampleBoxUnion(shape, 20000, 9);
-    const auto data = makeData<3>(s);
-    const DiscModel<3> model(data, nearestNeighbours(data, 8));
-    DiscVisibilityQuery<3> q(model);
-    std::mt19937 rng(4);
-    for (int v = 0; v < 6; ++v) {
-      // A random interior point, at least 0.05 inside its box.
-      const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
-      double x[3];
-      for (int j = 0; j < 3; ++j)
-        x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
-      q.compute(x);
-      for (std::size_t i = 0; i < s.size(); ++i)
-        pr3.add(q.visibleMask()[i] != 0, segmentInBoxUnion(shape, x, &s.pos[3 * i]));
-    }
-  }
-  for (unsigned seed = 1; seed <= 4; ++seed) {
-    const auto shape = pcl_astar::test::randomBoxUnion(2, 4, seed);
-    const auto s = sampleBoxUnion(shape, 4000, 9);
-    const auto data = makeData<2>(s);
-    const DiscModel<2> model(data, nearestNeighbours(data, 8));
-    DiscVisibilityQuery<2> q(model);
-    std::mt19937 rng(4);
-    for (int v = 0; v < 6; ++v) {
-      const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
-      double x[2];
-      for (int j = 0; j < 2; ++j)
-        x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
-      q.compute(x);
-      for (std::size_t i = 0; i < s.size(); ++i)
-        pr2.add(q.visibleMask()[i] != 0, segmentInBoxUnion(shape, x, &s.pos[2 * i]));
-    }
-  }
+    addAgainstExact<3>(pcl_astar::test::randomBoxUnion(3, 4, seed), 20000, pr3);
+  for (unsigned seed = 1; seed <= 4; ++seed)
+    addAgainstExact<2>(pcl_astar::test::randomBoxUnion(2, 4, seed), 4000, pr2);
   std::printf("3D: precision %.4f recall %.4f; 2D: precision %.4f recall %.4f\n", pr3.precision(),
               pr3.recall(), pr2.precision(), pr2.recall());
   EXPECT_GE(pr3.precision(), 0.98);
@@ -272,14 +275,11 @@ TEST(DiscVisibility, SubpixelDepthTestErrsLessThanThePixelCentre)
         DiscVisibilityQuery<D> q_on(on), q_off(off);
         std::mt19937 rng(seed);
         for (int v = 0; v < 6; ++v) {
-          const Box& b = shape[static_cast<std::size_t>(v) % shape.size()];
-          double x[D];
-          for (int j = 0; j < D; ++j)
-            x[j] = std::uniform_real_distribution<double>(b.lo[j] + 0.05, b.hi[j] - 0.05)(rng);
-          q_on.compute(x);
-          q_off.compute(x);
+          const auto x = interiorViewpoint<D>(shape, v, rng);
+          q_on.compute(x.data());
+          q_off.compute(x.data());
           for (std::size_t i = 0; i < s.size(); ++i) {
-            const bool truth = segmentInBoxUnion(shape, x, &s.pos[D * i]);
+            const bool truth = segmentInBoxUnion(shape, x.data(), &s.pos[D * i]);
             subpixel[D - 2].add(q_on.visibleMask()[i] != 0, truth);
             centre[D - 2].add(q_off.visibleMask()[i] != 0, truth);
             // seesPoint asks the same test.
@@ -309,58 +309,59 @@ TEST(DiscVisibility, SubpixelDepthTestErrsLessThanThePixelCentre)
   }
 }
 
-TEST(DiscVisibility, ABackDiscHidesExactlyThePixelsWhoseCentreRaysMeetIt)
+namespace {
+
+/** One disc of the test below: its centre, its unit normal and its radius. */
+struct OneDisc {
+  std::vector<float> pos = std::vector<float>(3), nrm = std::vector<float>(3);
+  double r = 0.0;
+};
+
+/** A random disc facing the origin, tilted: every fourth trial's direction next to the edge
+ * between the faces of axes 0 and 1, every eighth also next to axis 2's (a corner). False for
+ * one seen nearly edge-on (no footprint to speak of). */
+bool
+randomBackDisc(int trial, std::mt19937& rng, OneDisc& disc)
 {
-  // One back disc at a time (random direction, distance, radius and tilt; every fourth next to a
-  // face's edge, every eighth at a corner of the cube map, so that both the footprint ellipse of
-  // one face and the per-face paths run), and probes far behind it on every pixel centre ray
-  // near it: with the pixel-centre test and no touch slack a probe is hidden exactly when its
-  // pixel's centre ray meets the disc (brute force: ray against plane and radius).
-  std::mt19937 rng(11);
   std::uniform_real_distribution<double> uni(-1.0, 1.0), unit(0.0, 1.0);
-  const int R = 48;
-  const double x[3] = {0.0, 0.0, 0.0};
-  std::size_t discs = 0, hidden = 0, probes = 0, across = 0;
-  for (int trial = 0; trial < 400; ++trial) {
-    double dir[3], len = 0.0;
-    for (double& c : dir)
-      c = uni(rng);
-    if (trial % 4 == 0) // next to the edge between the faces of axes 0 and 1
-      dir[1] = std::copysign(std::abs(dir[0]) * (1.0 + 0.02 * uni(rng)), dir[1]);
-    if (trial % 8 == 0) // and of axis 2: a corner
-      dir[2] = std::copysign(std::abs(dir[0]) * (1.0 + 0.02 * uni(rng)), dir[2]);
-    for (const double c : dir)
-      len += c * c;
-    len = std::sqrt(len);
-    const double dist = 1.0 + 2.0 * unit(rng);
-    std::vector<float> pos(3), nrm(3);
-    double n[3], nlen = 0.0;
-    for (int j = 0; j < 3; ++j) {
-      pos[j] = static_cast<float>(dir[j] / len * dist);
-      n[j] = -dir[j] / len + 0.8 * uni(rng); // facing the viewpoint, tilted
-    }
-    for (const double c : n)
-      nlen += c * c;
-    for (int j = 0; j < 3; ++j)
-      nrm[j] = static_cast<float>(n[j] / std::sqrt(nlen));
-    double nq = 0.0;
-    for (int j = 0; j < 3; ++j)
-      nq += static_cast<double>(nrm[j]) * pos[j];
-    if (!(nq < -0.05 * dist))
-      continue; // nearly edge-on: no footprint to speak of
-    const double r = dist * (0.02 + 0.2 * unit(rng)); // under a quarter of the distance: kept whole
-    const auto data = pcl_astar::core::PointData<3>(pos.data(), nrm.data(), 1, true, 16);
-    DiscModel<3> model(data, std::vector<float>{static_cast<float>(r)});
-    model.setResolution(R);
-    model.setNearFront(0.0);
-    model.setSubpixel(false);
-    DiscVisibilityQuery<3> q(model);
-    q.compute(x);
-    const float* qp = data.position(0);
-    const float* qn = data.normal(0);
-    const double rr = static_cast<double>(model.radius(0)) * model.radius(0);
-    std::size_t hits = 0, faces_hit = 0;
-    std::vector<std::pair<std::array<double, 3>, bool>> found;
+  double dir[3], len = 0.0;
+  for (double& c : dir)
+    c = uni(rng);
+  if (trial % 4 == 0)
+    dir[1] = std::copysign(std::abs(dir[0]) * (1.0 + 0.02 * uni(rng)), dir[1]);
+  if (trial % 8 == 0)
+    dir[2] = std::copysign(std::abs(dir[0]) * (1.0 + 0.02 * uni(rng)), dir[2]);
+  for (const double c : dir)
+    len += c * c;
+  len = std::sqrt(len);
+  const double dist = 1.0 + 2.0 * unit(rng);
+  double n[3], nlen = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    disc.pos[j] = static_cast<float>(dir[j] / len * dist);
+    n[j] = -dir[j] / len + 0.8 * uni(rng); // facing the viewpoint, tilted
+  }
+  for (const double c : n)
+    nlen += c * c;
+  for (int j = 0; j < 3; ++j)
+    disc.nrm[j] = static_cast<float>(n[j] / std::sqrt(nlen));
+  double nq = 0.0;
+  for (int j = 0; j < 3; ++j)
+    nq += static_cast<double>(disc.nrm[j]) * disc.pos[j];
+  if (!(nq < -0.05 * dist))
+    return false;
+  disc.r = dist * (0.02 + 0.2 * unit(rng)); // under a quarter of the distance: kept whole
+  return true;
+}
+
+/** The pixel centre rays from the origin of an R x R cube map that pass near the disc of centre
+ * \a qp, unit normal \a qn and squared radius \a rr (rays grazing its rim, where either answer
+ * rounds right, left out): each as a unit direction and whether it meets the disc. */
+struct CentreRays {
+  std::vector<std::pair<std::array<double, 3>, bool>> rays;
+  std::size_t hits = 0, faces_hit = 0;
+
+  CentreRays(const float* qp, const float* qn, double rr, int R)
+  {
     for (int f = 0; f < 6; ++f) {
       const int a = f / 2, b0 = a == 0 ? 1 : 0, b1 = a == 2 ? 1 : 2;
       bool face_hit = false;
@@ -370,38 +371,72 @@ TEST(DiscVisibility, ABackDiscHidesExactlyThePixelsWhoseCentreRaysMeetIt)
           w[a] = (f & 1) ? -1.0 : 1.0;
           w[b0] = (k0 + 0.5) * 2.0 / R - 1.0;
           w[b1] = (k1 + 0.5) * 2.0 / R - 1.0;
-          double nw = 0.0, nv = 0.0, w2 = 0.0;
-          for (int j = 0; j < 3; ++j) {
-            nw += static_cast<double>(qn[j]) * w[j];
-            nv += static_cast<double>(qn[j]) * qp[j];
-            w2 += w[j] * w[j];
-          }
-          // only the rays near the disc's direction
-          double cosang = 0.0, q2 = 0.0;
-          for (int j = 0; j < 3; ++j) {
-            cosang += w[j] * qp[j];
-            q2 += static_cast<double>(qp[j]) * qp[j];
-          }
-          if (cosang < std::cos(std::asin(std::min(1.0, std::sqrt(rr / q2))) + 0.2) * std::sqrt(w2 * q2))
-            continue;
-          const double t = nv / nw;
-          double e2 = 0.0;
-          for (int j = 0; j < 3; ++j)
-            e2 += (t * w[j] - qp[j]) * (t * w[j] - qp[j]);
-          if (std::abs(e2 / rr - 1.0) < 1e-6)
-            continue; // on the rim: either answer rounds right
-          const bool hit = t > 0.0 && e2 <= rr;
-          hits += hit;
-          face_hit = face_hit || hit;
-          found.push_back({{w[0] / std::sqrt(w2), w[1] / std::sqrt(w2), w[2] / std::sqrt(w2)}, hit});
+          face_hit = add(w, qp, qn, rr) || face_hit;
         }
       faces_hit += face_hit;
     }
-    if (hits == 0)
+  }
+
+private:
+  /** The ray through \a w, if near the disc; whether it meets it. */
+  bool
+  add(const double* w, const float* qp, const float* qn, double rr)
+  {
+    double nw = 0.0, nv = 0.0, w2 = 0.0, cosang = 0.0, q2 = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      nw += static_cast<double>(qn[j]) * w[j];
+      nv += static_cast<double>(qn[j]) * qp[j];
+      w2 += w[j] * w[j];
+      cosang += w[j] * qp[j];
+      q2 += static_cast<double>(qp[j]) * qp[j];
+    }
+    // only the rays near the disc's direction
+    if (cosang < std::cos(std::asin(std::min(1.0, std::sqrt(rr / q2))) + 0.2) * std::sqrt(w2 * q2))
+      return false;
+    const double t = nv / nw;
+    double e2 = 0.0;
+    for (int j = 0; j < 3; ++j)
+      e2 += (t * w[j] - qp[j]) * (t * w[j] - qp[j]);
+    if (std::abs(e2 / rr - 1.0) < 1e-6)
+      return false; // on the rim: either answer rounds right
+    const bool hit = t > 0.0 && e2 <= rr;
+    hits += hit;
+    rays.push_back({{w[0] / std::sqrt(w2), w[1] / std::sqrt(w2), w[2] / std::sqrt(w2)}, hit});
+    return hit;
+  }
+};
+
+} // namespace
+
+TEST(DiscVisibility, ABackDiscHidesExactlyThePixelsWhoseCentreRaysMeetIt)
+{
+  // One back disc at a time (random direction, distance, radius and tilt; every fourth next to a
+  // face's edge, every eighth at a corner of the cube map, so that both the footprint ellipse of
+  // one face and the per-face paths run), and probes far behind it on every pixel centre ray
+  // near it: with the pixel-centre test and no touch slack a probe is hidden exactly when its
+  // pixel's centre ray meets the disc (brute force: ray against plane and radius).
+  std::mt19937 rng(11);
+  const int R = 48;
+  const double x[3] = {0.0, 0.0, 0.0};
+  std::size_t discs = 0, hidden = 0, probes = 0, across = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    OneDisc disc;
+    if (!randomBackDisc(trial, rng, disc))
+      continue;
+    const auto data = pcl_astar::core::PointData<3>(disc.pos.data(), disc.nrm.data(), 1, true, 16);
+    DiscModel<3> model(data, std::vector<float>{static_cast<float>(disc.r)});
+    model.setResolution(R);
+    model.setNearFront(0.0);
+    model.setSubpixel(false);
+    DiscVisibilityQuery<3> q(model);
+    q.compute(x);
+    const CentreRays near(data.position(0), data.normal(0),
+                          static_cast<double>(model.radius(0)) * model.radius(0), R);
+    if (near.hits == 0)
       continue; // between pixel centres: its own pixel is marked (AWallAFewSpacingsThick...)
     ++discs;
-    across += faces_hit > 1;
-    for (const auto& [w, hit] : found) {
+    across += near.faces_hit > 1;
+    for (const auto& [w, hit] : near.rays) {
       const float p[3] = {static_cast<float>(50.0 * w[0]), static_cast<float>(50.0 * w[1]),
                           static_cast<float>(50.0 * w[2])};
       const float pn[3] = {static_cast<float>(w[0]), static_cast<float>(w[1]), static_cast<float>(w[2])};
@@ -499,6 +534,63 @@ TEST(DiscVisibility, FrontRadiusIsCutAtAValleyNotAtARidge)
   }
 }
 
+namespace {
+
+/** The front discs that may stop a segment from \a x: those not seen nearly edge-on, within
+ * \a limit of it. */
+std::vector<std::size_t>
+frontDiscsNear(const pcl_astar::core::PointData<3>& data, const double* x, double limit)
+{
+  std::vector<std::size_t> discs;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    double nu = 0.0, u2 = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const double u = data.position(i)[j] - x[j];
+      nu += data.normal(i)[j] * u;
+      u2 += u * u;
+    }
+    if (nu > DiscModel<3>::kNearFrontMinCos * std::sqrt(u2) && u2 < limit * limit)
+      discs.push_back(i);
+  }
+  return discs;
+}
+
+/** Whether one of \a discs (each of its front radius, at most a quarter of its distance) meets
+ * the segment from \a x to point \a i more than touch + 2 of its radii in front of it. */
+bool
+stoppedInFront(const pcl_astar::core::PointData<3>& data, const DiscModel<3>& near, const std::vector<std::size_t>& discs,
+               const double* x, std::size_t i)
+{
+  double u[3], len = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    u[j] = data.position(i)[j] - x[j];
+    len += u[j] * u[j];
+  }
+  len = std::sqrt(len);
+  const double front_limit = len - (near.touch() + 2.0) * near.radius(i);
+  for (std::size_t d = 0; d < discs.size() && front_limit > 0.0; ++d) {
+    const std::size_t o = discs[d];
+    double v[3], nv = 0.0, nw = 0.0, v2 = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      v[j] = data.position(o)[j] - x[j];
+      nv += data.normal(o)[j] * v[j];
+      nw += data.normal(o)[j] * u[j];
+      v2 += v[j] * v[j];
+    }
+    if (!(nw > 0.0))
+      continue;
+    const double lambda = nv / nw, r = std::min<double>(near.frontRadius(o), 0.25 * std::sqrt(v2));
+    double e2 = 0.0;
+    for (int j = 0; j < 3; ++j)
+      e2 += (lambda * u[j] - v[j]) * (lambda * u[j] - v[j]);
+    if (lambda * len < front_limit && e2 <= r * r)
+      return true;
+  }
+  return false;
+}
+
+} // namespace
+
 TEST(DiscVisibility, NearFrontDiscsHideExactlyThePointsTheirDiscsStop)
 {
   // The near front test is exact: a point is visible with it when it is visible by the back discs
@@ -518,46 +610,11 @@ TEST(DiscVisibility, NearFrontDiscsHideExactlyThePointsTheirDiscsStop)
   for (const auto& x : {std::array<double, 3>{0.5, 0.5, 0.5}, std::array<double, 3>{0.2, 0.7, 0.4}}) {
     qb.compute(x.data());
     qn.compute(x.data());
-    const double limit = k * near.medianRadius();
-    std::vector<std::size_t> discs;
-    for (std::size_t i = 0; i < data.size(); ++i) {
-      double nu = 0.0, u2 = 0.0;
-      for (int j = 0; j < 3; ++j) {
-        const double u = data.position(i)[j] - x[j];
-        nu += data.normal(i)[j] * u;
-        u2 += u * u;
-      }
-      if (nu > DiscModel<3>::kNearFrontMinCos * std::sqrt(u2) && u2 < limit * limit)
-        discs.push_back(i);
-    }
+    const std::vector<std::size_t> discs = frontDiscsNear(data, x.data(), k * near.medianRadius());
     ASSERT_FALSE(discs.empty());
     for (std::size_t i = 0; i < data.size(); ++i) {
       const std::uint32_t in = data.originalIndex(i);
-      double u[3], len = 0.0;
-      for (int j = 0; j < 3; ++j) {
-        u[j] = data.position(i)[j] - x[j];
-        len += u[j] * u[j];
-      }
-      len = std::sqrt(len);
-      const double front_limit = len - (near.touch() + 2.0) * near.radius(i);
-      bool stopped = false;
-      for (std::size_t d = 0; d < discs.size() && !stopped && front_limit > 0.0; ++d) {
-        const std::size_t o = discs[d];
-        double v[3], nv = 0.0, nw = 0.0, v2 = 0.0;
-        for (int j = 0; j < 3; ++j) {
-          v[j] = data.position(o)[j] - x[j];
-          nv += data.normal(o)[j] * v[j];
-          nw += data.normal(o)[j] * u[j];
-          v2 += v[j] * v[j];
-        }
-        if (!(nw > 0.0))
-          continue;
-        const double lambda = nv / nw, r = std::min<double>(near.frontRadius(o), 0.25 * std::sqrt(v2));
-        double e2 = 0.0;
-        for (int j = 0; j < 3; ++j)
-          e2 += (lambda * u[j] - v[j]) * (lambda * u[j] - v[j]);
-        stopped = lambda * len < front_limit && e2 <= r * r;
-      }
+      const bool stopped = stoppedInFront(data, near, discs, x.data(), i);
       const bool expected = qb.visibleMask()[in] && !stopped;
       EXPECT_EQ(qn.visibleMask()[in] != 0, expected) << "point " << in;
       hidden_by_near += qb.visibleMask()[in] && stopped;

@@ -479,6 +479,27 @@ TEST(Refinement, NoGuardIsRedundantAndTheUnrefinedCoverIsKept)
   }
 }
 
+namespace {
+
+/** \a b is the run \a a was, guards, labels, bounds and query counts alike. */
+void
+expectSameRun(const DecompositionResult<3>& a, const DecompositionResult<3>& b, const std::string& what)
+{
+  EXPECT_EQ(a.guards, b.guards) << what;
+  EXPECT_EQ(a.label, b.label) << what;
+  EXPECT_EQ(a.pool, b.pool) << what;
+  EXPECT_EQ(a.pool_bound, b.pool_bound) << what;
+  EXPECT_EQ(a.cover_bound, b.cover_bound) << what;
+  EXPECT_EQ(a.lower_bound, b.lower_bound) << what;
+  // (with two threads and more the bound's first queries are made while the cover is solved,
+  // as far as it takes: the same witnesses, and only what the bound uses counts)
+  EXPECT_EQ(a.lower_bound_points, b.lower_bound_points) << what;
+  EXPECT_EQ(a.queries, b.queries) << what;
+  EXPECT_EQ(a.coarse_queries, b.coarse_queries) << what;
+}
+
+} // namespace
+
 TEST(Refinement, SameSeedSameResultForAnyThreadCount)
 {
   const Samples s = pcl_astar::test::sampleBoxUnion(comb(4), 20000, 9);
@@ -491,25 +512,10 @@ TEST(Refinement, SameSeedSameResultForAnyThreadCount)
     opt.refinement = how;
     opt.threads = 1;
     const auto a = decompose(s, opt);
-    opt.threads = 2;
-    const auto b = decompose(s, opt);
-    opt.threads = 3;
-    const auto c = decompose(s, opt);
-    EXPECT_EQ(a.guards, b.guards) << toString(how);
-    EXPECT_EQ(a.guards, c.guards) << toString(how);
-    EXPECT_EQ(a.label, b.label) << toString(how);
-    EXPECT_EQ(a.label, c.label) << toString(how);
-    EXPECT_EQ(a.pool, b.pool) << toString(how);
-    EXPECT_EQ(a.pool_bound, c.pool_bound) << toString(how);
-    EXPECT_EQ(a.cover_bound, c.cover_bound) << toString(how);
-    EXPECT_EQ(a.lower_bound, c.lower_bound) << toString(how);
-    // (with two threads and more the bound's first queries are made while the cover is solved,
-    // as far as it takes: the same witnesses, and only what the bound uses counts)
-    EXPECT_EQ(a.lower_bound_points, b.lower_bound_points) << toString(how);
-    EXPECT_EQ(a.lower_bound_points, c.lower_bound_points) << toString(how);
-    EXPECT_EQ(a.queries, b.queries) << toString(how);
-    EXPECT_EQ(a.queries, c.queries) << toString(how);
-    EXPECT_EQ(a.coarse_queries, c.coarse_queries) << toString(how);
+    for (const int threads : {2, 3}) {
+      opt.threads = threads;
+      expectSameRun(a, decompose(s, opt), std::string(toString(how)) + ", " + std::to_string(threads) + " threads");
+    }
     if (how == Refinement::Cover)
       greedy_guards = a.guards.size();
     else

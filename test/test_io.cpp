@@ -145,29 +145,53 @@ TEST(CloudIo, PositionsOnlyAreReadStraightFromTheRecords)
   EXPECT_TRUE(out.empty());
 }
 
+namespace {
+
+/** An organized XYZRGB base of more points than one written block (65,536) and an XYZL cloud
+ * of the same layout whose x y z replace base's, in their place, as blobs, and their merge. */
+struct MergeInputs {
+  static constexpr std::uint32_t width = 300, height = 250;
+  pcl::PCLPointCloud2 b, e, merged;
+  MergeInputs()
+  {
+    pcl::PointCloud<pcl::PointXYZRGB> base(width, height);
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      base[i].x = static_cast<float>(i);
+      base[i].y = 2.f;
+      base[i].z = 1.f;
+      base[i].r = static_cast<std::uint8_t>(i % 251);
+    }
+    pcl::PointCloud<pcl::PointXYZL> extra(width, height);
+    for (std::size_t i = 0; i < extra.size(); ++i) {
+      extra[i].x = 7.f + static_cast<float>(i);
+      extra[i].y = -static_cast<float>(i) * 0.5f;
+      extra[i].z = 0.f;
+      extra[i].label = static_cast<std::uint32_t>(i * 3 + 1);
+    }
+    pcl::toPCLPointCloud2(base, b);
+    pcl::toPCLPointCloud2(extra, e);
+    pcl_astar::io::mergeFields(b, e, merged);
+  }
+};
+
+std::string
+fileBytes(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+} // namespace
+
 TEST(CloudIo, WriteMergedBinaryWritesWhatPclWritesForTheMergedCloud)
 {
-  // More points than one written block (65,536), organized, with a sensor pose: the file reads
-  // back as the merged cloud, and its bytes are those of pcl::PCDWriter::writeBinary.
-  const std::uint32_t width = 300, height = 250;
-  pcl::PointCloud<pcl::PointXYZRGB> base(width, height);
-  for (std::size_t i = 0; i < base.size(); ++i) {
-    base[i].x = static_cast<float>(i);
-    base[i].y = 2.f;
-    base[i].z = 1.f;
-    base[i].r = static_cast<std::uint8_t>(i % 251);
-  }
-  pcl::PointCloud<pcl::PointXYZL> extra(width, height);
-  for (std::size_t i = 0; i < extra.size(); ++i) {
-    extra[i].x = 7.f + static_cast<float>(i); // x y z replace base's, in their place
-    extra[i].y = -static_cast<float>(i) * 0.5f;
-    extra[i].z = 0.f;
-    extra[i].label = static_cast<std::uint32_t>(i * 3 + 1);
-  }
-  pcl::PCLPointCloud2 b, e, merged;
-  pcl::toPCLPointCloud2(base, b);
-  pcl::toPCLPointCloud2(extra, e);
-  pcl_astar::io::mergeFields(b, e, merged);
+  // The file reads back as the merged cloud, with its sensor pose, and its bytes are those of
+  // pcl::PCDWriter::writeBinary.
+  MergeInputs in;
+  const std::uint32_t width = MergeInputs::width, height = MergeInputs::height;
+  const std::size_t points = std::size_t(width) * height;
+  auto& b = in.b;
+  const auto& e = in.e;
   const Eigen::Vector4f origin(1.f, 2.f, 3.f, 0.f);
   const Eigen::Quaternionf orientation(0.f, 1.f, 0.f, 0.f);
   const std::string ours = testing::TempDir() + "/pcl_astar_merged_stream.pcd";
@@ -179,13 +203,9 @@ TEST(CloudIo, WriteMergedBinaryWritesWhatPclWritesForTheMergedCloud)
   };
   ASSERT_TRUE(pcl_astar::io::writeMergedBinary(ours, b, e.fields, e.point_step, fill, origin,
                                                orientation));
-  EXPECT_EQ(filled, base.size());
-  ASSERT_GE(pcl::PCDWriter().writeBinary(pcls, merged, origin, orientation), 0);
-  const auto bytes = [](const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  const std::string a = bytes(ours), z = bytes(pcls);
+  EXPECT_EQ(filled, points);
+  ASSERT_GE(pcl::PCDWriter().writeBinary(pcls, in.merged, origin, orientation), 0);
+  const std::string a = fileBytes(ours), z = fileBytes(pcls);
   ASSERT_LE(a.size(), z.size());
   EXPECT_EQ(a, z.substr(0, a.size())); // PCL pads its file to a whole page with zeros
   EXPECT_EQ(z.find_first_not_of('\0', a.size()), std::string::npos);
@@ -268,35 +288,39 @@ TEST(MeshIo, PlyHeadersAreCheckedLineByLineWithTheFaultNamed)
 
 namespace {
 
+/** What readObj reads from one file. */
+struct Obj {
+  std::vector<std::array<double, 3>> v, vn;
+  std::vector<std::vector<long>> f;
+  std::string why;
+  bool
+  read(const std::string& path)
+  {
+    return pcl_astar::io::readObj(path, v, f, vn, why);
+  }
+};
+
 /** readObj refuses an OBJ file of \a text, with \a message in its error. */
 void
 expectBadObj(const std::string& text, const std::string& message)
 {
-  std::vector<std::array<double, 3>> v, vn;
-  std::vector<std::vector<long>> f;
-  std::string why;
-  EXPECT_FALSE(pcl_astar::io::readObj(writeFile("bad.obj", text), v, f, vn, why)) << text;
-  EXPECT_NE(why.find(message), std::string::npos) << "got '" << why << "' for\n" << text;
+  Obj obj;
+  EXPECT_FALSE(obj.read(writeFile("bad.obj", text))) << text;
+  EXPECT_NE(obj.why.find(message), std::string::npos) << "got '" << obj.why << "' for\n" << text;
 }
 
 } // namespace
 
 TEST(MeshIo, ObjRecordsAreReadWithTheirLineInEveryError)
 {
-  std::vector<std::array<double, 3>> v, vn;
-  std::vector<std::vector<long>> f;
-  std::string why;
   // Relative indices, v//n references summed per vertex.
-  const auto good = writeFile("ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 2\n"
-                                        "f 1//1 2//2 -1//-1\nf -3/7/2 2 3\n");
-  ASSERT_TRUE(pcl_astar::io::readObj(good, v, f, vn, why)) << why;
-  ASSERT_EQ(f.size(), 2u);
-  EXPECT_EQ(f[0], (std::vector<long>{0, 1, 2}));
-  EXPECT_EQ(f[1], (std::vector<long>{0, 1, 2}));
-  ASSERT_EQ(vn.size(), 3u);
-  EXPECT_EQ(vn[0][2], 3.0); // 1//1 and -3/7/2
-  EXPECT_EQ(vn[1][2], 2.0);
-  EXPECT_EQ(vn[2][2], 2.0);
+  Obj obj;
+  ASSERT_TRUE(obj.read(writeFile("ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 2\n"
+                                           "f 1//1 2//2 -1//-1\nf -3/7/2 2 3\n")))
+      << obj.why;
+  EXPECT_EQ(obj.f, (std::vector<std::vector<long>>{{0, 1, 2}, {0, 1, 2}}));
+  // Vertex 1's normal is the sum of 1//1 and -3/7/2's.
+  EXPECT_EQ(obj.vn, (std::vector<std::array<double, 3>>{{0.0, 0.0, 3.0}, {0.0, 0.0, 2.0}, {0.0, 0.0, 2.0}}));
   const std::pair<std::string, std::string> bad[] = {
       {"v 0 0 0\nv 1 x 0\n", ":2: malformed vertex line"},
       {"v 0 0 0\n\nvn 0 0\n", ":3: malformed normal line"},
@@ -306,28 +330,21 @@ TEST(MeshIo, ObjRecordsAreReadWithTheirLineInEveryError)
   };
   for (const auto& [text, message] : bad)
     expectBadObj(text, message);
-  EXPECT_FALSE(pcl_astar::io::readObj(testing::TempDir() + "no_such_file.obj", v, f, vn, why));
-  EXPECT_NE(why.find("cannot open"), std::string::npos);
+  EXPECT_FALSE(obj.read(testing::TempDir() + "no_such_file.obj"));
+  EXPECT_NE(obj.why.find("cannot open"), std::string::npos);
 }
 
 TEST(MeshIo, ObjNumbersAreReadInAnyOfTheirWrittenForms)
 {
   // Signs, exponents, tabs, Windows line ends and trailing fields (a w, vertex colours) as the
   // streams read them; what is not a finite number is a malformed line, as it was.
-  std::vector<std::array<double, 3>> v, vn;
-  std::vector<std::vector<long>> f;
-  std::string why;
-  const auto good = writeFile("forms.obj", "v +1.5 -2e-1 3E2\r\nv\t0\t\t1  0 0.5 0.5 0.5\r\n"
-                                           "v .25 -0 1e+1 1.0\nvn 0 0 +1\r\nf +1//1\t2//1 -1//1\r\n");
-  ASSERT_TRUE(pcl_astar::io::readObj(good, v, f, vn, why)) << why;
-  ASSERT_EQ(v.size(), 3u);
-  EXPECT_EQ(v[0], (std::array<double, 3>{1.5, -0.2, 300.0}));
-  EXPECT_EQ(v[1], (std::array<double, 3>{0.0, 1.0, 0.0}));
-  EXPECT_EQ(v[2], (std::array<double, 3>{0.25, -0.0, 10.0}));
-  ASSERT_EQ(f.size(), 1u);
-  EXPECT_EQ(f[0], (std::vector<long>{0, 1, 2}));
-  ASSERT_EQ(vn.size(), 3u);
-  EXPECT_EQ(vn[2], (std::array<double, 3>{0.0, 0.0, 1.0}));
+  Obj obj;
+  ASSERT_TRUE(obj.read(writeFile("forms.obj", "v +1.5 -2e-1 3E2\r\nv\t0\t\t1  0 0.5 0.5 0.5\r\n"
+                                              "v .25 -0 1e+1 1.0\nvn 0 0 +1\r\nf +1//1\t2//1 -1//1\r\n")))
+      << obj.why;
+  EXPECT_EQ(obj.v, (std::vector<std::array<double, 3>>{{1.5, -0.2, 300.0}, {0.0, 1.0, 0.0}, {0.25, -0.0, 10.0}}));
+  EXPECT_EQ(obj.f, (std::vector<std::vector<long>>{{0, 1, 2}}));
+  EXPECT_EQ(obj.vn, (std::vector<std::array<double, 3>>{{0.0, 0.0, 1.0}, {0.0, 0.0, 1.0}, {0.0, 0.0, 1.0}}));
   for (const char* text : {"v 0 0 inf\n", "v nan 0 0\n", "v 1e999 0 0\n", "v 0 +-1 0\n", "v 0 0\n", "v 1,2,3\n"})
     expectBadObj(text, ":1: malformed vertex line");
   for (const char* text : {"v 0 0 0\nf 1 2 99999999999999999999\n", "v 0 0 0\nf /1 1 1\n"})
