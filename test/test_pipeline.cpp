@@ -92,6 +92,39 @@ mortonCellOf(const pcl::PointXYZ& p, const double lo[3], double scale, int level
   return c;
 }
 
+/** Every octree cell (levels 1 to 3) the curve walks through holds its share of the subset
+ * \a kept of \a cloud's finite points, to within one point: n/m consecutive points along the
+ * curve give one. */
+void
+expectEvenInEveryOctreeCell(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& kept)
+{
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  std::size_t n = 0;
+  for (const auto& p : cloud)
+    if (std::isfinite(p.x)) {
+      ++n;
+      const double v[3] = {p.x, p.y, p.z};
+      for (int j = 0; j < 3; ++j) {
+        lo[j] = std::min(lo[j], v[j]);
+        hi[j] = std::max(hi[j], v[j]);
+      }
+    }
+  const double scale =
+      2097151.0 / std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const std::size_t m = kept.size();
+  for (const int level : {1, 2, 3}) {
+    std::map<std::array<long, 3>, std::pair<double, double>> cells; // all, kept
+    for (const auto& p : cloud)
+      if (std::isfinite(p.x))
+        cells[mortonCellOf(p, lo, scale, level)].first += 1.0;
+    for (const auto i : kept)
+      cells[mortonCellOf(cloud[i], lo, scale, level)].second += 1.0;
+    for (const auto& [cell, count] : cells)
+      EXPECT_LE(std::abs(count.second - count.first * m / n), 1.0)
+          << "level " << level << ": " << count.second << " kept of " << count.first;
+  }
+}
+
 TEST(StarSubsample, SpreadSubsetIsEvenAlongTheCurveAndTheSameForAnySeedOrStorageOrder)
 {
   const auto cloud = cubeCloud(20000);
@@ -111,32 +144,7 @@ TEST(StarSubsample, SpreadSubsetIsEvenAlongTheCurveAndTheSameForAnySeedOrStorage
   sub.filter(b);
   EXPECT_EQ(a, b); // the seed does not enter
 
-  // Every octree cell the curve walks through holds its share of the subset, to within one
-  // point: n/m consecutive points along the curve give one.
-  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  std::size_t n = 0;
-  for (const auto& p : *cloud)
-    if (std::isfinite(p.x)) {
-      ++n;
-      const double v[3] = {p.x, p.y, p.z};
-      for (int j = 0; j < 3; ++j) {
-        lo[j] = std::min(lo[j], v[j]);
-        hi[j] = std::max(hi[j], v[j]);
-      }
-    }
-  const double scale =
-      2097151.0 / std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  for (const int level : {1, 2, 3}) {
-    std::map<std::array<long, 3>, std::pair<double, double>> cells; // all, kept
-    for (const auto& p : *cloud)
-      if (std::isfinite(p.x))
-        cells[mortonCellOf(p, lo, scale, level)].first += 1.0;
-    for (const auto i : a)
-      cells[mortonCellOf((*cloud)[i], lo, scale, level)].second += 1.0;
-    for (const auto& [cell, count] : cells)
-      EXPECT_LE(std::abs(count.second - count.first * m / n), 1.0)
-          << "level " << level << ": " << count.second << " kept of " << count.first;
-  }
+  expectEvenInEveryOctreeCell(*cloud, a);
 
   // The same points when the cloud is stored in another order.
   pcl::PointCloud<pcl::PointXYZ>::Ptr reversed(new pcl::PointCloud<pcl::PointXYZ>);

@@ -202,6 +202,43 @@ haveData()
   return static_cast<bool>(std::ifstream(polyPath("dude.poly")));
 }
 
+/** Of the decomposed samples \a smp of \a poly, the fraction truly visible (exact segment
+ * tests against the edges \a es) from their component's guard; \a worst gets the least such
+ * fraction of one component. Every guard must be inside, or on the boundary (a seed that only
+ * sees itself from its own position). */
+double
+trulySeenFraction(const Polygon& poly, const std::vector<Edge>& es, const Sampled& smp,
+                  const DecompositionResult<2>& r, const char* file, double& worst)
+{
+  std::size_t truly = 0, total = 0;
+  for (std::size_t g = 0; g < r.guards.size(); ++g) {
+    const std::array<double, 2> gp{r.guards[g][0], r.guards[g][1]};
+    double clearance = INFINITY;
+    for (const auto& e : es)
+      clearance = std::min(clearance, distanceToEdge(e, gp[0], gp[1]));
+    const double diag = std::hypot(poly.maxx - poly.minx, poly.maxy - poly.miny);
+    EXPECT_TRUE(insidePolygon(es, gp[0], gp[1]) || clearance < 1e-9 * diag)
+        << file << ": guard " << g << " at " << gp[0] << ", " << gp[1] << " is outside";
+    std::size_t t = 0, n = 0;
+    for (std::size_t k = 0; k < smp.s.size(); ++k) {
+      if (r.label[k] != static_cast<std::int32_t>(g))
+        continue;
+      ++n;
+      const std::array<double, 2> p{smp.s.pos[2 * k], smp.s.pos[2 * k + 1]};
+      bool visible = true;
+      for (std::size_t e = 0; e < es.size() && visible; ++e)
+        if (e != smp.edge_of[k] && segmentsMeet(gp, p, es[e]))
+          visible = false;
+      t += visible;
+    }
+    truly += t;
+    total += n;
+    if (n > 0)
+      worst = std::min(worst, static_cast<double>(t) / static_cast<double>(n));
+  }
+  return static_cast<double>(truly) / static_cast<double>(total);
+}
+
 } // namespace
 
 TEST(EpsilonVisibility2D, PolygonsAgainstExactVisibility)
@@ -279,35 +316,8 @@ TEST(StarDecomposition2D, PolygonsAreCoveredByTrulyStarShapedComponents)
     const auto r = dec.run();
     EXPECT_EQ(r.covered, smp.s.size()) << c.file;
     EXPECT_GE(r.guards.size(), r.lower_bound) << c.file;
-    std::size_t truly = 0, total = 0;
     double worst = 1.0;
-    for (std::size_t g = 0; g < r.guards.size(); ++g) {
-      const std::array<double, 2> gp{r.guards[g][0], r.guards[g][1]};
-      double clearance = INFINITY;
-      for (const auto& e : es)
-        clearance = std::min(clearance, distanceToEdge(e, gp[0], gp[1]));
-      const double diag = std::hypot(poly.maxx - poly.minx, poly.maxy - poly.miny);
-      // Inside, or on the boundary (a seed that only sees itself from its own position).
-      EXPECT_TRUE(insidePolygon(es, gp[0], gp[1]) || clearance < 1e-9 * diag)
-          << c.file << ": guard " << g << " at " << gp[0] << ", " << gp[1] << " is outside";
-      std::size_t t = 0, n = 0;
-      for (std::size_t k = 0; k < smp.s.size(); ++k) {
-        if (r.label[k] != static_cast<std::int32_t>(g))
-          continue;
-        ++n;
-        const std::array<double, 2> p{smp.s.pos[2 * k], smp.s.pos[2 * k + 1]};
-        bool visible = true;
-        for (std::size_t e = 0; e < es.size() && visible; ++e)
-          if (e != smp.edge_of[k] && segmentsMeet(gp, p, es[e]))
-            visible = false;
-        t += visible;
-      }
-      truly += t;
-      total += n;
-      if (n > 0)
-        worst = std::min(worst, static_cast<double>(t) / static_cast<double>(n));
-    }
-    const double fraction = static_cast<double>(truly) / static_cast<double>(total);
+    const double fraction = trulySeenFraction(poly, es, smp, r, c.file, worst);
     std::printf("[ info ] %-13s %zu samples, eps %.1f deg: %zu guards, lower bound %zu, truly "
                 "visible from own guard %.4f (worst component %.4f)\n",
                 c.file, smp.s.size(), c.eps_deg, r.guards.size(), r.lower_bound, fraction, worst);

@@ -11,13 +11,15 @@
 #include <cstdio>
 #include <random>
 
-int
-main()
+namespace {
+
+/** 500 random points on each face of the unit cube [0,1]^3, with outward normals. */
+pcl::PointCloud<pcl::PointNormal>::Ptr
+sampledCube()
 {
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud(new pcl::PointCloud<pcl::PointNormal>);
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(0.f, 1.f);
-  // Faces of the unit cube [0,1]^3, outward normals.
   for (int face = 0; face < 6; ++face)
     for (int k = 0; k < 500; ++k) {
       pcl::PointNormal p;
@@ -35,18 +37,16 @@ main()
       p.normal_z = n[2];
       cloud->push_back(p);
     }
-  pcl::StarDecomposition<pcl::PointNormal> astar;
-  astar.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> components;
-  astar.extract(components);
-  pcl::VisibilityFilter<pcl::PointNormal> vis;
-  vis.setInputCloud(cloud);
-  vis.setViewPoint(0.5f, 0.5f, 0.5f);
-  pcl::Indices visible;
-  vis.filter(visible);
-  // The usual RGB-D point type links too (an instantiation of the installed library).
+  return cloud;
+}
+
+/** The usual RGB-D point type links too (an instantiation of the installed library): the cube's
+ * points as PointXYZRGBA, normals estimated, decomposed into one component. */
+bool
+rgbaCubeIsOneComponent(const pcl::PointCloud<pcl::PointNormal>& cloud)
+{
   pcl::PointCloud<pcl::PointXYZRGBA>::Ptr rgba(new pcl::PointCloud<pcl::PointXYZRGBA>);
-  for (const auto& p : *cloud) {
+  for (const auto& p : cloud) {
     pcl::PointXYZRGBA q;
     q.x = p.x;
     q.y = p.y;
@@ -64,7 +64,25 @@ main()
   rgba_astar.extract(rgba_components);
   std::printf("consumer: PointXYZRGBA with estimated normals: %zu component(s)\n",
               rgba_components.size());
-  if (!estimated || rgba_components.size() != 1)
+  return estimated && rgba_components.size() == 1;
+}
+
+} // namespace
+
+int
+main()
+{
+  const auto cloud = sampledCube();
+  pcl::StarDecomposition<pcl::PointNormal> astar;
+  astar.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> components;
+  astar.extract(components);
+  pcl::VisibilityFilter<pcl::PointNormal> vis;
+  vis.setInputCloud(cloud);
+  vis.setViewPoint(0.5f, 0.5f, 0.5f);
+  pcl::Indices visible;
+  vis.filter(visible);
+  if (!rgbaCubeIsOneComponent(*cloud))
     return 1;
   // Functions the installed headers declare must be exported (they once were hidden).
   pcl_astar::core::DecompositionOptions options;
