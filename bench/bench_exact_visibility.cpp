@@ -84,13 +84,13 @@ struct PR {
   {
     return tp + fn ? static_cast<double>(tp) / static_cast<double>(tp + fn) : 1.0;
   }
-  PR&
-  operator+=(const PR& o)
+  /** Adds the counts of \a o (another viewpoint's). */
+  void
+  add(const PR& o)
   {
     tp += o.tp;
     fp += o.fp;
     fn += o.fn;
-    return *this;
   }
 };
 
@@ -457,7 +457,7 @@ scoreDiscs(const Settings& s, const Cloud& cloud, const Queries& q, ExactVisibil
       missesByAngle(cloud, q, exact, truth, query.visibleMask().data(), x);
     if (std::getenv("PERVIEW"))
       std::fprintf(stderr, "  view %.4f %.4f %.4f scale %.2f: P / R %.3f / %.3f (tp %zu fp %zu fn %zu) nearest %.4f\n", x[0], x[1], x[2], s.scales[m], one.precision(), one.recall(), one.tp, one.fp, one.fn, query.nearestDistance());
-    sc.disc_pr[m] += one;
+    sc.disc_pr[m].add(one);
   }
 }
 
@@ -477,7 +477,7 @@ scoreViewpoints(const Settings& s, const Cloud& cloud, const Queries& q, ExactVi
     for (int f = 0; f < 3; ++f) {
       pcl_astar::core::EpsilonVisibilityQuery<3> query(*q.pd, std::min(M_PI / 2, factors[f] * eps));
       query.compute(x.data());
-      sc.pr[f] += q.tally(query.visibleMask().data(), truth);
+      sc.pr[f].add(q.tally(query.visibleMask().data(), truth));
     }
   }
   if (eval.is_open())
