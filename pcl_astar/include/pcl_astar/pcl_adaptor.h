@@ -7,6 +7,8 @@
  * \brief The PCL adaptor: a pcl::PointCloud (with its normals and indices) copied once into
  * the plain arrays that pcl_astar_core works on, with every invalid point counted. */
 
+#include <pcl_astar/normal_orientation.h>
+
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
@@ -209,57 +211,72 @@ toCloudArrays(const pcl::PointCloud<PointT>& cloud,
  * the centroid. Outward normals of closed shapes scored +0.32 (a comb of boxes) to +0.85 (venus)
  * in our tests, inward ones the opposite; mixed normals (or very elongated shapes) score near
  * 0, so only a clearly negative score says "inward". */
-/** \brief The points of \a a with the repeats of an exact position left out (the first point
- * at each position stays, with its normal and cloud index). Density estimates (the sample
- * spacing behind epsilon, the disc radii) would otherwise see a spacing of zero between copies.
- * \a unique_of, when given, receives for each point of \a a the index of its position's point
- * in the result. */
+/** \brief The points of \a a with the repeats of an exact position left out, in an order that
+ * does not depend on the order of \a a: the Morton (Z-order) curve of their bounding box, ties
+ * by position. Density estimates (the sample spacing behind epsilon, the disc radii) would
+ * otherwise see a spacing of zero between copies, and a decomposition of the same points
+ * stored in another order would differ (its seeds, searches and tie-breaks follow the order).
+ * At a repeated position the point whose normal is smallest (x, then y, then z) stays, with
+ * its normal and cloud index. \a unique_of, when given, receives for each point of \a a the
+ * index of its position's point in the result. */
 inline CloudArrays
 uniquePositions(const CloudArrays& a, std::vector<std::uint32_t>* unique_of = nullptr)
 {
   const std::size_t n = a.size();
   const int d = a.dim;
+  // Lexicographic order of (position, normal, index): each position's run starts with the
+  // point that stays.
+  auto compare = [d](const std::vector<float>& v, std::size_t i, std::size_t j) {
+    for (int k = 0; k < d; ++k)
+      if (v[i * d + k] != v[j * d + k])
+        return v[i * d + k] < v[j * d + k] ? -1 : 1;
+    return 0;
+  };
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i)
     order[i] = i;
-  auto less = [&](std::size_t i, std::size_t j) {
-    for (int k = 0; k < d; ++k)
-      if (a.positions[i * d + k] != a.positions[j * d + k])
-        return a.positions[i * d + k] < a.positions[j * d + k];
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    if (const int c = compare(a.positions, i, j))
+      return c < 0;
+    if (const int c = compare(a.normals, i, j))
+      return c < 0;
     return i < j;
-  };
-  auto same = [&](std::size_t i, std::size_t j) {
-    for (int k = 0; k < d; ++k)
-      if (a.positions[i * d + k] != a.positions[j * d + k])
-        return false;
-    return true;
-  };
-  std::sort(order.begin(), order.end(), less); // positions are finite in CloudArrays
-  std::vector<char> keep(n, 1);
-  std::vector<std::size_t> first(n); // the first point (input order) at each point's position
+  }); // positions are finite in CloudArrays
+  std::vector<std::size_t> kept; // the point that stays at each position, by position
+  std::vector<std::uint32_t> rank(n); // per point of a: its position's rank in kept
   for (std::size_t t = 0; t < n; ++t) {
-    const bool repeat = t > 0 && same(order[t - 1], order[t]);
-    first[order[t]] = repeat ? first[order[t - 1]] : order[t];
-    if (repeat)
-      keep[order[t]] = 0;
+    if (t == 0 || compare(a.positions, order[t - 1], order[t]) != 0)
+      kept.push_back(order[t]);
+    rank[order[t]] = static_cast<std::uint32_t>(kept.size() - 1);
   }
+  // The kept points along the Morton curve (its box and keys do not depend on the order);
+  // equal keys keep the position order.
+  std::vector<float> kept_pos(kept.size() * d);
+  for (std::size_t r = 0; r < kept.size(); ++r)
+    std::copy_n(a.positions.begin() + kept[r] * d, d, kept_pos.begin() + r * d);
+  auto keyed = detail::mortonKeys(kept_pos.data(), kept.size(), d);
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
   CloudArrays out;
   out.dim = d;
   out.check = a.check;
-  std::vector<std::uint32_t> index_of(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (keep[i]) {
-      index_of[i] = static_cast<std::uint32_t>(out.cloud_index.size());
-      out.positions.insert(out.positions.end(), a.positions.begin() + i * d,
-                           a.positions.begin() + (i + 1) * d);
-      out.normals.insert(out.normals.end(), a.normals.begin() + i * d,
-                         a.normals.begin() + (i + 1) * d);
-      out.cloud_index.push_back(a.cloud_index[i]);
-    }
+  out.positions.reserve(kept.size() * d);
+  out.normals.reserve(kept.size() * d);
+  out.cloud_index.reserve(kept.size());
+  std::vector<std::uint32_t> slot(kept.size()); // rank in kept -> index in out
+  for (std::size_t u = 0; u < keyed.size(); ++u) {
+    const std::size_t r = keyed[u].second, i = kept[r];
+    slot[r] = static_cast<std::uint32_t>(u);
+    out.positions.insert(out.positions.end(), a.positions.begin() + i * d,
+                         a.positions.begin() + (i + 1) * d);
+    out.normals.insert(out.normals.end(), a.normals.begin() + i * d,
+                       a.normals.begin() + (i + 1) * d);
+    out.cloud_index.push_back(a.cloud_index[i]);
+  }
   if (unique_of) {
     unique_of->resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      (*unique_of)[i] = index_of[first[i]];
+      (*unique_of)[i] = slot[rank[i]];
   }
   return out;
 }
