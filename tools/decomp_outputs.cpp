@@ -132,6 +132,15 @@ jsonNormalRecords(const Prepared& p)
                               ", \"single_view\": " + (v.singleView() ? "true" : "false") + "}"
                         : std::string("null"))
      << ",\n"
+     << "  \"sign_check\": "
+     << (p.sign_checked
+             ? "{\"pairs\": " + std::to_string(p.sign_check.edges) +
+                   ", \"given_disagreement\": " + std::to_string(p.sign_check.inputDisagreement()) +
+                   ", \"oriented_disagreement\": " + std::to_string(p.sign_check.disagreement()) +
+                   ", \"mixed\": " + (p.reason == pcl_astar::NormalReason::MixedSigns ? "true" : "false") +
+                   ", \"seconds\": " + std::to_string(p.sign_check_seconds) + "}"
+             : std::string("null"))
+     << ",\n"
      << "  \"normal_orientation\": "
      << (p.mst_ran ? "{\"points\": " + std::to_string(n.points) +
                          ", \"parts\": " + std::to_string(n.components) +
@@ -221,6 +230,27 @@ jsonEpsilon(const Options& o, const Result& r)
   return js.str();
 }
 
+/** The JSON's counts: "points", "valid_points", "invalid_points" and "labelled_points" of the
+ * whole input (every point is labelled, also when a subsample was decomposed), then
+ * "decomposed_points" and "decomposed_valid_points"; "covered_points" and "coverage" (written
+ * later) are of the decomposed valid points. */
+std::string
+jsonCounts(const Prepared& p, const Result& r)
+{
+  const std::size_t invalid =
+      p.subsampled() ? r.label_report.invalid : r.astar.getNumInvalidPoints();
+  const auto labelled = static_cast<std::size_t>(
+      std::count_if(r.labels.begin(), r.labels.end(), [](std::uint32_t l) { return l > 0; }));
+  std::ostringstream js;
+  js << "  \"points\": " << p.cloud->size() << ",\n"
+     << "  \"valid_points\": " << p.cloud->size() - invalid << ",\n"
+     << "  \"invalid_points\": " << invalid << ",\n"
+     << "  \"labelled_points\": " << labelled << ",\n"
+     << "  \"decomposed_points\": " << p.work->size() << ",\n"
+     << "  \"decomposed_valid_points\": " << r.astar.getNumValidPoints() << ",\n";
+  return js.str();
+}
+
 /** The JSON's "parameters" object: the decomposition's options as given. */
 std::string
 jsonParameters(const Options& o)
@@ -258,16 +288,13 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"input\": \"" << jsonEscape(o.input) << "\",\n"
      << "  \"input_kind\": \"" << (in.file.is_mesh ? "mesh" : "cloud") << "\",\n"
      << "  \"output\": \"" << jsonEscape(o.output) << "\",\n"
-     << "  \"points\": " << p.cloud->size() << ",\n"
-     << "  \"valid_points\": " << astar.getNumValidPoints() << ",\n"
-     << "  \"invalid_points\": " << astar.getNumInvalidPoints() << ",\n"
+     << jsonCounts(p, r)
      << "  \"dimension\": " << p.dim << ",\n"
      << "  \"normals\": \"" << pcl_astar::toString(p.normals) << "\",\n"
      << "  \"normal_rule_reason\": \"" << jsonEscape(p.reason_text) << "\",\n"
      << "  \"normal_source\": \"" << jsonEscape(p.estimating ? "estimated" : in.file.normal_source)
      << "\",\n"
      << jsonNormalRecords(p)
-     << "  \"decomposed_points\": " << p.work->size() << ",\n"
      << "  \"subsample\": " << jsonSubsample(o, p, r) << ",\n"
      << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
      << jsonEpsilon(o, r)
@@ -276,7 +303,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "  \"covered_points\": " << stats.covered << ",\n"
      << "  \"unguardable_seeds\": " << stats.unguardable << ",\n"
      << "  \"visibility\": \"" << pcl_astar::core::toString(o.dec.visibility) << "\",\n"
-     << "  \"inside_test\": " << (stats.inside_test_ran ? "true" : "false") << ",\n"
+     << "  \"inside_test_ran\": " << (stats.inside_test_ran ? "true" : "false") << ",\n"
      << "  \"guards_inside\": " << stats.guards_inside << ",\n"
      << "  \"guards_outside\": " << stats.guards_outside << ",\n"
      << "  \"guards_undecided\": " << stats.guards_undecided << ",\n"

@@ -140,8 +140,11 @@ printModelSummary(const Options& o, const Result& r)
   const auto& astar = r.astar;
   const auto& st = astar.getStatistics();
   if (o.dec.visibility == pcl_astar::core::VisibilityModel::Disc)
-    print_info("disc visibility (%s%s, coherence %.3f, %zu labels changed by %zu sweeps%s); ",
-               insideNote(st, astar.getGuards()->size()).c_str(), undecidedNote(st).c_str(), st.coherence, st.relabelled, o.dec.coherence_sweeps,
+    print_info("disc visibility (%s%s, %s, %zu labels changed by %zu sweeps%s); ",
+               insideNote(st, astar.getGuards()->size()).c_str(), undecidedNote(st).c_str(),
+               st.coherence >= 0.0 ? ("coherence " + std::to_string(st.coherence).substr(0, 5)).c_str()
+                                   : "no coherence (too few points)",
+               st.relabelled, o.dec.coherence_sweeps,
                st.piece_guards == 0 ? ""
                : st.piece_guards == 1 ? ", 1 guard added for a stray piece"
                                       : (", " + std::to_string(st.piece_guards) + " guards added for stray pieces").c_str());
@@ -176,7 +179,8 @@ decompose(const Options& o, const Prepared& p, Result& r)
     ProgressLine line(o.quiet);
     if (!o.quiet)
       astar.setProgressCallback([&line](std::size_t guards, double cov) {
-        line.print(cov >= 1.0, "guards %zu, coverage %.2f%%", guards, 100.0 * cov);
+        line.print(cov >= 1.0, "placing guards: %zu placed, coverage %.2f%% (before the refinement)",
+                   guards, 100.0 * cov);
       });
     tt.tic();
     astar.extract(r.components);
@@ -199,12 +203,13 @@ decompose(const Options& o, const Prepared& p, Result& r)
   r.eps_fallback = o.dec.auto_epsilon && astar.usesEpsilon() && astar.getNumValidPoints() < 5;
   const auto& st = astar.getStatistics();
   printModelSummary(o, r);
-  print_info("%zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid point%s, %.3f s\n",
+  print_info("%zu guard%s, lower bound %zu%s, coverage %.2f%% of %zu valid point%s%s, %.3f s\n",
              r.components.size(), r.components.size() == 1 ? "" : "s", astar.getLowerBound(),
              o.dec.coverage < 1.0 ? " (for full coverage)" : "",
              // Floored, so that a few points left uncovered never read as 100.00%.
              std::floor(1e4 * astar.getCoverageReached()) / 100.0,
-             astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s", r.seconds);
+             astar.getNumValidPoints(), astar.getNumValidPoints() == 1 ? "" : "s",
+             p.subsampled() ? " of the subsample" : "", r.seconds);
   if (astar.getNumInvalidPoints() > 0)
     print_warn("%zu points had a non-finite position or a zero normal: label 0.\n",
                astar.getNumInvalidPoints());
