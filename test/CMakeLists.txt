@@ -35,6 +35,7 @@ pcl_astar_add_test(test_normal_orientation pcl_astar::pcl_astar test_normal_orie
 pcl_astar_add_test(test_pipeline pcl_astar::pcl_astar test_pipeline.cpp)
 pcl_astar_add_test(test_prepare_input pcl_astar::pcl_astar test_prepare_input.cpp)
 pcl_astar_add_test(test_normal_signs pcl_astar::pcl_astar test_normal_signs.cpp)
+pcl_astar_add_test(test_point_order pcl_astar::pcl_astar_io test_point_order.cpp)
 pcl_astar_add_test(test_visibility_filter pcl_astar::pcl_astar_io
   test_visibility_filter.cpp)
 pcl_astar_add_test(test_io pcl_astar::pcl_astar_io test_io.cpp)
