@@ -8,6 +8,8 @@
  */
 #include "bad_input.h"
 
+#include <pcl_astar/label_colours.h>
+
 #include <sys/types.h>
 
 namespace {
@@ -123,4 +125,102 @@ TEST_F(BadInput, AnOutlineOffItsPlaneByRoundingIsTwoDimensional)
   ASSERT_EQ(pcl::io::loadPCDFile(path("g.pcd"), g), 0);
   ASSERT_EQ(g.size(), 1u);
   EXPECT_LT(std::abs(g[0].z), 1e-6f);
+}
+
+TEST_F(BadInput, StdoutIsNoOutputFile)
+{
+  // "-json -" created a file named "-" (-guards and -png want their extensions).
+  const auto r = decomp(kComb, "-json -");
+  EXPECT_EQ(r.code, 1) << r.output;
+  expectSays(r, "-json cannot be '-'");
+  for (const char* flag : {"-guards -", "-png -"})
+    EXPECT_EQ(decomp(kComb, flag).code, 1) << flag;
+  expectOnlyFiles({});
+}
+
+TEST_F(BadInput, RemediesNameTheFlagsThatApply)
+{
+  // A voxel too large: the advice is a smaller voxel (-max-points does not combine with it).
+  const auto voxel = decomp(kComb, "-voxel 1e6");
+  EXPECT_EQ(voxel.code, 1) << voxel.output;
+  expectSays(voxel, "use a smaller -voxel");
+  EXPECT_EQ(voxel.output.find("-max-points"), std::string::npos) << voxel.output;
+  // -normals flip on outward normals: refused, naming the flags (it offered C++ calls).
+  const auto flip = decomp(kComb, "-normals flip");
+  EXPECT_EQ(flip.code, 1) << flip.output;
+  expectSays(flip, {"look inward once flipped", "-normals orient"});
+  EXPECT_EQ(flip.output.find("pcl::"), std::string::npos) << flip.output;
+  expectOnlyFiles({});
+}
+
+TEST_F(BadInput, RepeatedPositionsAreSaidAlsoWithGivenNormals)
+{
+  pcl::PointCloud<pcl::PointNormal> twice = comb();
+  twice += comb();
+  save("twice.pcd", twice);
+  const auto r = decomp(path("twice.pcd"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  expectSays(r, "Only 8000 distinct positions among 16000 points");
+}
+
+TEST_F(BadInput, ReplacedFieldsAreSaid)
+{
+  // An input label field is replaced, an input rgb is kept unless -colour label.
+  pcl::PointCloud<pcl::PointXYZRGBNormal> coloured;
+  pcl::copyPointCloud(comb(), coloured);
+  for (auto& p : coloured)
+    p.r = p.g = p.b = 200;
+  pcl::io::savePCDFileBinary(path("rgb.pcd"), coloured);
+  const auto kept = runTool(kDecomp, "'" + path("rgb.pcd") + "' '" + path("out.pcd") + "' -quiet");
+  ASSERT_EQ(kept.code, 0) << kept.output;
+  expectSays(kept, "-colour label writes the components' colours into rgb");
+  const auto label = runTool(kDecomp, "'" + path("rgb.pcd") + "' '" + path("out.pcd") +
+                                          "' -quiet -colour label");
+  ASSERT_EQ(label.code, 0) << label.output;
+  pcl::PointCloud<pcl::PointXYZRGBL> out;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("out.pcd"), out), 0);
+  for (const auto& p : out) {
+    const auto c = pcl_astar::labelColour(p.label);
+    ASSERT_EQ(p.r, c[0]);
+    ASSERT_EQ(p.g, c[1]);
+    ASSERT_EQ(p.b, c[2]);
+  }
+  pcl::PointCloud<pcl::PointXYZLNormal> labelled;
+  pcl::copyPointCloud(comb(), labelled);
+  pcl::io::savePCDFileBinary(path("labelled.pcd"), labelled);
+  const auto l = runTool(kDecomp, "'" + path("labelled.pcd") + "' '" + path("out.pcd") + "' -quiet");
+  ASSERT_EQ(l.code, 0) << l.output;
+  expectSays(l, "The input's own label field is replaced by the component labels");
+}
+
+TEST_F(BadInput, MeshVertexColoursAreSaidToBeDropped)
+{
+  // A tetrahedron with coloured vertices (outward winding).
+  std::ofstream(path("tet.ply")) << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                                    "property float y\nproperty float z\nproperty uchar red\n"
+                                    "property uchar green\nproperty uchar blue\nelement face 4\n"
+                                    "property list uchar int vertex_indices\nend_header\n"
+                                    "0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n0 0 1 9 9 9\n"
+                                    "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const auto r = runTool(kDecomp, "'" + path("tet.ply") + "' '" + path("out.pcd") + "' -quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expectSays(r, "The mesh's vertex colours are not carried");
+}
+
+TEST_F(BadInput, TheJsonCountsTheWholeInputAndTheSubsampleApart)
+{
+  // valid_points and covered_points said 250000 of a 280000-point cloud that was all labelled.
+  const auto r = decomp(kComb, "-max-points 1000 -json '" + path("s.json") + "'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string js = slurpFile(path("s.json"));
+  for (const char* field : {"\"points\": 8000,", "\"valid_points\": 8000,",
+                            "\"labelled_points\": 8000,", "\"decomposed_points\": 1000,",
+                            "\"decomposed_valid_points\": 1000,"})
+    EXPECT_NE(js.find(field), std::string::npos) << field << "\n" << js;
+  pcl::PointCloud<pcl::PointNormal> one;
+  one.push_back(comb()[0]);
+  save("one.pcd", one);
+  const auto single = runTool(kDecomp, "'" + path("one.pcd") + "' '" + path("out.pcd") + "'");
+  ASSERT_EQ(single.code, 0) << single.output;
+  EXPECT_EQ(single.output.find("coherence -1"), std::string::npos) << single.output;
 }

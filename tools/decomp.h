@@ -57,6 +57,7 @@ struct Options {
   /** The input policy's options (normals, dimension, subsample), for pcl_astar::prepareInput. */
   pcl_astar::InputOptions prep;
   bool quiet = false;
+  bool colour_labels = false; ///< -colour label: rgb from the components' colours
 };
 
 /** The output files, checked against the input and each other before any work. */

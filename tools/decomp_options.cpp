@@ -146,6 +146,8 @@ printOutputOptions()
   print_info("    -png file.png      also write a picture: components in colours, guards as\n"
              "                       ringed markers, four views (software rendering, no display;\n"
              "                       of a cloud above 2M points, every k-th point is drawn)\n");
+  print_info("    -colour m          keep (default: an input's rgb stays, and pcl_viewer shows\n"
+             "                       it) | label (rgb from the components' colours, as in -png)\n");
   print_info("    -quiet             no progress on stderr\n");
 }
 
@@ -197,7 +199,7 @@ parseFiles(int argc, char** argv, Options& o)
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
            "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
            "-undecided", "-start", "-refine", "-pool", "-refine-seconds", "-exact-nodes",
-           "-piece-guards", "-seed-order", "-subsample"},
+           "-piece-guards", "-seed-order", "-subsample", "-colour"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -465,6 +467,12 @@ parseSubsampleAndOutputs(int argc, char** argv, Options& o)
   o.guards = stringArg(argc, argv, "-guards", "");
   o.json = stringArg(argc, argv, "-json", "");
   o.png = stringArg(argc, argv, "-png", "");
+  const std::string colour = stringArg(argc, argv, "-colour", "keep");
+  if (colour != "keep" && colour != "label") {
+    print_error("-colour must be keep or label, got '%s'.\n", colour.c_str());
+    return false;
+  }
+  o.colour_labels = colour == "label";
   if (!o.png.empty() && pcl_astar::io::lowerExtension(o.png) != "png") {
     print_error("-png %s must be a .png file.\n", o.png.c_str());
     return false;

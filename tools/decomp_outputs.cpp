@@ -48,11 +48,24 @@ jsonEscape(const std::string& s)
   return o;
 }
 
+/** The packed rgb float of PCL's PointXYZRGB for label \a l's colour (as in the picture). */
+float
+rgbOf(std::uint32_t l)
+{
+  const auto c = pcl_astar::labelColour(l);
+  const std::uint32_t packed = (static_cast<std::uint32_t>(c[0]) << 16) |
+                               (static_cast<std::uint32_t>(c[1]) << 8) | c[2];
+  float f;
+  std::memcpy(&f, &packed, 4);
+  return f;
+}
+
 bool
-writeCloud(const Input& in, const Prepared& p, const Result& r, const std::string& path)
+writeCloud(const Options& o, const Input& in, const Prepared& p, const Result& r,
+           const std::string& path)
 {
   pcl::PCDWriter writer;
-  if (in.file.is_mesh) {
+  if (in.file.is_mesh && !o.colour_labels) {
     pcl::PointCloud<pcl::PointXYZLNormal> labelled;
     pcl::copyPointCloud(*p.cloud, labelled);
     for (std::size_t i = 0; i < labelled.size(); ++i)
@@ -60,27 +73,40 @@ writeCloud(const Input& in, const Prepared& p, const Result& r, const std::strin
     labelled.is_dense = false;
     return writer.writeBinary(path, labelled) >= 0;
   }
+  // A mesh's points with -colour label: x y z, then the fields below.
+  pcl::PCLPointCloud2 mesh_points;
+  if (in.file.is_mesh) {
+    pcl::PointCloud<pcl::PointXYZ> xyz;
+    pcl::copyPointCloud(*p.cloud, xyz);
+    pcl::toPCLPointCloud2(xyz, mesh_points);
+  }
   // The merged cloud is written a block at a time: at 10M points it would otherwise be held
   // whole twice (the normals and labels, then the merged records).
   std::vector<pcl::PCLPointField> extra;
-  const char* names[] = {"normal_x", "normal_y", "normal_z", "label"};
-  for (std::uint32_t k = 0; k < 4; ++k) {
+  const char* names[] = {"normal_x", "normal_y", "normal_z", "label", "rgb"};
+  const std::uint32_t fields = o.colour_labels ? 5 : 4, step = 4 * fields;
+  for (std::uint32_t k = 0; k < fields; ++k) {
     pcl::PCLPointField f;
     f.name = names[k];
     f.offset = 4 * k;
-    f.datatype = k < 3 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::UINT32;
+    f.datatype = k == 3 ? pcl::PCLPointField::UINT32 : pcl::PCLPointField::FLOAT32;
     f.count = 1;
     extra.push_back(f);
   }
   auto fill = [&](std::size_t begin, std::size_t end, std::uint8_t* out) {
-    for (std::size_t i = begin; i < end; ++i, out += 16) {
+    for (std::size_t i = begin; i < end; ++i, out += step) {
       const auto& q = (*p.cloud)[i];
       const float n[3] = {q.normal_x, q.normal_y, q.normal_z};
       std::memcpy(out, n, 12);
       std::memcpy(out + 12, &r.labels[i], 4);
+      if (o.colour_labels) {
+        const float rgb = rgbOf(r.labels[i]);
+        std::memcpy(out + 16, &rgb, 4);
+      }
     }
   };
-  return pcl_astar::io::writeMergedBinary(path, in.file.blob, extra, 16, fill, in.file.origin,
+  return pcl_astar::io::writeMergedBinary(path, in.file.is_mesh ? mesh_points : in.file.blob,
+                                          extra, step, fill, in.file.origin,
                                           in.file.orientation);
 }
 
@@ -352,14 +378,61 @@ writePng(const Prepared& p, const Result& r, const std::string& path, std::strin
   return pcl_astar::tools::renderDecomposition(pts, gs).writePng(path, error);
 }
 
-/** Every output into its temporary file, then all renamed into place at once. */
+/** What the labelled cloud does to the input's own fields: a label field is replaced; colours
+ * are kept, and pcl_viewer shows them rather than the components, unless -colour label. */
+/** Whether the PLY header of \a path gives its vertices colours (red, green, blue). */
+bool
+plyHasVertexColours(const std::string& path)
+{
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  bool vertex = false;
+  for (int n = 0; n < 1000 && std::getline(f, line) && line.rfind("end_header", 0) != 0; ++n) {
+    std::istringstream words(line);
+    std::string key, type, name;
+    words >> key;
+    if (key == "element") {
+      words >> name;
+      vertex = name == "vertex";
+    }
+    else if (key == "property" && vertex && words >> type >> name &&
+             (name == "red" || name == "diffuse_red"))
+      return true;
+  }
+  return false;
+}
+
+void
+noteFields(const Options& o, const Input& in)
+{
+  if (in.file.is_mesh) {
+    if (pcl_astar::io::lowerExtension(o.input) == "ply" && plyHasVertexColours(o.input))
+      print_info("The mesh's vertex colours are not carried to %s (x y z, normals, label)%s.\n",
+                 o.output.c_str(),
+                 o.colour_labels ? "; its rgb holds the components' colours (-colour label)"
+                                 : "; -colour label writes the components' colours as rgb");
+    return;
+  }
+  if (pcl_astar::io::hasField(in.file.blob, "label"))
+    print_info("The input's own label field is replaced by the component labels in %s.\n",
+               o.output.c_str());
+  const bool rgb = pcl_astar::io::hasField(in.file.blob, "rgb") ||
+                   pcl_astar::io::hasField(in.file.blob, "rgba");
+  if (rgb && o.colour_labels)
+    print_info("Its colours (rgb) are replaced by the components' colours (-colour label).\n");
+  else if (rgb)
+    print_info("%s keeps the input's colours (rgb), which pcl_viewer shows instead of the "
+               "components: -colour label writes the components' colours into rgb.\n",
+               o.output.c_str());
+}
 } // namespace
 
 bool
 writeOutputs(const Options& o, const Input& in, const Prepared& p, const Result& r, Outputs& out)
 {
+  noteFields(o, in);
   try {
-    if (!writeCloud(in, p, r, out.set.tempPath(out.cloud))) {
+    if (!writeCloud(o, in, p, r, out.set.tempPath(out.cloud))) {
       print_error("Failed to write %s.\n", o.output.c_str());
       return false;
     }

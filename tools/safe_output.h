@@ -187,7 +187,7 @@ public:
     return outputs_.size() - 1;
   }
 
-  /** Refuses (with a message) an output equal to an input or to another output, a directory
+  /** Refuses (with a message) an output named "-", equal to an input or to another output, a directory
    * or special file as target, or a folder that takes no file; then creates each temporary
    * file. Call before any work. */
   bool
@@ -195,6 +195,12 @@ public:
   {
     for (std::size_t i = 0; i < outputs_.size(); ++i) {
       const auto& o = outputs_[i];
+      if (o.target == "-") { // (it would create a file named "-")
+        pcl::console::print_error("%s cannot be '-': the tools write their outputs to files "
+                                  "(stdout carries the messages). Give a file name.\n",
+                                  o.role.c_str());
+        return false;
+      }
       for (const auto& in : inputs)
         if (samePath(o.target, in)) {
           pcl::console::print_error("Refusing to write %s %s: it is the input file %s, which "

@@ -16,6 +16,7 @@
 #include <pcl/features/normal_3d_omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -74,6 +75,24 @@ flipAll(Cloud& cloud)
   }
 }
 
+/** NormalRule::Flip: all reversed, unless they then look inward (they were outward as given:
+ * the flip would be decomposed inside out). */
+void
+flipRequested(const InputCloud& in, PreparedInput& p)
+{
+  flipAll(*p.cloud);
+  const double score = orientationScore(toCloudArrays(*p.cloud, *p.cloud, nullptr, 3));
+  if (score < kInwardScore) {
+    flipAll(*p.cloud); // the caller's cloud as it was
+    throw InputError(format("The normals of %s look inward once flipped (orientation score "
+                            "%.2f): they point outward as given. Leave out -normals flip, or "
+                            "use -normals orient to have their signs made consistent and "
+                            "outward.",
+                            in.name.c_str(), score));
+  }
+  pcl::console::print_info("Normals flipped (-normals flip).\n");
+}
+
 /** NormalRule::Auto becomes a rule: keep given normals (checkGivenSigns may still orient or
  * flip them); without normals, viewpoint when a sensor is given, for organized clouds and for
  * clouds with a VIEWPOINT, else estimate. */
@@ -126,10 +145,8 @@ chooseNormalRule(const InputCloud& in, const InputOptions& o, PreparedInput& p)
                     .c_str()
               : "orienting them outward");
   }
-  if (p.normals == NormalRule::Flip) {
-    flipAll(*p.cloud);
-    pcl::console::print_info("Normals flipped (-normals flip).\n");
-  }
+  if (p.normals == NormalRule::Flip)
+    flipRequested(in, p);
   p.estimating = p.normals == NormalRule::Estimate ||
                  (p.normals == NormalRule::Viewpoint && !in.has_normals);
 }
@@ -281,6 +298,30 @@ signsMixed(const OrientationReport& check)
   return given >= oriented + kMixedSignMargin && given >= 2.0 * oriented;
 }
 
+/** Given normals (nothing estimated): the warning that many points coincide, which the
+ * normal estimation gives otherwise (at least a tenth of the points repeat a position). */
+void
+warnDuplicatePositions(const PreparedInput& p)
+{
+  if (p.estimating || p.normals == NormalRule::Orient)
+    return;
+  std::vector<std::array<float, 3>> at;
+  at.reserve(p.work->size());
+  for (const auto& q : *p.work)
+    if (finite(q))
+      at.push_back({q.x, q.y, q.z});
+  std::sort(at.begin(), at.end());
+  const std::size_t distinct =
+      static_cast<std::size_t>(std::unique(at.begin(), at.end()) - at.begin());
+  if (10 * (at.size() - distinct) >= at.size() && !at.empty())
+    pcl::console::print_warn("Only %zu distinct positions among %zu points: many points coincide "
+                             "(repeated points, or coordinates so far from the origin that "
+                             "float32 rounds them together; subtract an offset before storing "
+                             "them as floats). Each position is decomposed once; its copies "
+                             "take its label.\n",
+                             distinct, at.size());
+}
+
 /** NormalRule::Auto with given normals: signs that disagree with each other (PCA normals left
  * unoriented, as MLS writes them, or turned toward one point, as pcl_normal_estimation does
  * toward the origin) are oriented; signs that agree are kept, or all flipped when they look
@@ -367,9 +408,8 @@ subsampleInput(const InputOptions& o, PreparedInput& p)
           : format("-max-points %zu, -subsample %s", max_points, rule).c_str(),
       p.subsample_seconds);
   if (p.work->size() < 10)
-    throw InputError(format("The subsample has only %zu points: use a smaller -voxel or a "
-                            "larger -max-points.",
-                            p.work->size()));
+    throw InputError(format("The subsample has only %zu points: use %s.", p.work->size(),
+                            o.voxel > 0.0 ? "a smaller -voxel" : "a larger -max-points"));
 }
 
 void
@@ -608,6 +648,7 @@ prepareInput(const InputCloud& in, const InputOptions& options)
   subsampleInput(options, p);
   checkGivenSigns(p, options);
   estimateNormals(in, options, p);
+  warnDuplicatePositions(p);
   orientSingleView(p);
   return p;
 }
