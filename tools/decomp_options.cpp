@@ -61,9 +61,9 @@ printRefinementOptions()
              "                       medial candidates, cover greedily and prune, or solve that\n"
              "                       cover as an integer program (COIN-OR CBC)  (default: %s)\n",
              pcl_astar::core::toString(pcl_astar::core::defaultRefinement()));
-  print_info("    -exact-nodes n     exact: branch-and-bound nodes at most, [1, 1e9]\n"
+  print_info("    -exact-nodes n     exact: branch-and-bound nodes at most, [1, 2^30]\n"
              "                                                               (default: 2000)\n");
-  print_info("    -pool n            cover, exact: medial candidates of n sample points, [0, 1e6];\n"
+  print_info("    -pool n            cover, exact: medial candidates of n sample points, [0, 2^24];\n"
              "                       0 = 512 up to 50k points, fewer above (default: 0)\n");
   print_info("    -refine-seconds s  cover, exact: stop after s seconds; 0 = no limit (a hit\n"
              "                       limit makes the result depend on the machine) (default: 0)\n");

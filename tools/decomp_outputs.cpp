@@ -349,7 +349,9 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << astar.getEpsilonSeconds() << ", \"guards\": " << stats.seconds_guards
      << ", \"refine\": " << stats.seconds_refine << ", \"coherence\": " << stats.seconds_assign
      << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": " << r.seconds
-     << "}\n"
+     << ", \"subsample\": " << p.subsample_seconds << ", \"sign_check\": " << p.sign_check_seconds
+     << ", \"normals\": " << p.normals_seconds << ", \"normal_transfer\": " << p.transfer_seconds
+     << ", \"labelling\": " << (p.subsampled() ? r.label_report.seconds : 0.0) << "}\n"
      << "}\n";
   js.close();
   return static_cast<bool>(js);
