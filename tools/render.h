@@ -116,7 +116,7 @@ private:
 };
 
 /** One view's projection: a rotation R (rows: screen right, screen up, towards the viewer)
- * and the fit of the points into the tile [ox, ox + size) x [oy, oy + size). */
+ * and the fit of the points and the guards into the tile [ox, ox + size) x [oy, oy + size). */
 struct ViewFrame {
   const std::array<std::array<double, 3>, 3>& R;
   int ox, oy, size;
@@ -140,26 +140,42 @@ struct ViewFrame {
     return x >= ox && y >= oy && x < ox + size && y < oy + size;
   }
 
-  /** The points' extent, centred, with a margin of 6% of the tile. */
+  /** The extent of the points and the guards, centred, with a margin of 6% of the tile and at
+   * least \a marker_radius pixels, so that a guard at the edge keeps its whole marker. */
   void
-  fit(const std::vector<RenderPoint>& pts)
+  fit(const std::vector<RenderPoint>& pts,
+      const std::vector<RenderGuard>& guards,
+      double marker_radius)
   {
     double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
-    for (const auto& p : pts) {
-      const double u = R[0][0] * p.x + R[0][1] * p.y + R[0][2] * p.z;
-      const double v = R[1][0] * p.x + R[1][1] * p.y + R[1][2] * p.z;
+    const auto extend = [&](double x, double y, double z) {
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+        return;
+      const double u = R[0][0] * x + R[0][1] * y + R[0][2] * z;
+      const double v = R[1][0] * x + R[1][1] * y + R[1][2] * z;
       umin = std::min(umin, u);
       umax = std::max(umax, u);
       vmin = std::min(vmin, v);
       vmax = std::max(vmax, v);
-    }
+    };
+    for (const auto& p : pts)
+      extend(p.x, p.y, p.z);
+    for (const auto& g : guards)
+      extend(g.x, g.y, g.z);
     const double span = std::max({umax - umin, vmax - vmin, 1e-12});
-    const double margin = 0.06 * size;
+    const double margin = std::max(0.06 * size, marker_radius + 1.0);
     scale = (size - 2 * margin) / span;
     cu = 0.5 * (umin + umax);
     cv = 0.5 * (vmin + vmax);
   }
 };
+
+/** The radius in pixels of a guard's marker in a tile \a size pixels wide. */
+inline double
+markerRadius(int size)
+{
+  return std::max(4.0, size / 90.0);
+}
 
 /** The points as z-buffered discs about a sample spacing wide on screen, shaded by a headlight. */
 inline void
@@ -203,7 +219,7 @@ splatPoints(Image& img, const ViewFrame& view, const std::vector<RenderPoint>& p
 inline void
 drawGuards(Image& img, const ViewFrame& view, const std::vector<RenderGuard>& guards)
 {
-  const double R0 = std::max(4.0, view.size / 90.0);
+  const double R0 = markerRadius(view.size);
   const int rr = static_cast<int>(std::ceil(R0));
   for (const auto& gd : guards) {
     double px, py, d;
@@ -240,7 +256,7 @@ renderView(Image& img,
   if (pts.empty())
     return;
   ViewFrame view{R, ox, oy, size};
-  view.fit(pts);
+  view.fit(pts, guards, markerRadius(size));
   splatPoints(img, view, pts);
   drawGuards(img, view, guards);
   for (int i = 0; i < size; ++i) {
