@@ -2,7 +2,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * The rows of docs/bad_inputs.md about pcl_astar_render and pcl_astar_visible: guards beyond
- * the points stay in the picture.
+ * the points stay in the picture, clouds and guard files of no points.
  */
 #include "bad_input.h"
 
@@ -88,6 +88,11 @@ labelledCube()
   return c;
 }
 
+const char* const kNoPointsXyzl = "# .PCD v0.7 - Point Cloud Data file format\n"
+                                  "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\n"
+                                  "COUNT 1 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                                  "POINTS 0\nDATA ascii\n";
+
 } // namespace
 
 TEST_F(BadInput, RenderKeepsGuardsBeyondThePointsInEveryView)
@@ -133,6 +138,39 @@ TEST_F(BadInput, RenderKeepsGuardsBeyondThePointsInEveryView)
       }
     EXPECT_GT(drawn, 100u) << view << ": the cube is not drawn";
   }
+  expectOnlyFiles({"cube.pcd", "guards.pcd", "c.png"});
+}
+
+TEST_F(BadInput, RenderRefusesACloudOfNoPoints)
+{
+  // A header of no points, by hand and as PCL's binary writer pads it (4096 bytes), also
+  // with guards: exit 1, the file named, no picture.
+  std::ofstream(path("empty.pcd"), std::ios::binary) << kNoPointsXyzl;
+  pcl::io::savePCDFileBinary(path("empty_binary.pcd"), pcl::PointCloud<pcl::PointXYZL>());
+  save("guards.pcd", labelledCube());
+  for (const std::string name : {"empty.pcd", "empty_binary.pcd"}) {
+    auto r = runTool(kRender, "'" + path(name) + "' '" + path("out.png") + "'");
+    expectError(r, path(name) + " has no points: nothing to draw");
+    expectNotSaid(r, "no 'label' field");
+    r = runTool(kRender, "'" + path(name) + "' '" + path("guards.pcd") + "' '" +
+                             path("out.png") + "'");
+    expectError(r, path(name) + " has no points: nothing to draw");
+  }
+  expectOnlyFiles({"empty.pcd", "empty_binary.pcd", "guards.pcd"});
+}
+
+TEST_F(BadInput, RenderDrawsACloudWithAGuardsFileOfNoPoints)
+{
+  // No guards is still a picture of the cloud: a warning, exit 0.
+  save("cube.pcd", labelledCube());
+  std::ofstream(path("guards.pcd"), std::ios::binary) << kNoPointsXyzl;
+  const auto r = runTool(kRender, "'" + path("cube.pcd") + "' '" + path("guards.pcd") + "' '" +
+                                      path("c.png") + "' -size 100");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expectSays(r, {path("guards.pcd") + " has no points: no guards drawn", "0 guards"});
+  int w = 0, h = 0;
+  EXPECT_FALSE(readPng(path("c.png"), w, h).empty());
+  EXPECT_EQ(w, 200);
   expectOnlyFiles({"cube.pcd", "guards.pcd", "c.png"});
 }
 

@@ -71,7 +71,13 @@ bool
 loadPoints(const std::string& path, std::vector<pcl_astar::tools::RenderPoint>& pts)
 {
   pcl::PCLPointCloud2 blob;
-  if (!pcl_astar::io::loadCloud(path, blob) || !pcl_astar::io::checkFields(blob, path, false))
+  if (!pcl_astar::io::loadCloud(path, blob))
+    return false;
+  if (blob.width * blob.height == 0) {
+    print_error("%s has no points: nothing to draw.\n", path.c_str());
+    return false;
+  }
+  if (!pcl_astar::io::checkFields(blob, path, false))
     return false;
   const bool labelled = pcl_astar::io::hasField(blob, "label");
   if (!labelled)
@@ -100,12 +106,19 @@ loadPoints(const std::string& path, std::vector<pcl_astar::tools::RenderPoint>& 
   return true;
 }
 
-/** The guards (x y z [label]) as markers in their component's colour. */
+/** The guards (x y z [label]) as markers in their component's colour. A guards file with no
+ * points draws no marker (a warning, not an error: the cloud is still worth a picture). */
 bool
 loadGuards(const std::string& path, std::vector<pcl_astar::tools::RenderGuard>& guards)
 {
   pcl::PCLPointCloud2 gblob;
-  if (!pcl_astar::io::loadCloud(path, gblob) || !pcl_astar::io::checkFields(gblob, path, false))
+  if (!pcl_astar::io::loadCloud(path, gblob))
+    return false;
+  if (gblob.width * gblob.height == 0) {
+    print_warn("%s has no points: no guards drawn.\n", path.c_str());
+    return true;
+  }
+  if (!pcl_astar::io::checkFields(gblob, path, false))
     return false;
   const bool glabel = pcl_astar::io::hasField(gblob, "label");
   pcl::PointCloud<pcl::PointXYZL> g;
