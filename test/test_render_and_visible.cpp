@@ -2,7 +2,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * The rows of docs/bad_inputs.md about pcl_astar_render and pcl_astar_visible: guards beyond
- * the points stay in the picture, clouds and guard files of no points.
+ * the points stay in the picture, clouds and guard files of no points, and no output when
+ * nothing is kept.
  */
 #include "bad_input.h"
 
@@ -21,6 +22,7 @@
 namespace {
 
 const std::string kRender = PCL_ASTAR_RENDER_TOOL;
+const std::string kVisible = PCL_ASTAR_VISIBLE_TOOL;
 
 /** A PNG as 8-bit RGB; empty when it cannot be read. */
 std::vector<unsigned char>
@@ -174,3 +176,33 @@ TEST_F(BadInput, RenderDrawsACloudWithAGuardsFileOfNoPoints)
   expectOnlyFiles({"cube.pcd", "guards.pcd", "c.png"});
 }
 
+TEST_F(BadInput, VisibleWritesNothingWhenNoPointIsKept)
+{
+  // From far outside the comb nothing is visible. PCL would write a header padded to 4096
+  // bytes, and Open3D refuses every PCD of no points: exit 1, the hint, no file.
+  auto r = runTool(kVisible, "'" + kComb + "' '" + path("v.pcd") + "' -vp 1000,1000,1000");
+  expectError(r, "No point kept: " + path("v.pcd") + " not written");
+  expectSays(r, {"0 of 8000 valid points visible, 8000 hidden", "No point is visible from",
+                 "Visibility looks from inside a shape"});
+  // Under disc visibility (the default) the hint does not name epsilon-visibility, and no
+  // banner opens the output.
+  expectNotSaid(r, "psilon-visibility");
+  expectNotSaid(r, "For more information");
+  EXPECT_EQ(r.output.rfind("> Loading", 0), 0u) << r.output;
+  expectOnlyFiles({});
+  // A cloud of no points has nothing to filter.
+  std::ofstream(path("empty.pcd"), std::ios::binary)
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z normal_x normal_y normal_z\n"
+         "SIZE 4 4 4 4 4 4\nTYPE F F F F F F\nCOUNT 1 1 1 1 1 1\nWIDTH 0\nHEIGHT 1\n"
+         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n";
+  r = runTool(kVisible, "'" + path("empty.pcd") + "' '" + path("v.pcd") + "' -vp 0,0,0");
+  expectError(r, "The input " + path("empty.pcd") + " has no points: nothing to filter");
+  expectOnlyFiles({"empty.pcd"});
+  // From inside, the kept points are written as before.
+  r = runTool(kVisible, "'" + kComb + "' '" + path("v.pcd") + "' -vp 0,0,0");
+  ASSERT_EQ(r.code, 0) << r.output;
+  pcl::PCLPointCloud2 out;
+  ASSERT_EQ(pcl::io::loadPCDFile(path("v.pcd"), out), 0);
+  EXPECT_GT(out.width * out.height, 0u);
+  EXPECT_TRUE(pcl_astar::io::hasField(out, "normal_x"));
+}

@@ -64,7 +64,9 @@ printHelp(const char* prog)
   print_value("16");
   print_info(")\n");
   print_info("  The output is a binary PCD with all the input's fields, written whole or not at "
-             "all.\n");
+             "all.\n"
+             "  When no point is kept, nothing is written and the exit status is 1: a PCD of no\n"
+             "  points is not read by every reader (Open3D refuses one).\n");
 }
 
 /** The command line, checked. */
@@ -255,8 +257,11 @@ loadInput(const Options& o, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
   if (!pcl_astar::io::checkFields(blob, o.input, true))
     return false;
   pcl_astar::io::fromBlob(blob, cloud);
-  if (cloud.empty())
-    print_warn("The input %s has no points; the output will be empty.\n", o.input.c_str());
+  if (cloud.empty()) {
+    print_error("The input %s has no points: nothing to filter, nothing written.\n",
+                o.input.c_str());
+    return false;
+  }
   return true;
 }
 
@@ -323,11 +328,19 @@ filterVisible(const Options& o, const pcl::PointCloud<pcl::PointNormal>::Ptr& cl
   return true;
 }
 
-/** The kept points with every field of the input, written whole or not at all. */
+/** The kept points with every field of the input, written whole or not at all; nothing when no
+ * point is kept: PCL writes a PCD of no points (binary: its header padded with zeros to 4096
+ * bytes), but Open3D refuses any PCD whose POINTS is 0 ("PCD has no data"). */
 bool
 writeOutput(const Options& o, const pcl::PCLPointCloud2& blob, const pcl::Indices& kept,
             pcl_astar::tools::OutputSet& outputs, std::size_t out)
 {
+  if (kept.empty()) {
+    print_error("No point kept: %s not written, since a PCD of no points is not read by every "
+                "reader (Open3D refuses one).\n",
+                o.output.c_str());
+    return false;
+  }
   pcl::PCLPointCloud2 result;
   pcl::copyPointCloud(blob, kept, result);
   result.is_dense = false;
