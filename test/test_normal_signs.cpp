@@ -78,6 +78,13 @@ randomSigns(const Cloud& in)
   return cloud;
 }
 
+/** The margin rule alone (prepare_input.cpp: at least 0.1% of all pairs fixed by orienting). */
+bool
+signsMixedByMargin(const OrientationReport& c)
+{
+  return c.inputDisagreement() >= c.disagreement() + 0.001;
+}
+
 PreparedInput
 prepare(const Cloud::Ptr& cloud, InputOptions options = {})
 {
@@ -206,4 +213,20 @@ TEST_F(NormalSigns, TheInsideTestSaysWhereTheGuardsAre)
   open.extract(parts);
   EXPECT_FALSE(open.getStatistics().inside_test_ran);
   EXPECT_EQ(open.getStatistics().guards_inside, 0u);
+}
+
+TEST_F(NormalSigns, NearlyAllInwardNormalsAreOrientedNotAllFlipped)
+{
+  // All reversed but three (PCA normals toward a point inside a nearly convex shape, as
+  // venus's toward the origin, are inward but at its base): too few disagreeing pairs to call
+  // the signs mixed (0.1%), but all reversed the three would end inward (venus then got 1
+  // guard instead of the 3 of -normals orient). The orientation's signs are taken instead.
+  const Cloud::Ptr cloud = torus();
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    if (i % 2667 != 0)
+      (*cloud)[i].getNormalVector3fMap() *= -1.f;
+  const PreparedInput p = prepare(cloud);
+  EXPECT_FALSE(signsMixedByMargin(p.sign_check));
+  EXPECT_EQ(p.normals, NormalRule::Orient);
+  EXPECT_EQ(outwardFraction(*p.cloud), 1.0);
 }

@@ -324,8 +324,9 @@ warnDuplicatePositions(const PreparedInput& p)
 
 /** NormalRule::Auto with given normals: signs that disagree with each other (PCA normals left
  * unoriented, as MLS writes them, or turned toward one point, as pcl_normal_estimation does
- * toward the origin) are oriented; signs that agree are kept, or all flipped when they look
- * inward both to the orientation's outward vote and by the orientation score. */
+ * toward the origin) are oriented; signs that agree are kept, or, when they look inward both to
+ * the orientation's outward vote and by the orientation score, all flipped (or oriented, when
+ * the orientation disagrees less and does not simply reverse them all). */
 void
 checkGivenSigns(PreparedInput& p, const InputOptions& o)
 {
@@ -336,7 +337,16 @@ checkGivenSigns(PreparedInput& p, const InputOptions& o)
   p.sign_checked = true;
   p.sign_check_seconds = since(t0);
   const OrientationReport& c = p.sign_check;
-  if (signsMixed(c)) {
+  const double score = orientationScore(toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim));
+  const double outward_votes_against =
+      c.points ? static_cast<double>(c.flipped) / static_cast<double>(c.points) : 0.0;
+  const bool inward = score < kInwardScore && outward_votes_against >= 0.5;
+  // Normals that are to change anyway take the orientation's signs rather than all reversed
+  // when it agrees better and differs from the reversal somewhere (PCA normals toward the
+  // origin inside a nearly convex shape: all inward but at its base).
+  const bool orient_beats_flip =
+      inward && c.inputDisagreement() > 2.0 * c.disagreement() && c.flipped < c.points;
+  if (signsMixed(c) || orient_beats_flip) {
     p.normals = NormalRule::Orient;
     p.reason = NormalReason::MixedSigns;
     p.reason_text = format("the given normals' signs disagreed on %.1f%% of neighbour pairs, "
@@ -350,10 +360,7 @@ checkGivenSigns(PreparedInput& p, const InputOptions& o)
         100.0 * c.inputDisagreement(), 100.0 * c.disagreement());
     return;
   }
-  const double score = orientationScore(toCloudArrays(*p.cloud, *p.cloud, nullptr, p.dim));
-  const double outward_votes_against =
-      c.points ? static_cast<double>(c.flipped) / static_cast<double>(c.points) : 0.0;
-  if (score >= kInwardScore || outward_votes_against < 0.5)
+  if (!inward)
     return;
   flipAll(*p.cloud);
   if (p.subsampled())
