@@ -309,7 +309,7 @@ TEST_F(BadInput, MessagesComeInOrderAndWithoutPclNoise)
   auto r = runTool(kDecomp, "'" + kComb + "' '" + path("out.pcd") + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   expectNotSaid(r, "\r");
-  expectSays(r, "[pcl_astar_decomp] guards");
+  expectSays(r, "[pcl_astar_decomp] placing guards");
   auto c = comb();
   flipNormals(c);
   save("inward.pcd", c);
@@ -381,8 +381,9 @@ TEST_F(BadInput, VisibleToolSaysWhenNothingIsVisible)
   save("c.pcd", c);
   auto r = runTool(PCL_ASTAR_VISIBLE_TOOL, "'" + path("c.pcd") + "' '" + path("v.pcd") +
                                                 "' -vp 1000,1000,1000");
-  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.code, 1) << r.output; // no point kept: nothing written (no empty PCD Open3D reads)
   expectSays(r, {"No point is visible", "0 of 7999 valid points visible, 7999 hidden"});
+  expectOnlyFiles({"c.pcd"});
   // The library stays silent about the NaN point (PCL's filters do), the tool counts it.
   expectNotSaid(r, "[pcl::VisibilityFilter");
   expectSays(r, "1 point had a non-finite position");
