@@ -85,9 +85,9 @@ struct Options {
 bool
 parseSearch(int argc, char** argv, Options& o);
 
-/** -model, -disc-scale, -near-front, -epsilon, then parseSearch. */
+/** -model and the disc model's -disc-scale, -near-front, -subpixel. */
 bool
-parseNumbers(int argc, char** argv, Options& o)
+parseModel(int argc, char** argv, Options& o)
 {
   // -epsilon alone chooses the epsilon model (it means nothing to discs).
   const bool given_model = find_argument(argc, argv, "-model") >= 0;
@@ -126,6 +126,15 @@ parseNumbers(int argc, char** argv, Options& o)
       return false;
     }
   }
+  return true;
+}
+
+/** The visibility model's numbers: its own flags (parseModel), -epsilon, then the search's. */
+bool
+parseNumbers(int argc, char** argv, Options& o)
+{
+  if (!parseModel(argc, argv, o))
+    return false;
   if (o.model == "disc" && find_argument(argc, argv, "-epsilon") >= 0) {
     print_error("-epsilon is the bucket size of -model epsilon; with -model disc it would be "
                 "ignored: give one of them.\n");
