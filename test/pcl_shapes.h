@@ -8,8 +8,11 @@
 #include "shapes.h"
 
 #include <pcl/PointIndices.h>
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+
+#include <gtest/gtest.h>
 
 #include <initializer_list>
 #include <vector>
@@ -99,6 +102,23 @@ extracted(Decomposition& astar)
   astar.extract(components);
   return components;
 }
+
+/** A fixture that shows only PCL's errors during each test, then restores the verbosity it found. */
+class QuietConsole : public ::testing::Test {
+protected:
+  void
+  SetUp() override
+  {
+    level_ = pcl::console::getVerbosityLevel();
+    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  }
+  void
+  TearDown() override
+  {
+    pcl::console::setVerbosityLevel(level_);
+  }
+  pcl::console::VERBOSITY_LEVEL level_{};
+};
 
 } // namespace test
 } // namespace pcl_astar

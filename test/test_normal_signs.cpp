@@ -13,7 +13,6 @@
 #include <pcl_astar/prepare_input.h>
 #include <pcl_astar/star_decomposition.h>
 
-#include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
 
 #include <gtest/gtest.h>
@@ -98,21 +97,7 @@ guardCount(const Cloud::Ptr& cloud)
   return astar.getGuards()->size();
 }
 
-class NormalSigns : public ::testing::Test {
-protected:
-  void
-  SetUp() override
-  {
-    level_ = pcl::console::getVerbosityLevel();
-    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  }
-  void
-  TearDown() override
-  {
-    pcl::console::setVerbosityLevel(level_);
-  }
-  pcl::console::VERBOSITY_LEVEL level_{};
-};
+using NormalSigns = pcl_astar::test::QuietConsole;
 
 } // namespace
 

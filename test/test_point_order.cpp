@@ -9,7 +9,6 @@
 #include <pcl_astar/prepare_input.h>
 #include <pcl_astar/star_decomposition.h>
 
-#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include <gtest/gtest.h>
@@ -83,21 +82,7 @@ estimated(const Cloud& positions)
   return pcl_astar::prepareInput(in, {}).work;
 }
 
-class PointOrder : public ::testing::Test {
-protected:
-  void
-  SetUp() override
-  {
-    level_ = pcl::console::getVerbosityLevel();
-    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  }
-  void
-  TearDown() override
-  {
-    pcl::console::setVerbosityLevel(level_);
-  }
-  pcl::console::VERBOSITY_LEVEL level_{};
-};
+using PointOrder = pcl_astar::test::QuietConsole;
 
 } // namespace
 

@@ -10,7 +10,6 @@
 #include <pcl_astar/prepare_input.h>
 #include <pcl_astar/star_decomposition.h>
 
-#include <pcl/console/print.h>
 
 #include <gtest/gtest.h>
 
@@ -57,21 +56,7 @@ withoutNormals(Cloud::Ptr cloud)
   return cloud;
 }
 
-class PrepareInput : public ::testing::Test {
-protected:
-  void
-  SetUp() override
-  {
-    level_ = pcl::console::getVerbosityLevel();
-    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  }
-  void
-  TearDown() override
-  {
-    pcl::console::setVerbosityLevel(level_);
-  }
-  pcl::console::VERBOSITY_LEVEL level_{};
-};
+using PrepareInput = pcl_astar::test::QuietConsole;
 
 } // namespace
 
