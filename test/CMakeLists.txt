@@ -12,14 +12,17 @@ function(pcl_astar_add_test name library)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# pcl_astar_add_tests(library names...): a test test_<name> of test_<name>.cpp for each name.
+function(pcl_astar_add_tests library)
+  foreach(name ${ARGN})
+    pcl_astar_add_test(test_${name} ${library} test_${name}.cpp)
+  endforeach()
+endfunction()
+
 # The core's tests need only pcl_astar_core (they build with -DPCL_ASTAR_CORE_ONLY=ON).
-pcl_astar_add_test(test_visibility_core pcl_astar::pcl_astar_core test_visibility_core.cpp)
-pcl_astar_add_test(test_visibility_2d pcl_astar::pcl_astar_core test_visibility_2d.cpp)
-pcl_astar_add_test(test_decomposition_core pcl_astar::pcl_astar_core test_decomposition_core.cpp)
-pcl_astar_add_test(test_winding_number pcl_astar::pcl_astar_core test_winding_number.cpp)
-pcl_astar_add_test(test_disc_visibility pcl_astar::pcl_astar_core test_disc_visibility.cpp)
-pcl_astar_add_test(test_guard_cover pcl_astar::pcl_astar_core test_guard_cover.cpp)
-pcl_astar_add_test(test_neighbours pcl_astar::pcl_astar_core test_neighbours.cpp)
+pcl_astar_add_tests(pcl_astar::pcl_astar_core
+  visibility_core visibility_2d decomposition_core winding_number disc_visibility guard_cover
+  neighbours)
 if(PCL_ASTAR_CORE_ONLY)
   return()
 endif()
@@ -30,16 +33,9 @@ if(NOT PCL_ASTAR_SANITIZE)
   set_tests_properties(CoreBuildsWithoutPcl PROPERTIES TIMEOUT 900)
 endif()
 
-pcl_astar_add_test(test_star_decomposition pcl_astar::pcl_astar test_star_decomposition.cpp)
-pcl_astar_add_test(test_normal_orientation pcl_astar::pcl_astar test_normal_orientation.cpp)
-pcl_astar_add_test(test_pipeline pcl_astar::pcl_astar test_pipeline.cpp)
-pcl_astar_add_test(test_prepare_input pcl_astar::pcl_astar test_prepare_input.cpp)
-pcl_astar_add_test(test_normal_signs pcl_astar::pcl_astar test_normal_signs.cpp)
-pcl_astar_add_test(test_point_order pcl_astar::pcl_astar_io test_point_order.cpp)
-pcl_astar_add_test(test_visibility_filter pcl_astar::pcl_astar_io
-  test_visibility_filter.cpp)
-pcl_astar_add_test(test_io pcl_astar::pcl_astar_io test_io.cpp)
-pcl_astar_add_test(test_shared_models pcl_astar::pcl_astar_io test_shared_models.cpp)
+pcl_astar_add_tests(pcl_astar::pcl_astar
+  star_decomposition normal_orientation pipeline prepare_input normal_signs)
+pcl_astar_add_tests(pcl_astar::pcl_astar_io point_order visibility_filter io shared_models)
 
 if(PCL_ASTAR_BUILD_TOOLS)
   pcl_astar_add_test(test_tools pcl_astar::pcl_astar_io test_tools.cpp)
