@@ -47,16 +47,21 @@ struct HalfSpaces {
   std::size_t tight = 0;        ///< how many planes pass (nearly) through x
 };
 
+/** The points a guard \a x sees (\a visible: indices into the D floats a point of
+ * \a positions and \a normals), whose half-spaces bound its kernel. */
+struct Seen {
+  const float* positions;
+  const float* normals;
+  const std::vector<std::uint32_t>& visible;
+  const double* x;
+};
+
+/** The half-spaces of the points \a seen, with room kept for the box's faces (addBoxFaces). */
 template <int D>
 HalfSpaces<D>
-halfSpaces(const float* positions,
-           const float* normals,
-           const std::vector<std::uint32_t>& visible,
-           const double* x,
-           const double* box_lo,
-           const double* box_hi,
-           double tight)
+pointHalfSpaces(const Seen& seen, double tight)
 {
+  const auto& [positions, normals, visible, x] = seen;
   HalfSpaces<D> h;
   h.visible = visible.size();
   h.hs.reserve((visible.size() + 2 * D) * (D + 1));
@@ -79,7 +84,14 @@ halfSpaces(const float* positions,
         h.mean_tight[j] -= n[j];
     }
   }
-  // Box faces: y_j <= hi_j and -y_j <= -lo_j.
+  return h;
+}
+
+/** The 2D faces of the clipping box appended to \a h: y_j <= hi_j and -y_j <= -lo_j. */
+template <int D>
+void
+addBoxFaces(HalfSpaces<D>& h, const double* x, const double* box_lo, const double* box_hi)
+{
   for (int j = 0; j < D; ++j)
     for (int s = -1; s <= 1; s += 2) {
       for (int i = 0; i < D; ++i)
@@ -87,7 +99,6 @@ halfSpaces(const float* positions,
       h.hs.push_back(s > 0 ? -box_hi[j] : box_lo[j]);
       h.depth.push_back(s > 0 ? box_hi[j] - x[j] : x[j] - box_lo[j]);
     }
-  return h;
 }
 
 /** A point strictly inside the kernel for Qhull: x itself, or x moved along the mean inward
@@ -198,7 +209,8 @@ computeKernel(const float* positions,
     scale = std::max(scale, box_hi[j] - box_lo[j]);
   }
   const double tight = 1e-9 * scale;
-  const HalfSpaces<D> h = halfSpaces<D>(positions, normals, visible, x, box_lo, box_hi, tight);
+  HalfSpaces<D> h = pointHalfSpaces<D>({positions, normals, visible, x}, tight);
+  addBoxFaces<D>(h, x, box_lo, box_hi);
   const std::array<double, D> f = interiorStart<D>(h, x, tight, scale);
   // Keep only half-spaces that hold f strictly, by a margin Qhull accepts.
   std::vector<double> kept;
