@@ -170,6 +170,15 @@ warnDoubtful(const OrientationReport& report)
              "the result.\n",
              report.summary().c_str());
 }
+
+/** The setters' range check: a pcl::PCLException when \a value is outside [\a lo, \a hi], its
+ * message \a before, the value, then \a after. */
+inline void
+requireInRange(int value, int lo, int hi, const char* before, const char* after)
+{
+  if (value < lo || value > hi)
+    PCL_THROW_EXCEPTION(pcl::PCLException, before << value << after);
+}
 } // namespace detail
 } // namespace pcl_astar
 
@@ -179,9 +188,8 @@ template <typename PointInT, typename PointOutT>
 void
 OutwardNormalEstimation<PointInT, PointOutT>::setKSearch(int k)
 {
-  if (k < 3 || k > 1000)
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::OutwardNormalEstimation::setKSearch] k = "
-                                               << k << ": a plane needs 3 to 1000 neighbours");
+  pcl_astar::detail::requireInRange(k, 3, 1000, "[pcl::OutwardNormalEstimation::setKSearch] k = ",
+                                    ": a plane needs 3 to 1000 neighbours");
   k_ = k;
   radius_ = 0.0;
 }
@@ -201,10 +209,8 @@ template <typename PointInT, typename PointOutT>
 void
 OutwardNormalEstimation<PointInT, PointOutT>::setOrientationNeighbours(int k)
 {
-  if (k < 1 || k > 100)
-    PCL_THROW_EXCEPTION(pcl::PCLException,
-                        "[pcl::OutwardNormalEstimation::setOrientationNeighbours] "
-                            << k << " is outside 1..100");
+  pcl_astar::detail::requireInRange(
+      k, 1, 100, "[pcl::OutwardNormalEstimation::setOrientationNeighbours] ", " is outside 1..100");
   options_.neighbours = k;
 }
 
@@ -212,9 +218,9 @@ template <typename PointInT, typename PointOutT>
 void
 OutwardNormalEstimation<PointInT, PointOutT>::setNumberOfThreads(int threads)
 {
-  if (threads < 0 || threads > 1024)
-    PCL_THROW_EXCEPTION(pcl::PCLException, "[pcl::OutwardNormalEstimation::setNumberOfThreads] "
-                                               << threads << " is outside 0..1024 (0 = all)");
+  pcl_astar::detail::requireInRange(threads, 0, 1024,
+                                    "[pcl::OutwardNormalEstimation::setNumberOfThreads] ",
+                                    " is outside 0..1024 (0 = all)");
   threads_ = threads;
   options_.threads = threads;
 }
