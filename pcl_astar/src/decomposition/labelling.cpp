@@ -454,54 +454,12 @@ assignThroughSubsample(const PointData<D>& sub,
   return label;
 }
 
-template std::vector<std::int32_t>
-assignThroughSubsample<2>(const PointData<2>&, const DecompositionOptions&,
-                          const std::vector<std::array<double, 2>>&,
-                          const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
-                          std::vector<std::uint32_t>,
-                          const std::function<void(std::size_t, std::size_t)>&,
-                          std::vector<std::array<double, 2>>*, std::size_t,
-                          const std::vector<std::int32_t>*);
-template std::vector<std::int32_t>
-assignThroughSubsample<3>(const PointData<3>&, const DecompositionOptions&,
-                          const std::vector<std::array<double, 3>>&,
-                          const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
-                          std::vector<std::uint32_t>,
-                          const std::function<void(std::size_t, std::size_t)>&,
-                          std::vector<std::array<double, 3>>*, std::size_t,
-                          const std::vector<std::int32_t>*);
-template std::vector<std::int32_t>
-assignThroughSubsample<4>(const PointData<4>&, const DecompositionOptions&,
-                          const std::vector<std::array<double, 4>>&,
-                          const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&,
-                          std::vector<std::uint32_t>,
-                          const std::function<void(std::size_t, std::size_t)>&,
-                          std::vector<std::array<double, 4>>*, std::size_t,
-                          const std::vector<std::int32_t>*);
-
-template std::vector<std::int32_t>
-assignToGuards<2>(const PointData<2>&, const DecompositionOptions&,
-                  const std::vector<std::array<double, 2>>&,
-                  const std::function<void(std::size_t, std::size_t)>&);
-template std::vector<std::int32_t>
-assignToGuards<3>(const PointData<3>&, const DecompositionOptions&,
-                  const std::vector<std::array<double, 3>>&,
-                  const std::function<void(std::size_t, std::size_t)>&);
-template std::vector<std::int32_t>
-assignToGuards<4>(const PointData<4>&, const DecompositionOptions&,
-                  const std::vector<std::array<double, 4>>&,
-                  const std::function<void(std::size_t, std::size_t)>&);
-
-template std::vector<std::int32_t>
-assignToGuards<2>(const PointData<2>&, double, const std::vector<std::array<double, 2>>&, int,
-                  const std::function<void(std::size_t, std::size_t)>&);
-template std::vector<std::int32_t>
-assignToGuards<3>(const PointData<3>&, double, const std::vector<std::array<double, 3>>&, int,
-                  const std::function<void(std::size_t, std::size_t)>&);
-template std::vector<std::int32_t>
-assignToGuards<4>(const PointData<4>&, double, const std::vector<std::array<double, 4>>&, int,
-                  const std::function<void(std::size_t, std::size_t)>&);
-
+#define PCL_ASTAR_INSTANTIATE_HERE(D) \
+  template std::vector<std::int32_t> assignThroughSubsample<D>(const PointData<D>&, const DecompositionOptions&, const std::vector<std::array<double, D>>&, const std::vector<std::vector<std::uint32_t>>&, const StridedPoints&, std::vector<std::uint32_t>, const std::function<void(std::size_t, std::size_t)>&, std::vector<std::array<double, D>>*, std::size_t, const std::vector<std::int32_t>*); \
+  template std::vector<std::int32_t> assignToGuards<D>(const PointData<D>&, const DecompositionOptions&, const std::vector<std::array<double, D>>&, const std::function<void(std::size_t, std::size_t)>&); \
+  template std::vector<std::int32_t> assignToGuards<D>(const PointData<D>&, double, const std::vector<std::array<double, D>>&, int, const std::function<void(std::size_t, std::size_t)>&);
+PCL_ASTAR_FOR_EACH_DIMENSION(PCL_ASTAR_INSTANTIATE_HERE)
+#undef PCL_ASTAR_INSTANTIATE_HERE
 
 } // namespace core
 } // namespace pcl_astar
