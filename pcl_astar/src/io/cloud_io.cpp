@@ -427,13 +427,15 @@ validatePlyHeader(const std::string& path, std::string& error, long long* faces)
   return true;
 }
 
+namespace {
+
+/** convertDoubleFields, first pass: which fields of \a cloud are doubles to convert (x y z and
+ * the normal, one value each, inside the record) into \a convert; how many. */
 int
-convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
+doubleFieldsToConvert(const pcl::PCLPointCloud2& cloud, std::vector<bool>& convert)
 {
-  // Three passes, marked below: which fields to convert, the new layout, the copy (counting
-  // what rounding changed). Kept together: the layout and the copy share the offsets.
   static const char* names[] = {"x", "y", "z", "normal_x", "normal_y", "normal_z"};
-  std::vector<bool> convert(cloud.fields.size(), false);
+  convert.assign(cloud.fields.size(), false);
   int converted = 0;
   for (std::size_t k = 0; k < cloud.fields.size(); ++k)
     for (const char* n : names)
@@ -442,15 +444,21 @@ convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
         convert[k] = true;
         ++converted;
       }
-  if (!converted)
-    return 0;
-  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (n * cloud.point_step > cloud.data.size())
-    return 0; // a short cloud: the caller's size check reports it
-  pcl::PCLPointCloud2 out = cloud;
+  return converted;
+}
+
+/** convertDoubleFields, second pass: \a out's layout, the fields of \a cloud packed in order
+ * with the converted ones as floats (no data yet); each field's size in \a cloud into \a bytes. */
+void
+floatLayout(const pcl::PCLPointCloud2& cloud,
+            const std::vector<bool>& convert,
+            pcl::PCLPointCloud2& out,
+            std::vector<std::size_t>& bytes)
+{
+  out = cloud;
   out.data.clear();
   std::uint32_t offset = 0;
-  std::vector<std::size_t> bytes(cloud.fields.size());
+  bytes.resize(cloud.fields.size());
   for (std::size_t k = 0; k < cloud.fields.size(); ++k) {
     auto& f = out.fields[k];
     bytes[k] = convert[k] ? 8
@@ -463,9 +471,20 @@ convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
   }
   out.point_step = offset;
   out.row_step = out.point_step * out.width;
+}
+
+/** convertDoubleFields, third pass: the \a n records of \a cloud copied into \a out's layout,
+ * the doubles as floats; how many values rounding changed into \a inexact, by up to \a worst. */
+void
+copyConverting(const pcl::PCLPointCloud2& cloud,
+               const std::vector<bool>& convert,
+               const std::vector<std::size_t>& bytes,
+               std::size_t n,
+               pcl::PCLPointCloud2& out,
+               std::size_t& inexact,
+               double& worst)
+{
   out.data.resize(n * out.point_step);
-  std::size_t inexact = 0;
-  double worst = 0.0;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = 0; k < cloud.fields.size(); ++k) {
       const std::uint8_t* src = &cloud.data[i * cloud.point_step + cloud.fields[k].offset];
@@ -483,6 +502,28 @@ convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
       }
       std::memcpy(dst, &f, 4);
     }
+}
+
+} // namespace
+
+int
+convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
+{
+  // Three passes: which fields to convert, the new layout, the copy (counting what rounding
+  // changed).
+  std::vector<bool> convert;
+  const int converted = doubleFieldsToConvert(cloud, convert);
+  if (!converted)
+    return 0;
+  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
+  if (n * cloud.point_step > cloud.data.size())
+    return 0; // a short cloud: the caller's size check reports it
+  pcl::PCLPointCloud2 out;
+  std::vector<std::size_t> bytes;
+  floatLayout(cloud, convert, out, bytes);
+  std::size_t inexact = 0;
+  double worst = 0.0;
+  copyConverting(cloud, convert, bytes, n, out, inexact, worst);
   cloud = std::move(out);
   if (inexact > 0)
     pcl::console::print_warn("%s stores coordinates or normals as doubles: converted to float "
@@ -495,18 +536,13 @@ convertDoubleFields(pcl::PCLPointCloud2& cloud, const std::string& path)
   return converted;
 }
 
-// loadCloud: the checks in the order a user meets them (extension, file, emptiness, header,
-// PCL's reader, declared against real sizes, doubles), each with its own message.
+namespace {
+
+/** loadCloud's first checks: a known extension \a ext, then a file \a path that can be read
+ * and is not empty; false, with a message, at the first that fails. */
 bool
-loadCloud(const std::string& path,
-          pcl::PCLPointCloud2& cloud,
-          Eigen::Vector4f* origin,
-          Eigen::Quaternionf* orientation)
+checkCloudFile(const std::string& path, const std::string& ext)
 {
-  Eigen::Vector4f origin_read = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf orientation_read = Eigen::Quaternionf::Identity();
-  int version = 0;
-  const std::string ext = lowerExtension(path);
   if (ext != "pcd" && ext != "ply") {
     pcl::console::print_error("Unknown input extension '%s' of %s: expected .pcd or .ply.\n",
                               ext.c_str(), path.c_str());
@@ -520,39 +556,62 @@ loadCloud(const std::string& path,
     pcl::console::print_error("Input file %s is empty.\n", path.c_str());
     return false;
   }
-  probe.close();
-  int rc = -1;
-  if (ext == "pcd") {
-    std::string why;
-    if (!validatePcdHeader(path, why)) {
-      pcl::console::print_error("Cannot parse %s as a PCD file (truncated or malformed): %s.\n",
-                                path.c_str(), why.c_str());
-      return false;
-    }
-    pcl::PCDReader reader;
-    rc = reader.read(path, cloud, origin_read, orientation_read, version);
+  return true;
+}
+
+/** loadCloud's parse of a .pcd or .ply (\a ext): the format's header check, then PCL's reader;
+ * false, with a message, when either fails. */
+bool
+readCloudFile(const std::string& path,
+              const std::string& ext,
+              pcl::PCLPointCloud2& cloud,
+              Eigen::Vector4f& origin,
+              Eigen::Quaternionf& orientation)
+{
+  const bool pcd = ext == "pcd";
+  const char* format = pcd ? "PCD" : "PLY";
+  std::string why;
+  if (!(pcd ? validatePcdHeader(path, why) : validatePlyHeader(path, why))) {
+    pcl::console::print_error("Cannot parse %s as a %s file (truncated or malformed): %s.\n",
+                              path.c_str(), format, why.c_str());
+    return false;
   }
+  int version = 0;
+  int rc = -1;
+  if (pcd)
+    rc = pcl::PCDReader().read(path, cloud, origin, orientation, version);
   else {
-    std::string why;
-    if (!validatePlyHeader(path, why)) {
-      pcl::console::print_error("Cannot parse %s as a PLY file (truncated or malformed): %s.\n",
-                                path.c_str(), why.c_str());
-      return false;
-    }
     // Read as a cloud (no faces, or an empty face element, as Open3D's point-cloud PLYs
     // have): PCL's warnings about the face element's list property are noise here.
-    pcl::PLYReader reader;
     const auto level = pcl::console::getVerbosityLevel();
     if (level < pcl::console::L_DEBUG)
       pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-    rc = reader.read(path, cloud, origin_read, orientation_read, version);
+    rc = pcl::PLYReader().read(path, cloud, origin, orientation, version);
     pcl::console::setVerbosityLevel(level);
   }
   if (rc < 0) {
     pcl::console::print_error("Cannot parse %s as a %s file (truncated or malformed).\n",
-                              path.c_str(), ext == "pcd" ? "PCD" : "PLY");
+                              path.c_str(), format);
     return false;
   }
+  return true;
+}
+
+} // namespace
+
+// loadCloud: the checks in the order a user meets them (extension, file, emptiness, header,
+// PCL's reader, declared against real sizes, doubles), each with its own message.
+bool
+loadCloud(const std::string& path,
+          pcl::PCLPointCloud2& cloud,
+          Eigen::Vector4f* origin,
+          Eigen::Quaternionf* orientation)
+{
+  Eigen::Vector4f origin_read = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation_read = Eigen::Quaternionf::Identity();
+  const std::string ext = lowerExtension(path);
+  if (!checkCloudFile(path, ext) || !readCloudFile(path, ext, cloud, origin_read, orientation_read))
+    return false;
   if (static_cast<std::size_t>(cloud.width) * cloud.height * cloud.point_step > cloud.data.size()) {
     pcl::console::print_error("Input file %s declares more points than it holds.\n",
                               path.c_str());
