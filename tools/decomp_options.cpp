@@ -225,6 +225,18 @@ parseFiles(int argc, char** argv, Options& o)
   return true;
 }
 
+/** Whether flag \a flag is given, and then its value's text into \a text ("" when the flag is the
+ * last argument). */
+bool
+givenText(int argc, char** argv, const char* flag, std::string& text)
+{
+  const int i = find_argument(argc, argv, flag);
+  if (i < 0)
+    return false;
+  text = i + 1 < argc ? argv[i + 1] : "";
+  return true;
+}
+
 /** Flag \a flag's value, when given, read as a number into \a value (a whole one for an integer
  * T, not negative for an unsigned one); false, with a message, when it is not such a number. Its
  * range is the library's to check. */
@@ -232,10 +244,10 @@ template <typename T>
 bool
 numberArg(int argc, char** argv, const char* flag, T& value)
 {
-  const int i = find_argument(argc, argv, flag);
-  if (i < 0)
+  std::string given;
+  if (!givenText(argc, argv, flag, given))
     return true;
-  const char* text = i + 1 < argc ? argv[i + 1] : "";
+  const char* text = given.c_str();
   char* end = nullptr;
   bool ok = false;
   errno = 0;
@@ -268,11 +280,8 @@ template <typename E>
 bool
 choiceArg(int argc, char** argv, const char* flag, E& value)
 {
-  const int i = find_argument(argc, argv, flag);
-  if (i < 0)
-    return true;
-  const std::string text = i + 1 < argc ? argv[i + 1] : "";
-  if (pcl_astar::core::fromString(text, value))
+  std::string text;
+  if (!givenText(argc, argv, flag, text) || pcl_astar::core::fromString(text, value))
     return true;
   print_error("%s must be %s, got '%s'.\n", flag, pcl_astar::core::choices<E>().c_str(), text.c_str());
   return false;
