@@ -6,6 +6,9 @@
  */
 #include "decomp.h"
 
+#include <initializer_list>
+#include <utility>
+
 using namespace pcl::console;
 
 namespace pcl_astar_decomp {
@@ -139,42 +142,60 @@ writeGuards(const Result& r, const std::string& path)
   return pcl::PCDWriter().writeBinary(path, guards) >= 0;
 }
 
+/** A JSON object of \a fields, each a name and its value as JSON text. */
+std::string
+jsonObject(std::initializer_list<std::pair<const char*, std::string>> fields)
+{
+  std::string s = "{";
+  for (const auto& [name, value] : fields)
+    s += (s.size() > 1 ? ", \"" : "\"") + std::string(name) + "\": " + value;
+  return s + "}";
+}
+
+std::string
+jsonBool(bool b)
+{
+  return b ? "true" : "false";
+}
+
 std::string
 jsonNormalRecords(const Prepared& p)
 {
+  using std::to_string;
   const auto& v = p.view;
   const auto& n = p.orientation;
+  const auto& c = p.sign_check;
   std::ostringstream js;
   js << "  \"viewpoint\": "
      << (p.normals == pcl_astar::NormalRule::Viewpoint || p.view_checked
-             ? "[" + std::to_string(p.viewpoint[0]) + ", " + std::to_string(p.viewpoint[1]) +
-                   ", " + std::to_string(p.viewpoint[2]) + "]"
+             ? "[" + to_string(p.viewpoint[0]) + ", " + to_string(p.viewpoint[1]) + ", " +
+                   to_string(p.viewpoint[2]) + "]"
              : std::string("null"))
      << ",\n"
      << "  \"single_view_check\": "
-     << (p.view_checked ? "{\"facing\": " + std::to_string(v.facing) +
-                              ", \"behind\": " + std::to_string(v.behind) +
-                              ", \"concentration\": " + std::to_string(v.concentration) +
-                              ", \"single_view\": " + (v.singleView() ? "true" : "false") + "}"
+     << (p.view_checked ? jsonObject({{"facing", to_string(v.facing)},
+                                      {"behind", to_string(v.behind)},
+                                      {"concentration", to_string(v.concentration)},
+                                      {"single_view", jsonBool(v.singleView())}})
                         : std::string("null"))
      << ",\n"
      << "  \"sign_check\": "
      << (p.sign_checked
-             ? "{\"pairs\": " + std::to_string(p.sign_check.edges) +
-                   ", \"given_disagreement\": " + std::to_string(p.sign_check.inputDisagreement()) +
-                   ", \"oriented_disagreement\": " + std::to_string(p.sign_check.disagreement()) +
-                   ", \"mixed\": " + (p.reason == pcl_astar::NormalReason::MixedSigns ? "true" : "false") +
-                   ", \"seconds\": " + std::to_string(p.sign_check_seconds) + "}"
+             ? jsonObject({{"pairs", to_string(c.edges)},
+                           {"given_disagreement", to_string(c.inputDisagreement())},
+                           {"oriented_disagreement", to_string(c.disagreement())},
+                           {"mixed", jsonBool(p.reason == pcl_astar::NormalReason::MixedSigns)},
+                           {"seconds", to_string(p.sign_check_seconds)}})
              : std::string("null"))
      << ",\n"
      << "  \"normal_orientation\": "
-     << (p.mst_ran ? "{\"points\": " + std::to_string(n.points) +
-                         ", \"parts\": " + std::to_string(n.components) +
-                         ", \"flipped\": " + std::to_string(n.flipped) +
-                         ", \"disagreement\": " + std::to_string(n.disagreement()) +
-                         ", \"weakest_sign_vote\": " + std::to_string(n.weakest_sign_vote) +
-                         ", \"confidence\": " + std::to_string(n.confidence()) +
-                         ", \"trustworthy\": " + (n.trustworthy() ? "true" : "false") + "}"
+     << (p.mst_ran ? jsonObject({{"points", to_string(n.points)},
+                                 {"parts", to_string(n.components)},
+                                 {"flipped", to_string(n.flipped)},
+                                 {"disagreement", to_string(n.disagreement())},
+                                 {"weakest_sign_vote", to_string(n.weakest_sign_vote)},
+                                 {"confidence", to_string(n.confidence())},
+                                 {"trustworthy", jsonBool(n.trustworthy())}})
                    : std::string("null"))
      << ",\n";
   return js.str();
