@@ -66,22 +66,41 @@ parseOptions(int argc, char** argv, Options& o)
   return true;
 }
 
+/** A cloud to draw: as read, and its points with their labels (0 when it has none). */
+struct LabelledCloud {
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  bool labelled = false; ///< whether it has a 'label' field
+};
+
+/** The cloud at \a path into \a c; false, with a message, when it cannot be read or has no x y z.
+ * \a unlabelled_warning: printed (with the path) when it has no labels, before its points are
+ * converted. */
+bool
+loadLabelled(const std::string& path, LabelledCloud& c, const char* unlabelled_warning)
+{
+  if (!pcl_astar::io::loadCloud(path, c.blob) || !pcl_astar::io::checkFields(c.blob, path, false))
+    return false;
+  c.labelled = pcl_astar::io::hasField(c.blob, "label");
+  if (!c.labelled && unlabelled_warning)
+    print_warn(unlabelled_warning, path.c_str());
+  pcl_astar::io::fromBlob(c.blob, c.xyzl);
+  return true;
+}
+
 /** The finite points of the labelled cloud, coloured by label and shaded by normal. */
 bool
 loadPoints(const std::string& path, std::vector<pcl_astar::tools::RenderPoint>& pts)
 {
-  pcl::PCLPointCloud2 blob;
-  if (!pcl_astar::io::loadCloud(path, blob) || !pcl_astar::io::checkFields(blob, path, false))
+  LabelledCloud cloud;
+  if (!loadLabelled(path, cloud, "%s has no 'label' field: all points drawn grey.\n"))
     return false;
-  const bool labelled = pcl_astar::io::hasField(blob, "label");
-  if (!labelled)
-    print_warn("%s has no 'label' field: all points drawn grey.\n", path.c_str());
-  const bool normals = pcl_astar::io::hasField(blob, "normal_x");
-  pcl::PointCloud<pcl::PointXYZL> xyzl;
+  const bool labelled = cloud.labelled;
+  const auto& xyzl = cloud.xyzl;
   pcl::PointCloud<pcl::Normal> nrm;
-  pcl_astar::io::fromBlob(blob, xyzl);
+  const bool normals = pcl_astar::io::hasField(cloud.blob, "normal_x");
   if (normals)
-    pcl_astar::io::fromBlob(blob, nrm); // (its missing curvature field is not reported)
+    pcl_astar::io::fromBlob(cloud.blob, nrm); // (its missing curvature field is not reported)
   const std::size_t step = pcl_astar::tools::drawStep(xyzl.size());
   for (std::size_t i = 0; i < xyzl.size(); i += step) {
     const auto& p = xyzl[i];
@@ -104,14 +123,13 @@ loadPoints(const std::string& path, std::vector<pcl_astar::tools::RenderPoint>& 
 bool
 loadGuards(const std::string& path, std::vector<pcl_astar::tools::RenderGuard>& guards)
 {
-  pcl::PCLPointCloud2 gblob;
-  if (!pcl_astar::io::loadCloud(path, gblob) || !pcl_astar::io::checkFields(gblob, path, false))
+  LabelledCloud cloud;
+  if (!loadLabelled(path, cloud, nullptr))
     return false;
-  const bool glabel = pcl_astar::io::hasField(gblob, "label");
-  pcl::PointCloud<pcl::PointXYZL> g;
-  pcl_astar::io::fromBlob(gblob, g);
+  const auto& g = cloud.xyzl;
   for (std::size_t i = 0; i < g.size(); ++i) {
-    const auto c = pcl_astar::labelColour(glabel ? g[i].label : static_cast<std::uint32_t>(i + 1));
+    const auto c =
+        pcl_astar::labelColour(cloud.labelled ? g[i].label : static_cast<std::uint32_t>(i + 1));
     guards.push_back({g[i].x, g[i].y, g[i].z, c[0], c[1], c[2]});
   }
   return true;
