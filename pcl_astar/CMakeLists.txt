@@ -102,6 +102,7 @@ target_link_libraries(pcl_astar PUBLIC pcl_astar_core pcl_common pcl_search pcl_
 if(PCL_ASTAR_BUILD_IO)
   pcl_astar_library(pcl_astar_io PCL_ASTAR_IO
     src/io/cloud_io.cpp
+    src/io/header_checks.cpp
     src/io/mesh_io.cpp
     src/io/input.cpp)
   target_link_libraries(pcl_astar_io PUBLIC pcl_astar pcl_io)
