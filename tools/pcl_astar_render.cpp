@@ -155,12 +155,10 @@ loadGuards(const std::string& path, std::vector<pcl_astar::tools::RenderGuard>& 
 int
 main(int argc, char** argv)
 {
-  pcl_astar::tools::startTool();
-  if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
-    return code;
   Options o;
-  if (!parseOptions(argc, argv, o))
-    return 1;
+  if (const int code = pcl_astar::tools::startAndParse(argc, argv, printHelp, parseOptions, o);
+      code >= 0)
+    return code;
   pcl_astar::tools::OutputSet outputs;
   const std::size_t out = outputs.add("the output", o.output);
   if (!outputs.prepare(o.guards.empty() ? std::vector<std::string>{o.cloud}

@@ -243,6 +243,17 @@ reportVisibility(const Options& o, const pcl::VisibilityFilter<pcl::PointNormal>
 }
 
 /** The input cloud (with all its fields, for the output) and its points with normals. */
+/** The end of a "Loading" or "Saving" line, as PCL's tools print it. */
+void
+printDone(double ms, std::size_t points)
+{
+  print_info("[done, ");
+  print_value("%g", ms);
+  print_info(" ms : ");
+  print_value("%zu", points);
+  print_info(" points]\n");
+}
+
 bool
 loadInput(const Options& o, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointNormal>& cloud)
 {
@@ -258,11 +269,7 @@ loadInput(const Options& o, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::Poin
     print_error("\nCannot read %s: %s\n", o.input.c_str(), e.what());
     return false;
   }
-  print_info("[done, ");
-  print_value("%g", tt.toc());
-  print_info(" ms : ");
-  print_value("%u", blob.width * blob.height);
-  print_info(" points]\n");
+  printDone(tt.toc(), blob.width * blob.height);
   if (!pcl_astar::io::checkFields(blob, o.input, true))
     return false;
   pcl_astar::io::fromBlob(blob, cloud);
@@ -368,11 +375,7 @@ writeOutput(const Options& o, const pcl::PCLPointCloud2& blob, const pcl::Indice
     print_error("\nFailed to write %s: %s\n", o.output.c_str(), e.what());
     return false;
   }
-  print_info("[done, ");
-  print_value("%g", tt.toc());
-  print_info(" ms : ");
-  print_value("%zu", kept.size());
-  print_info(" points]\n");
+  printDone(tt.toc(), kept.size());
   return true;
 }
 
@@ -381,12 +384,10 @@ writeOutput(const Options& o, const pcl::PCLPointCloud2& blob, const pcl::Indice
 int
 main(int argc, char** argv)
 {
-  pcl_astar::tools::startTool();
-  if (const int code = pcl_astar::tools::helpExitCode(argc, argv, printHelp); code >= 0)
-    return code;
   Options o;
-  if (!parseOptions(argc, argv, o))
-    return 1;
+  if (const int code = pcl_astar::tools::startAndParse(argc, argv, printHelp, parseOptions, o);
+      code >= 0)
+    return code;
   pcl_astar::tools::OutputSet outputs;
   const std::size_t out = outputs.add("the output", o.output);
   if (!outputs.prepare({o.input}))

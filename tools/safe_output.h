@@ -9,6 +9,8 @@
  */
 #pragma once
 
+#include "tool_common.h"
+
 #include <pcl/console/print.h>
 
 #include <cerrno>
@@ -141,6 +143,20 @@ startTool()
 {
   detail::installSignalCleanup();
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
+}
+
+/** A tool's first steps: startTool(), the help (helpExitCode), then its options parsed by \a
+ * parse into \a o. Returns -1 when the tool goes on, else its exit code (1: bad options, the
+ * reason printed). */
+template <typename Options>
+int
+startAndParse(int argc, char** argv, void (*help)(const char*),
+              bool (*parse)(int, char**, Options&), Options& o)
+{
+  startTool();
+  if (const int code = helpExitCode(argc, argv, help); code >= 0)
+    return code;
+  return parse(argc, argv, o) ? -1 : 1;
 }
 
 /** True when \a a and \a b name the same file: the same inode when both exist (hard links,
