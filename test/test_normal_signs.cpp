@@ -190,7 +190,8 @@ TEST_F(NormalSigns, TheInsideTestSaysWhereTheGuardsAre)
   EXPECT_TRUE(closed.getStatistics().inside_test_ran);
   EXPECT_EQ(closed.getStatistics().guards_inside, closed.getGuards()->size());
   Cloud::Ptr half(new Cloud);
-  for (const auto& p : *torus())
+  const Cloud::Ptr whole = torus(); // (a temporary would end before the loop)
+  for (const auto& p : *whole)
     if (p.z > 0.f)
       half->push_back(p);
   pcl::StarDecomposition<pcl::PointNormal> open;
