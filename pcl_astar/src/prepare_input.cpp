@@ -80,16 +80,15 @@ flipAll(Cloud& cloud)
 void
 flipRequested(const InputCloud& in, PreparedInput& p)
 {
-  flipAll(*p.cloud);
-  const double score = orientationScore(toCloudArrays(*p.cloud, *p.cloud, nullptr, 3));
-  if (score < kInwardScore) {
-    flipAll(*p.cloud); // the caller's cloud as it was
+  // The score is linear in the normals: reversed, it is the given normals' score negated.
+  const double score = -orientationScore(toCloudArrays(*p.cloud, *p.cloud, nullptr, 3));
+  if (score < kInwardScore)
     throw InputError(format("The normals of %s look inward once flipped (orientation score "
                             "%.2f): they point outward as given. Leave out -normals flip, or "
                             "use -normals orient to have their signs made consistent and "
                             "outward.",
                             in.name.c_str(), score));
-  }
+  flipAll(*p.cloud);
   pcl::console::print_info("Normals flipped (-normals flip).\n");
 }
 
