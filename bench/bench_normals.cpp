@@ -9,6 +9,9 @@
  *                 [--write DIR]   (also write DIR/<model>.pcd: x y z + face normals, for
  *                                  bench/open3d_normals.py)
  *                 [--plates]      (the thin-plate sweep only)
+ *                 [--noise F]     (Gaussian noise of F times the bounding-box diagonal on the
+ *                                  positions the estimate sees; the truth keeps the clean ones)
+ *                 [--seeds 0]     (no decompositions: the orientation columns only)
  * Prints Markdown tables.
  */
 #include "mesh_sampling.h"
@@ -43,13 +46,29 @@ struct Oriented {
   pcl::PointCloud<pcl::PointNormal>::Ptr cloud;
 };
 
+/** The diagonal of the points' bounding box. */
+double
+diagonal(const pcl::PointCloud<pcl::PointNormal>& c)
+{
+  Eigen::Array3f lo = Eigen::Array3f::Constant(HUGE_VALF), hi = -lo;
+  for (const auto& p : c) {
+    lo = lo.min(p.getArray3fMap());
+    hi = hi.max(p.getArray3fMap());
+  }
+  return (hi - lo).matrix().norm();
+}
+
 Oriented
-estimate(const pcl::PointCloud<pcl::PointNormal>& truth, int k)
+estimate(const pcl::PointCloud<pcl::PointNormal>& truth, int k, double noise = 0.0)
 {
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
   xyz->resize(truth.size());
+  std::mt19937 rng(7);
+  std::normal_distribution<float> gauss(0.f, static_cast<float>(noise * diagonal(truth)));
   for (std::size_t i = 0; i < truth.size(); ++i)
-    (*xyz)[i] = pcl::PointXYZ(truth[i].x, truth[i].y, truth[i].z);
+    (*xyz)[i] = noise > 0.0 ? pcl::PointXYZ(truth[i].x + gauss(rng), truth[i].y + gauss(rng),
+                                            truth[i].z + gauss(rng))
+                            : pcl::PointXYZ(truth[i].x, truth[i].y, truth[i].z);
   pcl::OutwardNormalEstimation<pcl::PointXYZ, pcl::PointNormal> ne;
   ne.setInputCloud(xyz);
   ne.setKSearch(k);
@@ -59,18 +78,23 @@ estimate(const pcl::PointCloud<pcl::PointNormal>& truth, int k)
   ne.compute(*o.cloud);
   o.seconds = now() - t0;
   o.report = ne.getReport();
+  std::fprintf(stderr, "noise estimate %.3g (%.3g of the diagonal; added %.3g), %zu signs changed by the winding-number check\n",
+               o.report.noise, o.report.noise / diagonal(truth), noise, o.report.repaired);
   std::size_t good = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const auto &a = (*o.cloud)[i], &b = truth[i];
     good += a.normal_x * b.normal_x + a.normal_y * b.normal_y + a.normal_z * b.normal_z > 0.f;
   }
   o.outward = static_cast<double>(good) / static_cast<double>(truth.size());
+
   return o;
 }
 
 double
 meanGuards(const pcl::PointCloud<pcl::PointNormal>::Ptr& cloud, int seeds)
 {
+  if (seeds < 1)
+    return 0.0;
   double sum = 0.0;
   for (int s = 1; s <= seeds; ++s) {
     pcl::StarDecomposition<pcl::PointNormal> astar;
@@ -122,12 +146,13 @@ plates(int k)
  * face normals, and the guards on either (with \a write, the samples go to DIR/<model>.pcd). */
 void
 modelsTable(const std::string& data, const std::string& models, std::size_t points, int k, int seeds,
-            const std::string& write)
+            const std::string& write, double noise)
 {
   std::printf("### Normals estimated and oriented on the shared meshes\n\n%zu points sampled "
-              "uniformly on each mesh; k = %d for the normals, 10 for the orientation graph; "
-              "guards: mean over %d seeds, limited expansion.\n\n",
-              points, k, seeds);
+              "uniformly on each mesh, Gaussian noise of %g%% of the diagonal; k = %d for the "
+              "normals, 10 for the orientation graph; guards: mean over %d seeds, limited "
+              "expansion.\n\n",
+              points, 100.0 * noise, k, seeds);
   std::printf("| model | points | outward (vs face normals) | disagreeing pairs | parts | "
               "estimate s | orient s | guards, true normals | guards, estimated |\n"
               "|---|---|---|---|---|---|---|---|---|\n");
@@ -143,8 +168,8 @@ modelsTable(const std::string& data, const std::string& models, std::size_t poin
     const std::string name = m.substr(0, m.find('.'));
     if (!write.empty())
       pcl::io::savePCDFileBinary(write + "/" + name + ".pcd", *truth);
-    const Oriented o = estimate(*truth, k);
-    const double g_true = meanGuards(truth, seeds);
+    const Oriented o = estimate(*truth, k, noise);
+    const double g_true = meanGuards(truth, seeds); // (the clean positions: noise is not scored)
     const double g_est = meanGuards(o.cloud, seeds);
     std::printf("| %s | %zu | %.4f | %.2f%% | %zu | %.2f | %.2f | %.1f | %.1f |\n",
                 name.c_str(), truth->size(), o.outward, 100.0 * o.report.disagreement(),
@@ -164,6 +189,7 @@ main(int argc, char** argv)
   std::size_t points = 50000;
   int k = 16, seeds = 3;
   bool plates_only = false;
+  double noise = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const std::string v = i + 1 < argc ? argv[i + 1] : "";
@@ -179,6 +205,8 @@ main(int argc, char** argv)
       seeds = std::stoi(v), ++i;
     else if (a == "--write")
       write = v, ++i;
+    else if (a == "--noise")
+      noise = std::stod(v), ++i;
     else if (a == "--plates")
       plates_only = true;
     else {
@@ -187,7 +215,8 @@ main(int argc, char** argv)
     }
   }
   if (!plates_only)
-    modelsTable(data, models, points, k, seeds, write);
-  plates(k);
+    modelsTable(data, models, points, k, seeds, write, noise);
+  if (plates_only || noise == 0.0)
+    plates(k);
   return 0;
 }

@@ -34,7 +34,7 @@ if(NOT PCL_ASTAR_SANITIZE)
 endif()
 
 pcl_astar_add_tests(pcl_astar::pcl_astar
-  star_decomposition normal_orientation pipeline prepare_input normal_signs)
+  star_decomposition normal_orientation pipeline prepare_input normal_signs noisy_scans)
 pcl_astar_add_tests(pcl_astar::pcl_astar_io point_order visibility_filter io shared_models)
 
 if(PCL_ASTAR_BUILD_TOOLS)

@@ -192,6 +192,8 @@ jsonNormalRecords(const Prepared& p)
      << (p.mst_ran ? jsonObject({{"points", to_string(n.points)},
                                  {"parts", to_string(n.components)},
                                  {"flipped", to_string(n.flipped)},
+                                 {"repaired", to_string(n.repaired)},
+                                 {"noise", to_string(n.noise)},
                                  {"disagreement", to_string(n.disagreement())},
                                  {"weakest_sign_vote", to_string(n.weakest_sign_vote)},
                                  {"confidence", to_string(n.confidence())},

@@ -194,8 +194,8 @@ binByPixel(const std::vector<std::uint64_t>& pairs, std::size_t pixels, std::vec
 } // namespace
 
 /** Pass 2's depth test, its maps and rule held in locals: for u = p - x (|u|^2 = u2) of touch
- * radius \a radius, hidden by a back disc more than touch * radius in front of it, or (with a
- * front map) by another disc more than (touch + 2) * radius in front. */
+ * radius \a radius, hidden by a back disc more than touch * radius (+ depth_slack) in front of
+ * it, or (with a front map) by another disc more than (touch + 2) * radius in front. */
 struct DepthTest {
   bool bilinear_flag;
   const float* back;
@@ -203,6 +203,7 @@ struct DepthTest {
   int R;
   std::size_t face_pixels;
   double touch;
+  double depth_slack; ///< DiscModel::depthSlack(), added to touch * radius
   /** The near front discs (null: none): per disc offset (D), normal (D), n.offset, r^2; the
    * discs of each pixel of a coarse map (near_R a side), entries [start[p], start[p + 1]). */
   const double* near_disc;
@@ -287,7 +288,7 @@ struct DepthTest {
   bool
   seen(const double* u, double u2, double radius) const
   {
-    const double slack = touch * radius;
+    const double slack = touch * radius + depth_slack;
     if (!(u2 > slack * slack))
       return true;
     const double d = std::sqrt(u2) - slack;

@@ -179,6 +179,13 @@ DiscModel<D>::setTouch(double factor)
 
 template <int D>
 void
+DiscModel<D>::setDepthSlack(double length)
+{
+  depth_slack_ = finiteNonNegative(length, "depth slack");
+}
+
+template <int D>
+void
 DiscModel<D>::setNearFront(double median_radii)
 {
   near_front_ = finiteNonNegative(median_radii, "near front distance");

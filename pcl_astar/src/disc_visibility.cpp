@@ -306,7 +306,7 @@ DiscVisibilityQuery<D>::depthTest() const
   // (The front map, when there is one, has the back map's resolution.)
   const bool near = !near_.start.empty();
   return {model_.subpixel(), back_.depth2.data(), front_.depth2.empty() ? nullptr : front_.depth2.data(),
-          back_.resolution, back_.face_pixels, model_.touch(),
+          back_.resolution, back_.face_pixels, model_.touch(), model_.depthSlack(),
           near ? near_.disc.data() : nullptr, near ? near_.start.data() : nullptr,
           near ? near_.entry.data() : nullptr, near_.resolution, near_.face_pixels};
 }

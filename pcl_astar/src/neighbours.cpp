@@ -229,6 +229,31 @@ inwardBall(const PointData<D>& data,
 }
 
 template <int D>
+double
+surfaceNoise(const PointData<D>& data, const Neighbours& nb)
+{
+  if (nb.count == 0 || data.size() == 0)
+    return 0.0;
+  std::vector<double> rms(data.size());
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const std::size_t i = data.storageIndex(k);
+    const float* p = data.position(i);
+    const float* n = data.normal(i);
+    double sum = 0.0;
+    for (std::size_t j = 0; j < nb.count; ++j) {
+      const float* q = data.position(data.storageIndex(nb.index[k * nb.count + j]));
+      double h = 0.0;
+      for (int c = 0; c < D; ++c)
+        h += (static_cast<double>(q[c]) - p[c]) * n[c];
+      sum += h * h;
+    }
+    rms[k] = std::sqrt(sum / static_cast<double>(nb.count));
+  }
+  std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+  return rms[rms.size() / 2] / std::sqrt(2.0);
+}
+
+template <int D>
 std::vector<float>
 pointAreas(const Neighbours& nb, std::size_t points)
 {
@@ -274,6 +299,12 @@ template std::vector<float>
 pointAreas<2>(const Neighbours&, std::size_t);
 template std::vector<float>
 pointAreas<3>(const Neighbours&, std::size_t);
+template double
+surfaceNoise<2>(const PointData<2>&, const Neighbours&);
+template double
+surfaceNoise<3>(const PointData<3>&, const Neighbours&);
+template double
+surfaceNoise<4>(const PointData<4>&, const Neighbours&);
 
 } // namespace core
 } // namespace pcl_astar

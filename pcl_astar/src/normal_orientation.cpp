@@ -7,12 +7,15 @@
 #include <pcl_astar/normal_orientation.h>
 
 #include <pcl_astar/core/neighbours.h>
+#include <pcl_astar/core/point_data.h>
+#include <pcl_astar/core/winding_number.h>
 
 #include <algorithm>
 #include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -33,6 +36,9 @@ OrientationReport::summary() const
                 points, components, small_components, flipped, 100.0 * disagreement(), edges,
                 weakest_sign_vote, confidence());
   std::string out = buf;
+  std::snprintf(buf, sizeof(buf), "; noise estimate %.3g; %zu sign(s) changed by the winding-number check",
+                noise, repaired);
+  out += buf;
   if (duplicates > 0)
     out += "; " + std::to_string(duplicates) + " exact duplicates given their point's normal";
   return out;
@@ -41,6 +47,18 @@ OrientationReport::summary() const
 namespace {
 
 constexpr std::uint32_t kNone = 0xffffffffu;
+/** The slack of the propagation test, in noise levels (noiseLevel() under-estimates the noise
+ * by 15 to 35%, as the plane fits absorb some of it: 4 is about 3 sigma). */
+constexpr double kSlack = 4.0;
+/** The winding-number check's probe distance, in reaches (the farthest graph neighbour). */
+constexpr double kProbe = 1.0;
+/** The winding-number check flips a sign when w(p - d n) - w(p + d n) is below -kRepairVote. */
+constexpr double kRepairVote = 0.2;
+/** The winding-number check looks at the points on a neighbour pair whose oriented propagation
+ * test is below -kSuspectTest: a wrong sign disagrees with its neighbours. */
+constexpr double kSuspectTest = 0.3;
+/** Rounds of the winding-number check (each evaluates the field with the signs of the last). */
+constexpr int kRepairRounds = 3;
 
 /** Least-significant-digit radix sort of 64-bit keys, 16 bits a pass (a pass whose digit is
  * the same for every key is skipped). */
@@ -74,11 +92,19 @@ dot(const Vec3& a, const Vec3& b)
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
-/** s_ij = n_i . R(n_j), R the reflection across the bisector plane of p_i p_j. */
+/** s_ij = n_i . R(n_j), R the reflection across the bisector plane of p_i p_j. The part of
+ * p_j - p_i along n_i within \a slack (about twice the noise level) is no evidence of
+ * curvature on a noisy scan: it is taken off before the reflection, so that noise across the
+ * surface does not tilt the reflection plane (slack 0: the test of a clean surface). */
 inline double
-propagationTest(const Vec3& pi, const Vec3& ni, const Vec3& pj, const Vec3& nj)
+propagationTest(const Vec3& pi, const Vec3& ni, const Vec3& pj, const Vec3& nj, double slack)
 {
   Vec3 e{pj.x - pi.x, pj.y - pi.y, pj.z - pi.z};
+  if (slack > 0.0) {
+    const double x = dot(e, ni);
+    const double cut = std::copysign(std::max(0.0, std::abs(x) - slack), x) - x;
+    e = Vec3{e.x + cut * ni.x, e.y + cut * ni.y, e.z + cut * ni.z};
+  }
   const double len2 = dot(e, e);
   if (!(len2 > 0.0))
     return dot(ni, nj); // coincident points: plain agreement
@@ -164,6 +190,65 @@ mortonOrder(const float* positions, std::size_t n, int dim)
 
 namespace {
 
+/** The winding-number check of the signs (Barill et al. 2018): an outward normal has the
+ * shape behind it, so w(p - d n) - w(p + d n) is near +1 for a right sign and near -1 for a
+ * wrong one, at a probe distance d a little over the point spacing (and over three noise
+ * levels). Points whose check is below -kRepairVote are flipped, and the field is evaluated
+ * again with the new signs, up to kRepairRounds times. \a pos and \a nrm hold D floats per
+ * point (unit normals, signs as oriented), \a reach each point's farthest graph neighbour.
+ * Returns the number of points whose sign changed (their flag in \a flipped). */
+template <int D>
+std::size_t
+windingRepair(const std::vector<float>& pos, std::vector<float> nrm, const std::vector<float>& reach,
+              const std::vector<std::uint32_t>& suspects, double noise, int threads,
+              std::vector<signed char>& flipped)
+{
+  const std::size_t n = reach.size();
+  flipped.assign(n, 0);
+  std::vector<float> areas(n);
+  for (std::size_t i = 0; i < n; ++i)
+    areas[i] = static_cast<float>(D == 2 ? reach[i] / 5.0 : M_PI * reach[i] * reach[i] / 10.0);
+  std::size_t changed = 0;
+  std::vector<double> vote(suspects.size());
+  for (int round = 0; round < kRepairRounds; ++round) {
+    std::unique_ptr<core::PointData<D>> data;
+    try {
+      data = std::make_unique<core::PointData<D>>(pos.data(), nrm.data(), n, true);
+    }
+    catch (const std::invalid_argument&) {
+      return changed; // out of the scales the box tree holds: no check
+    }
+    const core::WindingNumber<D> w(*data, areas);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(core::resolveThreads(threads))
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(suspects.size()); ++is) {
+      const std::size_t i = suspects[static_cast<std::size_t>(is)];
+      const double d = std::max(kProbe * reach[i], 3.0 * noise);
+      double in[D], out[D];
+      for (int j = 0; j < D; ++j) {
+        in[j] = pos[i * D + j] - d * nrm[i * D + j];
+        out[j] = pos[i * D + j] + d * nrm[i * D + j];
+      }
+      vote[static_cast<std::size_t>(is)] = w(in) - w(out);
+    }
+    std::size_t now = 0;
+    for (std::size_t s = 0; s < suspects.size(); ++s)
+      if (vote[s] < -kRepairVote) {
+        const std::size_t i = suspects[s];
+        ++now;
+        flipped[i] = static_cast<signed char>(!flipped[i]);
+        for (int j = 0; j < D; ++j)
+          nrm[i * D + j] = -nrm[i * D + j];
+      }
+    if (now == 0)
+      break;
+    changed = 0;
+    for (const signed char f : flipped)
+      changed += f != 0;
+  }
+  return changed;
+}
+
+
 /** One run of orientNormals, in its steps (each a method): the valid points in Morton order,
  * the neighbour graph, its weights, the minimum spanning forest and the propagation of signs
  * along it, the outward vote per part, the report and the write-back. */
@@ -188,13 +273,17 @@ public:
     sign_.assign(n, 1); // relative to the input normal: +1 keep, -1 flip
     if (progress)
       progress("neighbours");
-    weighEdges(neighbourPairs(given_));
+    const std::vector<std::uint64_t> keys = neighbourPairs(given_);
+    report_.noise = noiseLevel(keys);
+    weighEdges(keys);
     if (progress)
       progress("tree");
     propagate(spanningForest());
     if (progress)
       progress("signs");
     voteOutward();
+    if (options_.winding_repair)
+      repair();
     writeBack();
     report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report_;
@@ -313,11 +402,46 @@ private:
     return keys;
   }
 
+  /** Step 1c: the noise across the surface: per point, the root mean square of (p_j - p_i) . n_i
+   * over its neighbours j, whose median over the points, over sqrt 2 (both points are noisy),
+   * is the estimate (on a clean smooth surface, the small offsets of its curvature). */
+  double
+  noiseLevel(const std::vector<std::uint64_t>& keys) const
+  {
+    const std::size_t n = ids_.size();
+    if (keys.empty())
+      return 0.0;
+    std::vector<double> sum(n, 0.0);
+    std::vector<std::uint32_t> count(n, 0);
+    for (const std::uint64_t key : keys) {
+      const std::uint32_t a = static_cast<std::uint32_t>(key >> 32);
+      const std::uint32_t b = static_cast<std::uint32_t>(key & 0xffffffffu);
+      const Vec3 pa = point(ids_[a]), pb = point(ids_[b]);
+      const Vec3 e{pb.x - pa.x, pb.y - pa.y, pb.z - pa.z};
+      for (const std::uint32_t v : {a, b}) {
+        const Vec3 nv = normal(ids_[v]);
+        const double h = dot(e, nv);
+        sum[v] += h * h / dot(nv, nv);
+        ++count[v];
+      }
+    }
+    std::vector<double> rms;
+    rms.reserve(n);
+    for (std::size_t v = 0; v < n; ++v)
+      if (count[v] > 0)
+        rms.push_back(std::sqrt(sum[v] / count[v]));
+    if (rms.empty())
+      return 0.0;
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    return rms[rms.size() / 2] / std::sqrt(2.0);
+  }
+
   /** Step 2: per pair, the propagation test s_ij and the weight 1 - |s_ij|. */
   void
   weighEdges(const std::vector<std::uint64_t>& keys)
   {
     const std::size_t m = keys.size();
+    const double slack = kSlack * report_.noise;
     core::resizeHuge(pairs_, m);
     core::resizeHuge(weights_, m);
     core::resizeHuge(test_, m);
@@ -330,7 +454,7 @@ private:
       const Vec3 na = normal(ids_[a]), nb = normal(ids_[b]);
       const double la = std::sqrt(dot(na, na)), lb = std::sqrt(dot(nb, nb));
       const Vec3 ua{na.x / la, na.y / la, na.z / la}, ub{nb.x / lb, nb.y / lb, nb.z / lb};
-      const double s = propagationTest(point(ids_[a]), ua, point(ids_[b]), ub);
+      const double s = propagationTest(point(ids_[a]), ua, point(ids_[b]), ub, slack);
       test_[e] = static_cast<float>(s);
       weights_[e] = static_cast<float>(1.0 - std::min(1.0, std::abs(s)));
     }
@@ -491,6 +615,52 @@ private:
     }
   }
 
+  /** Step 5: the signs checked against the winding number of the oriented points
+   * (windingRepair), which sees the whole shape where the forest sees only neighbours. */
+  void
+  repair()
+  {
+    const std::size_t n = ids_.size();
+    if (n < 20)
+      return;
+    std::vector<float> reach(n, 0.f);
+    std::vector<std::uint8_t> suspect(n, 0);
+    for (std::size_t e = 0; e < pairs_.size(); ++e) {
+      const auto& pr = pairs_[e];
+      if (test_[e] * sign_[pr.first] * sign_[pr.second] < -kSuspectTest)
+        suspect[pr.first] = suspect[pr.second] = 1;
+      const Vec3 a = point(ids_[pr.first]), b = point(ids_[pr.second]);
+      const Vec3 d3{b.x - a.x, b.y - a.y, b.z - a.z};
+      const float d = static_cast<float>(std::sqrt(dot(d3, d3)));
+      reach[pr.first] = std::max(reach[pr.first], d);
+      reach[pr.second] = std::max(reach[pr.second], d);
+    }
+    std::vector<float> pos(n * dim_), nrm(n * dim_);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3 p = point(ids_[k]), q = normal(ids_[k]);
+      const double len = std::sqrt(dot(q, q)) * sign_[k];
+      const double pv[3] = {p.x, p.y, p.z}, qv[3] = {q.x / len, q.y / len, q.z / len};
+      for (int j = 0; j < dim_; ++j) {
+        pos[k * dim_ + j] = static_cast<float>(pv[j]);
+        nrm[k * dim_ + j] = static_cast<float>(qv[j]);
+      }
+    }
+    std::vector<std::uint32_t> suspects;
+    for (std::size_t k = 0; k < n; ++k)
+      if (suspect[k])
+        suspects.push_back(static_cast<std::uint32_t>(k));
+    if (suspects.empty())
+      return;
+    std::vector<signed char> flipped;
+    report_.repaired = dim_ == 3 ? windingRepair<3>(pos, std::move(nrm), reach, suspects, report_.noise,
+                                                    options_.threads, flipped)
+                                 : windingRepair<2>(pos, std::move(nrm), reach, suspects, report_.noise,
+                                                    options_.threads, flipped);
+    for (std::size_t k = 0; k < n; ++k)
+      if (flipped[k])
+        sign_[k] = static_cast<signed char>(-sign_[k]);
+  }
+
   /** The disagreement left on confident edges (and that of the signs as given), and the
    * flipped normals written back. */
   void
@@ -526,6 +696,57 @@ private:
 };
 
 } // namespace
+
+std::size_t
+smoothNoisyNormals(const std::vector<float>& positions,
+                   std::vector<float>& normals,
+                   int dim,
+                   const core::Neighbours& nb,
+                   double noise,
+                   int threads)
+{
+  const std::size_t n = dim > 0 ? positions.size() / static_cast<std::size_t>(dim) : 0;
+  if (nb.count == 0 || n == 0 || nb.index.size() != n * nb.count || normals.size() != positions.size())
+    return 0;
+  std::vector<float> d(nb.distance);
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double spacing = d[d.size() / 2];
+  if (!(noise >= kSmoothFrom * spacing) || !std::isfinite(noise))
+    return 0;
+  const std::size_t dn = static_cast<std::size_t>(dim);
+  const double agree = std::cos(30.0 * M_PI / 180.0);
+  std::vector<float> next(normals.size());
+  for (int round = 0; round < 2; ++round) {
+#pragma omp parallel for schedule(static) num_threads(core::resolveThreads(threads))
+    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
+      const std::size_t i = static_cast<std::size_t>(is);
+      const float* ni = &normals[i * dn];
+      double sum[3] = {0, 0, 0};
+      for (std::size_t c = 0; c < dn; ++c)
+        sum[c] = ni[c];
+      for (std::size_t j = 0; j < nb.count; ++j) {
+        const std::uint32_t k = nb.index[i * nb.count + j];
+        if (k >= n)
+          continue;
+        const float* nk = &normals[k * dn];
+        double dot = 0.0;
+        for (std::size_t c = 0; c < dn; ++c)
+          dot += static_cast<double>(ni[c]) * nk[c];
+        if (dot >= agree && std::isfinite(dot))
+          for (std::size_t c = 0; c < dn; ++c)
+            sum[c] += nk[c];
+      }
+      double len = 0.0;
+      for (std::size_t c = 0; c < dn; ++c)
+        len += sum[c] * sum[c];
+      len = std::sqrt(len);
+      for (std::size_t c = 0; c < dn; ++c)
+        next[i * dn + c] = len > 0.0 ? static_cast<float>(sum[c] / len) : ni[c];
+    }
+    normals.swap(next);
+  }
+  return n;
+}
 
 OrientationReport
 orientNormals(const std::vector<float>& positions,

@@ -28,6 +28,9 @@ struct OrientationOptions {
   int hull_directions = 64;
   /// Threads for the neighbour search and the edge weights; 0 = all hardware threads.
   int threads = 0;
+  /// Check the signs against the winding number of the oriented points, and flip those it
+  /// finds wrong (see orientNormals, step 5).
+  bool winding_repair = true;
 };
 
 /** \brief What orientNormals found and did. */
@@ -35,6 +38,10 @@ struct OrientationReport {
   std::size_t points = 0;          ///< points oriented (valid position and normal)
   std::size_t skipped = 0;         ///< points left alone: non-finite position or zero normal
   std::size_t components = 0;      ///< connected parts of the neighbour graph
+  /// The noise across the surface estimated from the neighbour offsets along the normals (a
+  /// length, in the positions' unit): a clean smooth surface gives a small fraction of the
+  /// point spacing.
+  double noise = 0.0;
   std::size_t small_components = 0; ///< parts of fewer than 10 points (sign barely supported)
   std::size_t edges = 0;           ///< neighbour pairs whose propagation test is reliable
   std::size_t disagreeing_edges = 0; ///< of those, pairs still inconsistent after orienting
@@ -43,6 +50,9 @@ struct OrientationReport {
   /// toward a point such as PCL's default viewpoint, the origin).
   std::size_t input_disagreeing_edges = 0;
   std::size_t flipped = 0;         ///< normals whose sign was changed
+  std::size_t repaired = 0;        ///< of the signs, those the winding-number check changed
+  /// Normals whose direction smoothNoisyNormals averaged (estimated normals of a noisy cloud).
+  std::size_t smoothed = 0;
   /// Points at exactly the position of an earlier point (pcl::OutwardNormalEstimation
   /// estimates and orients once per distinct position and copies the result to the others).
   std::size_t duplicates = 0;
@@ -109,12 +119,21 @@ mortonKeys(const float* positions, std::size_t n, int dim);
  *  2. each pair i, j gets s_ij = n_i . R(n_j), with R the reflection across the plane that
  *     bisects the segment p_i p_j. On any circular arc through both points s = +1 for
  *     consistent normals, so sharp edges, creases and the two faces of a thin part keep
- *     |s| near 1, where the plain n_i . n_j of Hoppe et al. is near 0 or wrong;
+ *     |s| near 1, where the plain n_i . n_j of Hoppe et al. is near 0 or wrong. On a noisy
+ *     cloud the segment's offset along n_i is mostly noise, which tilts the plane: the part
+ *     of it within four noise levels (OrientationReport::noise, estimated from the graph) is
+ *     taken off first, so that the test tends to n_i . n_j where the noise hides the shape;
  *  3. a minimum spanning forest of the weights 1 - |s_ij| (Kruskal: sorted edges and a
  *     union-find), walked breadth first from each part's root, flipping a child when s < 0;
  *  4. each connected part is made outward on its own: for each of hull_directions directions
  *     d, the part's extreme point along d lies on its convex hull, where an outward normal
- *     has n . d >= 0; the part is flipped when the sum of n . d says so.
+ *     has n . d >= 0; the part is flipped when the sum of n . d says so;
+ *  5. (OrientationOptions::winding_repair) the signs are checked against the generalized
+ *     winding number of the oriented points (core::WindingNumber): a point whose
+ *     w(p - d n) - w(p + d n), at d its farthest graph neighbour's distance (at least three
+ *     noise levels), is below -0.2 has the shape in front of it, and is flipped; three rounds,
+ *     each with the signs of the last. It finds the isolated wrong signs that the forest
+ *     leaves (a wrong propagation test on a leaf), not a large part turned as a whole.
  * Points with a non-finite position or a normal of length below 1e-6 are left as they are
  * and counted in OrientationReport::skipped.
  *
@@ -132,5 +151,27 @@ orientNormals(const std::vector<float>& positions,
               const OrientationOptions& options = {},
               const std::function<void(const char*)>& progress = {},
               const core::Neighbours* neighbours = nullptr);
+
+/** \brief On a noisy cloud, the directions of oriented normals averaged over their neighbours,
+ * in place; nothing when the noise is small against the point spacing.
+ *
+ * A plane fit over k neighbours tilts with the noise across the surface: at a noise of half a
+ * point spacing, about 15 degrees, and that is enough to shrink the kernels the decomposition
+ * moves its guards in (each visible point's tangent plane bounds them). When \a noise
+ * (OrientationReport::noise) is at least kSmoothFrom of the median distance to the
+ * \a neighbours (rows and indices in the order of \a positions, as core::nearestNeighbours
+ * gives them), each normal becomes the sum of its own and its neighbours' that agree with it
+ * within 30 degrees (so a crease stays a crease), normalised; twice. Signs never change.
+ * \returns how many normals changed (0: the cloud is not noisy) */
+PCL_ASTAR_EXPORTS std::size_t
+smoothNoisyNormals(const std::vector<float>& positions,
+                   std::vector<float>& normals,
+                   int dim,
+                   const core::Neighbours& neighbours,
+                   double noise,
+                   int threads = 0);
+
+/** The noise, against the median neighbour distance, from which smoothNoisyNormals smooths. */
+constexpr double kSmoothFrom = 0.03;
 
 } // namespace pcl_astar

@@ -118,6 +118,8 @@ template <int D>
 struct Geometry<D, true> {
   static constexpr bool kSupported = true;
   std::unique_ptr<DiscModel<D>> disc;
+  /** The points' noise estimate (core::surfaceNoise; 0 without discs). */
+  double noise = 0.0;
   std::unique_ptr<WindingNumber<D>> winding;
   /** Every coarse_step-th point in storage order (the box tree's, which keeps near points
    * together) as discs of the same scale, so about twice as wide: the expansion candidates'
@@ -269,11 +271,25 @@ buildCoarse(const PointData<D>& data, const DiscModel<D>& full, const Decomposit
     geo.coarse = std::make_unique<DiscModel<D>>(*geo.coarse_data, cnb, full.scale(),
                                                 DiscModel<D>::kDefaultNeighbour);
     geo.coarse->setTouch(opt.disc_touch);
+    geo.coarse->setDepthSlack(full.depthSlack());
     geo.coarse->setNearFront(0.0); // scores only: the full model checks every move
     geo.coarse->setSubpixel(opt.disc_subpixel);
   }
   else
     (void)data, (void)full, (void)opt, (void)threads, (void)geo;
+}
+
+/** Whether a noise estimate calls for a depth tolerance: at least 3% of the median neighbour
+ * distance. Below, it is the curvature of a clean surface, and clean clouds keep the
+ * visibility they had without one. */
+inline bool
+noisy(const Neighbours& nb, double noise)
+{
+  if (nb.distance.empty())
+    return false;
+  std::vector<float> d(nb.distance);
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return noise >= 0.12 * d[d.size() / 2];
 }
 
 /** Neighbours, discs and winding number of \a data for \a opt (what each needs and exists). */
@@ -300,6 +316,9 @@ buildGeometry(const PointData<D>& data,
       geo.disc = std::make_unique<DiscModel<D>>(data, nb, opt.disc_scale,
                                                 DiscModel<D>::kDefaultNeighbour);
       geo.disc->setTouch(opt.disc_touch);
+      geo.noise = surfaceNoise(data, nb);
+      if (noisy(nb, geo.noise))
+        geo.disc->setDepthSlack(opt.noise_slack * geo.noise);
       geo.disc->setNearFront(opt.disc_near_front);
       geo.disc->setSubpixel(opt.disc_subpixel);
       if (opt.coarse_candidates && opt.expansion != Expansion::None && !opt.epsilon_candidates &&

@@ -219,6 +219,11 @@ struct DecompositionOptions {
   double disc_scale = 0.0;
   /** A disc within this many radii in front of a point does not hide it, >= 0. */
   double disc_touch = DiscModel<3>::kDefaultTouch;
+  /** Disc visibility's depth tolerance for noise, in noise levels (core::surfaceNoise of the
+   * points, estimated from their neighbours), >= 0: discs within that much more in front of a
+   * point do not hide it (DiscModel::setDepthSlack), when the estimate is at least 3% of the
+   * median neighbour distance (below, it is a clean surface's curvature). 0: none. */
+  double noise_slack = 3.0;
   /** Tuning. Front discs within this many median radii of a viewpoint hide too
    * (DiscModel::setNearFront), >= 0; 0 (the default here): the back discs only. At
    * DiscModel::kDefaultNearFront (the visibility filter's default) the decomposition takes 5 to

@@ -140,6 +140,19 @@ public:
   /** \throws std::invalid_argument for a negative or non-finite factor */
   void
   setTouch(double factor);
+  /** \brief A length added to the touch slack of every point (default 0): discs within
+   * touch() own radii plus this length in front of a target do not hide it. The depth
+   * tolerance of surface splatting's epsilon-z-buffer (Zwicker et al. 2001): on a noisy scan, a
+   * few noise levels, so that the points of the same surface, scattered across it by the noise,
+   * do not hide each other. */
+  double
+  depthSlack() const
+  {
+    return depth_slack_;
+  }
+  /** \throws std::invalid_argument for a negative or non-finite length */
+  void
+  setDepthSlack(double length);
   /** Which discs hide points (default Back). */
   DiscOccluders
   occluders() const
@@ -198,6 +211,7 @@ private:
   double scale_ = 0.0;
   int resolution_ = 64;
   double touch_ = kDefaultTouch;
+  double depth_slack_ = 0.0;
   DiscOccluders occluders_ = DiscOccluders::Back;
   double near_front_ = kDefaultNearFront;
   bool subpixel_ = kDefaultSubpixel;

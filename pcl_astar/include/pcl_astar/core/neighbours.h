@@ -99,6 +99,21 @@ template <int D>
 PCL_ASTAR_CORE_EXPORTS std::vector<float>
 pointAreas(const Neighbours& nb, std::size_t points);
 
+/** \brief The noise across a sampled surface: per point, the root mean square of
+ * (p_j - p_i) . n_i over its neighbours j in \a nb; the median over the points, over sqrt 2
+ * (both points are noisy). Within about 25% of the sigma of Gaussian noise on the positions
+ * (the plane fits of estimated normals absorb a little of it); on a clean smooth surface, the
+ * small offsets of its curvature. 0 without neighbours. */
+template <int D>
+PCL_ASTAR_CORE_EXPORTS double
+surfaceNoise(const PointData<D>& data, const Neighbours& nb);
+
+extern template PCL_ASTAR_CORE_EXPORTS double
+surfaceNoise<2>(const PointData<2>&, const Neighbours&);
+extern template PCL_ASTAR_CORE_EXPORTS double
+surfaceNoise<3>(const PointData<3>&, const Neighbours&);
+extern template PCL_ASTAR_CORE_EXPORTS double
+surfaceNoise<4>(const PointData<4>&, const Neighbours&);
 extern template PCL_ASTAR_CORE_EXPORTS Neighbours
 nearestNeighbours<2>(const PointData<2>&, std::size_t, int);
 extern template PCL_ASTAR_CORE_EXPORTS Neighbours

@@ -408,6 +408,8 @@ OutwardNormalEstimation<PointInT, PointOutT>::compute(PointCloudOut& output)
   }
   pcl_astar::detail::normalComponents(normals, idx.size(), nrm);
   report_ = pcl_astar::orientNormals(pos, nrm, 3, options_, progress_, shared ? &nb : nullptr);
+  if (!given_ && shared) // (given normals keep their directions)
+    report_.smoothed = pcl_astar::smoothNoisyNormals(pos, nrm, 3, nb, report_.noise, threads_);
   report_.duplicates = all.size() - idx.size();
   pcl_astar::detail::warnDuplicates(idx.size(), all.size());
   writeOutput(first_of, pos, nrm, normals, output);
