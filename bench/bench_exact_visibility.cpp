@@ -40,6 +40,7 @@
  * and the true star-ness of the components whose guard is inside.
  */
 #include "bench_common.h"
+#include "exact_visibility.h"
 #include "mesh_sampling.h"
 #include "vtk_mesh.h"
 
@@ -70,6 +71,7 @@ namespace {
 
 using pcl_astar::bench::Cloud;
 using pcl_astar::bench::enumOr;
+using pcl_astar::bench::ExactVisibility;
 using Viewpoints = std::vector<std::array<double, 3>>;
 
 struct PR {
@@ -168,67 +170,6 @@ loadModel(const Settings& s, const std::string& name, Model& m)
   }
   return true;
 }
-
-/** Exact visibility of the model's points on its mesh. One tree per thread: VTK's locators keep
- * scratch state, so threads do not share one. */
-class ExactVisibility {
-public:
-  explicit ExactVisibility(const Model& m)
-  : bounds(pcl_astar::bench::boundsOf(m.v)), cloud_(*m.cloud), mesh_(pcl_astar::bench::polyData(m.v, m.faces)),
-    threads_(std::max(1, omp_get_max_threads()))
-  {
-    for (int t = 0; t < threads_; ++t)
-      trees_.push_back(pcl_astar::bench::obbTree(mesh_, bounds.diag));
-  }
-  /** Exact visibility from \a x of the given points (all when \a which is null) into \a seen. */
-  void
-  see(const double* x, std::vector<std::uint8_t>& seen, const pcl::Indices* which = nullptr)
-  {
-    seen.assign(cloud_.size(), 0);
-    const long count = which ? static_cast<long>(which->size()) : static_cast<long>(cloud_.size());
-#pragma omp parallel num_threads(threads_)
-    {
-      vtkNew<vtkPoints> hits;
-      vtkOBBTree* mine = trees_[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(dynamic, 256)
-      for (long k = 0; k < count; ++k) {
-        const std::size_t i = which ? static_cast<std::size_t>((*which)[static_cast<std::size_t>(k)])
-                                    : static_cast<std::size_t>(k);
-        const double p[3] = {cloud_[i].x, cloud_[i].y, cloud_[i].z};
-        const double d[3] = {p[0] - x[0], p[1] - x[1], p[2] - x[2]};
-        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (len < 1e-9 * bounds.diag) {
-          seen[i] = 1;
-          continue;
-        }
-        const double stop = 1.0 - 1e-6 * bounds.diag / len;
-        const double q[3] = {x[0] + stop * d[0], x[1] + stop * d[1], x[2] + stop * d[2]};
-        seen[i] = mine->IntersectWithLine(x, q, hits, nullptr) == 0;
-      }
-    }
-    tests += static_cast<std::size_t>(count);
-  }
-  /** Whether \a x is inside the mesh (vtkOBBTree::InsideOrOutside). */
-  bool
-  inside(const double* x) const
-  {
-    return trees_[0]->InsideOrOutside(x) == -1;
-  }
-  vtkOBBTree*
-  tree() const
-  {
-    return trees_[0];
-  }
-
-  const pcl_astar::bench::Bounds bounds;
-  std::size_t tests = 0; ///< segments tested so far
-
-private:
-  const Cloud& cloud_;
-  vtkSmartPointer<vtkPolyData> mesh_;
-  int threads_;
-  std::vector<vtkSmartPointer<vtkOBBTree>> trees_;
-};
 
 /** The decomposition of a model (seed 1) and the epsilon its epsilon-visibility is measured at. */
 struct Decomposed {
@@ -574,7 +515,7 @@ benchModel(const Settings& s, const std::string& name)
   Model m;
   if (!loadModel(s, name, m))
     return;
-  ExactVisibility exact(m);
+  ExactVisibility exact(m.v, m.faces, *m.cloud);
   const Decomposed d = decompose(s, m.cloud);
   const auto t0 = std::chrono::steady_clock::now();
   const Viewpoints vps = viewpoints(s, *d.guards, exact);
