@@ -35,6 +35,12 @@ if(VTK_FOUND)
     PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
   target_compile_definitions(bench_exact_visibility PRIVATE
     PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
+  # The decomposition's default path on spoilt samples and a simulated scan, scored on the mesh.
+  add_executable(bench_robustness bench_robustness.cpp)
+  target_link_libraries(bench_robustness PRIVATE pcl_astar::pcl_astar_io
+    VTK::FiltersGeneral VTK::CommonDataModel OpenMP::OpenMP_CXX)
+  target_compile_definitions(bench_robustness PRIVATE
+    PCL_ASTAR_SHARED_DATA_DIR="${PCL_ASTAR_SHARED_DATA_DIR}")
 else()
   message(STATUS "VTK not found: bench_exact_visibility skipped")
 endif()
