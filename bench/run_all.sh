@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Reproduces the published figures as one raw report, build/benchmarks_report.md, and the
 # pictures under docs/img/; docs/benchmarks.md is the curated record they are copied into.
-#   bash bench/run_all.sh           full run (about 15 minutes on 2 cores)
+#   bash bench/run_all.sh           full run (about 45 minutes on 2 cores, 30 of them robustness)
 #   bash bench/run_all.sh --smoke   seconds-long version (CI): cubes only, 1 seed, to build/
 # Needs a build in ./build (bash .ci/setup) and the shared models in ../shared/data/models.
 # Installs (Debian, as root) the peers and plotting it runs: python3-open3d (Hidden Point
@@ -102,6 +102,15 @@ s3=$(( seeds < 3 ? seeds : 3 ))
   echo "### Open3D 0.16 on the same clouds (estimate_normals k = 16, orient_normals_consistent_tangent_plane k = 10)"
   echo
   "$py" bench/open3d_normals.py "$work/normals" 16 10
+  echo
+  echo "## Robustness: noise, estimated and flipped normals, outliers, density, holes, a simulated scan"
+  echo
+  if [ "$smoke" = 1 ]; then
+    bash bench/robustness.sh --data "$data" --models "$models" --sizes 5000 \
+      --cases clean-true,clean-est,noise0.2,flip2,outliers1,scan 2>/dev/null
+  else
+    bash bench/robustness.sh --data "$data" --models "$models" --sizes 20000,50000 2>/dev/null
+  fi
   echo
   echo "## Scaling: armadillo resampled (uniform on the mesh, face normals), default settings"
   echo
