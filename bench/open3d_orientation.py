@@ -45,7 +45,8 @@ def open3d_rows(folder, k_normals, k_orient):
 
 
 def our_rows(path):
-    """bench_robustness's table: per (model stem, N, case), its cells by column name."""
+    """bench_robustness's table: its column names, and per (model stem, N, case) its cells by
+    column name."""
     rows, header = {}, None
     with open(path) as f:
         for line in f:
@@ -59,7 +60,7 @@ def our_rows(path):
                 continue  # a model not found, a failed case
             row = dict(zip(header, cells))
             rows[(row["model"].split(".")[0], row["N"], row["case"])] = row
-    return rows
+    return header, rows
 
 
 def main():
@@ -78,20 +79,26 @@ def main():
             print(f"| {stem} | {n} | {case} | {pts} | {out * 100:.2f}% | {cons * 100:.2f}% | "
                   f"{te:.2f} | {to:.2f} |")
         return
-    mine = our_rows(ours)
-    print(f"| model | N | case | points | guards | guards / clean-true | truly seen | ours outward "
-          f"| Open3D outward | Open3D up to one flip | ours s (prepareInput + extract) "
-          f"| Open3D s (estimate + orient) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    header, mine = our_rows(ours)
+    cols = []  # our columns, Open3D's after our outward and our seconds
+    for h in header:
+        cols.append(h)
+        if h == "outward":
+            cols += ["Open3D outward", "Open3D up to one flip"]
+        if h == "seconds":
+            cols.append("Open3D s")
+    print("| " + " | ".join(cols) + " |")
+    print("|" + "---|" * len(cols))
     for key, row in mine.items():  # in the bench's order
-        o = theirs.get(key)
-        o3 = (f"{o[1] * 100:.2f}% | {o[2] * 100:.2f}% | {o[3] + o[4]:.2f}" if o
-              else "- | - | -")  # normals given: nothing for Open3D to estimate
-        print(f"| {key[0]} | {key[1]} | {key[2]} | {row['points']} | {row['guards']} | "
-              f"{row['guards / clean-true']} | {row['truly seen']} | {row['outward']} | "
-              f"{o3.split(' | ')[0]} | {o3.split(' | ')[1]} | {row['seconds']} | "
-              f"{o3.split(' | ')[2]} |")
-
+        o = theirs.get(key)  # none for the cases that give normals: nothing to estimate
+        cells = []
+        for h in header:
+            cells.append(row[h])
+            if h == "outward":
+                cells += [f"{o[1] * 100:.2f}%", f"{o[2] * 100:.2f}%"] if o else ["-", "-"]
+            if h == "seconds":
+                cells.append(f"{o[3] + o[4]:.2f}" if o else "-")
+        print("| " + " | ".join(cells) + " |")
 
 if __name__ == "__main__":
     main()
