@@ -571,7 +571,6 @@ benchSize(const Settings& st, const std::string& model, const Mesh& m, ExactVisi
       std::fflush(stdout);
       continue;
     }
-    const auto t1 = std::chrono::steady_clock::now();
     const Score sc = score(c, r, exact);
     const std::size_t guards = r.guards.size();
     if (name == "clean-true")
@@ -597,7 +596,6 @@ benchSize(const Settings& st, const std::string& model, const Mesh& m, ExactVisi
     std::fprintf(stderr, "[%s %zu %s] %zu points (%s), %zu guards, truly seen %s, %.2f s decomposing, %.2f s in all\n",
                  model.c_str(), n, name.c_str(), c.given->size(), r.prepared.reason_text.c_str(), guards,
                  percent(sc.seen, sc.inliers).c_str(), r.seconds, pcl_astar::bench::secondsSince(t0));
-    (void)t1;
   }
 }
 
