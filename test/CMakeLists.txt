@@ -35,7 +35,7 @@ endif()
 
 pcl_astar_add_tests(pcl_astar::pcl_astar
   star_decomposition normal_orientation pipeline prepare_input normal_signs)
-pcl_astar_add_tests(pcl_astar::pcl_astar_io point_order visibility_filter io shared_models)
+pcl_astar_add_tests(pcl_astar::pcl_astar_io point_order visibility_filter io shared_models outliers)
 
 if(PCL_ASTAR_BUILD_TOOLS)
   pcl_astar_add_test(test_tools pcl_astar::pcl_astar_io test_tools.cpp)
