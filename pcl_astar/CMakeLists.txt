@@ -94,6 +94,7 @@ pcl_astar_library(pcl_astar PCL_ASTAR
   src/normal_transfer.cpp
   src/prepare_input.cpp
   src/outliers.cpp
+  src/input_outliers.cpp
   src/mesh_points.cpp)
 # PCL's imported targets carry their own include directories (as system directories): no
 # absolute ${PCL_INCLUDE_DIRS} goes into the exported target.

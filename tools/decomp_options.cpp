@@ -104,6 +104,9 @@ printNormalOptions()
   print_info("    -viewpoint x,y,z   the sensor position for -normals viewpoint (default: the\n"
              "                       PCD VIEWPOINT origin, else 0,0,0)\n");
   print_info("    -normal-k n        neighbours of the normal estimate, [3, 1000] (default: 16)\n");
+  print_info("    -outliers on|off   find isolated points (far from the surface their neighbours\n"
+             "                       sample) before the normals, leave them out of the\n"
+             "                       decomposition and write them with label 0  (default: on)\n");
 }
 
 /** Subsampling large clouds, and the dimension. */
@@ -199,7 +202,7 @@ parseFiles(int argc, char** argv, Options& o)
            "-lb-samples", "-guards", "-json", "-leaf", "-pull", "-png", "-normals", "-normal-k",
            "-voxel", "-max-points", "-viewpoint", "-visibility", "-coherence", "-inside", "-coarse",
            "-undecided", "-start", "-refine", "-pool", "-refine-seconds", "-exact-nodes",
-           "-piece-guards", "-seed-order", "-subsample", "-colour"},
+           "-piece-guards", "-seed-order", "-subsample", "-colour", "-outliers"},
           {"-tree", "-quiet"}, files))
     return false;
   if (files.empty() || files.size() > 2) {
@@ -441,7 +444,8 @@ parseNormals(int argc, char** argv, Options& o)
       return false;
     }
   }
-  return numberArg(argc, argv, "-normal-k", in.normal_k);
+  return numberArg(argc, argv, "-normal-k", in.normal_k) &&
+         switchArg(argc, argv, "-outliers", "on", "off", in.outliers);
 }
 
 /** -voxel, -max-points, -subsample, -dim, -guards, -json, -png. */

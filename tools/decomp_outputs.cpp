@@ -247,6 +247,24 @@ jsonSubsample(const Options& o, const Prepared& p, const Result& r)
   return js.str();
 }
 
+/** The JSON's "outliers" record: what the search for isolated points found (null with
+ * -outliers off). */
+std::string
+jsonOutliers(const Options& o, const Prepared& p)
+{
+  if (!p.outliers_checked)
+    return "null";
+  const auto& r = p.outlier_report;
+  using std::to_string;
+  return jsonObject({{"examined", jsonBool(r.ran)},
+                     {"positions", to_string(r.positions)},
+                     {"found", to_string(r.found)},
+                     {"sparse", to_string(r.sparse)},
+                     {"off_surface", to_string(r.off_surface)},
+                     {"rule", "\"" + jsonEscape(pcl_astar::OutlierReport::rule(o.prep.outlier)) + "\""},
+                     {"seconds", to_string(r.seconds)}});
+}
+
 /** The JSON's epsilon fields (null where disc visibility, which uses no epsilon, ran alone). */
 std::string
 jsonEpsilon(const Options& o, const Result& r)
@@ -277,8 +295,8 @@ jsonEpsilon(const Options& o, const Result& r)
   return js.str();
 }
 
-/** The JSON's counts: "points", "valid_points", "invalid_points" and "labelled_points" of the
- * whole input (every point is labelled, also when a subsample was decomposed), then
+/** The JSON's counts: "points", "valid_points", "invalid_points", "outlier_points" and
+ * "labelled_points" of the whole input (every point is labelled, also when a subsample was decomposed), then
  * "decomposed_points" and "decomposed_valid_points"; "covered_points" and "coverage" (written
  * later) are of the decomposed valid points. */
 std::string
@@ -286,12 +304,14 @@ jsonCounts(const Prepared& p, const Result& r)
 {
   const std::size_t invalid =
       p.subsampled() ? r.label_report.invalid : r.astar.getNumInvalidPoints();
+  const std::size_t outliers = p.outliers.size();
   const auto labelled = static_cast<std::size_t>(
       std::count_if(r.labels.begin(), r.labels.end(), [](std::uint32_t l) { return l > 0; }));
   std::ostringstream js;
   js << "  \"points\": " << p.cloud->size() << ",\n"
-     << "  \"valid_points\": " << p.cloud->size() - invalid << ",\n"
+     << "  \"valid_points\": " << p.cloud->size() - invalid - outliers << ",\n"
      << "  \"invalid_points\": " << invalid << ",\n"
+     << "  \"outlier_points\": " << outliers << ",\n"
      << "  \"labelled_points\": " << labelled << ",\n"
      << "  \"decomposed_points\": " << p.work->size() << ",\n"
      << "  \"decomposed_valid_points\": " << r.astar.getNumValidPoints() << ",\n";
@@ -343,6 +363,7 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << "\",\n"
      << jsonNormalRecords(p)
      << "  \"subsample\": " << jsonSubsample(o, p, r) << ",\n"
+     << "  \"outliers\": " << jsonOutliers(o, p) << ",\n"
      << "  \"orientation_score\": " << astar.getOrientationScore() << ",\n"
      << jsonEpsilon(o, r)
      << jsonGuardsAndBounds(r)
@@ -372,7 +393,8 @@ writeJson(const Options& o, const Input& in, const Prepared& p, const Result& r,
      << ", \"lower_bound\": " << stats.seconds_lower_bound << ", \"total\": " << r.seconds
      << ", \"subsample\": " << p.subsample_seconds << ", \"sign_check\": " << p.sign_check_seconds
      << ", \"normals\": " << p.normals_seconds << ", \"normal_transfer\": " << p.transfer_seconds
-     << ", \"labelling\": " << (p.subsampled() ? r.label_report.seconds : 0.0) << "}\n"
+     << ", \"labelling\": " << (p.subsampled() ? r.label_report.seconds : 0.0)
+     << ", \"outliers\": " << p.outlier_report.seconds << "}\n"
      << "}\n";
   js.close();
   return static_cast<bool>(js);

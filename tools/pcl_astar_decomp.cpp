@@ -222,31 +222,29 @@ decompose(const Options& o, const Prepared& p, Result& r)
 }
 
 /** A label for every input point: the decomposition's own, or (subsample mode) the closest
- * guard that sees the point, else its nearest labelled neighbour. */
+ * guard that sees the point, else its nearest labelled neighbour; 0 for the outliers
+ * (pcl_astar::labelInput). */
 bool
 labelAll(const Options& o, const Prepared& p, Result& r)
 {
-  if (!p.subsampled()) {
-    r.labels = r.astar.getLabels();
-    return true;
-  }
   ProgressLine line(o.quiet);
-  const bool ok = r.astar.labelCloud(
-      p.cloud, nullptr, r.labels, &r.label_report, [&](std::size_t done, std::size_t all) {
+  const bool ok = pcl_astar::labelInput(
+      p, r.astar, r.labels, &r.label_report, [&](std::size_t done, std::size_t all) {
         line.print(done == all, "labelling all points: guard %zu of %zu", done, all);
         if (done == all && kProgressToTerminal && !o.quiet)
           std::fprintf(stderr, "\n");
-      },
-      p.nearest_work.empty() ? nullptr : &p.nearest_work);
-  if (!ok)
-    return false;
+      });
+  if (!ok || !p.subsampled())
+    return ok;
   const auto& rep = r.label_report;
   print_info("Labelled all %zu points in %.3f s: %zu by a guard that sees them (their subsample "
              "point's where it does, else the closest), %zu "
              "by %zu guards added for the points no guard saw, %zu by their nearest labelled "
-             "neighbour, %zu invalid (label 0).\n",
+             "neighbour, %zu invalid (label 0)%s.\n",
              p.cloud->size(), rep.seconds, rep.by_guard, rep.by_added_guard,
-             rep.added_guards.size(), rep.fallback, rep.invalid);
+             rep.added_guards.size(), rep.fallback, rep.invalid,
+             p.outliers.empty() ? ""
+                                : (", " + std::to_string(p.outliers.size()) + " outliers (label 0)").c_str());
   if (!rep.added_guards.empty())
     print_info("%zu guards in all.\n", r.components.size() + rep.added_guards.size());
   return true;

@@ -30,6 +30,10 @@ namespace {
 constexpr std::size_t kReachFirst = 5, kReachLast = 8;
 /** The off-surface test refits the plane without this many of the neighbours. */
 constexpr std::size_t kTrimmed = 1;
+/** The off-surface test's floor, in reaches, for a point its neighbours do not surround. */
+constexpr double kBesideFloor = 0.6;
+/** The surrounded test's largest angle without a neighbour (radians). */
+constexpr double kLargestGap = 0.75 * M_PI;
 /** A position is planar when its least spread (squared) is under this fraction of the whole. */
 constexpr double kPlanar = 0.05;
 
@@ -185,11 +189,47 @@ offQuadric(const float* pos, const std::uint32_t* rows, std::size_t count, const
   return {std::abs(t0[0] - at0.dot(c)), std::sqrt(ssr / static_cast<double>(count - kTerms))};
 }
 
-/** The off-surface test's distance and spread, in units of \a scale: the plane of the
- * neighbours, refitted without the kTrimmed farthest from it (another outlier among the
- * neighbours, as a pair of outliers side by side, does not tilt it). */
+/** Whether the neighbours \a rows[0, count) surround the foot of the origin (the position) on
+ * their plane: no angle about it larger than kLargestGap without one of them (2D: at least
+ * two on either side). A point beside a sharp edge, whose neighbours happen to lie all on the
+ * other face, is not surrounded by them: it is not taken for a point off that face. */
 template <int D>
-std::pair<double, double>
+bool
+surrounded(const float* pos, const std::uint32_t* rows, std::size_t count, const float* origin,
+           double scale, const Plane<D>& plane)
+{
+  const Eigen::Matrix<double, D, 1> foot = -plane.frame.transpose() * plane.centre;
+  std::array<double, 64> angle;
+  std::size_t below = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    Eigen::Matrix<double, D, 1> q;
+    for (int j = 0; j < D; ++j)
+      q[j] = (static_cast<double>(pos[D * rows[k] + j]) - origin[j]) / scale;
+    const Eigen::Matrix<double, D, 1> t = plane.frame.transpose() * (q - plane.centre) - foot;
+    below += t[1] < 0.0;
+    angle[k] = D == 3 ? std::atan2(t[D - 1], t[1]) : 0.0;
+  }
+  if (D == 2)
+    return below >= 2 && count - below >= 2;
+  std::sort(angle.begin(), angle.begin() + count);
+  double gap = angle[0] + 2.0 * M_PI - angle[count - 1];
+  for (std::size_t k = 1; k < count; ++k)
+    gap = std::max(gap, angle[k] - angle[k - 1]);
+  return gap <= kLargestGap;
+}
+
+/** What the off-surface test measures about a position, in units of the surface's reach. */
+struct OffSurface {
+  double height = 0.0; ///< above the quadric of its neighbours
+  double spread = 0.0; ///< theirs about it
+  bool surrounded = false; ///< they surround its foot on their plane
+};
+
+/** The off-surface test's measures: the plane of the neighbours, refitted without the
+ * kTrimmed farthest from it (another outlier among the neighbours, as a pair of outliers side
+ * by side, does not tilt it), then the quadric over it. */
+template <int D>
+OffSurface
 offSurface(const float* pos, const core::Neighbours& nb, std::size_t i, double scale)
 {
   const std::size_t k = nb.count, keep = k - kTrimmed;
@@ -210,7 +250,8 @@ offSurface(const float* pos, const core::Neighbours& nb, std::size_t i, double s
     kept[t] = by_residual[t].second;
   std::sort(kept.begin(), kept.begin() + keep);
   const Plane<D> near = fitPlane<D>(pos, kept.data(), keep, origin, scale);
-  return offQuadric<D>(pos, kept.data(), keep, origin, scale, near);
+  const auto [height, spread] = offQuadric<D>(pos, kept.data(), keep, origin, scale, near);
+  return {height, spread, surrounded<D>(pos, kept.data(), keep, origin, scale, near)};
 }
 
 /** Per position, whether it and its neighbours lie close to one plane (a line in 2D): their
@@ -312,13 +353,15 @@ flagPositions(const std::vector<float>& pos, const OutlierOptions& o)
     const double local = ref[i];
     if (!(local > 0.0))
       continue; // no scale to judge by
-    const auto [h, spread] = offSurface<D>(pos.data(), nb, i, local);
+    const auto [h, spread, around] = offSurface<D>(pos.data(), nb, i, local);
     // A point on a surface that its neighbours sample closely is no outlier, however sparse
     // (a gap along a curve in 2D).
     const bool on_surface = h <= o.plane_floor && spread <= o.plane_floor;
     if (reach[i] > o.sparse_ratio * local && !on_surface)
       flag[i] = 1;
-    else if (h > o.plane_ratio * spread && h > o.plane_floor)
+    // Beside its neighbours rather than above them (a sharp edge whose other face they
+    // happen to miss), a point must be farther than a reach from their surface.
+    else if (h > o.plane_ratio * spread && h > (around ? o.plane_floor : kBesideFloor))
       flag[i] = 2;
   }
   return flag;
@@ -349,12 +392,13 @@ OutlierOptions::validate() const
 std::string
 OutlierReport::rule(const OutlierOptions& o)
 {
-  char buf[400];
+  char buf[512];
   std::snprintf(buf, sizeof buf,
                 "of %d neighbours: a reach (mean distance to the 5th to 8th nearest) above %g "
-                "times their median reach, or a distance from their plane above %g times their "
-                "spread about it and %g times that median reach",
-                o.neighbours, o.sparse_ratio, o.plane_ratio, o.plane_floor);
+                "times the nearest planar points' median reach, off the quadric the neighbours "
+                "sample; or off that quadric by %g times their spread about it and %g times "
+                "that reach (%g beside them)",
+                o.neighbours, o.sparse_ratio, o.plane_ratio, o.plane_floor, kBesideFloor);
   return buf;
 }
 

@@ -7,6 +7,8 @@
  */
 #include <pcl_astar/prepare_input.h>
 
+#include "input_outliers.h"
+
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_transfer.h>
 #include <pcl_astar/outward_normal_estimation.h>
@@ -362,7 +364,7 @@ checkGivenSigns(PreparedInput& p, const InputOptions& o)
   if (!inward)
     return;
   flipAll(*p.cloud);
-  if (p.subsampled())
+  if (p.work != p.cloud)
     flipAll(*p.work);
   p.normals = NormalRule::Flip;
   p.reason = NormalReason::LookedInward;
@@ -382,12 +384,18 @@ subsampleInput(const InputOptions& o, PreparedInput& p)
   std::size_t finite_points = 0;
   for (const auto& q : *p.cloud)
     finite_points += finite(q);
+  finite_points -= p.outliers.size(); // (outliers are finite)
   const std::size_t max_points = o.voxel > 0.0 ? 0 : o.max_points; // the voxels choose
-  if (!(o.voxel > 0.0 || (max_points > 0 && finite_points > max_points)))
+  if (!(o.voxel > 0.0 || (max_points > 0 && finite_points > max_points))) {
+    if (!p.outliers.empty())
+      detail::keepInliers(p);
     return;
+  }
   const auto t0 = Clock::now();
   pcl::StarSubsample<pcl::PointNormal> sub;
   sub.setInputCloud(p.cloud);
+  if (!p.outliers.empty())
+    sub.setIndices(detail::inlierIndices(p));
   sub.setVoxelSize(o.voxel);
   sub.setMaxPoints(max_points);
   sub.setSeed(o.seed);
@@ -399,6 +407,7 @@ subsampleInput(const InputOptions& o, PreparedInput& p)
   pcl::console::setVerbosityLevel(level);
   if (!sub.getError().empty())
     throw InputError("-" + sub.getError());
+  p.subsample_taken = true;
   p.subsample_seconds = since(t0);
   const char* rule = o.subsample == pcl::StarSubsampleRule::Random ? "random" : "spread";
   pcl::console::print_info(
@@ -470,7 +479,7 @@ orientOutward3D(const InputOptions& o, PreparedInput& p)
   if (!ne.compute(*oriented)) // its PCL_ERROR has said why
     throw InputError(std::string("The normals could not be ") +
                      (p.estimating ? "estimated" : "oriented") + " (see the error above).");
-  if (!p.subsampled())
+  if (p.work == p.cloud)
     p.cloud = oriented;
   p.work = oriented;
   p.orientation = ne.getReport();
@@ -567,6 +576,10 @@ estimateNormals(const InputCloud& in, const InputOptions& o, PreparedInput& p)
                              "point in %.3f s.\n",
                              p.cloud->size(), p.transfer_seconds);
   }
+  else
+    detail::carryToCloud(p);
+  if (p.estimating)
+    detail::clearOutlierNormals(p);
 }
 
 /** Single views: consistent normals that nearly all face the sensor, one surface per
@@ -591,7 +604,7 @@ orientSingleView(PreparedInput& p)
   if (p.normals != NormalRule::Viewpoint)
     return;
   const std::size_t flipped = orientTowardViewpoint(*p.cloud, p.viewpoint);
-  if (p.subsampled())
+  if (p.work != p.cloud)
     orientTowardViewpoint(*p.work, p.viewpoint);
   pcl::console::print_info("Normals turned toward the sensor at (%g, %g, %g), %zu flipped (%s).\n",
                            p.viewpoint[0], p.viewpoint[1], p.viewpoint[2], flipped,
@@ -636,6 +649,7 @@ InputOptions::validate() const
   check(max_points == 0 || max_points >= 100, "max_points",
         "0 (off) or a whole number of at least 100, got " + std::to_string(max_points));
   check(!given_viewpoint || viewpoint.allFinite(), "viewpoint", "finite");
+  outlier.validate();
 }
 
 PreparedInput
@@ -651,6 +665,7 @@ prepareInput(const InputCloud& in, const InputOptions& options)
   checkEstimable(in, p);
   chooseDimension(in, options, p);
   checkInward(in, p);
+  detail::findInputOutliers(options, p);
   subsampleInput(options, p);
   checkGivenSigns(p, options);
   estimateNormals(in, options, p);

@@ -34,7 +34,8 @@ struct PCL_ASTAR_EXPORTS OutlierOptions {
    * over their plane, fitted without the one farthest from it) than this many times their own
    * spread about that surface, > 1 ... */
   double plane_ratio = 20.0;
-  /** ... and than this fraction of the surface's reach, > 0. */
+  /** ... and than this fraction of the surface's reach, > 0 (0.6 of it for a point that its
+   * neighbours do not surround, as beside a sharp edge whose other face they miss). */
   double plane_floor = 0.1;
   /** Clouds of fewer distinct finite positions are not examined, >= 2 * neighbours. */
   std::size_t min_positions = 100;
@@ -47,7 +48,7 @@ struct PCL_ASTAR_EXPORTS OutlierOptions {
 };
 
 /** \brief What findOutliers() did. */
-struct OutlierReport {
+struct PCL_ASTAR_EXPORTS OutlierReport {
   std::size_t examined = 0;    ///< points with a finite position
   std::size_t positions = 0;   ///< distinct positions among them (each examined once)
   bool ran = false;            ///< at least OutlierOptions::min_positions positions: examined

@@ -8,8 +8,10 @@
 
 #include <pcl_astar/core/decomposition_options.h>
 #include <pcl_astar/normal_orientation.h>
+#include <pcl_astar/outliers.h>
 #include <pcl_astar/pcl_astar_export.h>
 #include <pcl_astar/single_view.h>
+#include <pcl_astar/star_decomposition.h>
 #include <pcl_astar/subsample.h>
 
 #include <pcl/point_cloud.h>
@@ -88,6 +90,12 @@ struct PCL_ASTAR_EXPORTS InputOptions {
   std::size_t max_points = kDefaultMaxPoints;
   pcl::StarSubsampleRule subsample = pcl::StarSubsampleRule::Spread; ///< (-subsample)
   std::uint64_t seed = 1; ///< the random subsample's seed
+  /** Find isolated points (findOutliers, by position, before any normal is estimated or
+   * oriented), leave them out of the points decomposed and give them label 0 (-outliers
+   * on|off). */
+  bool outliers = true;
+  /** The tests of that search (its threads are \a threads). */
+  OutlierOptions outlier;
   /** Called at the start of each phase of the normal estimation, with its name. */
   std::function<void(const char*)> progress;
 
@@ -124,12 +132,21 @@ struct PreparedInput {
   double subsample_seconds = 0.0; ///< the subsample's time
   double normals_seconds = 0.0;   ///< the estimation's or orientation's time
   double transfer_seconds = 0.0;  ///< the normals' transfer to every point
+  bool outliers_checked = false;   ///< InputOptions::outliers: the search ran
+  OutlierReport outlier_report;    ///< what it found
+  /** Indices in cloud of the isolated points (ascending): not in work, label 0. Their normals
+   * are zero when normals are estimated; given ones are kept. */
+  std::vector<std::uint32_t> outliers;
+  /** When work is the points of cloud other than the outliers (no subsample), per point of
+   * work its index in cloud (else empty). */
+  std::vector<std::uint32_t> work_index;
+  bool subsample_taken = false; ///< work is a subsample (-voxel, -max-points)
 
   /** Whether a subsample is decomposed. */
   bool
   subsampled() const
   {
-    return work != cloud;
+    return subsample_taken;
   }
 };
 
@@ -142,8 +159,9 @@ struct InputError : std::runtime_error {
 /** \brief The input policy of pcl_astar_decomp, as a library call: chooses the normal rule
  * (NormalRule::Auto: given normals kept, or flipped when they look inward; without normals,
  * toward the sensor for organized clouds and clouds with a VIEWPOINT, else estimated and
- * oriented outward), checks what can be estimated, decides the dimension, subsamples large
- * clouds, estimates or orients the normals of the decomposed points and carries them to every
+ * oriented outward), checks what can be estimated, decides the dimension, finds isolated
+ * points (InputOptions::outliers: left out of the points decomposed, label 0 through
+ * labelInput()), subsamples large clouds, estimates or orients the normals of the decomposed points and carries them to every
  * point, and turns a single view's normals toward its sensor. Progress and notes go to PCL's
  * console (print_info, print_warn); their flags are those of pcl_astar_decomp, whose fields
  * here have the same names. The normals of \a in.points are changed in place where a rule
@@ -154,5 +172,21 @@ struct InputError : std::runtime_error {
  * \throws std::invalid_argument for options out of range (InputOptions::validate) */
 PCL_ASTAR_EXPORTS PreparedInput
 prepareInput(const InputCloud& in, const InputOptions& options);
+
+/** \brief A label for every point of \a p.cloud from \a astar, the decomposition of \a p.work:
+ * its own labels when work is cloud; carried through PreparedInput::work_index when work is
+ * cloud without its outliers; else (a subsample) StarDecomposition::labelCloud, during which
+ * the outliers' normals are set to zero (no label, and no guard added for them) and then put
+ * back. The outliers get label 0.
+ * \param report optional, for a subsample: what labelCloud did; its \a invalid does not count
+ * the outliers
+ * \param progress optional, for a subsample: labelCloud's
+ * \return false, with a PCL_ERROR, when labelCloud refuses */
+PCL_ASTAR_EXPORTS bool
+labelInput(const PreparedInput& p,
+           const pcl::StarDecomposition<pcl::PointNormal>& astar,
+           std::vector<std::uint32_t>& labels,
+           pcl::StarDecomposition<pcl::PointNormal>::LabelReport* report = nullptr,
+           const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 } // namespace pcl_astar
