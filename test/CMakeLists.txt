@@ -46,7 +46,7 @@ if(PCL_ASTAR_BUILD_TOOLS)
   target_link_libraries(test_tools PRIVATE PNG::PNG)
   add_dependencies(test_tools pcl_astar_visible pcl_astar_decomp pcl_astar_render)
   foreach(t test_bad_inputs test_bad_scans_and_formats test_tool_contract test_json_fields
-            test_render_and_visible)
+            test_render_and_visible test_outlier_policy)
     pcl_astar_add_test(${t} pcl_astar::pcl_astar_io ${t}.cpp)
     target_compile_definitions(${t} PRIVATE
       PCL_ASTAR_DECOMP_TOOL="$<TARGET_FILE:pcl_astar_decomp>"

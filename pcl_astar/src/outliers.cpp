@@ -165,26 +165,31 @@ offQuadric(const float* pos, const std::uint32_t* rows, std::size_t count, const
   const std::pair<double, double> flat{std::abs(plane.normal.dot(plane.centre)), plane.spread};
   if (count < static_cast<std::size_t>(kTerms) + 3)
     return flat;
-  Eigen::Matrix<double, Eigen::Dynamic, kTerms> a(count, kTerms);
-  Eigen::VectorXd w(count);
+  // The normal equations, on the stack (a QR of the count x kTerms system allocated per point).
+  using Row = Eigen::Matrix<double, kTerms, 1>;
+  std::array<Row, 64> rows_of;
+  std::array<double, 64> w;
+  Eigen::Matrix<double, kTerms, kTerms> ata = Eigen::Matrix<double, kTerms, kTerms>::Zero();
+  Row atw = Row::Zero();
   for (std::size_t k = 0; k < count; ++k) {
     Eigen::Matrix<double, D, 1> q;
     for (int j = 0; j < D; ++j)
       q[j] = (static_cast<double>(pos[D * rows[k] + j]) - origin[j]) / scale;
     const Eigen::Matrix<double, D, 1> t = plane.frame.transpose() * (q - plane.centre);
-    double row[kTerms];
-    terms(t, row);
-    for (int j = 0; j < kTerms; ++j)
-      a(static_cast<Eigen::Index>(k), j) = row[j];
+    terms(t, rows_of[k].data());
     w[k] = t[0];
+    ata += rows_of[k] * rows_of[k].transpose();
+    atw += w[k] * rows_of[k];
   }
-  const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, kTerms>> qr(a);
+  const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, kTerms, kTerms>> qr(ata);
   if (qr.rank() < kTerms)
     return flat;
-  const Eigen::Matrix<double, kTerms, 1> c = qr.solve(w);
-  const double ssr = (a * c - w).squaredNorm();
+  const Row c = qr.solve(atw);
+  double ssr = 0.0;
+  for (std::size_t k = 0; k < count; ++k)
+    ssr += (rows_of[k].dot(c) - w[k]) * (rows_of[k].dot(c) - w[k]);
   const Eigen::Matrix<double, D, 1> t0 = -plane.frame.transpose() * plane.centre;
-  Eigen::Matrix<double, 1, kTerms> at0;
+  Row at0;
   terms(t0, at0.data());
   return {std::abs(t0[0] - at0.dot(c)), std::sqrt(ssr / static_cast<double>(count - kTerms))};
 }
