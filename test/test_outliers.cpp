@@ -215,6 +215,13 @@ TEST(Outliers, StridedPointsAndNonFinitePointsAndSmallClouds)
   const auto few = findOutliers(s.pos.data(), 99, 3, {}, &report);
   EXPECT_FALSE(report.ran);
   EXPECT_EQ(std::count(few.begin(), few.end(), 1), 0);
+  // Far from the origin, float32 rounds the sphere on a lattice of 0.25: not examined.
+  std::vector<float> far = s.pos;
+  for (float& v : far)
+    v += 4e6f;
+  const auto rounded = findOutliers(far.data(), s.size(), 3, {}, &report);
+  EXPECT_FALSE(report.ran);
+  EXPECT_EQ(std::count(rounded.begin(), rounded.end(), 1), 0);
   EXPECT_THROW(findOutliers(s.pos.data(), s.size(), 4), std::invalid_argument);
   pcl_astar::OutlierOptions bad;
   bad.sparse_ratio = 1.0;

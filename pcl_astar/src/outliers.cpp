@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -32,6 +33,8 @@ constexpr std::size_t kReachFirst = 5, kReachLast = 8;
 constexpr std::size_t kTrimmed = 1;
 /** The off-surface test's floor, in reaches, for a point its neighbours do not surround. */
 constexpr double kBesideFloor = 0.6;
+/** Positions rounded on a grid coarser than this fraction of the median reach are not examined. */
+constexpr double kCoarseRounding = 0.05;
 /** The surrounded test's largest angle without a neighbour (radians). */
 constexpr double kLargestGap = 0.75 * M_PI;
 /** A position is planar when its least spread (squared) is under this fraction of the whole. */
@@ -339,7 +342,23 @@ surfaceReach(const std::vector<float>& pos, const core::Neighbours& nb,
   return ref;
 }
 
-/** Per distinct position: 0 kept, 1 sparse, 2 off the surface. */
+/** Whether float32 rounds the positions on a grid too coarse for the tests: its step (at the
+ * largest coordinate) above kCoarseRounding of the median reach (a cloud 4e6 from the origin,
+ * whose 0.25 to 0.5 steps make a lattice of its surface). */
+bool
+coarselyRounded(const std::vector<float>& pos, const std::vector<float>& reach)
+{
+  float largest = 0.f;
+  for (const float v : pos)
+    largest = std::max(largest, std::abs(v));
+  std::vector<float> sorted = reach;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double step = std::numeric_limits<float>::epsilon() * static_cast<double>(largest);
+  return step > kCoarseRounding * sorted[sorted.size() / 2];
+}
+
+/** Per distinct position: 0 kept, 1 sparse, 2 off the surface; empty when the positions are
+ * rounded too coarsely to examine (coarselyRounded). */
 template <int D>
 std::vector<std::uint8_t>
 flagPositions(const std::vector<float>& pos, const OutlierOptions& o)
@@ -349,6 +368,8 @@ flagPositions(const std::vector<float>& pos, const OutlierOptions& o)
   const core::Neighbours nb =
       core::nearestNeighbours<D>(pos.data(), m, static_cast<std::size_t>(o.neighbours), threads);
   const std::vector<float> reach = reaches(nb, m);
+  if (coarselyRounded(pos, reach))
+    return {};
   const std::vector<float> ref =
       surfaceReach<D>(pos, nb, reach, planarPositions<D>(pos, nb, threads), threads);
   std::vector<std::uint8_t> flag(m, 0);
@@ -429,7 +450,8 @@ findOutliers(const float* positions, std::size_t n, int dim, const OutlierOption
   if (r.ran) {
     const std::vector<std::uint8_t> flag =
         dim == 2 ? flagPositions<2>(d.pos, options) : flagPositions<3>(d.pos, options);
-    for (std::size_t i = 0; i < n; ++i) {
+    r.ran = !flag.empty();
+    for (std::size_t i = 0; i < n && r.ran; ++i) {
       if (d.of[i] == Distinct::kNone || flag[d.of[i]] == 0)
         continue;
       out[i] = 1;

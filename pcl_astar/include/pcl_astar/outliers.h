@@ -51,7 +51,9 @@ struct PCL_ASTAR_EXPORTS OutlierOptions {
 struct PCL_ASTAR_EXPORTS OutlierReport {
   std::size_t examined = 0;    ///< points with a finite position
   std::size_t positions = 0;   ///< distinct positions among them (each examined once)
-  bool ran = false;            ///< at least OutlierOptions::min_positions positions: examined
+  /** Examined: at least OutlierOptions::min_positions positions, not rounded by float32 on a
+   * grid coarser than 5% of their median reach (a cloud far from the origin). */
+  bool ran = false;
   std::size_t found = 0;       ///< points flagged (every copy of a flagged position)
   std::size_t sparse = 0;      ///< of those, flagged by the sparse test
   std::size_t off_surface = 0; ///< of those, flagged by the off-surface test alone
@@ -72,7 +74,8 @@ struct PCL_ASTAR_EXPORTS OutlierReport {
  * its OutlierOptions::neighbours nearest other positions (core::nearestNeighbours), so that
  * the result depends neither on the point order nor on the thread count. Points with a
  * non-finite coordinate are never flagged; nothing is flagged in clouds of fewer than
- * OutlierOptions::min_positions distinct positions.
+ * OutlierOptions::min_positions distinct positions, nor in clouds whose coordinates float32
+ * rounds too coarsely to tell an outlier from the rounding (OutlierReport::ran).
  * \param positions \a dim floats per point, point i's at positions + i * stride
  * \param stride floats from one point to the next; 0: \a dim (packed). A stride reads the
  * points of a pcl::PointCloud in place (sizeof(PointT) / sizeof(float))
