@@ -10,6 +10,8 @@
 #include <pcl_astar/core/point_data.h>
 #include <pcl_astar/core/winding_number.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cstring>
 #include <chrono>
@@ -47,16 +49,16 @@ OrientationReport::summary() const
 namespace {
 
 constexpr std::uint32_t kNone = 0xffffffffu;
-/** The slack of the propagation test, in noise levels (noiseLevel() under-estimates the noise
- * by 15 to 35%, as the plane fits absorb some of it: 4 is about 3 sigma). */
-constexpr double kSlack = 4.0;
+/** The fewest points the winding-number check and the noise slack run on: a sparser cloud
+ * (a mesh's few vertices, each corner with one face's normal) samples its surface too coarsely
+ * for a winding number or a noise estimate to mean anything. */
+constexpr std::size_t kCheckFrom = 1000;
+/** The slack of the propagation test, in noise levels. */
+constexpr double kSlack = 3.0;
 /** The winding-number check's probe distance, in reaches (the farthest graph neighbour). */
 constexpr double kProbe = 1.0;
 /** The winding-number check flips a sign when w(p - d n) - w(p + d n) is below -kRepairVote. */
 constexpr double kRepairVote = 0.2;
-/** The winding-number check looks at the points on a neighbour pair whose oriented propagation
- * test is below -kSuspectTest: a wrong sign disagrees with its neighbours. */
-constexpr double kSuspectTest = 0.3;
 /** Rounds of the winding-number check (each evaluates the field with the signs of the last). */
 constexpr int kRepairRounds = 3;
 
@@ -402,38 +404,101 @@ private:
     return keys;
   }
 
-  /** Step 1c: the noise across the surface: per point, the root mean square of (p_j - p_i) . n_i
-   * over its neighbours j, whose median over the points, over sqrt 2 (both points are noisy),
-   * is the estimate (on a clean smooth surface, the small offsets of its curvature). */
+  /** Step 1c: the noise across the surface. Per point, its neighbours' offsets h along its
+   * normal are fitted by a quadric of their tangential coordinates (x, y): h = a x^2 + b xy +
+   * c y^2 + d x + e y + f (in 2D, a x^2 + d x + f), so that neither the surface's curvature nor a
+   * tilt of the normal nor the point's own offset counts; the fit's residual, over its degrees
+   * of freedom, is the noise of the neighbours. The median over the points is the estimate: 0 on
+   * a clean smooth surface, the Gaussian sigma of a noisy one. */
   double
   noiseLevel(const std::vector<std::uint64_t>& keys) const
   {
     const std::size_t n = ids_.size();
     if (keys.empty())
       return 0.0;
-    std::vector<double> sum(n, 0.0);
-    std::vector<std::uint32_t> count(n, 0);
+    std::vector<std::uint32_t> start(n + 1, 0), adj(2 * keys.size());
     for (const std::uint64_t key : keys) {
-      const std::uint32_t a = static_cast<std::uint32_t>(key >> 32);
-      const std::uint32_t b = static_cast<std::uint32_t>(key & 0xffffffffu);
-      const Vec3 pa = point(ids_[a]), pb = point(ids_[b]);
-      const Vec3 e{pb.x - pa.x, pb.y - pa.y, pb.z - pa.z};
-      for (const std::uint32_t v : {a, b}) {
-        const Vec3 nv = normal(ids_[v]);
-        const double h = dot(e, nv);
-        sum[v] += h * h / dot(nv, nv);
-        ++count[v];
-      }
+      ++start[(key >> 32) + 1];
+      ++start[(key & 0xffffffffu) + 1];
     }
-    std::vector<double> rms;
-    rms.reserve(n);
     for (std::size_t v = 0; v < n; ++v)
-      if (count[v] > 0)
-        rms.push_back(std::sqrt(sum[v] / count[v]));
+      start[v + 1] += start[v];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const std::uint64_t key : keys) {
+      const auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key & 0xffffffffu);
+      adj[fill[a]++] = b;
+      adj[fill[b]++] = a;
+    }
+    std::vector<double> rms(n, -1.0);
+#pragma omp parallel for schedule(static) num_threads(core::resolveThreads(options_.threads))
+    for (std::int64_t vs = 0; vs < static_cast<std::int64_t>(n); ++vs) {
+      const std::size_t v = static_cast<std::size_t>(vs);
+      rms[v] = quadricResidual(v, adj.data() + start[v], start[v + 1] - start[v]);
+    }
+    rms.erase(std::remove_if(rms.begin(), rms.end(), [](double r) { return !(r >= 0.0); }), rms.end());
     if (rms.empty())
       return 0.0;
     std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-    return rms[rms.size() / 2] / std::sqrt(2.0);
+    return rms[rms.size() / 2];
+  }
+
+  /** noiseLevel()'s fit at point \a v over its \a m neighbours \a nb: the residual's root mean
+   * square over the degrees of freedom; -1 when there are too few neighbours. */
+  double
+  quadricResidual(std::size_t v, const std::uint32_t* nb, std::size_t m) const
+  {
+    const int terms = dim_ == 3 ? 6 : 3;
+    if (m < static_cast<std::size_t>(terms) + 3)
+      return -1.0;
+    const Vec3 p = point(ids_[v]), q = normal(ids_[v]);
+    const double ql = std::sqrt(dot(q, q));
+    const Vec3 nv{q.x / ql, q.y / ql, q.z / ql};
+    // A tangent basis: t1 across the normal from the axis least along it, t2 = n x t1.
+    const Vec3 axis = std::abs(nv.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    Vec3 t1{axis.y * nv.z - axis.z * nv.y, axis.z * nv.x - axis.x * nv.z, axis.x * nv.y - axis.y * nv.x};
+    const double tl = std::sqrt(dot(t1, t1));
+    t1 = Vec3{t1.x / tl, t1.y / tl, t1.z / tl};
+    const Vec3 t2{nv.y * t1.z - nv.z * t1.y, nv.z * t1.x - nv.x * t1.z, nv.x * t1.y - nv.y * t1.x};
+    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
+    double bb = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const Vec3 pj = point(ids_[nb[k]]);
+      const Vec3 e{pj.x - p.x, pj.y - p.y, pj.z - p.z};
+      const double x = dot(e, t1), y = dim_ == 3 ? dot(e, t2) : 0.0, h = dot(e, nv);
+      Eigen::Matrix<double, 6, 1> row;
+      if (dim_ == 3)
+        row << x * x, x * y, y * y, x, y, 1.0;
+      else
+        row << x * x, x, 1.0, 0.0, 0.0, 0.0;
+      ata.noalias() += row * row.transpose();
+      atb.noalias() += row * h;
+      bb += h * h;
+    }
+    const auto block = ata.topLeftCorner(terms, terms);
+    const Eigen::VectorXd coef = block.ldlt().solve(atb.head(terms));
+    // Residual sum of squares of the least-squares fit: b.b - coef . (A^T b).
+    const double rss = std::max(0.0, bb - coef.dot(atb.head(terms)));
+    if (!std::isfinite(rss))
+      return -1.0;
+    return std::sqrt(rss / static_cast<double>(m - static_cast<std::size_t>(terms)));
+  }
+
+  /** Whether the noise estimate is that of a noisy cloud: at least kSmoothFrom of the median
+   * neighbour distance (a clean surface's is far below: the higher-order terms of its shape). */
+  bool
+  noisy(const std::vector<std::uint64_t>& keys) const
+  {
+    if (keys.empty() || !(report_.noise > 0.0) || ids_.size() < kCheckFrom)
+      return false;
+    std::vector<float> len(keys.size());
+    for (std::size_t e = 0; e < keys.size(); ++e) {
+      const Vec3 a = point(ids_[keys[e] >> 32]), b = point(ids_[keys[e] & 0xffffffffu]);
+      const Vec3 d{b.x - a.x, b.y - a.y, b.z - a.z};
+      len[e] = static_cast<float>(std::sqrt(dot(d, d)));
+    }
+    std::nth_element(len.begin(), len.begin() + len.size() / 2, len.end());
+    return report_.noise >= kSmoothFrom * len[len.size() / 2];
   }
 
   /** Step 2: per pair, the propagation test s_ij and the weight 1 - |s_ij|. */
@@ -441,7 +506,7 @@ private:
   weighEdges(const std::vector<std::uint64_t>& keys)
   {
     const std::size_t m = keys.size();
-    const double slack = kSlack * report_.noise;
+    const double slack = noisy(keys) ? kSlack * report_.noise : 0.0;
     core::resizeHuge(pairs_, m);
     core::resizeHuge(weights_, m);
     core::resizeHuge(test_, m);
@@ -621,14 +686,15 @@ private:
   repair()
   {
     const std::size_t n = ids_.size();
-    if (n < 20)
+    if (n < kCheckFrom)
       return;
     std::vector<float> reach(n, 0.f);
-    std::vector<std::uint8_t> suspect(n, 0);
+    std::vector<double> agreement(n, 0.0); // the sum of a point's oriented tests
     for (std::size_t e = 0; e < pairs_.size(); ++e) {
       const auto& pr = pairs_[e];
-      if (test_[e] * sign_[pr.first] * sign_[pr.second] < -kSuspectTest)
-        suspect[pr.first] = suspect[pr.second] = 1;
+      const double t = test_[e] * sign_[pr.first] * sign_[pr.second];
+      agreement[pr.first] += t;
+      agreement[pr.second] += t;
       const Vec3 a = point(ids_[pr.first]), b = point(ids_[pr.second]);
       const Vec3 d3{b.x - a.x, b.y - a.y, b.z - a.z};
       const float d = static_cast<float>(std::sqrt(dot(d3, d3)));
@@ -647,7 +713,7 @@ private:
     }
     std::vector<std::uint32_t> suspects;
     for (std::size_t k = 0; k < n; ++k)
-      if (suspect[k])
+      if (agreement[k] < 0.0)
         suspects.push_back(static_cast<std::uint32_t>(k));
     if (suspects.empty())
       return;

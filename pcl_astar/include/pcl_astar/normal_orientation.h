@@ -128,8 +128,9 @@ mortonKeys(const float* positions, std::size_t n, int dim);
  *  4. each connected part is made outward on its own: for each of hull_directions directions
  *     d, the part's extreme point along d lies on its convex hull, where an outward normal
  *     has n . d >= 0; the part is flipped when the sum of n . d says so;
- *  5. (OrientationOptions::winding_repair) the signs are checked against the generalized
- *     winding number of the oriented points (core::WindingNumber): a point whose
+ *  5. (OrientationOptions::winding_repair; 1000 points or more) the points that disagree with
+ *     their neighbours (their propagation tests sum below 0) are checked against the
+ *     generalized winding number of the oriented points (core::WindingNumber): one whose
  *     w(p - d n) - w(p + d n), at d its farthest graph neighbour's distance (at least three
  *     noise levels), is below -0.2 has the shape in front of it, and is flipped; three rounds,
  *     each with the signs of the last. It finds the isolated wrong signs that the forest
@@ -172,6 +173,6 @@ smoothNoisyNormals(const std::vector<float>& positions,
                    int threads = 0);
 
 /** The noise, against the median neighbour distance, from which smoothNoisyNormals smooths. */
-constexpr double kSmoothFrom = 0.03;
+constexpr double kSmoothFrom = 0.05;
 
 } // namespace pcl_astar
