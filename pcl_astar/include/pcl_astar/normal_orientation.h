@@ -38,9 +38,10 @@ struct OrientationReport {
   std::size_t points = 0;          ///< points oriented (valid position and normal)
   std::size_t skipped = 0;         ///< points left alone: non-finite position or zero normal
   std::size_t components = 0;      ///< connected parts of the neighbour graph
-  /// The noise across the surface estimated from the neighbour offsets along the normals (a
-  /// length, in the positions' unit): a clean smooth surface gives a small fraction of the
-  /// point spacing.
+  /// The noise across the surface (a length, in the positions' unit): the median over the
+  /// points of the residual of a quadric fit of their neighbours' offsets along the normal, so
+  /// that curvature does not count: the Gaussian sigma of a noisy scan within about 10%, near 0
+  /// on a clean surface.
   double noise = 0.0;
   std::size_t small_components = 0; ///< parts of fewer than 10 points (sign barely supported)
   std::size_t edges = 0;           ///< neighbour pairs whose propagation test is reliable
@@ -120,9 +121,11 @@ mortonKeys(const float* positions, std::size_t n, int dim);
  *     bisects the segment p_i p_j. On any circular arc through both points s = +1 for
  *     consistent normals, so sharp edges, creases and the two faces of a thin part keep
  *     |s| near 1, where the plain n_i . n_j of Hoppe et al. is near 0 or wrong. On a noisy
- *     cloud the segment's offset along n_i is mostly noise, which tilts the plane: the part
- *     of it within four noise levels (OrientationReport::noise, estimated from the graph) is
- *     taken off first, so that the test tends to n_i . n_j where the noise hides the shape;
+ *     cloud the segment's offset along n_i is mostly noise, which tilts the plane: when the
+ *     noise (OrientationReport::noise, estimated from the graph) is at least kSmoothFrom of
+ *     the median neighbour distance on 1000 points or more, the part of it within three noise
+ *     levels is taken off first, so that the test tends to n_i . n_j where the noise hides the
+ *     shape;
  *  3. a minimum spanning forest of the weights 1 - |s_ij| (Kruskal: sorted edges and a
  *     union-find), walked breadth first from each part's root, flipping a child when s < 0;
  *  4. each connected part is made outward on its own: for each of hull_directions directions
