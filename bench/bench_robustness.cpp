@@ -325,97 +325,137 @@ private:
   std::vector<Sensor> sensors_;
 };
 
+using Rng = std::mt19937_64;
+
+/** noiseP: Gaussian noise of P% of the diagonal on the positions, x y z only. */
+void
+caseNoise(const std::string& name, const Cloud& s, double diag, Rng& rng, Case& c)
+{
+  const double sigma = std::stod(name.substr(5)) / 100.0 * diag;
+  std::normal_distribution<double> gauss(0.0, sigma);
+  for (const auto& p : s) {
+    const float at[3] = {static_cast<float>(p.x + gauss(rng)), static_cast<float>(p.y + gauss(rng)),
+                         static_cast<float>(p.z + gauss(rng))};
+    add(c, p, at, nullptr);
+  }
+}
+
+/** flipP: the true normals, P% of their signs flipped at random. */
+std::string
+caseFlip(const std::string& name, const Cloud& s, Rng& rng, Case& c)
+{
+  c.has_normals = true;
+  const std::size_t n = s.size();
+  const double percent = std::stod(name.substr(4));
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<std::uint8_t> flip(n, 0);
+  const auto flips = static_cast<std::size_t>(std::lround(percent / 100.0 * n));
+  for (std::size_t k = 0; k < flips; ++k)
+    flip[order[k]] = 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = s[i];
+    const float sg = flip[i] ? -1.f : 1.f;
+    const float at[3] = {p.x, p.y, p.z}, nn[3] = {sg * p.normal_x, sg * p.normal_y, sg * p.normal_z};
+    add(c, p, at, nn);
+  }
+  return std::to_string(flips) + " normals flipped";
+}
+
+/** outliersP: x y z and P% more points uniform in the box. */
+void
+caseOutliers(const std::string& name, const Cloud& s, const Mesh& m, Rng& rng, Case& c)
+{
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double percent = std::stod(name.substr(8));
+  for (const auto& p : s)
+    addClean(c, p, false);
+  const auto extra = static_cast<std::size_t>(std::lround(percent / 100.0 * s.size()));
+  const auto& b = m.box;
+  for (std::size_t k = 0; k < extra; ++k) {
+    pcl::PointNormal o;
+    o.x = static_cast<float>(b.lo[0] + u01(rng) * (b.hi[0] - b.lo[0]));
+    o.y = static_cast<float>(b.lo[1] + u01(rng) * (b.hi[1] - b.lo[1]));
+    o.z = static_cast<float>(b.lo[2] + u01(rng) * (b.hi[2] - b.lo[2]));
+    o.normal_x = o.normal_y = o.normal_z = o.curvature = 0.f;
+    const float at[3] = {o.x, o.y, o.z};
+    add(c, o, at, nullptr, false);
+  }
+}
+
+/** densityR: points kept with a probability falling linearly from 1 to 1/R along the box's
+ * longest axis. */
+std::string
+caseDensity(const std::string& name, const Cloud& s, const Mesh& m, Rng& rng, Case& c)
+{
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double ratio = std::stod(name.substr(7));
+  const auto& b = m.box;
+  int axis = 0;
+  for (int j = 1; j < 3; ++j)
+    if (b.hi[j] - b.lo[j] > b.hi[axis] - b.lo[axis])
+      axis = j;
+  for (const auto& p : s) {
+    const double t = ((&p.x)[axis] - b.lo[axis]) / (b.hi[axis] - b.lo[axis]);
+    if (u01(rng) < 1.0 - (1.0 - 1.0 / ratio) * t)
+      addClean(c, p, false);
+  }
+  char note[160];
+  std::snprintf(note, sizeof note, "kept %zu of %zu (along %c)", c.given->size(), s.size(), "xyz"[axis]);
+  return note;
+}
+
+/** holeP: the P% of the points nearest a random sample point removed. */
+std::string
+caseHole(const std::string& name, const Cloud& s, double diag, Rng& rng, Case& c)
+{
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const std::size_t n = s.size();
+  const double percent = std::stod(name.substr(4));
+  const auto& centre = s[static_cast<std::size_t>(u01(rng) * n) % n];
+  std::vector<std::pair<double, std::size_t>> d(n);
+  for (std::size_t i = 0; i < n; ++i)
+    d[i] = {std::pow(s[i].x - centre.x, 2) + std::pow(s[i].y - centre.y, 2) + std::pow(s[i].z - centre.z, 2), i};
+  const auto cut = static_cast<std::size_t>(std::lround(percent / 100.0 * n));
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(cut), d.end());
+  std::vector<std::uint8_t> gone(n, 0);
+  for (std::size_t k = 0; k < cut; ++k)
+    gone[d[k].second] = 1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!gone[i])
+      addClean(c, s[i], false);
+  char note[160];
+  std::snprintf(note, sizeof note, "%zu removed, ball radius %.3f diag", cut, std::sqrt(d[cut].first) / diag);
+  return note;
+}
+
 /** Case \a name of the sample \a s; false for a name that is no case. */
 bool
 makeCase(const std::string& name, const Settings& st, const Mesh& m, ExactVisibility& exact, const Cloud& s,
          Case& c)
 {
   c.name = name;
-  const std::size_t n = s.size();
-  std::mt19937_64 rng(caseSeed(st.seed, n, name));
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double diag = m.box.diag;
-  char note[160] = "";
+  Rng rng(caseSeed(st.seed, s.size(), name));
+  const auto starts = [&name](const char* prefix) { return name.rfind(prefix, 0) == 0; };
+  std::string note;
   if (name == "clean-true" || name == "clean-est") {
     c.has_normals = name == "clean-true";
     for (const auto& p : s)
       addClean(c, p, c.has_normals);
   }
-  else if (name.rfind("noise", 0) == 0) {
-    const double sigma = std::stod(name.substr(5)) / 100.0 * diag;
-    std::normal_distribution<double> gauss(0.0, sigma);
-    for (const auto& p : s) {
-      const float at[3] = {static_cast<float>(p.x + gauss(rng)), static_cast<float>(p.y + gauss(rng)),
-                           static_cast<float>(p.z + gauss(rng))};
-      add(c, p, at, nullptr);
-    }
-  }
-  else if (name.rfind("flip", 0) == 0) {
-    c.has_normals = true;
-    const double percent = std::stod(name.substr(4));
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), rng);
-    std::vector<std::uint8_t> flip(n, 0);
-    const auto flips = static_cast<std::size_t>(std::lround(percent / 100.0 * n));
-    for (std::size_t k = 0; k < flips; ++k)
-      flip[order[k]] = 1;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& p = s[i];
-      const float sg = flip[i] ? -1.f : 1.f;
-      const float at[3] = {p.x, p.y, p.z}, nn[3] = {sg * p.normal_x, sg * p.normal_y, sg * p.normal_z};
-      add(c, p, at, nn);
-    }
-    std::snprintf(note, sizeof note, "%zu normals flipped", flips);
-  }
-  else if (name.rfind("outliers", 0) == 0) {
-    const double percent = std::stod(name.substr(8));
-    for (const auto& p : s)
-      addClean(c, p, false);
-    const auto extra = static_cast<std::size_t>(std::lround(percent / 100.0 * n));
-    const auto& b = m.box;
-    for (std::size_t k = 0; k < extra; ++k) {
-      pcl::PointNormal o;
-      o.x = static_cast<float>(b.lo[0] + u01(rng) * (b.hi[0] - b.lo[0]));
-      o.y = static_cast<float>(b.lo[1] + u01(rng) * (b.hi[1] - b.lo[1]));
-      o.z = static_cast<float>(b.lo[2] + u01(rng) * (b.hi[2] - b.lo[2]));
-      o.normal_x = o.normal_y = o.normal_z = o.curvature = 0.f;
-      const float at[3] = {o.x, o.y, o.z};
-      add(c, o, at, nullptr, false);
-    }
-  }
-  else if (name.rfind("density", 0) == 0) {
-    const double ratio = std::stod(name.substr(7));
-    const auto& b = m.box;
-    int axis = 0;
-    for (int j = 1; j < 3; ++j)
-      if (b.hi[j] - b.lo[j] > b.hi[axis] - b.lo[axis])
-        axis = j;
-    for (const auto& p : s) {
-      const double t = ((&p.x)[axis] - b.lo[axis]) / (b.hi[axis] - b.lo[axis]);
-      if (u01(rng) < 1.0 - (1.0 - 1.0 / ratio) * t)
-        addClean(c, p, false);
-    }
-    std::snprintf(note, sizeof note, "kept %zu of %zu (along %c)", c.given->size(), n, "xyz"[axis]);
-  }
-  else if (name.rfind("hole", 0) == 0) {
-    const double percent = std::stod(name.substr(4));
-    const auto& centre = s[static_cast<std::size_t>(u01(rng) * n) % n];
-    std::vector<std::pair<double, std::size_t>> d(n);
-    for (std::size_t i = 0; i < n; ++i)
-      d[i] = {std::pow(s[i].x - centre.x, 2) + std::pow(s[i].y - centre.y, 2) + std::pow(s[i].z - centre.z, 2), i};
-    const auto cut = static_cast<std::size_t>(std::lround(percent / 100.0 * n));
-    std::nth_element(d.begin(), d.begin() + static_cast<long>(cut), d.end());
-    std::vector<std::uint8_t> gone(n, 0);
-    for (std::size_t k = 0; k < cut; ++k)
-      gone[d[k].second] = 1;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!gone[i])
-        addClean(c, s[i], false);
-    std::snprintf(note, sizeof note, "%zu removed, ball radius %.3f diag", cut, std::sqrt(d[cut].first) / diag);
-  }
+  else if (starts("noise"))
+    caseNoise(name, s, m.box.diag, rng, c);
+  else if (starts("flip"))
+    note = caseFlip(name, s, rng, c);
+  else if (starts("outliers"))
+    caseOutliers(name, s, m, rng, c);
+  else if (starts("density"))
+    note = caseDensity(name, s, m, rng, c);
+  else if (starts("hole"))
+    note = caseHole(name, s, m.box.diag, rng, c);
   else if (name == "scan") {
-    Scanner(m, exact.threads()).scan(n, st.scan_noise, caseSeed(st.seed, n, name), c);
+    Scanner(m, exact.threads()).scan(s.size(), st.scan_noise, caseSeed(st.seed, s.size(), name), c);
     return true;
   }
   else

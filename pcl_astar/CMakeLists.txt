@@ -89,6 +89,7 @@ pcl_astar_library(pcl_astar PCL_ASTAR
   src/star_decomposition.cpp
   src/visibility_filter.cpp
   src/normal_orientation.cpp
+  src/normal_smoothing.cpp
   src/outward_normal_estimation.cpp
   src/subsample.cpp
   src/normal_transfer.cpp

@@ -6,9 +6,9 @@
 #include <pcl_astar/core/threads.h>
 #include <pcl_astar/normal_orientation.h>
 
+#include "normal_repair.h"
+
 #include <pcl_astar/core/neighbours.h>
-#include <pcl_astar/core/point_data.h>
-#include <pcl_astar/core/winding_number.h>
 
 #include <Eigen/Dense>
 
@@ -55,12 +55,6 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::size_t kCheckFrom = 1000;
 /** The slack of the propagation test, in noise levels. */
 constexpr double kSlack = 3.0;
-/** The winding-number check's probe distance, in reaches (the farthest graph neighbour). */
-constexpr double kProbe = 1.0;
-/** The winding-number check flips a sign when w(p - d n) - w(p + d n) is below -kRepairVote. */
-constexpr double kRepairVote = 0.2;
-/** Rounds of the winding-number check (each evaluates the field with the signs of the last). */
-constexpr int kRepairRounds = 3;
 
 /** Least-significant-digit radix sort of 64-bit keys, 16 bits a pass (a pass whose digit is
  * the same for every key is skipped). */
@@ -192,63 +186,6 @@ mortonOrder(const float* positions, std::size_t n, int dim)
 
 namespace {
 
-/** The winding-number check of the signs (Barill et al. 2018): an outward normal has the
- * shape behind it, so w(p - d n) - w(p + d n) is near +1 for a right sign and near -1 for a
- * wrong one, at a probe distance d a little over the point spacing (and over three noise
- * levels). Points whose check is below -kRepairVote are flipped, and the field is evaluated
- * again with the new signs, up to kRepairRounds times. \a pos and \a nrm hold D floats per
- * point (unit normals, signs as oriented), \a reach each point's farthest graph neighbour.
- * Returns the number of points whose sign changed (their flag in \a flipped). */
-template <int D>
-std::size_t
-windingRepair(const std::vector<float>& pos, std::vector<float> nrm, const std::vector<float>& reach,
-              const std::vector<std::uint32_t>& suspects, double noise, int threads,
-              std::vector<signed char>& flipped)
-{
-  const std::size_t n = reach.size();
-  flipped.assign(n, 0);
-  std::vector<float> areas(n);
-  for (std::size_t i = 0; i < n; ++i)
-    areas[i] = static_cast<float>(D == 2 ? reach[i] / 5.0 : M_PI * reach[i] * reach[i] / 10.0);
-  std::size_t changed = 0;
-  std::vector<double> vote(suspects.size());
-  for (int round = 0; round < kRepairRounds; ++round) {
-    std::unique_ptr<core::PointData<D>> data;
-    try {
-      data = std::make_unique<core::PointData<D>>(pos.data(), nrm.data(), n, true);
-    }
-    catch (const std::invalid_argument&) {
-      return changed; // out of the scales the box tree holds: no check
-    }
-    const core::WindingNumber<D> w(*data, areas);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(core::resolveThreads(threads))
-    for (std::int64_t is = 0; is < static_cast<std::int64_t>(suspects.size()); ++is) {
-      const std::size_t i = suspects[static_cast<std::size_t>(is)];
-      const double d = std::max(kProbe * reach[i], 3.0 * noise);
-      double in[D], out[D];
-      for (int j = 0; j < D; ++j) {
-        in[j] = pos[i * D + j] - d * nrm[i * D + j];
-        out[j] = pos[i * D + j] + d * nrm[i * D + j];
-      }
-      vote[static_cast<std::size_t>(is)] = w(in) - w(out);
-    }
-    std::size_t now = 0;
-    for (std::size_t s = 0; s < suspects.size(); ++s)
-      if (vote[s] < -kRepairVote) {
-        const std::size_t i = suspects[s];
-        ++now;
-        flipped[i] = static_cast<signed char>(!flipped[i]);
-        for (int j = 0; j < D; ++j)
-          nrm[i * D + j] = -nrm[i * D + j];
-      }
-    if (now == 0)
-      break;
-    changed = 0;
-    for (const signed char f : flipped)
-      changed += f != 0;
-  }
-  return changed;
-}
 
 
 /** One run of orientNormals, in its steps (each a method): the valid points in Morton order,
@@ -718,9 +655,9 @@ private:
     if (suspects.empty())
       return;
     std::vector<signed char> flipped;
-    report_.repaired = dim_ == 3 ? windingRepair<3>(pos, std::move(nrm), reach, suspects, report_.noise,
+    report_.repaired = dim_ == 3 ? detail::windingRepair<3>(pos, std::move(nrm), reach, suspects, report_.noise,
                                                     options_.threads, flipped)
-                                 : windingRepair<2>(pos, std::move(nrm), reach, suspects, report_.noise,
+                                 : detail::windingRepair<2>(pos, std::move(nrm), reach, suspects, report_.noise,
                                                     options_.threads, flipped);
     for (std::size_t k = 0; k < n; ++k)
       if (flipped[k])
@@ -763,56 +700,6 @@ private:
 
 } // namespace
 
-std::size_t
-smoothNoisyNormals(const std::vector<float>& positions,
-                   std::vector<float>& normals,
-                   int dim,
-                   const core::Neighbours& nb,
-                   double noise,
-                   int threads)
-{
-  const std::size_t n = dim > 0 ? positions.size() / static_cast<std::size_t>(dim) : 0;
-  if (nb.count == 0 || n == 0 || nb.index.size() != n * nb.count || normals.size() != positions.size())
-    return 0;
-  std::vector<float> d(nb.distance);
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  const double spacing = d[d.size() / 2];
-  if (!(noise >= kSmoothFrom * spacing) || !std::isfinite(noise))
-    return 0;
-  const std::size_t dn = static_cast<std::size_t>(dim);
-  const double agree = std::cos(30.0 * M_PI / 180.0);
-  std::vector<float> next(normals.size());
-  for (int round = 0; round < 2; ++round) {
-#pragma omp parallel for schedule(static) num_threads(core::resolveThreads(threads))
-    for (std::int64_t is = 0; is < static_cast<std::int64_t>(n); ++is) {
-      const std::size_t i = static_cast<std::size_t>(is);
-      const float* ni = &normals[i * dn];
-      double sum[3] = {0, 0, 0};
-      for (std::size_t c = 0; c < dn; ++c)
-        sum[c] = ni[c];
-      for (std::size_t j = 0; j < nb.count; ++j) {
-        const std::uint32_t k = nb.index[i * nb.count + j];
-        if (k >= n)
-          continue;
-        const float* nk = &normals[k * dn];
-        double dot = 0.0;
-        for (std::size_t c = 0; c < dn; ++c)
-          dot += static_cast<double>(ni[c]) * nk[c];
-        if (dot >= agree && std::isfinite(dot))
-          for (std::size_t c = 0; c < dn; ++c)
-            sum[c] += nk[c];
-      }
-      double len = 0.0;
-      for (std::size_t c = 0; c < dn; ++c)
-        len += sum[c] * sum[c];
-      len = std::sqrt(len);
-      for (std::size_t c = 0; c < dn; ++c)
-        next[i * dn + c] = len > 0.0 ? static_cast<float>(sum[c] / len) : ni[c];
-    }
-    normals.swap(next);
-  }
-  return n;
-}
 
 OrientationReport
 orientNormals(const std::vector<float>& positions,
