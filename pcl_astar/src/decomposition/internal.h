@@ -118,8 +118,6 @@ template <int D>
 struct Geometry<D, true> {
   static constexpr bool kSupported = true;
   std::unique_ptr<DiscModel<D>> disc;
-  /** The points' noise estimate (core::surfaceNoise; 0 without discs). */
-  double noise = 0.0;
   std::unique_ptr<WindingNumber<D>> winding;
   /** Every coarse_step-th point in storage order (the box tree's, which keeps near points
    * together) as discs of the same scale, so about twice as wide: the expansion candidates'
@@ -279,8 +277,9 @@ buildCoarse(const PointData<D>& data, const DiscModel<D>& full, const Decomposit
     (void)data, (void)full, (void)opt, (void)threads, (void)geo;
 }
 
-/** Whether a noise estimate calls for a depth tolerance: at least 3% of the median neighbour
- * distance. Below, it is the curvature of a clean surface, and clean clouds keep the
+/** Whether a noise estimate calls for a depth tolerance: at least 12% of the median neighbour
+ * distance. Below, it is (or may be) the curvature of a clean surface, which surfaceNoise's
+ * plane residual reads as noise (3 to 10% on the shared models), and clean clouds keep the
  * visibility they had without one. */
 inline bool
 noisy(const Neighbours& nb, double noise)
@@ -316,9 +315,9 @@ buildGeometry(const PointData<D>& data,
       geo.disc = std::make_unique<DiscModel<D>>(data, nb, opt.disc_scale,
                                                 DiscModel<D>::kDefaultNeighbour);
       geo.disc->setTouch(opt.disc_touch);
-      geo.noise = surfaceNoise(data, nb);
-      if (noisy(nb, geo.noise))
-        geo.disc->setDepthSlack(opt.noise_slack * geo.noise);
+      const double noise = surfaceNoise(data, nb);
+      if (noisy(nb, noise))
+        geo.disc->setDepthSlack(opt.noise_slack * noise);
       geo.disc->setNearFront(opt.disc_near_front);
       geo.disc->setSubpixel(opt.disc_subpixel);
       if (opt.coarse_candidates && opt.expansion != Expansion::None && !opt.epsilon_candidates &&
